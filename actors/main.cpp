@@ -1,0 +1,309 @@
+/// @file
+/// The `darwin` executable: run a node from a deployment file, and turn
+/// traces into pictures. `darwin help` lists the commands.
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <caf/actor_system.hpp>
+#include <caf/scoped_actor.hpp>
+
+#include "actors/node.hpp"
+#include "io/trace/trace_convert.hpp"
+#include "io/trace/trace_sink.hpp"
+#include "messages/registry.hpp"
+#include "messages/type_ids.hpp"
+
+namespace {
+
+using namespace darwin;
+
+constexpr const char* usage = R"(usage: darwin COMMAND [ARGS]
+
+commands:
+  run --deployment FILE [--trace FILE] [--script FILE] [--darwin.X=V ...]
+      boot a node from a deployment file (CAF INI) and read console
+      commands from stdin (or FILE) until 'quit' or end of input
+  trace FILE --to perfetto|mermaid OUT
+      convert a JSON-lines trace to Chrome trace JSON (open it in
+      Perfetto) or to a Mermaid sequence diagram (Markdown)
+  help
+      this text; 'darwin run --help' lists every option
+
+console commands (darwin run):
+  status              restarts and health of every service
+  names               every name the directory knows
+  ping NAME           who serves NAME (generation, start time)
+  encode WORD...      the hubs' stimulus code of each word
+  restart NAME        stop and respawn a service
+  quit                shut the node down
+)";
+
+int fail(const std::string& msg) {
+  std::cerr << "darwin: " << msg << "\n";
+  return 2;
+}
+
+using ping_actor = caf::typed_actor<ping_iface>;
+
+// -- darwin run -----------------------------------------------------------------
+
+class console {
+public:
+  console(caf::actor_system& sys, node_handles node, node_context_ptr ctx)
+    : self_(sys), node_(std::move(node)), ctx_(std::move(ctx)) {
+    // nop
+  }
+
+  /// Handles one line; returns false on quit.
+  bool handle(const std::string& line) {
+    std::istringstream in{line};
+    std::string cmd;
+    if (!(in >> cmd) || cmd[0] == '#')
+      return true;
+    std::vector<std::string> args;
+    for (std::string a; in >> a;)
+      args.push_back(a);
+    if (cmd == "quit" || cmd == "exit")
+      return false;
+    if (cmd == "help")
+      std::cout << usage;
+    else if (cmd == "status")
+      status();
+    else if (cmd == "names")
+      names();
+    else if (cmd == "ping" && args.size() == 1)
+      ping(args[0]);
+    else if (cmd == "encode" && !args.empty())
+      for (auto& w : args)
+        encode(w);
+    else if (cmd == "restart" && args.size() == 1)
+      restart(args[0]);
+    else
+      std::cout << "error: unknown command or wrong arguments: '" << line
+                << "' (try 'help')\n";
+    return true;
+  }
+
+  void status() {
+    self_->request(node_.root, ctx_->request_timeout, report_atom::value)
+      .receive(
+        [](node_report& r) {
+          std::cout << "node " << r.node << ":\n";
+          for (auto& c : r.children) {
+            std::cout << "  " << c.name << ": "
+                      << (c.escalated ? "ESCALATED"
+                          : c.alive           ? "up"
+                          : c.restarts == 0   ? "starting"
+                                              : "restarting")
+                      << ", " << c.restarts << " restart(s)";
+            if (!c.last_failure.empty())
+              std::cout << ", last failure: " << c.last_failure;
+            std::cout << "\n";
+          }
+        },
+        [](caf::error& e) {
+          std::cout << "error: status: " << describe(e) << "\n";
+        });
+  }
+
+  void names() {
+    self_->request(node_.directory, ctx_->request_timeout, lookup_atom::value)
+      .receive(
+        [](std::vector<std::string>& xs) {
+          for (auto& x : xs)
+            std::cout << "  " << x << "\n";
+        },
+        [](caf::error& e) {
+          std::cout << "error: names: " << describe(e) << "\n";
+        });
+  }
+
+  caf::actor lookup(const std::string& name) {
+    caf::actor result;
+    self_->request(node_.directory, ctx_->request_timeout, lookup_atom::value,
+                   name)
+      .receive([&](caf::actor& a) { result = std::move(a); },
+               [&](caf::error& e) {
+                 std::cout << "error: " << describe(e) << "\n";
+               });
+    return result;
+  }
+
+  void ping(const std::string& name) {
+    auto a = lookup(name);
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<ping_actor>(a), ctx_->request_timeout,
+                ping_atom::value)
+      .receive(
+        [](service_info& i) {
+          std::cout << i.name << "@" << i.node << " generation "
+                    << i.generation << "\n";
+        },
+        [&](caf::error& e) {
+          std::cout << "error: ping " << name << ": " << describe(e) << "\n";
+        });
+  }
+
+  void encode(const std::string& word) {
+    auto a = lookup("hubs");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<hubs_actor>(a), ctx_->request_timeout,
+                encode_atom::value, word)
+      .receive(
+        [](word_code& c) {
+          std::cout << c.word << " -> " << c.size << "-d code, active units";
+          for (auto u : c.active)
+            std::cout << " " << u;
+          std::cout << "\n";
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void restart(const std::string& name) {
+    self_
+      ->request(node_.root, ctx_->request_timeout, restart_atom::value, name)
+      .receive([&](bool) { std::cout << "restarting " << name << "\n"; },
+               [](caf::error& e) {
+                 std::cout << "error: restart: " << describe(e) << "\n";
+               });
+  }
+
+private:
+  caf::scoped_actor self_;
+  node_handles node_;
+  node_context_ptr ctx_;
+};
+
+int run(std::vector<std::string> args) {
+  std::string deployment;
+  std::string script;
+  std::vector<std::string> caf_args;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto& a = args[i];
+    auto value = [&](const char* opt) -> std::string {
+      if (i + 1 >= args.size())
+        throw std::invalid_argument(std::string{opt} + " needs a value");
+      return args[++i];
+    };
+    if (a == "--deployment")
+      deployment = value("--deployment");
+    else if (a == "--trace")
+      caf_args.push_back("--darwin.trace=" + value("--trace"));
+    else if (a == "--script")
+      script = value("--script");
+    else
+      caf_args.push_back(a);
+  }
+  if (deployment.empty() && caf_args.empty())
+    return fail("run: give --deployment FILE (e.g. "
+                "config/deployments/single_node.ini)");
+  node_config cfg;
+  auto msg = load_config(cfg, caf_args, deployment);
+  if (msg == "help")
+    return 0;
+  if (!msg.empty())
+    return fail(msg);
+  node_context_ptr ctx;
+  try {
+    ctx = make_context(cfg);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  std::ifstream script_file;
+  if (!script.empty()) {
+    script_file.open(script);
+    if (!script_file)
+      return fail("cannot open script '" + script + "'");
+  }
+  std::istream& in = script.empty() ? std::cin : script_file;
+  int rc = 0;
+  {
+    caf::actor_system sys{cfg};
+    auto node = start_node(sys, ctx, cfg.actors);
+    std::cout << "darwin node '" << ctx->node << "' up with "
+              << cfg.actors.size() << " service(s)\n";
+    {
+      console con{sys, node, ctx};
+      con.status();
+      for (std::string line; std::getline(in, line);) {
+        if (!script.empty())
+          std::cout << "> " << line << "\n";
+        if (!con.handle(line))
+          break;
+      }
+    }
+    caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+  }
+  if (ctx->sink) {
+    ctx->sink->flush();
+    std::cout << "trace: " << ctx->sink->recorded() << " message(s) -> "
+              << cfg.trace;
+    if (ctx->sink->dropped() > 0)
+      std::cout << " (" << ctx->sink->dropped() << " dropped)";
+    std::cout << "\n";
+  }
+  return rc;
+}
+
+// -- darwin trace ---------------------------------------------------------------
+
+int trace(const std::vector<std::string>& args) {
+  if (args.size() != 4 || args[1] != "--to")
+    return fail("usage: darwin trace FILE --to perfetto|mermaid OUT");
+  const auto& in = args[0];
+  const auto& format = args[2];
+  const auto& out = args[3];
+  if (format != "perfetto" && format != "mermaid")
+    return fail("unknown trace format '" + format
+                + "' (use perfetto or mermaid)");
+  std::vector<trace_record> records;
+  try {
+    records = io::read_trace(in);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  auto text = format == "perfetto" ? io::to_perfetto(records)
+                                   : io::to_mermaid(records);
+  auto tmp = out + ".tmp";
+  {
+    std::ofstream f{tmp, std::ios::trunc};
+    if (!f || !(f << text) || !f.flush())
+      return fail("cannot write '" + tmp + "'");
+  }
+  if (std::rename(tmp.c_str(), out.c_str()) != 0)
+    return fail("cannot rename '" + tmp + "' to '" + out + "'");
+  std::cout << "wrote " << out << " (" << records.size() << " records, "
+            << format << ")\n";
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "help" || args[0] == "--help"
+      || args[0] == "-h") {
+    std::cout << usage;
+    return args.empty() ? 2 : 0;
+  }
+  auto cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "run")
+      return run(args);
+    if (cmd == "trace")
+      return trace(args);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return fail("unknown command '" + cmd + "' (try 'darwin help')");
+}

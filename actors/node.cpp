@@ -1,0 +1,284 @@
+#include "actors/node.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <caf/actor_system.hpp>
+#include <caf/config_value.hpp>
+#include <caf/settings.hpp>
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "actors/traced.hpp"
+#include "messages/registry.hpp"
+#include "messages/type_ids.hpp"
+
+namespace darwin {
+
+// -- configuration ------------------------------------------------------------
+
+node_config::node_config() {
+  darwin::add_message_types(*this);
+  opt_group{custom_options_, "darwin"}
+    .add(node, "node", "name of this node in traces and reports")
+    .add(actors, "actors", "services this node hosts, e.g. [\"hubs\"]")
+    .add(request_timeout, "request-timeout",
+         "time limit of every request between actors")
+    .add(max_restarts, "max-restarts",
+         "restarts of one service allowed within restart-window")
+    .add(restart_window, "restart-window",
+         "window of the restart-intensity limit")
+    .add(on_escalation, "on-escalation",
+         "\"report\" (keep the node up) or \"shutdown\" (stop the node)")
+    .add(trace, "trace", "record every message into this JSON-lines file");
+}
+
+namespace {
+
+// What each darwin option must hold in an INI file.
+enum class want { string, integer, timespan, string_list };
+
+const std::map<std::string, want>& option_types() {
+  static const std::map<std::string, want> types = {
+    {"node", want::string},
+    {"actors", want::string_list},
+    {"request-timeout", want::timespan},
+    {"max-restarts", want::integer},
+    {"restart-window", want::timespan},
+    {"on-escalation", want::string},
+    {"trace", want::string},
+  };
+  return types;
+}
+
+bool holds(const caf::config_value& v, want w) {
+  switch (w) {
+    case want::string: return caf::holds_alternative<std::string>(v);
+    case want::integer: return caf::holds_alternative<int64_t>(v);
+    case want::timespan: return caf::holds_alternative<caf::timespan>(v);
+    case want::string_list: {
+      if (!caf::holds_alternative<caf::config_value::list>(v))
+        return false;
+      for (auto& x : caf::get<caf::config_value::list>(v))
+        if (!caf::holds_alternative<std::string>(x))
+          return false;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* describe(want w) {
+  switch (w) {
+    case want::string: return "a quoted string";
+    case want::integer: return "an integer";
+    case want::timespan: return "a duration such as 5s or 250ms";
+    case want::string_list: return "a list of quoted names, e.g. [\"hubs\"]";
+  }
+  return "?";
+}
+
+// CAF drops a value of the wrong type without a word: read the file raw and
+// check each darwin option ourselves.
+std::string check_file_types(const std::string& path) {
+  auto raw = caf::actor_system_config::parse_config_file(path.c_str());
+  if (!raw)
+    return "cannot parse deployment file '" + path
+           + "': " + caf::to_string(raw.error());
+  auto group = raw->find("darwin");
+  if (group == raw->end())
+    return "deployment file '" + path + "' has no [darwin] section";
+  if (!caf::holds_alternative<caf::settings>(group->second))
+    return "deployment file '" + path + "': 'darwin' is not a section";
+  for (auto& kv : caf::get<caf::settings>(group->second)) {
+    auto i = option_types().find(kv.first);
+    if (i == option_types().end())
+      return "deployment file '" + path + "': unknown option darwin."
+             + kv.first;
+    if (!holds(kv.second, i->second))
+      return "deployment file '" + path + "': darwin." + kv.first + " = "
+             + caf::to_string(kv.second) + " is not " + describe(i->second);
+  }
+  return {};
+}
+
+} // namespace
+
+std::string load_config(node_config& cfg, std::vector<std::string> args,
+                        const std::string& deployment) {
+  if (!deployment.empty()) {
+    std::ifstream probe{deployment};
+    if (!probe)
+      return "cannot open deployment file '" + deployment + "'";
+    if (auto msg = check_file_types(deployment); !msg.empty())
+      return msg;
+  }
+  auto err = deployment.empty()
+               ? cfg.parse(std::move(args))
+               : cfg.parse(std::move(args), deployment.c_str());
+  if (err)
+    return "invalid configuration: " + darwin::describe(err);
+  if (cfg.cli_helptext_printed)
+    return "help";
+  if (!cfg.remainder.empty())
+    return "unexpected argument '" + cfg.remainder.front() + "'";
+  if (cfg.node.empty())
+    return "darwin.node must not be empty";
+  if (cfg.request_timeout <= caf::timespan{0})
+    return "darwin.request-timeout must be positive";
+  if (cfg.max_restarts == 0)
+    return "darwin.max-restarts must be at least 1";
+  if (cfg.restart_window <= caf::timespan{0})
+    return "darwin.restart-window must be positive";
+  if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
+    return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
+           + cfg.on_escalation + "\"";
+  for (auto& name : cfg.actors)
+    if (builtin_services().count(name) == 0) {
+      std::string known;
+      for (auto& kv : builtin_services())
+        known += (known.empty() ? "" : ", ") + kv.first;
+      return "darwin.actors names unknown service '" + name
+             + "' (this build offers: " + known + ")";
+    }
+  return {};
+}
+
+node_context_ptr make_context(const node_config& cfg) {
+  auto ctx = std::make_shared<node_context>();
+  ctx->node = cfg.node;
+  ctx->request_timeout = cfg.request_timeout;
+  ctx->max_restarts = static_cast<uint32_t>(cfg.max_restarts);
+  ctx->restart_window = cfg.restart_window;
+  ctx->shutdown_on_escalation = cfg.on_escalation == "shutdown";
+  if (!cfg.trace.empty())
+    ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
+  return ctx;
+}
+
+const service_table& builtin_services() {
+  static const service_table table = {
+    {"hubs", hubs_service()},
+  };
+  return table;
+}
+
+// -- directory ----------------------------------------------------------------
+
+namespace {
+
+struct directory_state {
+  std::map<std::string, caf::actor> entries;
+};
+
+using directory_impl =
+  traced_actor<directory_state, directory_actor::base>;
+
+directory_actor::behavior_type directory_behavior(directory_impl* self) {
+  return {
+    [self](register_atom, std::string& name, caf::actor& who) {
+      self->state.entries[name] = std::move(who);
+      return true;
+    },
+    [self](lookup_atom,
+           const std::string& name) -> caf::result<caf::actor> {
+      auto& entries = self->state.entries;
+      auto i = entries.find(name);
+      if (i != entries.end())
+        return i->second;
+      std::string known;
+      for (auto& kv : entries)
+        known += (known.empty() ? "" : ", ") + kv.first;
+      return make_error(errc::not_found,
+                        "no actor named '" + name + "' on node "
+                          + self->context().node + " (known: " + known + ")");
+    },
+    [self](lookup_atom) {
+      std::vector<std::string> names;
+      for (auto& kv : self->state.entries)
+        names.push_back(kv.first);
+      return names;
+    },
+  };
+}
+
+// -- root supervisor ------------------------------------------------------------
+
+struct root_state {
+  std::map<std::string, child_report> children;
+  std::map<std::string, caf::actor> fronts;
+};
+
+using root_impl = traced_actor<root_state, supervisor_actor::base>;
+
+} // namespace
+
+directory_actor spawn_directory(caf::actor_system& sys, node_context_ptr ctx) {
+  return sys.spawn<directory_impl>(std::move(ctx), std::string{"directory"},
+                                   directory_impl::init_fn{directory_behavior});
+}
+
+node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
+                        const std::vector<std::string>& services,
+                        const service_table& table) {
+  for (auto& name : services)
+    if (table.count(name) == 0)
+      throw std::invalid_argument("unknown service '" + name + "'");
+  auto dir = spawn_directory(sys, ctx);
+  // The root's init runs when it is first scheduled, after start_node may
+  // have returned: it owns a copy of what it needs.
+  auto table_copy = std::make_shared<const service_table>(table);
+  auto init = [dir, services, table_copy](root_impl* self) {
+    self->link_to(dir);
+    self->set_exit_handler([self](caf::exit_msg& msg) {
+      // Fronts never die on their own; anything else is a shutdown.
+      self->quit(msg.reason);
+    });
+    supervisor_actor me = self;
+    caf::anon_send(dir, register_atom::value, std::string{"supervisor"},
+               caf::actor_cast<caf::actor>(me));
+    caf::anon_send(dir, register_atom::value, std::string{"directory"},
+               caf::actor_cast<caf::actor>(dir));
+    for (auto& name : services) {
+      self->state.children[name].name = name;
+      auto front = table_copy->at(name)(self, self->context_ptr(), me);
+      self->state.fronts[name] = front;
+      caf::anon_send(dir, register_atom::value, name, front);
+    }
+    return supervisor_actor::behavior_type{
+      [self](report_atom) {
+        node_report r;
+        r.node = self->context().node;
+        for (auto& kv : self->state.children)
+          r.children.push_back(kv.second);
+        return r;
+      },
+      [self](restart_atom, const std::string& name) -> caf::result<bool> {
+        auto i = self->state.fronts.find(name);
+        if (i == self->state.fronts.end())
+          return make_error(errc::not_found, "no service named '" + name
+                                               + "' on node "
+                                               + self->context().node);
+        using control = caf::typed_actor<front_control>;
+        return self->delegate(caf::actor_cast<control>(i->second),
+                              restart_atom::value);
+      },
+      [self](child_report& r) {
+        auto name = r.name;
+        bool give_up = r.escalated && self->context().shutdown_on_escalation;
+        auto failure = r.last_failure;
+        self->state.children[name] = std::move(r);
+        if (give_up)
+          self->quit(make_error(errc::escalated,
+                                name + " gave up: " + failure));
+      },
+    };
+  };
+  auto root = sys.spawn<root_impl>(std::move(ctx), std::string{"supervisor"},
+                                   root_impl::init_fn{init});
+  return {root, dir};
+}
+
+} // namespace darwin

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// A darwin node: its configuration, its root supervisor, its directory and
+/// the supervised services a deployment file asks for.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <caf/actor_system_config.hpp>
+#include <caf/fwd.hpp>
+
+#include "actors/node_context.hpp"
+#include "messages/interfaces.hpp"
+
+namespace darwin {
+
+/// darwin's options on top of CAF's (group "darwin" in INI files and on the
+/// command line as --darwin.NAME=VALUE).
+class node_config : public caf::actor_system_config {
+public:
+  node_config();
+
+  std::string node = "local";
+  std::vector<std::string> actors;
+  caf::timespan request_timeout = std::chrono::seconds(5);
+  size_t max_restarts = 5;
+  caf::timespan restart_window = std::chrono::seconds(10);
+  std::string on_escalation = "report";
+  std::string trace;
+};
+
+/// Parses `args` (CAF options) and, if not empty, the deployment file; then
+/// validates what CAF does not: a value of the wrong type in the file
+/// (which CAF silently drops), ranges, and unknown actor names. Returns a
+/// clear message on failure, or an empty string.
+std::string load_config(node_config& cfg, std::vector<std::string> args,
+                        const std::string& deployment);
+
+/// Builds the shared node context from a parsed configuration; opens the
+/// trace sink if `cfg.trace` is set (throws std::runtime_error naming the
+/// file if it cannot be opened).
+node_context_ptr make_context(const node_config& cfg);
+
+/// Spawns one supervised service under the root supervisor `parent` and
+/// returns its stable (front) handle.
+using service_factory = std::function<caf::actor(
+  caf::local_actor* parent, const node_context_ptr&, const supervisor_actor&)>;
+
+using service_table = std::map<std::string, service_factory>;
+
+/// The services this build offers, by deployment name.
+const service_table& builtin_services();
+
+/// Handles of a running node.
+struct node_handles {
+  supervisor_actor root;
+  directory_actor directory;
+};
+
+/// Spawns the directory and the root supervisor, which spawns every service
+/// in `services` (each looked up in `table`) and registers it by name.
+/// Throws std::invalid_argument for a name missing from `table`.
+node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
+                        const std::vector<std::string>& services,
+                        const service_table& table = builtin_services());
+
+/// Spawns a directory (normally start_node does).
+directory_actor spawn_directory(caf::actor_system& sys, node_context_ptr ctx);
+
+} // namespace darwin

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// What every actor of a node shares: its name, the configured timeouts and
+/// restart limits, and the trace sink (null when tracing is off).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <caf/timespan.hpp>
+
+#include "io/trace/trace_sink.hpp"
+
+namespace darwin {
+
+/// Node-wide settings, validated once at start-up (see config.hpp).
+struct node_context {
+  std::string node = "local";
+  caf::timespan request_timeout = std::chrono::seconds(5);
+  uint32_t max_restarts = 5;                         ///< within the window
+  caf::timespan restart_window = std::chrono::seconds(10);
+  bool shutdown_on_escalation = false;
+  std::shared_ptr<io::trace_sink> sink;              ///< null: no tracing
+};
+
+using node_context_ptr = std::shared_ptr<const node_context>;
+
+} // namespace darwin

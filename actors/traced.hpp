@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// traced<Base>: an actor implementation that records every message it
+/// processes into the node's trace sink before handling it. With tracing
+/// off the cost is one branch per message.
+
+#include <functional>
+#include <string>
+#include <utility>
+
+#include <caf/actor_config.hpp>
+#include <caf/mailbox_element.hpp>
+#include <caf/stateful_actor.hpp>
+
+#include "actors/node_context.hpp"
+
+namespace darwin {
+
+/// Captures one mailbox element for the sink (defined in traced.cpp).
+void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
+                           const caf::mailbox_element& x);
+
+/// Records a supervisor event (restart, escalation) on `self`'s track.
+void trace_event(const node_context& ctx, const caf::local_actor& self,
+                 std::string what, std::string detail);
+
+/// A stateful actor over `Base` (event_based_actor or a typed one) whose
+/// behavior comes from a function and whose messages are traced.
+template <class State, class Base>
+class traced_actor : public caf::stateful_actor<State, Base> {
+public:
+  using super = caf::stateful_actor<State, Base>;
+  using behavior_type = typename Base::behavior_type;
+  using init_fn = std::function<behavior_type(traced_actor*)>;
+
+  traced_actor(caf::actor_config& cfg, node_context_ptr ctx, std::string name,
+               init_fn init)
+    : super(cfg),
+      ctx_(std::move(ctx)),
+      name_(std::move(name)),
+      init_(std::move(init)) {
+    // nop
+  }
+
+  /// The name under which this actor shows in traces and errors.
+  const char* actor_name() const noexcept { return name_.c_str(); }
+
+  const node_context& context() const noexcept { return *ctx_; }
+  const node_context_ptr& context_ptr() const noexcept { return ctx_; }
+
+  behavior_type make_behavior() override {
+    if (ctx_->sink)
+      ctx_->sink->name_actor(this->id(), name_);
+    return init_(this);
+  }
+
+  caf::invoke_message_result consume(caf::mailbox_element& x) override {
+    if (ctx_->sink)
+      trace_mailbox_element(*ctx_->sink, *this, x);
+    return super::consume(x);
+  }
+
+private:
+  node_context_ptr ctx_;
+  std::string name_;
+  init_fn init_;
+};
+
+} // namespace darwin

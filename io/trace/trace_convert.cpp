@@ -1,0 +1,190 @@
+#include "io/trace/trace_convert.hpp"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+namespace darwin::io {
+
+std::string display_name(const std::string& actor) {
+  auto hash = actor.find('#');
+  if (hash == std::string::npos)
+    return actor;
+  auto at = actor.find('@', hash);
+  auto base = actor.substr(0, hash);
+  if (at == std::string::npos)
+    return base;
+  return base + actor.substr(at);
+}
+
+namespace {
+
+std::string node_of(const std::string& actor, const std::string& fallback) {
+  auto at = actor.find('@');
+  return at == std::string::npos ? fallback : actor.substr(at + 1);
+}
+
+} // namespace
+
+std::string to_perfetto(const std::vector<trace_record>& records) {
+  using nlohmann::json;
+  json events = json::array();
+  std::map<std::string, int> pids;                 // node -> pid
+  std::map<std::string, std::pair<int, int>> tids; // actor -> (pid, tid)
+  auto pid_of = [&](const std::string& node) {
+    auto i = pids.find(node);
+    if (i != pids.end())
+      return i->second;
+    int pid = static_cast<int>(pids.size()) + 1;
+    pids.emplace(node, pid);
+    events.push_back({{"ph", "M"},
+                      {"name", "process_name"},
+                      {"pid", pid},
+                      {"args", {{"name", "node " + node}}}});
+    return pid;
+  };
+  auto tid_of = [&](const std::string& actor, const std::string& node) {
+    auto i = tids.find(actor);
+    if (i != tids.end())
+      return i->second;
+    int pid = pid_of(node_of(actor, node));
+    int tid = static_cast<int>(tids.size()) + 1;
+    tids.emplace(actor, std::make_pair(pid, tid));
+    events.push_back({{"ph", "M"},
+                      {"name", "thread_name"},
+                      {"pid", pid},
+                      {"tid", tid},
+                      {"args", {{"name", actor}}}});
+    return std::make_pair(pid, tid);
+  };
+  int64_t t0 = records.empty() ? 0 : records.front().time_ns;
+  for (auto& r : records)
+    t0 = std::min(t0, r.time_ns);
+  std::unordered_map<std::string, int> flow_ids;
+  for (auto& r : records) {
+    auto [pid, tid] = tid_of(r.receiver, r.node);
+    double ts_us = static_cast<double>(r.time_ns - t0) / 1000.0;
+    json ev = {{"ph", "X"},
+               {"name", r.type},
+               {"cat", r.kind},
+               {"pid", pid},
+               {"tid", tid},
+               {"ts", ts_us},
+               {"dur", 1.0},
+               {"args",
+                {{"from", r.sender},
+                 {"to", r.receiver},
+                 {"request", r.request_id},
+                 {"content", r.content}}}};
+    events.push_back(ev);
+    if (r.request_id.empty())
+      continue;
+    if (r.kind == "request") {
+      int id = static_cast<int>(flow_ids.size()) + 1;
+      flow_ids[r.request_id] = id;
+      events.push_back({{"ph", "s"},
+                        {"name", "request"},
+                        {"cat", "flow"},
+                        {"id", id},
+                        {"pid", pid},
+                        {"tid", tid},
+                        {"ts", ts_us}});
+    } else if (r.kind == "response") {
+      auto i = flow_ids.find(r.request_id);
+      if (i == flow_ids.end())
+        continue;
+      events.push_back({{"ph", "f"},
+                        {"bp", "e"},
+                        {"name", "request"},
+                        {"cat", "flow"},
+                        {"id", i->second},
+                        {"pid", pid},
+                        {"tid", tid},
+                        {"ts", ts_us}});
+    }
+  }
+  json doc = {{"traceEvents", events}, {"displayTimeUnit", "ms"}};
+  return doc.dump(1, ' ', false, json::error_handler_t::replace);
+}
+
+namespace {
+
+// Mermaid message text may not hold ';', '#' or newlines.
+std::string mermaid_text(const std::string& s, std::size_t max_len = 60) {
+  std::string out;
+  for (char c : s) {
+    if (out.size() >= max_len) {
+      out += "...";
+      break;
+    }
+    switch (c) {
+      case ';': out += ','; break;
+      case '#': out += "nr"; break;
+      case '\n': case '\r': case '\t': out += ' '; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+} // namespace
+
+std::string to_mermaid(const std::vector<trace_record>& records,
+                       std::size_t max_messages) {
+  std::ostringstream os;
+  os << "```mermaid\nsequenceDiagram\n";
+  std::map<std::string, std::string> alias; // display name -> alias
+  std::vector<std::string> order;
+  auto alias_of = [&](const std::string& actor) {
+    auto name = display_name(actor);
+    auto i = alias.find(name);
+    if (i != alias.end())
+      return i->second;
+    auto a = "a" + std::to_string(alias.size() + 1);
+    alias.emplace(name, a);
+    order.push_back(name);
+    return a;
+  };
+  std::ostringstream body;
+  std::size_t drawn = 0;
+  auto t0 = records.empty() ? 0 : records.front().time_ns;
+  for (auto& r : records) {
+    if (drawn == max_messages)
+      break;
+    ++drawn;
+    auto to = alias_of(r.receiver);
+    if (r.kind == "event") {
+      body << "    Note over " << to << ": " << mermaid_text(r.type) << " "
+           << mermaid_text(r.content) << "\n";
+      continue;
+    }
+    auto from = alias_of(r.sender);
+    const char* arrow = r.kind == "request"    ? "->>"
+                        : r.kind == "response" ? "-->>"
+                                               : "-)";
+    double ms = static_cast<double>(r.time_ns - t0) / 1e6;
+    std::ostringstream label;
+    label.precision(3);
+    label << std::fixed << ms << " ms " << r.type;
+    if (!r.content.empty())
+      label << " " << r.content;
+    body << "    " << from << arrow << to << ": "
+         << mermaid_text(label.str(), 80) << "\n";
+  }
+  for (auto& name : order)
+    os << "    participant " << alias[name] << " as "
+       << mermaid_text(name) << "\n";
+  os << body.str();
+  if (drawn < records.size() && !order.empty())
+    os << "    Note over " << alias[order.front()] << ": "
+       << (records.size() - drawn) << " more messages not drawn\n";
+  os << "```\n";
+  return os.str();
+}
+
+} // namespace darwin::io

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// darwin's atoms. CAF 0.17 atoms hold at most 10 characters and take no
+/// type ID; they are compile-time constants.
+
+#include <caf/atom.hpp>
+
+namespace darwin {
+
+using ping_atom = caf::atom_constant<caf::atom("ping")>;
+using lookup_atom = caf::atom_constant<caf::atom("lookup")>;
+using register_atom = caf::atom_constant<caf::atom("register")>;
+using report_atom = caf::atom_constant<caf::atom("report")>;
+using encode_atom = caf::atom_constant<caf::atom("encode")>;
+using store_atom = caf::atom_constant<caf::atom("store")>;
+using stats_atom = caf::atom_constant<caf::atom("stats")>;
+using state_atom = caf::atom_constant<caf::atom("state")>;
+using stop_atom = caf::atom_constant<caf::atom("stop")>;
+using grasp_atom = caf::atom_constant<caf::atom("grasp")>;
+using release_atom = caf::atom_constant<caf::atom("release")>;
+using align_atom = caf::atom_constant<caf::atom("align")>;
+using scene_atom = caf::atom_constant<caf::atom("scene")>;
+using detect_atom = caf::atom_constant<caf::atom("detect")>;
+using crash_atom = caf::atom_constant<caf::atom("crash")>;
+using restart_atom = caf::atom_constant<caf::atom("restart")>;
+
+} // namespace darwin

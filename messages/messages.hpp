@@ -1,0 +1,393 @@
+#pragma once
+/// @file
+/// The typed messages of the whole architecture: plain aggregates with
+/// public fields, default initialisers and a free inspect() (CAF 0.17 form).
+/// Units are SI unless the field name says otherwise (`_mm`, `_deg`, `_px`).
+/// Frames are in the names: `p_base` is a point in the robot's base frame.
+/// No Eigen/OpenCV/PCL types here: actors map std containers at the edge.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <caf/meta/type_name.hpp>
+
+#include "messages/errc.hpp"
+#include "messages/trace_record.hpp"
+
+namespace darwin {
+
+// -- geometry -----------------------------------------------------------------
+
+/// A 3-vector (a point or a direction); the unit is the field's.
+struct vec3 {
+  double x = 0;
+  double y = 0;
+  double z = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, vec3& x) {
+  return f(caf::meta::type_name("vec3"), x.x, x.y, x.z);
+}
+
+/// A rigid transform: translation in m, rotation as a unit quaternion.
+struct pose6d {
+  vec3 p;              ///< translation, m
+  double qw = 1;       ///< quaternion, scalar first
+  double qx = 0;
+  double qy = 0;
+  double qz = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, pose6d& x) {
+  return f(caf::meta::type_name("pose6d"), x.p, x.qw, x.qx, x.qy, x.qz);
+}
+
+// -- goals, words and hubs ----------------------------------------------------
+
+/// A user goal in the proto-language: a verb and its nouns ("asm comf",
+/// "pnp fuse stan").
+struct user_goal {
+  std::string verb;
+  std::vector<std::string> nouns;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, user_goal& x) {
+  return f(caf::meta::type_name("user_goal"), x.verb, x.nouns);
+}
+
+/// A word encoded as a binary stimulus (ALGORITHMS 1.1): the indices of the
+/// active units of the position-by-letter vector.
+struct word_code {
+  std::string word;
+  uint32_t size = 0;             ///< length of the stimulus vector
+  std::vector<uint16_t> active;  ///< active unit indices, ascending
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, word_code& x) {
+  return f(caf::meta::type_name("word_code"), x.word, x.size, x.active);
+}
+
+/// Which hub an activation belongs to.
+enum class hub_kind : uint8_t { action, object, body, word, colour, shape };
+
+const char* to_string(hub_kind x);
+
+/// Activity of one hub or map, one value per neuron.
+struct hub_activation {
+  hub_kind kind = hub_kind::action;
+  std::vector<double> values;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, hub_activation& x) {
+  return f(caf::meta::type_name("hub_activation"), x.kind, x.values);
+}
+
+// -- episodic memory ----------------------------------------------------------
+
+/// One episode as a sparse 20x50 sheet: active neuron indices row*50+col.
+struct episode {
+  uint32_t id = 0;               ///< assigned by memory when stored
+  std::vector<uint16_t> active;  ///< ascending, each < 1000
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, episode& x) {
+  return f(caf::meta::type_name("episode"), x.id, x.active);
+}
+
+/// One step of a plan: an action on objects (object-hub neurons).
+struct plan_step {
+  uint8_t action = 0;                   ///< action-hub slot 0-11
+  std::vector<uint16_t> object_units;   ///< object-hub neurons
+  bool sub_goal = false;                ///< an encapsulated sub-goal (tag 48)
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, plan_step& x) {
+  return f(caf::meta::type_name("plan_step"), x.action, x.object_units,
+           x.sub_goal);
+}
+
+/// A plan from memory: steps up to the reward row, or none found.
+struct plan {
+  bool found = false;                   ///< false: "no relevant memory"
+  std::vector<plan_step> steps;
+  int32_t reward = -1;                  ///< reward index of the source
+  std::vector<uint32_t> source_episodes;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, plan& x) {
+  return f(caf::meta::type_name("plan"), x.found, x.steps, x.reward,
+           x.source_episodes);
+}
+
+/// What the observer asks memory for (manual 7.1).
+struct plan_request {
+  uint8_t goal_action = 0;                   ///< root verb's action slot
+  hub_activation object_hub;                 ///< the goal object
+  std::vector<std::string> scene_objects;    ///< from the PlaceMap
+  bool replan = false;                       ///< failure context present
+  hub_activation body_hub;                   ///< state after the failure
+  std::vector<uint32_t> already_sent;        ///< episodes tried for it
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, plan_request& x) {
+  return f(caf::meta::type_name("plan_request"), x.goal_action, x.object_hub,
+           x.scene_objects, x.replan, x.body_hub, x.already_sent);
+}
+
+/// Counters of the episodic memory.
+struct memory_stats {
+  uint32_t episodes = 0;
+  uint32_t version = 0;           ///< persisted version in use
+  double connectivity_density = 0;
+  uint64_t recalls = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, memory_stats& x) {
+  return f(caf::meta::type_name("memory_stats"), x.episodes, x.version,
+           x.connectivity_density, x.recalls);
+}
+
+// -- PMP (manual 6.4.1) -------------------------------------------------------
+
+/// PMP goal codes as in the original RPC (CACT).
+enum class pmp_goal : uint8_t {
+  reach = 1,
+  initialise = 19,
+  reach_curve = 21,
+  push = 30,
+};
+
+const char* to_string(pmp_goal x);
+
+/// One point of a joint trajectory.
+struct joint_point {
+  double t = 0;                  ///< time from start, s
+  std::vector<double> q;         ///< rad
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, joint_point& x) {
+  return f(caf::meta::type_name("joint_point"), x.t, x.q);
+}
+
+/// A joint trajectory of one kinematic chain.
+struct joint_trajectory {
+  std::string chain;
+  std::vector<std::string> joints;
+  std::vector<joint_point> points;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, joint_trajectory& x) {
+  return f(caf::meta::type_name("joint_trajectory"), x.chain, x.joints,
+           x.points);
+}
+
+/// A reach/push request to the PMP.
+struct pmp_request {
+  pmp_goal goal = pmp_goal::reach;
+  bool execute = false;          ///< false: simulate only (MSIM 0)
+  uint8_t body_chain = 0;        ///< BCHA: 0 right arm+torso, 1 left, 2 both
+  double wrist_deg = 0;          ///< WRIO
+  bool use_wrist = false;
+  int32_t trajectory_type = 0;   ///< TRAJ: 0 straight, 1 via point
+  std::string object_id;         ///< for speed by context
+  vec3 target_mm;                ///< MICG, robot base frame
+  bool has_via = false;
+  vec3 via_mm;                   ///< OBST
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, pmp_request& x) {
+  return f(caf::meta::type_name("pmp_request"), x.goal, x.execute,
+           x.body_chain, x.wrist_deg, x.use_wrist, x.trajectory_type,
+           x.object_id, x.target_mm, x.has_via, x.via_mm);
+}
+
+/// The PMP's answer.
+struct pmp_reply {
+  bool success = false;
+  vec3 predicted_mm;             ///< forward model's final position
+  std::vector<double> joints_deg;
+  joint_trajectory trajectory;
+  bool executed = false;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, pmp_reply& x) {
+  return f(caf::meta::type_name("pmp_reply"), x.success, x.predicted_mm,
+           x.joints_deg, x.trajectory, x.executed);
+}
+
+// -- robot I/O ----------------------------------------------------------------
+
+/// Measured joint state.
+struct joint_state {
+  std::string chain;
+  std::vector<double> q;         ///< rad
+  std::vector<double> qd;        ///< rad/s
+  int64_t stamp_ns = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, joint_state& x) {
+  return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd,
+           x.stamp_ns);
+}
+
+enum class gripper_action : uint8_t { open, close, stop };
+
+const char* to_string(gripper_action x);
+
+/// A gripper command.
+struct gripper_command {
+  gripper_action action = gripper_action::open;
+  double width_m = 0;            ///< target opening for `open`
+  double max_current_a = 0;      ///< current limit for `close`, 0: default
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, gripper_command& x) {
+  return f(caf::meta::type_name("gripper_command"), x.action, x.width_m,
+           x.max_current_a);
+}
+
+/// Gripper feedback: position and motor current.
+struct gripper_state {
+  double width_m = 0;
+  double current_a = 0;
+  bool moving = false;
+  bool holding = false;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
+  return f(caf::meta::type_name("gripper_state"), x.width_m, x.current_a,
+           x.moving, x.holding);
+}
+
+// -- vision -------------------------------------------------------------------
+
+/// Metadata of one RGB-D frame (pixels stay in the vision process).
+struct camera_frame_info {
+  std::string camera;
+  uint64_t seq = 0;
+  int64_t stamp_ns = 0;
+  uint32_t width_px = 0;
+  uint32_t height_px = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< intrinsics, px
+  double depth_scale_m = 0.001;           ///< metres per depth unit
+  pose6d X_world_camera;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, camera_frame_info& x) {
+  return f(caf::meta::type_name("camera_frame_info"), x.camera, x.seq,
+           x.stamp_ns, x.width_px, x.height_px, x.fx, x.fy, x.cx, x.cy,
+           x.depth_scale_m, x.X_world_camera);
+}
+
+/// A 2D detection with a rough pose.
+struct detection_2d {
+  std::string object_class;      ///< "fuse", "stan", "comf"
+  int32_t x_px = 0, y_px = 0, w_px = 0, h_px = 0;
+  double score = 0;
+  pose6d rough_X_camera_object;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, detection_2d& x) {
+  return f(caf::meta::type_name("detection_2d"), x.object_class, x.x_px,
+           x.y_px, x.w_px, x.h_px, x.score, x.rough_X_camera_object);
+}
+
+/// A 6D object pose estimated from pixels.
+struct object_pose {
+  std::string object_id;         ///< "fuse#1"
+  std::string object_class;
+  pose6d X_world_object;
+  double confidence = 0;
+  int64_t stamp_ns = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, object_pose& x) {
+  return f(caf::meta::type_name("object_pose"), x.object_id, x.object_class,
+           x.X_world_object, x.confidence, x.stamp_ns);
+}
+
+/// The observer's PlaceMap: what is where now.
+struct scene {
+  std::vector<object_pose> objects;
+  int64_t stamp_ns = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, scene& x) {
+  return f(caf::meta::type_name("scene"), x.objects, x.stamp_ns);
+}
+
+// -- runtime ------------------------------------------------------------------
+
+/// Answer to a ping: who is serving under a name.
+struct service_info {
+  std::string name;
+  std::string node;
+  uint32_t generation = 0;       ///< 0 first start, +1 per restart
+  int64_t started_ns = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, service_info& x) {
+  return f(caf::meta::type_name("service_info"), x.name, x.node,
+           x.generation, x.started_ns);
+}
+
+/// A supervisor's report on one child.
+struct child_report {
+  std::string name;
+  uint32_t restarts = 0;
+  bool alive = false;
+  bool escalated = false;
+  std::string last_failure;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, child_report& x) {
+  return f(caf::meta::type_name("child_report"), x.name, x.restarts, x.alive,
+           x.escalated, x.last_failure);
+}
+
+/// Everything a node's supervisor knows.
+struct node_report {
+  std::string node;
+  std::vector<child_report> children;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, node_report& x) {
+  return f(caf::meta::type_name("node_report"), x.node, x.children);
+}
+
+/// A batch of trace records (for merging traces of several nodes).
+struct trace_batch {
+  std::vector<trace_record> records;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, trace_batch& x) {
+  return f(caf::meta::type_name("trace_batch"), x.records);
+}
+
+} // namespace darwin
