@@ -54,7 +54,8 @@ using front_actor = typename Iface::template extend<front_control>;
 template <class Iface>
 struct service_spec {
   std::string name;
-  /// Spawns generation `generation` of the child, linked to `parent`.
+  /// Spawns generation `generation` of the child (not linked: the front
+  /// monitors it).
   std::function<Iface(caf::local_actor* parent, const node_context_ptr& ctx,
                       uint32_t generation)>
     spawn;
@@ -65,6 +66,10 @@ struct front_state {
   Iface child;                 ///< current generation, null while down
   caf::actor_addr child_addr;  ///< to recognise its exit message
   bool child_down = false;     ///< it bounced a request: exit is on its way
+  /// The child to stop when the front ends. Not a link: an exit message
+  /// from an old generation would arrive after its down message and could
+  /// not be told from a shutdown.
+  std::shared_ptr<caf::actor> stop_on_exit = std::make_shared<caf::actor>();
   uint32_t generation = 0;
   std::deque<caf::actor_clock::time_point> restarts;
   bool escalated = false;
@@ -196,6 +201,7 @@ void start_child(front_impl<Iface>* self, const service_spec<Iface>& spec) {
   auto& st = self->state;
   st.child = spec.spawn(self, self->context_ptr(), st.generation);
   st.child_addr = st.child.address();
+  *st.stop_on_exit = caf::actor_cast<caf::actor>(st.child);
   self->monitor(st.child);
   st.child_down = false;
   auto jobs = std::move(st.pending);
@@ -232,12 +238,12 @@ front_actor<Iface> spawn_supervised(caf::local_actor* parent,
   using impl = detail::front_impl<Iface>;
   auto name = spec.name;
   auto init = [spec, root](impl* self) {
-    // The link makes the child die with us; the monitor tells us when it
-    // dies (a link alone is not enough: an actor that receives an exit
-    // message unlinks from its source before dying).
-    self->set_exit_handler([self](caf::exit_msg& msg) {
-      if (msg.source != self->state.child_addr)
-        self->quit(msg.reason); // shutdown from our parent
+    // Our parent links to us: its exit is a shutdown. The child dies with
+    // us through stop_on_exit, and the monitor tells us when it dies.
+    self->set_exit_handler([self](caf::exit_msg& msg) { self->quit(msg.reason); });
+    self->attach_functor([stop = self->state.stop_on_exit] {
+      if (*stop)
+        caf::anon_send_exit(*stop, caf::exit_reason::kill);
     });
     self->set_down_handler([self, spec, root](caf::down_msg& msg) {
       auto& st = self->state;
@@ -309,7 +315,7 @@ service_factory make_service(
         info.started_ns = io::trace_sink::now_ns();
         return behavior(self);
       };
-      return front->spawn<impl, caf::linked>(
+      return front->spawn<impl>(
         c, name + "~" + std::to_string(generation),
         typename impl::init_fn{init});
     };

@@ -12,7 +12,6 @@
 
 CAF_BEGIN_TYPE_ID_BLOCK(darwin, caf::first_custom_type_id)
 
-  CAF_ADD_TYPE_ID(darwin, (darwin::errc))
   CAF_ADD_TYPE_ID(darwin, (darwin::vec3))
   CAF_ADD_TYPE_ID(darwin, (darwin::pose6d))
   CAF_ADD_TYPE_ID(darwin, (darwin::user_goal))

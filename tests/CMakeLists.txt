@@ -1,1 +1,33 @@
-# filled below
+# Catch2 v2 tests, discovered by ctest. Each layer has its own executable
+# that links only what that layer may use: test_neural and test_io do not
+# link CAF and include the shadow headers that turn any CAF include into an
+# error.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(darwin_catch_main OBJECT catch_main.cpp)
+target_link_libraries(darwin_catch_main PUBLIC Catch2::Catch2)
+
+function(darwin_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:darwin_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}
+                             ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} PROPERTIES TIMEOUT 120)
+endfunction()
+
+darwin_test(test_neural neural/word_encoding_test.cpp)
+target_link_libraries(test_neural PRIVATE darwin_neural)
+darwin_forbid_caf(test_neural)
+
+darwin_test(test_io io/trace_test.cpp)
+target_link_libraries(test_io PRIVATE darwin_io)
+darwin_forbid_caf(test_io)
+
+darwin_test(test_messages messages/roundtrip_test.cpp)
+target_link_libraries(test_messages PRIVATE darwin_messages)
+
+darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp)
+target_link_libraries(test_actors PRIVATE darwin_actors)
+target_compile_definitions(test_actors PRIVATE
+  DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

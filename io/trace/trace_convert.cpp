@@ -157,13 +157,14 @@ std::string to_mermaid(const std::vector<trace_record>& records,
     if (drawn == max_messages)
       break;
     ++drawn;
-    auto to = alias_of(r.receiver);
     if (r.kind == "event") {
+      auto to = alias_of(r.receiver);
       body << "    Note over " << to << ": " << mermaid_text(r.type) << " "
            << mermaid_text(r.content) << "\n";
       continue;
     }
     auto from = alias_of(r.sender);
+    auto to = alias_of(r.receiver);
     const char* arrow = r.kind == "request"    ? "->>"
                         : r.kind == "response" ? "-->>"
                                                : "-)";

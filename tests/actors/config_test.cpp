@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "actors/node.hpp"
+
+using namespace darwin;
+
+namespace {
+
+std::string write_ini(const std::string& body) {
+  static int n = 0;
+  auto path = "/tmp/darwin_cfg_" + std::to_string(::getpid()) + "_"
+              + std::to_string(n++) + ".ini";
+  std::ofstream{path} << body;
+  return path;
+}
+
+std::string load(const std::string& body) {
+  node_config cfg;
+  auto path = write_ini(body);
+  auto msg = load_config(cfg, {}, path);
+  std::remove(path.c_str());
+  return msg;
+}
+
+} // namespace
+
+TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
+  node_config cfg;
+  auto msg = load_config(
+    cfg, {}, DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
+  CHECK(msg.empty());
+  CHECK(cfg.node == "cell");
+  CHECK(cfg.max_restarts == 5);
+  CHECK(cfg.request_timeout == std::chrono::seconds(5));
+  CHECK(cfg.actors == std::vector<std::string>{"hubs"});
+}
+
+TEST_CASE("the command line wins over the deployment file",
+          "[actors][config]") {
+  node_config cfg;
+  auto msg = load_config(
+    cfg, {"--darwin.max-restarts=9"},
+    DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
+  CHECK(msg.empty());
+  CHECK(cfg.max_restarts == 9);
+}
+
+TEST_CASE("a value of the wrong type is an error, not silently dropped",
+          "[actors][config]") {
+  CHECK_THAT(load("[darwin]\nmax-restarts=\"five\"\n"),
+             Catch::Contains("darwin.max-restarts")
+               && Catch::Contains("is not an integer"));
+  CHECK_THAT(load("[darwin]\nrequest-timeout=5\n"),
+             Catch::Contains("is not a duration"));
+  CHECK_THAT(load("[darwin]\nactors=\"hubs\"\n"),
+             Catch::Contains("is not a list"));
+}
+
+TEST_CASE("bad deployment values get errors that name them",
+          "[actors][config]") {
+  CHECK_THAT(load("[darwin]\nmax-restarts=0\n"),
+             Catch::Contains("at least 1"));
+  CHECK_THAT(load("[darwin]\nactors=[\"pmpx\"]\n"),
+             Catch::Contains("unknown service 'pmpx'"));
+  CHECK_THAT(load("[darwin]\nrestrat-window=1s\n"),
+             Catch::Contains("unknown option darwin.restrat-window"));
+  CHECK_THAT(load("[darwin]\non-escalation=\"panic\"\n"),
+             Catch::Contains("on-escalation"));
+  node_config cfg;
+  CHECK_THAT(load_config(cfg, {}, "/nonexistent/deployment.ini"),
+             Catch::Contains("cannot open deployment file"));
+}

@@ -1,0 +1,124 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "io/trace/trace_convert.hpp"
+#include "io/trace/trace_sink.hpp"
+
+using namespace darwin;
+
+namespace {
+
+std::string temp_path(const char* name) {
+  return std::string{"/tmp/darwin_test_"} + std::to_string(::getpid()) + "_"
+         + name;
+}
+
+io::raw_trace_record raw(uint64_t from, uint64_t to, std::string type,
+                         std::string kind, std::string id) {
+  io::raw_trace_record r;
+  r.time_ns = io::trace_sink::now_ns();
+  r.sender_id = from;
+  r.receiver_id = to;
+  r.type = std::move(type);
+  r.kind = std::move(kind);
+  r.request_id = std::move(id);
+  r.content = "x";
+  return r;
+}
+
+} // namespace
+
+TEST_CASE("the trace sink writes every record with resolved names",
+          "[io][trace]") {
+  auto path = temp_path("sink.jsonl");
+  {
+    io::trace_sink sink{path, "cell"};
+    sink.name_actor(1, "observer");
+    sink.name_actor(2, "pmp");
+    sink.record(raw(1, 2, "pmp_request", "request", "cell/1/7"));
+    sink.record(raw(2, 1, "pmp_reply", "response", "cell/1/7"));
+    sink.flush();
+    CHECK(sink.recorded() == 2);
+    CHECK(sink.dropped() == 0);
+  }
+  auto records = io::read_trace(path);
+  REQUIRE(records.size() == 2);
+  CHECK(records[0].sender == "observer#1@cell");
+  CHECK(records[0].receiver == "pmp#2@cell");
+  CHECK(records[1].kind == "response");
+  CHECK(records[1].request_id == "cell/1/7");
+  std::remove(path.c_str());
+}
+
+TEST_CASE("the trace sink drops beyond its capacity instead of growing",
+          "[io][trace]") {
+  auto path = temp_path("cap.jsonl");
+  io::trace_sink sink{path, "cell", 0};
+  sink.record(raw(1, 2, "t", "async", ""));
+  CHECK(sink.dropped() == 1);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a malformed trace line is refused with its line number",
+          "[io][trace]") {
+  auto path = temp_path("bad.jsonl");
+  {
+    std::ofstream f{path};
+    f << io::to_json_line(trace_record{1, "n", "a", "b", "t", "async", "", ""})
+      << "\n{not json\n";
+  }
+  CHECK_THROWS_WITH(io::read_trace(path), Catch::Contains(":2:"));
+  CHECK_THROWS_WITH(io::read_trace(temp_path("missing.jsonl")),
+                    Catch::Contains("cannot open"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("perfetto output links each request to its response",
+          "[io][trace]") {
+  std::vector<trace_record> rs = {
+    {1000, "cell", "observer#1@cell", "pmp#2@cell", "pmp_request", "request",
+     "cell/1/7", "reach"},
+    {5000, "cell", "pmp#2@cell", "observer#1@cell", "pmp_reply", "response",
+     "cell/1/7", "ok"},
+  };
+  auto doc = nlohmann::json::parse(io::to_perfetto(rs));
+  int slices = 0, starts = 0, finishes = 0, threads = 0;
+  for (auto& ev : doc.at("traceEvents")) {
+    auto ph = ev.at("ph").get<std::string>();
+    slices += ph == "X";
+    starts += ph == "s";
+    finishes += ph == "f";
+    threads += ph == "M" && ev.at("name") == "thread_name";
+  }
+  CHECK(slices == 2);
+  CHECK(starts == 1);
+  CHECK(finishes == 1);
+  CHECK(threads == 2);
+}
+
+TEST_CASE("mermaid output draws requests, responses and events",
+          "[io][trace]") {
+  std::vector<trace_record> rs = {
+    {0, "cell", "observer#1@cell", "pmp#2@cell", "pmp_request", "request",
+     "cell/1/7", "a;b"},
+    {10, "cell", "pmp#2@cell", "observer#1@cell", "pmp_reply", "response",
+     "cell/1/7", ""},
+    {20, "cell", "pmp#2@cell", "pmp#2@cell", "restart", "event", "",
+     "pmp generation 1"},
+  };
+  auto md = io::to_mermaid(rs);
+  CHECK(md.find("sequenceDiagram") != std::string::npos);
+  CHECK(md.find("participant a1 as observer@cell") != std::string::npos);
+  CHECK(md.find("a1->>a2:") != std::string::npos);
+  CHECK(md.find("a2-->>a1:") != std::string::npos);
+  CHECK(md.find("Note over a2: restart") != std::string::npos);
+  CHECK(md.find("a;b") == std::string::npos); // ';' ends a Mermaid line
+  CHECK(io::display_name("pmp~1#12@cell") == "pmp~1@cell");
+}
