@@ -50,13 +50,17 @@ int fail(const std::string& msg) {
 
 using ping_actor = caf::typed_actor<ping_iface>;
 
-// -- darwin run -----------------------------------------------------------------
+// -- darwin run
+// -----------------------------------------------------------------
 
 class console {
 public:
   console(caf::actor_system& sys, node_handles node, node_context_ptr ctx)
-    : self_(sys), node_(std::move(node)), ctx_(std::move(ctx)) {
-    // nop
+    : self_(sys)
+    , node_(std::move(node))
+    , ctx_(std::move(ctx)) {
+    if (ctx_->sink)
+      ctx_->sink->name_actor(self_->id(), "console");
   }
 
   /// Handles one line; returns false on quit.
@@ -96,10 +100,10 @@ public:
           std::cout << "node " << r.node << ":\n";
           for (auto& c : r.children) {
             std::cout << "  " << c.name << ": "
-                      << (c.escalated ? "ESCALATED"
-                          : c.alive           ? "up"
-                          : c.restarts == 0   ? "starting"
-                                              : "restarting")
+                      << (c.escalated       ? "ESCALATED"
+                          : c.alive         ? "up"
+                          : c.restarts == 0 ? "starting"
+                                            : "restarting")
                       << ", " << c.restarts << " restart(s)";
             if (!c.last_failure.empty())
               std::cout << ", last failure: " << c.last_failure;
@@ -125,12 +129,12 @@ public:
 
   caf::actor lookup(const std::string& name) {
     caf::actor result;
-    self_->request(node_.directory, ctx_->request_timeout, lookup_atom::value,
-                   name)
-      .receive([&](caf::actor& a) { result = std::move(a); },
-               [&](caf::error& e) {
-                 std::cout << "error: " << describe(e) << "\n";
-               });
+    self_
+      ->request(node_.directory, ctx_->request_timeout, lookup_atom::value,
+                name)
+      .receive(
+        [&](caf::actor& a) { result = std::move(a); },
+        [&](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
     return result;
   }
 
@@ -143,8 +147,8 @@ public:
                 ping_atom::value)
       .receive(
         [](service_info& i) {
-          std::cout << i.name << "@" << i.node << " generation "
-                    << i.generation << "\n";
+          std::cout << i.name << "@" << i.node << " generation " << i.generation
+                    << "\n";
         },
         [&](caf::error& e) {
           std::cout << "error: ping " << name << ": " << describe(e) << "\n";
@@ -169,8 +173,7 @@ public:
   }
 
   void restart(const std::string& name) {
-    self_
-      ->request(node_.root, ctx_->request_timeout, restart_atom::value, name)
+    self_->request(node_.root, ctx_->request_timeout, restart_atom::value, name)
       .receive([&](bool) { std::cout << "restarting " << name << "\n"; },
                [](caf::error& e) {
                  std::cout << "error: restart: " << describe(e) << "\n";
@@ -254,7 +257,8 @@ int run(std::vector<std::string> args) {
   return rc;
 }
 
-// -- darwin trace ---------------------------------------------------------------
+// -- darwin trace
+// ---------------------------------------------------------------
 
 int trace(const std::vector<std::string>& args) {
   if (args.size() != 4 || args[1] != "--to")
@@ -271,8 +275,8 @@ int trace(const std::vector<std::string>& args) {
   } catch (const std::exception& e) {
     return fail(e.what());
   }
-  auto text = format == "perfetto" ? io::to_perfetto(records)
-                                   : io::to_mermaid(records);
+  auto text =
+    format == "perfetto" ? io::to_perfetto(records) : io::to_mermaid(records);
   auto tmp = out + ".tmp";
   {
     std::ofstream f{tmp, std::ios::trunc};

@@ -55,27 +55,34 @@ const std::map<std::string, want>& option_types() {
 
 bool holds(const caf::config_value& v, want w) {
   switch (w) {
-    case want::string: return caf::holds_alternative<std::string>(v);
-    case want::integer: return caf::holds_alternative<int64_t>(v);
-    case want::timespan: return caf::holds_alternative<caf::timespan>(v);
-    case want::string_list: {
-      if (!caf::holds_alternative<caf::config_value::list>(v))
+  case want::string:
+    return caf::holds_alternative<std::string>(v);
+  case want::integer:
+    return caf::holds_alternative<int64_t>(v);
+  case want::timespan:
+    return caf::holds_alternative<caf::timespan>(v);
+  case want::string_list: {
+    if (!caf::holds_alternative<caf::config_value::list>(v))
+      return false;
+    for (auto& x : caf::get<caf::config_value::list>(v))
+      if (!caf::holds_alternative<std::string>(x))
         return false;
-      for (auto& x : caf::get<caf::config_value::list>(v))
-        if (!caf::holds_alternative<std::string>(x))
-          return false;
-      return true;
-    }
+    return true;
+  }
   }
   return false;
 }
 
 const char* describe(want w) {
   switch (w) {
-    case want::string: return "a quoted string";
-    case want::integer: return "an integer";
-    case want::timespan: return "a duration such as 5s or 250ms";
-    case want::string_list: return "a list of quoted names, e.g. [\"hubs\"]";
+  case want::string:
+    return "a quoted string";
+  case want::integer:
+    return "an integer";
+  case want::timespan:
+    return "a duration such as 5s or 250ms";
+  case want::string_list:
+    return "a list of quoted names, e.g. [\"hubs\"]";
   }
   return "?";
 }
@@ -173,8 +180,7 @@ struct directory_state {
   std::map<std::string, caf::actor> entries;
 };
 
-using directory_impl =
-  traced_actor<directory_state, directory_actor::base>;
+using directory_impl = traced_actor<directory_state, directory_actor::base>;
 
 directory_actor::behavior_type directory_behavior(directory_impl* self) {
   return {
@@ -182,8 +188,7 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
       self->state.entries[name] = std::move(who);
       return true;
     },
-    [self](lookup_atom,
-           const std::string& name) -> caf::result<caf::actor> {
+    [self](lookup_atom, const std::string& name) -> caf::result<caf::actor> {
       auto& entries = self->state.entries;
       auto i = entries.find(name);
       if (i != entries.end())
@@ -191,9 +196,9 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
       std::string known;
       for (auto& kv : entries)
         known += (known.empty() ? "" : ", ") + kv.first;
-      return make_error(errc::not_found,
-                        "no actor named '" + name + "' on node "
-                          + self->context().node + " (known: " + known + ")");
+      return make_error(errc::not_found, "no actor named '" + name
+                                           + "' on node " + self->context().node
+                                           + " (known: " + known + ")");
     },
     [self](lookup_atom) {
       std::vector<std::string> names;
@@ -204,7 +209,8 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
   };
 }
 
-// -- root supervisor ------------------------------------------------------------
+// -- root supervisor
+// ------------------------------------------------------------
 
 struct root_state {
   std::map<std::string, child_report> children;
@@ -237,15 +243,22 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
       self->quit(msg.reason);
     });
     supervisor_actor me = self;
-    caf::anon_send(dir, register_atom::value, std::string{"supervisor"},
-               caf::actor_cast<caf::actor>(me));
-    caf::anon_send(dir, register_atom::value, std::string{"directory"},
-               caf::actor_cast<caf::actor>(dir));
+    auto enter = [self, dir](std::string name, caf::actor who) {
+      self
+        ->request(dir, self->context().request_timeout, register_atom::value,
+                  std::move(name), std::move(who))
+        .then([](bool) {},
+              [](caf::error&) {
+                // The directory is linked to us: if it is gone, so are we.
+              });
+    };
+    enter("supervisor", caf::actor_cast<caf::actor>(me));
+    enter("directory", caf::actor_cast<caf::actor>(dir));
     for (auto& name : services) {
       self->state.children[name].name = name;
       auto front = table_copy->at(name)(self, self->context_ptr(), me);
       self->state.fronts[name] = front;
-      caf::anon_send(dir, register_atom::value, name, front);
+      enter(name, front);
     }
     return supervisor_actor::behavior_type{
       [self](report_atom) {
@@ -271,8 +284,8 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
         auto failure = r.last_failure;
         self->state.children[name] = std::move(r);
         if (give_up)
-          self->quit(make_error(errc::escalated,
-                                name + " gave up: " + failure));
+          self->quit(
+            make_error(errc::escalated, name + " gave up: " + failure));
       },
     };
   };

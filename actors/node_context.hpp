@@ -17,10 +17,10 @@ namespace darwin {
 struct node_context {
   std::string node = "local";
   caf::timespan request_timeout = std::chrono::seconds(5);
-  uint32_t max_restarts = 5;                         ///< within the window
+  uint32_t max_restarts = 5; ///< within the window
   caf::timespan restart_window = std::chrono::seconds(10);
   bool shutdown_on_escalation = false;
-  std::shared_ptr<io::trace_sink> sink;              ///< null: no tracing
+  std::shared_ptr<io::trace_sink> sink; ///< null: no tracing
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

@@ -63,9 +63,9 @@ struct service_spec {
 
 template <class Iface>
 struct front_state {
-  Iface child;                 ///< current generation, null while down
-  caf::actor_addr child_addr;  ///< to recognise its exit message
-  bool child_down = false;     ///< it bounced a request: exit is on its way
+  Iface child;                ///< current generation, null while down
+  caf::actor_addr child_addr; ///< to recognise its exit message
+  bool child_down = false;    ///< it bounced a request: exit is on its way
   /// The child to stop when the front ends. Not a link: an exit message
   /// from an old generation would arrive after its down message and could
   /// not be told from a shutdown.
@@ -77,8 +77,7 @@ struct front_state {
   uint32_t total_restarts = 0;
   std::string last_failure;
   /// Requests waiting for a child: how to send them, how to fail them.
-  std::vector<std::pair<std::function<void()>,
-                        std::function<void(caf::error)>>>
+  std::vector<std::pair<std::function<void()>, std::function<void(caf::error)>>>
     pending;
 };
 
@@ -92,7 +91,8 @@ template <class Iface>
 caf::error escalated_error(front_impl<Iface>* self) {
   auto& st = self->state;
   return make_error(errc::escalated,
-                    std::string{self->actor_name()} + " is out of service after "
+                    std::string{self->actor_name()}
+                      + " is out of service after "
                       + std::to_string(self->context().max_restarts)
                       + " restarts within the restart window; last failure: "
                       + st.last_failure);
@@ -133,7 +133,9 @@ struct forward_case<Iface, caf::typed_mpi<caf::detail::type_list<In...>,
     auto job = [self, args, rp, attempt]() mutable {
       auto& st = self->state;
       auto gen = st.generation;
-      auto on_value = [rp](Out&... ys) mutable { rp.deliver(std::move(ys)...); };
+      auto on_value = [rp](Out&... ys) mutable {
+        rp.deliver(std::move(ys)...);
+      };
       auto on_error = [self, args, rp, attempt, gen](caf::error& e) mutable {
         // Never processed by the dead child: safe to resend to the next.
         // If that child is still the current one, its exit message is on
@@ -231,16 +233,16 @@ front_behavior(front_impl<Iface>* self, caf::detail::type_list<Sigs...>) {
 /// Spawns a supervised service under `parent` (usually the root
 /// supervisor) and returns its stable handle.
 template <class Iface>
-front_actor<Iface> spawn_supervised(caf::local_actor* parent,
-                                    node_context_ptr ctx,
-                                    service_spec<Iface> spec,
-                                    supervisor_actor root) {
+front_actor<Iface>
+spawn_supervised(caf::local_actor* parent, node_context_ptr ctx,
+                 service_spec<Iface> spec, supervisor_actor root) {
   using impl = detail::front_impl<Iface>;
   auto name = spec.name;
   auto init = [spec, root](impl* self) {
     // Our parent links to us: its exit is a shutdown. The child dies with
     // us through stop_on_exit, and the monitor tells us when it dies.
-    self->set_exit_handler([self](caf::exit_msg& msg) { self->quit(msg.reason); });
+    self->set_exit_handler(
+      [self](caf::exit_msg& msg) { self->quit(msg.reason); });
     self->attach_functor([stop = self->state.stop_on_exit] {
       if (*stop)
         caf::anon_send_exit(*stop, caf::exit_reason::kill);
@@ -283,8 +285,7 @@ front_actor<Iface> spawn_supervised(caf::local_actor* parent,
     });
     detail::start_child(self, spec);
     detail::report(self, root);
-    return detail::front_behavior<Iface>(
-      self, typename Iface::signatures{});
+    return detail::front_behavior<Iface>(self, typename Iface::signatures{});
   };
   return parent->spawn<impl, caf::linked>(std::move(ctx), std::move(name),
                                           typename impl::init_fn{init});
@@ -294,11 +295,10 @@ front_actor<Iface> spawn_supervised(caf::local_actor* parent,
 /// `service_info info` member, filled here) and whose behavior comes from
 /// `behavior`; children are named "NAME~GENERATION" in traces.
 template <class Iface, class State>
-service_factory make_service(
-  std::string name,
-  std::function<typename Iface::behavior_type(
-    traced_actor<State, typename Iface::base>*)>
-    behavior) {
+service_factory make_service(std::string name,
+                             std::function<typename Iface::behavior_type(
+                               traced_actor<State, typename Iface::base>*)>
+                               behavior) {
   using impl = traced_actor<State, typename Iface::base>;
   return [name, behavior](caf::local_actor* parent, const node_context_ptr& ctx,
                           const supervisor_actor& root) -> caf::actor {
@@ -315,9 +315,8 @@ service_factory make_service(
         info.started_ns = io::trace_sink::now_ns();
         return behavior(self);
       };
-      return front->spawn<impl>(
-        c, name + "~" + std::to_string(generation),
-        typename impl::init_fn{init});
+      return front->spawn<impl>(c, name + "~" + std::to_string(generation),
+                                typename impl::init_fn{init});
     };
     return caf::actor_cast<caf::actor>(
       spawn_supervised<Iface>(parent, ctx, std::move(spec), root));

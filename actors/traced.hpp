@@ -35,10 +35,10 @@ public:
 
   traced_actor(caf::actor_config& cfg, node_context_ptr ctx, std::string name,
                init_fn init)
-    : super(cfg),
-      ctx_(std::move(ctx)),
-      name_(std::move(name)),
-      init_(std::move(init)) {
+    : super(cfg)
+    , ctx_(std::move(ctx))
+    , name_(std::move(name))
+    , init_(std::move(init)) {
     // nop
   }
 

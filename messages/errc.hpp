@@ -15,20 +15,20 @@ namespace darwin {
 /// Errors that darwin actors return as values (never as exceptions).
 enum class errc : uint8_t {
   none = 0,
-  invalid_argument,     ///< a malformed request (sizes, ranges, words)
-  unknown_word,         ///< a word the hubs cannot encode
-  not_found,            ///< a name, object or file that does not exist
-  unavailable,          ///< the service is restarting or its node is gone
-  timeout,              ///< a request ran out of its configured time
-  unreachable_target,   ///< a target outside the learnt workspace
-  not_converged,        ///< PMP relaxation ended off the target
-  hardware_failure,     ///< robot, gripper or camera reported an error
-  connection_lost,      ///< a TCP peer went away mid-operation
-  corrupt_data,         ///< a file failed its checksum or format check
-  escalated,            ///< a supervisor gave up after its restart limit
-  not_supported,        ///< the request is valid but not offered here
-  no_relevant_memory,   ///< memory has no episode for this context
-  internal,             ///< a bug: an actor threw
+  invalid_argument,   ///< a malformed request (sizes, ranges, words)
+  unknown_word,       ///< a word the hubs cannot encode
+  not_found,          ///< a name, object or file that does not exist
+  unavailable,        ///< the service is restarting or its node is gone
+  timeout,            ///< a request ran out of its configured time
+  unreachable_target, ///< a target outside the learnt workspace
+  not_converged,      ///< PMP relaxation ended off the target
+  hardware_failure,   ///< robot, gripper or camera reported an error
+  connection_lost,    ///< a TCP peer went away mid-operation
+  corrupt_data,       ///< a file failed its checksum or format check
+  escalated,          ///< a supervisor gave up after its restart limit
+  not_supported,      ///< the request is valid but not offered here
+  no_relevant_memory, ///< memory has no episode for this context
+  internal,           ///< a bug: an actor threw
 };
 
 /// The error category atom for darwin::errc.

@@ -37,51 +37,46 @@ using supervisor_actor = caf::typed_actor<
   caf::reacts_to<child_report>>;
 
 /// Word encoding and hub activity (observer side).
-using hubs_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<encode_atom, std::string>::with<word_code>>;
+using hubs_actor =
+  caf::typed_actor<ping_iface,
+                   caf::replies_to<encode_atom, std::string>::with<word_code>>;
 
 /// The episodic memory.
-using memory_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<plan_request>::with<plan>,
-  // Acknowledged with the episode id only once persisted.
-  caf::replies_to<store_atom, episode>::with<uint32_t>,
-  caf::replies_to<stats_atom>::with<memory_stats>>;
+using memory_actor =
+  caf::typed_actor<ping_iface, caf::replies_to<plan_request>::with<plan>,
+                   // Acknowledged with the episode id only once persisted.
+                   caf::replies_to<store_atom, episode>::with<uint32_t>,
+                   caf::replies_to<stats_atom>::with<memory_stats>>;
 
 /// The neural PMP (manual 6.4.1).
-using pmp_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<pmp_request>::with<pmp_reply>>;
+using pmp_actor =
+  caf::typed_actor<ping_iface, caf::replies_to<pmp_request>::with<pmp_reply>>;
 
 /// Robot I/O with posture control.
-using robot_io_actor = caf::typed_actor<
-  ping_iface,
-  // Runs a trajectory; replies with the state at its end.
-  caf::replies_to<joint_trajectory>::with<joint_state>,
-  caf::replies_to<state_atom>::with<joint_state>,
-  caf::replies_to<gripper_command>::with<gripper_state>,
-  caf::replies_to<stop_atom>::with<joint_state>>;
+using robot_io_actor =
+  caf::typed_actor<ping_iface,
+                   // Runs a trajectory; replies with the state at its end.
+                   caf::replies_to<joint_trajectory>::with<joint_state>,
+                   caf::replies_to<state_atom>::with<joint_state>,
+                   caf::replies_to<gripper_command>::with<gripper_state>,
+                   caf::replies_to<stop_atom>::with<joint_state>>;
 
 /// Grasp with monitoring.
 using grasp_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<grasp_atom, std::string>::with<gripper_state>,
+  ping_iface, caf::replies_to<grasp_atom, std::string>::with<gripper_state>,
   caf::replies_to<release_atom>::with<gripper_state>>;
 
 /// Closed-loop align and insert of an object into a target.
-using align_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<align_atom, std::string, std::string>::with<pmp_reply>>;
+using align_actor =
+  caf::typed_actor<ping_iface, caf::replies_to<align_atom, std::string,
+                                               std::string>::with<pmp_reply>>;
 
 /// RGB-D grabber -> 2D detection -> 6D pose.
 using vision_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<detect_atom>::with<std::vector<object_pose>>>;
+  ping_iface, caf::replies_to<detect_atom>::with<std::vector<object_pose>>>;
 
 /// Object property collector: what and where.
-using opc_actor = caf::typed_actor<
-  ping_iface,
-  caf::replies_to<scene_atom>::with<scene>>;
+using opc_actor =
+  caf::typed_actor<ping_iface, caf::replies_to<scene_atom>::with<scene>>;
 
 } // namespace darwin

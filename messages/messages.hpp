@@ -33,8 +33,8 @@ typename Inspector::result_type inspect(Inspector& f, vec3& x) {
 
 /// A rigid transform: translation in m, rotation as a unit quaternion.
 struct pose6d {
-  vec3 p;              ///< translation, m
-  double qw = 1;       ///< quaternion, scalar first
+  vec3 p;        ///< translation, m
+  double qw = 1; ///< quaternion, scalar first
   double qx = 0;
   double qy = 0;
   double qz = 0;
@@ -63,8 +63,8 @@ typename Inspector::result_type inspect(Inspector& f, user_goal& x) {
 /// active units of the position-by-letter vector.
 struct word_code {
   std::string word;
-  uint32_t size = 0;             ///< length of the stimulus vector
-  std::vector<uint16_t> active;  ///< active unit indices, ascending
+  uint32_t size = 0;            ///< length of the stimulus vector
+  std::vector<uint16_t> active; ///< active unit indices, ascending
 };
 
 template <class Inspector>
@@ -92,8 +92,8 @@ typename Inspector::result_type inspect(Inspector& f, hub_activation& x) {
 
 /// One episode as a sparse 20x50 sheet: active neuron indices row*50+col.
 struct episode {
-  uint32_t id = 0;               ///< assigned by memory when stored
-  std::vector<uint16_t> active;  ///< ascending, each < 1000
+  uint32_t id = 0;              ///< assigned by memory when stored
+  std::vector<uint16_t> active; ///< ascending, each < 1000
 };
 
 template <class Inspector>
@@ -103,9 +103,9 @@ typename Inspector::result_type inspect(Inspector& f, episode& x) {
 
 /// One step of a plan: an action on objects (object-hub neurons).
 struct plan_step {
-  uint8_t action = 0;                   ///< action-hub slot 0-11
-  std::vector<uint16_t> object_units;   ///< object-hub neurons
-  bool sub_goal = false;                ///< an encapsulated sub-goal (tag 48)
+  uint8_t action = 0;                 ///< action-hub slot 0-11
+  std::vector<uint16_t> object_units; ///< object-hub neurons
+  bool sub_goal = false;              ///< an encapsulated sub-goal (tag 48)
 };
 
 template <class Inspector>
@@ -116,9 +116,9 @@ typename Inspector::result_type inspect(Inspector& f, plan_step& x) {
 
 /// A plan from memory: steps up to the reward row, or none found.
 struct plan {
-  bool found = false;                   ///< false: "no relevant memory"
+  bool found = false; ///< false: "no relevant memory"
   std::vector<plan_step> steps;
-  int32_t reward = -1;                  ///< reward index of the source
+  int32_t reward = -1; ///< reward index of the source
   std::vector<uint32_t> source_episodes;
 };
 
@@ -130,12 +130,12 @@ typename Inspector::result_type inspect(Inspector& f, plan& x) {
 
 /// What the observer asks memory for (manual 7.1).
 struct plan_request {
-  uint8_t goal_action = 0;                   ///< root verb's action slot
-  hub_activation object_hub;                 ///< the goal object
-  std::vector<std::string> scene_objects;    ///< from the PlaceMap
-  bool replan = false;                       ///< failure context present
-  hub_activation body_hub;                   ///< state after the failure
-  std::vector<uint32_t> already_sent;        ///< episodes tried for it
+  uint8_t goal_action = 0;                ///< root verb's action slot
+  hub_activation object_hub;              ///< the goal object
+  std::vector<std::string> scene_objects; ///< from the PlaceMap
+  bool replan = false;                    ///< failure context present
+  hub_activation body_hub;                ///< state after the failure
+  std::vector<uint32_t> already_sent;     ///< episodes tried for it
 };
 
 template <class Inspector>
@@ -147,7 +147,7 @@ typename Inspector::result_type inspect(Inspector& f, plan_request& x) {
 /// Counters of the episodic memory.
 struct memory_stats {
   uint32_t episodes = 0;
-  uint32_t version = 0;           ///< persisted version in use
+  uint32_t version = 0; ///< persisted version in use
   double connectivity_density = 0;
   uint64_t recalls = 0;
 };
@@ -172,8 +172,8 @@ const char* to_string(pmp_goal x);
 
 /// One point of a joint trajectory.
 struct joint_point {
-  double t = 0;                  ///< time from start, s
-  std::vector<double> q;         ///< rad
+  double t = 0;          ///< time from start, s
+  std::vector<double> q; ///< rad
 };
 
 template <class Inspector>
@@ -197,28 +197,28 @@ typename Inspector::result_type inspect(Inspector& f, joint_trajectory& x) {
 /// A reach/push request to the PMP.
 struct pmp_request {
   pmp_goal goal = pmp_goal::reach;
-  bool execute = false;          ///< false: simulate only (MSIM 0)
-  uint8_t body_chain = 0;        ///< BCHA: 0 right arm+torso, 1 left, 2 both
-  double wrist_deg = 0;          ///< WRIO
+  bool execute = false;   ///< false: simulate only (MSIM 0)
+  uint8_t body_chain = 0; ///< BCHA: 0 right arm+torso, 1 left, 2 both
+  double wrist_deg = 0;   ///< WRIO
   bool use_wrist = false;
-  int32_t trajectory_type = 0;   ///< TRAJ: 0 straight, 1 via point
-  std::string object_id;         ///< for speed by context
-  vec3 target_mm;                ///< MICG, robot base frame
+  int32_t trajectory_type = 0; ///< TRAJ: 0 straight, 1 via point
+  std::string object_id;       ///< for speed by context
+  vec3 target_mm;              ///< MICG, robot base frame
   bool has_via = false;
-  vec3 via_mm;                   ///< OBST
+  vec3 via_mm; ///< OBST
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, pmp_request& x) {
-  return f(caf::meta::type_name("pmp_request"), x.goal, x.execute,
-           x.body_chain, x.wrist_deg, x.use_wrist, x.trajectory_type,
-           x.object_id, x.target_mm, x.has_via, x.via_mm);
+  return f(caf::meta::type_name("pmp_request"), x.goal, x.execute, x.body_chain,
+           x.wrist_deg, x.use_wrist, x.trajectory_type, x.object_id,
+           x.target_mm, x.has_via, x.via_mm);
 }
 
 /// The PMP's answer.
 struct pmp_reply {
   bool success = false;
-  vec3 predicted_mm;             ///< forward model's final position
+  vec3 predicted_mm; ///< forward model's final position
   std::vector<double> joints_deg;
   joint_trajectory trajectory;
   bool executed = false;
@@ -235,15 +235,14 @@ typename Inspector::result_type inspect(Inspector& f, pmp_reply& x) {
 /// Measured joint state.
 struct joint_state {
   std::string chain;
-  std::vector<double> q;         ///< rad
-  std::vector<double> qd;        ///< rad/s
+  std::vector<double> q;  ///< rad
+  std::vector<double> qd; ///< rad/s
   int64_t stamp_ns = 0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, joint_state& x) {
-  return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd,
-           x.stamp_ns);
+  return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd, x.stamp_ns);
 }
 
 enum class gripper_action : uint8_t { open, close, stop };
@@ -253,8 +252,8 @@ const char* to_string(gripper_action x);
 /// A gripper command.
 struct gripper_command {
   gripper_action action = gripper_action::open;
-  double width_m = 0;            ///< target opening for `open`
-  double max_current_a = 0;      ///< current limit for `close`, 0: default
+  double width_m = 0;       ///< target opening for `open`
+  double max_current_a = 0; ///< current limit for `close`, 0: default
 };
 
 template <class Inspector>
@@ -286,8 +285,8 @@ struct camera_frame_info {
   int64_t stamp_ns = 0;
   uint32_t width_px = 0;
   uint32_t height_px = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< intrinsics, px
-  double depth_scale_m = 0.001;           ///< metres per depth unit
+  double fx = 0, fy = 0, cx = 0, cy = 0; ///< intrinsics, px
+  double depth_scale_m = 0.001;          ///< metres per depth unit
   pose6d X_world_camera;
 };
 
@@ -300,7 +299,7 @@ typename Inspector::result_type inspect(Inspector& f, camera_frame_info& x) {
 
 /// A 2D detection with a rough pose.
 struct detection_2d {
-  std::string object_class;      ///< "fuse", "stan", "comf"
+  std::string object_class; ///< "fuse", "stan", "comf"
   int32_t x_px = 0, y_px = 0, w_px = 0, h_px = 0;
   double score = 0;
   pose6d rough_X_camera_object;
@@ -308,13 +307,13 @@ struct detection_2d {
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, detection_2d& x) {
-  return f(caf::meta::type_name("detection_2d"), x.object_class, x.x_px,
-           x.y_px, x.w_px, x.h_px, x.score, x.rough_X_camera_object);
+  return f(caf::meta::type_name("detection_2d"), x.object_class, x.x_px, x.y_px,
+           x.w_px, x.h_px, x.score, x.rough_X_camera_object);
 }
 
 /// A 6D object pose estimated from pixels.
 struct object_pose {
-  std::string object_id;         ///< "fuse#1"
+  std::string object_id; ///< "fuse#1"
   std::string object_class;
   pose6d X_world_object;
   double confidence = 0;
@@ -344,14 +343,14 @@ typename Inspector::result_type inspect(Inspector& f, scene& x) {
 struct service_info {
   std::string name;
   std::string node;
-  uint32_t generation = 0;       ///< 0 first start, +1 per restart
+  uint32_t generation = 0; ///< 0 first start, +1 per restart
   int64_t started_ns = 0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, service_info& x) {
-  return f(caf::meta::type_name("service_info"), x.name, x.node,
-           x.generation, x.started_ns);
+  return f(caf::meta::type_name("service_info"), x.name, x.node, x.generation,
+           x.started_ns);
 }
 
 /// A supervisor's report on one child.

@@ -121,12 +121,25 @@ std::string mermaid_text(const std::string& s, std::size_t max_len = 60) {
       break;
     }
     switch (c) {
-      case ';': out += ','; break;
-      case '#': out += "nr"; break;
-      case '\n': case '\r': case '\t': out += ' '; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      default: out += c;
+    case ';':
+      out += ',';
+      break;
+    case '#':
+      out += "nr";
+      break;
+    case '\n':
+    case '\r':
+    case '\t':
+      out += ' ';
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    default:
+      out += c;
     }
   }
   return out;
@@ -171,15 +184,18 @@ std::string to_mermaid(const std::vector<trace_record>& records,
     double ms = static_cast<double>(r.time_ns - t0) / 1e6;
     std::ostringstream label;
     label.precision(3);
-    label << std::fixed << ms << " ms " << r.type;
-    if (!r.content.empty())
-      label << " " << r.content;
+    label << std::fixed << ms << " ms ";
+    // An atom's content starts with the atom itself: do not say it twice.
+    if (r.content.rfind(r.type, 0) == 0)
+      label << r.content;
+    else
+      label << r.type << " " << r.content;
     body << "    " << from << arrow << to << ": "
          << mermaid_text(label.str(), 80) << "\n";
   }
   for (auto& name : order)
-    os << "    participant " << alias[name] << " as "
-       << mermaid_text(name) << "\n";
+    os << "    participant " << alias[name] << " as " << mermaid_text(name)
+       << "\n";
   os << body.str();
   if (drawn < records.size() && !order.empty())
     os << "    Note over " << alias[order.front()] << ": "

@@ -15,7 +15,9 @@ int64_t trace_sink::now_ns() {
 
 trace_sink::trace_sink(const std::string& path, std::string node,
                        std::size_t capacity)
-  : path_(path), node_(std::move(node)), capacity_(capacity) {
+  : path_(path)
+  , node_(std::move(node))
+  , capacity_(capacity) {
   out_.open(path, std::ios::out | std::ios::trunc);
   if (!out_)
     throw std::runtime_error("cannot open trace file '" + path
@@ -117,10 +119,10 @@ void trace_sink::run() {
 }
 
 std::string to_json_line(const trace_record& r) {
-  nlohmann::json j = {{"t", r.time_ns},       {"node", r.node},
-                      {"from", r.sender},     {"to", r.receiver},
-                      {"type", r.type},       {"kind", r.kind},
-                      {"id", r.request_id},   {"content", r.content}};
+  nlohmann::json j = {{"t", r.time_ns},     {"node", r.node},
+                      {"from", r.sender},   {"to", r.receiver},
+                      {"type", r.type},     {"kind", r.kind},
+                      {"id", r.request_id}, {"content", r.content}};
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

@@ -22,11 +22,11 @@ namespace darwin::io {
 /// A raw record as captured on the hot path; names are resolved later.
 struct raw_trace_record {
   int64_t time_ns = 0;
-  uint64_t sender_id = 0;       ///< 0: anonymous sender
-  std::string sender_node;      ///< "" for the local node
+  uint64_t sender_id = 0;  ///< 0: anonymous sender
+  std::string sender_node; ///< "" for the local node
   uint64_t receiver_id = 0;
   std::string type;
-  std::string kind;             ///< "async", "request", "response", "event"
+  std::string kind; ///< "async", "request", "response", "event"
   std::string request_id;
   std::string content;
 };

@@ -6,7 +6,8 @@
 namespace darwin::neural {
 
 word_encoder::word_encoder(std::string alphabet, std::size_t positions)
-  : alphabet_(std::move(alphabet)), positions_(positions) {
+  : alphabet_(std::move(alphabet))
+  , positions_(positions) {
   if (alphabet_.empty() || positions_ == 0)
     throw std::invalid_argument("word_encoder: empty alphabet or no positions");
   std::fill(std::begin(slot_), std::end(slot_), -1);

@@ -33,9 +33,7 @@ public:
                         std::size_t positions = default_positions);
 
   /// Length of the stimulus vector: positions * alphabet size.
-  std::size_t size() const noexcept {
-    return positions_ * alphabet_.size();
-  }
+  std::size_t size() const noexcept { return positions_ * alphabet_.size(); }
 
   /// Active unit indices of `word`, ascending; throws unencodable_word.
   std::vector<std::size_t> active_units(std::string_view word) const;

@@ -1,10 +1,9 @@
-#include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
 #include <string>
-
 #include <unistd.h>
+
+#include <catch2/catch.hpp>
 
 #include "actors/node.hpp"
 
@@ -44,9 +43,9 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
 TEST_CASE("the command line wins over the deployment file",
           "[actors][config]") {
   node_config cfg;
-  auto msg = load_config(
-    cfg, {"--darwin.max-restarts=9"},
-    DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
+  auto msg =
+    load_config(cfg, {"--darwin.max-restarts=9"},
+                DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
   CHECK(msg.empty());
   CHECK(cfg.max_restarts == 9);
 }
@@ -64,8 +63,7 @@ TEST_CASE("a value of the wrong type is an error, not silently dropped",
 
 TEST_CASE("bad deployment values get errors that name them",
           "[actors][config]") {
-  CHECK_THAT(load("[darwin]\nmax-restarts=0\n"),
-             Catch::Contains("at least 1"));
+  CHECK_THAT(load("[darwin]\nmax-restarts=0\n"), Catch::Contains("at least 1"));
   CHECK_THAT(load("[darwin]\nactors=[\"pmpx\"]\n"),
              Catch::Contains("unknown service 'pmpx'"));
   CHECK_THAT(load("[darwin]\nrestrat-window=1s\n"),

@@ -5,12 +5,11 @@
 
 #include <cstdio>
 #include <string>
-
 #include <unistd.h>
 
 #include <caf/actor_system.hpp>
-#include <caf/scheduler/test_coordinator.hpp>
 #include <caf/event_based_actor.hpp>
+#include <caf/scheduler/test_coordinator.hpp>
 #include <caf/scoped_actor.hpp>
 
 #include "actors/node.hpp"
@@ -31,11 +30,10 @@ class node_fixture {
 public:
   explicit node_fixture(const service_table& table,
                         std::vector<std::string> services,
-                        uint32_t max_restarts = 3,
-                        bool trace = false)
-    : sys(cfg),
-      sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())),
-      self(sys, true) {
+                        uint32_t max_restarts = 3, bool trace = false)
+    : sys(cfg)
+    , sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler()))
+    , self(sys, true) {
     auto c = std::make_shared<node_context>();
     c->node = "test";
     c->max_restarts = max_restarts;
@@ -71,8 +69,8 @@ public:
   /// its timeouts fired) and returns the answer or the error.
   template <class T, class Handle, class... Ts>
   caf::expected<T> ask(const Handle& dest, Ts&&... xs) {
-    auto handle = self->request(dest, std::chrono::seconds(1),
-                                std::forward<Ts>(xs)...);
+    auto handle =
+      self->request(dest, std::chrono::seconds(1), std::forward<Ts>(xs)...);
     run();
     if (self->mailbox().empty())
       run(true);

@@ -1,9 +1,9 @@
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 
-#include "fixture.hpp"
+#include <catch2/catch.hpp>
+
 #include "actors/supervisor.hpp"
+#include "fixture.hpp"
 #include "io/trace/trace_sink.hpp"
 
 using namespace darwin;
@@ -39,7 +39,8 @@ crashy_actor::behavior_type crashy(crashy_impl* self) {
 }
 
 service_table crashy_table() {
-  return {{"crashy", make_service<crashy_actor, crashy_state>("crashy", crashy)}};
+  return {
+    {"crashy", make_service<crashy_actor, crashy_state>("crashy", crashy)}};
 }
 
 uint32_t generation_of(node_fixture& f, const crashy_actor& a) {
@@ -94,11 +95,10 @@ SCENARIO("a supervised actor that throws is restarted under the same name",
           });
         REQUIRE(restart != records.end());
         CHECK_THAT(restart->content, Catch::Contains("crashy generation 1"));
-        CHECK(std::any_of(records.begin(), records.end(),
-                          [](const trace_record& x) {
-                            return x.receiver.rfind("crashy~0#", 0) == 0
-                                   && x.content == "-1";
-                          }));
+        CHECK(std::any_of(
+          records.begin(), records.end(), [](const trace_record& x) {
+            return x.receiver.rfind("crashy~0#", 0) == 0 && x.content == "-1";
+          }));
       }
     }
   }
@@ -184,9 +184,8 @@ SCENARIO("a request to a dead or hung actor fails within its timeout",
       }
     }
     WHEN("the actor it asks is dead") {
-      auto plain = f.sys.spawn([]() -> caf::behavior {
-        return {[](int32_t x) { return x; }};
-      });
+      auto plain = f.sys.spawn(
+        []() -> caf::behavior { return {[](int32_t x) { return x; }}; });
       caf::anon_send_exit(plain, caf::exit_reason::kill);
       f.run();
       auto r = f.ask<int32_t>(plain, int32_t{1});
@@ -200,15 +199,15 @@ SCENARIO("a request to a dead or hung actor fails within its timeout",
 
 TEST_CASE("the directory names what it does not know", "[actors]") {
   node_fixture f{crashy_table(), {"crashy"}};
-  auto r = f.ask<caf::actor>(f.node.directory, lookup_atom::value,
-                             std::string{"pmp"});
+  auto r =
+    f.ask<caf::actor>(f.node.directory, lookup_atom::value, std::string{"pmp"});
   REQUIRE_FALSE(r);
   CHECK(is(r.error(), errc::not_found));
   CHECK_THAT(describe(r.error()),
              Catch::Contains("no actor named 'pmp' on node test")
                && Catch::Contains("crashy"));
-  auto names = f.ask<std::vector<std::string>>(f.node.directory,
-                                               lookup_atom::value);
+  auto names =
+    f.ask<std::vector<std::string>>(f.node.directory, lookup_atom::value);
   REQUIRE(names);
   CHECK(*names
         == std::vector<std::string>{"crashy", "directory", "supervisor"});

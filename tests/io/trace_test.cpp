@@ -1,11 +1,9 @@
-#include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
 #include <string>
-
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "io/trace/trace_convert.hpp"
@@ -80,8 +78,7 @@ TEST_CASE("a malformed trace line is refused with its line number",
   std::remove(path.c_str());
 }
 
-TEST_CASE("perfetto output links each request to its response",
-          "[io][trace]") {
+TEST_CASE("perfetto output links each request to its response", "[io][trace]") {
   std::vector<trace_record> rs = {
     {1000, "cell", "observer#1@cell", "pmp#2@cell", "pmp_request", "request",
      "cell/1/7", "reach"},

@@ -1,8 +1,8 @@
-#include <catch2/catch.hpp>
-
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 #include <caf/actor_system.hpp>
 #include <caf/actor_system_config.hpp>
@@ -17,9 +17,7 @@
 namespace {
 
 struct registered_config : caf::actor_system_config {
-  registered_config() {
-    darwin::add_message_types(*this);
-  }
+  registered_config() { darwin::add_message_types(*this); }
 };
 
 // Serializes `msg` as a peer would and reads it back.
@@ -64,8 +62,8 @@ TEST_CASE("every registered darwin type survives CAF's binary serializer",
   registered_config cfg;
   caf::actor_system sys{cfg};
   constexpr auto n = caf::id_block::darwin::end - caf::id_block::darwin::begin;
-  auto checked
-    = check_block(sys, std::make_integer_sequence<caf::type_id_t, n>{});
+  auto checked =
+    check_block(sys, std::make_integer_sequence<caf::type_id_t, n>{});
   CHECK(checked == n);
   CHECK(n >= 39);
 }
@@ -91,13 +89,13 @@ TEST_CASE("filled messages keep every field through serialization",
   check_type(sys, "plan", p);
 
   darwin::scene s;
-  s.objects.push_back({"fuse#1", "fuse", {{0.5, 0.1, 0.02}, 1, 0, 0, 0},
-                       0.97, 123});
+  s.objects.push_back(
+    {"fuse#1", "fuse", {{0.5, 0.1, 0.02}, 1, 0, 0, 0}, 0.97, 123});
   s.stamp_ns = 99;
   check_type(sys, "scene", s);
 
-  darwin::trace_record r{1, "cell", "a#1@cell", "b#2@cell", "t", "request",
-                         "cell/1/1", "content"};
+  darwin::trace_record r{1,   "cell",    "a#1@cell", "b#2@cell",
+                         "t", "request", "cell/1/1", "content"};
   check_type(sys, "trace_record", r);
 }
 

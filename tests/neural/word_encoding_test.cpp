@@ -5,8 +5,7 @@
 using darwin::neural::unencodable_word;
 using darwin::neural::word_encoder;
 
-TEST_CASE("the word code puts one unit per letter position",
-          "[neural][hubs]") {
+TEST_CASE("the word code puts one unit per letter position", "[neural][hubs]") {
   word_encoder enc;
   REQUIRE(enc.size() == 120);
   // a=slot 2, s=6, m=13: positions 0, 1, 2.

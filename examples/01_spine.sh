@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# 01 - the spine: boot a single-node darwin from its deployment file, talk to
+# a supervised service by name, restart it, and look at the message trace.
+#
+#   bash examples/01_spine.sh [BUILD_DIR]      (default: build)
+#
+# It writes build/demo/spine.jsonl (the raw trace), spine.json (open it in
+# https://ui.perfetto.dev) and spine.md (a Mermaid sequence diagram).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+out="$build/demo"
+mkdir -p "$out"
+"$build/actors/darwin" run \
+  --deployment config/deployments/single_node.ini \
+  --trace "$out/spine.jsonl" \
+  --script examples/01_spine.txt
+"$build/actors/darwin" trace "$out/spine.jsonl" --to perfetto "$out/spine.json"
+"$build/actors/darwin" trace "$out/spine.jsonl" --to mermaid "$out/spine.md"
+echo
+echo "The restart as the trace saw it (from $out/spine.md):"
+grep -E "restart|generation|->>" "$out/spine.md" | head -n 12
