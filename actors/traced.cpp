@@ -56,18 +56,16 @@ void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
   const auto& xs = x.content();
   r.type = type_of(self, xs);
   r.content = content_of(xs);
+  // (requester node, requester id, request number) joins both sides.
   if (x.mid.is_request()) {
     r.kind = "request";
-    r.request_id = (r.sender_node.empty() ? sink.node() : r.sender_node) + "/"
-                   + std::to_string(r.sender_id) + "/"
-                   + std::to_string(x.mid.request_id().integer_value());
+    r.requester_id = r.sender_id;
+    r.requester_node = r.sender_node;
+    r.request_number = x.mid.request_id().integer_value();
   } else if (x.mid.is_response()) {
-    // The requester is the receiver of the response.
-    r.kind = "response";
-    r.request_id = sink.node() + "/" + std::to_string(self.id()) + "/"
-                   + std::to_string(x.mid.request_id().integer_value());
-  } else {
-    r.kind = "async";
+    r.kind = "response"; // the requester is the receiver of the response
+    r.requester_id = self.id();
+    r.request_number = x.mid.request_id().integer_value();
   }
   sink.record(std::move(r));
 }

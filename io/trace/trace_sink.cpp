@@ -84,17 +84,27 @@ std::string trace_sink::render_actor(uint64_t id, const std::string& node) {
 
 void trace_sink::write_batch(std::vector<raw_trace_record>& batch) {
   trace_record r;
+  std::string text;
   for (auto& x : batch) {
     r.time_ns = x.time_ns;
     r.node = node_;
     r.sender = render_actor(x.sender_id, x.sender_node);
     r.receiver = render_actor(x.receiver_id, std::string{});
     r.type = std::move(x.type);
-    r.kind = std::move(x.kind);
-    r.request_id = std::move(x.request_id);
+    r.kind = x.kind;
+    r.request_id.clear();
+    if (x.request_number != 0) {
+      r.request_id = x.requester_node.empty() ? node_ : x.requester_node;
+      r.request_id += '/';
+      r.request_id += std::to_string(x.requester_id);
+      r.request_id += '/';
+      r.request_id += std::to_string(x.request_number);
+    }
     r.content = std::move(x.content);
-    out_ << to_json_line(r) << '\n';
+    append_json_line(text, r);
+    text += '\n';
   }
+  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
   out_.flush();
 }
 
@@ -118,12 +128,66 @@ void trace_sink::run() {
   }
 }
 
+namespace {
+
+// JSON string escaping for the writer thread: building a nlohmann::json
+// object per record cost about 2 us, several times the rest of the path.
+// Reading uses nlohmann (read_trace), and a test checks both agree.
+void append_json_string(std::string& out, const std::string& s) {
+  static constexpr char hex[] = "0123456789abcdef";
+  out += '"';
+  for (unsigned char c : s) {
+    switch (c) {
+    case '"':
+      out += "\\\"";
+      break;
+    case '\\':
+      out += "\\\\";
+      break;
+    case '\n':
+      out += "\\n";
+      break;
+    case '\r':
+      out += "\\r";
+      break;
+    case '\t':
+      out += "\\t";
+      break;
+    default:
+      if (c < 0x20) {
+        out += "\\u00";
+        out += hex[c >> 4];
+        out += hex[c & 0xf];
+      } else {
+        out += static_cast<char>(c);
+      }
+    }
+  }
+  out += '"';
+}
+
+} // namespace
+
+void append_json_line(std::string& out, const trace_record& r) {
+  out += "{\"t\":";
+  out += std::to_string(r.time_ns);
+  const std::pair<const char*, const std::string*> fields[] = {
+    {"node", &r.node},      {"from", &r.sender}, {"to", &r.receiver},
+    {"type", &r.type},      {"kind", &r.kind},   {"id", &r.request_id},
+    {"content", &r.content}};
+  for (auto& [key, value] : fields) {
+    out += ",\"";
+    out += key;
+    out += "\":";
+    append_json_string(out, *value);
+  }
+  out += '}';
+}
+
 std::string to_json_line(const trace_record& r) {
-  nlohmann::json j = {{"t", r.time_ns},     {"node", r.node},
-                      {"from", r.sender},   {"to", r.receiver},
-                      {"type", r.type},     {"kind", r.kind},
-                      {"id", r.request_id}, {"content", r.content}};
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  append_json_line(out, r);
+  return out;
 }
 
 std::vector<trace_record> read_trace(const std::string& path) {

@@ -26,8 +26,12 @@ struct raw_trace_record {
   std::string sender_node; ///< "" for the local node
   uint64_t receiver_id = 0;
   std::string type;
-  std::string kind; ///< "async", "request", "response", "event"
-  std::string request_id;
+  const char* kind = "async"; ///< "async", "request", "response", "event"
+  /// For requests and responses: the requester's id and node ("" local)
+  /// and the request number; joined as "node/id/number" when written.
+  uint64_t requester_id = 0;
+  std::string requester_node;
+  uint64_t request_number = 0;
   std::string content;
 };
 
@@ -92,5 +96,8 @@ std::vector<trace_record> read_trace(const std::string& path);
 
 /// Renders one record as a JSON line (no trailing newline).
 std::string to_json_line(const trace_record& r);
+
+/// Appends one record as a JSON line (no trailing newline) to `out`.
+void append_json_line(std::string& out, const trace_record& r);
 
 } // namespace darwin::io

@@ -184,8 +184,13 @@ SCENARIO("a request to a dead or hung actor fails within its timeout",
       }
     }
     WHEN("the actor it asks is dead") {
+      // (A function-based actor without arguments trips UBSan inside
+      // CAF 0.17.6's init_fun_factory: it dereferences an empty tuple.)
       auto plain = f.sys.spawn(
-        []() -> caf::behavior { return {[](int32_t x) { return x; }}; });
+        [](caf::event_based_actor*, int32_t offset) -> caf::behavior {
+          return {[offset](int32_t x) { return x + offset; }};
+        },
+        int32_t{0});
       caf::anon_send_exit(plain, caf::exit_reason::kill);
       f.run();
       auto r = f.ask<int32_t>(plain, int32_t{1});

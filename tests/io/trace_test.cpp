@@ -19,15 +19,17 @@ std::string temp_path(const char* name) {
 }
 
 io::raw_trace_record raw(uint64_t from, uint64_t to, std::string type,
-                         std::string kind, std::string id) {
+                         const char* kind, uint64_t requester = 0,
+                         uint64_t number = 0) {
   io::raw_trace_record r;
   r.time_ns = io::trace_sink::now_ns();
   r.sender_id = from;
   r.receiver_id = to;
   r.type = std::move(type);
-  r.kind = std::move(kind);
-  r.request_id = std::move(id);
-  r.content = "x";
+  r.kind = kind;
+  r.requester_id = requester;
+  r.request_number = number;
+  r.content = "x \"quoted\"\n";
   return r;
 }
 
@@ -40,8 +42,8 @@ TEST_CASE("the trace sink writes every record with resolved names",
     io::trace_sink sink{path, "cell"};
     sink.name_actor(1, "observer");
     sink.name_actor(2, "pmp");
-    sink.record(raw(1, 2, "pmp_request", "request", "cell/1/7"));
-    sink.record(raw(2, 1, "pmp_reply", "response", "cell/1/7"));
+    sink.record(raw(1, 2, "pmp_request", "request", 1, 7));
+    sink.record(raw(2, 1, "pmp_reply", "response", 1, 7));
     sink.flush();
     CHECK(sink.recorded() == 2);
     CHECK(sink.dropped() == 0);
@@ -52,6 +54,8 @@ TEST_CASE("the trace sink writes every record with resolved names",
   CHECK(records[0].receiver == "pmp#2@cell");
   CHECK(records[1].kind == "response");
   CHECK(records[1].request_id == "cell/1/7");
+  CHECK(records[0].request_id == "cell/1/7");
+  CHECK(records[0].content == "x \"quoted\"\n"); // escaped and read back
   std::remove(path.c_str());
 }
 
@@ -59,7 +63,7 @@ TEST_CASE("the trace sink drops beyond its capacity instead of growing",
           "[io][trace]") {
   auto path = temp_path("cap.jsonl");
   io::trace_sink sink{path, "cell", 0};
-  sink.record(raw(1, 2, "t", "async", ""));
+  sink.record(raw(1, 2, "t", "async"));
   CHECK(sink.dropped() == 1);
   std::remove(path.c_str());
 }

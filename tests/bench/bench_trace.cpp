@@ -1,0 +1,116 @@
+/// @file
+/// Cost of tracing per message: request/response ping-pong between two
+/// traced actors, with the trace sink off and on, side by side in one run;
+/// and the raw cost of one record() into the sink.
+///
+///   bash .ci/setup bench   (or build-bench/tests/bench/bench_trace)
+
+#include <future>
+#include <string>
+#include <unistd.h>
+
+#include <benchmark/benchmark.h>
+
+#include <caf/actor_system.hpp>
+#include <caf/event_based_actor.hpp>
+
+#include "actors/node.hpp"
+#include "actors/traced.hpp"
+#include "messages/type_ids.hpp"
+
+namespace {
+
+using namespace darwin;
+
+struct no_state {};
+
+struct pinger_state {
+  int remaining = 0;
+  std::promise<void> done;
+};
+
+using echo_impl = traced_actor<no_state, caf::event_based_actor>;
+using pinger_impl = traced_actor<pinger_state, caf::event_based_actor>;
+
+void next(pinger_impl* self, caf::actor peer) {
+  if (self->state.remaining-- == 0) {
+    self->state.done.set_value();
+    self->quit();
+    return;
+  }
+  self->request(peer, std::chrono::seconds(10), int32_t{1})
+    .then([self, peer](int32_t) { next(self, peer); });
+}
+
+std::string sink_path() {
+  return "/tmp/darwin_bench_trace_" + std::to_string(::getpid()) + ".jsonl";
+}
+
+// Two messages are processed per round trip: the request and the response.
+void BM_round_trip(benchmark::State& bench) {
+  const bool traced = bench.range(0) != 0;
+  constexpr int round_trips = 20000;
+  node_config cfg;
+  cfg.set("scheduler.max-threads", 2);
+  caf::actor_system sys{cfg};
+  auto ctx = std::make_shared<node_context>();
+  if (traced)
+    ctx->sink = std::make_shared<io::trace_sink>(sink_path(), "bench");
+  auto echo = sys.spawn<echo_impl>(
+    ctx, std::string{"echo"}, echo_impl::init_fn{[](echo_impl*) {
+      return caf::behavior{[](int32_t x) { return x; }};
+    }});
+  for (auto _ : bench) {
+    std::future<void> done;
+    sys.spawn<pinger_impl>(ctx, std::string{"pinger"},
+                           pinger_impl::init_fn{[&](pinger_impl* self) {
+                             self->state.remaining = round_trips;
+                             done = self->state.done.get_future();
+                             next(self, echo);
+                             return caf::behavior{[](int32_t) {}};
+                           }});
+    // The spawn above runs the init on a worker; wait for it to start.
+    while (!done.valid())
+      std::this_thread::yield();
+    done.wait();
+  }
+  bench.SetItemsProcessed(bench.iterations() * round_trips * 2);
+  bench.counters["ns_per_msg"] = benchmark::Counter(
+    static_cast<double>(bench.iterations()) * round_trips * 2,
+    benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  caf::anon_send_exit(echo, caf::exit_reason::user_shutdown);
+  if (ctx->sink) {
+    ctx->sink->flush();
+    bench.counters["dropped"] = static_cast<double>(ctx->sink->dropped());
+  }
+  std::remove(sink_path().c_str());
+}
+BENCHMARK(BM_round_trip)
+  ->Arg(0)
+  ->Arg(1)
+  ->ArgName("traced")
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
+
+void BM_sink_record(benchmark::State& bench) {
+  io::trace_sink sink{sink_path(), "bench"};
+  for (auto _ : bench) {
+    io::raw_trace_record r;
+    r.time_ns = io::trace_sink::now_ns();
+    r.sender_id = 1;
+    r.receiver_id = 2;
+    r.type = "darwin::pmp_request";
+    r.kind = "request";
+    r.requester_id = 1;
+    r.request_number = 42;
+    r.content = "pmp_request(reach, false, 0, 0, false, 0, \"\", ...)";
+    sink.record(std::move(r));
+  }
+  sink.flush();
+  std::remove(sink_path().c_str());
+}
+BENCHMARK(BM_sink_record);
+
+} // namespace
+
+BENCHMARK_MAIN();
