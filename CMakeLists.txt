@@ -39,6 +39,9 @@ if(DARWIN_SANITIZERS)
   add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${DARWIN_SANITIZERS})
+  # GCC 12 reports false maybe-uninitialized warnings in <regex> and
+  # <functional> under the sanitizers' instrumentation.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 # -- CAF: Debian ships no CMake config, so wrap it in imported targets -------

@@ -1,8 +1,22 @@
 # I/O: files, sockets, kinematics, world, vision. Never CAF.
+find_package(urdfdom REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
 add_library(darwin_io STATIC
+  files/atomic_file.cpp
+  robot/body_schema.cpp
+  robot/error_plot.cpp
+  robot/kinematics.cpp
+  robot/robot_config.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
 target_include_directories(darwin_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(darwin_io PUBLIC nlohmann_json::nlohmann_json
-                      Threads::Threads)
+target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(darwin_io
+  PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
+         Threads::Threads
+  PRIVATE ${urdfdom_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(darwin_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(darwin_io PUBLIC
+  DARWIN_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 darwin_forbid_caf(darwin_io)

@@ -1,6 +1,20 @@
-# Neural models: Eigen only. Never include CAF here; the neural test target
-# does not link CAF, so an include of it fails the build.
-add_library(darwin_neural STATIC hubs/word_encoding.cpp)
+# Neural models: Eigen only. Never include CAF here: darwin_forbid_caf makes
+# any CAF include an error, and the neural test target does not link CAF.
+find_package(OpenMP)
+
+add_library(darwin_neural STATIC
+  hubs/word_encoding.cpp
+  mlp/mlp.cpp
+  mlp/train.cpp
+  pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen)
+# Training runs Eigen's matrix products on both cores.
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(darwin_neural PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# Training and the PMP loop are hot even in RelWithDebInfo builds; AVX2 and
+# FMA (x86-64-v3) roughly double the float matrix products.
+set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-march=x86-64-v3")
 darwin_forbid_caf(darwin_neural)

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// A robot as darwin knows it (config/robots/NAME/robot.json): its URDF
+/// chain, the task workspace, where the body schema is sampled and trusted,
+/// the rest posture, the network's shape and the PMP's gains.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/robot/kinematics.hpp"
+#include "neural/pmp/pmp.hpp"
+
+namespace darwin::io {
+
+struct robot_config {
+  std::string name;
+  std::string directory;        ///< where robot.json lives
+  std::string urdf_path;
+  serial_chain chain;
+  Eigen::Vector3d workspace_min, workspace_max; ///< task box, base frame, m
+  double sample_margin_m = 0.05; ///< sampled (and trusted) beyond the box
+  Eigen::VectorXd sample_lower, sample_upper;   ///< joint ranges, rad
+  Eigen::VectorXd rest;                         ///< rest posture, rad
+  std::vector<int> hidden;                      ///< hidden layer sizes
+  std::string weights_path;                     ///< shipped model
+  neural::pmp_params pmp;
+
+  /// The sampled box: the task box grown by the margin.
+  Eigen::Vector3d trusted_min() const {
+    return workspace_min.array() - sample_margin_m;
+  }
+  Eigen::Vector3d trusted_max() const {
+    return workspace_max.array() + sample_margin_m;
+  }
+  bool in_task_workspace(const Eigen::Vector3d& p) const;
+  bool in_trusted_workspace(const Eigen::Vector3d& p) const;
+};
+
+/// The directory of the shipped configuration: $DARWIN_CONFIG_DIR, else
+/// ./config if it holds robots/, else the source tree's config/.
+std::string config_directory();
+
+/// Loads a robot by name ("tx90l": config/robots/tx90l/robot.json) or by the
+/// path of its robot.json. Throws std::runtime_error (kinematics_error for
+/// URDF problems) naming the file and the field.
+robot_config load_robot(const std::string& name_or_path);
+
+/// The robots shipped in config/robots, by name.
+std::vector<std::string> shipped_robots();
+
+} // namespace darwin::io

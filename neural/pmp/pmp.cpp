@@ -1,0 +1,212 @@
+#include "neural/pmp/pmp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "neural/mlp/mlp.hpp"
+
+namespace darwin::neural {
+
+// -- time base generator --------------------------------------------------------
+
+double time_base::xi(double z) {
+  z = std::clamp(z, 0.0, 1.0);
+  return z * z * z * (10.0 + z * (-15.0 + 6.0 * z));
+}
+
+double time_base::dxi(double z) {
+  if (z <= 0.0 || z >= 1.0)
+    return 0.0;
+  return 30.0 * z * z * (1.0 - z) * (1.0 - z);
+}
+
+double time_base::z(double t) const {
+  return std::clamp((t - t0) / T, 0.0, 1.0);
+}
+
+double time_base::gamma(double t) const {
+  if (t < t0 || t >= t0 + T)
+    return 0.0;
+  double zz = (t - t0) / T;
+  return dxi(zz) / (T * (alpha - xi(zz)));
+}
+
+double time_base::remaining_factor(double t, double dt) const {
+  // x_T - x(t) = (x_T - x0) (alpha - xi(z(t))) / alpha up to the window.
+  double before = alpha - xi(z(t));
+  double after = alpha - xi(z(t + dt));
+  return after / before;
+}
+
+// -- relaxation -------------------------------------------------------------------
+
+namespace {
+
+struct relaxer {
+  body_model& model;
+  const pmp_params& p;
+  Eigen::VectorXd lo, hi, rest, A;
+  int n;
+  Eigen::VectorXd q, dq, c, A_active;
+  Eigen::Vector3d x;
+  Eigen::MatrixXd J, JA;
+  Eigen::Matrix3d M;
+
+  relaxer(body_model& m, const pmp_params& params, int dof)
+    : model(m), p(params), n(dof), J(3, dof), JA(3, dof) {}
+
+  void evaluate() { model.evaluate(q, x, J); }
+
+  // One iteration towards the virtual target xd.
+  void step(const Eigen::Vector3d& xd) {
+    Eigen::Vector3d e = xd - x;
+    A_active = A;
+    for (int pass = 0; pass < 2; ++pass) {
+      JA = J * A_active.asDiagonal();
+      M = JA * J.transpose();
+      M.diagonal().array() += p.damping;
+      Eigen::LDLT<Eigen::Matrix3d> solver{M};
+      Eigen::Vector3d F = p.adaptive_stiffness
+                            ? Eigen::Vector3d{p.k_force * solver.solve(e)}
+                            : Eigen::Vector3d{p.k_fixed * e};
+      dq.noalias() = JA.transpose() * F; // A J^T F
+      // Comfort field in the null space of the task: it never pulls the
+      // end effector off its target.
+      c = p.k_comfort * (rest - q);
+      Eigen::Vector3d Jc = J * c.cwiseProduct(A_active);
+      dq += c.cwiseProduct(A_active) - JA.transpose() * solver.solve(Jc);
+      // Joints that would cross a limit stop there and take no part in
+      // the next pass: the others take over the task.
+      bool locked = false;
+      for (int i = 0; i < n; ++i) {
+        if (A_active[i] == 0)
+          continue;
+        double v = q[i] + dq[i];
+        if (v < lo[i] || v > hi[i]) {
+          A_active[i] = 0;
+          locked = true;
+        }
+      }
+      if (!locked)
+        break;
+    }
+    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
+    evaluate();
+  }
+};
+
+} // namespace
+
+pmp_result run_pmp(body_model& model, const pmp_params& params,
+                   const Eigen::Ref<const Eigen::VectorXd>& q0,
+                   const Eigen::Ref<const Eigen::VectorXd>& rest,
+                   const Eigen::Ref<const Eigen::VectorXd>& lower,
+                   const Eigen::Ref<const Eigen::VectorXd>& upper,
+                   const pmp_goal_spec& goal, bool keep_trajectory) {
+  const int n = model.dof();
+  if (q0.size() != n || rest.size() != n || lower.size() != n
+      || upper.size() != n)
+    throw std::invalid_argument("run_pmp: joint vectors must have "
+                                + std::to_string(n) + " entries");
+  if (params.steps < 1 || !(params.duration_s > 0))
+    throw std::invalid_argument("run_pmp: steps and duration must be > 0");
+  if (params.admittance.size() != 0 && params.admittance.size() != n)
+    throw std::invalid_argument("run_pmp: admittance must have "
+                                + std::to_string(n) + " entries");
+  relaxer r{model, params, n};
+  r.lo = lower.array() + params.limit_margin;
+  r.hi = upper.array() - params.limit_margin;
+  if ((r.lo.array() > r.hi.array()).any())
+    throw std::invalid_argument("run_pmp: joint range narrower than margin");
+  r.rest = rest.cwiseMax(r.lo).cwiseMin(r.hi);
+  if (goal.has_wrist) {
+    if (params.wrist_joint < 0 || params.wrist_joint >= n)
+      throw std::invalid_argument("run_pmp: this robot has no wrist joint "
+                                  "configured for the wrist orientation");
+    r.rest[params.wrist_joint] = std::clamp(
+      goal.wrist, r.lo[params.wrist_joint], r.hi[params.wrist_joint]);
+  }
+  r.A = params.admittance.size() == n ? params.admittance
+                                      : Eigen::VectorXd::Ones(n);
+  r.q = q0.cwiseMax(r.lo).cwiseMin(r.hi);
+  r.evaluate();
+
+  pmp_result res;
+  if (keep_trajectory)
+    res.trajectory.reserve(static_cast<std::size_t>(params.steps) + 1);
+  const double T = params.duration_s;
+  const double dt = T / params.steps;
+  Eigen::Vector3d xv = r.x;
+  time_base tbg{0.0, T};
+  time_base tbg1, tbg2;
+  if (goal.has_via) {
+    double half = 0.5 * T;
+    double ov = std::clamp(params.via_overlap, 0.0, 0.9);
+    tbg1 = {0.0, half * (1.0 + ov)};
+    tbg2 = {half * (1.0 - ov), T - half * (1.0 - ov)};
+  }
+  for (int k = 0; k < params.steps; ++k) {
+    double t = k * dt;
+    if (!goal.has_via) {
+      xv = goal.target - (goal.target - xv) * tbg.remaining_factor(t, dt);
+    } else {
+      // Two overlapping generators (manual eq. 1): Euler, each pull capped
+      // at the remaining distance.
+      double g1 = std::min(1.0, tbg1.gamma(t) * dt);
+      double g2 = std::min(1.0, tbg2.gamma(t) * dt);
+      xv += g1 * (goal.via - xv) + g2 * (goal.target - xv);
+      if (k + 1 == params.steps)
+        xv = goal.target;
+    }
+    r.step(xv);
+    if (keep_trajectory)
+      res.trajectory.push_back(r.q);
+  }
+  for (; res.hold_iterations < params.hold_steps; ++res.hold_iterations) {
+    if ((goal.target - r.x).norm() < params.hold_tolerance_m)
+      break;
+    r.step(goal.target);
+  }
+  if (keep_trajectory)
+    res.trajectory.push_back(r.q);
+  res.q = r.q;
+  res.predicted = r.x;
+  res.error = (goal.target - r.x).norm();
+  res.success = res.error < params.success_m;
+  return res;
+}
+
+// -- the neural body model -----------------------------------------------------------
+
+struct mlp_body_model::impl {
+  mlp::workspace ws;
+  Eigen::VectorXd y;
+};
+
+mlp_body_model::mlp_body_model(const mlp& net)
+  : net_(net), impl_(std::make_shared<impl>()) {
+  if (net.outputs() != 3)
+    throw std::invalid_argument("mlp_body_model: the network has "
+                                + std::to_string(net.outputs())
+                                + " outputs, a position needs 3");
+  impl_->ws = net.make_workspace();
+  impl_->y.resize(3);
+}
+
+int mlp_body_model::dof() const {
+  return net_.inputs();
+}
+
+void mlp_body_model::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              Eigen::Ref<Eigen::Vector3d> x,
+                              Eigen::Ref<Eigen::MatrixXd> J) {
+  net_.forward(q, impl_->ws, impl_->y);
+  x = impl_->y;
+  net_.jacobian(impl_->ws, J);
+}
+
+} // namespace darwin::neural

@@ -1,0 +1,119 @@
+#pragma once
+/// @file
+/// The Passive Motion Paradigm (manual 6.4, ALGORITHMS 3): a virtual target
+/// moves along a time base generator from the start to the goal (optionally
+/// through a via point); a force field pulls the end effector towards it; the
+/// Jacobian transpose of the body model turns the force into joint torques;
+/// an admittance turns torques into joint motion. A comfort field pulls the
+/// joints towards a rest posture inside the task's null space, joint limits
+/// are never crossed, and a terminal hold lets the last millimetres settle.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace darwin::neural {
+
+/// The time base generator (terminal attractor): xi(z) = 6z^5 - 15z^4 +
+/// 10z^3 with z = (t - t0) / T, and Gamma(t) = xi'(z) / (T (alpha - xi(z)))
+/// inside [t0, t0 + T), 0 outside. x' = Gamma (x_T - x) is solved exactly by
+/// x(t) = x0 + (x_T - x0) xi(z) / alpha.
+struct time_base {
+  double t0 = 0;
+  double T = 1;
+  double alpha = 1.00001;
+
+  static double xi(double z);
+  static double dxi(double z);
+  double gamma(double t) const;
+  /// z of time t, clamped to [0, 1].
+  double z(double t) const;
+  /// Exact incremental update of x' = Gamma (x_T - x) from t to t + dt:
+  /// the fraction of the remaining distance still left after the step.
+  double remaining_factor(double t, double dt) const;
+};
+
+/// Gains and timing of the relaxation (per robot, from config/robots).
+struct pmp_params {
+  int steps = 1000;            ///< points of the trajectory
+  double duration_s = 5;       ///< T of the time base generator
+  double k_force = 0.6;        ///< fraction of the task error removed per step
+  double damping = 1e-4;       ///< lambda^2 of the task-space stiffness, m^2
+  Eigen::VectorXd admittance;  ///< per joint, empty: all ones
+  double k_comfort = 0.02;     ///< comfort field gain per step (null space)
+  int hold_steps = 300;        ///< terminal hold iterations at most
+  double hold_tolerance_m = 2e-5; ///< hold stops below this task error
+  double success_m = 1e-3;     ///< success threshold (default 1 mm)
+  double via_overlap = 0.25;   ///< second TBG starts this fraction early
+  int wrist_joint = -1;        ///< joint set by the wrist orientation
+  double limit_margin = 1e-3;  ///< rad kept from each joint limit
+  /// true: the task-space stiffness adapts to the configuration,
+  /// K = k_force (J A J^T + damping I)^-1, so every direction relaxes at the
+  /// same rate; false: the original fixed stiffness K = k_fixed I, whose
+  /// plain J^T loop lags in badly conditioned directions.
+  bool adaptive_stiffness = true;
+  double k_fixed = 0.5;        ///< fixed stiffness, 1/m^2 units of A
+};
+
+/// A reach to solve.
+struct pmp_goal_spec {
+  Eigen::Vector3d target;          ///< model frame, model units (m)
+  bool has_via = false;
+  Eigen::Vector3d via = Eigen::Vector3d::Zero();
+  bool has_wrist = false;
+  double wrist = 0;                ///< rad, for params.wrist_joint
+};
+
+struct pmp_result {
+  bool success = false;
+  Eigen::Vector3d predicted;       ///< the model's final tip position
+  double error = 0;                ///< |predicted - target|
+  Eigen::VectorXd q;               ///< final joints
+  std::vector<Eigen::VectorXd> trajectory; ///< one per step, then the final
+  int hold_iterations = 0;
+};
+
+/// The body model the PMP runs on: position f(q) and its 3 x n Jacobian.
+/// The neural model is the default; the exact URDF model is the benchmark's
+/// reference.
+class body_model {
+public:
+  virtual ~body_model() = default;
+  virtual int dof() const = 0;
+  /// Evaluates f(q) into x and df/dq into J (3 x dof).
+  virtual void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                        Eigen::Ref<Eigen::Vector3d> x,
+                        Eigen::Ref<Eigen::MatrixXd> J) = 0;
+};
+
+/// Runs the PMP from `q0` on `model`, with joints kept in [lower, upper]
+/// (the range where the model is trusted) and the comfort field towards
+/// `rest`. Throws std::invalid_argument on size mismatches.
+pmp_result run_pmp(body_model& model, const pmp_params& params,
+                   const Eigen::Ref<const Eigen::VectorXd>& q0,
+                   const Eigen::Ref<const Eigen::VectorXd>& rest,
+                   const Eigen::Ref<const Eigen::VectorXd>& lower,
+                   const Eigen::Ref<const Eigen::VectorXd>& upper,
+                   const pmp_goal_spec& goal, bool keep_trajectory = true);
+
+class mlp;
+
+/// The neural body model: an mlp with 3 outputs.
+class mlp_body_model : public body_model {
+public:
+  explicit mlp_body_model(const mlp& net);
+  int dof() const override;
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::Vector3d> x,
+                Eigen::Ref<Eigen::MatrixXd> J) override;
+
+private:
+  const mlp& net_;
+  struct impl;
+  std::shared_ptr<impl> impl_;
+};
+
+} // namespace darwin::neural
