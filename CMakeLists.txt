@@ -35,6 +35,13 @@ if(DARWIN_LLD)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# One instruction set for the whole build: Eigen's alignment depends on it,
+# and translation units built for different ones corrupt each other's heap
+# when they pass Eigen objects. AVX2 + FMA roughly double training speed.
+set(DARWIN_ARCH "x86-64-v3" CACHE STRING "-march= for every target (empty: none)")
+if(DARWIN_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${DARWIN_ARCH})
+endif()
 if(DARWIN_SANITIZERS)
   add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)

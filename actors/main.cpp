@@ -12,6 +12,7 @@
 #include <caf/actor_system.hpp>
 #include <caf/scoped_actor.hpp>
 
+#include "actors/body_schema_cli.hpp"
 #include "actors/node.hpp"
 #include "io/trace/trace_convert.hpp"
 #include "io/trace/trace_sink.hpp"
@@ -31,6 +32,8 @@ commands:
   trace FILE --to perfetto|mermaid OUT
       convert a JSON-lines trace to Chrome trace JSON (open it in
       Perfetto) or to a Mermaid sequence diagram (Markdown)
+  body-schema generate|train|evaluate|import|export|regenerate ...
+      learn a robot's forward model ('darwin body-schema help')
   help
       this text; 'darwin run --help' lists every option
 
@@ -306,6 +309,8 @@ int main(int argc, char** argv) {
       return run(args);
     if (cmd == "trace")
       return trace(args);
+    if (cmd == "body-schema")
+      return body_schema_main(args);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -13,8 +13,7 @@ target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(darwin_neural PUBLIC OpenMP::OpenMP_CXX)
 endif()
-# Training and the PMP loop are hot even in RelWithDebInfo builds; AVX2 and
-# FMA (x86-64-v3) roughly double the float matrix products.
+# Training and the PMP loop are hot even in RelWithDebInfo builds.
 set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-march=x86-64-v3")
+  COMPILE_OPTIONS "-O3")
 darwin_forbid_caf(darwin_neural)

@@ -16,11 +16,15 @@ function(darwin_test name)
   catch_discover_tests(${name} PROPERTIES TIMEOUT 120)
 endfunction()
 
-darwin_test(test_neural neural/word_encoding_test.cpp)
+darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
+            neural/pmp_test.cpp)
 target_link_libraries(test_neural PRIVATE darwin_neural)
 darwin_forbid_caf(test_neural)
 
-darwin_test(test_io io/trace_test.cpp)
+darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
+            io/body_schema_test.cpp)
+target_compile_definitions(test_io PRIVATE
+  DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io)
 darwin_forbid_caf(test_io)
 

@@ -84,19 +84,21 @@ struct evaluator {
   }
 };
 
-vecf flatten(const mlp& net, const layout& lay) {
+Eigen::VectorXd flatten(const mlp& net, const layout& lay) {
   vecf p(lay.total);
   for (std::size_t l = 0; l < lay.layers(); ++l) {
     lay.w(p, l) = net.W[l].cast<float>();
     lay.b(p, l) = net.b[l].cast<float>();
   }
-  return p;
+  return p.cast<double>();
 }
 
-void unflatten(const vecf& p, const layout& lay, mlp& net) {
+void unflatten(const Eigen::VectorXd& pd, const layout& lay, mlp& net) {
+  // Master parameters are double; the float views only feed the products.
   for (std::size_t l = 0; l < lay.layers(); ++l) {
-    net.W[l] = lay.w(p, l).cast<double>();
-    net.b[l] = lay.b(p, l).cast<double>();
+    net.W[l] = Eigen::Map<const Eigen::MatrixXd>(pd.data() + lay.w_off[l],
+                                                 lay.sizes[l + 1], lay.sizes[l]);
+    net.b[l] = pd.segment(lay.b_off[l], lay.sizes[l + 1]);
   }
 }
 
@@ -202,11 +204,15 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
 
   layout lay{net.sizes()};
   evaluator ev{lay};
-  vecf p = flatten(net, lay);
-  vecf best = p;
-  double best_val = rms_output_units(ev, p, Xvn, Tvn, net.out_scale);
+  // Master parameters in double: float cannot absorb the small late steps
+  // (a weight near 1 ignores updates below 6e-8), which stalled L-BFGS.
+  Eigen::VectorXd p = flatten(net, lay);
+  Eigen::VectorXd best = p;
+  vecf pf = p.cast<float>();
+  double best_val = rms_output_units(ev, pf, Xvn, Tvn, net.out_scale);
   auto validate = [&](const char* phase, double progress, double loss) {
-    double v = rms_output_units(ev, p, Xvn, Tvn, net.out_scale);
+    pf = p.cast<float>();
+    double v = rms_output_units(ev, pf, Xvn, Tvn, net.out_scale);
     bool improved = v < best_val;
     if (improved) {
       best_val = v;
@@ -219,8 +225,11 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
 
   // -- Adam on minibatches ----------------------------------------------------
   const double total_budget = opt.max_seconds;
-  vecf m = vecf::Zero(lay.total), v2 = vecf::Zero(lay.total), g;
-  const float beta1 = 0.9f, beta2 = 0.999f, eps = 1e-8f;
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(lay.total);
+  Eigen::VectorXd v2 = Eigen::VectorXd::Zero(lay.total);
+  Eigen::VectorXd gd;
+  vecf g;
+  const double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
   long step = 0;
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n_train));
   std::iota(order.begin(), order.end(), 0);
@@ -234,7 +243,7 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
     double frac = opt.adam_epochs > 1
                     ? static_cast<double>(epoch) / (opt.adam_epochs - 1)
                     : 1.0;
-    auto lr = static_cast<float>(opt.learning_rate * std::pow(0.01, frac));
+    double lr = opt.learning_rate * std::pow(0.01, frac);
     std::shuffle(order.begin(), order.end(), rng);
     double loss_sum = 0;
     long batches = 0;
@@ -246,13 +255,15 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
         Xb.col(i) = Xn.col(order[static_cast<std::size_t>(s + i)]);
         Tb.col(i) = Tn.col(order[static_cast<std::size_t>(s + i)]);
       }
-      loss_sum += ev.run(p, Xb, Tb, 0, n, &g);
+      pf = p.cast<float>();
+      loss_sum += ev.run(pf, Xb, Tb, 0, n, &g);
+      gd = g.cast<double>();
       ++batches;
       ++step;
-      m = beta1 * m + (1 - beta1) * g;
-      v2 = beta2 * v2 + (1 - beta2) * g.cwiseProduct(g);
-      float c1 = 1 - std::pow(beta1, static_cast<float>(step));
-      float c2 = 1 - std::pow(beta2, static_cast<float>(step));
+      m = beta1 * m + (1 - beta1) * gd;
+      v2 = beta2 * v2 + (1 - beta2) * gd.cwiseProduct(gd);
+      double c1 = 1 - std::pow(beta1, static_cast<double>(step));
+      double c2 = 1 - std::pow(beta2, static_cast<double>(step));
       p.array() -= lr * (m.array() / c1) / ((v2.array() / c2).sqrt() + eps);
     }
     rep.adam_epochs = epoch + 1;
@@ -265,21 +276,23 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
 
   // -- L-BFGS on the full training set -------------------------------------------
   if (opt.lbfgs_iterations > 0 && elapsed() < total_budget) {
-    std::deque<vecf> S, Yh;
-    std::deque<float> rho;
-    vecf grad, grad_new, dir, p_new;
-    // Full-batch loss and gradient, in chunks to bound memory.
-    auto full = [&](const vecf& params, vecf& gr) {
+    std::deque<Eigen::VectorXd> S, Yh;
+    std::deque<double> rho;
+    Eigen::VectorXd grad, grad_new, dir, p_new;
+    // Full-batch loss and gradient, in chunks to bound memory; products in
+    // float, sums in double.
+    auto full = [&](const Eigen::VectorXd& params, Eigen::VectorXd& gr) {
       const Eigen::Index chunk = 16384;
       gr.setZero(lay.total);
       vecf part;
+      vecf pfl = params.cast<float>();
       double loss = 0;
       for (Eigen::Index i = 0; i < n_train; i += chunk) {
         auto n = std::min(chunk, n_train - i);
-        loss += ev.run(params, Xn, Tn, i, n, &part) * static_cast<double>(n);
-        gr += part * static_cast<float>(n);
+        loss += ev.run(pfl, Xn, Tn, i, n, &part) * static_cast<double>(n);
+        gr += part.cast<double>() * static_cast<double>(n);
       }
-      gr /= static_cast<float>(n_train);
+      gr /= static_cast<double>(n_train);
       return loss / static_cast<double>(n_train);
     };
     double f = full(p, grad);
@@ -291,7 +304,7 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
       }
       // Two-loop recursion.
       dir = -grad;
-      std::vector<float> alpha(S.size());
+      std::vector<double> alpha(S.size());
       for (std::size_t k = S.size(); k-- > 0;) {
         alpha[k] = rho[k] * S[k].dot(dir);
         dir -= alpha[k] * Yh[k];
@@ -299,10 +312,10 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
       if (!S.empty())
         dir *= S.back().dot(Yh.back()) / Yh.back().squaredNorm();
       for (std::size_t k = 0; k < S.size(); ++k) {
-        float beta = rho[k] * Yh[k].dot(dir);
+        double beta = rho[k] * Yh[k].dot(dir);
         dir += (alpha[k] - beta) * S[k];
       }
-      float slope = grad.dot(dir);
+      double slope = grad.dot(dir);
       if (!(slope < 0)) { // not a descent direction: restart from -grad
         S.clear();
         Yh.clear();
@@ -311,7 +324,7 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
         slope = grad.dot(dir);
       }
       // Backtracking line search (Armijo).
-      float t = S.empty() ? std::min(1.0f, 1.0f / grad.norm()) : 1.0f;
+      double t = S.empty() ? std::min(1.0, 1.0 / grad.norm()) : 1.0;
       double f_new = 0;
       bool accepted = false;
       for (int ls = 0; ls < 20; ++ls) {
@@ -321,18 +334,18 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
           accepted = true;
           break;
         }
-        t *= 0.5f;
+        t *= 0.5;
       }
       if (!accepted) {
         rep.stop_reason = "line search failed";
         break;
       }
-      vecf s = p_new - p, y = grad_new - grad;
-      float sy = s.dot(y);
-      if (sy > 1e-10f) {
+      Eigen::VectorXd s = p_new - p, y = grad_new - grad;
+      double sy = s.dot(y);
+      if (sy > 1e-12 * s.norm() * y.norm()) {
         S.push_back(s);
         Yh.push_back(y);
-        rho.push_back(1.0f / sy);
+        rho.push_back(1.0 / sy);
         if (static_cast<int>(S.size()) > opt.lbfgs_history) {
           S.pop_front();
           Yh.pop_front();
@@ -358,6 +371,7 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   }
   p = best;
   unflatten(p, lay, net);
+  pf = p.cast<float>();
   rep.seconds = elapsed();
   // Final figures in double precision, in output units.
   Eigen::VectorXd ev_val = errors(net, Xv, Yv);
@@ -366,7 +380,7 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   std::vector<double> sorted(ev_val.data(), ev_val.data() + ev_val.size());
   std::sort(sorted.begin(), sorted.end());
   rep.val_p95 = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
-  rep.train_rms = rms_output_units(ev, p, Xn, Tn, net.out_scale);
+  rep.train_rms = rms_output_units(ev, pf, Xn, Tn, net.out_scale);
   return rep;
 }
 

@@ -55,6 +55,7 @@ struct relaxer {
   Eigen::Vector3d x;
   Eigen::MatrixXd J, JA;
   Eigen::Matrix3d M;
+  double comfort = 1.0; ///< scale of the comfort field (0 in the hold)
 
   relaxer(body_model& m, const pmp_params& params, int dof)
     : model(m), p(params), n(dof), J(3, dof), JA(3, dof) {}
@@ -76,7 +77,7 @@ struct relaxer {
       dq.noalias() = JA.transpose() * F; // A J^T F
       // Comfort field in the null space of the task: it never pulls the
       // end effector off its target.
-      c = p.k_comfort * (rest - q);
+      c = comfort * p.k_comfort * (rest - q);
       Eigen::Vector3d Jc = J * c.cwiseProduct(A_active);
       dq += c.cwiseProduct(A_active) - JA.transpose() * solver.solve(Jc);
       // Joints that would cross a limit stop there and take no part in
@@ -166,6 +167,9 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
     if (keep_trajectory)
       res.trajectory.push_back(r.q);
   }
+  // The hold settles the last millimetres on the task alone: with damping,
+  // the comfort field leaks a little into badly conditioned directions.
+  r.comfort = 0.0;
   for (; res.hold_iterations < params.hold_steps; ++res.hold_iterations) {
     if ((goal.target - r.x).norm() < params.hold_tolerance_m)
       break;

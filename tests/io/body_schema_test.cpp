@@ -1,0 +1,110 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "io/files/atomic_file.hpp"
+#include "io/robot/body_schema.hpp"
+
+using namespace darwin;
+
+namespace {
+
+std::string tmp(const std::string& name) {
+  return "/tmp/darwin_bs_" + std::to_string(::getpid()) + "_" + name;
+}
+
+io::robot_config tx90l() {
+  return io::load_robot(DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json");
+}
+
+void flip_byte(const std::string& path, std::size_t from_end) {
+  auto data = io::read_file(path);
+  data[data.size() - from_end] ^= 0x20;
+  std::ofstream{path, std::ios::binary | std::ios::trunc} << data;
+}
+
+} // namespace
+
+TEST_CASE("task-space samples are seeded and lie in the trusted box",
+          "[io][body-schema]") {
+  auto robot = tx90l();
+  auto a = io::generate_samples(robot, 500, 42, io::sample_space::task);
+  auto b = io::generate_samples(robot, 500, 42, io::sample_space::task);
+  CHECK(a.q == b.q);
+  for (Eigen::Index i = 0; i < a.x.cols(); ++i) {
+    CHECK(robot.in_trusted_workspace(a.x.col(i)));
+    CHECK(a.x.col(i).isApprox(robot.chain.position(a.q.col(i))));
+  }
+}
+
+TEST_CASE("sample files round-trip and refuse damage", "[io][body-schema]") {
+  auto robot = tx90l();
+  auto s = io::generate_samples(robot, 200, 1, io::sample_space::joint);
+  auto path = tmp("a.samples");
+  io::save_samples(s, path);
+  auto back = io::load_samples(path);
+  CHECK(back.robot == "tx90l");
+  CHECK(back.q == s.q);
+  CHECK(back.x == s.x);
+  flip_byte(path, 5);
+  CHECK_THROWS_WITH(io::load_samples(path), Catch::Contains("corrupt"));
+  std::ofstream{path, std::ios::app} << "x";
+  CHECK_THROWS_WITH(io::load_samples(path), Catch::Contains("truncated"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("the original's Proximal/Distal files round-trip",
+          "[io][body-schema]") {
+  auto robot = tx90l();
+  auto s = io::generate_samples(robot, 50, 2, io::sample_space::task);
+  auto p = tmp("Proximal.txt"), d = tmp("Distal.txt");
+  io::export_proximal_distal(s, p, d);
+  auto back = io::import_proximal_distal("tx90l", p, d);
+  CHECK(back.q.isApprox(s.q, 1e-8));
+  CHECK(back.x.isApprox(s.x, 1e-8));
+  std::ofstream{d, std::ios::app} << "1 2\n";
+  CHECK_THROWS_WITH(io::import_proximal_distal("tx90l", p, d),
+                    Catch::Contains(":51: expected 3 numbers"));
+  std::remove(p.c_str());
+  std::remove(d.c_str());
+}
+
+TEST_CASE("model files round-trip and a corrupt one is refused",
+          "[io][body-schema]") {
+  neural::mlp net{{6, 8, 7, 3}};
+  net.init_random(5);
+  net.in_scale.setConstant(2.0);
+  neural::train_report rep;
+  auto path = tmp("model.json");
+  io::save_model(net, "tx90l", rep, path);
+  std::string robot;
+  auto back = io::load_model(path, &robot);
+  CHECK(robot == "tx90l");
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -1, 1);
+  CHECK(back.forward(q) == net.forward(q));
+  // Change one digit of one weight: the checksum catches it.
+  auto text = io::read_file(path);
+  auto at = text.find("\"W\"");
+  at = text.find_first_of("123456789", at);
+  text[at] = text[at] == '9' ? '8' : '9';
+  std::ofstream{path, std::ios::trunc} << text;
+  CHECK_THROWS_WITH(io::load_model(path), Catch::Contains("checksum"));
+  std::ofstream{path, std::ios::trunc} << "{\"format\": ";
+  CHECK_THROWS_WITH(io::load_model(path), Catch::Contains("not valid JSON"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("an atomic write that fails leaves the old file whole",
+          "[io][files]") {
+  auto path = tmp("atomic.txt");
+  io::write_file_atomically(path, "old");
+  CHECK(io::read_file(path) == "old");
+  CHECK_THROWS_WITH(io::write_file_atomically("/nonexistent/dir/x", "new"),
+                    Catch::Contains("cannot create"));
+  io::write_file_atomically(path, "new");
+  CHECK(io::read_file(path) == "new");
+  std::remove(path.c_str());
+}

@@ -1,0 +1,143 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "io/robot/kinematics.hpp"
+#include "io/robot/robot_config.hpp"
+
+using namespace darwin::io;
+
+namespace {
+
+const std::string robots = DARWIN_SOURCE_DIR "/config/robots/";
+
+Eigen::VectorXd random_q(const serial_chain& c, std::mt19937_64& rng) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(c.dof()));
+  for (std::size_t i = 0; i < c.dof(); ++i) {
+    std::uniform_real_distribution<double> u{c.joints()[i].lower,
+                                             c.joints()[i].upper};
+    q[static_cast<Eigen::Index>(i)] = u(rng);
+  }
+  return q;
+}
+
+// The iCub's published DH table, computed directly (not via the URDF).
+Eigen::Isometry3d icub_dh(const Eigen::VectorXd& q) {
+  const double P = M_PI, d = M_PI / 180;
+  const double A[] = {0.032, 0, -0.0233647, 0, 0, -0.015, 0.015, 0, 0, 0.0625};
+  const double D[] = {0, -0.0055, -0.1433, -0.10774, 0, -0.15228, 0, -0.1413,
+                      0, 0.02598};
+  const double alpha[] = {P / 2, P / 2,  P / 2, P / 2, -P / 2,
+                          -P / 2, P / 2, P / 2, P / 2, 0};
+  const double off[] = {0,      -P / 2, -105 * d, -P / 2, -P / 2,
+                        -105 * d, 0,    -P / 2,   P / 2,  P};
+  Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+  H(0, 1) = -1;
+  H(1, 2) = -1;
+  H(2, 0) = 1;
+  H(3, 3) = 1;
+  for (int i = 0; i < 10; ++i) {
+    double th = q[i] + off[i];
+    double ct = std::cos(th), st = std::sin(th);
+    double ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
+    Eigen::Matrix4d Hi;
+    Hi << ct, -st * ca, st * sa, A[i] * ct, st, ct * ca, -ct * sa, A[i] * st,
+      0, sa, ca, D[i], 0, 0, 0, 1;
+    H = H * Hi;
+  }
+  Eigen::Isometry3d X;
+  X.matrix() = H;
+  return X;
+}
+
+} // namespace
+
+TEST_CASE("the TX90L tool point at q = 0 is where the data sheet puts it",
+          "[io][kinematics]") {
+  auto c = serial_chain::from_urdf_file(robots + "tx90l/tx90l.urdf",
+                                        "base_link", "link_6");
+  REQUIRE(c.dof() == 6);
+  auto p = c.position(Eigen::VectorXd::Zero(6));
+  CHECK(p.isApprox(Eigen::Vector3d{0.05, 0.05, 1.628}, 1e-12));
+}
+
+TEST_CASE("the iCub URDF matches the published DH table",
+          "[io][kinematics]") {
+  auto c = serial_chain::from_urdf_file(robots + "icub/icub_right_arm.urdf",
+                                        "root_link", "r_hand");
+  REQUIRE(c.dof() == 10);
+  std::mt19937_64 rng{7};
+  for (int k = 0; k < 200; ++k) {
+    auto q = random_q(c, rng);
+    auto X = c.forward(q);
+    auto R = icub_dh(q);
+    // The URDF holds its angles to 9 decimals: agreement to 1e-8.
+    CHECK((X.translation() - R.translation()).norm() < 1e-8);
+    CHECK((X.linear() - R.linear()).norm() < 1e-8);
+  }
+}
+
+TEST_CASE("the geometric Jacobian matches finite differences",
+          "[io][kinematics]") {
+  for (auto [file, base, tip] :
+       {std::tuple{"tx90l/tx90l.urdf", "base_link", "link_6"},
+        std::tuple{"rx130b/rx130b.urdf", "base_link", "link_6"},
+        std::tuple{"icub/icub_right_arm.urdf", "root_link", "r_hand"}}) {
+    INFO(file);
+    auto c = serial_chain::from_urdf_file(robots + file, base, tip);
+    std::mt19937_64 rng{3};
+    for (int k = 0; k < 20; ++k) {
+      auto q = random_q(c, rng);
+      auto J = c.jacobian(q);
+      const double h = 1e-6;
+      for (Eigen::Index i = 0; i < q.size(); ++i) {
+        Eigen::VectorXd qp = q, qm = q;
+        qp[i] += h;
+        qm[i] -= h;
+        auto Xp = c.forward(qp), Xm = c.forward(qm);
+        Eigen::Vector3d v = (Xp.translation() - Xm.translation()) / (2 * h);
+        Eigen::AngleAxisd dR{Xp.linear() * Xm.linear().transpose()};
+        Eigen::Vector3d w = dR.axis() * dR.angle() / (2 * h);
+        CHECK((J.col(i).head<3>() - v).norm() < 1e-6);
+        CHECK((J.col(i).tail<3>() - w).norm() < 1e-6);
+      }
+    }
+  }
+}
+
+TEST_CASE("URDF problems are reported with the file and the cause",
+          "[io][kinematics]") {
+  CHECK_THROWS_WITH(
+    serial_chain::from_urdf_file("/nonexistent.urdf", "a", "b"),
+    Catch::Contains("cannot read URDF file '/nonexistent.urdf'"));
+  CHECK_THROWS_WITH(
+    serial_chain::from_urdf_string("<robot name='x'><link", "a", "b", "bad"),
+    Catch::Contains("URDF 'bad' is malformed"));
+  const auto tx = robots + "tx90l/tx90l.urdf";
+  CHECK_THROWS_WITH(serial_chain::from_urdf_file(tx, "base_link", "gripper"),
+                    Catch::Contains("has no link 'gripper'")
+                      && Catch::Contains("link_6"));
+  CHECK_THROWS_WITH(serial_chain::from_urdf_file(tx, "link_3", "link_1"),
+                    Catch::Contains("no serial chain"));
+  const char* floating = R"(<robot name="f"><link name="a"/><link name="b"/>
+    <joint name="j" type="floating"><parent link="a"/><child link="b"/>
+    </joint></robot>)";
+  CHECK_THROWS_WITH(serial_chain::from_urdf_string(floating, "a", "b"),
+                    Catch::Contains("floating or planar"));
+}
+
+TEST_CASE("every shipped robot configuration loads", "[io][robots]") {
+  for (auto name : {"tx90l", "rx130b", "icub"}) {
+    INFO(name);
+    auto r = load_robot(std::string{robots} + name + "/robot.json");
+    CHECK(r.name == name);
+    CHECK(r.rest.size() == static_cast<Eigen::Index>(r.chain.dof()));
+    CHECK(r.chain.within_limits(r.rest));
+    CHECK((r.sample_lower.array() < r.sample_upper.array()).all());
+  }
+  CHECK_THROWS_WITH(load_robot("no_such_robot"),
+                    Catch::Contains("unknown robot 'no_such_robot'"));
+}
