@@ -4,7 +4,8 @@
 add_library(darwin_actors STATIC
   traced.cpp
   node.cpp
-  hubs.cpp)
+  hubs.cpp
+  pmp.cpp)
 target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)

@@ -5,7 +5,6 @@
 #include <iostream>
 #include <map>
 #include <sstream>
-
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -24,7 +23,7 @@ constexpr const char* usage = R"(usage: darwin body-schema COMMAND [OPTIONS]
       task: within the robot's sample ranges, tip inside the task workspace
       plus its margin; joint: anywhere within the URDF limits
   train --robot R --data FILE [--out MODEL] [--hidden 32,41] [--max-time S]
-        [--seed S]
+        [--seed S] [--adam-epochs N] [--batch N] [--lr X]
       train the forward model (default MODEL: the robot's shipped file)
   evaluate --robot R [--model MODEL] [--data FILE | --samples N --seed S]
            [--json] [--plot PNG]
@@ -90,22 +89,23 @@ options parse(const std::vector<std::string>& args, std::size_t first,
 class progress_bar {
 public:
   explicit progress_bar(std::string title)
-    : title_(std::move(title)), tty_(::isatty(2) != 0),
-      start_(std::chrono::steady_clock::now()) {}
+    : title_(std::move(title))
+    , tty_(::isatty(2) != 0)
+    , start_(std::chrono::steady_clock::now()) {}
 
   void update(double frac, const std::string& detail) {
     frac = std::clamp(frac, 0.0, 1.0);
-    double el = std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                              - start_)
-                  .count();
+    double el =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+        .count();
     double left = frac > 0.01 ? el * (1 - frac) / frac : 0;
     char line[256];
     int filled = static_cast<int>(frac * 30);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(30, '.');
-    std::snprintf(line, sizeof line, "%s [%s] %3.0f%% %s, %4.0f s, ~%4.0f s left",
-                  title_.c_str(), bar.c_str(), frac * 100, detail.c_str(), el,
-                  left);
+    std::snprintf(line, sizeof line,
+                  "%s [%s] %3.0f%% %s, %4.0f s, ~%4.0f s left", title_.c_str(),
+                  bar.c_str(), frac * 100, detail.c_str(), el, left);
     if (tty_) {
       std::fprintf(stderr, "\r%s", line);
     } else if (static_cast<int>(frac * 10) > last_decile_) {
@@ -160,9 +160,9 @@ int cmd_generate(const options& o) {
   auto s = io::generate_samples(robot, static_cast<std::size_t>(n),
                                 static_cast<uint64_t>(o.number("seed", 1)),
                                 parse_space(o.get("space", "task")));
-  double sec = std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                             - t0)
-                 .count();
+  double sec =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+      .count();
   io::save_samples(s, o.need("out"));
   std::cout << "wrote " << n << " samples of " << robot.name << " to "
             << o.need("out") << " in " << sec << " s\n";
@@ -173,10 +173,9 @@ neural::train_report train_robot(const io::robot_config& robot,
                                  const io::body_samples& data,
                                  const std::vector<int>& hidden,
                                  double max_time, uint64_t seed,
-                                 neural::mlp& net) {
+                                 neural::mlp& net, const options& o) {
   if (data.q.rows() != static_cast<Eigen::Index>(robot.chain.dof()))
-    throw std::invalid_argument("the data has "
-                                + std::to_string(data.q.rows())
+    throw std::invalid_argument("the data has " + std::to_string(data.q.rows())
                                 + " joints, robot " + robot.name + " has "
                                 + std::to_string(robot.chain.dof()));
   std::vector<int> sizes{static_cast<int>(robot.chain.dof())};
@@ -187,6 +186,12 @@ neural::train_report train_robot(const io::robot_config& robot,
   neural::train_options opt;
   opt.seed = seed;
   opt.max_seconds = max_time;
+  opt.adam_epochs = static_cast<int>(o.number("adam-epochs", opt.adam_epochs));
+  opt.batch = static_cast<int>(o.number("batch", opt.batch));
+  if (o.has("lr"))
+    opt.learning_rate = std::stod(o.get("lr"));
+  if (opt.adam_epochs < 0 || opt.batch <= 0 || !(opt.learning_rate > 0))
+    throw std::invalid_argument("--adam-epochs, --batch, --lr must be > 0");
   progress_bar bar{"train " + robot.name};
   opt.progress = [&](const char* phase, double frac, double loss, double val) {
     char d[96];
@@ -215,7 +220,7 @@ int cmd_train(const options& o) {
   neural::mlp net;
   auto rep = train_robot(robot, data, hidden,
                          static_cast<double>(o.number("max-time", 280)),
-                         static_cast<uint64_t>(o.number("seed", 1)), net);
+                         static_cast<uint64_t>(o.number("seed", 1)), net, o);
   print_report(rep);
   auto out = o.get("out", robot.weights_path);
   io::save_model(net, robot.name, rep, out);
@@ -224,8 +229,11 @@ int cmd_train(const options& o) {
 }
 
 nlohmann::json errors_json(const io::model_errors& e) {
-  return {{"samples", e.samples}, {"rms_mm", e.rms_mm}, {"mean_mm", e.mean_mm},
-          {"p95_mm", e.p95_mm},   {"max_mm", e.max_mm}};
+  return {{"samples", e.samples},
+          {"rms_mm", e.rms_mm},
+          {"mean_mm", e.mean_mm},
+          {"p95_mm", e.p95_mm},
+          {"max_mm", e.max_mm}};
 }
 
 int evaluate(const io::robot_config& robot, const std::string& model_path,
@@ -239,10 +247,9 @@ int evaluate(const io::robot_config& robot, const std::string& model_path,
   if (o.has("data"))
     s = io::load_samples(o.get("data"));
   else
-    s = io::generate_samples(robot,
-                             static_cast<std::size_t>(o.number("samples", 20000)),
-                             static_cast<uint64_t>(o.number("seed", 9001)),
-                             io::sample_space::task);
+    s = io::generate_samples(
+      robot, static_cast<std::size_t>(o.number("samples", 20000)),
+      static_cast<uint64_t>(o.number("seed", 9001)), io::sample_space::task);
   // The bars are about the task workspace; the margin is reported apart.
   io::body_samples task = s, margin = s;
   std::vector<Eigen::Index> in_task, in_margin;
@@ -321,9 +328,9 @@ int cmd_regenerate(const options& o) {
     auto data = io::generate_samples(robot, static_cast<std::size_t>(n), 1,
                                      io::sample_space::task);
     neural::mlp net;
-    auto rep = train_robot(robot, data, robot.hidden,
-                           static_cast<double>(o.number("max-time", 280)), 1,
-                           net);
+    auto rep =
+      train_robot(robot, data, robot.hidden,
+                  static_cast<double>(o.number("max-time", 280)), 1, net, o);
     print_report(rep);
     io::save_model(net, robot.name, rep, robot.weights_path);
     std::cout << "wrote " << robot.weights_path << "\n";

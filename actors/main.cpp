@@ -2,11 +2,15 @@
 /// The `darwin` executable: run a node from a deployment file, and turn
 /// traces into pictures. `darwin help` lists the commands.
 
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <pthread.h>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <caf/actor_system.hpp>
@@ -14,6 +18,8 @@
 
 #include "actors/body_schema_cli.hpp"
 #include "actors/node.hpp"
+#include "io/rpc/line_server.hpp"
+#include "io/rpc/pmp_text.hpp"
 #include "io/trace/trace_convert.hpp"
 #include "io/trace/trace_sink.hpp"
 #include "messages/registry.hpp"
@@ -26,9 +32,14 @@ using namespace darwin;
 constexpr const char* usage = R"(usage: darwin COMMAND [ARGS]
 
 commands:
-  run --deployment FILE [--trace FILE] [--script FILE] [--darwin.X=V ...]
+  run --deployment FILE [--trace FILE] [--script FILE] [--wait]
+      [--darwin.X=V ...]
       boot a node from a deployment file (CAF INI) and read console
-      commands from stdin (or FILE) until 'quit' or end of input
+      commands from stdin (or FILE) until 'quit' or end of input; with
+      --wait, stay up after that until SIGINT or SIGTERM
+  rpc pmp [--host H] [--port P]
+      a text RPC client (like 'yarp rpc /PMP/PMPreply:io'): sends each
+      stdin line to the PMP, prints each reply
   trace FILE --to perfetto|mermaid OUT
       convert a JSON-lines trace to Chrome trace JSON (open it in
       Perfetto) or to a Mermaid sequence diagram (Markdown)
@@ -43,6 +54,7 @@ console commands (darwin run):
   ping NAME           who serves NAME (generation, start time)
   encode WORD...      the hubs' stimulus code of each word
   restart NAME        stop and respawn a service
+  reach X Y Z         simulate a PMP reach to (X Y Z) mm
   quit                shut the node down
 )";
 
@@ -53,8 +65,7 @@ int fail(const std::string& msg) {
 
 using ping_actor = caf::typed_actor<ping_iface>;
 
-// -- darwin run
-// -----------------------------------------------------------------
+// -- darwin run -------------------------------------------------------------
 
 class console {
 public:
@@ -90,6 +101,8 @@ public:
         encode(w);
     else if (cmd == "restart" && args.size() == 1)
       restart(args[0]);
+    else if (cmd == "reach" && args.size() == 3)
+      reach(args);
     else
       std::cout << "error: unknown command or wrong arguments: '" << line
                 << "' (try 'help')\n";
@@ -183,6 +196,57 @@ public:
                });
   }
 
+  void reach(const std::vector<std::string>& xyz) {
+    io::pmp_command c;
+    try {
+      for (int i = 0; i < 3; ++i)
+        c.target_mm[i] = std::stod(xyz[static_cast<std::size_t>(i)]);
+    } catch (const std::exception&) {
+      std::cout << "error: reach takes three numbers in mm\n";
+      return;
+    }
+    c.has_target = true;
+    try {
+      std::cout << io::format_answer(run_pmp(c)) << "\n";
+    } catch (const std::exception& e) {
+      std::cout << "error: " << e.what() << "\n";
+    }
+  }
+
+  /// One PMP request through the directory; throws with a clear message.
+  io::pmp_answer run_pmp(const io::pmp_command& c) {
+    auto a = lookup("pmp");
+    if (!a)
+      throw std::runtime_error("no pmp service on this node");
+    pmp_request req;
+    req.goal = c.goal_code == 19   ? pmp_goal::initialise
+               : c.goal_code == 21 ? pmp_goal::reach_curve
+                                   : pmp_goal::reach;
+    req.execute = c.execute;
+    req.body_chain = static_cast<uint8_t>(c.body_chain);
+    req.use_wrist = c.has_wrist;
+    req.wrist_deg = c.wrist_deg;
+    req.trajectory_type = c.trajectory_type;
+    req.target_mm = {c.target_mm[0], c.target_mm[1], c.target_mm[2]};
+    req.has_via = c.has_via;
+    req.via_mm = {c.via_mm[0], c.via_mm[1], c.via_mm[2]};
+    io::pmp_answer out;
+    std::string failure;
+    self_->request(caf::actor_cast<pmp_actor>(a), ctx_->request_timeout, req)
+      .receive(
+        [&](pmp_reply& r) {
+          out.success = r.success;
+          out.position_mm[0] = r.predicted_mm.x;
+          out.position_mm[1] = r.predicted_mm.y;
+          out.position_mm[2] = r.predicted_mm.z;
+          out.joints_deg = r.joints_deg;
+        },
+        [&](caf::error& e) { failure = describe(e); });
+    if (!failure.empty())
+      throw std::runtime_error(failure);
+    return out;
+  }
+
 private:
   caf::scoped_actor self_;
   node_handles node_;
@@ -192,6 +256,7 @@ private:
 int run(std::vector<std::string> args) {
   std::string deployment;
   std::string script;
+  bool wait = false;
   std::vector<std::string> caf_args;
   for (size_t i = 0; i < args.size(); ++i) {
     auto& a = args[i];
@@ -206,6 +271,8 @@ int run(std::vector<std::string> args) {
       caf_args.push_back("--darwin.trace=" + value("--trace"));
     else if (a == "--script")
       script = value("--script");
+    else if (a == "--wait")
+      wait = true;
     else
       caf_args.push_back(a);
   }
@@ -232,19 +299,60 @@ int run(std::vector<std::string> args) {
   }
   std::istream& in = script.empty() ? std::cin : script_file;
   int rc = 0;
+  // Block the stop signals before CAF starts its threads, so that --wait
+  // can take them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  if (wait)
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   {
     caf::actor_system sys{cfg};
-    auto node = start_node(sys, ctx, cfg.actors);
+    node_handles node;
+    try {
+      node = start_node(sys, ctx, cfg.actors);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
     std::cout << "darwin node '" << ctx->node << "' up with "
-              << cfg.actors.size() << " service(s)\n";
+              << cfg.actors.size() << " service(s)" << std::endl;
     {
       console con{sys, node, ctx};
+      std::unique_ptr<io::line_server> rpc;
+      if (ctx->pmp_rpc_port != 0) {
+        // Each connection is one session of the original PMP protocol; a
+        // REA becomes a pmp_request through the directory.
+        try {
+          rpc = std::make_unique<io::line_server>(
+            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx] {
+              auto c = std::make_shared<console>(sys, node, ctx);
+              auto session = std::make_shared<io::pmp_text_session>(
+                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); });
+              return [session](const std::string& line) {
+                return session->handle(line);
+              };
+            });
+        } catch (const std::exception& e) {
+          caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+          return fail(e.what());
+        }
+        std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":"
+                  << rpc->port() << " ('darwin rpc pmp --port " << rpc->port()
+                  << "')" << std::endl;
+      }
       con.status();
       for (std::string line; std::getline(in, line);) {
         if (!script.empty())
           std::cout << "> " << line << "\n";
         if (!con.handle(line))
           break;
+      }
+      if (wait) {
+        std::cout << "waiting for SIGINT or SIGTERM" << std::endl;
+        int sig = 0;
+        sigwait(&stop_signals, &sig);
+        std::cout << "stopping on signal " << sig << std::endl;
       }
     }
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
@@ -260,8 +368,33 @@ int run(std::vector<std::string> args) {
   return rc;
 }
 
-// -- darwin trace
-// ---------------------------------------------------------------
+// -- darwin rpc -------------------------------------------------------------
+
+int rpc(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] != "pmp")
+    return fail("usage: darwin rpc pmp [--host H] [--port P]");
+  std::string host = "127.0.0.1";
+  long port = 10500;
+  for (size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--host" && i + 1 < args.size())
+      host = args[++i];
+    else if (args[i] == "--port" && i + 1 < args.size()) {
+      try {
+        port = std::stol(args[++i]);
+      } catch (const std::exception&) {
+        port = -1;
+      }
+      if (port <= 0 || port > 65535)
+        return fail("--port must be a TCP port, not '" + args[i] + "'");
+    } else {
+      return fail("unexpected argument '" + args[i] + "'");
+    }
+  }
+  return io::run_line_client(host, static_cast<uint16_t>(port), std::cin,
+                             std::cout, !::isatty(0));
+}
+
+// -- darwin trace -----------------------------------------------------------
 
 int trace(const std::vector<std::string>& args) {
   if (args.size() != 4 || args[1] != "--to")
@@ -311,6 +444,8 @@ int main(int argc, char** argv) {
       return trace(args);
     if (cmd == "body-schema")
       return body_schema_main(args);
+    if (cmd == "rpc")
+      return rpc(args);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

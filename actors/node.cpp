@@ -1,6 +1,7 @@
 #include "actors/node.hpp"
 
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -33,12 +34,21 @@ node_config::node_config() {
     .add(on_escalation, "on-escalation",
          "\"report\" (keep the node up) or \"shutdown\" (stop the node)")
     .add(trace, "trace", "record every message into this JSON-lines file");
+  opt_group{custom_options_, "darwin.pmp"}
+    .add(pmp_robot, "robot",
+         "robot of the PMP: a name in config/robots or "
+         "the path of a robot.json")
+    .add(pmp_model, "model",
+         "body-schema model file (default: the robot's "
+         "shipped one)")
+    .add(pmp_rpc_host, "rpc-host", "address of the PMP text RPC")
+    .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)");
 }
 
 namespace {
 
 // What each darwin option must hold in an INI file.
-enum class want { string, integer, timespan, string_list };
+enum class want { string, integer, timespan, string_list, group };
 
 const std::map<std::string, want>& option_types() {
   static const std::map<std::string, want> types = {
@@ -49,6 +59,11 @@ const std::map<std::string, want>& option_types() {
     {"restart-window", want::timespan},
     {"on-escalation", want::string},
     {"trace", want::string},
+    {"pmp", want::group},
+    {"pmp.robot", want::string},
+    {"pmp.model", want::string},
+    {"pmp.rpc-host", want::string},
+    {"pmp.rpc-port", want::integer},
   };
   return types;
 }
@@ -99,16 +114,29 @@ std::string check_file_types(const std::string& path) {
     return "deployment file '" + path + "' has no [darwin] section";
   if (!caf::holds_alternative<caf::settings>(group->second))
     return "deployment file '" + path + "': 'darwin' is not a section";
-  for (auto& kv : caf::get<caf::settings>(group->second)) {
-    auto i = option_types().find(kv.first);
-    if (i == option_types().end())
-      return "deployment file '" + path + "': unknown option darwin."
-             + kv.first;
-    if (!holds(kv.second, i->second))
-      return "deployment file '" + path + "': darwin." + kv.first + " = "
-             + caf::to_string(kv.second) + " is not " + describe(i->second);
-  }
-  return {};
+  std::string msg;
+  std::function<void(const caf::settings&, const std::string&)> check;
+  check = [&](const caf::settings& xs, const std::string& prefix) {
+    for (auto& kv : xs) {
+      if (!msg.empty())
+        return;
+      auto key = prefix + kv.first;
+      auto i = option_types().find(key);
+      if (i == option_types().end()) {
+        msg = "deployment file '" + path + "': unknown option darwin." + key;
+        return;
+      }
+      if (!holds(kv.second, i->second)) {
+        msg = "deployment file '" + path + "': darwin." + key + " = "
+              + caf::to_string(kv.second) + " is not " + describe(i->second);
+        return;
+      }
+      if (i->second == want::group)
+        check(caf::get<caf::settings>(kv.second), key + ".");
+    }
+  };
+  check(caf::get<caf::settings>(group->second), "");
+  return msg;
 }
 
 } // namespace
@@ -139,6 +167,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "darwin.max-restarts must be at least 1";
   if (cfg.restart_window <= caf::timespan{0})
     return "darwin.restart-window must be positive";
+  if (cfg.pmp_rpc_port > 65535)
+    return "darwin.pmp.rpc-port must be a TCP port (0-65535)";
   if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
            + cfg.on_escalation + "\"";
@@ -160,6 +190,10 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->max_restarts = static_cast<uint32_t>(cfg.max_restarts);
   ctx->restart_window = cfg.restart_window;
   ctx->shutdown_on_escalation = cfg.on_escalation == "shutdown";
+  ctx->pmp_robot = cfg.pmp_robot;
+  ctx->pmp_model = cfg.pmp_model;
+  ctx->pmp_rpc_host = cfg.pmp_rpc_host;
+  ctx->pmp_rpc_port = static_cast<uint16_t>(cfg.pmp_rpc_port);
   if (!cfg.trace.empty())
     ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
   return ctx;
@@ -168,6 +202,7 @@ node_context_ptr make_context(const node_config& cfg) {
 const service_table& builtin_services() {
   static const service_table table = {
     {"hubs", hubs_service()},
+    {"pmp", pmp_service()},
   };
   return table;
 }
@@ -229,14 +264,19 @@ directory_actor spawn_directory(caf::actor_system& sys, node_context_ptr ctx) {
 node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
                         const std::vector<std::string>& services,
                         const service_table& table) {
-  for (auto& name : services)
-    if (table.count(name) == 0)
+  // Prepare every service first: a bad option or file fails here, before
+  // any actor exists.
+  auto launchers = std::make_shared<std::vector<service_launcher>>();
+  for (auto& name : services) {
+    auto i = table.find(name);
+    if (i == table.end())
       throw std::invalid_argument("unknown service '" + name + "'");
+    launchers->push_back(i->second(ctx));
+  }
   auto dir = spawn_directory(sys, ctx);
   // The root's init runs when it is first scheduled, after start_node may
-  // have returned: it owns a copy of what it needs.
-  auto table_copy = std::make_shared<const service_table>(table);
-  auto init = [dir, services, table_copy](root_impl* self) {
+  // have returned: it owns what it needs.
+  auto init = [dir, services, launchers](root_impl* self) {
     self->link_to(dir);
     self->set_exit_handler([self](caf::exit_msg& msg) {
       // Fronts never die on their own; anything else is a shutdown.
@@ -254,9 +294,10 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
     };
     enter("supervisor", caf::actor_cast<caf::actor>(me));
     enter("directory", caf::actor_cast<caf::actor>(dir));
-    for (auto& name : services) {
+    for (std::size_t k = 0; k < services.size(); ++k) {
+      const auto& name = services[k];
       self->state.children[name].name = name;
-      auto front = table_copy->at(name)(self, self->context_ptr(), me);
+      auto front = (*launchers)[k](self, me);
       self->state.fronts[name] = front;
       enter(name, front);
     }

@@ -29,6 +29,10 @@ public:
   caf::timespan restart_window = std::chrono::seconds(10);
   std::string on_escalation = "report";
   std::string trace;
+  std::string pmp_robot = "icub";
+  std::string pmp_model;
+  std::string pmp_rpc_host = "127.0.0.1";
+  size_t pmp_rpc_port = 0;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then
@@ -45,8 +49,15 @@ node_context_ptr make_context(const node_config& cfg);
 
 /// Spawns one supervised service under the root supervisor `parent` and
 /// returns its stable (front) handle.
-using service_factory = std::function<caf::actor(
-  caf::local_actor* parent, const node_context_ptr&, const supervisor_actor&)>;
+using service_launcher =
+  std::function<caf::actor(caf::local_actor* parent, const supervisor_actor&)>;
+
+/// Prepares a service for a node (loads what it needs, checks its options)
+/// and returns its launcher. Runs in start_node, before any actor: it
+/// throws std::runtime_error with a clear message instead of leaving a
+/// service that crashes on start.
+using service_factory =
+  std::function<service_launcher(const node_context_ptr&)>;
 
 using service_table = std::map<std::string, service_factory>;
 

@@ -21,6 +21,11 @@ struct node_context {
   caf::timespan restart_window = std::chrono::seconds(10);
   bool shutdown_on_escalation = false;
   std::shared_ptr<io::trace_sink> sink; ///< null: no tracing
+  // Service options (group darwin.pmp).
+  std::string pmp_robot = "icub"; ///< name or robot.json path
+  std::string pmp_model;          ///< "": the robot's shipped model
+  std::string pmp_rpc_host = "127.0.0.1";
+  uint16_t pmp_rpc_port = 0; ///< 0: no text RPC
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

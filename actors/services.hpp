@@ -9,4 +9,9 @@ namespace darwin {
 /// Word encoding and hubs (actors/hubs.cpp).
 service_factory hubs_service();
 
+/// The neural PMP (actors/pmp.cpp). Loads the robot and its body-schema
+/// model when the node starts: a missing or corrupt model stops the node
+/// with a clear error instead of a crash loop.
+service_factory pmp_service();
+
 } // namespace darwin

@@ -300,26 +300,28 @@ service_factory make_service(std::string name,
                                traced_actor<State, typename Iface::base>*)>
                                behavior) {
   using impl = traced_actor<State, typename Iface::base>;
-  return [name, behavior](caf::local_actor* parent, const node_context_ptr& ctx,
-                          const supervisor_actor& root) -> caf::actor {
-    service_spec<Iface> spec;
-    spec.name = name;
-    spec.spawn = [name, behavior](caf::local_actor* front,
-                                  const node_context_ptr& c,
-                                  uint32_t generation) -> Iface {
-      auto init = [name, behavior, generation](impl* self) {
-        auto& info = self->state.info;
-        info.name = name;
-        info.node = self->context().node;
-        info.generation = generation;
-        info.started_ns = io::trace_sink::now_ns();
-        return behavior(self);
+  return [name, behavior](const node_context_ptr& ctx) -> service_launcher {
+    return [name, behavior, ctx](caf::local_actor* parent,
+                                 const supervisor_actor& root) -> caf::actor {
+      service_spec<Iface> spec;
+      spec.name = name;
+      spec.spawn = [name, behavior](caf::local_actor* front,
+                                    const node_context_ptr& c,
+                                    uint32_t generation) -> Iface {
+        auto init = [name, behavior, generation](impl* self) {
+          auto& info = self->state.info;
+          info.name = name;
+          info.node = self->context().node;
+          info.generation = generation;
+          info.started_ns = io::trace_sink::now_ns();
+          return behavior(self);
+        };
+        return front->spawn<impl>(c, name + "~" + std::to_string(generation),
+                                  typename impl::init_fn{init});
       };
-      return front->spawn<impl>(c, name + "~" + std::to_string(generation),
-                                typename impl::init_fn{init});
+      return caf::actor_cast<caf::actor>(
+        spawn_supervised<Iface>(parent, ctx, std::move(spec), root));
     };
-    return caf::actor_cast<caf::actor>(
-      spawn_supervised<Iface>(parent, ctx, std::move(spec), root));
   };
 }
 

@@ -8,6 +8,8 @@ add_library(darwin_io STATIC
   robot/error_plot.cpp
   robot/kinematics.cpp
   robot/robot_config.cpp
+  rpc/line_server.cpp
+  rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
 target_include_directories(darwin_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -22,7 +22,7 @@ target_link_libraries(test_neural PRIVATE darwin_neural)
 darwin_forbid_caf(test_neural)
 
 darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
-            io/body_schema_test.cpp)
+            io/body_schema_test.cpp io/rpc_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io)
@@ -31,7 +31,8 @@ darwin_forbid_caf(test_io)
 darwin_test(test_messages messages/roundtrip_test.cpp)
 target_link_libraries(test_messages PRIVATE darwin_messages)
 
-darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp)
+darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
+            actors/pmp_actor_test.cpp)
 target_link_libraries(test_actors PRIVATE darwin_actors)
 target_compile_definitions(test_actors PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,7 +15,8 @@ namespace darwin::io {
 
 using nlohmann::json;
 
-// -- sampling ------------------------------------------------------------------
+// -- sampling
+// ------------------------------------------------------------------
 
 body_samples generate_samples(const robot_config& robot, std::size_t n,
                               uint64_t seed, sample_space space) {
@@ -39,13 +40,15 @@ body_samples generate_samples(const robot_config& robot, std::size_t n,
   while (kept < n) {
     if (++tried > max_tries)
       throw std::runtime_error(
-        "robot '" + robot.name + "': fewer than 1 in 2000 configurations of "
-        "sample_ranges_deg reach the task workspace; check both");
+        "robot '" + robot.name
+        + "': fewer than 1 in 2000 configurations of "
+          "sample_ranges_deg reach the task workspace; check both");
     for (Eigen::Index j = 0; j < dof; ++j)
       q[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
     Eigen::Vector3d p = robot.chain.position(q);
     if (space == sample_space::task
-        && ((p.array() < bmin.array()).any() || (p.array() > bmax.array()).any()))
+        && ((p.array() < bmin.array()).any()
+            || (p.array() > bmax.array()).any()))
       continue;
     auto k = static_cast<Eigen::Index>(kept++);
     s.q.col(k) = q;
@@ -54,7 +57,8 @@ body_samples generate_samples(const robot_config& robot, std::size_t n,
   return s;
 }
 
-// -- sample files --------------------------------------------------------------
+// -- sample files
+// --------------------------------------------------------------
 
 namespace {
 
@@ -65,7 +69,8 @@ constexpr const char* samples_format = "darwin-body-schema-samples";
 void save_samples(const body_samples& s, const std::string& path) {
   const auto n = s.q.cols();
   const auto rows = s.q.rows() + 3;
-  std::string payload(static_cast<std::size_t>(n * rows) * sizeof(double), '\0');
+  std::string payload(static_cast<std::size_t>(n * rows) * sizeof(double),
+                      '\0');
   auto* out = reinterpret_cast<char*>(payload.data());
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < s.q.rows(); ++j, out += sizeof(double))
@@ -125,7 +130,8 @@ body_samples load_samples(const std::string& path) {
   return s;
 }
 
-// -- Proximal.txt / Distal.txt -------------------------------------------------
+// -- Proximal.txt / Distal.txt
+// -------------------------------------------------
 
 namespace {
 
@@ -149,8 +155,9 @@ std::vector<std::vector<double>> read_rows(const std::string& path,
     if (row.empty() && ls.eof())
       continue; // blank line
     if (!ls.eof() || (width != 0 && row.size() != width))
-      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected "
-                               + std::to_string(width) + " numbers");
+      throw std::runtime_error(path + ":" + std::to_string(lineno)
+                               + ": expected " + std::to_string(width)
+                               + " numbers");
     if (width == 0)
       width = row.size();
     rows.push_back(std::move(row));
@@ -182,9 +189,9 @@ body_samples import_proximal_distal(const std::string& robot,
   auto qs = read_rows(proximal, 0);
   auto xs = read_rows(distal, 3);
   if (qs.size() != xs.size())
-    throw std::runtime_error("'" + proximal + "' has " + std::to_string(qs.size())
-                             + " rows but '" + distal + "' has "
-                             + std::to_string(xs.size()));
+    throw std::runtime_error("'" + proximal + "' has "
+                             + std::to_string(qs.size()) + " rows but '"
+                             + distal + "' has " + std::to_string(xs.size()));
   if (qs.empty())
     throw std::runtime_error("'" + proximal + "' holds no samples");
   body_samples s;
@@ -198,13 +205,14 @@ body_samples import_proximal_distal(const std::string& robot,
       s.q(j, i) = qs[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]
                   / rad_to_deg;
     for (Eigen::Index j = 0; j < 3; ++j)
-      s.x(j, i) = xs[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]
-                  * 1e-3;
+      s.x(j, i) =
+        xs[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * 1e-3;
   }
   return s;
 }
 
-// -- weights files -------------------------------------------------------------
+// -- weights files
+// -------------------------------------------------------------
 
 namespace {
 
@@ -214,8 +222,8 @@ json to_json(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-Eigen::VectorXd vector_field(const json& j, const char* field,
-                             Eigen::Index n, const std::string& path) {
+Eigen::VectorXd vector_field(const json& j, const char* field, Eigen::Index n,
+                             const std::string& path) {
   if (!j.contains(field) || !j[field].is_array()
       || static_cast<Eigen::Index>(j[field].size()) != n)
     throw std::runtime_error("model '" + path + "': " + field + " must hold "
@@ -273,12 +281,12 @@ neural::mlp load_model(const std::string& path, std::string* robot) {
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw std::runtime_error("model '" + path
-                             + "' is corrupt: not valid JSON (" + e.what()
-                             + ")");
+    throw std::runtime_error("model '" + path + "' is corrupt: not valid JSON ("
+                             + e.what() + ")");
   }
   if (!doc.is_object() || doc.value("format", "") != model_format)
-    throw std::runtime_error("'" + path + "' is not a darwin body-schema model");
+    throw std::runtime_error("'" + path
+                             + "' is not a darwin body-schema model");
   if (doc.value("version", 0) != 1)
     throw std::runtime_error("model '" + path + "': unsupported version "
                              + std::to_string(doc.value("version", 0)));
@@ -324,7 +332,8 @@ neural::mlp load_model(const std::string& path, std::string* robot) {
 model_errors evaluate_model(const neural::mlp& net, const body_samples& s) {
   if (s.q.rows() != net.inputs())
     throw std::runtime_error("samples have " + std::to_string(s.q.rows())
-                             + " joints, the model " + std::to_string(net.inputs()));
+                             + " joints, the model "
+                             + std::to_string(net.inputs()));
   auto e = neural::errors(net, s.q, s.x);
   model_errors out;
   out.samples = static_cast<std::size_t>(e.size());

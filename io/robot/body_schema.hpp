@@ -61,8 +61,7 @@ void save_model(const neural::mlp& net, const std::string& robot,
 
 /// Loads a network; refuses a wrong format, version, size or checksum with
 /// a clear error (std::runtime_error naming the file).
-neural::mlp load_model(const std::string& path,
-                       std::string* robot = nullptr);
+neural::mlp load_model(const std::string& path, std::string* robot = nullptr);
 
 /// Held-out error figures of a model against true positions, in mm.
 struct model_errors {

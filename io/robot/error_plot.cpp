@@ -27,7 +27,8 @@ bool plot_errors(const neural::mlp& net, const body_samples& s,
   }
   // Spread each sample over a small disc so the map reads as a surface.
   cv::Mat1f spread;
-  cv::dilate(worst, spread, cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));
+  cv::dilate(worst, spread,
+             cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));
   cv::Mat1b mask;
   cv::dilate(seen, mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));
   const float top = 2.0f; // mm at the top of the colour scale
@@ -41,8 +42,9 @@ bool plot_errors(const neural::mlp& net, const body_samples& s,
   colour.copyTo(canvas(cv::Rect(margin, margin, W, H)));
   // The task box inside the trusted (sampled) box.
   auto px = [&](double x, double y) {
-    return cv::Point(margin + static_cast<int>((x - lo[0]) / (hi[0] - lo[0]) * W),
-                     margin + static_cast<int>((1.0 - (y - lo[1]) / (hi[1] - lo[1])) * H));
+    return cv::Point(
+      margin + static_cast<int>((x - lo[0]) / (hi[0] - lo[0]) * W),
+      margin + static_cast<int>((1.0 - (y - lo[1]) / (hi[1] - lo[1])) * H));
   };
   cv::rectangle(canvas, px(robot.workspace_min[0], robot.workspace_min[1]),
                 px(robot.workspace_max[0], robot.workspace_max[1]),

@@ -12,10 +12,10 @@ namespace {
 Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d{p.position.x, p.position.y, p.position.z};
-  X.linear() = Eigen::Quaterniond{p.rotation.w, p.rotation.x, p.rotation.y,
-                                  p.rotation.z}
-                 .normalized()
-                 .toRotationMatrix();
+  X.linear() =
+    Eigen::Quaterniond{p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z}
+      .normalized()
+      .toRotationMatrix();
   return X;
 }
 
@@ -85,13 +85,17 @@ serial_chain serial_chain::from_urdf_string(const std::string& xml,
     chain_joint cj;
     cj.name = j.name;
     switch (j.type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: cj.kind = chain_joint::revolute; break;
-      case urdf::Joint::PRISMATIC: cj.kind = chain_joint::prismatic; break;
-      default:
-        throw kinematics_error("URDF '" + source + "': joint '" + j.name
-                               + "' is floating or planar; a serial chain "
-                                 "has revolute, prismatic or fixed joints");
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      cj.kind = chain_joint::revolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      cj.kind = chain_joint::prismatic;
+      break;
+    default:
+      throw kinematics_error("URDF '" + source + "': joint '" + j.name
+                             + "' is floating or planar; a serial chain "
+                               "has revolute, prismatic or fixed joints");
     }
     cj.X_prev_joint = pending;
     pending = Eigen::Isometry3d::Identity();

@@ -81,17 +81,17 @@ struct reader {
 robot_config load_robot(const std::string& name_or_path) {
   fs::path path{name_or_path};
   if (!fs::exists(path) || fs::is_directory(path)) {
-    fs::path by_name = fs::path{config_directory()} / "robots" / name_or_path
-                       / "robot.json";
+    fs::path by_name =
+      fs::path{config_directory()} / "robots" / name_or_path / "robot.json";
     if (fs::is_directory(path))
       by_name = path / "robot.json";
     if (!fs::exists(by_name)) {
       std::string known;
       for (auto& r : shipped_robots())
         known += (known.empty() ? "" : ", ") + r;
-      throw std::runtime_error("unknown robot '" + name_or_path
-                               + "': no file " + by_name.string()
-                               + " (shipped robots: " + known + ")");
+      throw std::runtime_error("unknown robot '" + name_or_path + "': no file "
+                               + by_name.string() + " (shipped robots: " + known
+                               + ")");
     }
     path = by_name;
   }
@@ -130,18 +130,16 @@ robot_config load_robot(const std::string& name_or_path) {
   if (j.contains("sample_ranges_deg")) {
     auto& r = j["sample_ranges_deg"];
     if (!r.is_array() || r.size() != n)
-      rd.fail("sample_ranges_deg",
-              "must hold one [low, high] pair per joint (" + std::to_string(n)
-                + ")");
+      rd.fail("sample_ranges_deg", "must hold one [low, high] pair per joint ("
+                                     + std::to_string(n) + ")");
     for (std::size_t i = 0; i < n; ++i) {
       auto pair = rd.vec(r[i], "sample_ranges_deg", 2);
       auto k = static_cast<Eigen::Index>(i);
       rc.sample_lower[k] = std::max(rc.sample_lower[k], pair[0] * deg);
       rc.sample_upper[k] = std::min(rc.sample_upper[k], pair[1] * deg);
       if (!(rc.sample_lower[k] < rc.sample_upper[k]))
-        rd.fail("sample_ranges_deg",
-                "leaves joint " + rc.chain.joints()[i].name
-                  + " no range inside its URDF limits");
+        rd.fail("sample_ranges_deg", "leaves joint " + rc.chain.joints()[i].name
+                                       + " no range inside its URDF limits");
     }
   }
   rc.rest = rd.vec(rd.at("rest_posture_deg"), "rest_posture_deg", n) * deg;

@@ -16,15 +16,15 @@ namespace darwin::io {
 
 struct robot_config {
   std::string name;
-  std::string directory;        ///< where robot.json lives
+  std::string directory; ///< where robot.json lives
   std::string urdf_path;
   serial_chain chain;
   Eigen::Vector3d workspace_min, workspace_max; ///< task box, base frame, m
   double sample_margin_m = 0.05; ///< sampled (and trusted) beyond the box
-  Eigen::VectorXd sample_lower, sample_upper;   ///< joint ranges, rad
-  Eigen::VectorXd rest;                         ///< rest posture, rad
-  std::vector<int> hidden;                      ///< hidden layer sizes
-  std::string weights_path;                     ///< shipped model
+  Eigen::VectorXd sample_lower, sample_upper; ///< joint ranges, rad
+  Eigen::VectorXd rest;                       ///< rest posture, rad
+  std::vector<int> hidden;                    ///< hidden layer sizes
+  std::string weights_path;                   ///< shipped model
   neural::pmp_params pmp;
 
   /// The sampled box: the task box grown by the margin.

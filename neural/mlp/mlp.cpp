@@ -6,7 +6,8 @@
 
 namespace darwin::neural {
 
-mlp::mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
+mlp::mlp(std::vector<int> sizes)
+  : sizes_(std::move(sizes)) {
   if (sizes_.size() < 2)
     throw std::invalid_argument("mlp: need at least input and output sizes");
   for (auto s : sizes_)
@@ -25,7 +26,8 @@ mlp::mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
 void mlp::init_random(uint64_t seed) {
   std::mt19937_64 rng{seed};
   for (std::size_t l = 0; l < W.size(); ++l) {
-    double limit = std::sqrt(6.0 / static_cast<double>(W[l].rows() + W[l].cols()));
+    double limit =
+      std::sqrt(6.0 / static_cast<double>(W[l].rows() + W[l].cols()));
     std::uniform_real_distribution<double> u{-limit, limit};
     for (Eigen::Index i = 0; i < W[l].size(); ++i)
       W[l].data()[i] = u(rng);
@@ -98,7 +100,8 @@ void mlp::jacobian_transpose_times(const workspace& ws,
   out = tmp.a[0].cwiseQuotient(in_scale);
 }
 
-Eigen::MatrixXd mlp::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+Eigen::MatrixXd
+mlp::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   auto ws = make_workspace();
   Eigen::VectorXd y(outputs());
   forward(x, ws, y);

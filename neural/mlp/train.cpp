@@ -22,7 +22,8 @@ struct layout {
   std::vector<Eigen::Index> w_off, b_off;
   Eigen::Index total = 0;
 
-  explicit layout(const std::vector<int>& s) : sizes(s) {
+  explicit layout(const std::vector<int>& s)
+    : sizes(s) {
     for (std::size_t l = 0; l + 1 < s.size(); ++l) {
       w_off.push_back(total);
       total += static_cast<Eigen::Index>(s[l + 1]) * s[l];
@@ -51,7 +52,8 @@ struct evaluator {
   const layout& lay;
   std::vector<matf> act, delta;
 
-  explicit evaluator(const layout& l) : lay(l) {}
+  explicit evaluator(const layout& l)
+    : lay(l) {}
 
   float run(const vecf& p, const matf& X, const matf& T, Eigen::Index first,
             Eigen::Index n, vecf* grad) {
@@ -96,8 +98,8 @@ Eigen::VectorXd flatten(const mlp& net, const layout& lay) {
 void unflatten(const Eigen::VectorXd& pd, const layout& lay, mlp& net) {
   // Master parameters are double; the float views only feed the products.
   for (std::size_t l = 0; l < lay.layers(); ++l) {
-    net.W[l] = Eigen::Map<const Eigen::MatrixXd>(pd.data() + lay.w_off[l],
-                                                 lay.sizes[l + 1], lay.sizes[l]);
+    net.W[l] = Eigen::Map<const Eigen::MatrixXd>(
+      pd.data() + lay.w_off[l], lay.sizes[l + 1], lay.sizes[l]);
     net.b[l] = pd.segment(lay.b_off[l], lay.sizes[l + 1]);
   }
 }
@@ -144,11 +146,10 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
                                 + " inputs but " + std::to_string(Y.cols())
                                 + " outputs");
   if (X.rows() != net.inputs() || Y.rows() != net.outputs())
-    throw std::invalid_argument("train: samples of size "
-                                + std::to_string(X.rows()) + "->"
-                                + std::to_string(Y.rows()) + " for a "
-                                + std::to_string(net.inputs()) + "->"
-                                + std::to_string(net.outputs()) + " network");
+    throw std::invalid_argument(
+      "train: samples of size " + std::to_string(X.rows()) + "->"
+      + std::to_string(Y.rows()) + " for a " + std::to_string(net.inputs())
+      + "->" + std::to_string(net.outputs()) + " network");
   if (X.cols() < 10)
     throw std::invalid_argument("train: need at least 10 samples");
   const auto start = clock_type::now();
@@ -274,7 +275,8 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   }
   p = best;
 
-  // -- L-BFGS on the full training set -------------------------------------------
+  // -- L-BFGS on the full training set
+  // -------------------------------------------
   if (opt.lbfgs_iterations > 0 && elapsed() < total_budget) {
     std::deque<Eigen::VectorXd> S, Yh;
     std::deque<double> rho;

@@ -17,14 +17,14 @@ namespace darwin::neural {
 struct train_options {
   uint64_t seed = 1;
   double validation_fraction = 0.1;
-  double max_seconds = 280;      ///< wall-clock budget of both phases
-  int adam_epochs = 60;          ///< minibatch epochs before L-BFGS
+  double max_seconds = 280; ///< wall-clock budget of both phases
+  int adam_epochs = 60;     ///< minibatch epochs before L-BFGS
   int batch = 512;
-  double learning_rate = 3e-3;   ///< Adam, decayed to 1 % over the epochs
-  int lbfgs_iterations = 4000;   ///< full-batch iterations after Adam
+  double learning_rate = 3e-3; ///< Adam, decayed to 1 % over the epochs
+  int lbfgs_iterations = 4000; ///< full-batch iterations after Adam
   int lbfgs_history = 12;
-  int patience = 400;            ///< L-BFGS iterations without improvement
-  int validate_every = 10;       ///< L-BFGS iterations between validations
+  int patience = 400;      ///< L-BFGS iterations without improvement
+  int validate_every = 10; ///< L-BFGS iterations between validations
   /// Called after each validation: phase ("adam"/"lbfgs"), progress 0-1,
   /// training loss (normalised MSE), validation RMS in output units.
   std::function<void(const char* phase, double progress, double loss,
@@ -33,9 +33,9 @@ struct train_options {
 };
 
 struct train_report {
-  double train_rms = 0;      ///< output units, over the training set
-  double val_rms = 0;        ///< output units, over the validation set
-  double val_p95 = 0;        ///< of the per-sample error norm
+  double train_rms = 0; ///< output units, over the training set
+  double val_rms = 0;   ///< output units, over the validation set
+  double val_p95 = 0;   ///< of the per-sample error norm
   double val_max = 0;
   int adam_epochs = 0;
   int lbfgs_iterations = 0;

@@ -11,7 +11,8 @@
 
 namespace darwin::neural {
 
-// -- time base generator --------------------------------------------------------
+// -- time base generator
+// --------------------------------------------------------
 
 double time_base::xi(double z) {
   z = std::clamp(z, 0.0, 1.0);
@@ -42,7 +43,8 @@ double time_base::remaining_factor(double t, double dt) const {
   return after / before;
 }
 
-// -- relaxation -------------------------------------------------------------------
+// -- relaxation
+// -------------------------------------------------------------------
 
 namespace {
 
@@ -58,7 +60,11 @@ struct relaxer {
   double comfort = 1.0; ///< scale of the comfort field (0 in the hold)
 
   relaxer(body_model& m, const pmp_params& params, int dof)
-    : model(m), p(params), n(dof), J(3, dof), JA(3, dof) {}
+    : model(m)
+    , p(params)
+    , n(dof)
+    , J(3, dof)
+    , JA(3, dof) {}
 
   void evaluate() { model.evaluate(q, x, J); }
 
@@ -184,7 +190,8 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   return res;
 }
 
-// -- the neural body model -----------------------------------------------------------
+// -- the neural body model
+// -----------------------------------------------------------
 
 struct mlp_body_model::impl {
   mlp::workspace ws;
@@ -192,7 +199,8 @@ struct mlp_body_model::impl {
 };
 
 mlp_body_model::mlp_body_model(const mlp& net)
-  : net_(net), impl_(std::make_shared<impl>()) {
+  : net_(net)
+  , impl_(std::make_shared<impl>()) {
   if (net.outputs() != 3)
     throw std::invalid_argument("mlp_body_model: the network has "
                                 + std::to_string(net.outputs())

@@ -38,40 +38,40 @@ struct time_base {
 
 /// Gains and timing of the relaxation (per robot, from config/robots).
 struct pmp_params {
-  int steps = 1000;            ///< points of the trajectory
-  double duration_s = 5;       ///< T of the time base generator
-  double k_force = 0.6;        ///< fraction of the task error removed per step
-  double damping = 1e-4;       ///< lambda^2 of the task-space stiffness, m^2
-  Eigen::VectorXd admittance;  ///< per joint, empty: all ones
-  double k_comfort = 0.02;     ///< comfort field gain per step (null space)
-  int hold_steps = 300;        ///< terminal hold iterations at most
+  int steps = 1000;           ///< points of the trajectory
+  double duration_s = 5;      ///< T of the time base generator
+  double k_force = 0.6;       ///< fraction of the task error removed per step
+  double damping = 1e-4;      ///< lambda^2 of the task-space stiffness, m^2
+  Eigen::VectorXd admittance; ///< per joint, empty: all ones
+  double k_comfort = 0.02;    ///< comfort field gain per step (null space)
+  int hold_steps = 300;       ///< terminal hold iterations at most
   double hold_tolerance_m = 2e-5; ///< hold stops below this task error
-  double success_m = 1e-3;     ///< success threshold (default 1 mm)
-  double via_overlap = 0.25;   ///< second TBG starts this fraction early
-  int wrist_joint = -1;        ///< joint set by the wrist orientation
-  double limit_margin = 1e-3;  ///< rad kept from each joint limit
+  double success_m = 1e-3;        ///< success threshold (default 1 mm)
+  double via_overlap = 0.25;      ///< second TBG starts this fraction early
+  int wrist_joint = -1;           ///< joint set by the wrist orientation
+  double limit_margin = 1e-3;     ///< rad kept from each joint limit
   /// true: the task-space stiffness adapts to the configuration,
   /// K = k_force (J A J^T + damping I)^-1, so every direction relaxes at the
   /// same rate; false: the original fixed stiffness K = k_fixed I, whose
   /// plain J^T loop lags in badly conditioned directions.
   bool adaptive_stiffness = true;
-  double k_fixed = 0.5;        ///< fixed stiffness, 1/m^2 units of A
+  double k_fixed = 0.5; ///< fixed stiffness, 1/m^2 units of A
 };
 
 /// A reach to solve.
 struct pmp_goal_spec {
-  Eigen::Vector3d target;          ///< model frame, model units (m)
+  Eigen::Vector3d target; ///< model frame, model units (m)
   bool has_via = false;
   Eigen::Vector3d via = Eigen::Vector3d::Zero();
   bool has_wrist = false;
-  double wrist = 0;                ///< rad, for params.wrist_joint
+  double wrist = 0; ///< rad, for params.wrist_joint
 };
 
 struct pmp_result {
   bool success = false;
-  Eigen::Vector3d predicted;       ///< the model's final tip position
-  double error = 0;                ///< |predicted - target|
-  Eigen::VectorXd q;               ///< final joints
+  Eigen::Vector3d predicted;               ///< the model's final tip position
+  double error = 0;                        ///< |predicted - target|
+  Eigen::VectorXd q;                       ///< final joints
   std::vector<Eigen::VectorXd> trajectory; ///< one per step, then the final
   int hold_iterations = 0;
 };

@@ -4,6 +4,7 @@
 /// the test says so, and timeouts fire only when triggered.
 
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <unistd.h>
 
@@ -30,7 +31,8 @@ class node_fixture {
 public:
   explicit node_fixture(const service_table& table,
                         std::vector<std::string> services,
-                        uint32_t max_restarts = 3, bool trace = false)
+                        uint32_t max_restarts = 3, bool trace = false,
+                        std::function<void(node_context&)> tweak = {})
     : sys(cfg)
     , sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler()))
     , self(sys, true) {
@@ -44,6 +46,8 @@ public:
                    + std::to_string(counter()++) + ".jsonl";
       c->sink = std::make_shared<io::trace_sink>(trace_path, "test");
     }
+    if (tweak)
+      tweak(*c);
     ctx = c;
     node = start_node(sys, ctx, services, table);
     run();

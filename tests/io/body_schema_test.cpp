@@ -1,9 +1,8 @@
-#include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
-
 #include <unistd.h>
+
+#include <catch2/catch.hpp>
 
 #include "io/files/atomic_file.hpp"
 #include "io/robot/body_schema.hpp"

@@ -1,9 +1,8 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 
 #include "io/robot/kinematics.hpp"
 #include "io/robot/robot_config.hpp"
@@ -28,12 +27,12 @@ Eigen::VectorXd random_q(const serial_chain& c, std::mt19937_64& rng) {
 Eigen::Isometry3d icub_dh(const Eigen::VectorXd& q) {
   const double P = M_PI, d = M_PI / 180;
   const double A[] = {0.032, 0, -0.0233647, 0, 0, -0.015, 0.015, 0, 0, 0.0625};
-  const double D[] = {0, -0.0055, -0.1433, -0.10774, 0, -0.15228, 0, -0.1413,
-                      0, 0.02598};
-  const double alpha[] = {P / 2, P / 2,  P / 2, P / 2, -P / 2,
+  const double D[] = {0,        -0.0055, -0.1433, -0.10774, 0,
+                      -0.15228, 0,       -0.1413, 0,        0.02598};
+  const double alpha[] = {P / 2,  P / 2, P / 2, P / 2, -P / 2,
                           -P / 2, P / 2, P / 2, P / 2, 0};
-  const double off[] = {0,      -P / 2, -105 * d, -P / 2, -P / 2,
-                        -105 * d, 0,    -P / 2,   P / 2,  P};
+  const double off[] = {0,        -P / 2, -105 * d, -P / 2, -P / 2,
+                        -105 * d, 0,      -P / 2,   P / 2,  P};
   Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
   H(0, 1) = -1;
   H(1, 2) = -1;
@@ -44,8 +43,8 @@ Eigen::Isometry3d icub_dh(const Eigen::VectorXd& q) {
     double ct = std::cos(th), st = std::sin(th);
     double ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
     Eigen::Matrix4d Hi;
-    Hi << ct, -st * ca, st * sa, A[i] * ct, st, ct * ca, -ct * sa, A[i] * st,
-      0, sa, ca, D[i], 0, 0, 0, 1;
+    Hi << ct, -st * ca, st * sa, A[i] * ct, st, ct * ca, -ct * sa, A[i] * st, 0,
+      sa, ca, D[i], 0, 0, 0, 1;
     H = H * Hi;
   }
   Eigen::Isometry3d X;
@@ -64,8 +63,7 @@ TEST_CASE("the TX90L tool point at q = 0 is where the data sheet puts it",
   CHECK(p.isApprox(Eigen::Vector3d{0.05, 0.05, 1.628}, 1e-12));
 }
 
-TEST_CASE("the iCub URDF matches the published DH table",
-          "[io][kinematics]") {
+TEST_CASE("the iCub URDF matches the published DH table", "[io][kinematics]") {
   auto c = serial_chain::from_urdf_file(robots + "icub/icub_right_arm.urdf",
                                         "root_link", "r_hand");
   REQUIRE(c.dof() == 10);

@@ -1,7 +1,7 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "neural/mlp/mlp.hpp"
 #include "neural/mlp/train.hpp"
@@ -42,8 +42,7 @@ TEST_CASE("the weight Jacobian matches finite differences", "[neural][mlp]") {
 
 TEST_CASE("the network refuses inputs of the wrong size", "[neural][mlp]") {
   mlp net{{3, 4, 2}};
-  CHECK_THROWS_AS(net.forward(Eigen::VectorXd::Zero(4)),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(net.forward(Eigen::VectorXd::Zero(4)), std::invalid_argument);
   CHECK_THROWS_AS(mlp({3}), std::invalid_argument);
   CHECK_THROWS_AS(mlp({3, 0, 2}), std::invalid_argument);
 }

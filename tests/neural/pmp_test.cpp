@@ -1,7 +1,7 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "neural/pmp/pmp.hpp"
 
@@ -57,9 +57,9 @@ TEST_CASE("the time base generator has the closed-form solution",
   double y = x0;
   for (int k = 0; k < 150; ++k)
     y = xT - (xT - y) * tbg.remaining_factor(k * 0.01, 0.01);
-  CHECK(y
-        == Approx(x0 + (xT - x0) * time_base::xi(0.75) / tbg.alpha)
-             .epsilon(1e-9));
+  CHECK(
+    y
+    == Approx(x0 + (xT - x0) * time_base::xi(0.75) / tbg.alpha).epsilon(1e-9));
   CHECK(tbg.gamma(-0.1) == 0);
   CHECK(tbg.gamma(2.0) == 0);
 }
@@ -123,8 +123,7 @@ TEST_CASE("a via point bends the path", "[neural][pmp]") {
   CHECK(closest < 0.05);
 }
 
-TEST_CASE("the comfort field works in the null space only",
-          "[neural][pmp]") {
+TEST_CASE("the comfort field works in the null space only", "[neural][pmp]") {
   three_link arm;
   pmp_params p;
   p.k_comfort = 0.5; // strong: it must still not pull off the target

@@ -1,0 +1,145 @@
+#include "io/rpc/line_server.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+#include <boost/asio.hpp>
+
+namespace darwin::io {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+// Lines longer than this are refused (a client sending garbage without
+// newlines must not grow our memory).
+constexpr std::size_t max_line = 64 * 1024;
+
+class session : public std::enable_shared_from_this<session> {
+public:
+  session(tcp::socket s, line_handler h)
+    : socket_(std::move(s))
+    , handler_(std::move(h))
+    , buf_(max_line) {}
+
+  void start() { read(); }
+
+private:
+  void read() {
+    auto self = shared_from_this();
+    asio::async_read_until(
+      socket_, buf_, '\n', [self](boost::system::error_code ec, std::size_t n) {
+        if (ec == asio::error::not_found) {
+          self->reply_ = "fail line too long\n";
+          asio::async_write(self->socket_, asio::buffer(self->reply_),
+                            [self](boost::system::error_code, std::size_t) {});
+          return;
+        }
+        if (ec)
+          return; // closed
+        std::string line{asio::buffers_begin(self->buf_.data()),
+                         asio::buffers_begin(self->buf_.data()) + n - 1};
+        self->buf_.consume(n);
+        std::string reply;
+        try {
+          reply = self->handler_(line);
+        } catch (const std::exception& e) {
+          reply = std::string{"fail "} + e.what();
+        }
+        self->reply_ = reply + "\n";
+        asio::async_write(self->socket_, asio::buffer(self->reply_),
+                          [self](boost::system::error_code ec2, std::size_t) {
+                            if (!ec2)
+                              self->read();
+                          });
+      });
+  }
+
+  tcp::socket socket_;
+  line_handler handler_;
+  asio::streambuf buf_;
+  std::string reply_;
+};
+
+} // namespace
+
+struct line_server::impl {
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  session_factory factory;
+  std::thread thread;
+
+  void accept() {
+    acceptor.async_accept([this](boost::system::error_code ec, tcp::socket s) {
+      if (ec)
+        return;
+      std::make_shared<session>(std::move(s), factory())->start();
+      accept();
+    });
+  }
+};
+
+line_server::line_server(const std::string& host, uint16_t port,
+                         session_factory f)
+  : impl_(std::make_unique<impl>()) {
+  impl_->factory = std::move(f);
+  try {
+    tcp::endpoint ep{asio::ip::make_address(host), port};
+    impl_->acceptor.open(ep.protocol());
+    impl_->acceptor.set_option(tcp::acceptor::reuse_address(true));
+    impl_->acceptor.bind(ep);
+    impl_->acceptor.listen();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot listen on " + host + ":"
+                             + std::to_string(port) + ": " + e.what());
+  }
+  impl_->accept();
+  impl_->thread = std::thread{[this] { impl_->io.run(); }};
+}
+
+line_server::~line_server() {
+  impl_->io.stop();
+  impl_->thread.join();
+}
+
+uint16_t line_server::port() const noexcept {
+  return impl_->acceptor.local_endpoint().port();
+}
+
+int run_line_client(const std::string& host, uint16_t port, std::istream& in,
+                    std::ostream& out, bool echo) {
+  asio::io_context io;
+  tcp::socket socket{io};
+  try {
+    tcp::resolver resolver{io};
+    asio::connect(socket, resolver.resolve(host, std::to_string(port)));
+  } catch (const std::exception& e) {
+    std::cerr << "darwin rpc: cannot connect to " << host << ":" << port << ": "
+              << e.what() << "\n";
+    return 2;
+  }
+  asio::streambuf buf;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty())
+      continue;
+    if (echo)
+      out << "> " << line << "\n";
+    boost::system::error_code ec;
+    asio::write(socket, asio::buffer(line + "\n"), ec);
+    if (!ec)
+      asio::read_until(socket, buf, '\n', ec);
+    if (ec) {
+      std::cerr << "darwin rpc: connection to " << host << ":" << port
+                << " lost: " << ec.message() << "\n";
+      return 2;
+    }
+    std::istream reply{&buf};
+    std::string r;
+    std::getline(reply, r);
+    out << r << std::endl;
+  }
+  return 0;
+}
+
+} // namespace darwin::io

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// A small TCP server of line-based protocols (Boost.Asio), one thread,
+/// one session object per connection; and a blocking line client.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+namespace darwin::io {
+
+/// Handles the lines of one connection: returns the reply line.
+using line_handler = std::function<std::string(const std::string&)>;
+
+/// Makes the handler of a new connection (per-connection state lives in it).
+using session_factory = std::function<line_handler()>;
+
+class line_server {
+public:
+  /// Binds `host:port` (port 0: any free port) and serves on a background
+  /// thread. Throws std::runtime_error naming the address if it cannot bind.
+  line_server(const std::string& host, uint16_t port, session_factory f);
+  ~line_server();
+
+  line_server(const line_server&) = delete;
+  line_server& operator=(const line_server&) = delete;
+
+  /// The bound port (useful with port 0).
+  uint16_t port() const noexcept;
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+/// Connects to host:port, sends each line of `in`, writes each reply line
+/// to `out` (prefixed by "> " echo of the command when `echo`). Returns 0,
+/// or 2 with a message on stderr if it cannot connect or the peer goes away.
+int run_line_client(const std::string& host, uint16_t port, std::istream& in,
+                    std::ostream& out, bool echo);
+
+} // namespace darwin::io

@@ -1,0 +1,130 @@
+#include "io/rpc/pmp_text.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace darwin::io {
+
+namespace {
+
+std::string upper(std::string s) {
+  for (auto& c : s)
+    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// "(x y z)" or "x y z", commas allowed: three finite numbers.
+bool parse_triple(const std::string& rest, double out[3]) {
+  std::string s = rest;
+  for (auto& c : s)
+    if (c == '(' || c == ')' || c == ',')
+      c = ' ';
+  std::istringstream in{s};
+  for (int i = 0; i < 3; ++i)
+    if (!(in >> out[i]) || !std::isfinite(out[i]))
+      return false;
+  std::string extra;
+  return !(in >> extra);
+}
+
+bool parse_int(const std::string& rest, int& out) {
+  std::istringstream in{rest};
+  std::string extra;
+  return (in >> out) && !(in >> extra);
+}
+
+bool parse_double(const std::string& rest, double& out) {
+  std::istringstream in{rest};
+  std::string extra;
+  return (in >> out) && std::isfinite(out) && !(in >> extra);
+}
+
+} // namespace
+
+std::string format_answer(const pmp_answer& a) {
+  std::string s = "221 ";
+  s += a.success ? "1" : "0";
+  char buf[64];
+  for (double v : a.position_mm) {
+    std::snprintf(buf, sizeof buf, " %.3f", v);
+    s += buf;
+  }
+  for (double v : a.joints_deg) {
+    std::snprintf(buf, sizeof buf, " %.3f", v);
+    s += buf;
+  }
+  return s + " ok";
+}
+
+std::string pmp_text_session::handle(const std::string& raw) {
+  std::string line = raw;
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' '))
+    line.pop_back();
+  auto start = line.find_first_not_of(" \t");
+  if (start == std::string::npos)
+    return "fail empty command";
+  line = line.substr(start);
+  auto sp = line.find_first_of(" \t(");
+  auto word = upper(line.substr(0, sp));
+  auto rest = sp == std::string::npos ? std::string{} : line.substr(sp);
+  auto bad = [&](const char* what) {
+    return "fail " + word + " needs " + what + ", got '" + line + "'";
+  };
+  if (word == "CACT") {
+    int v = 0;
+    if (!parse_int(rest, v) || (v != 1 && v != 19 && v != 21))
+      return bad("a goal code: 1 reach, 19 initialise, 21 reach via a curve");
+    cmd_.goal_code = v;
+  } else if (word == "BCHA") {
+    int v = 0;
+    if (!parse_int(rest, v) || v < 0 || v > 2)
+      return bad("a body chain 0, 1 or 2");
+    cmd_.body_chain = v;
+  } else if (word == "MSIM") {
+    int v = 0;
+    if (!parse_int(rest, v) || (v != 0 && v != 1))
+      return bad("0 (simulate) or 1 (execute)");
+    cmd_.execute = v == 1;
+  } else if (word == "TRAJ") {
+    int v = 0;
+    if (!parse_int(rest, v) || v < 0 || v > 1)
+      return bad("a trajectory type 0 (straight) or 1 (via OBST)");
+    cmd_.trajectory_type = v;
+  } else if (word == "WRIO") {
+    double v = 0;
+    if (!parse_double(rest, v))
+      return bad("a wrist angle in degrees");
+    cmd_.has_wrist = true;
+    cmd_.wrist_deg = v;
+  } else if (word == "MICG" || word == "OBST") {
+    double v[3];
+    if (!parse_triple(rest, v)) // a bad line leaves the old value alone
+      return bad(word == "MICG" ? "a target (x y z) in mm"
+                                : "a point (x y z) in mm");
+    auto* dst = word == "MICG" ? cmd_.target_mm : cmd_.via_mm;
+    std::copy(v, v + 3, dst);
+    (word == "MICG" ? cmd_.has_target : cmd_.has_via) = true;
+  } else if (word == "REA") {
+    if (!rest.empty() && rest.find_first_not_of(" \t") != std::string::npos)
+      return bad("no arguments");
+    if (!cmd_.has_target && cmd_.goal_code != 19)
+      return "fail REA needs a target first: MICG (x y z)";
+    if (cmd_.trajectory_type == 1 && !cmd_.has_via)
+      return "fail TRAJ 1 needs a via point first: OBST (x y z)";
+    try {
+      return format_answer(run_(cmd_));
+    } catch (const std::exception& e) {
+      return std::string{"fail "} + e.what();
+    }
+  } else {
+    return "fail unknown command '" + word
+           + "' (CACT BCHA MSIM TRAJ WRIO MICG OBST REA)";
+  }
+  return "ok";
+}
+
+} // namespace darwin::io

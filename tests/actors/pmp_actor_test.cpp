@@ -1,0 +1,92 @@
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "actors/fixture.hpp"
+#include "actors/services.hpp"
+#include "io/robot/body_schema.hpp"
+
+using namespace darwin;
+using darwin::test::node_fixture;
+
+namespace {
+
+// A small model trained in a few seconds: coarse, but the PMP converges on
+// whatever the model predicts, which is what these tests check.
+const std::string& small_model() {
+  static const std::string path = [] {
+    auto robot =
+      io::load_robot(DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json");
+    auto data = io::generate_samples(robot, 3000, 7, io::sample_space::task);
+    neural::mlp net{{6, 16, 16, 3}};
+    net.init_random(7);
+    neural::train_options opt;
+    opt.adam_epochs = 20;
+    opt.lbfgs_iterations = 50;
+    auto rep = neural::train(net, data.q, data.x, opt);
+    auto p = "/tmp/darwin_pmp_model_" + std::to_string(::getpid()) + ".json";
+    io::save_model(net, robot.name, rep, p);
+    return p;
+  }();
+  return path;
+}
+
+void use_small_model(node_context& c) {
+  c.pmp_robot = DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
+  c.pmp_model = small_model();
+}
+
+} // namespace
+
+SCENARIO("the PMP actor simulates a reach through the learnt body schema",
+         "[actors][pmp]") {
+  GIVEN("a node with the pmp service on a TX90L model") {
+    node_fixture f{builtin_services(), {"pmp"}, 3, false, use_small_model};
+    auto pmp = f.lookup<pmp_actor>("pmp");
+    WHEN("it is asked to reach a point of the task workspace") {
+      pmp_request req;
+      req.target_mm = {700, 50, 200};
+      auto r = f.ask<pmp_reply>(pmp, req);
+      THEN("it answers with the prediction, the joints and the trajectory") {
+        REQUIRE(r);
+        CHECK(r->success);
+        CHECK(std::abs(r->predicted_mm.x - 700) < 1.0);
+        CHECK(std::abs(r->predicted_mm.z - 200) < 1.0);
+        CHECK(r->joints_deg.size() == 6);
+        CHECK(r->trajectory.points.size() == 1001);
+        CHECK(r->trajectory.joints.front() == "joint_1");
+        CHECK_FALSE(r->executed);
+      }
+    }
+    WHEN("the target is outside the learnt workspace") {
+      pmp_request req;
+      req.target_mm = {0, 0, 3000};
+      auto r = f.ask<pmp_reply>(pmp, req);
+      THEN("it says so instead of trying") {
+        REQUIRE_FALSE(r);
+        CHECK(is(r.error(), errc::unreachable_target));
+        CHECK_THAT(describe(r.error()), Catch::Contains("learnt workspace"));
+      }
+    }
+    WHEN("it is asked to execute") {
+      pmp_request req;
+      req.target_mm = {700, 50, 200};
+      req.execute = true;
+      auto r = f.ask<pmp_reply>(pmp, req);
+      THEN("it refuses: only simulation is offered") {
+        REQUIRE_FALSE(r);
+        CHECK(is(r.error(), errc::not_supported));
+      }
+    }
+  }
+}
+
+TEST_CASE("a node with a missing PMP model does not start", "[actors][pmp]") {
+  auto ctx = std::make_shared<node_context>();
+  ctx->pmp_robot = DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
+  ctx->pmp_model = "/nonexistent/model.json";
+  test::test_config cfg;
+  caf::actor_system sys{cfg};
+  CHECK_THROWS_WITH(start_node(sys, ctx, {"pmp"}),
+                    Catch::Contains("/nonexistent/model.json"));
+}
