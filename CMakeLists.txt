@@ -38,9 +38,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # One instruction set for the whole build: Eigen's alignment depends on it,
 # and translation units built for different ones corrupt each other's heap
 # when they pass Eigen objects. AVX2 + FMA roughly double training speed.
-set(DARWIN_ARCH "x86-64-v3" CACHE STRING "-march= for every target (empty: none)")
+# Every darwin target links darwin_arch; only code that must share Eigen
+# objects with a library built without it (KDL in tests/bench) does not.
+set(DARWIN_ARCH "x86-64-v3" CACHE STRING "-march= for darwin targets (empty: none)")
+add_library(darwin_arch INTERFACE)
 if(DARWIN_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_compile_options(-march=${DARWIN_ARCH})
+  target_compile_options(darwin_arch INTERFACE -march=${DARWIN_ARCH})
 endif()
 if(DARWIN_SANITIZERS)
   add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer

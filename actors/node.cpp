@@ -76,6 +76,8 @@ bool holds(const caf::config_value& v, want w) {
     return caf::holds_alternative<int64_t>(v);
   case want::timespan:
     return caf::holds_alternative<caf::timespan>(v);
+  case want::group:
+    return caf::holds_alternative<caf::settings>(v);
   case want::string_list: {
     if (!caf::holds_alternative<caf::config_value::list>(v))
       return false;
@@ -98,6 +100,8 @@ const char* describe(want w) {
     return "a duration such as 5s or 250ms";
   case want::string_list:
     return "a list of quoted names, e.g. [\"hubs\"]";
+  case want::group:
+    return "a section such as [darwin.pmp]";
   }
   return "?";
 }

@@ -8,7 +8,7 @@ add_library(darwin_neural STATIC
   mlp/train.cpp
   pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen)
+target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
 # Training runs Eigen's matrix products on both cores.
 if(OpenMP_CXX_FOUND)
   target_link_libraries(darwin_neural PUBLIC OpenMP::OpenMP_CXX)

@@ -6,11 +6,11 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_library(darwin_catch_main OBJECT catch_main.cpp)
-target_link_libraries(darwin_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(darwin_catch_main PUBLIC Catch2::Catch2 darwin_arch)
 
 function(darwin_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:darwin_catch_main>)
-  target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 darwin_arch)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}
                              ${CMAKE_CURRENT_SOURCE_DIR})
   catch_discover_tests(${name} PROPERTIES TIMEOUT 120)

@@ -34,7 +34,6 @@ body_samples generate_samples(const robot_config& robot, std::size_t n,
   std::mt19937_64 rng{seed};
   std::uniform_real_distribution<double> u{0.0, 1.0};
   Eigen::VectorXd q(dof);
-  const Eigen::Vector3d bmin = robot.trusted_min(), bmax = robot.trusted_max();
   std::size_t kept = 0, tried = 0;
   const std::size_t max_tries = 2000 * std::max<std::size_t>(n, 1000);
   while (kept < n) {
@@ -46,13 +45,14 @@ body_samples generate_samples(const robot_config& robot, std::size_t n,
     for (Eigen::Index j = 0; j < dof; ++j)
       q[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
     Eigen::Vector3d p = robot.chain.position(q);
-    if (space == sample_space::task
-        && ((p.array() < bmin.array()).any()
-            || (p.array() > bmax.array()).any()))
+    if (space == sample_space::task && !robot.in_trusted_workspace(p))
       continue;
     auto k = static_cast<Eigen::Index>(kept++);
     s.q.col(k) = q;
-    s.x.col(k) = p;
+    // Component-wise: GCC 12 falsely warns (-Warray-bounds) on the AVX copy
+    // of a Vector3d into a column block.
+    for (Eigen::Index r = 0; r < 3; ++r)
+      s.x(r, k) = p[r];
   }
   return s;
 }

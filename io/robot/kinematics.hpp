@@ -65,6 +65,9 @@ public:
   Eigen::Matrix<double, 6, Eigen::Dynamic>
   jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// The fixed transform from the last joint's moved frame to the tip.
+  const Eigen::Isometry3d& tip_offset() const noexcept { return X_last_tip_; }
+
   /// True if every joint value is inside its limits (inclusive).
   bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 

@@ -4,3 +4,24 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_trace bench_trace.cpp)
 target_link_libraries(bench_trace PRIVATE darwin_actors benchmark::benchmark)
+
+add_executable(bench_pmp bench_pmp.cpp)
+target_link_libraries(bench_pmp PRIVATE darwin_io darwin_neural)
+# KDL is a benchmark-only dependency (Debian: liborocos-kdl-dev). Debian
+# builds it without AVX; Eigen objects cannot cross between code built with
+# and without it, so KDL runs in its own process (bench_kdl, no darwin_arch)
+# on the targets bench_pmp writes.
+find_package(orocos_kdl QUIET)
+find_package(urdfdom REQUIRED)
+if(orocos_kdl_FOUND)
+  add_executable(bench_kdl bench_kdl.cpp)
+  target_include_directories(bench_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                             ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(bench_kdl PRIVATE ${orocos_kdl_LIBRARIES}
+                        ${urdfdom_LIBRARIES})
+  target_compile_definitions(bench_pmp PRIVATE
+    DARWIN_BENCH_KDL="$<TARGET_FILE:bench_kdl>")
+  add_dependencies(bench_pmp bench_kdl)
+else()
+  message(STATUS "KDL not found: bench_pmp runs without the KDL column")
+endif()
