@@ -74,27 +74,43 @@ std::string pmp_text_session::handle(const std::string& raw) {
   auto bad = [&](const char* what) {
     return "fail " + word + " needs " + what + ", got '" + line + "'";
   };
-  if (word == "CACT") {
+  // The integer settings: which values each takes, and where it goes.
+  struct int_setting {
+    const char* word;
+    std::vector<int> allowed;
+    const char* expects;
+    std::function<void(int)> set;
+  };
+  const int_setting ints[] = {
+    {"CACT",
+     {1, 19, 21},
+     "a goal code: 1 reach, 19 initialise, 21 reach via a curve",
+     [this](int v) { cmd_.goal_code = v; }},
+    {"BCHA",
+     {0, 1, 2},
+     "a body chain 0, 1 or 2",
+     [this](int v) { cmd_.body_chain = v; }},
+    {"MSIM",
+     {0, 1},
+     "0 (simulate) or 1 (execute)",
+     [this](int v) { cmd_.execute = v == 1; }},
+    {"TRAJ",
+     {0, 1},
+     "a trajectory type 0 (straight) or 1 (via OBST)",
+     [this](int v) { cmd_.trajectory_type = v; }},
+  };
+  for (auto& setting : ints) {
+    if (word != setting.word)
+      continue;
     int v = 0;
-    if (!parse_int(rest, v) || (v != 1 && v != 19 && v != 21))
-      return bad("a goal code: 1 reach, 19 initialise, 21 reach via a curve");
-    cmd_.goal_code = v;
-  } else if (word == "BCHA") {
-    int v = 0;
-    if (!parse_int(rest, v) || v < 0 || v > 2)
-      return bad("a body chain 0, 1 or 2");
-    cmd_.body_chain = v;
-  } else if (word == "MSIM") {
-    int v = 0;
-    if (!parse_int(rest, v) || (v != 0 && v != 1))
-      return bad("0 (simulate) or 1 (execute)");
-    cmd_.execute = v == 1;
-  } else if (word == "TRAJ") {
-    int v = 0;
-    if (!parse_int(rest, v) || v < 0 || v > 1)
-      return bad("a trajectory type 0 (straight) or 1 (via OBST)");
-    cmd_.trajectory_type = v;
-  } else if (word == "WRIO") {
+    if (!parse_int(rest, v)
+        || std::find(setting.allowed.begin(), setting.allowed.end(), v)
+             == setting.allowed.end())
+      return bad(setting.expects);
+    setting.set(v);
+    return "ok";
+  }
+  if (word == "WRIO") {
     double v = 0;
     if (!parse_double(rest, v))
       return bad("a wrist angle in degrees");

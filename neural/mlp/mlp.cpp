@@ -44,8 +44,10 @@ std::size_t mlp::parameters() const noexcept {
 
 mlp::workspace mlp::make_workspace() const {
   workspace ws;
-  for (auto s : sizes_)
+  for (auto s : sizes_) {
     ws.a.emplace_back(Eigen::VectorXd::Zero(s));
+    ws.g.emplace_back(Eigen::MatrixXd::Zero(outputs(), s));
+  }
   return ws;
 }
 
@@ -74,16 +76,18 @@ Eigen::VectorXd mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   return y;
 }
 
-void mlp::jacobian(const workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const {
+void mlp::jacobian(workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const {
   if (J.rows() != outputs() || J.cols() != inputs())
     throw std::invalid_argument("mlp::jacobian: wrong output size");
-  // Backward from the output: G = diag(out_scale) W_L diag(1 - a^2) ...
-  Eigen::MatrixXd G = out_scale.asDiagonal() * W.back();
-  for (std::size_t l = W.size() - 1; l-- > 0;) {
-    Eigen::ArrayXd d = 1.0 - ws.a[l + 1].array().square();
-    G = (G.array().rowwise() * d.transpose()).matrix() * W[l];
+  // Backward from the output: G = diag(out_scale) W_L diag(1 - a^2) ... W_1.
+  const auto L = W.size();
+  ws.g[L - 1].noalias() = out_scale.asDiagonal() * W[L - 1];
+  for (std::size_t l = L - 1; l-- > 0;) {
+    ws.g[l + 1].array().rowwise() *=
+      (1.0 - ws.a[l + 1].array().square()).transpose();
+    ws.g[l].noalias() = ws.g[l + 1] * W[l];
   }
-  J = G * in_scale.cwiseInverse().asDiagonal();
+  J.noalias() = ws.g[0] * in_scale.cwiseInverse().asDiagonal();
 }
 
 void mlp::jacobian_transpose_times(const workspace& ws,

@@ -35,6 +35,7 @@ public:
   /// Pre-allocated activations for the hot loop (no allocation per call).
   struct workspace {
     std::vector<Eigen::VectorXd> a; ///< a[0] normalised input, a[l] layer l
+    std::vector<Eigen::MatrixXd> g; ///< g[l]: outputs x sizes[l], Jacobian
   };
   workspace make_workspace() const;
 
@@ -46,8 +47,9 @@ public:
   void forward(const Eigen::Ref<const Eigen::VectorXd>& x, workspace& ws,
                Eigen::Ref<Eigen::VectorXd> y) const;
 
-  /// dy/dx at the x of the last forward(x, ws, y), outputs x inputs.
-  void jacobian(const workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const;
+  /// dy/dx at the x of the last forward(x, ws, y), outputs x inputs; uses
+  /// ws.g as scratch and does not allocate.
+  void jacobian(workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const;
 
   /// J^T v at the x of the last forward(x, ws, y) without forming J (the
   /// PMP's force-to-torque step); `tmp` is scratch of ws's shape.

@@ -18,9 +18,9 @@ struct train_options {
   uint64_t seed = 1;
   double validation_fraction = 0.1;
   double max_seconds = 280; ///< wall-clock budget of both phases
-  int adam_epochs = 60;     ///< minibatch epochs before L-BFGS
-  int batch = 512;
-  double learning_rate = 3e-3; ///< Adam, decayed to 1 % over the epochs
+  int adam_epochs = 400;    ///< minibatch epochs before L-BFGS
+  int batch = 256;
+  double learning_rate = 2e-3; ///< Adam, decayed to 1 % over the epochs
   int lbfgs_iterations = 4000; ///< full-batch iterations after Adam
   int lbfgs_history = 12;
   int patience = 400;      ///< L-BFGS iterations without improvement

@@ -53,7 +53,7 @@ struct relaxer {
   const pmp_params& p;
   Eigen::VectorXd lo, hi, rest, A;
   int n;
-  Eigen::VectorXd q, dq, c, A_active;
+  Eigen::VectorXd q, dq, c, A_active, tmp;
   Eigen::Vector3d x;
   Eigen::MatrixXd J, JA;
   Eigen::Matrix3d M;
@@ -84,8 +84,11 @@ struct relaxer {
       // Comfort field in the null space of the task: it never pulls the
       // end effector off its target.
       c = comfort * p.k_comfort * (rest - q);
-      Eigen::Vector3d Jc = J * c.cwiseProduct(A_active);
-      dq += c.cwiseProduct(A_active) - JA.transpose() * solver.solve(Jc);
+      c.array() *= A_active.array(); // A c
+      Eigen::Vector3d Jc = J * c;
+      Eigen::Vector3d back = solver.solve(Jc);
+      dq += c;
+      dq.noalias() -= JA.transpose() * back;
       // Joints that would cross a limit stop there and take no part in
       // the next pass: the others take over the task.
       bool locked = false;
@@ -101,7 +104,8 @@ struct relaxer {
       if (!locked)
         break;
     }
-    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
+    q += dq;
+    q = q.cwiseMax(lo).cwiseMin(hi);
     evaluate();
   }
 };

@@ -37,7 +37,8 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   CHECK(cfg.node == "cell");
   CHECK(cfg.max_restarts == 5);
   CHECK(cfg.request_timeout == std::chrono::seconds(5));
-  CHECK(cfg.actors == std::vector<std::string>{"hubs"});
+  CHECK(cfg.actors == std::vector<std::string>{"hubs", "pmp"});
+  CHECK(cfg.pmp_robot == "icub");
 }
 
 TEST_CASE("the command line wins over the deployment file",
