@@ -168,6 +168,7 @@ robot_config load_robot(const std::string& name_or_path) {
     pp.success_m = p.value("success_mm", pp.success_m * 1e3) * 1e-3;
     pp.via_overlap = p.value("via_overlap", pp.via_overlap);
     pp.wrist_joint = p.value("wrist_joint", pp.wrist_joint);
+    pp.jacobian_every = p.value("jacobian_every", pp.jacobian_every);
     if (p.contains("admittance"))
       pp.admittance = rd.vec(p["admittance"], "pmp.admittance", n);
     if (pp.steps < 1 || !(pp.duration_s > 0) || !(pp.k_force > 0)

@@ -85,7 +85,9 @@ void mlp::jacobian(workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const {
   for (std::size_t l = L - 1; l-- > 0;) {
     ws.g[l + 1].array().rowwise() *=
       (1.0 - ws.a[l + 1].array().square()).transpose();
-    ws.g[l].noalias() = ws.g[l + 1] * W[l];
+    // Coefficient-based products: for a 3-row Jacobian they beat the
+    // blocked matrix product by several times (PMP hot loop).
+    ws.g[l].noalias() = ws.g[l + 1].lazyProduct(W[l]);
   }
   J.noalias() = ws.g[0] * in_scale.cwiseInverse().asDiagonal();
 }

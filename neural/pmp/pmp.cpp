@@ -66,7 +66,17 @@ struct relaxer {
     , J(3, dof)
     , JA(3, dof) {}
 
-  void evaluate() { model.evaluate(q, x, J); }
+  int jacobian_every = 1;
+  int since_jacobian = 0;
+
+  void evaluate() {
+    if (++since_jacobian >= jacobian_every) {
+      model.evaluate(q, x, J);
+      since_jacobian = 0;
+    } else {
+      model.position(q, x);
+    }
+  }
 
   // One iteration towards the virtual target xd.
   void step(const Eigen::Vector3d& xd) {
@@ -145,6 +155,7 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
                                       : Eigen::VectorXd::Ones(n);
   r.q = q0.cwiseMax(r.lo).cwiseMin(r.hi);
   r.evaluate();
+  r.jacobian_every = std::max(1, params.jacobian_every);
 
   pmp_result res;
   if (keep_trajectory)
@@ -180,6 +191,10 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   // The hold settles the last millimetres on the task alone: with damping,
   // the comfort field leaks a little into badly conditioned directions.
   r.comfort = 0.0;
+  r.jacobian_every = 1;
+  r.since_jacobian = 0;
+  if (params.jacobian_every > 1)
+    r.evaluate(); // a fresh Jacobian for the hold
   for (; res.hold_iterations < params.hold_steps; ++res.hold_iterations) {
     if ((goal.target - r.x).norm() < params.hold_tolerance_m)
       break;
@@ -192,6 +207,12 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   res.error = (goal.target - r.x).norm();
   res.success = res.error < params.success_m;
   return res;
+}
+
+void body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,
+                          Eigen::Ref<Eigen::Vector3d> x) {
+  Eigen::MatrixXd J(3, dof());
+  evaluate(q, x, J);
 }
 
 // -- the neural body model
@@ -223,6 +244,12 @@ void mlp_body_model::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
   net_.forward(q, impl_->ws, impl_->y);
   x = impl_->y;
   net_.jacobian(impl_->ws, J);
+}
+
+void mlp_body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              Eigen::Ref<Eigen::Vector3d> x) {
+  net_.forward(q, impl_->ws, impl_->y);
+  x = impl_->y;
 }
 
 } // namespace darwin::neural

@@ -56,6 +56,10 @@ struct pmp_params {
   /// plain J^T loop lags in badly conditioned directions.
   bool adaptive_stiffness = true;
   double k_fixed = 0.5; ///< fixed stiffness, 1/m^2 units of A
+  /// During the trajectory the Jacobian is refreshed every this many steps
+  /// (it changes little in 1/1000 of a reach and costs most of a network
+  /// evaluation); always every step in the hold.
+  int jacobian_every = 4;
 };
 
 /// A reach to solve.
@@ -87,6 +91,9 @@ public:
   virtual void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
                         Eigen::Ref<Eigen::Vector3d> x,
                         Eigen::Ref<Eigen::MatrixXd> J) = 0;
+  /// Evaluates f(q) only; the default also computes the Jacobian.
+  virtual void position(const Eigen::Ref<const Eigen::VectorXd>& q,
+                        Eigen::Ref<Eigen::Vector3d> x);
 };
 
 /// Runs the PMP from `q0` on `model`, with joints kept in [lower, upper]
@@ -109,6 +116,8 @@ public:
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
                 Eigen::Ref<Eigen::Vector3d> x,
                 Eigen::Ref<Eigen::MatrixXd> J) override;
+  void position(const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::Vector3d> x) override;
 
 private:
   const mlp& net_;
