@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # 01 - the spine: boot a single-node darwin from its deployment file, talk to
-# a supervised service by name, restart it, and look at the message trace.
+# supervised services by name (the hubs' word code, a PMP reach through the
+# iCub's learnt body schema), restart one, and look at the message trace.
 #
 #   bash examples/01_spine.sh [BUILD_DIR]      (default: build)
 #
@@ -18,5 +19,5 @@ mkdir -p "$out"
 "$build/actors/darwin" trace "$out/spine.jsonl" --to perfetto "$out/spine.json"
 "$build/actors/darwin" trace "$out/spine.jsonl" --to mermaid "$out/spine.md"
 echo
-echo "The restart as the trace saw it (from $out/spine.md):"
-grep -E "restart|generation|->>" "$out/spine.md" | head -n 12
+echo "The restart and the reach as the trace saw them (from $out/spine.md):"
+grep -E "Note over|pmp_request|pmp_reply|generation 1" "$out/spine.md" | head -n 12
