@@ -6,6 +6,8 @@ add_library(darwin_neural STATIC
   hubs/word_encoding.cpp
   mlp/mlp.cpp
   mlp/train.cpp
+  memory/episodic_memory.cpp
+  memory/sheet.cpp
   pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
@@ -14,6 +16,7 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(darwin_neural PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # Training and the PMP loop are hot even in RelWithDebInfo builds.
-set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp PROPERTIES
+set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp
+  memory/episodic_memory.cpp PROPERTIES
   COMPILE_OPTIONS "-O3")
 darwin_forbid_caf(darwin_neural)

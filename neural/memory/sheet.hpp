@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// The episodic memory's 20 x 50 sheet and its row grammar (ALGORITHMS 2.1):
+/// columns 0-41 carry hub activity, columns 42-49 tag what a row means.
+/// Neuron index = row * 50 + column.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace darwin::neural::memory {
+
+constexpr int rows = 20;
+constexpr int cols = 50;
+constexpr int neurons = rows * cols;
+constexpr int payload_cols = 42; ///< columns 0-41
+constexpr int actions = 12;      ///< action-hub slots
+
+/// What a row of an episode means, by its tag columns.
+enum class row_kind : uint8_t {
+  root_goal,   ///< tags 48+49: the user's verb, at a, a+12, a+24
+  goal_object, ///< tags 47+49: object-hub neurons of the goal's noun
+  action,      ///< tag 43: the action executed (one column, 0-11)
+  body_state,  ///< tag 46: body-hub neurons after that action
+  sub_goal,    ///< tag 48: a verb recalled as a sub-plan
+  object_arg,  ///< tag 47: an object argument of a taught plan
+  reward,      ///< tag 44: self-reward, the index of its single column
+  user_reward, ///< tag 45: reward typed by the user while teaching
+};
+
+const char* to_string(row_kind k);
+
+/// One row: its meaning and its payload columns (0-41, ascending).
+struct sheet_row {
+  row_kind kind = row_kind::action;
+  std::vector<int> payload;
+};
+
+/// Thrown when rows do not fit the sheet or a sheet has no valid reading.
+class sheet_error : public std::invalid_argument {
+public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The active neurons of an episode made of `episode` rows (at most 20),
+/// ascending. For root_goal the payload is the action index alone (it is
+/// written at a, a+12 and a+24); for action, sub_goal and the rewards one
+/// column. Throws sheet_error for too many rows or out-of-range payloads.
+std::vector<int> encode(const std::vector<sheet_row>& episode);
+
+/// Reads a sheet back into rows, row by row from the top; an empty row ends
+/// nothing (it is skipped). Throws sheet_error for a row whose tags match
+/// no kind.
+std::vector<sheet_row> decode(const std::vector<int>& active);
+
+} // namespace darwin::neural::memory

@@ -1,0 +1,96 @@
+#include <algorithm>
+
+#include <catch2/catch.hpp>
+
+#include "neural/memory/episodic_memory.hpp"
+#include "neural/memory/sheet.hpp"
+
+using namespace darwin::neural::memory;
+
+namespace {
+
+// ALGORITHMS 2.1's example: search ok, reach, reach ok, terminate, reward
+// 2, then the goal rows (rea + the object's hub neurons).
+std::vector<sheet_row> reach_episode() {
+  return {
+    {row_kind::action, {2}},    {row_kind::body_state, {18, 19, 23}},
+    {row_kind::action, {0}},    {row_kind::body_state, {0, 3}},
+    {row_kind::action, {6}},    {row_kind::reward, {2}},
+    {row_kind::root_goal, {0}}, {row_kind::goal_object, {38, 39, 40, 41}}};
+}
+
+// Another plan: search, grasp, reward 3, goal grsp on other object units.
+std::vector<sheet_row> grasp_episode() {
+  return {{row_kind::action, {2}},    {row_kind::body_state, {18, 19, 23}},
+          {row_kind::action, {1}},    {row_kind::body_state, {6, 7, 11}},
+          {row_kind::action, {6}},    {row_kind::body_state, {28, 29, 30}},
+          {row_kind::action, {6}},    {row_kind::reward, {3}},
+          {row_kind::root_goal, {1}}, {row_kind::goal_object, {30, 31, 32}}};
+}
+
+std::vector<int> rows_of(const std::vector<int>& active, std::vector<int> rs) {
+  std::vector<int> out;
+  for (int n : active)
+    if (std::find(rs.begin(), rs.end(), n / cols) != rs.end())
+      out.push_back(n);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("the sheet grammar encodes and decodes episodes",
+          "[neural][memory]") {
+  auto active = encode(reach_episode());
+  // Row 6 is the root goal "rea" (action 0): columns 0, 12, 24, 48, 49.
+  CHECK(rows_of(active, {6})
+        == std::vector<int>{300 + 0, 300 + 12, 300 + 24, 300 + 48, 300 + 49});
+  auto back = decode(active);
+  REQUIRE(back.size() == 8);
+  CHECK(back[6].kind == row_kind::root_goal);
+  CHECK(back[6].payload == std::vector<int>{0});
+  CHECK(back[7].kind == row_kind::goal_object);
+  CHECK(back[5].kind == row_kind::reward);
+  CHECK(back[5].payload == std::vector<int>{2});
+  CHECK_THROWS_AS(encode({{row_kind::action, {1, 2}}}), sheet_error);
+  CHECK_THROWS_AS(encode({{row_kind::body_state, {45}}}), sheet_error);
+  CHECK_THROWS_AS(decode({42}), sheet_error); // a lone tag 42: no kind
+}
+
+TEST_CASE("a one- or two-row cue recalls its episode exactly",
+          "[neural][memory]") {
+  episodic_memory mem;
+  auto a = encode(reach_episode());
+  auto b = encode(grasp_episode());
+  mem.store(a);
+  mem.store(b);
+  // The goal rows of "reach" (rows 6 and 7).
+  auto r2 = mem.recall(rows_of(a, {6, 7}));
+  CHECK(r2.active == a);
+  // One row: the goal object of "grasp" (row 9).
+  auto r1 = mem.recall(rows_of(b, {9}));
+  CHECK(r1.active == b);
+}
+
+TEST_CASE("a cue shared by two episodes recalls the larger one whole",
+          "[neural][memory]") {
+  episodic_memory mem;
+  auto a = encode(reach_episode());
+  auto b = encode(grasp_episode());
+  mem.store(a);
+  mem.store(b);
+  // Rows 0-1 (search ok) are the same in both; "grasp" is larger.
+  REQUIRE(rows_of(a, {0, 1}) == rows_of(b, {0, 1}));
+  REQUIRE(b.size() > a.size());
+  auto r = mem.recall(rows_of(a, {0, 1}));
+  CHECK(r.active == b);
+}
+
+TEST_CASE("a cue of nothing stored recalls nothing", "[neural][memory]") {
+  episodic_memory mem;
+  CHECK(mem.recall({5, 60, 777}).active.empty());
+  mem.store(encode(reach_episode()));
+  CHECK(mem.recall({999, 998, 997}).active.empty());
+  CHECK(mem.density() > 0);
+  CHECK_THROWS_AS(mem.store({}), sheet_error);
+  CHECK_THROWS_AS(mem.recall({1000}), sheet_error);
+}
