@@ -36,6 +36,13 @@ std::vector<int> rows_of(const std::vector<int>& active, std::vector<int> rs) {
   return out;
 }
 
+episodic_memory memory_of(const std::vector<std::vector<int>>& episodes) {
+  episodic_memory mem;
+  for (auto& e : episodes)
+    mem.store(e);
+  return mem;
+}
+
 } // namespace
 
 TEST_CASE("the sheet grammar encodes and decodes episodes",
@@ -58,11 +65,8 @@ TEST_CASE("the sheet grammar encodes and decodes episodes",
 
 TEST_CASE("a one- or two-row cue recalls its episode exactly",
           "[neural][memory]") {
-  episodic_memory mem;
-  auto a = encode(reach_episode());
-  auto b = encode(grasp_episode());
-  mem.store(a);
-  mem.store(b);
+  const auto a = encode(reach_episode()), b = encode(grasp_episode());
+  auto mem = memory_of({a, b});
   // The goal rows of "reach" (rows 6 and 7).
   auto r2 = mem.recall(rows_of(a, {6, 7}));
   CHECK(r2.active == a);
@@ -73,11 +77,8 @@ TEST_CASE("a one- or two-row cue recalls its episode exactly",
 
 TEST_CASE("a cue shared by two episodes recalls the larger one whole",
           "[neural][memory]") {
-  episodic_memory mem;
-  auto a = encode(reach_episode());
-  auto b = encode(grasp_episode());
-  mem.store(a);
-  mem.store(b);
+  const auto a = encode(reach_episode()), b = encode(grasp_episode());
+  auto mem = memory_of({a, b});
   // Rows 0-1 (search ok) are the same in both; "grasp" is larger.
   REQUIRE(rows_of(a, {0, 1}) == rows_of(b, {0, 1}));
   REQUIRE(b.size() > a.size());
