@@ -251,7 +251,7 @@ int evaluate(const io::robot_config& robot, const std::string& model_path,
       robot, static_cast<std::size_t>(o.number("samples", 20000)),
       static_cast<uint64_t>(o.number("seed", 9001)), io::sample_space::task);
   // The bars are about the task workspace; the margin is reported apart.
-  io::body_samples task = s, margin = s;
+  io::body_samples task, margin;
   std::vector<Eigen::Index> in_task, in_margin;
   for (Eigen::Index i = 0; i < s.x.cols(); ++i)
     (robot.in_task_workspace(s.x.col(i)) ? in_task : in_margin).push_back(i);

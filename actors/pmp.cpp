@@ -80,12 +80,10 @@ pmp_actor::behavior_type pmp_behavior(pmp_impl* self) {
                           "this build does not have yet");
       if (req.goal == pmp_goal::initialise) {
         st.q = b.robot.rest;
-        neural::pmp_goal_spec g;
-        g.target = b.net.forward(st.q);
         neural::pmp_result r;
         r.success = true;
         r.q = st.q;
-        r.predicted = g.target;
+        r.predicted = b.net.forward(st.q);
         return make_reply(b, r, 0);
       }
       neural::pmp_goal_spec g;

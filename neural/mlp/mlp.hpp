@@ -51,8 +51,9 @@ public:
   /// ws.g as scratch and does not allocate.
   void jacobian(workspace& ws, Eigen::Ref<Eigen::MatrixXd> J) const;
 
-  /// J^T v at the x of the last forward(x, ws, y) without forming J (the
-  /// PMP's force-to-torque step); `tmp` is scratch of ws's shape.
+  /// J^T v at the x of the last forward(x, ws, y) without forming J: one
+  /// backward pass, for a fixed-stiffness J^T loop (the PMP's adaptive
+  /// stiffness needs J itself); `tmp` is scratch of ws's shape.
   void jacobian_transpose_times(const workspace& ws,
                                 const Eigen::Ref<const Eigen::VectorXd>& v,
                                 workspace& tmp,
