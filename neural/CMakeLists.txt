@@ -8,6 +8,7 @@ add_library(darwin_neural STATIC
   mlp/train.cpp
   memory/episodic_memory.cpp
   memory/sheet.cpp
+  memory/synthetic.cpp
   pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)

@@ -33,8 +33,6 @@ double episodic_memory::density() const {
 recall_result episodic_memory::recall(const std::vector<int>& cue,
                                       const recall_params& p) const {
   Eigen::VectorXf u = Eigen::VectorXf::Zero(neurons);
-  Eigen::VectorXf input(neurons);
-  std::vector<int> support;
   for (int n : cue) {
     if (n < 0 || n >= neurons)
       throw sheet_error("cue neuron " + std::to_string(n)
@@ -43,37 +41,87 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   }
   const auto dt = static_cast<float>(p.dt);
   const auto leak = static_cast<float>(p.lambda);
+  // V = max(u, 0) is sparse and its support changes rarely: keep the block
+  // of T that matters - the columns of the active units, restricted to the
+  // rows they reach - and rebuild it only when the support changes. Rows no
+  // active unit reaches get no input; they only leak and feel inhibition.
+  std::vector<int> support, next, reached;
+  std::vector<unsigned char> is_reached(neurons), dead(neurons);
+  Eigen::MatrixXf block;
+  Eigen::VectorXf v, input;
+  next.resize(neurons);
+  // A unit's input is at most sum V (T is 0/1, V >= 0), so while u < 0 it
+  // grows at most by sum V - I_inh + lambda |u| <= alpha / beta + lambda |u|.
+  // A unit further below zero than that can climb in the time left never
+  // fires again: its row leaves the block (an exact shortcut, not an
+  // approximation). Only valid for beta > 1 and alpha >= 0.
+  const bool can_prune = p.beta > 1 && p.alpha >= 0;
+  const double max_climb = can_prune ? p.alpha / p.beta : 0;
+  bool rebuild = true;
   recall_result res;
   for (int k = 0; k < p.steps; ++k) {
-    // V = max(u, 0) is sparse: gather its support once per step.
-    support.clear();
-    float sum_v = 0;
-    for (int i = 0; i < neurons; ++i)
-      if (u[i] > 0) {
-        support.push_back(i);
-        sum_v += u[i];
-      }
-    if (support.empty())
+    std::size_t n = 0;
+    for (int i = 0; i < neurons; ++i) {
+      next[n] = i;
+      n += u[i] > 0;
+    }
+    if (n == 0)
       break; // nothing left to recall
+    if (can_prune && k % 16 == 0) {
+      const double left = p.dt * (p.steps - k);
+      const double denom = 1 - p.lambda * left;
+      if (denom > 0) {
+        const auto bound = static_cast<float>(max_climb * left / denom);
+        for (int i : reached)
+          if (u[i] < -bound) {
+            dead[i] = 1;
+            rebuild = true;
+          }
+      }
+    }
+    if (rebuild || n != support.size()
+        || !std::equal(support.begin(), support.end(), next.begin())) {
+      rebuild = false;
+      support.assign(next.begin(), next.begin() + static_cast<long>(n));
+      reached.clear();
+      std::fill(is_reached.begin(), is_reached.end(), 0);
+      for (int j : support)
+        for (int i = 0; i < neurons; ++i)
+          is_reached[i] |= T_(i, j) != 0.0f;
+      for (int i = 0; i < neurons; ++i)
+        if (is_reached[i] && !dead[i])
+          reached.push_back(i);
+      block.resize(static_cast<long>(reached.size()),
+                   static_cast<long>(support.size()));
+      for (std::size_t c = 0; c < support.size(); ++c)
+        for (std::size_t r = 0; r < reached.size(); ++r)
+          block(static_cast<long>(r), static_cast<long>(c)) =
+            T_(reached[r], support[c]);
+      v.resize(static_cast<long>(support.size()));
+      ++res.rebuilds;
+      res.block_cells += block.size();
+    }
+    for (std::size_t c = 0; c < support.size(); ++c)
+      v[static_cast<long>(c)] = u[support[c]];
     const float inh = std::max(
-      0.0f, static_cast<float>(-p.alpha + p.beta * static_cast<double>(sum_v)));
-    input.setZero();
-    for (int j : support)
-      input.noalias() += u[j] * T_.col(j);
-    u += dt * (input - leak * u);
-    u.array() -= dt * inh;
+      0.0f,
+      static_cast<float>(-p.alpha + p.beta * static_cast<double>(v.sum())));
+    input.noalias() = block * v;
+    u -= dt * (leak * u + Eigen::VectorXf::Constant(neurons, inh));
+    for (std::size_t r = 0; r < reached.size(); ++r)
+      u[reached[r]] += dt * input[static_cast<long>(r)];
     res.steps = k + 1;
   }
   // Read out the units that are active AND held by the network: a cue unit
   // that no stored episode connects to keeps its start value (the leak is
   // slow and inhibition only engages above alpha / beta active units), but
   // it is not a memory.
-  input.setZero();
+  Eigen::VectorXf held = Eigen::VectorXf::Zero(neurons);
   for (int j = 0; j < neurons; ++j)
     if (u[j] > 0)
-      input.noalias() += u[j] * T_.col(j);
+      held.noalias() += u[j] * T_.col(j);
   for (int i = 0; i < neurons; ++i)
-    if (u[i] > 0 && input[i] > 0)
+    if (u[i] > 0 && held[i] > 0)
       res.active.push_back(i);
   return res;
 }

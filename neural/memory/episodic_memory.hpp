@@ -30,7 +30,9 @@ struct recall_result {
   /// Recalled neurons: V > 0 and excited by the other recalled units
   /// (T V > 0), ascending.
   std::vector<int> active;
-  int steps = 0; ///< relaxation steps run
+  int steps = 0;        ///< relaxation steps run
+  int rebuilds = 0;     ///< times the active block of T was gathered
+  long block_cells = 0; ///< sum of the gathered blocks' sizes
 };
 
 class episodic_memory {

@@ -25,3 +25,6 @@ if(orocos_kdl_FOUND)
 else()
   message(STATUS "KDL not found: bench_pmp runs without the KDL column")
 endif()
+
+add_executable(bench_memory bench_memory.cpp)
+target_link_libraries(bench_memory PRIVATE darwin_neural)

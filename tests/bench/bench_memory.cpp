@@ -1,0 +1,186 @@
+/// @file
+/// The episodic-memory capacity benchmark (issue: episodic memory). For P
+/// stored episodes shaped like real ones (see neural/memory/synthetic.hpp:
+/// goal rows, action and body rows, terminate, reward; 1.5-5 % of the sheet
+/// active), every stored episode is recalled from
+///   - a 2-row cue: its root-goal row and its goal-object row;
+///   - a 1-row cue: its goal-object row (only episodes whose goal-object row
+///     no other stored episode shares at that place: a shared cue has no
+///     single right answer);
+/// and compared with the stored sheet: exact (no missing, no false unit),
+/// mean missing and false units, time per recall. Side by side in the same
+/// run: the original's dense loop (500 Euler steps of the full 1000 x 1000
+/// product, readout V > 0), on the same cues.
+///
+///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "neural/memory/episodic_memory.hpp"
+#include "neural/memory/synthetic.hpp"
+
+using namespace darwin::neural::memory;
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+// The original's RetrievalfromCue: dense u and V, the full product T V at
+// every step, readout V > 0.
+std::vector<int> dense_recall(const Eigen::MatrixXf& T,
+                              const std::vector<int>& cue,
+                              const recall_params& p) {
+  Eigen::VectorXf u = Eigen::VectorXf::Zero(neurons);
+  for (int n : cue)
+    u[n] = 1;
+  Eigen::VectorXf V = u;
+  const auto dt = static_cast<float>(p.dt);
+  const auto leak = static_cast<float>(p.lambda);
+  for (int k = 0; k < p.steps; ++k) {
+    const float inh =
+      std::max(0.0f, static_cast<float>(-p.alpha + p.beta * V.sum()));
+    u += dt * (T * V - leak * u - Eigen::VectorXf::Constant(neurons, inh));
+    V = u.cwiseMax(0.0f);
+  }
+  std::vector<int> out;
+  for (int i = 0; i < neurons; ++i)
+    if (V[i] > 0)
+      out.push_back(i);
+  return out;
+}
+
+struct tally {
+  int recalls = 0, exact = 0;
+  long missing = 0, extra = 0;
+  double seconds = 0;
+  void add(const std::vector<int>& want, const std::vector<int>& got,
+           double s) {
+    std::vector<int> miss, more;
+    std::set_difference(want.begin(), want.end(), got.begin(), got.end(),
+                        std::back_inserter(miss));
+    std::set_difference(got.begin(), got.end(), want.begin(), want.end(),
+                        std::back_inserter(more));
+    ++recalls;
+    exact += miss.empty() && more.empty();
+    missing += static_cast<long>(miss.size());
+    extra += static_cast<long>(more.size());
+    seconds += s;
+  }
+  void print(const char* what, int P) const {
+    if (recalls == 0) {
+      std::printf(
+        "| %3d | %-22s |    - |       - |     - |     - |        - |\n", P,
+        what);
+      return;
+    }
+    std::printf("| %3d | %-22s | %4d | %6.1f %% | %5.2f | %5.2f | %8.3f |\n", P,
+                what, recalls, 100.0 * exact / recalls,
+                static_cast<double>(missing) / recalls,
+                static_cast<double>(extra) / recalls, 1e3 * seconds / recalls);
+  }
+};
+
+template <class F>
+double timed(F&& f) {
+  auto t0 = clock_type::now();
+  f();
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  int dense_max = 1 << 30;
+  unsigned seed = 7;
+  recall_params params;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--dense-max") && i + 1 < argc)
+      dense_max = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc)
+      params.steps = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--alpha") && i + 1 < argc)
+      params.alpha = std::stod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--beta") && i + 1 < argc)
+      params.beta = std::stod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--dt") && i + 1 < argc)
+      params.dt = std::stod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
+      seed = static_cast<unsigned>(std::stoul(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: bench_memory [--dense-max P] [--seed S]\n");
+      return 2;
+    }
+  }
+  std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d, seed %u\n\n",
+              params.alpha, params.beta, params.dt, params.lambda, params.steps,
+              seed);
+  std::printf("|   P | cue / method           |    n |   exact | miss  | false "
+              "| ms/recall |\n|---|---|---|---|---|---|---|\n");
+  for (int P : {10, 25, 50, 100, 150, 235, 300}) {
+    synthetic_world world(seed);
+    auto episodes = world.episodes(P);
+    episodic_memory mem;
+    double active = 0;
+    for (auto& e : episodes) {
+      mem.store(encode(e));
+      active += static_cast<double>(mem.episodes().back().size());
+    }
+    tally two, one, dense_two;
+    for (std::size_t k = 0; k < episodes.size(); ++k) {
+      const auto& want = mem.episodes()[k];
+      auto cue2 = synthetic_world::goal_cue(want);
+      std::vector<int> got;
+      recall_result rr;
+      two.add(want, got, timed([&] {
+                rr = mem.recall(cue2, params);
+                got = rr.active;
+              }));
+      if (getenv("DARWIN_BENCH_VERBOSE"))
+        std::fprintf(stderr, "P %d rebuilds %d cells %ld\n", P, rr.rebuilds,
+                     rr.block_cells);
+      if (P <= dense_max)
+        dense_two.add(want, got, timed([&] {
+                        got = dense_recall(mem.connectivity(), cue2, params);
+                      }));
+      auto cue1 = synthetic_world::object_cue(want);
+      bool shared = false;
+      for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
+        shared =
+          o != k && synthetic_world::object_cue(mem.episodes()[o]) == cue1;
+      if (!shared)
+        one.add(want, got,
+                timed([&] { got = mem.recall(cue1, params).active; }));
+    }
+    // No recall that reads only T can return an episode exactly when some
+    // unit outside it is connected to every unit of it (a stored clique that
+    // is not maximal): the share of episodes without such a unit bounds
+    // every method from above.
+    int maximal = 0;
+    const auto& T = mem.connectivity();
+    for (const auto& e : mem.episodes()) {
+      bool outsider = false;
+      for (int x = 0; x < neurons && !outsider; ++x) {
+        if (std::binary_search(e.begin(), e.end(), x))
+          continue;
+        outsider = std::all_of(e.begin(), e.end(),
+                               [&](int j) { return T(x, j) != 0.0f; });
+      }
+      maximal += !outsider;
+    }
+    std::printf("| %3d | %-22s |      | %.1f units active, T %.1f %% ones, "
+                "ceiling %.1f %% |\n",
+                P, "stored", active / P, 100 * mem.density(),
+                100.0 * maximal / P);
+    two.print("2-row, sparse", P);
+    dense_two.print("2-row, dense original", P);
+    one.print("1-row, sparse", P);
+  }
+}
