@@ -9,6 +9,7 @@ add_library(darwin_neural STATIC
   memory/episodic_memory.cpp
   memory/sheet.cpp
   memory/synthetic.cpp
+  memory/planner.cpp
   pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
@@ -18,6 +19,6 @@ if(OpenMP_CXX_FOUND)
 endif()
 # Training and the PMP loop are hot even in RelWithDebInfo builds.
 set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp
-  memory/episodic_memory.cpp PROPERTIES
+  memory/episodic_memory.cpp memory/planner.cpp PROPERTIES
   COMPILE_OPTIONS "-O3")
 darwin_forbid_caf(darwin_neural)

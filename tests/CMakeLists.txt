@@ -17,7 +17,8 @@ function(darwin_test name)
 endfunction()
 
 darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
-            neural/pmp_test.cpp neural/memory_test.cpp)
+            neural/pmp_test.cpp neural/memory_test.cpp
+            neural/planner_test.cpp)
 target_link_libraries(test_neural PRIVATE darwin_neural)
 darwin_forbid_caf(test_neural)
 

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "neural/memory/episodic_memory.hpp"
+#include "neural/memory/planner.hpp"
 #include "neural/memory/synthetic.hpp"
 
 using namespace darwin::neural::memory;
@@ -179,8 +180,61 @@ int main(int argc, char** argv) {
                 "ceiling %.1f %% |\n",
                 P, "stored", active / P, 100 * mem.density(),
                 100.0 * maximal / P);
+    // Plan requests: the goal of every 5th stored episode, its object in
+    // the scene; the plan is right when it is the best stored plan for
+    // that verb and object.
+    int plans = 0, right = 0, cues = 0;
+    double plan_s = 0, worst = 0;
+    for (std::size_t k = 0; k < episodes.size(); k += 5) {
+      plan_query q;
+      for (const auto& row : episodes[k]) {
+        if (row.kind == row_kind::root_goal)
+          q.goal_action = row.payload[0];
+        if (row.kind == row_kind::goal_object)
+          q.goal_object = row.payload;
+      }
+      q.scene = {q.goal_object};
+      plan_result r;
+      double s = timed([&] { r = make_plan(mem, q); });
+      ++plans;
+      plan_s += s;
+      worst = std::max(worst, s);
+      cues += r.cues;
+      // The best stored answer: among the episodes of this verb and
+      // object, the most reward per step (what TDMemCompHub weighs).
+      double best_nom = -1;
+      std::vector<plan_step> best;
+      for (const auto& e : episodes) {
+        int verb = -1, rew = -1, reward_row = -1;
+        std::vector<int> obj;
+        for (std::size_t i = 0; i < e.size(); ++i) {
+          if (e[i].kind == row_kind::root_goal)
+            verb = e[i].payload[0];
+          if (e[i].kind == row_kind::goal_object)
+            obj = e[i].payload;
+          if (e[i].kind == row_kind::reward) {
+            rew = e[i].payload[0];
+            reward_row = static_cast<int>(i);
+          }
+        }
+        const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
+        if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
+          best_nom = nom;
+          best = plan_steps(e);
+        }
+      }
+      bool same = r.found && r.steps.size() == best.size();
+      for (std::size_t i = 0; same && i < best.size(); ++i)
+        same = r.steps[i].action == best[i].action;
+      right += same;
+    }
     two.print("2-row, sparse", P);
     dense_two.print("2-row, dense original", P);
     one.print("1-row, sparse", P);
+    std::printf("| %3d | plan requests          | %4d | %6.1f %% right | "
+                "%.1f cues | mean %.1f ms, max %.1f ms |\n",
+                P, plans, 100.0 * right / plans,
+                static_cast<double>(cues) / plans, 1e3 * plan_s / plans,
+                1e3 * worst);
   }
 }

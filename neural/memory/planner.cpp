@@ -1,0 +1,428 @@
+#include "neural/memory/planner.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace darwin::neural::memory {
+
+namespace {
+
+constexpr int tag_action = 43, tag_body = 46, tag_object = 47;
+
+bool has(const std::vector<int>& sorted, int x) {
+  return std::binary_search(sorted.begin(), sorted.end(), x);
+}
+
+// The rows of a sheet whose units include every tag in `tags` (and, when
+// `exact`, no other tag).
+std::vector<int> rows_with(const std::vector<int>& sheet,
+                           std::initializer_list<int> tags, bool exact) {
+  std::vector<int> out;
+  for (int r = 0; r < rows; ++r) {
+    bool ok = true;
+    for (int t : tags)
+      ok = ok && has(sheet, r * cols + t);
+    if (ok && exact)
+      for (int t = payload_cols; t < cols; ++t)
+        if (std::find(tags.begin(), tags.end(), t) == tags.end())
+          ok = ok && !has(sheet, r * cols + t);
+    if (ok)
+      out.push_back(r);
+  }
+  return out;
+}
+
+// Units of `wanted` that episode `k` has, or nothing when none of the
+// payload units (columns 0-41) is among them: a cue must carry content,
+// not only row tags.
+std::vector<int> gate(const std::vector<int>& episode,
+                      const std::vector<int>& wanted) {
+  std::vector<int> cue;
+  bool content = false;
+  for (int n : wanted)
+    if (has(episode, n)) {
+      cue.push_back(n);
+      content = content || n % cols < payload_cols;
+    }
+  if (!content)
+    return {};
+  std::sort(cue.begin(), cue.end());
+  cue.erase(std::unique(cue.begin(), cue.end()), cue.end());
+  return cue;
+}
+
+// RememberPast's three queries against one stored episode.
+std::vector<int> goal_cue(const std::vector<int>& e, const plan_query& q) {
+  std::vector<int> want;
+  for (int r : rows_with(e, {48, 49}, true)) {
+    const int a = q.goal_action;
+    for (int c : {a, a + actions, a + 2 * actions, 48, 49})
+      want.push_back(r * cols + c);
+  }
+  // A goal cue needs the goal's verb: gate() alone would accept any root
+  // goal row of the right place.
+  auto cue = gate(e, want);
+  bool verb = false;
+  for (int n : cue)
+    verb = verb || n % cols == q.goal_action;
+  if (!verb)
+    return {};
+  for (int r : rows_with(e, {47, 49}, true)) {
+    std::vector<int> obj{r * cols + 47, r * cols + 49};
+    for (int j : q.goal_object)
+      obj.push_back(r * cols + j);
+    for (int n : obj)
+      if (has(e, n))
+        cue.push_back(n);
+  }
+  std::sort(cue.begin(), cue.end());
+  cue.erase(std::unique(cue.begin(), cue.end()), cue.end());
+  return cue;
+}
+
+std::vector<int> hub_cue(const std::vector<int>& e, const std::vector<int>& hub,
+                         int tag) {
+  std::vector<int> want;
+  for (int r : rows_with(e, {tag}, false)) {
+    bool hit = false;
+    for (int j : hub)
+      if (has(e, r * cols + j)) {
+        want.push_back(r * cols + j);
+        hit = true;
+      }
+    if (hit)
+      for (int t = payload_cols; t < cols; ++t)
+        if (has(e, r * cols + t))
+          want.push_back(r * cols + t);
+  }
+  return gate(e, want);
+}
+
+bool same_steps(const std::vector<plan_step>& a,
+                const std::vector<plan_step>& b) {
+  if (a.size() != b.size())
+    return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].action != b[i].action || a[i].sub_goal != b[i].sub_goal
+        || a[i].objects != b[i].objects)
+      return false;
+  return true;
+}
+
+bool in_scene(const std::vector<int>& object,
+              const std::vector<std::vector<int>>& scene) {
+  for (const auto& s : scene) {
+    // An object is in the scene when its hub code overlaps a scene
+    // object's code by more than half.
+    std::size_t shared = 0;
+    for (int j : object)
+      shared += std::count(s.begin(), s.end(), j) > 0;
+    if (2 * shared > object.size())
+      return true;
+  }
+  return false;
+}
+
+// MemComb: A then B; a pair shared at the junction is kept once, and A's
+// closing terminate does not interrupt the joined plan.
+std::vector<plan_step> join(std::vector<plan_step> a,
+                            const std::vector<plan_step>& b, int terminate) {
+  while (!a.empty() && a.back().action == terminate && !a.back().sub_goal)
+    a.pop_back();
+  std::size_t from = 0;
+  if (!a.empty() && !b.empty() && a.back().action == b.front().action
+      && a.back().objects == b.front().objects)
+    from = 1;
+  a.insert(a.end(), b.begin() + static_cast<long>(from), b.end());
+  return a;
+}
+
+} // namespace
+
+std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
+  std::vector<plan_step> out;
+  for (const auto& row : rows) {
+    if (row.kind == row_kind::reward || row.kind == row_kind::user_reward)
+      break;
+    if ((row.kind == row_kind::action || row.kind == row_kind::sub_goal)
+        && !row.payload.empty()) {
+      plan_step s;
+      s.action = row.payload.at(0);
+      s.sub_goal = row.kind == row_kind::sub_goal;
+      out.push_back(std::move(s));
+    } else if (row.kind == row_kind::object_arg && !out.empty()) {
+      out.back().objects.push_back(row.payload);
+    }
+  }
+  return out;
+}
+
+plan_result make_plan(const episodic_memory& mem, const plan_query& q,
+                      const planner_params& p) {
+  plan_result res;
+  if (q.goal_action < 0 || q.goal_action >= actions)
+    throw sheet_error("goal action " + std::to_string(q.goal_action)
+                      + " is not an action slot 0-11");
+  for (const auto* v : {&q.goal_object, &q.body})
+    for (int j : *v)
+      if (j < 0 || j >= payload_cols)
+        throw sheet_error("hub neuron " + std::to_string(j)
+                          + " is not a payload column 0-41");
+  const bool replan = !q.body.empty();
+  std::vector<int> objects = q.goal_object;
+  for (const auto& s : q.scene)
+    objects.insert(objects.end(), s.begin(), s.end());
+  std::sort(objects.begin(), objects.end());
+  objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+
+  // 1. RememberPast: the goal cues first, then the failure context, then
+  // the objects; every distinct cue runs once.
+  std::vector<std::vector<int>> cues;
+  std::set<std::vector<int>> seen_cue;
+  auto add = [&](std::vector<int> c) {
+    if (!c.empty() && seen_cue.insert(c).second)
+      cues.push_back(std::move(c));
+  };
+  // Only an episode of the goal's verb can answer the goal, so only those
+  // give cues (the gating by episode k's own units of ALGORITHMS 2.4).
+  std::vector<const std::vector<int>*> own;
+  for (const auto& e : mem.episodes())
+    for (int r : rows_with(e, {48, 49}, true))
+      if (has(e, r * cols + q.goal_action))
+        own.push_back(&e);
+  for (const auto* e : own)
+    add(goal_cue(*e, q));
+  if (replan)
+    for (const auto* e : own)
+      add(hub_cue(*e, q.body, tag_body));
+  if (!objects.empty())
+    for (const auto* e : own)
+      add(hub_cue(*e, objects, tag_object));
+
+  std::set<std::vector<int>> seen_memory;
+  for (const auto& cue : cues) {
+    if (static_cast<int>(res.memories.size()) >= p.max_memories)
+      break;
+    ++res.cues;
+    auto got = mem.recall(cue, p.recall).active;
+    if (got.empty() || !seen_memory.insert(got).second)
+      continue;
+    recalled_memory m;
+    m.sheet = std::move(got);
+    try {
+      m.rows = decode(m.sheet);
+    } catch (const sheet_error&) {
+      continue; // a blend with no reading is not a memory
+    }
+    // Nor is one whose single-column rows hold none or several columns.
+    bool readable = true;
+    for (const auto& row : m.rows)
+      if (row.kind != row_kind::body_state && row.kind != row_kind::goal_object
+          && row.kind != row_kind::object_arg
+          && row.kind != row_kind::root_goal)
+        readable = readable && row.payload.size() == 1;
+    if (!readable)
+      continue;
+    for (std::size_t r = 0; r < m.rows.size(); ++r) {
+      const auto& row = m.rows[r];
+      if (row.kind == row_kind::root_goal && !row.payload.empty())
+        m.goal_action = row.payload[0];
+      if ((row.kind == row_kind::reward || row.kind == row_kind::user_reward)
+          && m.reward < 0 && !row.payload.empty()) {
+        m.reward = row.payload[0];
+        // The reward row's place on the sheet, not in the decoded list.
+        for (int n : m.sheet)
+          if (n % cols == (row.kind == row_kind::reward ? 44 : 45)) {
+            m.reward_row = n / cols;
+            break;
+          }
+      }
+    }
+    ++res.recalls;
+    res.memories.push_back(std::move(m));
+  }
+
+  // Only memories of this goal's verb with a readable plan can answer it.
+  std::vector<recalled_memory*> cand;
+  for (auto& m : res.memories)
+    if (m.goal_action == q.goal_action && m.reward >= 0
+        && !plan_steps(m.rows).empty())
+      cand.push_back(&m);
+  if (replan) {
+    // 3. TDMemCompBodyHub: the least energy among those not yet sent.
+    std::vector<std::vector<plan_step>> sent;
+    for (const auto& s : q.already_sent) {
+      try {
+        sent.push_back(plan_steps(decode(s)));
+      } catch (const sheet_error&) {
+      }
+    }
+    cand.erase(std::remove_if(cand.begin(), cand.end(),
+                              [&](recalled_memory* m) {
+                                auto st = plan_steps(m->rows);
+                                for (const auto& s : sent)
+                                  if (same_steps(s, st))
+                                    return true;
+                                return false;
+                              }),
+               cand.end());
+    if (cand.empty()) {
+      res.why = "no memory of this goal covers the failure context beyond "
+                "what was already tried";
+      return res;
+    }
+    auto best = *std::min_element(cand.begin(), cand.end(),
+                                  [](recalled_memory* a, recalled_memory* b) {
+                                    if (a->reward != b->reward)
+                                      return a->reward < b->reward;
+                                    return a->reward_row < b->reward_row;
+                                  });
+    res.found = true;
+    res.steps = plan_steps(best->rows);
+    res.reward = best->reward;
+    res.sources = {best->sheet};
+    res.why = "failure context recalled a memory with reward "
+              + std::to_string(best->reward);
+    return res;
+  }
+  if (cand.empty()) {
+    res.why = "no memory of this goal was recalled";
+    return res;
+  }
+
+  // 2. TDMemCompHub: top-down object-hub activity of each candidate,
+  // weighed by its reward per step, competing for the hub.
+  const std::size_t n = cand.size();
+  std::vector<std::vector<double>> ht(n, std::vector<double>(payload_cols));
+  for (std::size_t r = 0; r < n; ++r) {
+    auto& m = *cand[r];
+    const double nom = (m.reward + 1) / (0.5 * std::max(1, m.reward_row));
+    for (int row : rows_with(m.sheet, {tag_object}, false))
+      for (int j = 0; j < payload_cols; ++j)
+        if (has(m.sheet, row * cols + j) && has(objects, j))
+          ht[r][static_cast<std::size_t>(j)] += nom;
+    m.value = nom; // until the competition says more
+  }
+  bool any = false;
+  for (auto& h : ht)
+    for (double x : h)
+      any = any || x > 0;
+  std::vector<std::size_t> winners;
+  if (any) {
+    for (int sweep = 0; sweep < p.sweeps; ++sweep) {
+      std::vector<double> sums(n);
+      for (std::size_t s = 0; s < n; ++s)
+        for (double x : ht[s])
+          sums[s] += x;
+      auto next = ht;
+      for (std::size_t r = 0; r < n; ++r)
+        for (std::size_t s = 0; s < n; ++s)
+          if (s != r)
+            for (std::size_t j = 0; j < ht[r].size(); ++j)
+              next[r][j] -= p.rate * ht[r][j] * ht[s][j] * sums[s];
+      double mx = 0;
+      for (auto& h : next)
+        for (double& x : h) {
+          if (x < p.floor)
+            x = 0;
+          mx = std::max(mx, x);
+        }
+      if (mx > 0)
+        for (auto& h : next)
+          for (double& x : h)
+            x /= mx;
+      ht = std::move(next);
+    }
+    for (std::size_t r = 0; r < n; ++r) {
+      double sum = 0;
+      for (double x : ht[r])
+        sum += x;
+      cand[r]->value = sum;
+      if (sum > p.win)
+        winners.push_back(r);
+    }
+  }
+  if (winners.empty()) {
+    // No memory speaks of these objects: the verb's own schema, the most
+    // reward per step, is the plan (the basic reach serves any object).
+    std::size_t best = 0;
+    for (std::size_t r = 1; r < n; ++r)
+      if (cand[r]->value > cand[best]->value)
+        best = r;
+    winners = {best};
+    res.why = "no memory of these objects; the goal's best schema";
+  }
+  std::sort(winners.begin(), winners.end(), [&](std::size_t a, std::size_t b) {
+    return cand[a]->value > cand[b]->value;
+  });
+  if (winners.size() > 2)
+    winners.resize(2);
+  // A second winner is a chunk to join only when it brings objects the
+  // first one does not act on; otherwise it is a rival plan for the same
+  // thing, and it lost.
+  if (winners.size() == 2) {
+    auto first = plan_steps(cand[winners[0]]->rows);
+    auto second = plan_steps(cand[winners[1]]->rows);
+    bool adds = false;
+    for (const auto& s2 : second)
+      for (const auto& o2 : s2.objects) {
+        bool known = false;
+        for (const auto& s1 : first)
+          for (const auto& o1 : s1.objects)
+            known = known || o1 == o2;
+        adds = adds || !known;
+      }
+    if (!adds)
+      winners.resize(1);
+  }
+
+  // 4. FindOverlap / MemComb: the pairs whose objects are in the scene, the
+  // winning chunks joined, an exploration row per uncovered scene object.
+  const int terminate = 6;
+  std::vector<plan_step> steps;
+  for (std::size_t w : winners) {
+    auto st = plan_steps(cand[w]->rows);
+    if (!q.scene.empty())
+      st.erase(std::remove_if(st.begin(), st.end(),
+                              [&](const plan_step& s) {
+                                for (const auto& o : s.objects)
+                                  if (!in_scene(o, q.scene))
+                                    return true;
+                                return false;
+                              }),
+               st.end());
+    steps = steps.empty() ? st : join(steps, st, terminate);
+    res.sources.push_back(cand[w]->sheet);
+  }
+  bool has_objects = false;
+  for (const auto& s : steps)
+    has_objects = has_objects || !s.objects.empty();
+  if (has_objects)
+    for (const auto& o : q.scene) {
+      bool covered = false;
+      for (const auto& s : steps)
+        for (const auto& so : s.objects)
+          covered = covered || in_scene(so, {o});
+      if (!covered) {
+        plan_step x;
+        x.action = p.explore_action;
+        x.objects = {o};
+        x.exploration = true;
+        steps.insert(steps.end() - (steps.back().action == terminate ? 1 : 0),
+                     x);
+      }
+    }
+  if (steps.empty()) {
+    res.why = "the recalled plans act on objects not in the scene";
+    return res;
+  }
+  res.found = true;
+  res.steps = std::move(steps);
+  res.reward = cand[winners.front()]->reward;
+  if (res.why.empty())
+    res.why = winners.size() == 1 ? "one memory won the object hub"
+                                  : "two memories won and were joined";
+  return res;
+}
+
+} // namespace darwin::neural::memory

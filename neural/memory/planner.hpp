@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// From a request to a plan (ALGORITHMS 2.4, the original's MemControl):
+/// RememberPast builds one partial cue per stored episode from the request's
+/// context and runs each through the recall dynamics; TDMemCompHub lets the
+/// recalled memories of the goal compete through the object hub, weighed by
+/// their anticipated reward; TDMemCompBodyHub picks the cheapest memory not
+/// tried yet when a plan failed; FindOverlap/MemComb join winning chunks.
+/// The answer is a plan or "no relevant memory".
+
+#include <string>
+#include <vector>
+
+#include "neural/memory/episodic_memory.hpp"
+#include "neural/memory/sheet.hpp"
+
+namespace darwin::neural::memory {
+
+/// The context of a plan request, in hub neurons.
+struct plan_query {
+  int goal_action = 0;          ///< the root verb's action slot 0-11
+  std::vector<int> goal_object; ///< object-hub neurons of the goal's noun
+  /// Object-hub neurons of each object in the scene (the PlaceMap).
+  std::vector<std::vector<int>> scene;
+  /// Body-hub neurons after a failure; empty for a first request.
+  std::vector<int> body;
+  /// Memories already sent for this goal (as recalled sheets), not to be
+  /// sent again.
+  std::vector<std::vector<int>> already_sent;
+};
+
+/// One step of a plan: an action (or an encapsulated sub-goal) and the
+/// object arguments that follow it in the memory.
+struct plan_step {
+  int action = 0;
+  bool sub_goal = false;
+  std::vector<std::vector<int>> objects; ///< object-hub neurons per argument
+  bool exploration = false; ///< added for a scene object no memory covers
+};
+
+/// Planner parameters (the original's values).
+struct planner_params {
+  recall_params recall;
+  int max_memories = 15;   ///< recalled memories kept by RememberPast
+  int sweeps = 5;          ///< TDMemCompHub competition sweeps
+  double rate = 0.1;       ///< competition strength
+  double floor = 0.25;     ///< top-down activity zeroed below this
+  double win = 0.4;        ///< sum of top-down activity to win
+  int explore_action = 10; ///< "observe": the exploration row's action
+};
+
+/// A recalled memory and its value.
+struct recalled_memory {
+  std::vector<int> sheet; ///< the recalled units
+  std::vector<sheet_row> rows;
+  int goal_action = -1; ///< its root goal (-1: none recalled)
+  int reward = -1;      ///< reward index (-1: no reward row)
+  int reward_row = -1;  ///< position of the reward row
+  double value = 0;     ///< TDMemCompHub's summed top-down activity
+};
+
+/// The answer.
+struct plan_result {
+  bool found = false; ///< false: "no relevant memory"
+  std::vector<plan_step> steps;
+  int reward = -1;
+  /// The winning memories (one, or two merged), as recalled.
+  std::vector<std::vector<int>> sources;
+  // What it took.
+  int cues = 0;    ///< distinct cues run through the dynamics
+  int recalls = 0; ///< recalls that brought back a readable memory
+  std::vector<recalled_memory> memories; ///< every recalled candidate
+  std::string why; ///< a sentence on how the answer came about
+};
+
+/// Reads the plan part of a sheet: the steps up to the reward row.
+std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
+
+/// MemControl over the memory's current episodes and connectivity.
+plan_result make_plan(const episodic_memory& mem, const plan_query& q,
+                      const planner_params& p = {});
+
+} // namespace darwin::neural::memory

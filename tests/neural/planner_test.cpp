@@ -1,0 +1,152 @@
+#include <catch2/catch.hpp>
+
+#include "neural/memory/planner.hpp"
+
+using namespace darwin::neural::memory;
+
+namespace {
+
+// Object-hub codes of the fuse-box world and the actions (ALGORITHMS 1.2).
+const std::vector<int> fuse{38, 39, 40, 41}, stan{30, 31, 32}, comf{12, 13, 14},
+  fbox{20, 21, 22};
+constexpr int rea = 0, fin = 2, pnp = 4, help = 5, term = 6, asm_ = 9,
+              align = 11;
+const std::vector<int> search_ok{18, 19, 23}, search_fail{20, 21, 22},
+  reach_ok{0, 1, 24}, done{28, 29, 30};
+
+// The one-schema memory (numepi = 1): search, reach, terminate, reward 2.
+std::vector<sheet_row> basic_reach() {
+  return {{row_kind::action, {fin}},    {row_kind::body_state, search_ok},
+          {row_kind::action, {rea}},    {row_kind::body_state, reach_ok},
+          {row_kind::action, {term}},   {row_kind::reward, {2}},
+          {row_kind::root_goal, {rea}}, {row_kind::goal_object, fuse}};
+}
+
+// What the robot learns in the manual's story (7.4): the search failed,
+// it sought help, searched again, reached; reward #actions / 2 + 2 = 4.
+std::vector<sheet_row> reach_with_help() {
+  return {{row_kind::action, {fin}},    {row_kind::body_state, search_fail},
+          {row_kind::action, {help}},   {row_kind::body_state, done},
+          {row_kind::action, {fin}},    {row_kind::body_state, search_ok},
+          {row_kind::action, {rea}},    {row_kind::body_state, reach_ok},
+          {row_kind::action, {term}},   {row_kind::reward, {4}},
+          {row_kind::root_goal, {rea}}, {row_kind::goal_object, fuse}};
+}
+
+// NewAsm "asm comf": pnp fuse stan, align fuse stan, reward typed 3.
+std::vector<sheet_row> taught_assembly() {
+  return {{row_kind::action, {pnp}},     {row_kind::object_arg, fuse},
+          {row_kind::object_arg, stan},  {row_kind::action, {align}},
+          {row_kind::object_arg, fuse},  {row_kind::object_arg, stan},
+          {row_kind::action, {term}},    {row_kind::user_reward, {3}},
+          {row_kind::root_goal, {asm_}}, {row_kind::goal_object, comf}};
+}
+
+std::vector<int> actions_of(const plan_result& r) {
+  std::vector<int> a;
+  for (const auto& s : r.steps)
+    a.push_back(s.action);
+  return a;
+}
+
+} // namespace
+
+SCENARIO("the one-schema memory plans a reach and knows no recovery",
+         "[neural][memory][planner]") {
+  GIVEN("a memory holding only the basic reach") {
+    episodic_memory mem;
+    mem.store(encode(basic_reach()));
+    WHEN("the user asks rea fuse with the fuse in the scene") {
+      auto r = make_plan(mem, {rea, fuse, {fuse}, {}, {}});
+      THEN("the plan is search, reach, terminate") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{fin, rea, term});
+        CHECK(r.reward == 2);
+        CHECK(r.recalls >= 1);
+      }
+    }
+    WHEN("the user asks rea fbox, an object no memory speaks of") {
+      auto r = make_plan(mem, {rea, fbox, {}, {}, {}});
+      THEN("the verb's schema still serves") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{fin, rea, term});
+      }
+    }
+    WHEN("the search failed and the basic plan was already sent") {
+      auto sent = make_plan(mem, {rea, fuse, {}, {}, {}}).sources;
+      auto r = make_plan(mem, {rea, fuse, {}, search_fail, sent});
+      THEN("memory answers no relevant memory") {
+        CHECK_FALSE(r.found);
+        CHECK(r.steps.empty());
+        CHECK_FALSE(r.why.empty());
+      }
+    }
+    WHEN("the user asks a verb it has no memory of") {
+      auto r = make_plan(mem, {asm_, comf, {}, {}, {}});
+      THEN("no relevant memory") {
+        CHECK_FALSE(r.found);
+      }
+    }
+  }
+}
+
+SCENARIO("a learnt recovery is recalled in a new context",
+         "[neural][memory][planner]") {
+  GIVEN("the basic reach and the experience of seeking help") {
+    episodic_memory mem;
+    mem.store(encode(basic_reach()));
+    mem.store(encode(reach_with_help()));
+    WHEN("rea fbox fails at the search with an empty scene") {
+      auto first = make_plan(mem, {rea, fbox, {}, {}, {}});
+      REQUIRE(first.found);
+      auto r = make_plan(mem, {rea, fbox, {}, search_fail, first.sources});
+      THEN("the failure context recalls the recovery: no exploration") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{fin, help, fin, rea, term});
+        CHECK(r.reward == 4);
+      }
+    }
+    WHEN("the first request is made") {
+      auto r = make_plan(mem, {rea, fuse, {fuse}, {}, {}});
+      THEN("the shorter plan wins: more reward per step") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{fin, rea, term});
+      }
+    }
+  }
+}
+
+SCENARIO("a taught assembly is planned on the objects in the scene",
+         "[neural][memory][planner]") {
+  GIVEN("the taught asm comf and the basic reach") {
+    episodic_memory mem;
+    mem.store(encode(basic_reach()));
+    mem.store(encode(taught_assembly()));
+    WHEN("asm comf is asked with fuse and stand in the scene") {
+      auto r = make_plan(mem, {asm_, comf, {fuse, stan}, {}, {}});
+      THEN("pnp fuse stan, align fuse stan, terminate") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{pnp, align, term});
+        CHECK(r.steps[0].objects == std::vector<std::vector<int>>{fuse, stan});
+        CHECK(r.steps[1].objects == std::vector<std::vector<int>>{fuse, stan});
+      }
+    }
+    WHEN("a third object lies in the scene") {
+      auto r = make_plan(mem, {asm_, comf, {fuse, stan, fbox}, {}, {}});
+      THEN("an exploration row is added for it, before terminate") {
+        REQUIRE(r.found);
+        REQUIRE(r.steps.size() == 4);
+        CHECK(r.steps[2].exploration);
+        CHECK(r.steps[2].objects == std::vector<std::vector<int>>{fbox});
+        CHECK(r.steps[3].action == term);
+      }
+    }
+  }
+}
+
+TEST_CASE("plan requests name bad hub neurons", "[neural][memory][planner]") {
+  episodic_memory mem;
+  mem.store(encode(basic_reach()));
+  CHECK_THROWS_AS(make_plan(mem, {12, fuse, {}, {}, {}}), sheet_error);
+  CHECK_THROWS_AS(make_plan(mem, {rea, {42}, {}, {}, {}}), sheet_error);
+}
