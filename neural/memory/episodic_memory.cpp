@@ -25,6 +25,33 @@ std::size_t episodic_memory::store(std::vector<int> active) {
   return episodes_.size() - 1;
 }
 
+void episodic_memory::connect(int i, int j) {
+  if (i < 0 || i >= neurons || j < 0 || j >= neurons || i == j)
+    throw sheet_error("no connection " + std::to_string(i) + " - "
+                      + std::to_string(j) + " on the sheet");
+  for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}})
+    if (T_(a, b) == 0.0f) {
+      T_(a, b) = 1.0f;
+      ++ones_;
+    }
+}
+
+std::vector<std::pair<int, int>> episodic_memory::unexplained() const {
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> derived =
+    Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(
+      neurons, neurons, false);
+  for (const auto& e : episodes_)
+    for (int i : e)
+      for (int j : e)
+        derived(i, j) = true;
+  std::vector<std::pair<int, int>> out;
+  for (int j = 0; j < neurons; ++j)
+    for (int i = 0; i < j; ++i)
+      if (T_(i, j) != 0.0f && !derived(i, j))
+        out.emplace_back(i, j);
+  return out;
+}
+
 double episodic_memory::density() const {
   return static_cast<double>(ones_)
          / (static_cast<double>(neurons) * (neurons - 1));

@@ -8,6 +8,7 @@
 /// which only ever touches the columns of T whose unit is active.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,6 +44,14 @@ public:
   /// every co-active pair i != j. Returns its index. Throws sheet_error for
   /// an empty episode or a neuron off the sheet.
   std::size_t store(std::vector<int> active);
+
+  /// Sets T_ij = T_ji = 1 for connections that no stored episode explains
+  /// (an imported connectivity). Throws sheet_error off the sheet or for
+  /// i == j.
+  void connect(int i, int j);
+
+  /// Connections of T that no stored episode explains, i < j.
+  std::vector<std::pair<int, int>> unexplained() const;
 
   /// Recalls from a cue (neurons set to 1 at the start).
   recall_result recall(const std::vector<int>& cue,
