@@ -17,6 +17,7 @@
 #include <caf/scoped_actor.hpp>
 
 #include "actors/body_schema_cli.hpp"
+#include "actors/memory_cli.hpp"
 #include "actors/node.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
@@ -45,6 +46,8 @@ commands:
       Perfetto) or to a Mermaid sequence diagram (Markdown)
   body-schema generate|train|evaluate|import|export|regenerate ...
       learn a robot's forward model ('darwin body-schema help')
+  memory list|show|use|init|export|import|plot ...
+      the episodic memory's versions ('darwin memory help')
   help
       this text; 'darwin run --help' lists every option
 
@@ -444,6 +447,8 @@ int main(int argc, char** argv) {
       return trace(args);
     if (cmd == "body-schema")
       return body_schema_main(args);
+    if (cmd == "memory")
+      return memory_main(args);
     if (cmd == "rpc")
       return rpc(args);
   } catch (const std::exception& e) {

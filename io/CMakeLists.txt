@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(darwin_io STATIC
   files/atomic_file.cpp
   memory/memory_store.cpp
+  memory/memory_plot.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

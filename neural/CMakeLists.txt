@@ -10,6 +10,7 @@ add_library(darwin_neural STATIC
   memory/sheet.cpp
   memory/synthetic.cpp
   memory/planner.cpp
+  memory/schemas.cpp
   pmp/pmp.cpp)
 target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
