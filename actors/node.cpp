@@ -43,6 +43,13 @@ node_config::node_config() {
          "shipped one)")
     .add(pmp_rpc_host, "rpc-host", "address of the PMP text RPC")
     .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)");
+  opt_group{custom_options_, "darwin.memory"}
+    .add(memory_dir, "dir",
+         "the versioned memory directory (seeded when it holds no version)")
+    .add(memory_initial, "initial",
+         "the shipped memory (config/memory/NAME) that seeds an empty dir")
+    .add(memory_recall_steps, "recall-steps",
+         "Euler steps of every recall (the original: 500)");
 }
 
 namespace {
@@ -64,6 +71,10 @@ const std::map<std::string, want>& option_types() {
     {"pmp.model", want::string},
     {"pmp.rpc-host", want::string},
     {"pmp.rpc-port", want::integer},
+    {"memory", want::group},
+    {"memory.dir", want::string},
+    {"memory.initial", want::string},
+    {"memory.recall-steps", want::integer},
   };
   return types;
 }
@@ -173,6 +184,10 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "darwin.restart-window must be positive";
   if (cfg.pmp_rpc_port > 65535)
     return "darwin.pmp.rpc-port must be a TCP port (0-65535)";
+  if (cfg.memory_recall_steps < 1 || cfg.memory_recall_steps > 100000)
+    return "darwin.memory.recall-steps must be 1-100000";
+  if (cfg.memory_dir.empty())
+    return "darwin.memory.dir must not be empty";
   if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
            + cfg.on_escalation + "\"";
@@ -198,6 +213,9 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->pmp_model = cfg.pmp_model;
   ctx->pmp_rpc_host = cfg.pmp_rpc_host;
   ctx->pmp_rpc_port = static_cast<uint16_t>(cfg.pmp_rpc_port);
+  ctx->memory_dir = cfg.memory_dir;
+  ctx->memory_initial = cfg.memory_initial;
+  ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);
   if (!cfg.trace.empty())
     ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
   return ctx;
@@ -207,6 +225,7 @@ const service_table& builtin_services() {
   static const service_table table = {
     {"hubs", hubs_service()},
     {"pmp", pmp_service()},
+    {"memory", memory_service()},
   };
   return table;
 }

@@ -33,6 +33,9 @@ public:
   std::string pmp_model;
   std::string pmp_rpc_host = "127.0.0.1";
   size_t pmp_rpc_port = 0;
+  std::string memory_dir = "darwin-memory";
+  std::string memory_initial = "reach_only";
+  size_t memory_recall_steps = 500;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then

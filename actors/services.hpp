@@ -14,4 +14,9 @@ service_factory hubs_service();
 /// with a clear error instead of a crash loop.
 service_factory pmp_service();
 
+/// The episodic memory (actors/memory.cpp). Seeds an empty memory
+/// directory from the shipped one and loads the version in use when the
+/// node starts; every store is persisted before it is acknowledged.
+service_factory memory_service();
+
 } // namespace darwin

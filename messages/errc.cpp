@@ -32,6 +32,8 @@ const char* to_string(errc x) {
     return "not_supported";
   case errc::no_relevant_memory:
     return "no_relevant_memory";
+  case errc::persist_failed:
+    return "persist_failed";
   case errc::internal:
     return "internal";
   }

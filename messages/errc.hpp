@@ -28,6 +28,7 @@ enum class errc : uint8_t {
   escalated,          ///< a supervisor gave up after its restart limit
   not_supported,      ///< the request is valid but not offered here
   no_relevant_memory, ///< memory has no episode for this context
+  persist_failed,     ///< a store could not be written: nothing changed
   internal,           ///< a bug: an actor threw
 };
 

@@ -94,58 +94,68 @@ typename Inspector::result_type inspect(Inspector& f, hub_activation& x) {
 struct episode {
   uint32_t id = 0;              ///< assigned by memory when stored
   std::vector<uint16_t> active; ///< ascending, each < 1000
+  std::string note;             ///< how it was learnt, for people
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, episode& x) {
-  return f(caf::meta::type_name("episode"), x.id, x.active);
+  return f(caf::meta::type_name("episode"), x.id, x.active, x.note);
 }
 
-/// One step of a plan: an action on objects (object-hub neurons).
+/// One step of a plan: an action (or an encapsulated sub-goal) on the
+/// objects that follow it in the memory (object-hub neurons each).
 struct plan_step {
-  uint8_t action = 0;                 ///< action-hub slot 0-11
-  std::vector<uint16_t> object_units; ///< object-hub neurons
-  bool sub_goal = false;              ///< an encapsulated sub-goal (tag 48)
+  uint8_t action = 0; ///< action-hub slot 0-11
+  std::vector<std::vector<uint16_t>> objects;
+  bool sub_goal = false;    ///< an encapsulated sub-goal (tag 48)
+  bool exploration = false; ///< added for a scene object no memory covers
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, plan_step& x) {
-  return f(caf::meta::type_name("plan_step"), x.action, x.object_units,
-           x.sub_goal);
+  return f(caf::meta::type_name("plan_step"), x.action, x.objects, x.sub_goal,
+           x.exploration);
 }
 
 /// A plan from memory: steps up to the reward row, or none found.
 struct plan {
-  bool found = false; ///< false: "no relevant memory"
+  bool found = false; ///< false: "no relevant memory" (the original's 41)
   std::vector<plan_step> steps;
-  int32_t reward = -1; ///< reward index of the source
-  std::vector<uint32_t> source_episodes;
+  int32_t reward = -1; ///< reward index of the winning memory
+  /// The winning memories as recalled; send them back as already_sent
+  /// when asking again after a failure.
+  std::vector<episode> sources;
+  std::string why;      ///< how the answer came about
+  uint32_t cues = 0;    ///< cues run through the recall dynamics
+  uint32_t recalls = 0; ///< readable memories they brought back
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, plan& x) {
-  return f(caf::meta::type_name("plan"), x.found, x.steps, x.reward,
-           x.source_episodes);
+  return f(caf::meta::type_name("plan"), x.found, x.steps, x.reward, x.sources,
+           x.why, x.cues, x.recalls);
 }
 
-/// What the observer asks memory for (manual 7.1).
+/// What the observer asks memory for (manual 7.1), in hub neurons.
 struct plan_request {
-  uint8_t goal_action = 0;                ///< root verb's action slot
-  hub_activation object_hub;              ///< the goal object
-  std::vector<std::string> scene_objects; ///< from the PlaceMap
-  bool replan = false;                    ///< failure context present
-  hub_activation body_hub;                ///< state after the failure
-  std::vector<uint32_t> already_sent;     ///< episodes tried for it
+  uint8_t goal_action = 0;           ///< root verb's action slot
+  std::vector<uint16_t> goal_object; ///< object-hub neurons of the goal
+  /// Object-hub neurons of each object in the scene (the PlaceMap).
+  std::vector<std::vector<uint16_t>> scene;
+  /// Body-hub neurons after a failure; empty for a first request.
+  std::vector<uint16_t> body;
+  std::vector<episode> already_sent; ///< plans tried for this goal
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, plan_request& x) {
-  return f(caf::meta::type_name("plan_request"), x.goal_action, x.object_hub,
-           x.scene_objects, x.replan, x.body_hub, x.already_sent);
+  return f(caf::meta::type_name("plan_request"), x.goal_action, x.goal_object,
+           x.scene, x.body, x.already_sent);
 }
 
 /// Counters of the episodic memory.
 struct memory_stats {
+  std::string dir; ///< the memory directory
   uint32_t episodes = 0;
   uint32_t version = 0; ///< persisted version in use
   double connectivity_density = 0;
@@ -154,7 +164,7 @@ struct memory_stats {
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, memory_stats& x) {
-  return f(caf::meta::type_name("memory_stats"), x.episodes, x.version,
+  return f(caf::meta::type_name("memory_stats"), x.dir, x.episodes, x.version,
            x.connectivity_density, x.recalls);
 }
 

@@ -83,10 +83,21 @@ TEST_CASE("filled messages keep every field through serialization",
 
   darwin::plan p;
   p.found = true;
-  p.steps = {{2, {38, 39}, false}, {9, {}, true}};
+  p.steps = {{4, {{38, 39}, {30, 31}}, false, false}, {9, {}, true, true}};
   p.reward = 3;
-  p.source_episodes = {1, 4};
+  p.sources = {{3, {2, 43, 68}, "taught"}};
+  p.why = "one memory won the object hub";
+  p.cues = 4;
+  p.recalls = 2;
   check_type(sys, "plan", p);
+
+  darwin::plan_request pr;
+  pr.goal_action = 9;
+  pr.goal_object = {12, 13, 14};
+  pr.scene = {{38, 39}, {30, 31, 32}};
+  pr.body = {20, 21};
+  pr.already_sent = {{0, {2, 43}, ""}};
+  check_type(sys, "plan_request", pr);
 
   darwin::scene s;
   s.objects.push_back(

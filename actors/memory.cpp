@@ -1,0 +1,173 @@
+/// @file
+/// The episodic-memory service (manual 7.1-7.2): plan requests in, plans or
+/// "no relevant memory" out; episodes stored online and acknowledged only
+/// once the new version is on disk. A thin handler over neural/memory and
+/// io/memory; the memory directory is the state that survives restarts.
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/memory_cli.hpp"
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "io/memory/memory_store.hpp"
+#include "neural/memory/planner.hpp"
+
+namespace darwin {
+
+namespace {
+
+namespace mm = neural::memory;
+
+struct memory_state {
+  service_info info;
+  std::unique_ptr<io::memory_store> store;
+  mm::episodic_memory mem;
+  std::vector<std::string> notes;
+  int version = 0;
+  uint64_t recalls = 0;
+  mm::planner_params params;
+};
+
+using memory_impl = traced_actor<memory_state, memory_actor::base>;
+
+std::vector<int> ints(const std::vector<uint16_t>& v) {
+  return {v.begin(), v.end()};
+}
+
+std::vector<uint16_t> u16(const std::vector<int>& v) {
+  return {v.begin(), v.end()};
+}
+
+// A request's neurons must fit the sheet and the hubs.
+std::string check(const plan_request& r) {
+  if (r.goal_action >= mm::actions)
+    return "goal action " + std::to_string(r.goal_action)
+           + " is not an action slot 0-11";
+  auto hub = [](const std::vector<uint16_t>& v) {
+    for (auto j : v)
+      if (j >= mm::payload_cols)
+        return false;
+    return true;
+  };
+  if (!hub(r.goal_object) || !hub(r.body))
+    return "hub neurons must be 0-41";
+  for (auto& s : r.scene)
+    if (!hub(s))
+      return "scene object neurons must be 0-41";
+  for (auto& e : r.already_sent)
+    for (auto n : e.active)
+      if (n >= mm::neurons)
+        return "already-sent episode neuron " + std::to_string(n)
+               + " is not on the sheet";
+  return {};
+}
+
+memory_actor::behavior_type memory_behavior(memory_impl* self) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self](const plan_request& req) -> caf::result<plan> {
+      auto& st = self->state;
+      if (auto err = check(req); !err.empty())
+        return make_error(errc::invalid_argument, err);
+      mm::plan_query q;
+      q.goal_action = req.goal_action;
+      q.goal_object = ints(req.goal_object);
+      for (auto& s : req.scene)
+        q.scene.push_back(ints(s));
+      q.body = ints(req.body);
+      for (auto& e : req.already_sent)
+        q.already_sent.push_back(ints(e.active));
+      auto r = mm::make_plan(st.mem, q, st.params);
+      st.recalls += static_cast<uint64_t>(r.cues);
+      plan out;
+      out.found = r.found;
+      out.reward = r.reward;
+      out.why = r.why;
+      out.cues = static_cast<uint32_t>(r.cues);
+      out.recalls = static_cast<uint32_t>(r.recalls);
+      for (auto& s : r.steps) {
+        plan_step ps;
+        ps.action = static_cast<uint8_t>(s.action);
+        ps.sub_goal = s.sub_goal;
+        ps.exploration = s.exploration;
+        for (auto& o : s.objects)
+          ps.objects.push_back(u16(o));
+        out.steps.push_back(std::move(ps));
+      }
+      for (auto& src : r.sources)
+        out.sources.push_back({0, u16(src), "recalled"});
+      return out;
+    },
+    [self](store_atom, const episode& e) -> caf::result<uint32_t> {
+      auto& st = self->state;
+      auto active = ints(e.active);
+      std::sort(active.begin(), active.end());
+      active.erase(std::unique(active.begin(), active.end()), active.end());
+      try {
+        if (active.empty())
+          throw mm::sheet_error("the episode is empty");
+        auto rows = mm::decode(active);
+        if (mm::plan_steps(rows).empty())
+          throw mm::sheet_error("the episode has no action before its "
+                                "reward row");
+      } catch (const mm::sheet_error& err) {
+        return make_error(errc::invalid_argument,
+                          std::string("cannot store the episode: ")
+                            + err.what());
+      }
+      auto snap = io::snapshot_of(st.mem, st.notes);
+      snap.episodes.push_back({active, e.note});
+      const auto id = static_cast<uint32_t>(snap.episodes.size() - 1);
+      int v = 0;
+      try {
+        v = st.store->save(snap, "stored episode " + std::to_string(id)
+                                   + (e.note.empty() ? "" : ": " + e.note));
+      } catch (const std::exception& err) {
+        return make_error(errc::persist_failed,
+                          std::string("memory unchanged: ") + err.what());
+      }
+      st.mem.store(std::move(active));
+      st.notes.push_back(e.note);
+      st.version = v;
+      return id;
+    },
+    [self](stats_atom) {
+      auto& st = self->state;
+      memory_stats s;
+      s.dir = st.store->dir();
+      s.episodes = static_cast<uint32_t>(st.mem.episodes().size());
+      s.version = static_cast<uint32_t>(st.version);
+      s.connectivity_density = st.mem.density();
+      s.recalls = st.recalls;
+      return s;
+    },
+  };
+}
+
+} // namespace
+
+service_factory memory_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    // Seed and load once before any actor runs: a damaged memory is a clear
+    // start-up error naming the file.
+    seed_memory(ctx->memory_dir, ctx->memory_initial);
+    io::memory_store probe(ctx->memory_dir);
+    probe.load(probe.current());
+    auto behavior = [ctx](memory_impl* self) {
+      auto& st = self->state;
+      // Every generation reads the version in use: what was acknowledged
+      // before a crash is there.
+      st.store = std::make_unique<io::memory_store>(ctx->memory_dir);
+      st.version = st.store->current();
+      auto snap = st.store->load(st.version);
+      st.mem = io::memory_of(snap);
+      for (auto& e : snap.episodes)
+        st.notes.push_back(e.note);
+      st.params.recall.steps = static_cast<int>(ctx->memory_recall_steps);
+      return memory_behavior(self);
+    };
+    return make_service<memory_actor, memory_state>("memory", behavior)(ctx);
+  };
+}
+
+} // namespace darwin
