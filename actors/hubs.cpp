@@ -1,12 +1,17 @@
 /// @file
-/// The hubs service: word encoding now; SOMs, object/action/body hubs and
-/// retro-activation join it with the episodic-memory issue. A thin handler
-/// over neural/hubs.
+/// The hubs service (manual 7.3.1): word encoding, verbs to the action hub,
+/// nouns through the word map and retro-activation to the object hub, and
+/// body-hub states to explorative actions. A thin handler over
+/// neural/hubs; the maps are learnt from the vocabulary when the node
+/// starts (seeded, a few milliseconds).
+
+#include "neural/hubs/hubs.hpp"
 
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/hubs/vocabulary_file.hpp"
 #include "neural/hubs/word_encoding.hpp"
 
 namespace darwin {
@@ -15,10 +20,15 @@ namespace {
 
 struct hubs_state {
   neural::word_encoder encoder;
+  std::shared_ptr<const neural::hubs> hubs;
   service_info info;
 };
 
 using hubs_impl = traced_actor<hubs_state, hubs_actor::base>;
+
+std::vector<uint16_t> u16(const std::vector<int>& v) {
+  return {v.begin(), v.end()};
+}
 
 hubs_actor::behavior_type hubs_behavior(hubs_impl* self) {
   return {
@@ -35,13 +45,58 @@ hubs_actor::behavior_type hubs_behavior(hubs_impl* self) {
         return make_error(errc::unknown_word, e.what());
       }
     },
+    [self](verb_atom, const std::string& word) -> caf::result<hub_code> {
+      const auto& h = *self->state.hubs;
+      try {
+        const int slot = h.verb(word);
+        hub_code out{hub_kind::action, word, {static_cast<uint16_t>(slot)}, 0};
+        for (const auto& v : h.words().verbs)
+          if (v.action == slot)
+            out.word = v.word;
+        auto a = h.action_hub(word);
+        std::sort(a.data(), a.data() + a.size());
+        out.margin = a[a.size() - 1] - a[a.size() - 2];
+        return out;
+      } catch (const std::invalid_argument& e) {
+        return make_error(errc::unknown_word, e.what());
+      }
+    },
+    [self](noun_atom, const std::string& word) -> caf::result<hub_code> {
+      try {
+        auto m = self->state.hubs->noun(word);
+        return hub_code{hub_kind::object, m.word, u16(m.hub), m.margin};
+      } catch (const std::invalid_argument& e) {
+        return make_error(errc::unknown_word, e.what());
+      }
+    },
+    [self](explore_atom, const hub_code& body) -> caf::result<hub_code> {
+      try {
+        std::vector<int> b(body.units.begin(), body.units.end());
+        auto acts = self->state.hubs->explorative_actions(b);
+        return hub_code{hub_kind::action, "", u16(acts), 0};
+      } catch (const std::invalid_argument& e) {
+        return make_error(errc::invalid_argument, e.what());
+      }
+    },
   };
 }
 
 } // namespace
 
 service_factory hubs_service() {
-  return make_service<hubs_actor, hubs_state>("hubs", hubs_behavior);
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    // Learn once, before any actor runs: a bad vocabulary is a clear
+    // start-up error naming the file.
+    auto path = ctx->hubs_vocabulary.empty() ? io::default_vocabulary_path()
+                                             : ctx->hubs_vocabulary;
+    std::shared_ptr<const neural::hubs> shared =
+      std::make_shared<neural::hubs>(io::load_vocabulary(path));
+    auto behavior = [shared](hubs_impl* self) {
+      self->state.hubs = shared;
+      return hubs_behavior(self);
+    };
+    return make_service<hubs_actor, hubs_state>("hubs", behavior)(ctx);
+  };
 }
 
 } // namespace darwin

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <pthread.h>
 #include <sstream>
@@ -58,6 +59,10 @@ console commands (darwin run):
   encode WORD...      the hubs' stimulus code of each word
   restart NAME        stop and respawn a service
   reach X Y Z         simulate a PMP reach to (X Y Z) mm
+  plan VERB NOUN [in NOUN...]
+                      ask memory for a plan (hubs turn the words into hub
+                      codes; the nouns after 'in' are the scene)
+  memory              the memory's version, episodes and density
   quit                shut the node down
 )";
 
@@ -106,6 +111,10 @@ public:
       restart(args[0]);
     else if (cmd == "reach" && args.size() == 3)
       reach(args);
+    else if (cmd == "plan" && args.size() >= 2)
+      plan_for(args);
+    else if (cmd == "memory" && args.empty())
+      memory_stats_line();
     else
       std::cout << "error: unknown command or wrong arguments: '" << line
                 << "' (try 'help')\n";
@@ -214,6 +223,98 @@ public:
     } catch (const std::exception& e) {
       std::cout << "error: " << e.what() << "\n";
     }
+  }
+
+  /// A word through the hubs; prints the error and returns nothing when
+  /// the hubs do not know it.
+  caf::optional<hub_code> hub(bool verb, const std::string& word) {
+    auto a = lookup("hubs");
+    if (!a)
+      return caf::none;
+    caf::optional<hub_code> out;
+    auto h = caf::actor_cast<hubs_actor>(a);
+    auto ok = [&](hub_code& c) { out = std::move(c); };
+    auto bad = [](caf::error& e) {
+      std::cout << "error: " << describe(e) << "\n";
+    };
+    if (verb)
+      self_->request(h, ctx_->request_timeout, verb_atom::value, word)
+        .receive(ok, bad);
+    else
+      self_->request(h, ctx_->request_timeout, noun_atom::value, word)
+        .receive(ok, bad);
+    return out;
+  }
+
+  static std::string action_name(int a) {
+    static const char* names[] = {"rea", "grsp", "fin", "push", "pnp", "help",
+                                  "int", "stac", "8",   "asm",  "obs", "ali"};
+    return a >= 0 && a < 12 ? names[a] : std::to_string(a);
+  }
+
+  void plan_for(const std::vector<std::string>& args) {
+    auto verb = hub(true, args[0]);
+    auto noun = verb ? hub(false, args[1]) : caf::none;
+    if (!verb || !noun)
+      return;
+    plan_request req;
+    req.goal_action = static_cast<uint8_t>(verb->units.at(0));
+    req.goal_object = noun->units;
+    std::map<std::vector<uint16_t>, std::string> names{
+      {noun->units, noun->word}};
+    if (args.size() > 2 && args[2] != "in") {
+      std::cout << "error: plan VERB NOUN [in NOUN...]\n";
+      return;
+    }
+    for (std::size_t i = 3; i < args.size(); ++i) {
+      auto o = hub(false, args[i]);
+      if (!o)
+        return;
+      names[o->units] = o->word;
+      req.scene.push_back(o->units);
+    }
+    auto a = lookup("memory");
+    if (!a)
+      return;
+    self_->request(caf::actor_cast<memory_actor>(a), ctx_->request_timeout, req)
+      .receive(
+        [&](plan& p) {
+          if (!p.found) {
+            std::cout << "no relevant memory (" << p.why << "; " << p.cues
+                      << " cues)\n";
+            return;
+          }
+          std::cout << "plan, reward " << p.reward << " (" << p.why << "; "
+                    << p.cues << " cues, " << p.recalls << " recalled):";
+          for (auto& st : p.steps) {
+            std::cout << (st.exploration ? " [" : " ")
+                      << action_name(st.action);
+            for (auto& o : st.objects) {
+              auto n = names.find(o);
+              std::cout << " " << (n == names.end() ? "?" : n->second);
+            }
+            std::cout << (st.exploration ? "]" : "") << ",";
+          }
+          std::cout << "\n";
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void memory_stats_line() {
+    auto a = lookup("memory");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<memory_actor>(a), ctx_->request_timeout,
+                stats_atom::value)
+      .receive(
+        [](memory_stats& s) {
+          std::cout << "memory " << s.dir << ": version " << s.version << ", "
+                    << s.episodes << " episodes, T "
+                    << 100 * s.connectivity_density << " % ones, " << s.recalls
+                    << " recalls\n";
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
   }
 
   /// One PMP request through the directory; throws with a clear message.

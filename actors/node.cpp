@@ -43,6 +43,9 @@ node_config::node_config() {
          "shipped one)")
     .add(pmp_rpc_host, "rpc-host", "address of the PMP text RPC")
     .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)");
+  opt_group{custom_options_, "darwin.hubs"}.add(
+    hubs_vocabulary, "vocabulary",
+    "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
   opt_group{custom_options_, "darwin.memory"}
     .add(memory_dir, "dir",
          "the versioned memory directory (seeded when it holds no version)")
@@ -71,6 +74,8 @@ const std::map<std::string, want>& option_types() {
     {"pmp.model", want::string},
     {"pmp.rpc-host", want::string},
     {"pmp.rpc-port", want::integer},
+    {"hubs", want::group},
+    {"hubs.vocabulary", want::string},
     {"memory", want::group},
     {"memory.dir", want::string},
     {"memory.initial", want::string},
@@ -165,6 +170,26 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     if (auto msg = check_file_types(deployment); !msg.empty())
       return msg;
   }
+  if (!deployment.empty()) {
+    // CAF 0.17.6 reads [darwin] from the file but silently skips nested
+    // sections such as [darwin.pmp] (measured: the values never arrive).
+    // Hand their values to the parser as command-line options placed before
+    // the user's own, so that the command line still wins.
+    auto raw = caf::actor_system_config::parse_config_file(deployment.c_str());
+    std::vector<std::string> from_file;
+    if (raw)
+      if (auto d = raw->find("darwin");
+          d != raw->end() && caf::holds_alternative<caf::settings>(d->second))
+        for (auto& [group, xs] : caf::get<caf::settings>(d->second))
+          if (caf::holds_alternative<caf::settings>(xs))
+            for (auto& [key, v] : caf::get<caf::settings>(xs)) {
+              auto text = caf::holds_alternative<std::string>(v)
+                            ? caf::get<std::string>(v)
+                            : caf::to_string(v);
+              from_file.push_back("--darwin." + group + "." + key + "=" + text);
+            }
+    args.insert(args.begin(), from_file.begin(), from_file.end());
+  }
   auto err = deployment.empty()
                ? cfg.parse(std::move(args))
                : cfg.parse(std::move(args), deployment.c_str());
@@ -213,6 +238,7 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->pmp_model = cfg.pmp_model;
   ctx->pmp_rpc_host = cfg.pmp_rpc_host;
   ctx->pmp_rpc_port = static_cast<uint16_t>(cfg.pmp_rpc_port);
+  ctx->hubs_vocabulary = cfg.hubs_vocabulary;
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
   ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);

@@ -33,6 +33,7 @@ public:
   std::string pmp_model;
   std::string pmp_rpc_host = "127.0.0.1";
   size_t pmp_rpc_port = 0;
+  std::string hubs_vocabulary;
   std::string memory_dir = "darwin-memory";
   std::string memory_initial = "reach_only";
   size_t memory_recall_steps = 500;

@@ -26,6 +26,8 @@ struct node_context {
   std::string pmp_model;          ///< "": the robot's shipped model
   std::string pmp_rpc_host = "127.0.0.1";
   uint16_t pmp_rpc_port = 0; ///< 0: no text RPC
+  // Group darwin.hubs.
+  std::string hubs_vocabulary; ///< "": config/hubs/vocabulary.json
   // Group darwin.memory.
   std::string memory_dir = "darwin-memory";  ///< the versioned directory
   std::string memory_initial = "reach_only"; ///< config/memory/NAME seed

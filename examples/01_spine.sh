@@ -15,6 +15,7 @@ mkdir -p "$out"
 "$build/actors/darwin" run \
   --deployment config/deployments/single_node.ini \
   --trace "$out/spine.jsonl" \
+  --darwin.memory.dir="$out/memory" \
   --script examples/01_spine.txt
 "$build/actors/darwin" trace "$out/spine.jsonl" --to perfetto "$out/spine.json"
 "$build/actors/darwin" trace "$out/spine.jsonl" --to mermaid "$out/spine.md"

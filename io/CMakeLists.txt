@@ -6,6 +6,7 @@ add_library(darwin_io STATIC
   files/atomic_file.cpp
   memory/memory_store.cpp
   memory/memory_plot.cpp
+  hubs/vocabulary_file.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

@@ -37,9 +37,14 @@ using supervisor_actor = caf::typed_actor<
   caf::reacts_to<child_report>>;
 
 /// Word encoding and hub activity (observer side).
-using hubs_actor =
-  caf::typed_actor<ping_iface,
-                   caf::replies_to<encode_atom, std::string>::with<word_code>>;
+using hubs_actor = caf::typed_actor<
+  ping_iface, caf::replies_to<encode_atom, std::string>::with<word_code>,
+  // A verb to its action slot (the action hub's winner).
+  caf::replies_to<verb_atom, std::string>::with<hub_code>,
+  // A noun through the word map and retro-activation to its object.
+  caf::replies_to<noun_atom, std::string>::with<hub_code>,
+  // A body-hub state to the explorative actions it proposes.
+  caf::replies_to<explore_atom, hub_code>::with<hub_code>>;
 
 /// The episodic memory.
 using memory_actor =

@@ -88,6 +88,20 @@ typename Inspector::result_type inspect(Inspector& f, hub_activation& x) {
   return f(caf::meta::type_name("hub_activation"), x.kind, x.values);
 }
 
+/// A word or state as a hub codes it: the active neurons (for a verb, its
+/// action slot) and how clearly the hub settled on it.
+struct hub_code {
+  hub_kind kind = hub_kind::object;
+  std::string word;            ///< the known word it settled on
+  std::vector<uint16_t> units; ///< active hub neurons, ascending
+  double margin = 0;           ///< winner minus runner-up (share)
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, hub_code& x) {
+  return f(caf::meta::type_name("hub_code"), x.kind, x.word, x.units, x.margin);
+}
+
 // -- episodic memory ----------------------------------------------------------
 
 /// One episode as a sparse 20x50 sheet: active neuron indices row*50+col.

@@ -52,5 +52,6 @@ CAF_ADD_TYPE_ID(darwin, (darwin::grasp_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::align_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::vision_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::opc_actor))
+CAF_ADD_TYPE_ID(darwin, (darwin::hub_code))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

@@ -4,6 +4,8 @@ find_package(OpenMP)
 
 add_library(darwin_neural STATIC
   hubs/word_encoding.cpp
+  hubs/som.cpp
+  hubs/hubs.cpp
   mlp/mlp.cpp
   mlp/train.cpp
   memory/episodic_memory.cpp

@@ -37,8 +37,29 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   CHECK(cfg.node == "cell");
   CHECK(cfg.max_restarts == 5);
   CHECK(cfg.request_timeout == std::chrono::seconds(5));
-  CHECK(cfg.actors == std::vector<std::string>{"hubs", "pmp"});
+  CHECK(cfg.actors == std::vector<std::string>{"hubs", "memory", "pmp"});
   CHECK(cfg.pmp_robot == "icub");
+  CHECK(cfg.memory_initial == "fuse_box");
+}
+
+TEST_CASE("nested sections of the deployment file arrive, and the command "
+          "line still wins",
+          "[actors][config]") {
+  // CAF 0.17.6 alone skips [darwin.X] sections: load_config carries them.
+  auto path = write_ini("[darwin]\nnode=\"n\"\n[darwin.pmp]\nrobot=\"tx90l\"\n"
+                        "rpc-port=10600\n[darwin.memory]\ndir=\"/tmp/m\"\n"
+                        "recall-steps=800\n");
+  node_config cfg;
+  CHECK(load_config(cfg, {}, path).empty());
+  CHECK(cfg.pmp_robot == "tx90l");
+  CHECK(cfg.pmp_rpc_port == 10600);
+  CHECK(cfg.memory_dir == "/tmp/m");
+  CHECK(cfg.memory_recall_steps == 800);
+  node_config over;
+  CHECK(load_config(over, {"--darwin.pmp.robot=rx130b"}, path).empty());
+  CHECK(over.pmp_robot == "rx130b");
+  CHECK(over.memory_dir == "/tmp/m");
+  std::remove(path.c_str());
 }
 
 TEST_CASE("the command line wins over the deployment file",
