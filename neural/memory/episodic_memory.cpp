@@ -72,51 +72,23 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // of T that matters - the columns of the active units, restricted to the
   // rows they reach - and rebuild it only when the support changes. Rows no
   // active unit reaches get no input; they only leak and feel inhibition.
-  std::vector<int> support, next, reached;
-  std::vector<unsigned char> is_reached(neurons), dead(neurons);
+  std::vector<int> support, next, reached, candidates;
+  Eigen::VectorXf reach(neurons);
   Eigen::MatrixXf block;
   Eigen::VectorXf v, input;
-  next.resize(neurons);
-  // A unit's input is at most sum V (T is 0/1, V >= 0), so while u < 0 it
-  // grows at most by sum V - I_inh + lambda |u| <= alpha / beta + lambda |u|.
-  // A unit further below zero than that can climb in the time left never
-  // fires again: its row leaves the block (an exact shortcut, not an
-  // approximation). Only valid for beta > 1 and alpha >= 0.
-  const bool can_prune = p.beta > 1 && p.alpha >= 0;
-  const double max_climb = can_prune ? p.alpha / p.beta : 0;
-  bool rebuild = true;
+  for (int i = 0; i < neurons; ++i)
+    if (u[i] > 0)
+      next.push_back(i);
   recall_result res;
-  for (int k = 0; k < p.steps; ++k) {
-    std::size_t n = 0;
-    for (int i = 0; i < neurons; ++i) {
-      next[n] = i;
-      n += u[i] > 0;
-    }
-    if (n == 0)
-      break; // nothing left to recall
-    if (can_prune && k % 16 == 0) {
-      const double left = p.dt * (p.steps - k);
-      const double denom = 1 - p.lambda * left;
-      if (denom > 0) {
-        const auto bound = static_cast<float>(max_climb * left / denom);
-        for (int i : reached)
-          if (u[i] < -bound) {
-            dead[i] = 1;
-            rebuild = true;
-          }
-      }
-    }
-    if (rebuild || n != support.size()
-        || !std::equal(support.begin(), support.end(), next.begin())) {
-      rebuild = false;
-      support.assign(next.begin(), next.begin() + static_cast<long>(n));
+  for (int k = 0; k < p.steps && !next.empty(); ++k) {
+    if (next != support) {
+      support = next;
       reached.clear();
-      std::fill(is_reached.begin(), is_reached.end(), 0);
+      reach.setZero();
       for (int j : support)
-        for (int i = 0; i < neurons; ++i)
-          is_reached[i] |= T_(i, j) != 0.0f;
+        reach += T_.col(j);
       for (int i = 0; i < neurons; ++i)
-        if (is_reached[i] && !dead[i])
+        if (reach[i] > 0)
           reached.push_back(i);
       block.resize(static_cast<long>(reached.size()),
                    static_cast<long>(support.size()));
@@ -125,6 +97,11 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
           block(static_cast<long>(r), static_cast<long>(c)) =
             T_(reached[r], support[c]);
       v.resize(static_cast<long>(support.size()));
+      // Only these units can be active after a step: any other has u <= 0
+      // and no input, and leak and inhibition never lift it above zero.
+      candidates.clear();
+      std::set_union(reached.begin(), reached.end(), support.begin(),
+                     support.end(), std::back_inserter(candidates));
       ++res.rebuilds;
       res.block_cells += block.size();
     }
@@ -137,6 +114,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     u -= dt * (leak * u + Eigen::VectorXf::Constant(neurons, inh));
     for (std::size_t r = 0; r < reached.size(); ++r)
       u[reached[r]] += dt * input[static_cast<long>(r)];
+    next.clear();
+    for (int i : candidates)
+      if (u[i] > 0)
+        next.push_back(i);
     res.steps = k + 1;
   }
   // Read out the units that are active AND held by the network: a cue unit
