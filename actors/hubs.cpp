@@ -2,15 +2,18 @@
 /// The hubs service (manual 7.3.1): word encoding, verbs to the action hub,
 /// nouns through the word map and retro-activation to the object hub, and
 /// body-hub states to explorative actions. A thin handler over
-/// neural/hubs; the maps are learnt from the vocabulary when the node
-/// starts (seeded, a few milliseconds).
+/// neural/hubs; the maps are learnt from the vocabulary once (seeded, a
+/// few milliseconds) and kept in the memory directory (hubs.json).
 
 #include "neural/hubs/hubs.hpp"
+
+#include <filesystem>
 
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/hubs/hub_maps.hpp"
 #include "io/hubs/vocabulary_file.hpp"
 #include "neural/hubs/word_encoding.hpp"
 

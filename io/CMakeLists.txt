@@ -7,6 +7,7 @@ add_library(darwin_io STATIC
   memory/memory_store.cpp
   memory/memory_plot.cpp
   hubs/vocabulary_file.cpp
+  hubs/hub_maps.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

@@ -107,6 +107,35 @@ hubs::hubs(vocabulary v, uint64_t seed)
         W_body_action(a, j) += 1;
 }
 
+hubs::hubs(vocabulary v, const weights& w)
+  : vocab_(std::move(v)) {
+  validate(vocab_);
+  auto need = [](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index c,
+                 const char* what) {
+    if (m.rows() != r || m.cols() != c)
+      throw std::invalid_argument(
+        std::string(what) + " is " + std::to_string(m.rows()) + "x"
+        + std::to_string(m.cols()) + ", expected " + std::to_string(r) + "x"
+        + std::to_string(c));
+  };
+  const auto stim = static_cast<Eigen::Index>(encoder_.size());
+  need(w.word, word_neurons, stim, "word map");
+  need(w.colour, colour_neurons, 3, "colour map");
+  need(w.shape, shape_neurons, 3, "shape map");
+  need(w.action, action_neurons, stim, "W_action");
+  need(w.object, object_neurons, map_size, "W_object");
+  need(w.body_action, action_neurons, body_neurons, "W_body_action");
+  word_map = som(word_neurons, static_cast<int>(stim), {5.64, 0.25, 0.03});
+  colour_map = som(colour_neurons, 3, {1, 40, 0.035});
+  shape_map = som(shape_neurons, 3, {1, 40, 0.035});
+  word_map.W = w.word;
+  colour_map.W = w.colour;
+  shape_map.W = w.shape;
+  W_action = w.action;
+  W_object = w.object;
+  W_body_action = w.body_action;
+}
+
 Eigen::VectorXd hubs::action_hub(const std::string& word) const {
   Eigen::VectorXd s = encoder_.encode(word);
   return W_action * s / s.norm();

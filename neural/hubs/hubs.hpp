@@ -62,6 +62,14 @@ public:
   /// Learns every map and hub from `v` (seeded, deterministic).
   explicit hubs(vocabulary v, uint64_t seed = 1);
 
+  /// The learnt weights, as persisted.
+  struct weights {
+    Eigen::MatrixXd word, colour, shape, action, object, body_action;
+  };
+  /// Hubs from weights learnt earlier; throws std::invalid_argument for
+  /// weights of the wrong shape.
+  hubs(vocabulary v, const weights& w);
+
   const vocabulary& words() const { return vocab_; }
 
   /// The action hub's activity for a word (W_AP * stimulus, cosine).

@@ -1,7 +1,11 @@
+#include <cstdio>
+#include <fstream>
 #include <set>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 
+#include "io/hubs/hub_maps.hpp"
 #include "io/hubs/vocabulary_file.hpp"
 #include "neural/memory/schemas.hpp"
 
@@ -89,4 +93,30 @@ TEST_CASE("a bad vocabulary is refused by name", "[neural][hubs]") {
   CHECK_THROWS_WITH(neural::validate(v), Catch::Contains("already codes"));
   CHECK_THROWS_WITH(io::load_vocabulary("/nonexistent.json"),
                     Catch::Contains("/nonexistent.json"));
+}
+
+TEST_CASE("the hub maps persist and refuse another vocabulary",
+          "[neural][hubs]") {
+  auto v =
+    io::load_vocabulary(DARWIN_SOURCE_DIR "/config/hubs/vocabulary.json");
+  auto path = "/tmp/darwin_hubs_" + std::to_string(::getpid()) + ".json";
+  std::remove(path.c_str());
+  bool learnt = false;
+  auto a = io::load_or_learn_hubs(path, v, &learnt);
+  CHECK(learnt);
+  auto b = io::load_or_learn_hubs(path, v, &learnt);
+  CHECK_FALSE(learnt);
+  CHECK(b.W_object.isApprox(a.W_object));
+  CHECK(b.word_map.W.isApprox(a.word_map.W));
+  CHECK(b.noun("stan").hub == a.noun("stan").hub);
+  auto other = v;
+  other.verbs.push_back({"wave", 8});
+  CHECK_THROWS_WITH(io::load_hub_maps(path, other),
+                    Catch::Contains("another vocabulary"));
+  io::load_or_learn_hubs(path, other, &learnt);
+  CHECK(learnt);
+  std::ofstream(path) << "{\"format\": \"darwin-hub-maps\"}";
+  CHECK_THROWS_WITH(io::load_or_learn_hubs(path, v),
+                    Catch::Contains("checksum mismatch"));
+  std::remove(path.c_str());
 }
