@@ -92,8 +92,12 @@ service_factory hubs_service() {
     // start-up error naming the file.
     auto path = ctx->hubs_vocabulary.empty() ? io::default_vocabulary_path()
                                              : ctx->hubs_vocabulary;
+    // The maps live beside the memory they give codes to: learnt once per
+    // vocabulary, then reloaded.
+    std::filesystem::create_directories(ctx->memory_dir);
     std::shared_ptr<const neural::hubs> shared =
-      std::make_shared<neural::hubs>(io::load_vocabulary(path));
+      std::make_shared<neural::hubs>(io::load_or_learn_hubs(
+        ctx->memory_dir + "/hubs.json", io::load_vocabulary(path)));
     auto behavior = [shared](hubs_impl* self) {
       self->state.hubs = shared;
       return hubs_behavior(self);

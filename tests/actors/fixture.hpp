@@ -41,6 +41,9 @@ public:
     c->max_restarts = max_restarts;
     c->request_timeout = std::chrono::seconds(2);
     c->restart_window = std::chrono::seconds(10);
+    // The hubs keep their maps beside the memory: not in the working
+    // directory of the tests.
+    c->memory_dir = "/tmp/darwin_fixture_memory_" + std::to_string(::getpid());
     if (trace) {
       trace_path = "/tmp/darwin_trace_" + std::to_string(::getpid()) + "_"
                    + std::to_string(counter()++) + ".jsonl";
