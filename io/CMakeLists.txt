@@ -13,6 +13,7 @@ add_library(darwin_io STATIC
   robot/kinematics.cpp
   robot/robot_config.cpp
   rpc/line_server.cpp
+  world/world.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)

@@ -1,0 +1,309 @@
+#include "io/world/world.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "io/files/atomic_file.hpp"
+
+namespace darwin::io {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double deg = M_PI / 180.0;
+
+Eigen::Isometry3d on_table(double x, double y, double z, double yaw) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = Eigen::Vector3d{x, y, z};
+  p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+  return p;
+}
+
+Eigen::Vector3d vec3(const json& j, const std::string& what) {
+  auto v = j.get<std::vector<double>>();
+  if (v.size() != 3)
+    throw std::invalid_argument(what + " takes 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+
+} // namespace
+
+world::world(robot_config robot, std::map<std::string, object_model> models,
+             insertion_tolerance tol)
+  : robot_(std::move(robot))
+  , models_(std::move(models))
+  , tol_(tol)
+  , q_(robot_.rest) {}
+
+void world::set_joints(const Eigen::VectorXd& q) {
+  if (q.size() != static_cast<Eigen::Index>(robot_.chain.dof()))
+    throw world_error("robot " + robot_.name + " has "
+                      + std::to_string(robot_.chain.dof()) + " joints, not "
+                      + std::to_string(q.size()));
+  if (!robot_.chain.within_limits(q))
+    throw world_error("joint values outside the URDF limits of " + robot_.name);
+  q_ = q;
+  carry();
+}
+
+Eigen::Isometry3d world::tool() const {
+  return robot_.chain.forward(q_);
+}
+
+void world::carry() {
+  if (held_.empty())
+    return;
+  auto& o = mutable_object(held_);
+  o.pose = tool() * tool_to_held_;
+  // Fuses inserted in a held object move with it.
+  for (auto& x : objects_)
+    if (x.held_by == o.id && x.hole >= 0) {
+      const auto& m = model(o.kind);
+      Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+      p.translation() = m.holes[static_cast<std::size_t>(x.hole)]
+                        - Eigen::Vector3d{0, 0, model(x.kind).insert_depth};
+      x.pose = o.pose * p;
+    }
+}
+
+void world::add_object(const std::string& id, const std::string& kind,
+                       const Eigen::Isometry3d& pose) {
+  model(kind);
+  for (const auto& o : objects_)
+    if (o.id == id)
+      throw world_error("object '" + id + "' is already in the cell");
+  objects_.push_back({id, kind, pose, "", -1});
+}
+
+const world_object& world::object(const std::string& id) const {
+  for (const auto& o : objects_)
+    if (o.id == id)
+      return o;
+  throw world_error("no object '" + id + "' in the cell");
+}
+
+world_object& world::mutable_object(const std::string& id) {
+  return const_cast<world_object&>(object(id));
+}
+
+const object_model& world::model(const std::string& kind) const {
+  auto i = models_.find(kind);
+  if (i == models_.end())
+    throw world_error("no object model '" + kind + "'");
+  return i->second;
+}
+
+Eigen::Vector3d world::point(const world_object& o,
+                             const Eigen::Vector3d& p) const {
+  return o.pose * p;
+}
+
+gripper_reading world::gripper() const {
+  gripper_reading g;
+  g.opening_m = opening_;
+  g.holding = !held_.empty();
+  g.object = held_;
+  // Stall current while squeezing an object, a trickle otherwise.
+  g.current_a = g.holding ? 0.8 : 0.05;
+  return g;
+}
+
+gripper_reading world::close_gripper() {
+  if (held_.empty()) {
+    const Eigen::Vector3d tip = tool().translation();
+    const world_object* best = nullptr;
+    double best_d = grasp_radius_m;
+    for (const auto& o : objects_) {
+      if (!o.held_by.empty())
+        continue;
+      const auto& m = model(o.kind);
+      const double width = std::min(m.size.x(), m.size.y());
+      if (width > max_opening_m)
+        continue;
+      const double d = (point(o, m.grasp) - tip).norm();
+      if (d <= best_d) {
+        best_d = d;
+        best = &o;
+      }
+    }
+    if (best != nullptr) {
+      held_ = best->id;
+      auto& o = mutable_object(held_);
+      o.held_by = "gripper";
+      tool_to_held_ = tool().inverse() * o.pose;
+      const auto& m = model(o.kind);
+      opening_ = std::min(m.size.x(), m.size.y());
+      return gripper();
+    }
+  }
+  if (held_.empty())
+    opening_ = 0;
+  return gripper();
+}
+
+release_outcome world::open_gripper() {
+  release_outcome out;
+  opening_ = max_opening_m;
+  if (held_.empty())
+    return out;
+  auto& o = mutable_object(held_);
+  held_.clear();
+  o.held_by.clear();
+  out.object = o.id;
+  const auto& m = model(o.kind);
+  // The fuse's tip is the centre of its bottom face; its axis is its z.
+  const Eigen::Vector3d tip = o.pose.translation();
+  const Eigen::Vector3d axis = o.pose.linear().col(2);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& h : objects_) {
+    if (h.id == o.id)
+      continue;
+    const auto& hm = model(h.kind);
+    for (std::size_t k = 0; k < hm.holes.size(); ++k) {
+      bool taken = false;
+      for (const auto& x : objects_)
+        taken = taken || (x.held_by == h.id && x.hole == static_cast<int>(k));
+      if (taken)
+        continue;
+      const Eigen::Vector3d entry = point(h, hm.holes[k]);
+      const Eigen::Vector3d hole_axis = h.pose.linear().col(2);
+      const Eigen::Vector3d d = tip - entry;
+      const double height = d.dot(hole_axis);
+      const double side = (d - height * hole_axis).norm();
+      if (side >= best)
+        continue;
+      best = side;
+      out.holder = h.id;
+      out.hole = static_cast<int>(k);
+      out.sideways_error_m = side;
+      out.height_m = height;
+      out.angle_deg =
+        std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0)) / deg;
+    }
+  }
+  const bool fits = !out.holder.empty()
+                    && out.sideways_error_m <= tol_.sideways_m
+                    && out.height_m >= -0.002 && out.height_m <= tol_.approach_m
+                    && out.angle_deg <= tol_.angle_deg && m.holes.empty();
+  if (fits) {
+    const auto& h = object(out.holder);
+    o.held_by = h.id;
+    o.hole = out.hole;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = model(h.kind).holes[static_cast<std::size_t>(out.hole)]
+                      - Eigen::Vector3d{0, 0, m.insert_depth};
+    // The hole guides the fuse: it ends on the hole's axis, yaw kept.
+    const double yaw =
+      std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0))
+      - std::atan2(h.pose.linear()(1, 0), h.pose.linear()(0, 0));
+    p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+    o.pose = h.pose * p;
+    out.what = release_outcome::kind::inserted;
+    return out;
+  }
+  // Dropped: it lands upright on the table below, yaw kept.
+  const double yaw = std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0));
+  o.pose = on_table(o.pose.translation().x(), o.pose.translation().y(), 0, yaw);
+  out.what = release_outcome::kind::dropped;
+  return out;
+}
+
+void world::push(const std::string& id, const Eigen::Vector2d& d) {
+  auto& o = mutable_object(id);
+  if (o.held_by == "gripper")
+    throw world_error("'" + id + "' is in the gripper: it cannot be pushed");
+  if (!o.held_by.empty())
+    throw world_error("'" + id + "' is inserted in '" + o.held_by + "': push '"
+                      + o.held_by + "' instead");
+  const Eigen::Vector3d step{d.x(), d.y(), 0};
+  o.pose.translation() += step;
+  for (auto& x : objects_)
+    if (x.held_by == id)
+      x.pose.translation() += step;
+}
+
+std::map<std::string, object_model>
+load_object_models(const std::string& path) {
+  std::map<std::string, object_model> out;
+  try {
+    auto doc = json::parse(read_file(path));
+    for (const auto& [kind, j] : doc.at("models").items()) {
+      object_model m;
+      m.kind = kind;
+      m.size = vec3(j.at("size_m"), kind + ": size_m");
+      m.colour = vec3(j.at("colour"), kind + ": colour");
+      m.symmetric = j.value("symmetric", false);
+      if (j.contains("grasp_m"))
+        m.grasp = vec3(j.at("grasp_m"), kind + ": grasp_m");
+      else
+        m.grasp = {0, 0, m.size.z() / 2};
+      for (const auto& h : j.value("holes_m", json::array()))
+        m.holes.push_back(vec3(h, kind + ": holes_m"));
+      m.insert_depth = j.value("insert_depth_m", m.insert_depth);
+      if ((m.size.array() <= 0).any())
+        throw std::invalid_argument(kind + ": sizes must be positive");
+      out[kind] = m;
+    }
+  } catch (const json::exception& e) {
+    throw std::runtime_error("object models '" + path + "': " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("object models '" + path + "': " + e.what());
+  }
+  return out;
+}
+
+std::string scene_path(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos
+      || name_or_path.find(".json") != std::string::npos)
+    return name_or_path;
+  return config_directory() + "/scenes/" + name_or_path + ".json";
+}
+
+world load_scene(const std::string& name_or_path, unsigned seed) {
+  const auto path = scene_path(name_or_path);
+  json doc;
+  try {
+    doc = json::parse(read_file(path));
+  } catch (const json::exception& e) {
+    throw std::runtime_error("scene '" + path + "': not valid JSON (" + e.what()
+                             + ")");
+  }
+  try {
+    auto dir = std::filesystem::path(path).parent_path();
+    auto models =
+      load_object_models((dir / doc.value("models", "objects.json")).string());
+    insertion_tolerance tol;
+    if (doc.contains("insertion")) {
+      const auto& t = doc.at("insertion");
+      tol.sideways_m = t.value("sideways_m", tol.sideways_m);
+      tol.approach_m = t.value("approach_m", tol.approach_m);
+      tol.angle_deg = t.value("angle_deg", tol.angle_deg);
+    }
+    world w(load_robot(doc.at("robot").get<std::string>()), models, tol);
+    std::mt19937 rng(seed);
+    double xy = 0, yaw_deg = 0;
+    if (seed != 0 && doc.contains("perturb")) {
+      xy = doc.at("perturb").value("xy_m", 0.0);
+      yaw_deg = doc.at("perturb").value("yaw_deg", 0.0);
+    }
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (const auto& o : doc.at("objects")) {
+      auto at = vec3(o.at("xyz_m"), "xyz_m");
+      const double yaw = (o.value("yaw_deg", 0.0) + yaw_deg * u(rng)) * deg;
+      const double dx = xy * u(rng), dy = xy * u(rng);
+      w.add_object(o.at("id").get<std::string>(),
+                   o.at("kind").get<std::string>(),
+                   on_table(at.x() + dx, at.y() + dy, at.z(), yaw));
+    }
+    return w;
+  } catch (const json::exception& e) {
+    throw std::runtime_error("scene '" + path + "': " + e.what());
+  } catch (const world_error& e) {
+    throw std::runtime_error("scene '" + path + "': " + e.what());
+  }
+}
+
+} // namespace darwin::io

@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// The simulated assembly cell (kinematic, no dynamics): a table, objects
+/// with poses, a robot from config/robots with a two-finger gripper at its
+/// tool point, attach-on-grasp, push (an object slides on the table), and
+/// insertion of a fuse into a hole when its tip is inside the hole's
+/// sideways clearance and its axis is aligned. Object models and scenes are
+/// JSON files in config/scenes/. Vision never reads this: it sees rendered
+/// pixels.
+
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "io/robot/robot_config.hpp"
+
+namespace darwin::io {
+
+class world_error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One kind of object. Its frame sits at the centre of its footprint on the
+/// table, z up; it is a box of `size`.
+struct object_model {
+  std::string kind;
+  Eigen::Vector3d size{0.01, 0.01, 0.01}; ///< m
+  Eigen::Vector3d colour{128, 128, 128};  ///< RGB 0-255
+  bool symmetric = false; ///< looks the same turned by 180 deg about z
+  Eigen::Vector3d grasp{0, 0, 0.005}; ///< where the fingers close, object frame
+  /// Hole entries on the top face (object frame); a fuse goes in along -z.
+  std::vector<Eigen::Vector3d> holes;
+  double insert_depth = 0.015; ///< how deep an inserted fuse sits, m
+};
+
+/// Tolerances of an insertion (ALGORITHMS 4, issue: acting): separate
+/// sideways and approach tolerances instead of one distance.
+struct insertion_tolerance {
+  double sideways_m = 0.002; ///< hole clearance
+  double approach_m = 0.010; ///< tip height above the entry, at most
+  double angle_deg = 5;      ///< fuse axis against the hole axis
+};
+
+struct world_object {
+  std::string id;                                         ///< "fuse#1"
+  std::string kind;                                       ///< "fuse"
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity(); ///< in the base frame
+  std::string held_by; ///< "" free, "gripper", or the id of its holder
+  int hole = -1;       ///< the holder's hole it is inserted in
+};
+
+/// What the gripper's sensors say.
+struct gripper_reading {
+  double opening_m = 0; ///< finger opening
+  double current_a = 0; ///< motor current: rises when fingers meet an object
+  bool holding = false;
+  std::string object;
+};
+
+/// What happened when the gripper opened.
+struct release_outcome {
+  enum class kind { nothing, dropped, inserted } what = kind::nothing;
+  std::string object, holder;
+  int hole = -1;
+  double sideways_error_m = 0; ///< to the nearest hole, in its plane
+  double height_m = 0;         ///< tip above that hole's entry
+  double angle_deg = 0;
+};
+
+class world {
+public:
+  static constexpr double max_opening_m = 0.08;
+  static constexpr double grasp_radius_m = 0.01;
+
+  world(robot_config robot, std::map<std::string, object_model> models,
+        insertion_tolerance tol = {});
+
+  const robot_config& robot() const { return robot_; }
+  const insertion_tolerance& tolerance() const { return tol_; }
+
+  /// Moves the arm (and what the gripper holds). Throws world_error for a
+  /// wrong size or a joint outside its URDF limits.
+  void set_joints(const Eigen::VectorXd& q);
+  const Eigen::VectorXd& joints() const { return q_; }
+  /// The tool frame (the tip link) in the base frame.
+  Eigen::Isometry3d tool() const;
+
+  /// Adds an object of a known kind; throws world_error for a duplicate id
+  /// or an unknown kind.
+  void add_object(const std::string& id, const std::string& kind,
+                  const Eigen::Isometry3d& pose);
+  const world_object& object(const std::string& id) const;
+  const std::vector<world_object>& objects() const { return objects_; }
+  const object_model& model(const std::string& kind) const;
+  const std::map<std::string, object_model>& models() const { return models_; }
+
+  /// Closes the fingers: an object whose grasp point is within
+  /// grasp_radius_m of the tool point and that fits the fingers is held.
+  gripper_reading close_gripper();
+  /// Opens the fingers: a held fuse goes into a hole when inside the
+  /// tolerance, else it drops onto the table below it.
+  release_outcome open_gripper();
+  gripper_reading gripper() const;
+
+  /// Slides a free object on the table by (dx, dy) (what it holds slides
+  /// with it). Throws world_error for an object held by the gripper or
+  /// inserted in another.
+  void push(const std::string& id, const Eigen::Vector2d& d);
+
+  /// The world position of a model point of an object.
+  Eigen::Vector3d point(const world_object& o, const Eigen::Vector3d& p) const;
+
+private:
+  world_object& mutable_object(const std::string& id);
+  void carry(); // held objects follow the tool
+
+  robot_config robot_;
+  std::map<std::string, object_model> models_;
+  insertion_tolerance tol_;
+  Eigen::VectorXd q_;
+  std::vector<world_object> objects_;
+  std::string held_;
+  Eigen::Isometry3d tool_to_held_ = Eigen::Isometry3d::Identity();
+  double opening_ = max_opening_m;
+};
+
+/// Object models from a JSON file (config/scenes/objects.json).
+std::map<std::string, object_model> load_object_models(const std::string& path);
+
+/// A scene file: robot, objects and their poses, and the perturbation a
+/// seed applies (seed 0: none). Throws std::runtime_error naming the file
+/// and the entry.
+world load_scene(const std::string& path, unsigned seed = 0);
+
+/// config/scenes/NAME.json, or a path.
+std::string scene_path(const std::string& name_or_path);
+
+} // namespace darwin::io

@@ -1,0 +1,162 @@
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "io/world/world.hpp"
+
+using namespace darwin;
+
+namespace {
+
+io::world cell() {
+  return io::load_scene("fuse_box");
+}
+
+// A free fuse whose grasp point is at the tool point, upright.
+void fuse_at_tool(io::world& w, const std::string& id) {
+  const auto& m = w.model("fuse");
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = w.tool().translation() - m.grasp;
+  w.add_object(id, "fuse", p);
+}
+
+// A stand whose hole `k` is `below` m under the held fuse's tip, moved
+// sideways by `side` (x) and tilted by `tilt_deg` about x.
+void stand_under(io::world& w, const std::string& id, const std::string& fuse,
+                 double below, double side, double tilt_deg = 0, int k = 0) {
+  const auto& m = w.model("stan");
+  const Eigen::Vector3d tip = w.object(fuse).pose.translation();
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() =
+    Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitX()).matrix();
+  p.translation() = tip - Eigen::Vector3d{side, 0, below}
+                    - p.linear() * m.holes[static_cast<std::size_t>(k)];
+  w.add_object(id, "stan", p);
+}
+
+} // namespace
+
+TEST_CASE("a scene loads, and a seed perturbs it reproducibly", "[io][world]") {
+  auto w = cell();
+  CHECK(w.robot().name == "tx90l");
+  REQUIRE(w.objects().size() == 2);
+  CHECK(w.object("fuse#1").pose.translation().isApprox(
+    Eigen::Vector3d{0.60, 0.15, 0.0}));
+  auto a = io::load_scene("fuse_box", 5), b = io::load_scene("fuse_box", 5),
+       c = io::load_scene("fuse_box", 6);
+  const Eigen::Vector3d pa = a.object("stan#1").pose.translation();
+  CHECK(pa.isApprox(b.object("stan#1").pose.translation()));
+  CHECK_FALSE(pa.isApprox(c.object("stan#1").pose.translation()));
+  CHECK(std::abs(pa.x() - 0.72) <= 0.03);
+  CHECK(std::abs(pa.y() + 0.10) <= 0.03);
+  CHECK_THROWS_WITH(io::load_scene("/nonexistent/scene.json"),
+                    Catch::Contains("/nonexistent/scene.json"));
+}
+
+SCENARIO("the gripper holds what it closes on and carries it", "[io][world]") {
+  auto w = cell();
+  GIVEN("a fuse at the tool point") {
+    fuse_at_tool(w, "fuse#2");
+    WHEN("the gripper closes") {
+      auto g = w.close_gripper();
+      THEN("it holds the fuse: opening its width, current up") {
+        CHECK(g.holding);
+        CHECK(g.object == "fuse#2");
+        CHECK(g.opening_m == Approx(0.005));
+        CHECK(g.current_a > 0.5);
+      }
+      AND_WHEN("the arm moves") {
+        Eigen::VectorXd q = w.joints();
+        q[0] += 0.2;
+        w.set_joints(q);
+        THEN("the fuse moves with the tool") {
+          const auto& f = w.object("fuse#2");
+          CHECK((f.pose * w.model("fuse").grasp - w.tool().translation()).norm()
+                < 1e-9);
+          CHECK_THROWS_AS(w.push("fuse#2", {0.01, 0}), io::world_error);
+        }
+      }
+    }
+  }
+  GIVEN("nothing at the tool point") {
+    WHEN("the gripper closes") {
+      auto g = w.close_gripper();
+      THEN("the grasp is empty: fingers shut, little current") {
+        CHECK_FALSE(g.holding);
+        CHECK(g.opening_m == 0);
+        CHECK(g.current_a < 0.1);
+        CHECK(w.open_gripper().what == io::release_outcome::kind::nothing);
+      }
+    }
+  }
+}
+
+SCENARIO("a fuse goes in only inside the hole's clearance, aligned",
+         "[io][world]") {
+  auto w = cell();
+  fuse_at_tool(w, "fuse#2");
+  REQUIRE(w.close_gripper().holding);
+  WHEN("it is released 5 mm above a hole, 1.5 mm off its axis") {
+    stand_under(w, "stan#2", "fuse#2", 0.005, 0.0015);
+    auto r = w.open_gripper();
+    THEN("it is inserted into that hole and sits on its axis") {
+      CHECK(r.what == io::release_outcome::kind::inserted);
+      CHECK(r.holder == "stan#2");
+      CHECK(r.hole == 0);
+      CHECK(r.sideways_error_m == Approx(0.0015).margin(1e-9));
+      const auto& f = w.object("fuse#2");
+      CHECK(f.held_by == "stan#2");
+      const auto& s = w.object("stan#2");
+      const Eigen::Vector3d entry = s.pose * w.model("stan").holes[0];
+      CHECK((f.pose.translation() - entry).head<2>().norm() < 1e-9);
+      AND_THEN("pushing the stand carries the fuse; the fuse alone cannot "
+               "be pushed") {
+        const Eigen::Vector3d before = f.pose.translation();
+        w.push("stan#2", {0.02, -0.01});
+        CHECK((w.object("fuse#2").pose.translation() - before)
+                .isApprox(Eigen::Vector3d{0.02, -0.01, 0}));
+        CHECK_THROWS_WITH(w.push("fuse#2", {0.01, 0}),
+                          Catch::Contains("inserted in 'stan#2'"));
+      }
+    }
+  }
+  WHEN("it is released 3 mm off the hole's axis") {
+    stand_under(w, "stan#2", "fuse#2", 0.005, 0.003);
+    auto r = w.open_gripper();
+    THEN("it drops onto the table, and the miss is measured") {
+      CHECK(r.what == io::release_outcome::kind::dropped);
+      CHECK(r.sideways_error_m == Approx(0.003).margin(1e-9));
+      CHECK(w.object("fuse#2").pose.translation().z() == 0);
+      CHECK(w.object("fuse#2").held_by.empty());
+    }
+  }
+  WHEN("it is released above the hole but tilted 10 degrees") {
+    stand_under(w, "stan#2", "fuse#2", 0.005, 0, 10);
+    auto r = w.open_gripper();
+    THEN("it does not go in") {
+      CHECK(r.what == io::release_outcome::kind::dropped);
+      CHECK(r.angle_deg == Approx(10).margin(1e-6));
+    }
+  }
+  WHEN("it is released 3 cm above the hole") {
+    stand_under(w, "stan#2", "fuse#2", 0.03, 0);
+    THEN("it is too high to be guided in") {
+      CHECK(w.open_gripper().what == io::release_outcome::kind::dropped);
+    }
+  }
+}
+
+TEST_CASE("the cell names what it refuses", "[io][world]") {
+  auto w = cell();
+  CHECK_THROWS_WITH(
+    w.add_object("fuse#1", "fuse", Eigen::Isometry3d::Identity()),
+    Catch::Contains("already in the cell"));
+  CHECK_THROWS_WITH(w.add_object("x", "cube", Eigen::Isometry3d::Identity()),
+                    Catch::Contains("no object model 'cube'"));
+  CHECK_THROWS_WITH(w.object("nothing"), Catch::Contains("no object"));
+  Eigen::VectorXd q = w.joints();
+  q[1] = 10;
+  CHECK_THROWS_WITH(w.set_joints(q), Catch::Contains("URDF limits"));
+  CHECK_THROWS_WITH(w.set_joints(Eigen::VectorXd::Zero(2)),
+                    Catch::Contains("6 joints"));
+}
