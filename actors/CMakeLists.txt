@@ -12,5 +12,5 @@ target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)
 
-add_executable(darwin main.cpp body_schema_cli.cpp)
+add_executable(darwin main.cpp body_schema_cli.cpp world_cli.cpp)
 target_link_libraries(darwin PRIVATE darwin_actors)

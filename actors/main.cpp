@@ -20,6 +20,7 @@
 #include "actors/body_schema_cli.hpp"
 #include "actors/memory_cli.hpp"
 #include "actors/node.hpp"
+#include "actors/world_cli.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
 #include "io/trace/trace_convert.hpp"
@@ -49,6 +50,9 @@ commands:
       learn a robot's forward model ('darwin body-schema help')
   memory list|show|use|init|export|import|plot ...
       the episodic memory's versions ('darwin memory help')
+  world show|render --scene S ...
+      the simulated cell: its objects, and RGB-D frames of it
+      ('darwin world help')
   help
       this text; 'darwin run --help' lists every option
 
@@ -550,6 +554,8 @@ int main(int argc, char** argv) {
       return body_schema_main(args);
     if (cmd == "memory")
       return memory_main(args);
+    if (cmd == "world")
+      return world_main(args);
     if (cmd == "rpc")
       return rpc(args);
   } catch (const std::exception& e) {

@@ -14,6 +14,8 @@ add_library(darwin_io STATIC
   robot/robot_config.cpp
   rpc/line_server.cpp
   world/world.cpp
+  vision/camera.cpp
+  vision/render.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
@@ -22,8 +24,10 @@ target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
-  PRIVATE ${urdfdom_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
-target_include_directories(darwin_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE ${urdfdom_LIBRARIES} opencv_imgproc opencv_imgcodecs)
+# Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
+target_link_libraries(darwin_io PUBLIC opencv_core)
+target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(darwin_io PUBLIC
   DARWIN_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 darwin_forbid_caf(darwin_io)
