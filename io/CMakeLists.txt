@@ -16,6 +16,8 @@ add_library(darwin_io STATIC
   world/world.cpp
   vision/camera.cpp
   vision/render.cpp
+  vision/detect.cpp
+  vision/pose_error.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)

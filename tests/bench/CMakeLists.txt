@@ -28,3 +28,6 @@ endif()
 
 add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE darwin_neural)
+
+add_executable(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE darwin_io)

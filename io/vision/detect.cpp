@@ -1,0 +1,185 @@
+#include "io/vision/detect.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace darwin::io {
+
+namespace {
+
+Eigen::Vector3d chroma(const Eigen::Vector3d& rgb) {
+  const double s = rgb.sum();
+  return s > 1e-9 ? Eigen::Vector3d(rgb / s) : Eigen::Vector3d::Zero();
+}
+
+// Base-frame point of pixel (u, v) at depth z (m).
+Eigen::Vector3d back_project(const camera& c, double u, double v, double z) {
+  return c.base_from_camera * (c.ray(u, v) * z);
+}
+
+} // namespace
+
+std::vector<detection> detect(const rgbd_frame& f,
+                              const std::map<std::string, object_model>& models,
+                              const detect_options& o) {
+  if (f.colour.empty() || f.depth.empty())
+    throw std::invalid_argument("an RGB-D frame needs colour and depth");
+  if (f.colour.size() != f.depth.size() || f.colour.type() != CV_8UC3
+      || f.depth.type() != CV_16UC1)
+    throw std::invalid_argument("colour (8-bit BGR) and depth (16-bit mm) "
+                                "must have the same size");
+  const int W = f.colour.cols, H = f.colour.rows;
+  // Per pixel: its chromaticity and brightness.
+  std::vector<detection> out;
+  for (const auto& [kind, m] : models) {
+    const Eigen::Vector3d want = chroma(m.colour);
+    // Kinds of the same chromaticity (a fuse box and the composite one)
+    // are told apart by height below.
+    cv::Mat mask(H, W, CV_8U, cv::Scalar(0));
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        const auto& px = f.colour.at<cv::Vec3b>(v, u);
+        const Eigen::Vector3d rgb{double(px[2]), double(px[1]), double(px[0])};
+        const double bright = rgb.sum() / m.colour.sum();
+        if (bright < 0.2 || bright > 1.3)
+          continue;
+        if ((chroma(rgb) - want).norm() < o.chroma_tolerance)
+          mask.at<uchar>(v, u) = 255;
+      }
+    // Dark pockets of the holes belong to the object: close them.
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats,
+                                                   centroids, 8, CV_32S);
+    for (int l = 1; l < n; ++l) {
+      const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+      if (area < o.min_pixels)
+        continue;
+      detection d;
+      d.kind = kind;
+      d.pixels = area;
+      d.box = {stats.at<int>(l, cv::CC_STAT_LEFT),
+               stats.at<int>(l, cv::CC_STAT_TOP),
+               stats.at<int>(l, cv::CC_STAT_WIDTH),
+               stats.at<int>(l, cv::CC_STAT_HEIGHT)};
+      // 3D: the component's points with depth, in the base frame.
+      std::vector<Eigen::Vector3d> pts;
+      for (int v = d.box.y; v < d.box.y + d.box.height; ++v)
+        for (int u = d.box.x; u < d.box.x + d.box.width; ++u) {
+          if (labels.at<int>(v, u) != l)
+            continue;
+          const uint16_t z = f.depth.at<uint16_t>(v, u);
+          if (z == 0)
+            continue;
+          pts.push_back(back_project(f.cam, u, v, z / 1000.0));
+        }
+      if (pts.size() < 10) {
+        out.push_back(d);
+        continue;
+      }
+      // The top face: the points near the highest ones (robust: the 90th
+      // percentile of z).
+      std::vector<double> zs;
+      for (const auto& p : pts)
+        zs.push_back(p.z());
+      std::nth_element(zs.begin(), zs.begin() + long(zs.size() * 9 / 10),
+                       zs.end());
+      const double top = zs[zs.size() * 9 / 10];
+      std::vector<cv::Point2f> xy;
+      for (const auto& p : pts)
+        if (std::abs(p.z() - top) < o.top_band_m)
+          xy.emplace_back(float(p.x()), float(p.y()));
+      const double height = top - o.table_z;
+      if (xy.size() < 5 || std::abs(height - m.size.z()) > 0.008) {
+        out.push_back(d); // not this kind's height: no pose
+        continue;
+      }
+      const cv::RotatedRect rr = cv::minAreaRect(xy);
+      // minAreaRect's angle is of its "width" side; align it with the
+      // model's longer side (x).
+      double yaw = rr.angle * M_PI / 180.0;
+      double wide = rr.size.width, narrow = rr.size.height;
+      if (wide < narrow) {
+        std::swap(wide, narrow);
+        yaw += M_PI / 2;
+      }
+      d.footprint_m = {wide, narrow};
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = Eigen::Vector3d{rr.center.x, rr.center.y, o.table_z};
+      pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+      // The hole pattern breaks the 180 degree symmetry: count the pocket
+      // readings at each hypothesis' hole mouths.
+      if (!m.holes.empty()) {
+        int best = -1;
+        Eigen::Isometry3d chosen = pose;
+        for (int flip = 0; flip < 2; ++flip) {
+          Eigen::Isometry3d p = pose;
+          if (flip)
+            p.linear() =
+              p.linear()
+              * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
+          int deep = 0;
+          for (const auto& h : m.holes) {
+            Eigen::Vector2d uv;
+            if (!f.cam.project(p * h, uv))
+              continue;
+            const int u = int(std::lround(uv.x())),
+                      v = int(std::lround(uv.y()));
+            if (u < 0 || v < 0 || u >= W || v >= H)
+              continue;
+            const uint16_t z = f.depth.at<uint16_t>(v, u);
+            if (z == 0)
+              continue;
+            const Eigen::Vector3d q = back_project(f.cam, u, v, z / 1000.0);
+            deep += q.z() < top - 0.006;
+          }
+          if (deep > best) {
+            best = deep;
+            chosen = p;
+          }
+        }
+        pose = chosen;
+      } else {
+        // Symmetric under 180 degrees: report yaw in (-90, 90].
+        double y = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
+        if (y > M_PI / 2)
+          y -= M_PI;
+        if (y <= -M_PI / 2)
+          y += M_PI;
+        pose.linear() = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
+      }
+      d.pose = pose;
+      d.has_pose = true;
+      const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
+                         * std::min(narrow / m.size.y(), m.size.y() / narrow);
+      d.confidence = std::clamp(fit, 0.0, 1.0);
+      out.push_back(d);
+    }
+  }
+  return out;
+}
+
+cv::Mat draw_detections(const rgbd_frame& f, const std::vector<detection>& ds) {
+  cv::Mat img = f.colour.clone();
+  for (const auto& d : ds) {
+    cv::rectangle(img, d.box, {0, 255, 255}, 1);
+    cv::putText(img, d.kind, {d.box.x, std::max(10, d.box.y - 3)},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 255, 255}, 1, cv::LINE_AA);
+    if (!d.has_pose)
+      continue;
+    Eigen::Vector2d o, a;
+    if (!f.cam.project(d.pose.translation(), o))
+      continue;
+    const cv::Scalar colours[3] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}};
+    for (int k = 0; k < 3; ++k)
+      if (f.cam.project(d.pose * (0.03 * Eigen::Vector3d::Unit(k)), a))
+        cv::line(img, {int(o.x()), int(o.y())}, {int(a.x()), int(a.y())},
+                 colours[k], 2, cv::LINE_AA);
+  }
+  return img;
+}
+
+} // namespace darwin::io

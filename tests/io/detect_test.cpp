@@ -1,0 +1,86 @@
+#include <algorithm>
+#include <filesystem>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "io/vision/detect.hpp"
+#include "io/vision/pose_error.hpp"
+
+using namespace darwin;
+namespace fs = std::filesystem;
+
+namespace {
+
+const io::detection* find(const std::vector<io::detection>& ds,
+                          const std::string& kind) {
+  for (const auto& d : ds)
+    if (d.kind == kind && d.has_pose)
+      return &d;
+  return nullptr;
+}
+
+} // namespace
+
+SCENARIO("vision finds the objects and their poses from pixels alone",
+         "[io][vision][detect]") {
+  auto cam = io::load_camera(io::camera_path("carmine"));
+  GIVEN("20 seeded scenes rendered with sensor noise") {
+    std::vector<double> t_mm, r_deg;
+    int found = 0, total = 0, add_ok = 0;
+    for (unsigned s = 1; s <= 20; ++s) {
+      auto w = io::load_scene("fuse_box", s);
+      io::render_options o;
+      o.seed = s;
+      // detect() sees the frame and the object models, never the world.
+      auto ds = io::detect(io::render(w, cam, o), w.models());
+      for (const auto& obj : w.objects()) {
+        ++total;
+        const auto* d = find(ds, obj.kind);
+        if (d == nullptr)
+          continue;
+        ++found;
+        auto e = io::score_pose(w.model(obj.kind), d->pose, obj.pose);
+        t_mm.push_back(e.translation_m * 1e3);
+        r_deg.push_back(e.rotation_deg);
+        add_ok += e.add_m <= 0.1 * e.diameter_m;
+      }
+    }
+    THEN("every object is found, within a millimetre and two degrees") {
+      CHECK(found == total);
+      REQUIRE(!t_mm.empty());
+      std::sort(t_mm.begin(), t_mm.end());
+      std::sort(r_deg.begin(), r_deg.end());
+      CHECK(t_mm[t_mm.size() / 2] < 1.0);
+      CHECK(r_deg[r_deg.size() / 2] < 2.0);
+      CHECK(add_ok >= found - 1);
+    }
+  }
+  GIVEN("a frame stored and read back as recorded frames are") {
+    auto w = io::load_scene("fuse_box", 4);
+    auto f = io::render(w, cam);
+    auto dir = fs::temp_directory_path()
+               / ("darwin_detect_" + std::to_string(::getpid()));
+    io::write_frame(dir.string(), 0, f);
+    auto back = io::read_frame(dir.string(), 0);
+    fs::remove_all(dir);
+    THEN("the pipeline gives the same answer") {
+      auto a = io::detect(f, w.models()), b = io::detect(back, w.models());
+      REQUIRE(a.size() == b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        CHECK(a[k].kind == b[k].kind);
+        CHECK(a[k].pose.isApprox(b[k].pose, 1e-6));
+      }
+    }
+  }
+  GIVEN("a scene without the fuse") {
+    auto w = io::load_scene("fuse_box", 2);
+    io::world empty(w.robot(), w.models());
+    empty.add_object("stan#1", "stan", w.object("stan#1").pose);
+    auto ds = io::detect(io::render(empty, cam), empty.models());
+    THEN("no fuse is reported") {
+      CHECK(find(ds, "fuse") == nullptr);
+    }
+  }
+  CHECK_THROWS_AS(io::detect(io::rgbd_frame{}, {}), std::invalid_argument);
+}
