@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "io/vision/detect.hpp"
 #include "io/vision/render.hpp"
 
 namespace darwin {
@@ -24,6 +25,10 @@ constexpr const char* usage = R"(usage: darwin world COMMAND [OPTIONS]
       them (config/cameras/C.json, default carmine), stored BOP-like:
       DIR/rgb/NNNNNN.png, DIR/depth/NNNNNN.png (16-bit mm),
       DIR/scene_camera.json, and DIR/depth_vis/NNNNNN.png for people
+  snapshot (--scene S [--seed N] | --frames DIR [--index K]) --out D
+      one frame through the vision pipeline: D/detections.png (the colour
+      image with boxes, kinds and pose axes), D/depth.png (a colour map)
+      and the poses found, printed
 )";
 
 } // namespace
@@ -59,9 +64,51 @@ int world_main(const std::vector<std::string>& args) {
     throw std::invalid_argument("--" + k + " must be a number >= 0, not '"
                                 + o[k] + "'");
   };
+  const int seed = number("seed", 0);
+  if (args[0] == "snapshot") {
+    if (!o.count("out"))
+      throw std::invalid_argument("--out is required");
+    io::rgbd_frame f;
+    std::map<std::string, io::object_model> models;
+    if (o.count("frames")) {
+      f = io::read_frame(o["frames"], number("index", 0));
+      models =
+        io::load_object_models(io::config_directory() + "/scenes/objects.json");
+    } else if (o.count("scene")) {
+      auto w = io::load_scene(o["scene"], static_cast<unsigned>(seed));
+      auto cam = io::load_camera(
+        io::camera_path(o.count("camera") ? o["camera"] : "carmine"));
+      io::render_options opt;
+      opt.noise = noise;
+      opt.seed = static_cast<unsigned>(seed + 1);
+      f = io::render(w, cam, opt);
+      models = w.models();
+    } else {
+      throw std::invalid_argument("snapshot needs --scene or --frames");
+    }
+    auto ds = io::detect(f, models);
+    const auto out = std::filesystem::path(o["out"]);
+    std::filesystem::create_directories(out);
+    cv::imwrite((out / "detections.png").string(), io::draw_detections(f, ds));
+    cv::imwrite((out / "depth.png").string(), io::depth_picture(f.depth));
+    for (const auto& d : ds) {
+      const Eigen::Vector3d t = d.pose.translation();
+      const double yaw =
+        std::atan2(d.pose.linear()(1, 0), d.pose.linear()(0, 0)) * 180 / M_PI;
+      if (d.has_pose)
+        std::printf("  %-5s at (%.4f %.4f %.4f) m, yaw %.1f deg, confidence "
+                    "%.2f, %d px\n",
+                    d.kind.c_str(), t.x(), t.y(), t.z(), yaw, d.confidence,
+                    d.pixels);
+      else
+        std::printf("  %-5s seen (%d px) without a pose\n", d.kind.c_str(),
+                    d.pixels);
+    }
+    std::cout << out.string() << ": detections.png depth.png\n";
+    return 0;
+  }
   if (!o.count("scene"))
     throw std::invalid_argument("--scene is required");
-  const int seed = number("seed", 0);
   if (args[0] == "show") {
     auto w = io::load_scene(o["scene"], static_cast<unsigned>(seed));
     std::cout << "robot " << w.robot().name << "\n";
