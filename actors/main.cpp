@@ -53,6 +53,9 @@ commands:
   world show|render --scene S ...
       the simulated cell: its objects, and RGB-D frames of it
       ('darwin world help')
+  calibrate render|solve ...
+      camera intrinsics and pose from checkerboard images
+      ('darwin calibrate help')
   help
       this text; 'darwin run --help' lists every option
 
@@ -556,6 +559,8 @@ int main(int argc, char** argv) {
       return memory_main(args);
     if (cmd == "world")
       return world_main(args);
+    if (cmd == "calibrate")
+      return calibrate_main(args);
     if (cmd == "rpc")
       return rpc(args);
   } catch (const std::exception& e) {

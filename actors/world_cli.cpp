@@ -3,10 +3,13 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "io/vision/calibrate.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/render.hpp"
 
@@ -146,6 +149,110 @@ int world_main(const std::vector<std::string>& args) {
   }
   throw std::invalid_argument("unknown world command '" + args[0]
                               + "' (try 'darwin world help')");
+}
+
+int calibrate_main(const std::vector<std::string>& args) {
+  constexpr const char* help = R"(usage: darwin calibrate COMMAND [OPTIONS]
+
+  render --out DIR [--camera C] [--views K] [--noise G]
+      K checkerboard views (9x6 inner corners, 25 mm) and one of the board
+      lying face up on the table at (0.6, -0.12, 0) m, yaw 17.2 deg, as
+      camera C (default carmine) sees them: DIR/view_NN.png, DIR/table.png
+  solve --images DIR [--cols 9] [--rows 6] [--square 0.025]
+        --table IMG --board X,Y,Z,YAW_DEG --out CAMERA.json
+      intrinsics from DIR/view_*.png, the camera's pose in the base frame
+      from IMG (the board lying face up at X,Y,Z with YAW_DEG), written as a
+      camera file the vision reads; prints the reprojection error
+)";
+  if (args.empty() || args[0] == "help" || args[0] == "--help") {
+    std::cout << help;
+    return args.empty() ? 2 : 0;
+  }
+  std::map<std::string, std::string> o;
+  for (std::size_t i = 1; i < args.size(); i += 2) {
+    if (args[i].rfind("--", 0) != 0 || i + 1 >= args.size())
+      throw std::invalid_argument("unexpected argument '" + args[i]
+                                  + "' (try 'darwin calibrate help')");
+    o[args[i].substr(2)] = args[i + 1];
+  }
+  auto need = [&](const std::string& k) {
+    if (!o.count(k))
+      throw std::invalid_argument("--" + k + " is required");
+    return o[k];
+  };
+  io::checkerboard b;
+  b.cols = o.count("cols") ? std::stoi(o["cols"]) : 9;
+  b.rows = o.count("rows") ? std::stoi(o["rows"]) : 6;
+  b.square_m = o.count("square") ? std::stod(o["square"]) : 0.025;
+  auto face_up = [](double x, double y, double z, double yaw_deg) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = Eigen::Vector3d{x, y, z};
+    p.linear() =
+      (Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ())
+       * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+        .matrix();
+    return p;
+  };
+  namespace fs = std::filesystem;
+  if (args[0] == "render") {
+    auto cam = io::load_camera(
+      io::camera_path(o.count("camera") ? o["camera"] : "carmine"));
+    const auto out = fs::path(need("out"));
+    fs::create_directories(out);
+    const int views = o.count("views") ? std::stoi(o["views"]) : 12;
+    const double noise = o.count("noise") ? std::stod(o["noise"]) : 2.0;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> a(-0.35, 0.35), sh(-0.05, 0.05),
+      d(0.45, 0.7);
+    for (int k = 0; k < views; ++k) {
+      Eigen::Isometry3d cb = Eigen::Isometry3d::Identity();
+      cb.linear() = (Eigen::AngleAxisd(a(rng), Eigen::Vector3d::UnitZ())
+                     * Eigen::AngleAxisd(a(rng), Eigen::Vector3d::UnitY())
+                     * Eigen::AngleAxisd(a(rng), Eigen::Vector3d::UnitX()))
+                      .matrix();
+      cb.translation() = Eigen::Vector3d{sh(rng) - 0.1, sh(rng) - 0.06, d(rng)};
+      char name[32];
+      std::snprintf(name, sizeof name, "view_%02d.png", k);
+      cv::imwrite((out / name).string(),
+                  io::render_checkerboard(cam, b, cam.base_from_camera * cb,
+                                          noise, static_cast<unsigned>(k + 1)));
+    }
+    cv::imwrite((out / "table.png").string(),
+                io::render_checkerboard(cam, b, face_up(0.6, -0.12, 0, 17.19),
+                                        noise, 99));
+    std::cout << out.string() << ": " << views << " views and table.png\n";
+    return 0;
+  }
+  if (args[0] == "solve") {
+    std::vector<cv::Mat> images;
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(need("images")))
+      if (e.path().filename().string().rfind("view_", 0) == 0)
+        names.push_back(e.path().string());
+    std::sort(names.begin(), names.end());
+    for (const auto& n : names)
+      images.push_back(cv::imread(n, cv::IMREAD_GRAYSCALE));
+    auto r = io::calibrate_intrinsics(images, b);
+    auto table = cv::imread(need("table"), cv::IMREAD_GRAYSCALE);
+    if (table.empty())
+      throw std::runtime_error("cannot read '" + o["table"] + "'");
+    std::vector<double> v;
+    std::stringstream ss(need("board"));
+    for (std::string x; std::getline(ss, x, ',');)
+      v.push_back(std::stod(x));
+    if (v.size() != 4)
+      throw std::invalid_argument("--board takes X,Y,Z,YAW_DEG");
+    r.cam.base_from_camera = io::locate_camera(r.cam, r.distortion, table, b,
+                                               face_up(v[0], v[1], v[2], v[3]));
+    io::save_camera(r.cam, need("out"));
+    const Eigen::Vector3d t = r.cam.base_from_camera.translation();
+    std::printf("%d views, rms %.3f px: fx %.2f fy %.2f cx %.2f cy %.2f, "
+                "camera at (%.4f %.4f %.4f) m -> %s\n",
+                r.views_used, r.rms_px, r.cam.fx, r.cam.fy, r.cam.cx, r.cam.cy,
+                t.x(), t.y(), t.z(), o["out"].c_str());
+    return 0;
+  }
+  throw std::invalid_argument("unknown calibrate command '" + args[0] + "'");
 }
 
 } // namespace darwin

@@ -10,4 +10,7 @@ namespace darwin {
 /// Runs one world subcommand; returns the process exit code.
 int world_main(const std::vector<std::string>& args);
 
+/// `darwin calibrate ...`: camera calibration from checkerboards.
+int calibrate_main(const std::vector<std::string>& args);
+
 } // namespace darwin

@@ -1,6 +1,6 @@
 # I/O: files, sockets, kinematics, world, vision. Never CAF.
 find_package(urdfdom REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 
 add_library(darwin_io STATIC
   files/atomic_file.cpp
@@ -18,6 +18,7 @@ add_library(darwin_io STATIC
   vision/render.cpp
   vision/detect.cpp
   vision/pose_error.cpp
+  vision/calibrate.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
@@ -26,7 +27,7 @@ target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
-  PRIVATE ${urdfdom_LIBRARIES} opencv_imgproc opencv_imgcodecs)
+  PRIVATE ${urdfdom_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -99,6 +99,11 @@ TEST_CASE("frames are stored and read back BOP-like", "[io][vision][render]") {
   CHECK_THROWS_WITH(io::read_frame(dir.string(), 4),
                     Catch::Contains("000004.png"));
   fs::remove_all(dir);
+  io::save_camera(f.cam, (dir.string() + "_cam.json"));
+  auto cam = io::load_camera(dir.string() + "_cam.json");
+  fs::remove(dir.string() + "_cam.json");
+  CHECK(cam.base_from_camera.isApprox(f.cam.base_from_camera, 1e-9));
+  CHECK(cam.fx == f.cam.fx);
   CHECK_THROWS_WITH(io::load_camera("/nonexistent/cam.json"),
                     Catch::Contains("/nonexistent/cam.json"));
 }
