@@ -53,6 +53,13 @@ node_config::node_config() {
          "the shipped memory (config/memory/NAME) that seeds an empty dir")
     .add(memory_recall_steps, "recall-steps",
          "Euler steps of every recall (the original: 500)");
+  opt_group{custom_options_, "darwin.world"}
+    .add(world_scene, "scene", "the simulated cell's scene (config/scenes)")
+    .add(world_seed, "seed", "perturbation seed of the scene (0: none)");
+  opt_group{custom_options_, "darwin.vision"}
+    .add(vision_camera, "camera", "the camera file (config/cameras)")
+    .add(vision_source, "source",
+         "\"world\" or a directory of recorded frames");
 }
 
 namespace {
@@ -80,6 +87,12 @@ const std::map<std::string, want>& option_types() {
     {"memory.dir", want::string},
     {"memory.initial", want::string},
     {"memory.recall-steps", want::integer},
+    {"world", want::group},
+    {"world.scene", want::string},
+    {"world.seed", want::integer},
+    {"vision", want::group},
+    {"vision.camera", want::string},
+    {"vision.source", want::string},
   };
   return types;
 }
@@ -239,6 +252,10 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->pmp_rpc_host = cfg.pmp_rpc_host;
   ctx->pmp_rpc_port = static_cast<uint16_t>(cfg.pmp_rpc_port);
   ctx->hubs_vocabulary = cfg.hubs_vocabulary;
+  ctx->world_scene = cfg.world_scene;
+  ctx->world_seed = static_cast<uint32_t>(cfg.world_seed);
+  ctx->vision_camera = cfg.vision_camera;
+  ctx->vision_source = cfg.vision_source;
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
   ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);
@@ -249,9 +266,9 @@ node_context_ptr make_context(const node_config& cfg) {
 
 const service_table& builtin_services() {
   static const service_table table = {
-    {"hubs", hubs_service()},
-    {"pmp", pmp_service()},
-    {"memory", memory_service()},
+    {"hubs", hubs_service()},     {"pmp", pmp_service()},
+    {"memory", memory_service()}, {"world", world_service()},
+    {"vision", vision_service()}, {"opc", opc_service()},
   };
   return table;
 }
@@ -323,6 +340,7 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
     launchers->push_back(i->second(ctx));
   }
   auto dir = spawn_directory(sys, ctx);
+  *ctx->directory = caf::actor_cast<caf::actor>(dir);
   // The root's init runs when it is first scheduled, after start_node may
   // have returned: it owns what it needs.
   auto init = [dir, services, launchers](root_impl* self) {

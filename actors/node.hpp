@@ -37,6 +37,10 @@ public:
   std::string memory_dir = "darwin-memory";
   std::string memory_initial = "reach_only";
   size_t memory_recall_steps = 500;
+  std::string world_scene = "fuse_box";
+  size_t world_seed = 0;
+  std::string vision_camera = "carmine";
+  std::string vision_source = "world";
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include <caf/actor.hpp>
 #include <caf/timespan.hpp>
 
 #include "io/trace/trace_sink.hpp"
@@ -21,6 +22,9 @@ struct node_context {
   caf::timespan restart_window = std::chrono::seconds(10);
   bool shutdown_on_escalation = false;
   std::shared_ptr<io::trace_sink> sink; ///< null: no tracing
+  /// This node's directory, set by start_node once it runs: how a service
+  /// finds the others by name.
+  std::shared_ptr<caf::actor> directory = std::make_shared<caf::actor>();
   // Service options (group darwin.pmp).
   std::string pmp_robot = "icub"; ///< name or robot.json path
   std::string pmp_model;          ///< "": the robot's shipped model
@@ -32,6 +36,13 @@ struct node_context {
   std::string memory_dir = "darwin-memory";  ///< the versioned directory
   std::string memory_initial = "reach_only"; ///< config/memory/NAME seed
   uint32_t memory_recall_steps = 500;        ///< K of the recall dynamics
+  // Groups darwin.world and darwin.vision.
+  std::string world_scene = "fuse_box";  ///< config/scenes/NAME or a path
+  uint32_t world_seed = 0;               ///< perturbation seed (0: none)
+  std::string vision_camera = "carmine"; ///< config/cameras/NAME or a path
+  /// "world" (frames from the world service) or a directory of recorded
+  /// frames (BOP-like), read in turn.
+  std::string vision_source = "world";
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

@@ -19,4 +19,16 @@ service_factory pmp_service();
 /// node starts; every store is persisted before it is acknowledged.
 service_factory memory_service();
 
+/// The simulated cell (actors/perception.cpp): owns io::world, renders
+/// RGB-D frames through the configured camera.
+service_factory world_service();
+
+/// Vision: grabber (the world service, or recorded frames) -> detection ->
+/// 6D poses, from pixels only.
+service_factory vision_service();
+
+/// The object property collector: what and where per object, with
+/// appeared / moved / vanished events.
+service_factory opc_service();
+
 } // namespace darwin

@@ -26,5 +26,7 @@ using restart_atom = caf::atom_constant<caf::atom("restart")>;
 using verb_atom = caf::atom_constant<caf::atom("verb")>;
 using noun_atom = caf::atom_constant<caf::atom("noun")>;
 using explore_atom = caf::atom_constant<caf::atom("explore")>;
+using grab_atom = caf::atom_constant<caf::atom("grab")>;
+using load_atom = caf::atom_constant<caf::atom("load")>;
 
 } // namespace darwin

@@ -80,6 +80,12 @@ using align_actor =
 using vision_actor = caf::typed_actor<
   ping_iface, caf::replies_to<detect_atom>::with<std::vector<object_pose>>>;
 
+/// The simulated cell: loads scenes, renders what its camera sees.
+using world_actor = caf::typed_actor<
+  ping_iface, caf::replies_to<grab_atom>::with<rgbd_image>,
+  // Loads scene NAME with perturbation seed S; replies the object count.
+  caf::replies_to<load_atom, std::string, uint32_t>::with<uint32_t>>;
+
 /// Object property collector: what and where.
 using opc_actor =
   caf::typed_actor<ping_iface, caf::replies_to<scene_atom>::with<scene>>;

@@ -350,15 +350,30 @@ typename Inspector::result_type inspect(Inspector& f, object_pose& x) {
            x.X_world_object, x.confidence, x.stamp_ns);
 }
 
-/// The observer's PlaceMap: what is where now.
+/// The observer's PlaceMap: what is where now, and what changed since the
+/// last look ("appeared fuse#1", "moved stan#1 12.3 mm", "vanished
+/// fuse#2").
 struct scene {
   std::vector<object_pose> objects;
   int64_t stamp_ns = 0;
+  std::vector<std::string> events;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, scene& x) {
-  return f(caf::meta::type_name("scene"), x.objects, x.stamp_ns);
+  return f(caf::meta::type_name("scene"), x.objects, x.stamp_ns, x.events);
+}
+
+/// One RGB-D frame: BGR bytes and depth in depth_scale_m units, row-major.
+struct rgbd_image {
+  camera_frame_info info;
+  std::vector<uint8_t> colour_bgr;
+  std::vector<uint16_t> depth;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, rgbd_image& x) {
+  return f(caf::meta::type_name("rgbd_image"), x.info, x.colour_bgr, x.depth);
 }
 
 // -- runtime ------------------------------------------------------------------

@@ -53,5 +53,8 @@ CAF_ADD_TYPE_ID(darwin, (darwin::align_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::vision_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::opc_actor))
 CAF_ADD_TYPE_ID(darwin, (darwin::hub_code))
+CAF_ADD_TYPE_ID(darwin, (darwin::rgbd_image))
+CAF_ADD_TYPE_ID(darwin, (darwin::world_actor))
+CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::object_pose>))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

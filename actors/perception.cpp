@@ -1,0 +1,337 @@
+/// @file
+/// The perception services: world (the simulated cell and its camera),
+/// vision (grabber -> detection -> 6D poses, from pixels only) and opc
+/// (what and where per object, with events). Thin handlers over io/world
+/// and io/vision.
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "io/vision/detect.hpp"
+#include "io/vision/render.hpp"
+
+namespace darwin {
+
+namespace {
+
+pose6d to_pose(const Eigen::Isometry3d& p) {
+  Eigen::Quaterniond q(p.linear());
+  const Eigen::Vector3d t = p.translation();
+  return {{t.x(), t.y(), t.z()}, q.w(), q.x(), q.y(), q.z()};
+}
+
+Eigen::Isometry3d from_pose(const pose6d& p) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.translation() = Eigen::Vector3d{p.p.x, p.p.y, p.p.z};
+  x.linear() = Eigen::Quaterniond(p.qw, p.qx, p.qy, p.qz).toRotationMatrix();
+  return x;
+}
+
+rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
+                      uint64_t seq) {
+  rgbd_image m;
+  m.info.camera = camera;
+  m.info.seq = seq;
+  m.info.stamp_ns = io::trace_sink::now_ns();
+  m.info.width_px = static_cast<uint32_t>(f.colour.cols);
+  m.info.height_px = static_cast<uint32_t>(f.colour.rows);
+  m.info.fx = f.cam.fx;
+  m.info.fy = f.cam.fy;
+  m.info.cx = f.cam.cx;
+  m.info.cy = f.cam.cy;
+  m.info.depth_scale_m = 0.001;
+  m.info.X_world_camera = to_pose(f.cam.base_from_camera);
+  m.colour_bgr.assign(f.colour.data, f.colour.data + f.colour.total() * 3);
+  m.depth.assign(f.depth.ptr<uint16_t>(),
+                 f.depth.ptr<uint16_t>() + f.depth.total());
+  return m;
+}
+
+io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base) {
+  const int w = static_cast<int>(m.info.width_px),
+            h = static_cast<int>(m.info.height_px);
+  if (m.colour_bgr.size() != static_cast<std::size_t>(w) * h * 3
+      || m.depth.size() != static_cast<std::size_t>(w) * h)
+    throw std::invalid_argument("frame " + std::to_string(m.info.seq)
+                                + ": image sizes do not match "
+                                + std::to_string(w) + "x" + std::to_string(h));
+  io::rgbd_frame f;
+  f.colour =
+    cv::Mat(h, w, CV_8UC3, const_cast<uint8_t*>(m.colour_bgr.data())).clone();
+  f.depth =
+    cv::Mat(h, w, CV_16UC1, const_cast<uint16_t*>(m.depth.data())).clone();
+  if (m.info.depth_scale_m != 0.001)
+    f.depth.convertTo(f.depth, CV_16UC1, m.info.depth_scale_m / 0.001);
+  f.cam = base;
+  f.cam.width = w;
+  f.cam.height = h;
+  f.cam.fx = m.info.fx;
+  f.cam.fy = m.info.fy;
+  f.cam.cx = m.info.cx;
+  f.cam.cy = m.info.cy;
+  f.cam.base_from_camera = from_pose(m.info.X_world_camera);
+  return f;
+}
+
+// -- world ----------------------------------------------------------------
+
+struct world_bundle {
+  io::camera cam;
+  std::string camera_name;
+};
+
+struct world_state {
+  service_info info;
+  std::shared_ptr<const world_bundle> bundle;
+  std::unique_ptr<io::world> cell;
+  uint64_t seq = 0;
+};
+
+using world_impl = traced_actor<world_state, world_actor::base>;
+
+world_actor::behavior_type world_behavior(world_impl* self) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self](grab_atom) {
+      auto& st = self->state;
+      io::render_options o;
+      o.seed = static_cast<unsigned>(++st.seq);
+      return to_message(io::render(*st.cell, st.bundle->cam, o),
+                        st.bundle->camera_name, st.seq);
+    },
+    [self](load_atom, const std::string& scene,
+           uint32_t seed) -> caf::result<uint32_t> {
+      try {
+        self->state.cell =
+          std::make_unique<io::world>(io::load_scene(scene, seed));
+        return static_cast<uint32_t>(self->state.cell->objects().size());
+      } catch (const std::exception& e) {
+        return make_error(errc::not_found, e.what());
+      }
+    },
+  };
+}
+
+// -- vision ---------------------------------------------------------------
+
+struct vision_bundle {
+  io::camera cam;
+  std::map<std::string, io::object_model> models;
+  std::string recorded; ///< "" when frames come from the world service
+  int recorded_frames = 0;
+};
+
+struct vision_state {
+  service_info info;
+  std::shared_ptr<const vision_bundle> bundle;
+  int next_frame = 0;
+};
+
+using vision_impl = traced_actor<vision_state, vision_actor::base>;
+
+std::vector<object_pose> poses_of(const io::rgbd_frame& f,
+                                  const vision_bundle& b) {
+  std::vector<object_pose> out;
+  const auto stamp = io::trace_sink::now_ns();
+  for (const auto& d : io::detect(f, b.models))
+    if (d.has_pose)
+      out.push_back({"", d.kind, to_pose(d.pose), d.confidence, stamp});
+  return out;
+}
+
+vision_actor::behavior_type vision_behavior(vision_impl* self,
+                                            node_context_ptr ctx) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self, ctx](detect_atom) -> caf::result<std::vector<object_pose>> {
+      auto& st = self->state;
+      const auto& b = *st.bundle;
+      if (!b.recorded.empty()) {
+        try {
+          auto f = io::read_frame(b.recorded, st.next_frame);
+          st.next_frame = (st.next_frame + 1) % std::max(1, b.recorded_frames);
+          return poses_of(f, b);
+        } catch (const std::exception& e) {
+          return make_error(errc::not_found, e.what());
+        }
+      }
+      auto rp = self->make_response_promise<std::vector<object_pose>>();
+      auto bundle = st.bundle;
+      self
+        ->request(*ctx->directory, ctx->request_timeout, lookup_atom::value,
+                  std::string{"world"})
+        .then(
+          [self, rp, bundle, ctx](caf::actor a) mutable {
+            self
+              ->request(caf::actor_cast<world_actor>(a), ctx->request_timeout,
+                        grab_atom::value)
+              .then(
+                [rp, bundle](rgbd_image& img) mutable {
+                  try {
+                    rp.deliver(
+                      poses_of(from_message(img, bundle->cam), *bundle));
+                  } catch (const std::exception& e) {
+                    rp.deliver(make_error(errc::invalid_argument, e.what()));
+                  }
+                },
+                [rp](caf::error& e) mutable { rp.deliver(std::move(e)); });
+          },
+          [rp](caf::error& e) mutable {
+            rp.deliver(make_error(errc::unavailable,
+                                  "vision needs the world service for frames: "
+                                    + describe(e)));
+          });
+      return rp;
+    },
+  };
+}
+
+// -- opc ------------------------------------------------------------------
+
+struct opc_state {
+  service_info info;
+  std::vector<object_pose> known;
+  std::map<std::string, int> counters;
+};
+
+using opc_impl = traced_actor<opc_state, opc_actor::base>;
+
+// Matches a new look to what was known: the same class within 5 cm is the
+// same object (moved when it is more than 5 mm away); the rest appeared or
+// vanished.
+scene update(opc_state& st, std::vector<object_pose> seen) {
+  scene out;
+  out.stamp_ns = io::trace_sink::now_ns();
+  std::vector<bool> used(st.known.size());
+  for (auto& s : seen) {
+    const Eigen::Vector3d p{s.X_world_object.p.x, s.X_world_object.p.y,
+                            s.X_world_object.p.z};
+    int best = -1;
+    double best_d = 0.05;
+    for (std::size_t k = 0; k < st.known.size(); ++k) {
+      const auto& o = st.known[k];
+      if (used[k] || o.object_class != s.object_class)
+        continue;
+      const double d =
+        (p
+         - Eigen::Vector3d{o.X_world_object.p.x, o.X_world_object.p.y,
+                           o.X_world_object.p.z})
+          .norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(k);
+      }
+    }
+    if (best >= 0) {
+      used[static_cast<std::size_t>(best)] = true;
+      s.object_id = st.known[static_cast<std::size_t>(best)].object_id;
+      if (best_d > 0.005) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "moved %s %.1f mm", s.object_id.c_str(),
+                      best_d * 1e3);
+        out.events.push_back(buf);
+      }
+    } else {
+      s.object_id =
+        s.object_class + "#" + std::to_string(++st.counters[s.object_class]);
+      out.events.push_back("appeared " + s.object_id);
+    }
+  }
+  for (std::size_t k = 0; k < st.known.size(); ++k)
+    if (!used[k])
+      out.events.push_back("vanished " + st.known[k].object_id);
+  st.known = seen;
+  out.objects = std::move(seen);
+  return out;
+}
+
+opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self, ctx](scene_atom) -> caf::result<scene> {
+      auto rp = self->make_response_promise<scene>();
+      self
+        ->request(*ctx->directory, ctx->request_timeout, lookup_atom::value,
+                  std::string{"vision"})
+        .then(
+          [self, rp, ctx](caf::actor a) mutable {
+            self
+              ->request(caf::actor_cast<vision_actor>(a), ctx->request_timeout,
+                        detect_atom::value)
+              .then(
+                [self, rp](std::vector<object_pose>& seen) mutable {
+                  auto s = update(self->state, std::move(seen));
+                  for (const auto& e : s.events)
+                    trace_event(self->context(), *self, "opc", e);
+                  rp.deliver(std::move(s));
+                },
+                [rp](caf::error& e) mutable { rp.deliver(std::move(e)); });
+          },
+          [rp](caf::error& e) mutable {
+            rp.deliver(
+              make_error(errc::unavailable,
+                         "the OPC needs the vision service: " + describe(e)));
+          });
+      return rp;
+    },
+  };
+}
+
+} // namespace
+
+service_factory world_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto bundle = std::make_shared<world_bundle>();
+    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
+    bundle->camera_name = ctx->vision_camera;
+    io::load_scene(ctx->world_scene, ctx->world_seed); // fails early
+    std::shared_ptr<const world_bundle> shared = bundle;
+    auto behavior = [shared, ctx](world_impl* self) {
+      self->state.bundle = shared;
+      self->state.cell = std::make_unique<io::world>(
+        io::load_scene(ctx->world_scene, ctx->world_seed));
+      return world_behavior(self);
+    };
+    return make_service<world_actor, world_state>("world", behavior)(ctx);
+  };
+}
+
+service_factory vision_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto bundle = std::make_shared<vision_bundle>();
+    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
+    bundle->models =
+      io::load_object_models(io::config_directory() + "/scenes/objects.json");
+    if (ctx->vision_source != "world") {
+      bundle->recorded = ctx->vision_source;
+      namespace fs = std::filesystem;
+      if (!fs::is_directory(fs::path(bundle->recorded) / "rgb"))
+        throw std::runtime_error("darwin.vision.source '" + bundle->recorded
+                                 + "' is neither \"world\" nor a directory "
+                                   "of recorded frames (no rgb/ in it)");
+      for (const auto& e :
+           fs::directory_iterator(fs::path(bundle->recorded) / "rgb"))
+        bundle->recorded_frames += e.path().extension() == ".png";
+    }
+    std::shared_ptr<const vision_bundle> shared = bundle;
+    auto behavior = [shared, ctx](vision_impl* self) {
+      self->state.bundle = shared;
+      return vision_behavior(self, ctx);
+    };
+    return make_service<vision_actor, vision_state>("vision", behavior)(ctx);
+  };
+}
+
+service_factory opc_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto behavior = [ctx](opc_impl* self) { return opc_behavior(self, ctx); };
+    return make_service<opc_actor, opc_state>("opc", behavior)(ctx);
+  };
+}
+
+} // namespace darwin
