@@ -2,6 +2,7 @@
 /// The `darwin` executable: run a node from a deployment file, and turn
 /// traces into pictures. `darwin help` lists the commands.
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -70,6 +71,8 @@ console commands (darwin run):
                       ask memory for a plan (hubs turn the words into hub
                       codes; the nouns after 'in' are the scene)
   memory              the memory's version, episodes and density
+  scene               what the OPC sees now (from the camera's pixels) and
+                      what appeared, moved or vanished since the last look
   quit                shut the node down
 )";
 
@@ -122,6 +125,8 @@ public:
       plan_for(args);
     else if (cmd == "memory" && args.empty())
       memory_stats_line();
+    else if (cmd == "scene" && args.empty())
+      show_scene();
     else
       std::cout << "error: unknown command or wrong arguments: '" << line
                 << "' (try 'help')\n";
@@ -303,6 +308,29 @@ public:
             std::cout << (st.exploration ? "]" : "") << ",";
           }
           std::cout << "\n";
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void show_scene() {
+    auto a = lookup("opc");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<opc_actor>(a), ctx_->request_timeout,
+                scene_atom::value)
+      .receive(
+        [](scene& s) {
+          for (const auto& o : s.objects) {
+            const auto& p = o.X_world_object;
+            const double yaw = 2 * std::atan2(p.qz, p.qw) * 180 / M_PI;
+            std::printf("  %-8s at (%.1f %.1f %.1f) mm, yaw %.1f deg, "
+                        "confidence %.2f\n",
+                        o.object_id.c_str(), p.p.x * 1e3, p.p.y * 1e3,
+                        p.p.z * 1e3, yaw, o.confidence);
+          }
+          for (const auto& e : s.events)
+            std::cout << "  event: " << e << "\n";
         },
         [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
   }

@@ -37,7 +37,9 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   CHECK(cfg.node == "cell");
   CHECK(cfg.max_restarts == 5);
   CHECK(cfg.request_timeout == std::chrono::seconds(5));
-  CHECK(cfg.actors == std::vector<std::string>{"hubs", "memory", "pmp"});
+  CHECK(cfg.actors
+        == std::vector<std::string>{"hubs", "memory", "pmp", "world", "vision",
+                                    "opc"});
   CHECK(cfg.pmp_robot == "icub");
   CHECK(cfg.memory_initial == "fuse_box");
 }
