@@ -6,7 +6,7 @@
 /// within 10 % of the object's diameter (BOP), and ms per frame of the
 /// pipeline (detection + pose; the rendering is timed apart).
 ///
-///   build-bench/tests/bench/bench_vision [--scenes N]
+///   build-bench/tests/bench/bench_vision [--scenes N] [--scene NAME]
 
 #include <algorithm>
 #include <chrono>
@@ -39,14 +39,17 @@ double pct(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   int scenes = 200;
+  std::string scene_name = "fuse_box";
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
       scenes = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--scene") && i + 1 < argc)
+      scene_name = argv[++i];
   auto cam = io::load_camera(io::camera_path("carmine"));
   std::map<std::string, stats> by_kind;
   std::vector<double> ms_pipeline, ms_render;
   for (int s = 1; s <= scenes; ++s) {
-    auto w = io::load_scene("fuse_box", static_cast<unsigned>(s));
+    auto w = io::load_scene(scene_name, static_cast<unsigned>(s));
     io::render_options o;
     o.seed = static_cast<unsigned>(s);
     auto t0 = std::chrono::steady_clock::now();
@@ -70,7 +73,8 @@ int main(int argc, char** argv) {
         }
     }
   }
-  std::printf("%d scenes, camera carmine (640x480), noise on\n\n", scenes);
+  std::printf("scene %s, %d seeds, camera carmine (640x480), noise on\n\n",
+              scene_name.c_str(), scenes);
   std::printf("| object | detected | t median | t p95 | r median | r p95 | "
               "ADD(-S) < 10 %% diam |\n|---|---|---|---|---|---|---|\n");
   for (const auto& [kind, st] : by_kind)

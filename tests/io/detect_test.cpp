@@ -56,6 +56,28 @@ SCENARIO("vision finds the objects and their poses from pixels alone",
       CHECK(add_ok >= found - 1);
     }
   }
+  GIVEN("the whole fuse-box world: fuse, stand, fuse box, composite box") {
+    int found = 0, close = 0, total = 0;
+    for (unsigned s = 1; s <= 5; ++s) {
+      auto w = io::load_scene("assembly", s);
+      io::render_options o;
+      o.seed = s;
+      auto ds = io::detect(io::render(w, cam, o), w.models());
+      for (const auto& obj : w.objects()) {
+        ++total;
+        if (const auto* d = find(ds, obj.kind)) {
+          ++found;
+          auto e = io::score_pose(w.model(obj.kind), d->pose, obj.pose);
+          close += e.translation_m < 0.002 && e.rotation_deg < 5;
+        }
+      }
+    }
+    THEN("each kind is told apart and placed") {
+      CHECK(total == 20);
+      CHECK(found == total);
+      CHECK(close >= total - 1);
+    }
+  }
   GIVEN("a frame stored and read back as recorded frames are") {
     auto w = io::load_scene("fuse_box", 4);
     auto f = io::render(w, cam);
