@@ -340,7 +340,7 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
     launchers->push_back(i->second(ctx));
   }
   auto dir = spawn_directory(sys, ctx);
-  *ctx->directory = caf::actor_cast<caf::actor>(dir);
+  *ctx->directory = dir.address();
   // The root's init runs when it is first scheduled, after start_node may
   // have returned: it owns what it needs.
   auto init = [dir, services, launchers](root_impl* self) {

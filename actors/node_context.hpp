@@ -8,6 +8,7 @@
 #include <string>
 
 #include <caf/actor.hpp>
+#include <caf/actor_addr.hpp>
 #include <caf/timespan.hpp>
 
 #include "io/trace/trace_sink.hpp"
@@ -23,8 +24,10 @@ struct node_context {
   bool shutdown_on_escalation = false;
   std::shared_ptr<io::trace_sink> sink; ///< null: no tracing
   /// This node's directory, set by start_node once it runs: how a service
-  /// finds the others by name.
-  std::shared_ptr<caf::actor> directory = std::make_shared<caf::actor>();
+  /// finds the others by name. A weak address: the directory holds this
+  /// context, so a strong handle here would keep both alive forever.
+  std::shared_ptr<caf::actor_addr> directory =
+    std::make_shared<caf::actor_addr>();
   // Service options (group darwin.pmp).
   std::string pmp_robot = "icub"; ///< name or robot.json path
   std::string pmp_model;          ///< "": the robot's shipped model

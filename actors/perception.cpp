@@ -163,7 +163,8 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
       auto rp = self->make_response_promise<std::vector<object_pose>>();
       auto bundle = st.bundle;
       self
-        ->request(*ctx->directory, ctx->request_timeout, lookup_atom::value,
+        ->request(caf::actor_cast<caf::actor>(*ctx->directory),
+                  ctx->request_timeout, lookup_atom::value,
                   std::string{"world"})
         .then(
           [self, rp, bundle, ctx](caf::actor a) mutable {
@@ -256,7 +257,8 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
     [self, ctx](scene_atom) -> caf::result<scene> {
       auto rp = self->make_response_promise<scene>();
       self
-        ->request(*ctx->directory, ctx->request_timeout, lookup_atom::value,
+        ->request(caf::actor_cast<caf::actor>(*ctx->directory),
+                  ctx->request_timeout, lookup_atom::value,
                   std::string{"vision"})
         .then(
           [self, rp, ctx](caf::actor a) mutable {
