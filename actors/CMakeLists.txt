@@ -8,7 +8,8 @@ add_library(darwin_actors STATIC
   pmp.cpp
   memory_cli.cpp
   memory.cpp
-  perception.cpp)
+  perception.cpp
+  acting.cpp)
 target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)

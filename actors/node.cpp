@@ -266,9 +266,10 @@ node_context_ptr make_context(const node_config& cfg) {
 
 const service_table& builtin_services() {
   static const service_table table = {
-    {"hubs", hubs_service()},     {"pmp", pmp_service()},
-    {"memory", memory_service()}, {"world", world_service()},
-    {"vision", vision_service()}, {"opc", opc_service()},
+    {"hubs", hubs_service()},         {"pmp", pmp_service()},
+    {"memory", memory_service()},     {"world", world_service()},
+    {"vision", vision_service()},     {"opc", opc_service()},
+    {"robot_io", robot_io_service()},
   };
   return table;
 }

@@ -94,9 +94,46 @@ struct world_state {
 
 using world_impl = traced_actor<world_state, world_actor::base>;
 
+joint_state state_of(const io::world& w) {
+  joint_state s;
+  s.chain = w.robot().name;
+  const auto& q = w.joints();
+  s.q.assign(q.data(), q.data() + q.size());
+  s.qd.assign(static_cast<std::size_t>(q.size()), 0.0);
+  s.stamp_ns = io::trace_sink::now_ns();
+  return s;
+}
+
+gripper_state gripper_of(const io::gripper_reading& g) {
+  return {g.opening_m, g.current_a, false, g.holding};
+}
+
 world_actor::behavior_type world_behavior(world_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
+    [self](const joint_trajectory& tr) -> caf::result<joint_state> {
+      auto& w = *self->state.cell;
+      try {
+        for (const auto& p : tr.points)
+          w.set_joints(Eigen::Map<const Eigen::VectorXd>(
+            p.q.data(), static_cast<Eigen::Index>(p.q.size())));
+      } catch (const io::world_error& e) {
+        // The arm stops where it was when the bad point came.
+        return make_error(errc::invalid_argument,
+                          std::string("the simulated robot stopped: ")
+                            + e.what());
+      }
+      return state_of(w);
+    },
+    [self](state_atom) { return state_of(*self->state.cell); },
+    [self](const gripper_command& c) {
+      auto& w = *self->state.cell;
+      if (c.action == gripper_action::close)
+        return gripper_of(w.close_gripper());
+      if (c.action == gripper_action::open)
+        w.open_gripper();
+      return gripper_of(w.gripper());
+    },
     [self](grab_atom) {
       auto& st = self->state;
       io::render_options o;

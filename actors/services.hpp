@@ -31,4 +31,8 @@ service_factory vision_service();
 /// appeared / moved / vanished events.
 service_factory opc_service();
 
+/// Robot I/O with posture control (actors/acting.cpp), on the simulated
+/// cell's world service.
+service_factory robot_io_service();
+
 } // namespace darwin

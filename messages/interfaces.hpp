@@ -83,6 +83,11 @@ using vision_actor = caf::typed_actor<
 /// The simulated cell: loads scenes, renders what its camera sees.
 using world_actor = caf::typed_actor<
   ping_iface, caf::replies_to<grab_atom>::with<rgbd_image>,
+  // The simulated robot: follows a timed trajectory, reports its joints,
+  // moves its gripper.
+  caf::replies_to<joint_trajectory>::with<joint_state>,
+  caf::replies_to<state_atom>::with<joint_state>,
+  caf::replies_to<gripper_command>::with<gripper_state>,
   // Loads scene NAME with perturbation seed S; replies the object count.
   caf::replies_to<load_atom, std::string, uint32_t>::with<uint32_t>>;
 

@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+
+#include "actors/fixture.hpp"
+#include "actors/services.hpp"
+#include "io/robot/robot_config.hpp"
+
+using namespace darwin;
+using darwin::test::node_fixture;
+
+namespace {
+
+joint_trajectory path(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  joint_trajectory tr;
+  for (int k = 0; k <= 100; ++k) {
+    Eigen::VectorXd q = a + (b - a) * (k / 100.0);
+    tr.points.push_back(
+      {0, std::vector<double>(q.data(), q.data() + q.size())});
+  }
+  return tr;
+}
+
+} // namespace
+
+SCENARIO("robot_io moves the simulated arm through posture control",
+         "[actors][robot_io]") {
+  auto robot = io::load_robot("tx90l");
+  const Eigen::VectorXd rest = robot.rest;
+  Eigen::VectorXd goal = rest;
+  goal[0] += 0.6;
+  GIVEN("a node with the world and robot_io") {
+    node_fixture f{builtin_services(), {"world", "robot_io"}};
+    auto io_ = f.lookup<robot_io_actor>("robot_io");
+    WHEN("a path from the rest posture is sent") {
+      auto end = f.ask<joint_state>(io_, path(rest, goal));
+      THEN("the arm ends at its last point, at rest") {
+        REQUIRE(end);
+        REQUIRE(end->q.size() == 6);
+        for (int i = 0; i < 6; ++i)
+          CHECK(end->q[static_cast<std::size_t>(i)] == Approx(goal[i]));
+        auto now = f.ask<joint_state>(io_, state_atom::value);
+        REQUIRE(now);
+        CHECK(now->q == end->q);
+      }
+    }
+    WHEN("a path leaves the joint limits") {
+      Eigen::VectorXd bad = rest;
+      bad[1] = 10;
+      auto r = f.ask<joint_state>(io_, path(rest, bad));
+      THEN("posture control refuses it and the arm does not move") {
+        REQUIRE_FALSE(r);
+        CHECK(is(r.error(), errc::invalid_argument));
+        CHECK_THAT(describe(r.error()), Catch::Contains("joint-limit guard"));
+        auto now = f.ask<joint_state>(io_, state_atom::value);
+        REQUIRE(now);
+        CHECK(now->q[1] == Approx(rest[1]));
+      }
+    }
+    WHEN("the gripper closes on nothing") {
+      auto g =
+        f.ask<gripper_state>(io_, gripper_command{gripper_action::close, 0, 0});
+      THEN("it reports an empty grasp") {
+        REQUIRE(g);
+        CHECK_FALSE(g->holding);
+        CHECK(g->width_m == 0);
+        CHECK(g->current_a < 0.1);
+      }
+    }
+  }
+  GIVEN("robot_io without a robot backend") {
+    node_fixture f{builtin_services(), {"robot_io"}};
+    auto io_ = f.lookup<robot_io_actor>("robot_io");
+    auto r = f.ask<joint_state>(io_, state_atom::value);
+    THEN("it says the robot is not reachable, without hanging") {
+      REQUIRE_FALSE(r);
+      CHECK(is(r.error(), errc::connection_lost));
+    }
+  }
+}
