@@ -12,7 +12,6 @@
 #include "io/robot/robot_config.hpp"
 #include "neural/memory/episodic_memory.hpp"
 #include "neural/memory/schemas.hpp"
-#include "neural/memory/synthetic.hpp"
 
 namespace darwin {
 
@@ -242,7 +241,7 @@ int memory_main(const std::vector<std::string>& args) {
     auto ks = std::to_string(k);
     io::plot_episode(e, "episode " + ks + ": " + snap.episodes[k].note,
                      (out / ("episode_" + ks + ".png")).string());
-    auto cue = mm::synthetic_world::goal_cue(e);
+    auto cue = mm::goal_rows(e);
     auto got = mem.recall(cue).active;
     io::plot_recall(cue, got, e,
                     "episode " + ks + " recalled from its goal rows ("

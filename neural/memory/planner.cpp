@@ -13,25 +13,6 @@ bool has(const std::vector<int>& sorted, int x) {
   return std::binary_search(sorted.begin(), sorted.end(), x);
 }
 
-// The rows of a sheet whose units include every tag in `tags` (and, when
-// `exact`, no other tag).
-std::vector<int> rows_with(const std::vector<int>& sheet,
-                           std::initializer_list<int> tags, bool exact) {
-  std::vector<int> out;
-  for (int r = 0; r < rows; ++r) {
-    bool ok = true;
-    for (int t : tags)
-      ok = ok && has(sheet, r * cols + t);
-    if (ok && exact)
-      for (int t = payload_cols; t < cols; ++t)
-        if (std::find(tags.begin(), tags.end(), t) == tags.end())
-          ok = ok && !has(sheet, r * cols + t);
-    if (ok)
-      out.push_back(r);
-  }
-  return out;
-}
-
 // Units of `wanted` that episode `k` has, or nothing when none of the
 // payload units (columns 0-41) is among them: a cue must carry content,
 // not only row tags.
@@ -54,7 +35,7 @@ std::vector<int> gate(const std::vector<int>& episode,
 // RememberPast's three queries against one stored episode.
 std::vector<int> goal_cue(const std::vector<int>& e, const plan_query& q) {
   std::vector<int> want;
-  for (int r : rows_with(e, {48, 49}, true)) {
+  for (int r : rows_tagged(e, {48, 49}, true)) {
     const int a = q.goal_action;
     for (int c : {a, a + actions, a + 2 * actions, 48, 49})
       want.push_back(r * cols + c);
@@ -67,7 +48,7 @@ std::vector<int> goal_cue(const std::vector<int>& e, const plan_query& q) {
     verb = verb || n % cols == q.goal_action;
   if (!verb)
     return {};
-  for (int r : rows_with(e, {47, 49}, true)) {
+  for (int r : rows_tagged(e, {47, 49}, true)) {
     std::vector<int> obj{r * cols + 47, r * cols + 49};
     for (int j : q.goal_object)
       obj.push_back(r * cols + j);
@@ -83,7 +64,7 @@ std::vector<int> goal_cue(const std::vector<int>& e, const plan_query& q) {
 std::vector<int> hub_cue(const std::vector<int>& e, const std::vector<int>& hub,
                          int tag) {
   std::vector<int> want;
-  for (int r : rows_with(e, {tag}, false)) {
+  for (int r : rows_tagged(e, {tag}, false)) {
     bool hit = false;
     for (int j : hub)
       if (has(e, r * cols + j)) {
@@ -187,7 +168,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
   // give cues (the gating by episode k's own units of ALGORITHMS 2.4).
   std::vector<const std::vector<int>*> own;
   for (const auto& e : mem.episodes())
-    for (int r : rows_with(e, {48, 49}, true))
+    for (int r : rows_tagged(e, {48, 49}, true))
       if (has(e, r * cols + q.goal_action))
         own.push_back(&e);
   for (const auto* e : own)
@@ -297,7 +278,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
   for (std::size_t r = 0; r < n; ++r) {
     auto& m = *cand[r];
     const double nom = (m.reward + 1) / (0.5 * std::max(1, m.reward_row));
-    for (int row : rows_with(m.sheet, {tag_object}, false))
+    for (int row : rows_tagged(m.sheet, {tag_object}, false))
       for (int j = 0; j < payload_cols; ++j)
         if (has(m.sheet, row * cols + j) && has(objects, j))
           ht[r][static_cast<std::size_t>(j)] += nom;

@@ -124,4 +124,34 @@ std::vector<sheet_row> decode(const std::vector<int>& active) {
   return out;
 }
 
+std::vector<int> rows_tagged(const std::vector<int>& active,
+                             std::initializer_list<int> tags, bool exact) {
+  auto has = [&](int n) {
+    return std::binary_search(active.begin(), active.end(), n);
+  };
+  std::vector<int> out;
+  for (int r = 0; r < rows; ++r) {
+    bool ok = true;
+    for (int t : tags)
+      ok = ok && has(r * cols + t);
+    if (ok && exact)
+      for (int t = payload_cols; t < cols; ++t)
+        if (std::find(tags.begin(), tags.end(), t) == tags.end())
+          ok = ok && !has(r * cols + t);
+    if (ok)
+      out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<int> units_of_rows(const std::vector<int>& active,
+                               std::initializer_list<int> tags, bool exact) {
+  const auto rs = rows_tagged(active, tags, exact);
+  std::vector<int> out;
+  for (int n : active)
+    if (std::binary_search(rs.begin(), rs.end(), n / cols))
+      out.push_back(n);
+  return out;
+}
+
 } // namespace darwin::neural::memory

@@ -5,6 +5,7 @@
 /// Neuron index = row * 50 + column.
 
 #include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,5 +54,26 @@ std::vector<int> encode(const std::vector<sheet_row>& episode);
 /// nothing (it is skipped). Throws sheet_error for a row whose tags match
 /// no kind.
 std::vector<sheet_row> decode(const std::vector<int>& active);
+
+/// The rows (0-19) of a sheet (ascending neurons) that hold every tag
+/// column in `tags`; with `exact`, no other tag column either.
+std::vector<int> rows_tagged(const std::vector<int>& active,
+                             std::initializer_list<int> tags,
+                             bool exact = false);
+
+/// The units of a sheet in the rows its `tags` select (see rows_tagged).
+std::vector<int> units_of_rows(const std::vector<int>& active,
+                               std::initializer_list<int> tags,
+                               bool exact = false);
+
+/// An episode's goal cue: its root-goal and goal-object rows (tag 49).
+inline std::vector<int> goal_rows(const std::vector<int>& active) {
+  return units_of_rows(active, {49});
+}
+
+/// Its goal-object row alone (tags 47 and 49).
+inline std::vector<int> goal_object_row(const std::vector<int>& active) {
+  return units_of_rows(active, {47, 49});
+}
 
 } // namespace darwin::neural::memory

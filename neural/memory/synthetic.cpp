@@ -25,24 +25,6 @@ const std::vector<int> goal_verbs = {0, 1, 2, 3, 4, 7, 9, 10, 11};
 const std::vector<int> plan_actions = {0, 1, 2, 3, 4, 7, 10, 11};
 constexpr int max_actions = 6;
 
-std::vector<int> rows_tagged(const std::vector<int>& active,
-                             std::vector<int> tags) {
-  std::set<int> rows;
-  for (int r = 0; r < memory::rows; ++r) {
-    bool all = true;
-    for (int t : tags)
-      all =
-        all && std::binary_search(active.begin(), active.end(), r * cols + t);
-    if (all)
-      rows.insert(r);
-  }
-  std::vector<int> out;
-  for (int n : active)
-    if (rows.count(n / cols))
-      out.push_back(n);
-  return out;
-}
-
 } // namespace
 
 synthetic_world::synthetic_world(unsigned seed, int objects)
@@ -104,14 +86,6 @@ std::vector<std::vector<sheet_row>> synthetic_world::episodes(int count) {
     out.push_back(std::move(e));
   }
   return out;
-}
-
-std::vector<int> synthetic_world::goal_cue(const std::vector<int>& active) {
-  return rows_tagged(active, {49});
-}
-
-std::vector<int> synthetic_world::object_cue(const std::vector<int>& active) {
-  return rows_tagged(active, {47, 49});
 }
 
 } // namespace darwin::neural::memory

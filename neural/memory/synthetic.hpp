@@ -26,12 +26,6 @@ public:
   /// The object-hub code of object `o`.
   const std::vector<int>& object(int o) const { return objects_.at(o); }
 
-  /// The rows of a stored sheet that a goal query cues: the root-goal and
-  /// goal-object rows (every unit of the rows tagged 49).
-  static std::vector<int> goal_cue(const std::vector<int>& active);
-  /// The goal-object row alone (tags 47 and 49).
-  static std::vector<int> object_cue(const std::vector<int>& active);
-
 private:
   std::mt19937 rng_;
   std::vector<std::vector<int>> objects_;

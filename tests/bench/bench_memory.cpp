@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     tally two, one, dense_two;
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       const auto& want = mem.episodes()[k];
-      auto cue2 = synthetic_world::goal_cue(want);
+      auto cue2 = goal_rows(want);
       std::vector<int> got;
       recall_result rr;
       two.add(want, got, timed([&] {
@@ -151,11 +151,10 @@ int main(int argc, char** argv) {
         dense_two.add(want, got, timed([&] {
                         got = dense_recall(mem.connectivity(), cue2, params);
                       }));
-      auto cue1 = synthetic_world::object_cue(want);
+      auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
-        shared =
-          o != k && synthetic_world::object_cue(mem.episodes()[o]) == cue1;
+        shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
       if (!shared)
         one.add(want, got,
                 timed([&] { got = mem.recall(cue1, params).active; }));
