@@ -6,6 +6,7 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/ask_service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/robot/posture.hpp"
@@ -27,28 +28,15 @@ struct robot_io_state {
 
 using robot_io_impl = traced_actor<robot_io_state, robot_io_actor::base>;
 
-// Sends `msg` to the world service found through the directory and
-// delivers its answer (or a clear error) to `rp`.
+// Sends `msg` to the robot backend (the world service) and delivers its
+// answer to `rp`.
 template <class Reply, class Promise, class... Ts>
 void via_world(robot_io_impl* self, const node_context_ptr& ctx, Promise rp,
                Ts... msg) {
-  self
-    ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-              ctx->request_timeout, lookup_atom::value, std::string{"world"})
-    .then(
-      [self, ctx, rp, msg...](caf::actor a) mutable {
-        self
-          ->request(caf::actor_cast<world_actor>(a), ctx->request_timeout,
-                    msg...)
-          .then([rp](Reply& r) mutable { rp.deliver(std::move(r)); },
-                [rp](caf::error& e) mutable { rp.deliver(std::move(e)); });
-      },
-      [rp](caf::error& e) mutable {
-        rp.deliver(make_error(errc::connection_lost,
-                              "robot_io has no robot: the world service is "
-                              "not reachable ("
-                                + describe(e) + ")"));
-      });
+  ask_service<world_actor>(
+    self, ctx, "world", rp, errc::connection_lost,
+    "robot_io has no robot: the world service is not reachable",
+    [rp](Reply& r) mutable { rp.deliver(std::move(r)); }, std::move(msg)...);
 }
 
 robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,

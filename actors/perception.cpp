@@ -10,6 +10,7 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/ask_service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/vision/detect.hpp"
@@ -199,31 +200,17 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
       }
       auto rp = self->make_response_promise<std::vector<object_pose>>();
       auto bundle = st.bundle;
-      self
-        ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-                  ctx->request_timeout, lookup_atom::value,
-                  std::string{"world"})
-        .then(
-          [self, rp, bundle, ctx](caf::actor a) mutable {
-            self
-              ->request(caf::actor_cast<world_actor>(a), ctx->request_timeout,
-                        grab_atom::value)
-              .then(
-                [rp, bundle](rgbd_image& img) mutable {
-                  try {
-                    rp.deliver(
-                      poses_of(from_message(img, bundle->cam), *bundle));
-                  } catch (const std::exception& e) {
-                    rp.deliver(make_error(errc::invalid_argument, e.what()));
-                  }
-                },
-                [rp](caf::error& e) mutable { rp.deliver(std::move(e)); });
-          },
-          [rp](caf::error& e) mutable {
-            rp.deliver(make_error(errc::unavailable,
-                                  "vision needs the world service for frames: "
-                                    + describe(e)));
-          });
+      ask_service<world_actor>(
+        self, ctx, "world", rp, errc::unavailable,
+        "vision needs the world service for frames",
+        [rp, bundle](rgbd_image& img) mutable {
+          try {
+            rp.deliver(poses_of(from_message(img, bundle->cam), *bundle));
+          } catch (const std::exception& e) {
+            rp.deliver(make_error(errc::invalid_argument, e.what()));
+          }
+        },
+        grab_atom::value);
       return rp;
     },
   };
@@ -293,29 +280,16 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
     [self](ping_atom) { return self->state.info; },
     [self, ctx](scene_atom) -> caf::result<scene> {
       auto rp = self->make_response_promise<scene>();
-      self
-        ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-                  ctx->request_timeout, lookup_atom::value,
-                  std::string{"vision"})
-        .then(
-          [self, rp, ctx](caf::actor a) mutable {
-            self
-              ->request(caf::actor_cast<vision_actor>(a), ctx->request_timeout,
-                        detect_atom::value)
-              .then(
-                [self, rp](std::vector<object_pose>& seen) mutable {
-                  auto s = update(self->state, std::move(seen));
-                  for (const auto& e : s.events)
-                    trace_event(self->context(), *self, "opc", e);
-                  rp.deliver(std::move(s));
-                },
-                [rp](caf::error& e) mutable { rp.deliver(std::move(e)); });
-          },
-          [rp](caf::error& e) mutable {
-            rp.deliver(
-              make_error(errc::unavailable,
-                         "the OPC needs the vision service: " + describe(e)));
-          });
+      ask_service<vision_actor>(
+        self, ctx, "vision", rp, errc::unavailable,
+        "the OPC needs the vision service",
+        [self, rp](std::vector<object_pose>& seen) mutable {
+          auto s = update(self->state, std::move(seen));
+          for (const auto& e : s.events)
+            trace_event(self->context(), *self, "opc", e);
+          rp.deliver(std::move(s));
+        },
+        detect_atom::value);
       return rp;
     },
   };
