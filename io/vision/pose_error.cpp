@@ -49,4 +49,20 @@ pose_error score_pose(const object_model& m, const Eigen::Isometry3d& est,
   return e;
 }
 
+std::vector<object_score> score_detections(const world& w,
+                                           const std::vector<detection>& ds) {
+  std::vector<object_score> out;
+  for (const auto& obj : w.objects()) {
+    object_score s{obj.id, obj.kind, false, {}};
+    for (const auto& d : ds)
+      if (d.kind == obj.kind && d.has_pose) {
+        s.found = true;
+        s.error = score_pose(w.model(obj.kind), d.pose, obj.pose);
+        break;
+      }
+    out.push_back(s);
+  }
+  return out;
+}
+
 } // namespace darwin::io

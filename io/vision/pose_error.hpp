@@ -5,8 +5,12 @@
 /// corners and face centres, against the object's diameter. For
 /// evaluation only: the pipeline never sees the truth.
 
+#include <string>
+#include <vector>
+
 #include <Eigen/Geometry>
 
+#include "io/vision/detect.hpp"
 #include "io/world/world.hpp"
 
 namespace darwin::io {
@@ -20,5 +24,14 @@ struct pose_error {
 
 pose_error score_pose(const object_model& m, const Eigen::Isometry3d& estimate,
                       const Eigen::Isometry3d& truth);
+
+/// Each object of the cell against the first posed detection of its kind.
+struct object_score {
+  std::string id, kind;
+  bool found = false;
+  pose_error error; ///< when found
+};
+std::vector<object_score> score_detections(const world& w,
+                                           const std::vector<detection>& ds);
 
 } // namespace darwin::io

@@ -59,18 +59,15 @@ int main(int argc, char** argv) {
     auto t2 = std::chrono::steady_clock::now();
     ms_render.push_back(std::chrono::duration<double>(t1 - t0).count() * 1e3);
     ms_pipeline.push_back(std::chrono::duration<double>(t2 - t1).count() * 1e3);
-    for (const auto& obj : w.objects()) {
-      auto& st = by_kind[obj.kind];
+    for (const auto& sc : io::score_detections(w, ds)) {
+      auto& st = by_kind[sc.kind];
       ++st.total;
-      for (const auto& d : ds)
-        if (d.kind == obj.kind && d.has_pose) {
-          ++st.found;
-          auto e = io::score_pose(w.model(obj.kind), d.pose, obj.pose);
-          st.t_mm.push_back(e.translation_m * 1e3);
-          st.r_deg.push_back(e.rotation_deg);
-          st.add_ok += e.add_m <= 0.1 * e.diameter_m;
-          break;
-        }
+      if (!sc.found)
+        continue;
+      ++st.found;
+      st.t_mm.push_back(sc.error.translation_m * 1e3);
+      st.r_deg.push_back(sc.error.rotation_deg);
+      st.add_ok += sc.error.add_m <= 0.1 * sc.error.diameter_m;
     }
   }
   std::printf("scene %s, %d seeds, camera carmine (640x480), noise on\n\n",

@@ -34,16 +34,14 @@ SCENARIO("vision finds the objects and their poses from pixels alone",
       o.seed = s;
       // detect() sees the frame and the object models, never the world.
       auto ds = io::detect(io::render(w, cam, o), w.models());
-      for (const auto& obj : w.objects()) {
+      for (const auto& sc : io::score_detections(w, ds)) {
         ++total;
-        const auto* d = find(ds, obj.kind);
-        if (d == nullptr)
+        if (!sc.found)
           continue;
         ++found;
-        auto e = io::score_pose(w.model(obj.kind), d->pose, obj.pose);
-        t_mm.push_back(e.translation_m * 1e3);
-        r_deg.push_back(e.rotation_deg);
-        add_ok += e.add_m <= 0.1 * e.diameter_m;
+        t_mm.push_back(sc.error.translation_m * 1e3);
+        r_deg.push_back(sc.error.rotation_deg);
+        add_ok += sc.error.add_m <= 0.1 * sc.error.diameter_m;
       }
     }
     THEN("every object is found, within a millimetre and two degrees") {
@@ -63,13 +61,11 @@ SCENARIO("vision finds the objects and their poses from pixels alone",
       io::render_options o;
       o.seed = s;
       auto ds = io::detect(io::render(w, cam, o), w.models());
-      for (const auto& obj : w.objects()) {
+      for (const auto& sc : io::score_detections(w, ds)) {
         ++total;
-        if (const auto* d = find(ds, obj.kind)) {
-          ++found;
-          auto e = io::score_pose(w.model(obj.kind), d->pose, obj.pose);
-          close += e.translation_m < 0.002 && e.rotation_deg < 5;
-        }
+        found += sc.found;
+        close += sc.found && sc.error.translation_m < 0.002
+                 && sc.error.rotation_deg < 5;
       }
     }
     THEN("each kind is told apart and placed") {
