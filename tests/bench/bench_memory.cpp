@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -139,14 +138,7 @@ int main(int argc, char** argv) {
       const auto& want = mem.episodes()[k];
       auto cue2 = goal_rows(want);
       std::vector<int> got;
-      recall_result rr;
-      two.add(want, got, timed([&] {
-                rr = mem.recall(cue2, params);
-                got = rr.active;
-              }));
-      if (getenv("DARWIN_BENCH_VERBOSE"))
-        std::fprintf(stderr, "P %d rebuilds %d cells %ld\n", P, rr.rebuilds,
-                     rr.block_cells);
+      two.add(want, got, timed([&] { got = mem.recall(cue2, params).active; }));
       if (P <= dense_max)
         dense_two.add(want, got, timed([&] {
                         got = dense_recall(mem.connectivity(), cue2, params);
