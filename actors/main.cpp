@@ -54,6 +54,10 @@ commands:
   world show|render --scene S ...
       the simulated cell: its objects, and RGB-D frames of it
       ('darwin world help')
+  controller-sim [--scene S] [--seed N] [--port P]
+      a simulated robot controller in its own process: the
+      darwin-controller line protocol over the simulated cell, for
+      robot_io's TCP backend ('darwin controller-sim help')
   calibrate render|solve ...
       camera intrinsics and pose from checkerboard images
       ('darwin calibrate help')
@@ -589,6 +593,8 @@ int main(int argc, char** argv) {
       return world_main(args);
     if (cmd == "calibrate")
       return calibrate_main(args);
+    if (cmd == "controller-sim")
+      return controller_sim_main(args);
     if (cmd == "rpc")
       return rpc(args);
   } catch (const std::exception& e) {

@@ -59,7 +59,12 @@ node_config::node_config() {
   opt_group{custom_options_, "darwin.vision"}
     .add(vision_camera, "camera", "the camera file (config/cameras)")
     .add(vision_source, "source",
-         "\"world\" or a directory of recorded frames");
+         "\"world\", a directory of recorded frames, or "
+         "tcp://HOST:PORT (a darwin controller-sim's camera)");
+  opt_group{custom_options_, "darwin.robot"}.add(
+    robot_controller, "controller",
+    "\"world\" (the world service) or tcp://HOST:PORT of a controller "
+    "speaking the darwin-controller line protocol");
 }
 
 namespace {
@@ -93,6 +98,8 @@ const std::map<std::string, want>& option_types() {
     {"vision", want::group},
     {"vision.camera", want::string},
     {"vision.source", want::string},
+    {"robot", want::group},
+    {"robot.controller", want::string},
   };
   return types;
 }
@@ -256,6 +263,7 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->world_seed = static_cast<uint32_t>(cfg.world_seed);
   ctx->vision_camera = cfg.vision_camera;
   ctx->vision_source = cfg.vision_source;
+  ctx->robot_controller = cfg.robot_controller;
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
   ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);
@@ -269,7 +277,8 @@ const service_table& builtin_services() {
     {"hubs", hubs_service()},         {"pmp", pmp_service()},
     {"memory", memory_service()},     {"world", world_service()},
     {"vision", vision_service()},     {"opc", opc_service()},
-    {"robot_io", robot_io_service()},
+    {"robot_io", robot_io_service()}, {"grasp", grasp_service()},
+    {"align", align_service()},
   };
   return table;
 }

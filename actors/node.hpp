@@ -41,6 +41,7 @@ public:
   size_t world_seed = 0;
   std::string vision_camera = "carmine";
   std::string vision_source = "world";
+  std::string robot_controller = "world";
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then

@@ -46,6 +46,8 @@ struct node_context {
   /// "world" (frames from the world service) or a directory of recorded
   /// frames (BOP-like), read in turn.
   std::string vision_source = "world";
+  // Group darwin.robot: "world" or tcp://HOST:PORT of a controller.
+  std::string robot_controller = "world";
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

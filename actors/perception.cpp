@@ -11,8 +11,10 @@
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/ask_service.hpp"
+#include "actors/cell_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/robot/controller.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/render.hpp"
 
@@ -105,34 +107,67 @@ joint_state state_of(const io::world& w) {
   return s;
 }
 
+} // namespace
+
 gripper_state gripper_of(const io::gripper_reading& g) {
-  return {g.opening_m, g.current_a, false, g.holding};
+  gripper_state s;
+  s.width_m = g.opening_m;
+  s.current_a = g.current_a;
+  s.holding = g.holding;
+  return s;
 }
+
+release_report release_of(const io::release_outcome& r) {
+  release_report x;
+  using k = io::release_outcome::kind;
+  x.outcome = r.what == k::inserted  ? "inserted"
+              : r.what == k::dropped ? "dropped"
+                                     : "";
+  x.object = r.object;
+  x.holder = r.holder;
+  x.hole = r.hole;
+  x.sim_sideways_error_m = r.sideways_error_m;
+  x.sim_height_m = r.height_m;
+  x.sim_angle_deg = r.angle_deg;
+  return x;
+}
+
+namespace {
 
 world_actor::behavior_type world_behavior(world_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
     [self](const joint_trajectory& tr) -> caf::result<joint_state> {
       auto& w = *self->state.cell;
+      // The same servo as `darwin controller-sim`: the arm lags the points.
+      io::servo servo{w};
       try {
         for (const auto& p : tr.points)
-          w.set_joints(Eigen::Map<const Eigen::VectorXd>(
-            p.q.data(), static_cast<Eigen::Index>(p.q.size())));
+          servo.command(p.t,
+                        Eigen::Map<const Eigen::VectorXd>(
+                          p.q.data(), static_cast<Eigen::Index>(p.q.size())));
       } catch (const io::world_error& e) {
         // The arm stops where it was when the bad point came.
-        return make_error(errc::invalid_argument,
+        return make_error(errc::hardware_failure,
                           std::string("the simulated robot stopped: ")
                             + e.what());
       }
-      return state_of(w);
+      servo.settle();
+      auto s = state_of(w);
+      s.max_tracking_error_rad = servo.max_tracking_rad();
+      return s;
     },
     [self](state_atom) { return state_of(*self->state.cell); },
     [self](const gripper_command& c) {
       auto& w = *self->state.cell;
       if (c.action == gripper_action::close)
         return gripper_of(w.close_gripper());
-      if (c.action == gripper_action::open)
-        w.open_gripper();
+      if (c.action == gripper_action::open) {
+        auto r = w.open_gripper();
+        auto s = gripper_of(w.gripper());
+        s.released = release_of(r);
+        return s;
+      }
       return gripper_of(w.gripper());
     },
     [self](grab_atom) {
@@ -162,12 +197,14 @@ struct vision_bundle {
   std::map<std::string, io::object_model> models;
   std::string recorded; ///< "" when frames come from the world service
   int recorded_frames = 0;
+  std::string controller; ///< "host:port" of a controller-sim camera
 };
 
 struct vision_state {
   service_info info;
   std::shared_ptr<const vision_bundle> bundle;
   int next_frame = 0;
+  std::unique_ptr<io::controller_client> camera; ///< controller source
 };
 
 using vision_impl = traced_actor<vision_state, vision_actor::base>;
@@ -189,6 +226,19 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
     [self, ctx](detect_atom) -> caf::result<std::vector<object_pose>> {
       auto& st = self->state;
       const auto& b = *st.bundle;
+      if (st.camera) {
+        // A blocking grab with the request timeout as its deadline.
+        try {
+          auto f = st.camera->frame();
+          f.cam = b.cam;
+          return poses_of(f, b);
+        } catch (const io::controller_error& e) {
+          return make_error(e.code() == "connection_lost"
+                              ? errc::connection_lost
+                              : errc::hardware_failure,
+                            std::string("vision camera: ") + e.what());
+        }
+      }
       if (!b.recorded.empty()) {
         try {
           auto f = io::read_frame(b.recorded, st.next_frame);
@@ -320,7 +370,10 @@ service_factory vision_service() {
     bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
     bundle->models =
       io::load_object_models(io::config_directory() + "/scenes/objects.json");
-    if (ctx->vision_source != "world") {
+    if (ctx->vision_source.rfind("tcp://", 0) == 0) {
+      auto [host, port] = io::parse_endpoint(ctx->vision_source);
+      bundle->controller = host + ":" + std::to_string(port);
+    } else if (ctx->vision_source != "world") {
       bundle->recorded = ctx->vision_source;
       namespace fs = std::filesystem;
       if (!fs::is_directory(fs::path(bundle->recorded) / "rgb"))
@@ -334,6 +387,14 @@ service_factory vision_service() {
     std::shared_ptr<const vision_bundle> shared = bundle;
     auto behavior = [shared, ctx](vision_impl* self) {
       self->state.bundle = shared;
+      if (!shared->controller.empty()) {
+        auto [host, port] = io::parse_endpoint(shared->controller);
+        self->state.camera = std::make_unique<io::controller_client>(
+          host, port,
+          std::chrono::duration_cast<std::chrono::milliseconds>(
+            ctx->request_timeout)
+            / 2);
+      }
       return vision_behavior(self, ctx);
     };
     return make_service<vision_actor, vision_state>("vision", behavior)(ctx);

@@ -1,7 +1,8 @@
 /// @file
 /// The PMP service (manual 6.4.1): reach requests in, predicted positions
-/// and joint angles out, through the learnt body schema. Simulation only
-/// until robot_io exists; execution requests are refused and say so.
+/// and joint angles out, through the learnt body schema. Simulated
+/// requests (MSIM 0) predict; executed ones (MSIM 1) start from the robot's
+/// measured joints and run through robot_io.
 
 #include "neural/pmp/pmp.hpp"
 
@@ -10,10 +11,12 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/ask_service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/world/world.hpp"
 
 namespace darwin {
 
@@ -25,6 +28,7 @@ constexpr double deg = M_PI / 180.0;
 struct pmp_bundle {
   io::robot_config robot;
   neural::mlp net;
+  std::map<std::string, double> speeds; ///< object kind -> context speed
 };
 
 struct pmp_state {
@@ -61,63 +65,156 @@ pmp_reply make_reply(const pmp_bundle& b, const neural::pmp_result& r,
   return out;
 }
 
-pmp_actor::behavior_type pmp_behavior(pmp_impl* self) {
+// Solves one request from st.q (the last measured posture): a reach, a
+// curved reach, or a push (over the start, down, the stroke, up: four
+// tool-down reaches joined into one trajectory).
+caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
+  const auto& b = *st.bundle;
+  if (req.body_chain != 0)
+    return make_error(errc::not_supported,
+                      "robot " + b.robot.name + " has one chain: BCHA 0");
+  if (req.goal == pmp_goal::initialise) {
+    neural::pmp_result r;
+    r.success = true;
+    r.q = b.robot.rest;
+    r.predicted = b.net.forward(r.q);
+    r.trajectory = {st.q, b.robot.rest};
+    return make_reply(b, r, b.robot.pmp.duration_s);
+  }
+  auto to_m = [](const vec3& v) -> Eigen::Vector3d {
+    return Eigen::Vector3d{v.x, v.y, v.z} * 1e-3;
+  };
+  auto check = [&](const vec3& v, const char* what) -> caf::error {
+    if (!b.robot.in_trusted_workspace(to_m(v)))
+      return make_error(
+        errc::unreachable_target,
+        std::string(what) + " " + mm(v) + " is outside the learnt workspace of "
+          + b.robot.name + "; the body schema is not trusted there");
+    return {};
+  };
+  if (auto e = check(req.target_mm, "target"))
+    return e;
+  if (req.tool_down && b.robot.pmp.tool_down.empty())
+    return make_error(errc::not_supported,
+                      "robot " + b.robot.name
+                        + " has no tool_down couplings in its robot.json");
+  neural::pmp_goal_spec g;
+  g.tool_down = req.tool_down;
+  if (req.use_wrist) {
+    g.has_wrist = true;
+    g.wrist = req.wrist_deg * deg;
+  }
+  const auto& p = b.robot.pmp;
+  const double dt = p.duration_s / p.steps;
+  auto run = [&](const Eigen::VectorXd& q0, const neural::pmp_goal_spec& goal) {
+    return neural::run_pmp(*st.model, p, q0, b.robot.rest, b.robot.sample_lower,
+                           b.robot.sample_upper, goal);
+  };
+  if (req.goal == pmp_goal::push) {
+    if (!req.has_via)
+      return make_error(errc::invalid_argument,
+                        "a push needs its start point (OBST): the stroke "
+                        "runs from OBST to MICG");
+    if (auto e = check(req.via_mm, "push start"))
+      return e;
+    const Eigen::Vector3d start = to_m(req.via_mm), end = to_m(req.target_mm);
+    const Eigen::Vector3d up{0, 0, 0.06};
+    neural::pmp_result all;
+    all.success = true;
+    Eigen::VectorXd q = st.q;
+    for (const Eigen::Vector3d& x :
+         {Eigen::Vector3d(start + up), start, end, Eigen::Vector3d(end + up)}) {
+      if (!b.robot.in_trusted_workspace(x))
+        return make_error(errc::unreachable_target,
+                          "the push passes outside the learnt workspace");
+      g.target = x;
+      auto r = run(q, g);
+      all.trajectory.insert(all.trajectory.end(), r.trajectory.begin(),
+                            r.trajectory.end());
+      all.success = all.success && r.success;
+      all.error = std::max(all.error, r.error);
+      q = r.q;
+      all.predicted = r.predicted;
+      all.q = r.q;
+      if (!r.success)
+        break;
+    }
+    return make_reply(b, all, dt);
+  }
+  g.target = to_m(req.target_mm);
+  if (req.goal == pmp_goal::reach_curve || req.trajectory_type == 1) {
+    if (!req.has_via)
+      return make_error(errc::invalid_argument,
+                        "a curved reach needs a via point (OBST)");
+    if (auto e = check(req.via_mm, "via point"))
+      return e;
+    g.has_via = true;
+    g.via = to_m(req.via_mm);
+  }
+  return make_reply(b, run(st.q, g), dt);
+}
+
+// The context speed of an object id (manual 6.4.1: the object id sets the
+// speed): "fuse#1" -> the "fuse" model's speed.
+double speed_of(const pmp_bundle& b, const std::string& object_id) {
+  auto kind = object_id.substr(0, object_id.find('#'));
+  auto i = b.speeds.find(kind);
+  return i == b.speeds.end() ? 1.0 : i->second;
+}
+
+pmp_actor::behavior_type pmp_behavior(pmp_impl* self, node_context_ptr ctx) {
   return {
     [self](ping_atom) { return self->state.info; },
-    [self](const pmp_request& req) -> caf::result<pmp_reply> {
-      auto& st = self->state;
-      const auto& b = *st.bundle;
-      if (req.execute)
-        return make_error(errc::not_supported,
-                          "execution needs robot_io, which this build does "
-                          "not have yet: simulate (MSIM 0)");
-      if (req.body_chain != 0)
-        return make_error(errc::not_supported,
-                          "robot " + b.robot.name + " has one chain: BCHA 0");
-      if (req.goal == pmp_goal::push)
-        return make_error(errc::not_supported,
-                          "push needs the simulated cell (world), which "
-                          "this build does not have yet");
-      if (req.goal == pmp_goal::initialise) {
-        st.q = b.robot.rest;
-        neural::pmp_result r;
-        r.success = true;
-        r.q = st.q;
-        r.predicted = b.net.forward(st.q);
-        return make_reply(b, r, 0);
+    [self, ctx](const pmp_request& req) -> caf::result<pmp_reply> {
+      if (!req.execute) {
+        // A simulated reach predicts; it does not move the body.
+        auto r = solve(self->state, req);
+        if (!r)
+          return std::move(r.error());
+        return std::move(*r);
       }
-      neural::pmp_goal_spec g;
-      g.target =
-        Eigen::Vector3d{req.target_mm.x, req.target_mm.y, req.target_mm.z}
-        * 1e-3;
-      if (!b.robot.in_trusted_workspace(g.target))
-        return make_error(errc::unreachable_target,
-                          "target " + mm(req.target_mm)
-                            + " is outside the learnt workspace "
-                              "of "
-                            + b.robot.name
-                            + "; the body schema is not trusted there");
-      if (req.goal == pmp_goal::reach_curve || req.trajectory_type == 1) {
-        if (!req.has_via)
-          return make_error(errc::invalid_argument,
-                            "a curved reach needs a via point (OBST)");
-        g.has_via = true;
-        g.via =
-          Eigen::Vector3d{req.via_mm.x, req.via_mm.y, req.via_mm.z} * 1e-3;
-        if (!b.robot.in_trusted_workspace(g.via))
-          return make_error(errc::unreachable_target,
-                            "via point " + mm(req.via_mm)
-                              + " is outside the learnt workspace");
-      }
-      if (req.use_wrist) {
-        g.has_wrist = true;
-        g.wrist = req.wrist_deg * deg;
-      }
-      const auto& p = b.robot.pmp;
-      auto r = neural::run_pmp(*st.model, p, st.q, b.robot.rest,
-                               b.robot.sample_lower, b.robot.sample_upper, g);
-      // A simulated reach predicts; it does not move the body.
-      return make_reply(b, r, p.duration_s / p.steps);
+      // Executed: solve from where the robot is, run it through robot_io
+      // (posture control), reply with where it ended.
+      auto rp = self->make_response_promise<pmp_reply>();
+      ask_service<robot_io_actor>(
+        self, ctx, "robot_io", rp, errc::unavailable,
+        "executing (MSIM 1) needs the robot_io service",
+        [self, ctx, rp, req](joint_state& now) mutable {
+          auto& st = self->state;
+          if (now.q.size() != static_cast<std::size_t>(st.q.size())) {
+            rp.deliver(make_error(
+              errc::invalid_argument,
+              "robot_io drives a robot of " + std::to_string(now.q.size())
+                + " joints, the PMP's has " + std::to_string(st.q.size())));
+            return;
+          }
+          st.q = Eigen::Map<const Eigen::VectorXd>(
+            now.q.data(), static_cast<Eigen::Index>(now.q.size()));
+          auto r = solve(st, req);
+          if (!r) {
+            rp.deliver(std::move(r.error()));
+            return;
+          }
+          if (!r->success) {
+            rp.deliver(std::move(*r)); // not converged: not executed
+            return;
+          }
+          auto traj = r->trajectory;
+          traj.points.insert(traj.points.begin(), joint_point{0, now.q});
+          traj.speed = speed_of(*st.bundle, req.object_id);
+          auto reply = std::move(*r);
+          ask_service<robot_io_actor>(
+            self, ctx, "robot_io", rp, errc::unavailable, "robot_io went away",
+            [self, rp, reply](joint_state& end) mutable {
+              self->state.q = Eigen::Map<const Eigen::VectorXd>(
+                end.q.data(), static_cast<Eigen::Index>(end.q.size()));
+              reply.executed = true;
+              rp.deliver(std::move(reply));
+            },
+            std::move(traj));
+        },
+        state_atom::value);
+      return rp;
     },
   };
 }
@@ -142,13 +239,16 @@ service_factory pmp_service() {
         || bundle->net.outputs() != 3)
       throw std::runtime_error("model '" + model_path + "' does not fit robot "
                                + bundle->robot.name);
+    for (const auto& [kind, m] : io::load_object_models(
+           io::config_directory() + "/scenes/objects.json"))
+      bundle->speeds[kind] = m.speed;
     std::shared_ptr<const pmp_bundle> shared = bundle;
-    auto behavior = [shared](pmp_impl* self) {
+    auto behavior = [shared, ctx](pmp_impl* self) {
       auto& st = self->state;
       st.bundle = shared;
       st.model = std::make_unique<neural::mlp_body_model>(shared->net);
       st.q = shared->robot.rest;
-      return pmp_behavior(self);
+      return pmp_behavior(self, ctx);
     };
     return make_service<pmp_actor, pmp_state>("pmp", behavior)(ctx);
   };

@@ -34,5 +34,7 @@ service_factory opc_service();
 /// Robot I/O with posture control (actors/acting.cpp), on the simulated
 /// cell's world service.
 service_factory robot_io_service();
+service_factory grasp_service();
+service_factory align_service();
 
 } // namespace darwin

@@ -1,14 +1,18 @@
 #include "actors/world_cli.hpp"
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <pthread.h>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "io/robot/controller.hpp"
+#include "io/rpc/line_server.hpp"
 #include "io/vision/calibrate.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/render.hpp"
@@ -35,6 +39,78 @@ constexpr const char* usage = R"(usage: darwin world COMMAND [OPTIONS]
 )";
 
 } // namespace
+
+int controller_sim_main(const std::vector<std::string>& args) {
+  std::string scene = "fuse_box", camera = "carmine", host = "127.0.0.1";
+  int seed = 0, port = 7300;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const auto& a = args[i];
+    if (a == "help" || a == "--help") {
+      std::cout << "usage: darwin controller-sim [--scene S] [--seed N] "
+                   "[--camera C] [--host H] [--port P]\n"
+                   "  serves the darwin-controller line protocol (robot, "
+                   "gripper, and the\n  camera as a simulator extension) "
+                   "over a simulated cell until SIGINT\n  or SIGTERM; "
+                   "--port 0 picks a free port. It prints 'listening on\n"
+                   "  HOST:PORT' once it accepts connections. The protocol "
+                   "is in\n  io/robot/controller.hpp and the README.\n";
+      return 0;
+    }
+    if (i + 1 >= args.size())
+      throw std::invalid_argument("option '" + a + "' needs a value");
+    const auto& v = args[++i];
+    auto num = [&](const char* what) {
+      try {
+        std::size_t used = 0;
+        int x = std::stoi(v, &used);
+        if (used == v.size() && x >= 0)
+          return x;
+      } catch (const std::exception&) {
+      }
+      throw std::invalid_argument(std::string(what)
+                                  + " must be a number >= 0, "
+                                    "not '"
+                                  + v + "'");
+    };
+    if (a == "--scene")
+      scene = v;
+    else if (a == "--seed")
+      seed = num("--seed");
+    else if (a == "--camera")
+      camera = v;
+    else if (a == "--host")
+      host = v;
+    else if (a == "--port")
+      port = num("--port");
+    else
+      throw std::invalid_argument("unknown option '" + a
+                                  + "' (try 'darwin controller-sim help')");
+  }
+  if (port > 65535)
+    throw std::invalid_argument("--port must be at most 65535");
+  auto cell = std::make_shared<io::sim_cell>(
+    io::sim_cell{io::load_scene(scene, static_cast<unsigned>(seed)),
+                 io::load_camera(io::camera_path(camera)),
+                 {},
+                 0});
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr); // the server thread inherits it
+  io::line_server server{
+    host, static_cast<uint16_t>(port), [cell] {
+      auto s = std::make_shared<io::controller_session>(cell, &std::cerr);
+      return [s](const std::string& line) { return s->handle(line); };
+    }};
+  std::cout << "listening on " << host << ":" << server.port() << " (robot "
+            << cell->cell.robot().name << ", scene " << scene << ", seed "
+            << seed << ")" << std::endl;
+  int sig = 0;
+  sigwait(&set, &sig);
+  std::cout << "controller-sim: stopped by signal " << sig << std::endl;
+  return 0;
+}
 
 int world_main(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "help" || args[0] == "--help") {

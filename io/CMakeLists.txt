@@ -11,6 +11,7 @@ add_library(darwin_io STATIC
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp
+  robot/controller.cpp
   robot/posture.cpp
   robot/robot_config.cpp
   rpc/line_server.cpp

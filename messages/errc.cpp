@@ -34,6 +34,8 @@ const char* to_string(errc x) {
     return "no_relevant_memory";
   case errc::persist_failed:
     return "persist_failed";
+  case errc::grasp_failed:
+    return "grasp_failed";
   case errc::internal:
     return "internal";
   }

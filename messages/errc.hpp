@@ -29,6 +29,7 @@ enum class errc : uint8_t {
   not_supported,      ///< the request is valid but not offered here
   no_relevant_memory, ///< memory has no episode for this context
   persist_failed,     ///< a store could not be written: nothing changed
+  grasp_failed,       ///< the fingers closed on nothing, or it slipped out
   internal,           ///< a bug: an actor threw
 };
 

@@ -66,15 +66,21 @@ using robot_io_actor =
                    caf::replies_to<gripper_command>::with<gripper_state>,
                    caf::replies_to<stop_atom>::with<joint_state>>;
 
-/// Grasp with monitoring.
+/// Grasp with monitoring (the manual's Grasp module): reaches the object
+/// as vision sees it, closes, checks position and current, lifts, and
+/// replies with the gripper state, or an error naming the failure (object
+/// absent, empty grasp, unreachable, no robot).
 using grasp_actor = caf::typed_actor<
   ping_iface, caf::replies_to<grasp_atom, std::string>::with<gripper_state>,
+  // Opens where the gripper is; the reply says what the object did.
   caf::replies_to<release_atom>::with<gripper_state>>;
 
-/// Closed-loop align and insert of an object into a target.
-using align_actor =
-  caf::typed_actor<ping_iface, caf::replies_to<align_atom, std::string,
-                                               std::string>::with<pmp_reply>>;
+/// Closed-loop align and insert of the held object into a target (object
+/// id): vision offset + forward model -> new PMP goal, until aligned; then
+/// descends and releases.
+using align_actor = caf::typed_actor<
+  ping_iface,
+  caf::replies_to<align_atom, std::string, std::string>::with<align_report>>;
 
 /// RGB-D grabber -> 2D detection -> 6D pose.
 using vision_actor = caf::typed_actor<

@@ -210,12 +210,15 @@ struct joint_trajectory {
   std::string chain;
   std::vector<std::string> joints;
   std::vector<joint_point> points;
+  /// Share of the robot's limits posture control may use (context: the
+  /// object handled), (0, 1].
+  double speed = 1.0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, joint_trajectory& x) {
   return f(caf::meta::type_name("joint_trajectory"), x.chain, x.joints,
-           x.points);
+           x.points, x.speed);
 }
 
 /// A reach/push request to the PMP.
@@ -229,14 +232,15 @@ struct pmp_request {
   std::string object_id;       ///< for speed by context
   vec3 target_mm;              ///< MICG, robot base frame
   bool has_via = false;
-  vec3 via_mm; ///< OBST
+  vec3 via_mm;            ///< OBST
+  bool tool_down = false; ///< keep the tool pointing at the table
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, pmp_request& x) {
   return f(caf::meta::type_name("pmp_request"), x.goal, x.execute, x.body_chain,
            x.wrist_deg, x.use_wrist, x.trajectory_type, x.object_id,
-           x.target_mm, x.has_via, x.via_mm);
+           x.target_mm, x.has_via, x.via_mm, x.tool_down);
 }
 
 /// The PMP's answer.
@@ -262,11 +266,15 @@ struct joint_state {
   std::vector<double> q;  ///< rad
   std::vector<double> qd; ///< rad/s
   int64_t stamp_ns = 0;
+  /// After a trajectory: the largest commanded-minus-measured joint error
+  /// on the way (the servo's lag), rad.
+  double max_tracking_error_rad = 0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, joint_state& x) {
-  return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd, x.stamp_ns);
+  return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd, x.stamp_ns,
+           x.max_tracking_error_rad);
 }
 
 enum class gripper_action : uint8_t { open, close, stop };
@@ -286,18 +294,59 @@ typename Inspector::result_type inspect(Inspector& f, gripper_command& x) {
            x.max_current_a);
 }
 
+/// What opening the gripper did to what it held. The `sim_` fields are the
+/// simulator's truth, for benchmarks and tests only: a real cell does not
+/// know them, and no decision may read them.
+struct release_report {
+  std::string outcome; ///< "", "dropped" or "inserted"
+  std::string object;  ///< what was held
+  std::string holder;  ///< where it went in (or the nearest hole's object)
+  int32_t hole = -1;
+  double sim_sideways_error_m = 0;
+  double sim_height_m = 0;
+  double sim_angle_deg = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, release_report& x) {
+  return f(caf::meta::type_name("release_report"), x.outcome, x.object,
+           x.holder, x.hole, x.sim_sideways_error_m, x.sim_height_m,
+           x.sim_angle_deg);
+}
+
 /// Gripper feedback: position and motor current.
 struct gripper_state {
   double width_m = 0;
   double current_a = 0;
   bool moving = false;
   bool holding = false;
+  release_report released; ///< set by an `open` that let something go
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
   return f(caf::meta::type_name("gripper_state"), x.width_m, x.current_a,
-           x.moving, x.holding);
+           x.moving, x.holding, x.released);
+}
+
+/// How an align-and-insert ended (manual 7.3.2, issue: acting).
+struct align_report {
+  bool inserted = false;
+  std::string object, target; ///< "fuse#1" into "stan#1"
+  int32_t hole = -1;          ///< the target's hole aimed at
+  uint32_t iterations = 0;    ///< vision -> PMP corrections made
+  /// The last vision-measured offset from the fuse tip to the hole entry,
+  /// sideways (in the hole's plane) and along the hole axis, mm.
+  double sideways_mm = 0;
+  double height_mm = 0;
+  release_report released;
+  std::string why; ///< how it ended, for people
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, align_report& x) {
+  return f(caf::meta::type_name("align_report"), x.inserted, x.object, x.target,
+           x.hole, x.iterations, x.sideways_mm, x.height_mm, x.released, x.why);
 }
 
 // -- vision -------------------------------------------------------------------

@@ -56,5 +56,7 @@ CAF_ADD_TYPE_ID(darwin, (darwin::hub_code))
 CAF_ADD_TYPE_ID(darwin, (darwin::rgbd_image))
 CAF_ADD_TYPE_ID(darwin, (darwin::world_actor))
 CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::object_pose>))
+CAF_ADD_TYPE_ID(darwin, (darwin::release_report))
+CAF_ADD_TYPE_ID(darwin, (darwin::align_report))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

@@ -42,6 +42,8 @@ std::vector<std::string> shipped_robots() {
 
 namespace {
 
+constexpr double deg = M_PI / 180.0;
+
 struct reader {
   const std::string& file;
   const json& j;
@@ -75,6 +77,53 @@ struct reader {
     return out;
   }
 };
+
+int joint_index(const reader& rd, const serial_chain& chain, const json& name,
+                const std::string& field) {
+  if (!name.is_string())
+    rd.fail(field, "must name a joint");
+  const auto& js = chain.joints();
+  for (std::size_t i = 0; i < js.size(); ++i)
+    if (js[i].name == name.get<std::string>())
+      return static_cast<int>(i);
+  rd.fail(field, "names '" + name.get<std::string>()
+                   + "', which is not a joint of the chain");
+  return -1;
+}
+
+// "tool_down": [{"joint": "joint_5", "offset_deg": 180,
+//                "terms": {"joint_2": -1, "joint_3": -1}}, ...]
+std::vector<neural::joint_coupling>
+read_couplings(const reader& rd, const json& v, const serial_chain& chain) {
+  if (!v.is_array())
+    rd.fail("tool_down", "must be an array of couplings");
+  std::vector<neural::joint_coupling> out;
+  for (const auto& c : v) {
+    if (!c.is_object() || !c.contains("joint"))
+      rd.fail("tool_down", "each coupling needs a \"joint\"");
+    neural::joint_coupling x;
+    x.joint = joint_index(rd, chain, c["joint"], "tool_down.joint");
+    const auto off = c.value("offset_deg", json(0.0));
+    if (!off.is_number())
+      rd.fail("tool_down.offset_deg", "must be a number");
+    x.offset = off.get<double>() * deg;
+    const json terms = c.value("terms", json::object());
+    if (!terms.is_object())
+      rd.fail("tool_down.terms", "must map joint names to gains");
+    for (const auto& [name, gain] : terms.items()) {
+      if (!gain.is_number())
+        rd.fail("tool_down.terms", "gains must be numbers");
+      x.terms.emplace_back(
+        joint_index(rd, chain, json(name), "tool_down.terms"),
+        gain.get<double>());
+    }
+    out.push_back(x);
+  }
+  auto why = neural::check_couplings(out, static_cast<int>(chain.dof()));
+  if (!why.empty())
+    rd.fail("tool_down", why);
+  return out;
+}
 
 } // namespace
 
@@ -124,7 +173,6 @@ robot_config load_robot(const std::string& name_or_path) {
   if ((rc.workspace_min.array() >= rc.workspace_max.array()).any())
     rd.fail("task_workspace_m", "must have min < max on every axis");
   rc.sample_margin_m = j.value("sample_margin_m", 0.05);
-  constexpr double deg = M_PI / 180.0;
   rc.sample_lower = rc.chain.lower_limits();
   rc.sample_upper = rc.chain.upper_limits();
   if (j.contains("sample_ranges_deg")) {
@@ -177,6 +225,8 @@ robot_config load_robot(const std::string& name_or_path) {
     if (pp.wrist_joint >= static_cast<int>(n))
       rd.fail("pmp.wrist_joint", "is not a joint index");
   }
+  if (j.contains("tool_down"))
+    rc.pmp.tool_down = read_couplings(rd, j["tool_down"], rc.chain);
   return rc;
 }
 

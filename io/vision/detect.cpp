@@ -92,8 +92,12 @@ std::vector<detection> detect(const rgbd_frame& f,
       for (const auto& p : pts)
         if (std::abs(p.z() - top) < o.top_band_m)
           xy.emplace_back(float(p.x()), float(p.y()));
-      const double height = top - o.table_z;
-      if (xy.size() < 5 || std::abs(height - m.size.z()) > 0.008) {
+      // Its height above the table: this kind's, or clearly more for a
+      // kind without holes (held in the gripper, or standing in a hole):
+      // then the top face sets where it is.
+      const double lift = top - o.table_z - m.size.z();
+      const bool elevated = lift > 0.008 && m.holes.empty();
+      if (xy.size() < 5 || (std::abs(lift) > 0.008 && !elevated)) {
         out.push_back(d); // not this kind's height: no pose
         continue;
       }
@@ -108,7 +112,8 @@ std::vector<detection> detect(const rgbd_frame& f,
       }
       d.footprint_m = {wide, narrow};
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.translation() = Eigen::Vector3d{rr.center.x, rr.center.y, o.table_z};
+      pose.translation() = Eigen::Vector3d{
+        rr.center.x, rr.center.y, elevated ? top - m.size.z() : o.table_z};
       pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
       // The hole pattern breaks the 180 degree symmetry: count the pocket
       // readings at each hypothesis' hole mouths.

@@ -32,11 +32,15 @@ Eigen::Vector3d vec3(const json& j, const std::string& what) {
 } // namespace
 
 world::world(robot_config robot, std::map<std::string, object_model> models,
-             insertion_tolerance tol)
+             insertion_tolerance tol, double finger_length_m)
   : robot_(std::move(robot))
   , models_(std::move(models))
   , tol_(tol)
-  , q_(robot_.rest) {}
+  , q_(robot_.rest)
+  , finger_length_m_(finger_length_m) {
+  if (!(finger_length_m >= 0))
+    throw world_error("the finger length must be >= 0 m");
+}
 
 void world::set_joints(const Eigen::VectorXd& q) {
   if (q.size() != static_cast<Eigen::Index>(robot_.chain.dof()))
@@ -45,12 +49,45 @@ void world::set_joints(const Eigen::VectorXd& q) {
                       + std::to_string(q.size()));
   if (!robot_.chain.within_limits(q))
     throw world_error("joint values outside the URDF limits of " + robot_.name);
+  const Eigen::Vector3d before = tool().translation();
   q_ = q;
   carry();
+  sweep(before, tool().translation());
+}
+
+Eigen::Isometry3d world::flange() const {
+  return robot_.chain.forward(q_);
 }
 
 Eigen::Isometry3d world::tool() const {
-  return robot_.chain.forward(q_);
+  Eigen::Isometry3d t = flange();
+  t.translation() += finger_length_m_ * t.linear().col(2);
+  return t;
+}
+
+void world::sweep(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  const Eigen::Vector2d step = (to - from).head<2>();
+  if (step.norm() < 1e-9)
+    return;
+  for (auto& o : objects_) {
+    if (!o.held_by.empty())
+      continue;
+    const auto& m = model(o.kind);
+    // The fingertips (a finger_radius_m ball) against the object's box.
+    const Eigen::Vector3d p = o.pose.inverse() * to;
+    const Eigen::Vector3d half = m.size / 2;
+    if (p.z() > m.size.z() || p.z() < -finger_radius_m)
+      continue;
+    if (std::abs(p.x()) > half.x() + finger_radius_m
+        || std::abs(p.y()) > half.y() + finger_radius_m)
+      continue;
+    // Inside: the object slides with the fingers (moved, not rotated).
+    const Eigen::Vector3d d{step.x(), step.y(), 0};
+    o.pose.translation() += d;
+    for (auto& x : objects_)
+      if (x.held_by == o.id)
+        x.pose.translation() += d;
+  }
 }
 
 void world::carry() {
@@ -147,6 +184,7 @@ gripper_reading world::close_gripper() {
 release_outcome world::open_gripper() {
   release_outcome out;
   opening_ = max_opening_m;
+  last_release_ = out;
   if (held_.empty())
     return out;
   auto& o = mutable_object(held_);
@@ -202,12 +240,14 @@ release_outcome world::open_gripper() {
     p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
     o.pose = h.pose * p;
     out.what = release_outcome::kind::inserted;
+    last_release_ = out;
     return out;
   }
   // Dropped: it lands upright on the table below, yaw kept.
   const double yaw = std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0));
   o.pose = on_table(o.pose.translation().x(), o.pose.translation().y(), 0, yaw);
   out.what = release_outcome::kind::dropped;
+  last_release_ = out;
   return out;
 }
 
@@ -243,6 +283,9 @@ load_object_models(const std::string& path) {
       for (const auto& h : j.value("holes_m", json::array()))
         m.holes.push_back(vec3(h, kind + ": holes_m"));
       m.insert_depth = j.value("insert_depth_m", m.insert_depth);
+      m.speed = j.value("speed", m.speed);
+      if (!(m.speed > 0 && m.speed <= 1))
+        throw std::invalid_argument(kind + ": speed must be in (0, 1]");
       if ((m.size.array() <= 0).any())
         throw std::invalid_argument(kind + ": sizes must be positive");
       out[kind] = m;
@@ -282,7 +325,11 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
       tol.approach_m = t.value("approach_m", tol.approach_m);
       tol.angle_deg = t.value("angle_deg", tol.angle_deg);
     }
-    world w(load_robot(doc.at("robot").get<std::string>()), models, tol);
+    const double fingers = doc.contains("gripper")
+                             ? doc.at("gripper").value("finger_length_m", 0.0)
+                             : 0.0;
+    world w(load_robot(doc.at("robot").get<std::string>()), models, tol,
+            fingers);
     std::mt19937 rng(seed);
     double xy = 0, yaw_deg = 0;
     if (seed != 0 && doc.contains("perturb")) {

@@ -37,6 +37,9 @@ struct object_model {
   /// Hole entries on the top face (object frame); a fuse goes in along -z.
   std::vector<Eigen::Vector3d> holes;
   double insert_depth = 0.015; ///< how deep an inserted fuse sits, m
+  /// Share of the robot's limits used while handling it (manual 6.4.1: the
+  /// object id sets the speed), (0, 1].
+  double speed = 1.0;
 };
 
 /// Tolerances of an insertion (ALGORITHMS 4, issue: acting): separate
@@ -77,19 +80,28 @@ class world {
 public:
   static constexpr double max_opening_m = 0.08;
   static constexpr double grasp_radius_m = 0.01;
+  static constexpr double finger_radius_m = 0.006;
 
+  /// `finger_length_m`: the fingertips' centre (the tool point) lies this
+  /// far along the flange's z axis.
   world(robot_config robot, std::map<std::string, object_model> models,
-        insertion_tolerance tol = {});
+        insertion_tolerance tol = {}, double finger_length_m = 0);
 
   const robot_config& robot() const { return robot_; }
   const insertion_tolerance& tolerance() const { return tol_; }
 
-  /// Moves the arm (and what the gripper holds). Throws world_error for a
-  /// wrong size or a joint outside its URDF limits.
+  /// Moves the arm (and what the gripper holds). Fingertips that move
+  /// sideways into a free object below its top face push it along (the
+  /// push of the manual's stories). Throws world_error for a wrong size or
+  /// a joint outside its URDF limits.
   void set_joints(const Eigen::VectorXd& q);
   const Eigen::VectorXd& joints() const { return q_; }
-  /// The tool frame (the tip link) in the base frame.
+  /// The tool frame (the fingertips' centre: the tip link moved by the
+  /// finger length along its z) in the base frame.
   Eigen::Isometry3d tool() const;
+  /// The flange (the chain's tip link), which the body schema learns.
+  Eigen::Isometry3d flange() const;
+  double finger_length() const { return finger_length_m_; }
 
   /// Adds an object of a known kind; throws world_error for a duplicate id
   /// or an unknown kind.
@@ -106,6 +118,8 @@ public:
   /// Opens the fingers: a held fuse goes into a hole when inside the
   /// tolerance, else it drops onto the table below it.
   release_outcome open_gripper();
+  /// What the last open_gripper did.
+  const release_outcome& last_release() const { return last_release_; }
   gripper_reading gripper() const;
 
   /// Slides a free object on the table by (dx, dy) (what it holds slides
@@ -118,6 +132,7 @@ public:
 
 private:
   world_object& mutable_object(const std::string& id);
+  void sweep(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
   void carry(); // held objects follow the tool
 
   robot_config robot_;
@@ -128,14 +143,16 @@ private:
   std::string held_;
   Eigen::Isometry3d tool_to_held_ = Eigen::Isometry3d::Identity();
   double opening_ = max_opening_m;
+  double finger_length_m_ = 0;
+  release_outcome last_release_;
 };
 
 /// Object models from a JSON file (config/scenes/objects.json).
 std::map<std::string, object_model> load_object_models(const std::string& path);
 
-/// A scene file: robot, objects and their poses, and the perturbation a
-/// seed applies (seed 0: none). Throws std::runtime_error naming the file
-/// and the entry.
+/// A scene file: robot, gripper finger length, objects and their poses, and
+/// the perturbation a seed applies (seed 0: none). Throws std::runtime_error
+/// naming the file and the entry.
 world load_scene(const std::string& path, unsigned seed = 0);
 
 /// config/scenes/NAME.json, or a path.

@@ -58,6 +58,47 @@ struct relaxer {
   Eigen::MatrixXd J, JA;
   Eigen::Matrix3d M;
   double comfort = 1.0; ///< scale of the comfort field (0 in the hold)
+  const std::vector<joint_coupling>* couplings = nullptr;
+  std::vector<double> mismatch; ///< per coupling, at the start
+  double blend = 1.0;           ///< share of the start mismatch still kept
+
+  double coupled(const joint_coupling& c) const {
+    double v = c.offset;
+    for (auto [k, a] : c.terms)
+      v += a * q[k];
+    return v;
+  }
+
+  void start_couplings() {
+    if (couplings == nullptr)
+      return;
+    for (const auto& c : *couplings) {
+      mismatch.push_back(q[c.joint] - coupled(c));
+      A[c.joint] = 0; // moved by the coupling only
+    }
+  }
+
+  void couple() {
+    if (couplings == nullptr)
+      return;
+    for (std::size_t i = 0; i < couplings->size(); ++i) {
+      const auto& c = (*couplings)[i];
+      q[c.joint] =
+        std::clamp(coupled(c) + blend * mismatch[i], lo[c.joint], hi[c.joint]);
+    }
+  }
+
+  // The Jacobian of x(q(u)) with the coupled joints expressed through the
+  // free ones.
+  void chain_rule() {
+    if (couplings == nullptr)
+      return;
+    for (const auto& c : *couplings) {
+      for (auto [k, a] : c.terms)
+        J.col(k) += a * J.col(c.joint);
+      J.col(c.joint).setZero();
+    }
+  }
 
   relaxer(body_model& m, const pmp_params& params, int dof)
     : model(m)
@@ -72,6 +113,7 @@ struct relaxer {
   void evaluate() {
     if (++since_jacobian >= jacobian_every) {
       model.evaluate(q, x, J);
+      chain_rule();
       since_jacobian = 0;
     } else {
       model.position(q, x);
@@ -116,6 +158,7 @@ struct relaxer {
     }
     q += dq;
     q = q.cwiseMax(lo).cwiseMin(hi);
+    couple();
     evaluate();
   }
 };
@@ -154,6 +197,16 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   r.A = params.admittance.size() == n ? params.admittance
                                       : Eigen::VectorXd::Ones(n);
   r.q = q0.cwiseMax(r.lo).cwiseMin(r.hi);
+  if (goal.tool_down) {
+    if (params.tool_down.empty())
+      throw std::invalid_argument("run_pmp: this robot has no tool-down "
+                                  "coupling configured");
+    auto why = check_couplings(params.tool_down, n);
+    if (!why.empty())
+      throw std::invalid_argument("run_pmp: tool_down: " + why);
+    r.couplings = &params.tool_down;
+    r.start_couplings();
+  }
   r.evaluate();
   r.jacobian_every = std::max(1, params.jacobian_every);
 
@@ -184,6 +237,7 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
       if (k + 1 == params.steps)
         xv = goal.target;
     }
+    r.blend = 1.0 - time_base::xi(tbg.z(t + dt));
     r.step(xv);
     if (keep_trajectory)
       res.trajectory.push_back(r.q);
@@ -191,6 +245,7 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   // The hold settles the last millimetres on the task alone: with damping,
   // the comfort field leaks a little into badly conditioned directions.
   r.comfort = 0.0;
+  r.blend = 0.0;
   r.jacobian_every = 1;
   r.since_jacobian = 0;
   if (params.jacobian_every > 1)
@@ -207,6 +262,26 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   res.error = (goal.target - r.x).norm();
   res.success = res.error < params.success_m;
   return res;
+}
+
+std::string check_couplings(const std::vector<joint_coupling>& c, int dof) {
+  std::vector<bool> coupled(static_cast<std::size_t>(std::max(dof, 0)));
+  for (const auto& x : c) {
+    if (x.joint < 0 || x.joint >= dof)
+      return "joint " + std::to_string(x.joint) + " is not a joint index";
+    if (coupled[static_cast<std::size_t>(x.joint)])
+      return "joint " + std::to_string(x.joint) + " is coupled twice";
+    coupled[static_cast<std::size_t>(x.joint)] = true;
+  }
+  for (const auto& x : c)
+    for (auto [k, a] : x.terms) {
+      if (k < 0 || k >= dof)
+        return "term joint " + std::to_string(k) + " is not a joint index";
+      if (coupled[static_cast<std::size_t>(k)])
+        return "joint " + std::to_string(x.joint) + " depends on joint "
+               + std::to_string(k) + ", which is coupled itself";
+    }
+  return {};
 }
 
 void body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,

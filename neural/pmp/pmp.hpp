@@ -36,6 +36,19 @@ struct time_base {
   double remaining_factor(double t, double dt) const;
 };
 
+/// A joint set by the others instead of by the force field (a postural
+/// synergy): q[joint] = offset + sum of gain * q[k] over the terms. The PMP
+/// differentiates through it (the chain rule on the body model's Jacobian),
+/// so the reach stays a relaxation through the learnt network; a mismatch at
+/// the start fades out along the time base generator, so the arm does not
+/// jump. The "tool down" set of the TX90 family (q4 = 0, q5 = 180 deg - q2 -
+/// q3) keeps the flange pointing at the table for grasping and inserting.
+struct joint_coupling {
+  int joint = -1;
+  double offset = 0; ///< rad
+  std::vector<std::pair<int, double>> terms;
+};
+
 /// Gains and timing of the relaxation (per robot, from config/robots).
 struct pmp_params {
   int steps = 1000;           ///< points of the trajectory
@@ -60,7 +73,15 @@ struct pmp_params {
   /// (it changes little in 1/1000 of a reach and costs most of a network
   /// evaluation); always every step in the hold.
   int jacobian_every = 4;
+  /// The couplings that keep the tool pointing down (empty: this robot
+  /// cannot be asked to).
+  std::vector<joint_coupling> tool_down;
 };
+
+/// Checks couplings against a robot of `dof` joints: joints in range, no
+/// coupled joint on the right-hand side of another, none set twice. Returns
+/// "" or what is wrong.
+std::string check_couplings(const std::vector<joint_coupling>& c, int dof);
 
 /// A reach to solve.
 struct pmp_goal_spec {
@@ -68,7 +89,8 @@ struct pmp_goal_spec {
   bool has_via = false;
   Eigen::Vector3d via = Eigen::Vector3d::Zero();
   bool has_wrist = false;
-  double wrist = 0; ///< rad, for params.wrist_joint
+  double wrist = 0;       ///< rad, for params.wrist_joint
+  bool tool_down = false; ///< apply params.tool_down
 };
 
 struct pmp_result {

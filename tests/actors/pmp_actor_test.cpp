@@ -73,9 +73,10 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
       req.target_mm = {700, 50, 200};
       req.execute = true;
       auto r = f.ask<pmp_reply>(pmp, req);
-      THEN("it refuses: only simulation is offered") {
+      THEN("without robot_io on the node it says so, nothing hangs") {
         REQUIRE_FALSE(r);
-        CHECK(is(r.error(), errc::not_supported));
+        CHECK(is(r.error(), errc::unavailable));
+        CHECK_THAT(describe(r.error()), Catch::Contains("robot_io"));
       }
     }
   }

@@ -37,6 +37,9 @@ SCENARIO("robot_io moves the simulated arm through posture control",
         REQUIRE(end->q.size() == 6);
         for (int i = 0; i < 6; ++i)
           CHECK(end->q[static_cast<std::size_t>(i)] == Approx(goal[i]));
+        // The servo lags the commanded points on the way, then settles.
+        CHECK(end->max_tracking_error_rad > 1e-4);
+        CHECK(end->max_tracking_error_rad < 0.05);
         auto now = f.ask<joint_state>(io_, state_atom::value);
         REQUIRE(now);
         CHECK(now->q == end->q);

@@ -1,0 +1,158 @@
+#pragma once
+/// @file
+/// The robot controller line protocol (version 1) and both of its ends: the
+/// simulated controller that serves it over a simulated cell (`darwin
+/// controller-sim`, and in-process for the world service), and the blocking
+/// client robot_io uses to drive any controller that speaks it. One command
+/// per line, one reply line per command; numbers in SI units (rad, s, m, A);
+/// replies start with `ok` or with `err CODE message`.
+///
+///   hello                      ok darwin-controller 1 ROBOT N JOINT...
+///   state                      ok state Q1..QN TRACK_RAD
+///   traj N                     ok            (a trajectory of N points)
+///   pts T Q1..QN [T Q1..QN]... ok DONE       (points run as they arrive)
+///   end                        ok state Q1..QN MAX_TRACK_RAD
+///   move Q1..QN                ok state Q1..QN MAX_TRACK_RAD
+///   stop                       ok state ...  (drops a trajectory)
+///   grip close                 ok grip WIDTH CURRENT HOLDING OBJECT
+///   grip open                  ok grip WIDTH CURRENT HOLDING OBJECT
+///                                 release OUTCOME OBJECT HOLDER HOLE
+///                                 SIDE_M HEIGHT_M ANGLE_DEG
+///   load SCENE SEED            ok load OBJECTS        (simulator only)
+///   frame                      ok frame SEQ COLOUR_PNG64 DEPTH_PNG64
+///                                                     (simulator only)
+/// `-` stands for an empty name. A point outside the joint limits stops
+/// the arm where it is: `err hardware_failure stopped at point K: ...`. A
+/// connection that drops mid-trajectory stops it too: the arm rests at the
+/// last point that arrived.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/vision/camera.hpp"
+#include "io/vision/render.hpp"
+#include "io/world/world.hpp"
+
+namespace darwin::io {
+
+/// A first-order servo on every joint (time constant tau): the arm lags
+/// the commanded points; the lag is the tracking error. At the end of a
+/// trajectory it settles on the last point.
+struct servo_model {
+  double tau_s = 0.015;      ///< joint servo time constant
+  double settle_rad = 1e-8;  ///< settled when every joint is this close
+  double max_settle_s = 1.0; ///< give up settling after this long
+};
+
+/// Follows commanded joint points on a world, with the servo lag.
+class servo {
+public:
+  servo(world& w, servo_model m = {});
+  /// Commands point (t, q); the arm moves towards it for t - t_prev.
+  /// Throws world_error (the arm stays where it was) for a bad point.
+  void command(double t, const Eigen::VectorXd& q);
+  /// Lets the arm settle on the last command; returns the remaining error.
+  double settle();
+  /// Largest |commanded - actual| over any joint since the start, rad.
+  double max_tracking_rad() const { return max_track_; }
+  void reset(double t0 = 0);
+
+private:
+  world& w_;
+  servo_model m_;
+  double t_ = 0;
+  bool started_ = false;
+  Eigen::VectorXd target_;
+  double max_track_ = 0;
+};
+
+/// Failure talking to a controller; `code` is an errc name
+/// ("connection_lost", "hardware_failure", "invalid_argument", ...).
+class controller_error : public std::runtime_error {
+public:
+  controller_error(std::string code, const std::string& what)
+    : std::runtime_error(what)
+    , code_(std::move(code)) {}
+  const std::string& code() const noexcept { return code_; }
+
+private:
+  std::string code_;
+};
+
+/// A simulated cell behind the protocol: the robot, its gripper, and (as
+/// simulator extensions) scene loading and camera frames.
+struct sim_cell {
+  world cell;
+  camera cam;
+  servo_model servo;
+  uint64_t seq = 0; ///< frames rendered since the last load
+};
+
+/// The server side of one connection over `cell` (the cell outlives it).
+/// `log`: where to say that a connection dropped mid-trajectory.
+class controller_session {
+public:
+  explicit controller_session(std::shared_ptr<sim_cell> cell,
+                              std::ostream* log = nullptr);
+  ~controller_session();
+  std::string handle(const std::string& line);
+
+private:
+  std::shared_ptr<sim_cell> c_;
+  std::ostream* log_;
+  servo servo_;
+  int expected_ = -1; ///< points of the trajectory in progress, -1: none
+  int done_ = 0;
+};
+
+struct controller_gripper {
+  gripper_reading reading;
+  release_outcome released; ///< for an open that let something go
+};
+
+/// A blocking client of the protocol. Every call has a deadline; a peer
+/// that does not answer in time or goes away raises controller_error
+/// "connection_lost" and the next call connects again.
+class controller_client {
+public:
+  controller_client(std::string host, uint16_t port,
+                    std::chrono::milliseconds timeout);
+  ~controller_client();
+
+  std::string robot();               ///< from hello
+  std::vector<std::string> joints(); ///< from hello
+  Eigen::VectorXd state(double* track_rad = nullptr);
+  /// Runs a timed trajectory (t, q per point); returns the final state.
+  Eigen::VectorXd run(const std::vector<double>& t,
+                      const std::vector<Eigen::VectorXd>& q,
+                      double* max_track_rad = nullptr);
+  Eigen::VectorXd stop();
+  controller_gripper grip(bool close);
+  gripper_reading grip_state(); ///< `grip stop`: where the fingers are
+  int load(const std::string& scene, unsigned seed);
+  rgbd_frame frame(uint64_t* seq = nullptr);
+  /// One raw exchange (for tests and bridges).
+  std::string call(const std::string& line);
+  const std::string& address() const { return address_; }
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+  std::string address_;
+};
+
+/// "tcp://host:port" or "host:port" -> (host, port); throws
+/// std::invalid_argument naming the text.
+std::pair<std::string, uint16_t> parse_endpoint(const std::string& text);
+
+std::string base64_encode(const std::vector<uint8_t>& bytes);
+/// Throws std::invalid_argument on a character outside the alphabet.
+std::vector<uint8_t> base64_decode(const std::string& text);
+
+} // namespace darwin::io

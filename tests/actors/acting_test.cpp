@@ -1,0 +1,320 @@
+// Behaviour of the acting services in the simulated cell, through the
+// actors (issue: acting): reach, grasp, push, pick-and-place and insert,
+// each with its failure case, in-process and over the TCP controller path.
+
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#include "actors/fixture.hpp"
+#include "actors/services.hpp"
+#include "io/robot/controller.hpp"
+#include "io/robot/robot_config.hpp"
+#include "io/rpc/line_server.hpp"
+
+using namespace darwin;
+using darwin::test::node_fixture;
+
+namespace {
+
+const std::vector<std::string> cell_services = {
+  "world", "vision", "opc", "pmp", "robot_io", "grasp", "align"};
+
+// The fuse-box cell with the TX90L's PMP; `controller`: robot_io and vision
+// through a TCP controller instead of the world service.
+std::function<void(node_context&)> cell(unsigned seed,
+                                        std::string controller = "") {
+  return [seed, controller](node_context& c) {
+    c.pmp_robot = "tx90l";
+    c.world_scene = "fuse_box";
+    c.world_seed = seed;
+    c.request_timeout = std::chrono::seconds(20);
+    if (!controller.empty()) {
+      c.robot_controller = "tcp://" + controller;
+      c.vision_source = "tcp://" + controller;
+    }
+  };
+}
+
+// A controller-sim on a real socket, in this process.
+struct controller_fixture {
+  explicit controller_fixture(unsigned seed)
+    : cell(std::make_shared<io::sim_cell>(
+      io::sim_cell{io::load_scene("fuse_box", seed),
+                   io::load_camera(io::camera_path("carmine")),
+                   {},
+                   0}))
+    , server("127.0.0.1", 0, [this] {
+      auto s = std::make_shared<io::controller_session>(cell, &log);
+      return [s](const std::string& line) { return s->handle(line); };
+    }) {}
+  std::string address() const {
+    return "127.0.0.1:" + std::to_string(server.port());
+  }
+  std::shared_ptr<io::sim_cell> cell;
+  std::ostringstream log;
+  io::line_server server;
+};
+
+Eigen::Vector3d flange_of(const joint_state& s) {
+  static const auto robot = io::load_robot("tx90l");
+  return robot.chain
+    .forward(Eigen::Map<const Eigen::VectorXd>(
+      s.q.data(), static_cast<Eigen::Index>(s.q.size())))
+    .translation();
+}
+
+pmp_request reach_mm(double x, double y, double z) {
+  pmp_request r;
+  r.execute = true;
+  r.tool_down = true;
+  r.target_mm = {x, y, z};
+  return r;
+}
+
+} // namespace
+
+SCENARIO("an executed reach moves the arm through the learnt body schema",
+         "[actors][acting][reach]") {
+  GIVEN("the fuse-box cell") {
+    node_fixture f{builtin_services(), cell_services, 3, false, cell(0)};
+    auto pmp = f.lookup<pmp_actor>("pmp");
+    auto rio = f.lookup<robot_io_actor>("robot_io");
+    WHEN("the PMP executes a tool-down reach") {
+      auto r = f.ask<pmp_reply>(pmp, reach_mm(650, 50, 200));
+      THEN("the arm is there, within the network's error, tool down") {
+        REQUIRE(r);
+        CHECK(r->success);
+        CHECK(r->executed);
+        auto s = f.ask<joint_state>(rio, state_atom::value);
+        REQUIRE(s);
+        CHECK((flange_of(*s) - Eigen::Vector3d{0.65, 0.05, 0.2}).norm()
+              < 0.002);
+        // q5 = 180 deg - q2 - q3: the flange points at the table.
+        CHECK(s->q[4] == Approx(M_PI - s->q[1] - s->q[2]).margin(1e-3));
+      }
+    }
+    WHEN("the target is outside the learnt workspace") {
+      auto before = f.ask<joint_state>(rio, state_atom::value);
+      auto r = f.ask<pmp_reply>(pmp, reach_mm(2000, 0, 200));
+      THEN("a clear error, and the arm did not move") {
+        REQUIRE_FALSE(r);
+        CHECK(is(r.error(), errc::unreachable_target));
+        auto after = f.ask<joint_state>(rio, state_atom::value);
+        REQUIRE(after);
+        CHECK(after->q == before->q);
+      }
+    }
+  }
+}
+
+SCENARIO("grasp reaches what vision sees, closes and checks, or says why not",
+         "[actors][acting][grasp]") {
+  GIVEN("the fuse-box cell, seed 3") {
+    node_fixture f{builtin_services(), cell_services, 3, false, cell(3)};
+    auto grasp = f.lookup<grasp_actor>("grasp");
+    WHEN("the fuse is grasped") {
+      auto g = f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1");
+      THEN("it is held: the fingers stopped on it, the current rose") {
+        REQUIRE(g);
+        CHECK(g->holding);
+        CHECK(g->width_m == Approx(0.005));
+        CHECK(g->current_a > 0.5);
+      }
+    }
+    WHEN("the object is not in the scene") {
+      auto g = f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#7");
+      THEN("not_found, naming what it sees") {
+        REQUIRE_FALSE(g);
+        CHECK(is(g.error(), errc::not_found));
+        CHECK_THAT(describe(g.error()), Catch::Contains("fuse#1"));
+      }
+    }
+    WHEN("the object is too wide for the fingers") {
+      auto g = f.ask<gripper_state>(grasp, grasp_atom::value, "stan#1");
+      THEN("an empty grasp, with the fingers' reading") {
+        REQUIRE_FALSE(g);
+        CHECK(is(g.error(), errc::grasp_failed));
+        CHECK_THAT(describe(g.error()), Catch::Contains("empty grasp"));
+      }
+    }
+  }
+}
+
+SCENARIO("a push slides the object on the table", "[actors][acting][push]") {
+  GIVEN("the fuse-box cell") {
+    node_fixture f{builtin_services(), cell_services, 3, false, cell(0)};
+    auto pmp = f.lookup<pmp_actor>("pmp");
+    auto opc = f.lookup<opc_actor>("opc");
+    auto before = f.ask<scene>(opc, scene_atom::value);
+    REQUIRE(before);
+    const object_pose* stan = nullptr;
+    for (const auto& o : before->objects)
+      if (o.object_id == "stan#1")
+        stan = &o;
+    REQUIRE(stan != nullptr);
+    const Eigen::Vector3d c{stan->X_world_object.p.x, stan->X_world_object.p.y,
+                            0};
+    WHEN("the PMP pushes it 30 mm towards +x") {
+      // The stroke starts 20 mm behind its -x face (half length 80 mm
+      // along its x, turned by 20 deg: start from 110 mm behind the centre)
+      pmp_request r;
+      r.goal = pmp_goal::push;
+      r.execute = true;
+      r.tool_down = true;
+      r.has_via = true;
+      const double z = 0.02 + 0.15; // fingertips 20 mm above the table
+      r.via_mm = {(c.x() - 0.11) * 1e3, c.y() * 1e3, z * 1e3};
+      r.target_mm = {(c.x() - 0.11 + 0.03 + 0.02) * 1e3, c.y() * 1e3, z * 1e3};
+      auto done = f.ask<pmp_reply>(pmp, r);
+      THEN("vision sees it about 30 mm further along +x") {
+        REQUIRE(done);
+        CHECK(done->executed);
+        auto after = f.ask<scene>(opc, scene_atom::value);
+        REQUIRE(after);
+        bool seen = false;
+        for (const auto& o : after->objects)
+          if (o.object_class == "stan") {
+            seen = true;
+            CHECK(o.X_world_object.p.x - c.x() == Approx(0.03).margin(0.006));
+            CHECK(o.X_world_object.p.y - c.y() == Approx(0).margin(0.003));
+          }
+        CHECK(seen);
+      }
+    }
+    WHEN("the push has no start point") {
+      pmp_request r;
+      r.goal = pmp_goal::push;
+      r.execute = true;
+      r.target_mm = {700, 0, 170};
+      auto done = f.ask<pmp_reply>(pmp, r);
+      THEN("a clear error") {
+        REQUIRE_FALSE(done);
+        CHECK(is(done.error(), errc::invalid_argument));
+      }
+    }
+  }
+}
+
+SCENARIO("pick, align and insert the fuse into the fuse box",
+         "[actors][acting][insert]") {
+  GIVEN("the fuse-box cell, seed 5") {
+    node_fixture f{builtin_services(), cell_services, 3, false, cell(5)};
+    auto grasp = f.lookup<grasp_actor>("grasp");
+    auto align = f.lookup<align_actor>("align");
+    WHEN("nothing is held") {
+      auto r =
+        f.ask<align_report>(align, align_atom::value, "fuse#1", "stan#1");
+      THEN("align refuses, saying to grasp first") {
+        REQUIRE_FALSE(r);
+        CHECK_THAT(describe(r.error()), Catch::Contains("grasp fuse#1 first"));
+      }
+    }
+    WHEN("the fuse is grasped and aligned over the stand") {
+      REQUIRE(f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1"));
+      auto r =
+        f.ask<align_report>(align, align_atom::value, "fuse#1", "stan#1");
+      THEN("it goes in, the true sideways error within 1.5 mm") {
+        INFO((r ? "" : describe(r.error())));
+        REQUIRE(r);
+        INFO(r->why);
+        CHECK(r->inserted);
+        CHECK(r->released.outcome == "inserted");
+        CHECK(r->released.sim_sideways_error_m < 0.0015);
+        CHECK(r->iterations >= 1);
+      }
+    }
+  }
+}
+
+SCENARIO("the TCP controller path acts like the in-process one",
+         "[actors][acting][tcp]") {
+  GIVEN("the same scene in-process and behind a controller on a socket") {
+    controller_fixture ctl{5};
+    align_report in_process, over_tcp;
+    {
+      node_fixture f{builtin_services(), cell_services, 3, false, cell(5)};
+      REQUIRE(f.ask<gripper_state>(f.lookup<grasp_actor>("grasp"),
+                                   grasp_atom::value, "fuse#1"));
+      auto r = f.ask<align_report>(f.lookup<align_actor>("align"),
+                                   align_atom::value, "fuse#1", "stan#1");
+      REQUIRE(r);
+      in_process = *r;
+    }
+    {
+      node_fixture f{builtin_services(),
+                     {"vision", "opc", "pmp", "robot_io", "grasp", "align"},
+                     3,
+                     false,
+                     cell(5, ctl.address())};
+      REQUIRE(f.ask<gripper_state>(f.lookup<grasp_actor>("grasp"),
+                                   grasp_atom::value, "fuse#1"));
+      auto r = f.ask<align_report>(f.lookup<align_actor>("align"),
+                                   align_atom::value, "fuse#1", "stan#1");
+      REQUIRE(r);
+      over_tcp = *r;
+    }
+    THEN("the same outcome, corrections and errors") {
+      CHECK(over_tcp.inserted == in_process.inserted);
+      CHECK(over_tcp.iterations == in_process.iterations);
+      CHECK(over_tcp.released.sim_sideways_error_m
+            == Approx(in_process.released.sim_sideways_error_m).margin(1e-6));
+    }
+  }
+  GIVEN("robot_io pointed at a controller that is not there") {
+    uint16_t dead_port = 0;
+    {
+      controller_fixture gone{0};
+      dead_port = gone.server.port();
+    }
+    node_fixture f{builtin_services(),
+                   {"pmp", "robot_io"},
+                   3,
+                   false,
+                   cell(0, "127.0.0.1:" + std::to_string(dead_port))};
+    auto r =
+      f.ask<pmp_reply>(f.lookup<pmp_actor>("pmp"), reach_mm(650, 50, 200));
+    THEN("connection_lost names the controller; nothing hangs") {
+      REQUIRE_FALSE(r);
+      CHECK(is(r.error(), errc::connection_lost));
+      CHECK_THAT(describe(r.error()),
+                 Catch::Contains("127.0.0.1:" + std::to_string(dead_port)));
+    }
+  }
+}
+
+TEST_CASE("a connection that drops mid-trajectory stops the arm there",
+          "[io][controller]") {
+  controller_fixture ctl{0};
+  const Eigen::VectorXd rest = ctl.cell->cell.joints();
+  {
+    io::controller_client c{"127.0.0.1", ctl.server.port(),
+                            std::chrono::milliseconds(2000)};
+    REQUIRE(c.robot() == "tx90l");
+    REQUIRE(c.call("traj 10").rfind("ok", 0) == 0);
+    std::ostringstream pts;
+    pts << "pts";
+    for (int k = 0; k < 4; ++k) {
+      Eigen::VectorXd q = rest;
+      q[0] += 0.01 * (k + 1);
+      pts << ' ' << 0.1 * k;
+      for (int i = 0; i < q.size(); ++i)
+        pts << ' ' << q[i];
+    }
+    CHECK(c.call(pts.str()) == "ok 4");
+  } // the client goes away after 4 of 10 points
+  // The session ends when the server notices the closed socket.
+  for (int i = 0; i < 100 && ctl.log.str().empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  CHECK_THAT(ctl.log.str(), Catch::Contains("after point 4 of 10"));
+  CHECK(ctl.cell->cell.joints()[0] > rest[0]);
+  CHECK(ctl.cell->cell.joints()[0] < rest[0] + 0.04 + 1e-9);
+  io::controller_client c{"127.0.0.1", ctl.server.port(),
+                          std::chrono::milliseconds(2000)};
+  CHECK_THAT(c.call("end"), Catch::StartsWith("err invalid_argument"));
+  CHECK_THAT(c.call("launch"), Catch::Contains("unknown command 'launch'"));
+  CHECK_THROWS_WITH(io::parse_endpoint("tcp://host"),
+                    Catch::Contains("not an endpoint"));
+  CHECK(io::base64_decode(io::base64_encode({1, 2, 3, 250, 0}))
+        == std::vector<uint8_t>{1, 2, 3, 250, 0});
+}
