@@ -129,7 +129,9 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,
         return via_tcp(self, [&] {
           double track = 0;
           auto q = self->state.ctl->run(tr.t, tr.q, &track);
-          return state_msg(b, q, track);
+          auto s = state_msg(b, q, track);
+          s.duration_s = tr.duration_s;
+          return s;
         });
       joint_trajectory timed;
       timed.chain = b.robot;
@@ -140,7 +142,15 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,
           {tr.t[k], std::vector<double>(tr.q[k].data(),
                                         tr.q[k].data() + tr.q[k].size())});
       auto rp = self->make_response_promise<joint_state>();
-      via_world<joint_state>(self, ctx, rp, std::move(timed));
+      const double duration = tr.duration_s;
+      ask_service<world_actor>(
+        self, ctx, "world", rp, errc::connection_lost,
+        "robot_io has no robot: the world service is not reachable",
+        [rp, duration](joint_state& s) mutable {
+          s.duration_s = duration;
+          rp.deliver(std::move(s));
+        },
+        std::move(timed));
       return rp;
     },
     [self, ctx](state_atom) -> caf::result<joint_state> {
@@ -414,6 +424,7 @@ void align_move(align_impl* self, const node_context_ptr& ctx, job_ptr j,
   move_tcp(self, ctx, j->rp, b, tcp, j->object, "aligning over " + j->target,
            [self, ctx, j](pmp_reply& r) {
              j->tcp = tcp_of(*self->state.bundle, r);
+             j->report.motion_s += r.motion_s;
              align_measure(self, ctx, j);
            });
 }
@@ -489,6 +500,8 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
       const double along = -d.dot(axis); // tip above the entry
       const Eigen::Vector3d side = d + along * axis;
       j->report.sideways_mm = side.norm() * 1e3;
+      if (j->report.iterations == 0)
+        j->report.first_sideways_mm = j->report.sideways_mm;
       j->report.height_mm = along * 1e3;
       const double want = j->descended ? P.release_m : P.hover_m;
       const bool aligned =
@@ -497,7 +510,10 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
         align_release(self, ctx, j);
         return;
       }
-      if (static_cast<int>(j->report.iterations) >= P.max_iterations) {
+      // Aligned at the hover height: descend (always allowed); otherwise
+      // correct, within the budget.
+      if (!aligned
+          && static_cast<int>(j->report.iterations) >= P.max_iterations) {
         char buf[200];
         std::snprintf(buf, sizeof buf,
                       "not aligned after %d corrections: vision still sees "

@@ -77,6 +77,13 @@ console commands (darwin run):
   memory              the memory's version, episodes and density
   scene               what the OPC sees now (from the camera's pixels) and
                       what appeared, moved or vanished since the last look
+  grasp ID            reach the object where vision sees it, close, check
+                      opening and current, lift (grasp service)
+  insert ID TARGET    align the held object over TARGET's free hole from
+                      vision, descend, release (align service; TARGET/K
+                      picks hole K)
+  release             open the gripper where it is
+  arm                 the robot's joints, as robot_io reads them
   quit                shut the node down
 )";
 
@@ -131,6 +138,14 @@ public:
       memory_stats_line();
     else if (cmd == "scene" && args.empty())
       show_scene();
+    else if (cmd == "grasp" && args.size() == 1)
+      grasp(args[0]);
+    else if (cmd == "release" && args.empty())
+      release();
+    else if (cmd == "insert" && args.size() == 2)
+      insert(args[0], args[1]);
+    else if (cmd == "arm" && args.empty())
+      arm();
     else
       std::cout << "error: unknown command or wrong arguments: '" << line
                 << "' (try 'help')\n";
@@ -335,6 +350,78 @@ public:
           }
           for (const auto& e : s.events)
             std::cout << "  event: " << e << "\n";
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  static void print_gripper(const gripper_state& g) {
+    std::printf("  gripper %.1f mm, %.2f A, %s\n", g.width_m * 1e3, g.current_a,
+                g.holding ? "holding" : "empty");
+    const auto& r = g.released;
+    if (!r.outcome.empty())
+      std::printf("  released %s: %s %s hole %d (simulator: %.2f mm "
+                  "sideways, %.1f mm high, %.1f deg)\n",
+                  r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
+                  r.sim_sideways_error_m * 1e3, r.sim_height_m * 1e3,
+                  r.sim_angle_deg);
+  }
+
+  void grasp(const std::string& id) {
+    auto a = lookup("grasp");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<grasp_actor>(a), ctx_->request_timeout,
+                grasp_atom::value, id)
+      .receive(
+        [](gripper_state& g) { print_gripper(g); },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void release() {
+    auto a = lookup("grasp");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<grasp_actor>(a), ctx_->request_timeout,
+                release_atom::value)
+      .receive(
+        [](gripper_state& g) { print_gripper(g); },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void insert(const std::string& object, const std::string& target) {
+    auto a = lookup("align");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<align_actor>(a), ctx_->request_timeout,
+                align_atom::value, object, target)
+      .receive(
+        [](align_report& r) {
+          std::printf("  %s (hole %d; before correcting: %.2f mm sideways; "
+                      "robot time %.1f s)\n",
+                      r.why.c_str(), r.hole, r.first_sideways_mm, r.motion_s);
+          if (!r.released.outcome.empty())
+            std::printf("  simulator: %.2f mm sideways at release\n",
+                        r.released.sim_sideways_error_m * 1e3);
+        },
+        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+  }
+
+  void arm() {
+    auto a = lookup("robot_io");
+    if (!a)
+      return;
+    self_
+      ->request(caf::actor_cast<robot_io_actor>(a), ctx_->request_timeout,
+                state_atom::value)
+      .receive(
+        [](joint_state& s) {
+          std::cout << "  " << s.chain << " joints (deg):";
+          for (double q : s.q)
+            std::printf(" %.1f", q * 180 / M_PI);
+          std::cout << "\n";
         },
         [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
   }

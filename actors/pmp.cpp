@@ -209,6 +209,7 @@ pmp_actor::behavior_type pmp_behavior(pmp_impl* self, node_context_ptr ctx) {
               self->state.q = Eigen::Map<const Eigen::VectorXd>(
                 end.q.data(), static_cast<Eigen::Index>(end.q.size()));
               reply.executed = true;
+              reply.motion_s = end.duration_s;
               rp.deliver(std::move(reply));
             },
             std::move(traj));

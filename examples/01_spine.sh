@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # 01 - the spine: boot a single-node darwin from its deployment file, talk to
-# supervised services by name (the hubs' word code, a PMP reach through the
-# iCub's learnt body schema), restart one, and look at the message trace.
+# supervised services by name (the hubs' word code, plans from memory, a PMP
+# reach through the TX90L's learnt body schema, grasping the fuse and
+# inserting it into the stand), restart one, and look at the trace.
 #
 #   bash examples/01_spine.sh [BUILD_DIR]      (default: build)
 #

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 port=${DARWIN_PMP_PORT:-10500}
 "$build/actors/darwin" run --deployment config/deployments/single_node.ini \
-  --darwin.pmp.rpc-port="$port" --wait </dev/null &
+  --darwin.pmp.robot=icub --darwin.pmp.rpc-port="$port" --wait </dev/null &
 node=$!
 trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true' EXIT
 for _ in $(seq 50); do

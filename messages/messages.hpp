@@ -250,12 +250,13 @@ struct pmp_reply {
   std::vector<double> joints_deg;
   joint_trajectory trajectory;
   bool executed = false;
+  double motion_s = 0; ///< how long the executed motion took (robot time)
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, pmp_reply& x) {
   return f(caf::meta::type_name("pmp_reply"), x.success, x.predicted_mm,
-           x.joints_deg, x.trajectory, x.executed);
+           x.joints_deg, x.trajectory, x.executed, x.motion_s);
 }
 
 // -- robot I/O ----------------------------------------------------------------
@@ -269,12 +270,13 @@ struct joint_state {
   /// After a trajectory: the largest commanded-minus-measured joint error
   /// on the way (the servo's lag), rad.
   double max_tracking_error_rad = 0;
+  double duration_s = 0; ///< of that trajectory, as posture control timed it
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, joint_state& x) {
   return f(caf::meta::type_name("joint_state"), x.chain, x.q, x.qd, x.stamp_ns,
-           x.max_tracking_error_rad);
+           x.max_tracking_error_rad, x.duration_s);
 }
 
 enum class gripper_action : uint8_t { open, close, stop };
@@ -339,6 +341,8 @@ struct align_report {
   /// sideways (in the hole's plane) and along the hole axis, mm.
   double sideways_mm = 0;
   double height_mm = 0;
+  double first_sideways_mm = 0; ///< before any correction: the body model's
+  double motion_s = 0;          ///< robot time of the align's motions
   release_report released;
   std::string why; ///< how it ended, for people
 };
@@ -346,7 +350,7 @@ struct align_report {
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, align_report& x) {
   return f(caf::meta::type_name("align_report"), x.inserted, x.object, x.target,
-           x.hole, x.iterations, x.sideways_mm, x.height_mm, x.released, x.why);
+           x.hole, x.iterations, x.sideways_mm, x.height_mm, x.first_sideways_mm, x.motion_s, x.released, x.why);
 }
 
 // -- vision -------------------------------------------------------------------

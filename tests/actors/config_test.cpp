@@ -39,8 +39,9 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   CHECK(cfg.request_timeout == std::chrono::seconds(5));
   CHECK(cfg.actors
         == std::vector<std::string>{"hubs", "memory", "pmp", "world", "vision",
-                                    "opc"});
-  CHECK(cfg.pmp_robot == "icub");
+                                    "opc", "robot_io", "grasp", "align"});
+  CHECK(cfg.pmp_robot == "tx90l");
+  CHECK(cfg.robot_controller == "world");
   CHECK(cfg.memory_initial == "fuse_box");
 }
 

@@ -31,3 +31,8 @@ target_link_libraries(bench_memory PRIVATE darwin_neural)
 
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE darwin_io)
+
+add_executable(bench_insert bench_insert.cpp)
+target_link_libraries(bench_insert PRIVATE darwin_actors)
+target_compile_definitions(bench_insert PRIVATE DARWIN_EXE="$<TARGET_FILE:darwin>")
+add_dependencies(bench_insert darwin)
