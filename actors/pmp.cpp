@@ -65,6 +65,21 @@ pmp_reply make_reply(const pmp_bundle& b, const neural::pmp_result& r,
   return out;
 }
 
+caf::error tool_down_error(const pmp_bundle& b, const neural::pmp_result& r,
+                           const Eigen::Vector3d& x) {
+  const auto& j =
+    b.robot.chain.joints()[static_cast<std::size_t>(r.broken_coupling)];
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.1f %.1f %.1f) mm", x.x() * 1e3,
+                x.y() * 1e3, x.z() * 1e3);
+  return make_error(
+    errc::unreachable_target,
+    std::string("the tool cannot point down at ") + buf + ": " + j.name
+      + " would leave the range where the body schema is "
+        "trusted (off by "
+      + std::to_string(r.coupling_error * 180 / M_PI) + " deg)");
+}
+
 // Solves one request from st.q (the last measured posture): a reach, a
 // curved reach, or a push (over the start, down, the stroke, up: four
 // tool-down reaches joined into one trajectory).
@@ -129,6 +144,8 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
                           "the push passes outside the learnt workspace");
       g.target = x;
       auto r = run(q, g);
+      if (r.broken_coupling >= 0)
+        return tool_down_error(b, r, x);
       all.trajectory.insert(all.trajectory.end(), r.trajectory.begin(),
                             r.trajectory.end());
       all.success = all.success && r.success;
@@ -151,7 +168,10 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
     g.has_via = true;
     g.via = to_m(req.via_mm);
   }
-  return make_reply(b, run(st.q, g), dt);
+  auto r = run(st.q, g);
+  if (r.broken_coupling >= 0)
+    return tool_down_error(b, r, g.target);
+  return make_reply(b, r, dt);
 }
 
 // The context speed of an object id (manual 6.4.1: the object id sets the

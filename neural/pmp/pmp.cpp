@@ -261,6 +261,16 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   res.predicted = r.x;
   res.error = (goal.target - r.x).norm();
   res.success = res.error < params.success_m;
+  if (r.couplings != nullptr) {
+    for (const auto& c : *r.couplings) {
+      const double e = std::abs(r.q[c.joint] - r.coupled(c));
+      if (e > res.coupling_error) {
+        res.coupling_error = e;
+        res.broken_coupling = e > 1e-3 ? c.joint : res.broken_coupling;
+      }
+    }
+    res.success = res.success && res.coupling_error < 1e-3;
+  }
   return res;
 }
 

@@ -100,6 +100,11 @@ struct pmp_result {
   Eigen::VectorXd q;                       ///< final joints
   std::vector<Eigen::VectorXd> trajectory; ///< one per step, then the final
   int hold_iterations = 0;
+  /// With couplings: the largest |q - coupled value| at the end (a coupled
+  /// joint held at its range limit breaks its coupling), rad. Success needs
+  /// it below 1e-3.
+  double coupling_error = 0;
+  int broken_coupling = -1; ///< the joint whose coupling broke, or -1
 };
 
 /// The body model the PMP runs on: position f(q) and its 3 x n Jacobian.

@@ -227,6 +227,63 @@ SCENARIO("pick, align and insert the fuse into the fuse box",
   }
 }
 
+SCENARIO("pick and place: the fuse is put down somewhere else",
+         "[actors][acting][place]") {
+  GIVEN("the fuse-box cell with the fuse grasped") {
+    node_fixture f{builtin_services(), cell_services, 3, false, cell(0)};
+    auto grasp = f.lookup<grasp_actor>("grasp");
+    auto pmp = f.lookup<pmp_actor>("pmp");
+    auto opc = f.lookup<opc_actor>("opc");
+    REQUIRE(f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1"));
+    WHEN("it is carried to (640, 40) mm and released 3 mm above the table") {
+      // Flange = fingertips + 0.15 m; the fingertips hold the fuse 12 mm
+      // above its bottom.
+      auto moved =
+        f.ask<pmp_reply>(pmp, reach_mm(640, 40, (0.012 + 0.003 + 0.15) * 1e3));
+      REQUIRE(moved);
+      REQUIRE(moved->executed);
+      auto g = f.ask<gripper_state>(grasp, release_atom::value);
+      THEN("it drops onto the table there, as vision sees it") {
+        REQUIRE(g);
+        CHECK_FALSE(g->holding);
+        CHECK(g->released.outcome == "dropped");
+        CHECK(g->released.object == "fuse#1");
+        auto s = f.ask<scene>(opc, scene_atom::value);
+        REQUIRE(s);
+        bool seen = false;
+        for (const auto& o : s->objects)
+          if (o.object_class == "fuse") {
+            seen = true;
+            CHECK(o.X_world_object.p.x == Approx(0.64).margin(0.002));
+            CHECK(o.X_world_object.p.y == Approx(0.04).margin(0.002));
+            CHECK(o.X_world_object.p.z == Approx(0).margin(0.001));
+          }
+        CHECK(seen);
+      }
+    }
+    WHEN("the tool cannot point down at the place") {
+      auto moved = f.ask<pmp_reply>(pmp, reach_mm(500, 50, 165));
+      THEN("unreachable, naming the joint; the fuse is still held") {
+        REQUIRE_FALSE(moved);
+        CHECK(is(moved.error(), errc::unreachable_target));
+        CHECK_THAT(describe(moved.error()), Catch::Contains("joint_5"));
+      }
+    }
+    WHEN("the place is out of reach") {
+      auto moved = f.ask<pmp_reply>(pmp, reach_mm(550, 900, 165));
+      THEN("a clear error, and the fuse is still held") {
+        REQUIRE_FALSE(moved);
+        CHECK(is(moved.error(), errc::unreachable_target));
+        auto rio = f.lookup<robot_io_actor>("robot_io");
+        auto g = f.ask<gripper_state>(
+          rio, gripper_command{gripper_action::stop, 0, 0});
+        REQUIRE(g);
+        CHECK(g->holding);
+      }
+    }
+  }
+}
+
 SCENARIO("the TCP controller path acts like the in-process one",
          "[actors][acting][tcp]") {
   GIVEN("the same scene in-process and behind a controller on a socket") {

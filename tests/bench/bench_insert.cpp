@@ -170,7 +170,9 @@ std::string degraded_model() {
   auto robot = io::load_robot("tx90l");
   std::string name;
   auto net = io::load_model(robot.weights_path, &name);
-  net.out_mean += Eigen::Vector3d{0.003, -0.002, 0.002};
+  const double offset[3] = {0.003, -0.002, 0.002};
+  for (int i = 0; i < 3; ++i)
+    net.out_mean[i] += offset[i];
   net.out_scale *= 1.02;
   auto path =
     "/tmp/darwin_bench_degraded_" + std::to_string(getpid()) + ".json";

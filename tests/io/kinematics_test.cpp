@@ -1,5 +1,8 @@
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
@@ -138,4 +141,54 @@ TEST_CASE("every shipped robot configuration loads", "[io][robots]") {
   }
   CHECK_THROWS_WITH(load_robot("no_such_robot"),
                     Catch::Contains("unknown robot 'no_such_robot'"));
+}
+
+TEST_CASE("tool-down couplings point the TX90 flange at the table and are "
+          "checked",
+          "[io][robots]") {
+  for (auto name : {"tx90l", "rx130b"}) {
+    INFO(name);
+    auto r = load_robot(std::string{robots} + name + "/robot.json");
+    REQUIRE(r.pmp.tool_down.size() == 2);
+    // Any q2, q3 with the couplings applied: the flange z is (0, 0, -1).
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int k = 0; k < 20; ++k) {
+      Eigen::VectorXd q = r.rest;
+      q[0] += u(rng);
+      q[1] += u(rng);
+      q[2] += u(rng);
+      q[5] += u(rng);
+      for (const auto& c : r.pmp.tool_down) {
+        double v = c.offset;
+        for (auto [j, a] : c.terms)
+          v += a * q[j];
+        q[c.joint] = v;
+      }
+      const Eigen::Vector3d z = r.chain.forward(q).linear().col(2);
+      CHECK((z - Eigen::Vector3d{0, 0, -1}).norm() < 1e-9);
+    }
+  }
+  // A coupling naming no joint, or one coupled joint feeding another.
+  auto dir = std::string{"/tmp/darwin_robot_"} + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string{robots} + "tx90l/tx90l.urdf",
+                             dir + "/tx90l.urdf",
+                             std::filesystem::copy_options::overwrite_existing);
+  auto write = [&](const std::string& couplings) {
+    std::ifstream in{std::string{robots} + "tx90l/robot.json"};
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    auto at = text.find("\"tool_down\"");
+    REQUIRE(at != std::string::npos);
+    text = text.substr(0, at) + "\"tool_down\": " + couplings + "\n}\n";
+    std::ofstream{dir + "/robot.json"} << text;
+    return dir + "/robot.json";
+  };
+  CHECK_THROWS_WITH(load_robot(write("[{\"joint\": \"joint_9\"}]")),
+                    Catch::Contains("joint_9") && Catch::Contains("tool_down"));
+  CHECK_THROWS_WITH(
+    load_robot(write("[{\"joint\": \"joint_4\"}, {\"joint\": \"joint_5\", "
+                     "\"terms\": {\"joint_4\": 1}}]")),
+    Catch::Contains("coupled itself"));
+  std::filesystem::remove_all(dir);
 }
