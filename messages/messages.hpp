@@ -350,7 +350,8 @@ struct align_report {
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, align_report& x) {
   return f(caf::meta::type_name("align_report"), x.inserted, x.object, x.target,
-           x.hole, x.iterations, x.sideways_mm, x.height_mm, x.first_sideways_mm, x.motion_s, x.released, x.why);
+           x.hole, x.iterations, x.sideways_mm, x.height_mm,
+           x.first_sideways_mm, x.motion_s, x.released, x.why);
 }
 
 // -- vision -------------------------------------------------------------------
