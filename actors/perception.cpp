@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include <caf/typed_event_based_actor.hpp>
@@ -277,8 +278,10 @@ struct opc_state {
 using opc_impl = traced_actor<opc_state, opc_actor::base>;
 
 // Matches a new look to what was known: the same class within 5 cm is the
-// same object (moved when it is more than 5 mm away); the rest appeared or
-// vanished.
+// same object (moved when it is more than 5 mm away); then, per class, an
+// object that is gone and one that is new pair up as one that moved
+// further (the fuse carried by the gripper keeps its id); the rest
+// appeared or vanished.
 scene update(opc_state& st, std::vector<object_pose> seen) {
   scene out;
   out.stamp_ns = io::trace_sink::now_ns();
@@ -311,6 +314,34 @@ scene update(opc_state& st, std::vector<object_pose> seen) {
                       best_d * 1e3);
         out.events.push_back(buf);
       }
+    }
+  }
+  for (auto& s : seen) {
+    if (!s.object_id.empty())
+      continue;
+    // The nearest unmatched known object of its class, however far.
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < st.known.size(); ++k) {
+      const auto& o = st.known[k];
+      if (used[k] || o.object_class != s.object_class)
+        continue;
+      const double d =
+        std::hypot(std::hypot(s.X_world_object.p.x - o.X_world_object.p.x,
+                              s.X_world_object.p.y - o.X_world_object.p.y),
+                   s.X_world_object.p.z - o.X_world_object.p.z);
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(k);
+      }
+    }
+    if (best >= 0) {
+      used[static_cast<std::size_t>(best)] = true;
+      s.object_id = st.known[static_cast<std::size_t>(best)].object_id;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "moved %s %.1f mm", s.object_id.c_str(),
+                    best_d * 1e3);
+      out.events.push_back(buf);
     } else {
       s.object_id =
         s.object_class + "#" + std::to_string(++st.counters[s.object_class]);

@@ -222,6 +222,19 @@ SCENARIO("pick, align and insert the fuse into the fuse box",
         CHECK(r->released.outcome == "inserted");
         CHECK(r->released.sim_sideways_error_m < 0.0015);
         CHECK(r->iterations >= 1);
+        // The OPC kept the fuse's id through the grasp and the insertion:
+        // it now sits in the stand, its bottom 12 mm below the top face.
+        auto s = f.ask<scene>(f.lookup<opc_actor>("opc"), scene_atom::value);
+        REQUIRE(s);
+        bool seen = false;
+        for (const auto& o : s->objects)
+          if (o.object_id == "fuse#1") {
+            seen = true;
+            CHECK(o.X_world_object.p.z == Approx(0.028).margin(0.002));
+          }
+        CHECK(seen);
+        for (const auto& e : s->events)
+          CHECK(e.rfind("appeared", 0) != 0);
       }
     }
   }
