@@ -41,3 +41,10 @@ darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
 target_link_libraries(test_actors PRIVATE darwin_actors)
 target_compile_definitions(test_actors PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Real processes: a controller-sim and a node talking over a socket (the
+# node grasps and inserts over TCP, then sees the controller go).
+add_test(NAME controller_sim_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/controller_process_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(controller_sim_process PROPERTIES TIMEOUT 120)

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# A real `darwin controller-sim` process and a darwin node in another one:
+# the node grasps the fuse and inserts it over TCP; once the controller is
+# killed, the node answers connection_lost instead of hanging.
+#   controller_process_test.sh DARWIN_EXECUTABLE
+set -euo pipefail
+darwin=$1
+cd "$(dirname "$0")/../.."
+tmp=$(mktemp -d)
+trap 'kill -TERM ${ctl:-0} 2>/dev/null || true; rm -rf "$tmp"' EXIT
+"$darwin" controller-sim --scene fuse_box --seed 5 --port 0 >"$tmp/ctl.log" 2>&1 &
+ctl=$!
+for _ in $(seq 100); do
+  grep -q listening "$tmp/ctl.log" && break
+  sleep 0.05
+done
+address=$(sed -n 's/^listening on \([^ ]*\).*/\1/p' "$tmp/ctl.log")
+[ -n "$address" ] || { echo "controller-sim did not start:"; cat "$tmp/ctl.log"; exit 1; }
+run_node() {
+  "$darwin" run --deployment config/deployments/controller_cell.ini \
+    --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=6s \
+    --darwin.vision.source="tcp://$address" \
+    --darwin.robot.controller="tcp://$address"
+}
+printf 'grasp fuse#1\ninsert fuse#1 stan#1\nquit\n' | run_node >"$tmp/node.log" 2>&1
+cat "$tmp/node.log"
+grep -q "holding" "$tmp/node.log"
+grep -q "inserted after" "$tmp/node.log"
+kill -TERM $ctl
+wait $ctl 2>/dev/null || true
+printf 'arm\nquit\n' | run_node >"$tmp/gone.log" 2>&1
+cat "$tmp/gone.log"
+grep -q "connection_lost: controller $address" "$tmp/gone.log"
+echo "ok: a node acted through a controller-sim process and saw it go"
