@@ -207,13 +207,6 @@ std::shared_ptr<const cell_bundle> load_cell(const node_context_ptr& ctx) {
   return b;
 }
 
-Eigen::Isometry3d iso(const pose6d& p) {
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  x.translation() = Eigen::Vector3d{p.p.x, p.p.y, p.p.z};
-  x.linear() = Eigen::Quaterniond(p.qw, p.qx, p.qy, p.qz).toRotationMatrix();
-  return x;
-}
-
 vec3 mm_of(const Eigen::Vector3d& m) {
   return {m.x() * 1e3, m.y() * 1e3, m.z() * 1e3};
 }
@@ -332,7 +325,8 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                                   "no model of '" + o->object_class + "'"));
             return;
           }
-          const Eigen::Vector3d at = iso(o->X_world_object) * m->second.grasp;
+          const Eigen::Vector3d at =
+            from_pose(o->X_world_object) * m->second.grasp;
           const Eigen::Vector3d up{0, 0, approach_m};
           gripper(self, ctx, rp, gripper_action::open, [=](gripper_state&) {
             move_tcp(
@@ -490,12 +484,12 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
         return;
       }
       const auto& m = b.models.at(j->target_kind);
-      const Eigen::Isometry3d T = iso(target->X_world_object);
+      const Eigen::Isometry3d T = from_pose(target->X_world_object);
       const Eigen::Vector3d entry =
         T * m.holes[static_cast<std::size_t>(j->hole)];
       const Eigen::Vector3d axis = T.linear().col(2);
       // The fuse's frame sits at its tip (the centre of its bottom face).
-      const Eigen::Vector3d tip = iso(held->X_world_object).translation();
+      const Eigen::Vector3d tip = from_pose(held->X_world_object).translation();
       const Eigen::Vector3d d = entry - tip;
       const double along = -d.dot(axis); // tip above the entry
       const Eigen::Vector3d side = d + along * axis;
@@ -600,7 +594,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
                                                 + seen_list(s) + ")"));
                 return;
               }
-              j->target_pose = iso(t->X_world_object);
+              j->target_pose = from_pose(t->X_world_object);
               const auto& m = self->state.bundle->models.at(j->target_kind);
               if (j->hole < 0) {
                 // The first hole no seen object sits in.

@@ -10,5 +10,7 @@ namespace darwin {
 
 gripper_state gripper_of(const io::gripper_reading& g);
 release_report release_of(const io::release_outcome& r);
+/// A pose message as a transform.
+Eigen::Isometry3d from_pose(const pose6d& p);
 
 } // namespace darwin

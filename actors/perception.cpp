@@ -29,12 +29,16 @@ pose6d to_pose(const Eigen::Isometry3d& p) {
   return {{t.x(), t.y(), t.z()}, q.w(), q.x(), q.y(), q.z()};
 }
 
+} // namespace
+
 Eigen::Isometry3d from_pose(const pose6d& p) {
   Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
   x.translation() = Eigen::Vector3d{p.p.x, p.p.y, p.p.z};
   x.linear() = Eigen::Quaterniond(p.qw, p.qx, p.qy, p.qz).toRotationMatrix();
   return x;
 }
+
+namespace {
 
 rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
                       uint64_t seq) {
@@ -282,66 +286,54 @@ using opc_impl = traced_actor<opc_state, opc_actor::base>;
 // object that is gone and one that is new pair up as one that moved
 // further (the fuse carried by the gripper keeps its id); the rest
 // appeared or vanished.
+// The nearest known object of s's class not matched yet, within max_d:
+// its index (or -1) and distance.
+std::pair<int, double> nearest_unmatched(const opc_state& st,
+                                         const std::vector<bool>& used,
+                                         const object_pose& s, double max_d) {
+  const auto& p = s.X_world_object.p;
+  int best = -1;
+  double best_d = max_d;
+  for (std::size_t k = 0; k < st.known.size(); ++k) {
+    const auto& o = st.known[k];
+    if (used[k] || o.object_class != s.object_class)
+      continue;
+    const auto& q = o.X_world_object.p;
+    const double d = std::hypot(std::hypot(p.x - q.x, p.y - q.y), p.z - q.z);
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(k);
+    }
+  }
+  return {best, best_d};
+}
+
 scene update(opc_state& st, std::vector<object_pose> seen) {
   scene out;
   out.stamp_ns = io::trace_sink::now_ns();
   std::vector<bool> used(st.known.size());
-  for (auto& s : seen) {
-    const Eigen::Vector3d p{s.X_world_object.p.x, s.X_world_object.p.y,
-                            s.X_world_object.p.z};
-    int best = -1;
-    double best_d = 0.05;
-    for (std::size_t k = 0; k < st.known.size(); ++k) {
-      const auto& o = st.known[k];
-      if (used[k] || o.object_class != s.object_class)
-        continue;
-      const double d =
-        (p
-         - Eigen::Vector3d{o.X_world_object.p.x, o.X_world_object.p.y,
-                           o.X_world_object.p.z})
-          .norm();
-      if (d < best_d) {
-        best_d = d;
-        best = static_cast<int>(k);
-      }
+  auto take = [&](object_pose& s, int k, double d, bool report) {
+    used[static_cast<std::size_t>(k)] = true;
+    s.object_id = st.known[static_cast<std::size_t>(k)].object_id;
+    if (report) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "moved %s %.1f mm", s.object_id.c_str(),
+                    d * 1e3);
+      out.events.push_back(buf);
     }
-    if (best >= 0) {
-      used[static_cast<std::size_t>(best)] = true;
-      s.object_id = st.known[static_cast<std::size_t>(best)].object_id;
-      if (best_d > 0.005) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "moved %s %.1f mm", s.object_id.c_str(),
-                      best_d * 1e3);
-        out.events.push_back(buf);
-      }
-    }
-  }
+  };
+  // Within 5 cm: the same object (moved when more than 5 mm away).
+  for (auto& s : seen)
+    if (auto [k, d] = nearest_unmatched(st, used, s, 0.05); k >= 0)
+      take(s, k, d, d > 0.005);
+  // Then the rest: however far, or new.
   for (auto& s : seen) {
     if (!s.object_id.empty())
       continue;
-    // The nearest unmatched known object of its class, however far.
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < st.known.size(); ++k) {
-      const auto& o = st.known[k];
-      if (used[k] || o.object_class != s.object_class)
-        continue;
-      const double d =
-        std::hypot(std::hypot(s.X_world_object.p.x - o.X_world_object.p.x,
-                              s.X_world_object.p.y - o.X_world_object.p.y),
-                   s.X_world_object.p.z - o.X_world_object.p.z);
-      if (d < best_d) {
-        best_d = d;
-        best = static_cast<int>(k);
-      }
-    }
-    if (best >= 0) {
-      used[static_cast<std::size_t>(best)] = true;
-      s.object_id = st.known[static_cast<std::size_t>(best)].object_id;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "moved %s %.1f mm", s.object_id.c_str(),
-                    best_d * 1e3);
-      out.events.push_back(buf);
+    auto [k, d] =
+      nearest_unmatched(st, used, s, std::numeric_limits<double>::infinity());
+    if (k >= 0) {
+      take(s, k, d, true);
     } else {
       s.object_id =
         s.object_class + "#" + std::to_string(++st.counters[s.object_class]);

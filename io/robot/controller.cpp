@@ -467,6 +467,20 @@ Eigen::VectorXd read_state(std::istringstream& in, std::size_t n, double* track,
   return q;
 }
 
+// "grip WIDTH CURRENT HOLDING OBJECT" after "ok".
+gripper_reading read_grip(std::istringstream& in, const std::string& reply) {
+  gripper_reading g;
+  std::string tag, object;
+  int holding = 0;
+  in >> tag >> g.opening_m >> g.current_a >> holding >> object;
+  if (tag != "grip" || in.fail())
+    throw controller_error("internal", "controller: not a gripper reply: '"
+                                         + reply.substr(0, 80) + "'");
+  g.holding = holding != 0;
+  g.object = undash(object);
+  return g;
+}
+
 } // namespace
 
 std::string controller_client::robot() {
@@ -539,11 +553,7 @@ controller_gripper controller_client::grip(bool close) {
   auto reply = call(close ? "grip close" : "grip open");
   auto in = expect_ok(reply, "grip");
   controller_gripper g;
-  std::string tag, object;
-  int holding = 0;
-  in >> tag >> g.reading.opening_m >> g.reading.current_a >> holding >> object;
-  g.reading.holding = holding != 0;
-  g.reading.object = undash(object);
+  g.reading = read_grip(in, reply);
   std::string rel;
   if (in >> rel && rel == "release") {
     std::string outcome, obj, holder;
@@ -556,7 +566,7 @@ controller_gripper controller_client::grip(bool close) {
     r.object = undash(obj);
     r.holder = undash(holder);
   }
-  if (tag != "grip" || in.bad())
+  if (in.bad())
     throw controller_error("internal", "controller: not a gripper reply: '"
                                          + reply.substr(0, 80) + "'");
   return g;
@@ -565,16 +575,7 @@ controller_gripper controller_client::grip(bool close) {
 gripper_reading controller_client::grip_state() {
   auto reply = call("grip stop");
   auto in = expect_ok(reply, "grip stop");
-  gripper_reading g;
-  std::string tag, object;
-  int holding = 0;
-  in >> tag >> g.opening_m >> g.current_a >> holding >> object;
-  if (tag != "grip" || in.fail())
-    throw controller_error("internal", "controller: not a gripper reply: '"
-                                         + reply.substr(0, 80) + "'");
-  g.holding = holding != 0;
-  g.object = undash(object);
-  return g;
+  return read_grip(in, reply);
 }
 
 int controller_client::load(const std::string& scene, unsigned seed) {
