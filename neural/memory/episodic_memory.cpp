@@ -1,6 +1,8 @@
 #include "neural/memory/episodic_memory.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <queue>
 
 namespace darwin::neural::memory {
 
@@ -68,58 +70,120 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   }
   const auto dt = static_cast<float>(p.dt);
   const auto leak = static_cast<float>(p.lambda);
-  // V = max(u, 0) is sparse and its support changes rarely: keep the block
-  // of T that matters - the columns of the active units, restricted to the
-  // rows they reach - and rebuild it only when the support changes. Rows no
-  // active unit reaches get no input; they only leak and feel inhibition.
-  std::vector<int> support, next, reached, candidates;
-  Eigen::VectorXf reach(neurons);
-  Eigen::MatrixXf block;
-  Eigen::VectorXf v, input;
+  // Event-driven, exact up to rounding. Between two changes of the active
+  // set S (a unit crossing zero) the dynamics are linear:
+  //   u(t+1) = a u(t) + dt (T[:,S] u_S(t) - inh(t)),   a = 1 - dt lambda,
+  // so with A(n) = sum_t a^(n-1-t) u_S(t) and B(n) = sum_t a^(n-1-t) inh(t)
+  // over the epoch's steps,
+  //   u(k0 + n) = a^n u(k0) + dt (T[:,S] A(n) - B(n)).
+  // Only the active units are stepped (|S|^2 per step). An inactive unit at
+  // distance d = -u below zero rises by at most g(t) = dt max(0, sum V -
+  // inh) per step (T <= 1), and the leak shrinks d by at most the factor a
+  // per step, so it cannot cross zero before the summed g reaches a^K d: it
+  // is evaluated only then (a min-heap on that key). At a change of S every
+  // unit is brought up to date with one product over S's columns, and a new
+  // epoch starts. Units no active unit reaches get no input: never watched.
+  const float a = 1.0f - dt * leak;
+  const float shrink =
+    std::pow(a, static_cast<float>(std::max(1, p.steps))) * 0.999f;
+  std::vector<int> support;
   for (int i = 0; i < neurons; ++i)
     if (u[i] > 0)
-      next.push_back(i);
+      support.push_back(i);
   recall_result res;
-  for (int k = 0; k < p.steps && !next.empty(); ++k) {
-    if (next != support) {
-      support = next;
-      reached.clear();
-      reach.setZero();
-      for (int j : support)
-        reach += T_.col(j);
-      for (int i = 0; i < neurons; ++i)
-        if (reach[i] > 0)
-          reached.push_back(i);
-      block.resize(static_cast<long>(reached.size()),
-                   static_cast<long>(support.size()));
-      for (std::size_t c = 0; c < support.size(); ++c)
-        for (std::size_t r = 0; r < reached.size(); ++r)
-          block(static_cast<long>(r), static_cast<long>(c)) =
-            T_(reached[r], support[c]);
-      v.resize(static_cast<long>(support.size()));
-      // Only these units can be active after a step: any other has u <= 0
-      // and no input, and leak and inhibition never lift it above zero.
-      candidates.clear();
-      std::set_union(reached.begin(), reached.end(), support.begin(),
-                     support.end(), std::back_inserter(candidates));
-      ++res.rebuilds;
-      res.block_cells += block.size();
+  Eigen::VectorXf reach = Eigen::VectorXf::Zero(neurons);
+  for (int j : support)
+    reach += T_.col(j);
+  Eigen::VectorXf u0, uS, A, cS;
+  Eigen::MatrixXf TSS;
+  using entry = std::pair<float, int>; // key, unit
+  std::vector<entry> heap;
+  const auto later = std::greater<>{};
+  float B = 0, G = 0, pow_a = 1;
+  auto begin_epoch = [&] {
+    const auto n = static_cast<long>(support.size());
+    u0 = u;
+    uS.resize(n);
+    TSS.resize(n, n);
+    for (long c = 0; c < n; ++c) {
+      const auto col = T_.col(support[static_cast<std::size_t>(c)]);
+      uS[c] = u[support[static_cast<std::size_t>(c)]];
+      for (long r = 0; r < n; ++r)
+        TSS(r, c) = col[support[static_cast<std::size_t>(r)]];
     }
-    for (std::size_t c = 0; c < support.size(); ++c)
-      v[static_cast<long>(c)] = u[support[c]];
+    A = Eigen::VectorXf::Zero(n);
+    B = G = 0;
+    pow_a = 1;
+    heap.clear();
+    for (int i = 0; i < neurons; ++i)
+      if (reach[i] > 0.5f && u[i] <= 0)
+        heap.emplace_back(shrink * -u[i], i);
+    std::make_heap(heap.begin(), heap.end(), later);
+    ++res.rebuilds;
+  };
+  // u of an inactive unit now, from the epoch's start.
+  auto value = [&](int i) {
+    float c = 0;
+    for (std::size_t k = 0; k < support.size(); ++k)
+      c += T_(i, support[k]) * A[static_cast<long>(k)];
+    return pow_a * u0[i] + dt * (c - B);
+  };
+  // Every unit up to date (the active ones are, by stepping).
+  auto end_epoch = [&] {
+    Eigen::VectorXf input = Eigen::VectorXf::Zero(neurons);
+    for (std::size_t k = 0; k < support.size(); ++k)
+      input.noalias() += A[static_cast<long>(k)] * T_.col(support[k]);
+    u = pow_a * u0 + dt * (input - Eigen::VectorXf::Constant(neurons, B));
+    for (std::size_t k = 0; k < support.size(); ++k)
+      u[support[k]] = uS[static_cast<long>(k)];
+  };
+  if (!support.empty())
+    begin_epoch();
+  std::vector<int> now;
+  for (int k = 0; k < p.steps && !support.empty(); ++k) {
+    const float sum = uS.sum();
     const float inh = std::max(
-      0.0f,
-      static_cast<float>(-p.alpha + p.beta * static_cast<double>(v.sum())));
-    input.noalias() = block * v;
-    u -= dt * (leak * u + Eigen::VectorXf::Constant(neurons, inh));
-    for (std::size_t r = 0; r < reached.size(); ++r)
-      u[reached[r]] += dt * input[static_cast<long>(r)];
-    next.clear();
-    for (int i : candidates)
-      if (u[i] > 0)
-        next.push_back(i);
+      0.0f, static_cast<float>(-p.alpha + p.beta * static_cast<double>(sum)));
+    cS.noalias() = TSS * uS;
+    A = a * A + uS;
+    B = a * B + inh;
+    pow_a *= a;
+    G += dt * std::max(0.0f, sum - inh);
+    uS = a * uS + dt * (cS - Eigen::VectorXf::Constant(uS.size(), inh));
     res.steps = k + 1;
+    bool changed = (uS.array() <= 0).any();
+    while (!heap.empty() && heap.front().first <= G) {
+      std::pop_heap(heap.begin(), heap.end(), later);
+      const int i = heap.back().second;
+      const float ui = value(i);
+      if (ui > 0) {
+        changed = true;
+        heap.pop_back();
+        continue;
+      }
+      // Later than now, also for a unit sitting at zero.
+      heap.back().first = std::max(G + shrink * -ui, std::nextafter(G, 1e30f));
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+    if (!changed)
+      continue;
+    end_epoch();
+    now.clear();
+    for (int i = 0; i < neurons; ++i)
+      if (u[i] > 0)
+        now.push_back(i);
+    for (int j : now)
+      if (!std::binary_search(support.begin(), support.end(), j))
+        reach += T_.col(j);
+    for (int j : support)
+      if (!std::binary_search(now.begin(), now.end(), j))
+        reach -= T_.col(j);
+    support.swap(now);
+    if (!support.empty())
+      begin_epoch();
   }
+  if (!support.empty())
+    end_epoch();
   // Read out the units that are active AND held by the network: a cue unit
   // that no stored episode connects to keeps its start value (the leak is
   // slow and inhibition only engages above alpha / beta active units), but

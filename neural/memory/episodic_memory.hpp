@@ -32,8 +32,7 @@ struct recall_result {
   /// (T V > 0), ascending.
   std::vector<int> active;
   int steps = 0;        ///< relaxation steps run
-  int rebuilds = 0;     ///< times the active block of T was gathered
-  long block_cells = 0; ///< sum of the gathered blocks' sizes
+  int rebuilds = 0; ///< times the set of active units changed
 };
 
 class episodic_memory {

@@ -4,6 +4,7 @@
 
 #include "neural/memory/episodic_memory.hpp"
 #include "neural/memory/sheet.hpp"
+#include "neural/memory/synthetic.hpp"
 
 using namespace darwin::neural::memory;
 
@@ -94,4 +95,57 @@ TEST_CASE("a cue of nothing stored recalls nothing", "[neural][memory]") {
   CHECK(mem.density() > 0);
   CHECK_THROWS_AS(mem.store({}), sheet_error);
   CHECK_THROWS_AS(mem.recall({1000}), sheet_error);
+}
+
+namespace {
+
+// The dynamics of ALGORITHMS 2.3 stepped plainly: every unit, every step,
+// the full product T V; read out as recall() does (V > 0 and T V > 0).
+std::vector<int> stepped_recall(const Eigen::MatrixXf& T,
+                                const std::vector<int>& cue,
+                                const recall_params& p) {
+  Eigen::VectorXf u = Eigen::VectorXf::Zero(neurons);
+  for (int n : cue)
+    u[n] = 1;
+  const auto dt = static_cast<float>(p.dt);
+  const auto leak = static_cast<float>(p.lambda);
+  for (int k = 0; k < p.steps; ++k) {
+    const Eigen::VectorXf V = u.cwiseMax(0.0f);
+    const float inh =
+      std::max(0.0f, static_cast<float>(-p.alpha + p.beta * V.sum()));
+    u += dt * (T * V - leak * u - Eigen::VectorXf::Constant(neurons, inh));
+  }
+  const Eigen::VectorXf V = u.cwiseMax(0.0f);
+  const Eigen::VectorXf held = T * V;
+  std::vector<int> out;
+  for (int i = 0; i < neurons; ++i)
+    if (V[i] > 0 && held[i] > 0)
+      out.push_back(i);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
+          "[neural][memory]") {
+  // 60 episodes: enough for recalls that are not exact (false and missing
+  // units), where a wrong shortcut would show.
+  synthetic_world w(7, 12);
+  episodic_memory mem;
+  std::vector<std::vector<int>> sheets;
+  for (const auto& e : w.episodes(60)) {
+    sheets.push_back(encode(e));
+    mem.store(sheets.back());
+  }
+  const recall_params p;
+  int differing_from_stored = 0;
+  for (std::size_t k = 0; k < sheets.size(); k += 6) {
+    for (const auto& cue : {goal_rows(sheets[k]), goal_object_row(sheets[k])}) {
+      const auto got = mem.recall(cue, p);
+      CHECK(got.active == stepped_recall(mem.connectivity(), cue, p));
+      CHECK(got.steps == p.steps);
+      differing_from_stored += got.active != sheets[k];
+    }
+  }
+  CHECK(differing_from_stored > 0); // the comparison saw hard cases too
 }
