@@ -180,12 +180,27 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     for (const auto* e : own)
       add(hub_cue(*e, objects, tag_object));
 
+  // The recalls are independent: a few at a time run in parallel (the
+  // memory is only read), then are taken in the cues' order, so the outcome
+  // is the sequential one; at most chunk - 1 recalls past the last memory
+  // needed are wasted.
   std::set<std::vector<int>> seen_memory;
-  for (const auto& cue : cues) {
+  constexpr std::size_t chunk = 4;
+  std::vector<std::vector<int>> recalled(chunk);
+  for (std::size_t first = 0; first < cues.size(); first += chunk) {
+    if (static_cast<int>(res.memories.size()) >= p.max_memories)
+      break;
+    const auto n = static_cast<long>(std::min(chunk, cues.size() - first));
+    // Cues come from stored sheets: recall has nothing to throw for them.
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long i = 0; i < n; ++i)
+      recalled[static_cast<std::size_t>(i)] =
+        mem.recall(cues[first + static_cast<std::size_t>(i)], p.recall).active;
+    for (long i = 0; i < n; ++i) {
     if (static_cast<int>(res.memories.size()) >= p.max_memories)
       break;
     ++res.cues;
-    auto got = mem.recall(cue, p.recall).active;
+    auto got = std::move(recalled[static_cast<std::size_t>(i)]);
     if (got.empty() || !seen_memory.insert(got).second)
       continue;
     recalled_memory m;
@@ -221,6 +236,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     }
     ++res.recalls;
     res.memories.push_back(std::move(m));
+    }
   }
 
   // Only memories of this goal's verb with a readable plan can answer it.
