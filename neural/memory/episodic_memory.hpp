@@ -31,7 +31,7 @@ struct recall_result {
   /// Recalled neurons: V > 0 and excited by the other recalled units
   /// (T V > 0), ascending.
   std::vector<int> active;
-  int steps = 0;        ///< relaxation steps run
+  int steps = 0;    ///< relaxation steps run
   int rebuilds = 0; ///< times the set of active units changed
 };
 

@@ -197,45 +197,46 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
       recalled[static_cast<std::size_t>(i)] =
         mem.recall(cues[first + static_cast<std::size_t>(i)], p.recall).active;
     for (long i = 0; i < n; ++i) {
-    if (static_cast<int>(res.memories.size()) >= p.max_memories)
-      break;
-    ++res.cues;
-    auto got = std::move(recalled[static_cast<std::size_t>(i)]);
-    if (got.empty() || !seen_memory.insert(got).second)
-      continue;
-    recalled_memory m;
-    m.sheet = std::move(got);
-    try {
-      m.rows = decode(m.sheet);
-    } catch (const sheet_error&) {
-      continue; // a blend with no reading is not a memory
-    }
-    // Nor is one whose single-column rows hold none or several columns.
-    bool readable = true;
-    for (const auto& row : m.rows)
-      if (row.kind != row_kind::body_state && row.kind != row_kind::goal_object
-          && row.kind != row_kind::object_arg
-          && row.kind != row_kind::root_goal)
-        readable = readable && row.payload.size() == 1;
-    if (!readable)
-      continue;
-    for (std::size_t r = 0; r < m.rows.size(); ++r) {
-      const auto& row = m.rows[r];
-      if (row.kind == row_kind::root_goal && !row.payload.empty())
-        m.goal_action = row.payload[0];
-      if ((row.kind == row_kind::reward || row.kind == row_kind::user_reward)
-          && m.reward < 0 && !row.payload.empty()) {
-        m.reward = row.payload[0];
-        // The reward row's place on the sheet, not in the decoded list.
-        for (int n : m.sheet)
-          if (n % cols == (row.kind == row_kind::reward ? 44 : 45)) {
-            m.reward_row = n / cols;
-            break;
-          }
+      if (static_cast<int>(res.memories.size()) >= p.max_memories)
+        break;
+      ++res.cues;
+      auto got = std::move(recalled[static_cast<std::size_t>(i)]);
+      if (got.empty() || !seen_memory.insert(got).second)
+        continue;
+      recalled_memory m;
+      m.sheet = std::move(got);
+      try {
+        m.rows = decode(m.sheet);
+      } catch (const sheet_error&) {
+        continue; // a blend with no reading is not a memory
       }
-    }
-    ++res.recalls;
-    res.memories.push_back(std::move(m));
+      // Nor is one whose single-column rows hold none or several columns.
+      bool readable = true;
+      for (const auto& row : m.rows)
+        if (row.kind != row_kind::body_state
+            && row.kind != row_kind::goal_object
+            && row.kind != row_kind::object_arg
+            && row.kind != row_kind::root_goal)
+          readable = readable && row.payload.size() == 1;
+      if (!readable)
+        continue;
+      for (std::size_t r = 0; r < m.rows.size(); ++r) {
+        const auto& row = m.rows[r];
+        if (row.kind == row_kind::root_goal && !row.payload.empty())
+          m.goal_action = row.payload[0];
+        if ((row.kind == row_kind::reward || row.kind == row_kind::user_reward)
+            && m.reward < 0 && !row.payload.empty()) {
+          m.reward = row.payload[0];
+          // The reward row's place on the sheet, not in the decoded list.
+          for (int n : m.sheet)
+            if (n % cols == (row.kind == row_kind::reward ? 44 : 45)) {
+              m.reward_row = n / cols;
+              break;
+            }
+        }
+      }
+      ++res.recalls;
+      res.memories.push_back(std::move(m));
     }
   }
 
