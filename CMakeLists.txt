@@ -19,6 +19,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(DARWIN_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(DARWIN_WITH_OPENNI2 "RGB-D sensors and .oni recordings through OpenNI2 (libopenni2-dev)" OFF)
 option(DARWIN_BUILD_BENCH "Build the Google Benchmark programs in tests/bench" OFF)
 set(DARWIN_SANITIZERS "" CACHE STRING
     "Comma-separated sanitizers, e.g. address,undefined")

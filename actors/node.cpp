@@ -59,8 +59,9 @@ node_config::node_config() {
   opt_group{custom_options_, "darwin.vision"}
     .add(vision_camera, "camera", "the camera file (config/cameras)")
     .add(vision_source, "source",
-         "\"world\", a directory of recorded frames, or "
-         "tcp://HOST:PORT (a darwin controller-sim's camera)");
+         "\"world\", a directory of recorded frames, "
+         "tcp://HOST:PORT (a darwin controller-sim's camera), or "
+         "openni[:URI or FILE.oni] (a real sensor through OpenNI2)");
   opt_group{custom_options_, "darwin.robot"}.add(
     robot_controller, "controller",
     "\"world\" (the world service) or tcp://HOST:PORT of a controller "

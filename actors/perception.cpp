@@ -17,6 +17,7 @@
 #include "actors/supervisor.hpp"
 #include "io/robot/controller.hpp"
 #include "io/vision/detect.hpp"
+#include "io/vision/openni.hpp"
 #include "io/vision/render.hpp"
 
 namespace darwin {
@@ -203,6 +204,9 @@ struct vision_bundle {
   std::string recorded; ///< "" when frames come from the world service
   int recorded_frames = 0;
   std::string controller; ///< "host:port" of a controller-sim camera
+  /// A real sensor or an .oni recording (darwin.vision.source=openni[:URI]);
+  /// opened once, kept across restarts of the vision actor.
+  std::shared_ptr<io::openni_grabber> sensor;
 };
 
 struct vision_state {
@@ -242,6 +246,13 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
                               ? errc::connection_lost
                               : errc::hardware_failure,
                             std::string("vision camera: ") + e.what());
+        }
+      }
+      if (b.sensor) {
+        try {
+          return poses_of(b.sensor->grab(b.cam), b);
+        } catch (const std::exception& e) {
+          return make_error(errc::hardware_failure, e.what());
         }
       }
       if (!b.recorded.empty()) {
@@ -396,6 +407,11 @@ service_factory vision_service() {
     if (ctx->vision_source.rfind("tcp://", 0) == 0) {
       auto [host, port] = io::parse_endpoint(ctx->vision_source);
       bundle->controller = host + ":" + std::to_string(port);
+    } else if (ctx->vision_source == "openni"
+               || ctx->vision_source.rfind("openni:", 0) == 0) {
+      // A missing sensor stops the node here, naming it.
+      bundle->sensor = std::make_shared<io::openni_grabber>(
+        ctx->vision_source.size() > 7 ? ctx->vision_source.substr(7) : "");
     } else if (ctx->vision_source != "world") {
       bundle->recorded = ctx->vision_source;
       namespace fs = std::filesystem;

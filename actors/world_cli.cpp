@@ -15,6 +15,7 @@
 #include "io/rpc/line_server.hpp"
 #include "io/vision/calibrate.hpp"
 #include "io/vision/detect.hpp"
+#include "io/vision/openni.hpp"
 #include "io/vision/render.hpp"
 
 namespace darwin {
@@ -36,6 +37,10 @@ constexpr const char* usage = R"(usage: darwin world COMMAND [OPTIONS]
       one frame through the vision pipeline: D/detections.png (the colour
       image with boxes, kinds and pose axes), D/depth.png (a colour map)
       and the poses found, printed
+  record --sensor any|URI|FILE.oni --out DIR [--frames K] [--camera C]
+      K frames from a real RGB-D sensor (or an OpenNI recording) through
+      OpenNI2, stored as render stores them, with camera C's calibration
+      (needs a build with -DDARWIN_WITH_OPENNI2=ON)
 )";
 
 } // namespace
@@ -184,6 +189,20 @@ int world_main(const std::vector<std::string>& args) {
                     d.pixels);
     }
     std::cout << out.string() << ": detections.png depth.png\n";
+    return 0;
+  }
+  if (args[0] == "record") {
+    if (!o.count("out") || !o.count("sensor"))
+      throw std::invalid_argument("record needs --sensor and --out");
+    auto cam = io::load_camera(
+      io::camera_path(o.count("camera") ? o["camera"] : "carmine"));
+    io::openni_grabber sensor(o["sensor"] == "any" ? "" : o["sensor"],
+                              cam.width, cam.height);
+    const int frames = std::max(1, number("frames", 1));
+    for (int k = 0; k < frames; ++k)
+      io::write_frame(o["out"], k, sensor.grab(cam));
+    std::cout << o["out"] << ": " << frames << " frame(s) from "
+              << sensor.description() << "\n";
     return 0;
   }
   if (!o.count("scene"))

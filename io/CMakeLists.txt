@@ -21,6 +21,7 @@ add_library(darwin_io STATIC
   vision/detect.cpp
   vision/pose_error.cpp
   vision/calibrate.cpp
+  vision/openni.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
@@ -36,3 +37,19 @@ target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(darwin_io PUBLIC
   DARWIN_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 darwin_forbid_caf(darwin_io)
+
+# A real RGB-D sensor (or an .oni recording) through OpenNI2: off by
+# default; its headers are seen by io/vision/openni.cpp only.
+if(DARWIN_WITH_OPENNI2)
+  find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)
+  find_library(OPENNI2_LIBRARY OpenNI2)
+  if(NOT OPENNI2_INCLUDE_DIR OR NOT OPENNI2_LIBRARY)
+    message(FATAL_ERROR "DARWIN_WITH_OPENNI2=ON but OpenNI2 was not found: "
+                        "apt-get install libopenni2-dev")
+  endif()
+  set_source_files_properties(vision/openni.cpp PROPERTIES
+    COMPILE_DEFINITIONS DARWIN_WITH_OPENNI2
+    COMPILE_OPTIONS "-isystem;${OPENNI2_INCLUDE_DIR}")
+  target_link_libraries(darwin_io PRIVATE ${OPENNI2_LIBRARY})
+  message(STATUS "OpenNI2 grabber: ${OPENNI2_LIBRARY}")
+endif()
