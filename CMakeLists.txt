@@ -46,6 +46,9 @@ add_library(darwin_arch INTERFACE)
 if(DARWIN_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(darwin_arch INTERFACE -march=${DARWIN_ARCH})
 endif()
+# Our inline functions (Eigen's among them) stay inside our binaries: a
+# shared library such as PCL must never bind to our AVX copies of them.
+target_compile_options(darwin_arch INTERFACE -fvisibility-inlines-hidden)
 if(DARWIN_SANITIZERS)
   add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)

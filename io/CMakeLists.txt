@@ -1,6 +1,9 @@
 # I/O: files, sockets, kinematics, world, vision. Never CAF.
 find_package(urdfdom REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+# PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
+find_package(PCL 1.13 REQUIRED
+             COMPONENTS common search kdtree sample_consensus segmentation)
 
 add_library(darwin_io STATIC
   files/atomic_file.cpp
@@ -36,6 +39,27 @@ target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(darwin_io PUBLIC
   DARWIN_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# PCL, behind its own shared library (io/vision/pcl_core.hpp says why):
+# SSE2 baseline (no darwin_arch), hidden symbols, nothing Eigen across.
+# Only PCL's own headers, not the VTK/Qt paths its imported targets carry
+# (nor -isystem /usr/include, which breaks libstdc++'s #include_next).
+set(darwin_pcl_includes "")
+foreach(dir ${PCL_INCLUDE_DIRS})
+  if(dir MATCHES "pcl")
+    list(APPEND darwin_pcl_includes ${dir})
+  endif()
+endforeach()
+add_library(darwin_pcl SHARED vision/pcl_core.cpp)
+target_include_directories(darwin_pcl PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(darwin_pcl SYSTEM PRIVATE ${darwin_pcl_includes})
+target_link_libraries(darwin_pcl PRIVATE Eigen3::Eigen)
+set_target_properties(darwin_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+foreach(lib pcl_common pcl_search pcl_kdtree pcl_sample_consensus
+            pcl_segmentation)
+  target_link_libraries(darwin_pcl PRIVATE $<TARGET_FILE:${lib}>)
+endforeach()
+target_link_libraries(darwin_io PRIVATE darwin_pcl)
 darwin_forbid_caf(darwin_io)
 
 # A real RGB-D sensor (or an .oni recording) through OpenNI2: off by

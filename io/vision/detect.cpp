@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "io/vision/pcl_core.hpp"
+
 namespace darwin::io {
 
 namespace {
@@ -19,17 +21,78 @@ Eigen::Vector3d back_project(const camera& c, double u, double v, double z) {
   return c.base_from_camera * (c.ray(u, v) * z);
 }
 
-} // namespace
-
-std::vector<detection> detect(const rgbd_frame& f,
-                              const std::map<std::string, object_model>& models,
-                              const detect_options& o) {
+void check_frame(const rgbd_frame& f) {
   if (f.colour.empty() || f.depth.empty())
     throw std::invalid_argument("an RGB-D frame needs colour and depth");
   if (f.colour.size() != f.depth.size() || f.colour.type() != CV_8UC3
       || f.depth.type() != CV_16UC1)
     throw std::invalid_argument("colour (8-bit BGR) and depth (16-bit mm) "
                                 "must have the same size");
+}
+
+} // namespace
+
+table_estimate estimate_table(const rgbd_frame& f, const detect_options& o) {
+  check_frame(f);
+  table_estimate t;
+  std::vector<float> xyz;
+  const int k = std::max(1, o.table_stride);
+  for (int v = 0; v < f.depth.rows; v += k)
+    for (int u = 0; u < f.depth.cols; u += k)
+      if (const uint16_t z = f.depth.at<uint16_t>(v, u); z != 0) {
+        const Eigen::Vector3d p = back_project(f.cam, u, v, z / 1000.0);
+        xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+      }
+  t.points = static_cast<int>(xyz.size() / 3);
+  const double up[3] = {0, 0, 1};
+  double coef[4];
+  t.found = pcl_core::fit_plane(xyz.data(), t.points, up, 15.0,
+                                o.table_threshold_m, 0.3, coef, &t.inliers);
+  if (!t.found)
+    return t;
+  const Eigen::Vector3d n{coef[0], coef[1], coef[2]};
+  const Eigen::Vector3d C = f.cam.base_from_camera.translation();
+  // Rotate about the camera's centre so the plane is level (an error of
+  // the camera's orientation turns the world about that centre), then
+  // shift it to table_z.
+  const Eigen::Matrix3d R =
+    Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ())
+      .toRotationMatrix();
+  t.tilt_deg = std::acos(std::clamp(n.z(), -1.0, 1.0)) * 180 / M_PI;
+  const double dist = n.dot(C) + coef[3]; // camera above the plane
+  t.height_m = dist;
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = R;
+  turn.translation() = C - R * C;
+  // After the turn the plane is z = C.z - dist.
+  const double shift = o.table_z - (C.z() - dist);
+  t.correction = Eigen::Translation3d(0, 0, shift) * turn;
+  t.applied =
+    t.tilt_deg <= o.max_tilt_deg && std::abs(shift) <= o.max_shift_m
+    && (t.tilt_deg > o.min_tilt_deg || std::abs(shift) > o.min_shift_m);
+  return t;
+}
+
+std::vector<detection> detect(const rgbd_frame& frame,
+                              const std::map<std::string, object_model>& models,
+                              const detect_options& o, table_estimate* table) {
+  check_frame(frame);
+  rgbd_frame corrected;
+  const rgbd_frame* use = &frame;
+  if (o.fit_table) {
+    const auto t = estimate_table(frame, o);
+    if (table)
+      *table = t;
+    if (t.applied) {
+      corrected.colour = frame.colour;
+      corrected.depth = frame.depth;
+      corrected.cam = frame.cam;
+      corrected.cam.base_from_camera =
+        t.correction * frame.cam.base_from_camera;
+      use = &corrected;
+    }
+  }
+  const rgbd_frame& f = *use;
   const int W = f.colour.cols, H = f.colour.rows;
   // Per pixel: its chromaticity and brightness.
   std::vector<detection> out;

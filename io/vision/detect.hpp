@@ -34,13 +34,48 @@ struct detect_options {
   int min_pixels = 20;
   double table_z = 0;        ///< the table plane's height in the base
   double top_band_m = 0.004; ///< points this close to the top face
+  /// Measure the table plane in the depth first (PCL RANSAC) and correct
+  /// the camera's pose by it: height and tilt errors of the extrinsic
+  /// calibration no longer move the poses.
+  bool fit_table = true;
+  double table_threshold_m = 0.003; ///< RANSAC inlier distance
+  int table_stride = 4;             ///< every k-th pixel in u and v
+  double max_tilt_deg = 5;          ///< larger corrections are refused
+  double max_shift_m = 0.03;
+  /// Smaller corrections are within the fit's own noise (measured: about
+  /// 0.01 deg and 0.1 mm): the camera file is kept.
+  double min_tilt_deg = 0.1;
+  double min_shift_m = 0.001;
 };
+
+/// The table as the depth shows it, and the camera correction it gives.
+struct table_estimate {
+  bool found = false; ///< a plane holding >= 30 % of the sampled points
+  /// Found, within max_tilt_deg and max_shift_m, and more than
+  /// min_tilt_deg or min_shift_m.
+  bool applied = false;
+  int points = 0, inliers = 0;
+  double tilt_deg = 0; ///< of the measured plane against the table's
+  double height_m = 0; ///< of the measured plane below the camera's centre
+  /// Applied on the left of the camera's base_from_camera: a rotation
+  /// about the camera's centre then a shift in z.
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+};
+
+/// The table plane of a frame (PCL RANSAC on back-projected pixels, every
+/// table_stride-th), and the camera correction that puts it at table_z,
+/// level. Throws std::invalid_argument for an empty frame.
+table_estimate estimate_table(const rgbd_frame& f,
+                              const detect_options& o = {});
 
 /// Detections in one RGB-D frame of objects of the given models. Throws
 /// std::invalid_argument for an empty frame or mismatched image sizes.
+/// With fit_table, the table is estimated first (reported in *table when
+/// given) and the poses are computed with the corrected camera.
 std::vector<detection> detect(const rgbd_frame& f,
                               const std::map<std::string, object_model>& models,
-                              const detect_options& o = {});
+                              const detect_options& o = {},
+                              table_estimate* table = nullptr);
 
 /// The colour image with each detection's box, kind and pose axes drawn.
 cv::Mat draw_detections(const rgbd_frame& f, const std::vector<detection>& ds);

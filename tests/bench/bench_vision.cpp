@@ -46,8 +46,30 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--scene") && i + 1 < argc)
       scene_name = argv[++i];
   auto cam = io::load_camera(io::camera_path("carmine"));
-  std::map<std::string, stats> by_kind;
-  std::vector<double> ms_pipeline, ms_render;
+  // A camera file that is wrong as a quick calibration can be: 6 mm too
+  // high, turned by 1.5 degrees about its centre.
+  io::camera wrong = cam;
+  {
+    const Eigen::Vector3d C = cam.base_from_camera.translation();
+    Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
+    err.linear() = Eigen::AngleAxisd(1.5 * M_PI / 180,
+                                     Eigen::Vector3d{1, 0.4, 0}.normalized())
+                     .matrix();
+    err.translation() = C - err.linear() * C + Eigen::Vector3d{0, 0, 0.006};
+    wrong.base_from_camera = err * cam.base_from_camera;
+  }
+  struct variant {
+    const char* name;
+    bool fit_table, miscalibrated;
+    std::map<std::string, stats> by_kind;
+    std::vector<double> ms;
+  };
+  std::vector<variant> variants = {
+    {"table fit (default)", true, false, {}, {}},
+    {"no table fit", false, false, {}, {}},
+    {"miscalibrated camera, table fit", true, true, {}, {}},
+    {"miscalibrated camera, no table fit", false, true, {}, {}}};
+  std::vector<double> ms_render, tilt;
   for (int s = 1; s <= scenes; ++s) {
     auto w = io::load_scene(scene_name, static_cast<unsigned>(s));
     io::render_options o;
@@ -55,33 +77,45 @@ int main(int argc, char** argv) {
     auto t0 = std::chrono::steady_clock::now();
     auto f = io::render(w, cam, o);
     auto t1 = std::chrono::steady_clock::now();
-    auto ds = io::detect(f, w.models());
-    auto t2 = std::chrono::steady_clock::now();
     ms_render.push_back(std::chrono::duration<double>(t1 - t0).count() * 1e3);
-    ms_pipeline.push_back(std::chrono::duration<double>(t2 - t1).count() * 1e3);
-    for (const auto& sc : io::score_detections(w, ds)) {
-      auto& st = by_kind[sc.kind];
-      ++st.total;
-      if (!sc.found)
-        continue;
-      ++st.found;
-      st.t_mm.push_back(sc.error.translation_m * 1e3);
-      st.r_deg.push_back(sc.error.rotation_deg);
-      st.add_ok += sc.error.add_m <= 0.1 * sc.error.diameter_m;
+    for (auto& v : variants) {
+      io::detect_options opt;
+      opt.fit_table = v.fit_table;
+      f.cam = v.miscalibrated ? wrong : cam;
+      io::table_estimate t;
+      auto a = std::chrono::steady_clock::now();
+      auto ds = io::detect(f, w.models(), opt, &t);
+      auto b = std::chrono::steady_clock::now();
+      v.ms.push_back(std::chrono::duration<double>(b - a).count() * 1e3);
+      if (v.fit_table && v.miscalibrated)
+        tilt.push_back(t.applied ? t.tilt_deg : -1);
+      for (const auto& sc : io::score_detections(w, ds)) {
+        auto& st = v.by_kind[sc.kind];
+        ++st.total;
+        if (!sc.found)
+          continue;
+        ++st.found;
+        st.t_mm.push_back(sc.error.translation_m * 1e3);
+        st.r_deg.push_back(sc.error.rotation_deg);
+        st.add_ok += sc.error.add_m <= 0.1 * sc.error.diameter_m;
+      }
     }
   }
-  std::printf("scene %s, %d seeds, camera carmine (640x480), noise on\n\n",
+  std::printf("scene %s, %d seeds, camera carmine (640x480), noise on; the "
+              "same frames through each variant\n\n",
               scene_name.c_str(), scenes);
-  std::printf("| object | detected | t median | t p95 | r median | r p95 | "
-              "ADD(-S) < 10 %% diam |\n|---|---|---|---|---|---|---|\n");
-  for (const auto& [kind, st] : by_kind)
-    std::printf("| %s | %.1f %% | %.2f mm | %.2f mm | %.2f deg | %.2f deg | "
-                "%.1f %% |\n",
-                kind.c_str(), 100.0 * st.found / st.total, pct(st.t_mm, 0.5),
-                pct(st.t_mm, 0.95), pct(st.r_deg, 0.5), pct(st.r_deg, 0.95),
-                100.0 * st.add_ok / st.total);
-  std::printf("\npipeline (2D detection + pose): median %.1f ms, p95 %.1f ms "
-              "per frame; rendering: median %.1f ms\n",
-              pct(ms_pipeline, 0.5), pct(ms_pipeline, 0.95),
-              pct(ms_render, 0.5));
+  std::printf("| variant | object | detected | t median | t p95 | r median | "
+              "r p95 | ADD(-S) < 10 %% diam | ms/frame median, p95 |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& v : variants)
+    for (const auto& [kind, st] : v.by_kind)
+      std::printf("| %s | %s | %.1f %% | %.2f mm | %.2f mm | %.2f deg | "
+                  "%.2f deg | %.1f %% | %.1f, %.1f |\n",
+                  v.name, kind.c_str(), 100.0 * st.found / st.total,
+                  pct(st.t_mm, 0.5), pct(st.t_mm, 0.95), pct(st.r_deg, 0.5),
+                  pct(st.r_deg, 0.95), 100.0 * st.add_ok / st.total,
+                  pct(v.ms, 0.5), pct(v.ms, 0.95));
+  std::printf("\nmiscalibrated camera: measured tilt median %.3f deg (true "
+              "1.5); rendering: median %.1f ms per frame\n",
+              pct(tilt, 0.5), pct(ms_render, 0.5));
 }

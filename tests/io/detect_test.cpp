@@ -102,3 +102,71 @@ SCENARIO("vision finds the objects and their poses from pixels alone",
   }
   CHECK_THROWS_AS(io::detect(io::rgbd_frame{}, {}), std::invalid_argument);
 }
+
+SCENARIO("the table in the depth corrects a miscalibrated camera",
+         "[io][vision][detect][table]") {
+  const auto truth = io::load_camera(io::camera_path("carmine"));
+  GIVEN("frames rendered by the true camera, read with a camera file 6 mm "
+        "too high and tilted by 1.5 degrees") {
+    io::camera wrong = truth;
+    const Eigen::Vector3d C = truth.base_from_camera.translation();
+    Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
+    err.linear() = Eigen::AngleAxisd(1.5 * M_PI / 180,
+                                     Eigen::Vector3d{1, 0.4, 0}.normalized())
+                     .matrix();
+    err.translation() = C - err.linear() * C + Eigen::Vector3d{0, 0, 0.006};
+    wrong.base_from_camera = err * truth.base_from_camera;
+    std::vector<double> fitted, plain;
+    int found_fitted = 0, found_plain = 0, total = 0;
+    for (unsigned s = 1; s <= 6; ++s) {
+      auto w = io::load_scene("fuse_box", s);
+      io::render_options ro;
+      ro.seed = s;
+      auto f = io::render(w, truth, ro);
+      f.cam = wrong;
+      io::table_estimate t;
+      io::detect_options on, off;
+      off.fit_table = false;
+      const auto with = io::detect(f, w.models(), on, &t);
+      const auto without = io::detect(f, w.models(), off);
+      CHECK(t.found);
+      CHECK(t.applied);
+      CHECK(t.tilt_deg == Approx(1.5).margin(0.2));
+      for (const auto& sc : io::score_detections(w, with))
+        if (sc.found) {
+          ++found_fitted;
+          fitted.push_back(sc.error.translation_m * 1e3);
+        }
+      for (const auto& sc : io::score_detections(w, without))
+        if (sc.found) {
+          ++found_plain;
+          plain.push_back(sc.error.translation_m * 1e3);
+        }
+      total += static_cast<int>(w.objects().size());
+    }
+    THEN("with the table fit every object is found within a millimetre or "
+         "so; without it the poses are off or lost") {
+      CHECK(found_fitted == total);
+      REQUIRE(!fitted.empty());
+      std::sort(fitted.begin(), fitted.end());
+      CHECK(fitted[fitted.size() / 2] < 1.0);
+      CHECK(fitted.back() < 2.5);
+      std::sort(plain.begin(), plain.end());
+      const bool worse =
+        found_plain < total
+        || plain[plain.size() / 2] > 5 * fitted[fitted.size() / 2];
+      CHECK(worse);
+    }
+  }
+  GIVEN("a frame with nothing but a few objects' faces (no table seen)") {
+    io::rgbd_frame f;
+    f.cam = truth;
+    f.colour = cv::Mat(truth.height, truth.width, CV_8UC3, cv::Scalar::all(0));
+    f.depth = cv::Mat(truth.height, truth.width, CV_16UC1, cv::Scalar(0));
+    THEN("no table is found and nothing is corrected") {
+      const auto t = io::estimate_table(f);
+      CHECK_FALSE(t.found);
+      CHECK_FALSE(t.applied);
+    }
+  }
+}
