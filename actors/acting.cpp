@@ -197,6 +197,11 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,
 struct cell_bundle {
   std::map<std::string, io::object_model> models;
   double finger_length_m = 0;
+  /// The robot has tool-down couplings (the industrial arms): grasp and
+  /// align point the tool at the table. Without (the iCub) the hand's
+  /// grasp point is the flange itself and reaches leave the wrist to the
+  /// PMP's comfort.
+  bool tool_down = false;
 };
 
 std::shared_ptr<const cell_bundle> load_cell(const node_context_ptr& ctx) {
@@ -204,6 +209,13 @@ std::shared_ptr<const cell_bundle> load_cell(const node_context_ptr& ctx) {
   auto cell = io::load_scene(ctx->world_scene, ctx->world_seed);
   b->models = cell.models();
   b->finger_length_m = cell.finger_length();
+  b->tool_down = !cell.robot().pmp.tool_down.empty();
+  if (!b->tool_down && b->finger_length_m > 0)
+    throw std::runtime_error(
+      "scene '" + ctx->world_scene + "': the hand's tool point is "
+      + std::to_string(b->finger_length_m) + " m off the flange, but robot "
+      + cell.robot().name
+      + " has no tool_down couplings to point it (set finger_length_m 0)");
   return b;
 }
 
@@ -226,13 +238,14 @@ std::string fmt_mm(const Eigen::Vector3d& v) {
   return buf;
 }
 
-// A tool-down executed reach that puts the fingertips at `tcp`.
+// An executed reach that puts the tool point at `tcp` (tool down when the
+// robot has the couplings).
 pmp_request reach_tcp(const cell_bundle& b, const Eigen::Vector3d& tcp,
                       const std::string& object) {
   pmp_request r;
   r.goal = pmp_goal::reach;
   r.execute = true;
-  r.tool_down = true;
+  r.tool_down = b.tool_down;
   r.object_id = object;
   // Tool down: the flange sits the finger length above the fingertips.
   r.target_mm = mm_of(tcp + Eigen::Vector3d{0, 0, b.finger_length_m});

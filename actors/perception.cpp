@@ -120,6 +120,7 @@ gripper_state gripper_of(const io::gripper_reading& g) {
   s.width_m = g.opening_m;
   s.current_a = g.current_a;
   s.holding = g.holding;
+  s.hand_joints_deg = g.joints_deg;
   return s;
 }
 
@@ -201,7 +202,8 @@ world_actor::behavior_type world_behavior(world_impl* self) {
 struct vision_bundle {
   io::camera cam;
   std::map<std::string, io::object_model> models;
-  std::string recorded; ///< "" when frames come from the world service
+  io::detect_options detect; ///< table height from the cell's scene file
+  std::string recorded;      ///< "" when frames come from the world service
   int recorded_frames = 0;
   std::string controller; ///< "host:port" of a controller-sim camera
   /// A real sensor or an .oni recording (darwin.vision.source=openni[:URI]);
@@ -222,7 +224,7 @@ std::vector<object_pose> poses_of(const io::rgbd_frame& f,
                                   const vision_bundle& b) {
   std::vector<object_pose> out;
   const auto stamp = io::trace_sink::now_ns();
-  for (const auto& d : io::detect(f, b.models))
+  for (const auto& d : io::detect(f, b.models, b.detect))
     if (d.has_pose)
       out.push_back({"", d.kind, to_pose(d.pose), d.confidence, stamp});
   return out;
@@ -404,6 +406,9 @@ service_factory vision_service() {
     bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
     bundle->models =
       io::load_object_models(io::config_directory() + "/scenes/objects.json");
+    // Where the table is: a property of the cell, which its scene file
+    // describes (also for a real cell).
+    bundle->detect.table_z = io::load_scene(ctx->world_scene, 0).table_z();
     if (ctx->vision_source.rfind("tcp://", 0) == 0) {
       auto [host, port] = io::parse_endpoint(ctx->vision_source);
       bundle->controller = host + ":" + std::to_string(port);

@@ -33,10 +33,12 @@ constexpr const char* usage = R"(usage: darwin world COMMAND [OPTIONS]
       them (config/cameras/C.json, default carmine), stored BOP-like:
       DIR/rgb/NNNNNN.png, DIR/depth/NNNNNN.png (16-bit mm),
       DIR/scene_camera.json, and DIR/depth_vis/NNNNNN.png for people
-  snapshot (--scene S [--seed N] | --frames DIR [--index K]) --out D
+  snapshot (--scene S [--seed N] | --frames DIR [--index K] [--scene S])
+           --out D
       one frame through the vision pipeline: D/detections.png (the colour
       image with boxes, kinds and pose axes), D/depth.png (a colour map)
-      and the poses found, printed
+      and the poses found, printed; recorded frames take the table's
+      height from scene S (default 0)
   record --sensor any|URI|FILE.oni --out DIR [--frames K] [--camera C]
       K frames from a real RGB-D sensor (or an OpenNI recording) through
       OpenNI2, stored as render stores them, with camera C's calibration
@@ -154,6 +156,7 @@ int world_main(const std::vector<std::string>& args) {
       throw std::invalid_argument("--out is required");
     io::rgbd_frame f;
     std::map<std::string, io::object_model> models;
+    io::detect_options opts;
     if (o.count("frames")) {
       f = io::read_frame(o["frames"], number("index", 0));
       models =
@@ -167,10 +170,13 @@ int world_main(const std::vector<std::string>& args) {
       opt.seed = static_cast<unsigned>(seed + 1);
       f = io::render(w, cam, opt);
       models = w.models();
+      opts.table_z = w.table_z();
     } else {
       throw std::invalid_argument("snapshot needs --scene or --frames");
     }
-    auto ds = io::detect(f, models);
+    if (o.count("frames") && o.count("scene"))
+      opts.table_z = io::load_scene(o["scene"], 0).table_z();
+    auto ds = io::detect(f, models, opts);
     const auto out = std::filesystem::path(o["out"]);
     std::filesystem::create_directories(out);
     cv::imwrite((out / "detections.png").string(), io::draw_detections(f, ds));

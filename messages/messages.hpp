@@ -323,12 +323,15 @@ struct gripper_state {
   bool moving = false;
   bool holding = false;
   release_report released; ///< set by an `open` that let something go
+  /// The finger joints of a hand that has them (the iCub's), in degrees;
+  /// empty for the two-finger gripper (and over controller protocol v1).
+  std::vector<double> hand_joints_deg;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
   return f(caf::meta::type_name("gripper_state"), x.width_m, x.current_a,
-           x.moving, x.holding, x.released);
+           x.moving, x.holding, x.released, x.hand_joints_deg);
 }
 
 /// How an align-and-insert ended (manual 7.3.2, issue: acting).

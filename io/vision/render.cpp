@@ -99,10 +99,11 @@ rgbd_frame render(const world& w, const camera& c, const render_options& opt) {
       const Eigen::Vector3d d = R * c.ray(u, v);
       hit best;
       if (d.z() < -1e-12) {
-        const double t = -o.z() / d.z();
+        const auto& table = w.table();
+        const double t = (table.z_m - o.z()) / d.z();
         const Eigen::Vector3d p = o + t * d;
-        if (p.x() >= opt.table_min.x() && p.x() <= opt.table_max.x()
-            && p.y() >= opt.table_min.y() && p.y() <= opt.table_max.y()) {
+        if (p.x() >= table.min_xy.x() && p.x() <= table.max_xy.x()
+            && p.y() >= table.min_xy.y() && p.y() <= table.max_xy.y()) {
           best.t = t;
           best.normal = Eigen::Vector3d::UnitZ();
           best.colour = opt.table_colour;

@@ -26,8 +26,8 @@ struct rgbd_frame {
 struct render_options {
   bool noise = true;
   unsigned seed = 1;
-  Eigen::Vector2d table_min{0.25, -0.55}, table_max{1.1, 0.55}; ///< m, z = 0
-  Eigen::Vector3d table_colour{175, 150, 110};                  ///< RGB
+  /// (the table's place and height are the world's: world::table())
+  Eigen::Vector3d table_colour{175, 150, 110};       ///< RGB
   double hole_half_x = 0.0105, hole_half_y = 0.0035; ///< hole mouth, m
   double hole_depth = 0.014;
   double colour_noise = 2.0; ///< grey levels, 1 sigma

@@ -1,5 +1,6 @@
 #include "io/world/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -32,14 +33,23 @@ Eigen::Vector3d vec3(const json& j, const std::string& what) {
 } // namespace
 
 world::world(robot_config robot, std::map<std::string, object_model> models,
-             insertion_tolerance tol, double finger_length_m)
+             insertion_tolerance tol, hand_model hand, table_model table)
   : robot_(std::move(robot))
   , models_(std::move(models))
   , tol_(tol)
   , q_(robot_.rest)
-  , finger_length_m_(finger_length_m) {
-  if (!(finger_length_m >= 0))
+  , opening_(hand.max_opening_m)
+  , hand_(std::move(hand))
+  , table_(std::move(table)) {
+  if (!(hand_.finger_length_m >= 0))
     throw world_error("the finger length must be >= 0 m");
+  if (!(hand_.max_opening_m > 0))
+    throw world_error("the hand's opening must be > 0 m");
+  if (hand_.joints.size() != hand_.closed_deg.size())
+    throw world_error("the hand has " + std::to_string(hand_.joints.size())
+                      + " finger joints but "
+                      + std::to_string(hand_.closed_deg.size())
+                      + " closed angles");
 }
 
 void world::set_joints(const Eigen::VectorXd& q) {
@@ -61,7 +71,7 @@ Eigen::Isometry3d world::flange() const {
 
 Eigen::Isometry3d world::tool() const {
   Eigen::Isometry3d t = flange();
-  t.translation() += finger_length_m_ * t.linear().col(2);
+  t.translation() += hand_.finger_length_m * t.linear().col(2);
   return t;
 }
 
@@ -144,7 +154,12 @@ gripper_reading world::gripper() const {
   g.holding = !held_.empty();
   g.object = held_;
   // Stall current while squeezing an object, a trickle otherwise.
-  g.current_a = g.holding ? 0.8 : 0.05;
+  g.current_a = g.holding ? hand_.holding_current_a : hand_.empty_current_a;
+  // Every finger joint as far along towards closed as the opening allows.
+  const double closure =
+    std::clamp(1.0 - opening_ / hand_.max_opening_m, 0.0, 1.0);
+  for (double c : hand_.closed_deg)
+    g.joints_deg.push_back(closure * c);
   return g;
 }
 
@@ -158,7 +173,7 @@ gripper_reading world::close_gripper() {
         continue;
       const auto& m = model(o.kind);
       const double width = std::min(m.size.x(), m.size.y());
-      if (width > max_opening_m)
+      if (width > hand_.max_opening_m)
         continue;
       const double d = (point(o, m.grasp) - tip).norm();
       if (d <= best_d) {
@@ -183,7 +198,7 @@ gripper_reading world::close_gripper() {
 
 release_outcome world::open_gripper() {
   release_outcome out;
-  opening_ = max_opening_m;
+  opening_ = hand_.max_opening_m;
   last_release_ = out;
   if (held_.empty())
     return out;
@@ -245,7 +260,8 @@ release_outcome world::open_gripper() {
   }
   // Dropped: it lands upright on the table below, yaw kept.
   const double yaw = std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0));
-  o.pose = on_table(o.pose.translation().x(), o.pose.translation().y(), 0, yaw);
+  o.pose = on_table(o.pose.translation().x(), o.pose.translation().y(),
+                    table_.z_m, yaw);
   out.what = release_outcome::kind::dropped;
   last_release_ = out;
   return out;
@@ -325,11 +341,42 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
       tol.approach_m = t.value("approach_m", tol.approach_m);
       tol.angle_deg = t.value("angle_deg", tol.angle_deg);
     }
-    const double fingers = doc.contains("gripper")
-                             ? doc.at("gripper").value("finger_length_m", 0.0)
-                             : 0.0;
-    world w(load_robot(doc.at("robot").get<std::string>()), models, tol,
-            fingers);
+    hand_model hand;
+    if (doc.contains("gripper")) {
+      const auto& g = doc.at("gripper");
+      hand.kind = g.value("kind", hand.kind);
+      if (hand.kind != "two_finger" && hand.kind != "icub_hand")
+        throw std::invalid_argument("gripper kind '" + hand.kind
+                                    + "' is neither two_finger nor icub_hand");
+      hand.finger_length_m = g.value("finger_length_m", 0.0);
+      hand.max_opening_m = g.value("max_opening_m", hand.max_opening_m);
+      hand.holding_current_a =
+        g.value("holding_current_a", hand.holding_current_a);
+      hand.empty_current_a = g.value("empty_current_a", hand.empty_current_a);
+      hand.joints = g.value("joints", hand.joints);
+      hand.closed_deg = g.value("closed_deg", hand.closed_deg);
+    }
+    table_model table;
+    if (doc.contains("table")) {
+      const auto& t = doc.at("table");
+      table.z_m = t.value("z_m", table.z_m);
+      if (t.contains("min_xy_m")) {
+        auto v = t.at("min_xy_m").get<std::vector<double>>();
+        if (v.size() != 2)
+          throw std::invalid_argument("table: min_xy_m takes 2 numbers");
+        table.min_xy = {v[0], v[1]};
+      }
+      if (t.contains("max_xy_m")) {
+        auto v = t.at("max_xy_m").get<std::vector<double>>();
+        if (v.size() != 2)
+          throw std::invalid_argument("table: max_xy_m takes 2 numbers");
+        table.max_xy = {v[0], v[1]};
+      }
+      if ((table.max_xy.array() <= table.min_xy.array()).any())
+        throw std::invalid_argument("table: max_xy_m must exceed min_xy_m");
+    }
+    world w(load_robot(doc.at("robot").get<std::string>()), models, tol, hand,
+            table);
     std::mt19937 rng(seed);
     double xy = 0, yaw_deg = 0;
     if (seed != 0 && doc.contains("perturb")) {
@@ -349,6 +396,8 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
   } catch (const json::exception& e) {
     throw std::runtime_error("scene '" + path + "': " + e.what());
   } catch (const world_error& e) {
+    throw std::runtime_error("scene '" + path + "': " + e.what());
+  } catch (const std::invalid_argument& e) {
     throw std::runtime_error("scene '" + path + "': " + e.what());
   }
 }

@@ -50,6 +50,12 @@ struct insertion_tolerance {
   double angle_deg = 5;      ///< fuse axis against the hole axis
 };
 
+/// The table top: a level rectangle in the robot's base frame.
+struct table_model {
+  double z_m = 0; ///< 0 for the industrial cell (the robot stands on it)
+  Eigen::Vector2d min_xy{0.25, -0.55}, max_xy{1.1, 0.55};
+};
+
 struct world_object {
   std::string id;                                         ///< "fuse#1"
   std::string kind;                                       ///< "fuse"
@@ -58,12 +64,32 @@ struct world_object {
   int hole = -1;       ///< the holder's hole it is inserted in
 };
 
+/// The end effector (manual 2: "two fingers that are closed electrically
+/// for the industrial platform and all finger joints in iCub's hands";
+/// position and current are monitored either way). Closing moves every
+/// finger joint from open (0) towards its closed angle together; an object
+/// between the fingers stops them at the closure its width allows.
+struct hand_model {
+  std::string kind = "two_finger"; ///< or "icub_hand"
+  /// The tool point (fingertips' centre, or the palm's grasp point) lies
+  /// this far along the flange's z axis.
+  double finger_length_m = 0;
+  double max_opening_m = 0.08;
+  double holding_current_a = 0.8; ///< fingers stalled on an object
+  double empty_current_a = 0.05;  ///< closed on nothing
+  /// The finger joints a grasp drives and their closed angles (the iCub's
+  /// nine hand motors); none for the two-finger gripper.
+  std::vector<std::string> joints;
+  std::vector<double> closed_deg;
+};
+
 /// What the gripper's sensors say.
 struct gripper_reading {
   double opening_m = 0; ///< finger opening
   double current_a = 0; ///< motor current: rises when fingers meet an object
   bool holding = false;
   std::string object;
+  std::vector<double> joints_deg; ///< finger joints (iCub hand), else empty
 };
 
 /// What happened when the gripper opened.
@@ -78,17 +104,23 @@ struct release_outcome {
 
 class world {
 public:
-  static constexpr double max_opening_m = 0.08;
+  static constexpr double max_opening_m = 0.08; ///< the two-finger gripper's
   static constexpr double grasp_radius_m = 0.01;
   static constexpr double finger_radius_m = 0.006;
 
-  /// `finger_length_m`: the fingertips' centre (the tool point) lies this
-  /// far along the flange's z axis.
+  /// Throws world_error for a hand with a negative finger length or
+  /// opening, or joints and closed angles that do not pair up.
   world(robot_config robot, std::map<std::string, object_model> models,
-        insertion_tolerance tol = {}, double finger_length_m = 0);
+        insertion_tolerance tol = {}, hand_model hand = {},
+        table_model table = {});
 
   const robot_config& robot() const { return robot_; }
   const insertion_tolerance& tolerance() const { return tol_; }
+  const hand_model& hand() const { return hand_; }
+  const table_model& table() const { return table_; }
+  /// The table's height in the robot's base frame (0 for the industrial
+  /// cell, whose robot stands on it; below the iCub's waist).
+  double table_z() const { return table_.z_m; }
 
   /// Moves the arm (and what the gripper holds). Fingertips that move
   /// sideways into a free object below its top face push it along (the
@@ -101,7 +133,7 @@ public:
   Eigen::Isometry3d tool() const;
   /// The flange (the chain's tip link), which the body schema learns.
   Eigen::Isometry3d flange() const;
-  double finger_length() const { return finger_length_m_; }
+  double finger_length() const { return hand_.finger_length_m; }
 
   /// Adds an object of a known kind; throws world_error for a duplicate id
   /// or an unknown kind.
@@ -143,15 +175,17 @@ private:
   std::string held_;
   Eigen::Isometry3d tool_to_held_ = Eigen::Isometry3d::Identity();
   double opening_ = max_opening_m;
-  double finger_length_m_ = 0;
+  hand_model hand_;
+  table_model table_;
   release_outcome last_release_;
 };
 
 /// Object models from a JSON file (config/scenes/objects.json).
 std::map<std::string, object_model> load_object_models(const std::string& path);
 
-/// A scene file: robot, gripper finger length, objects and their poses, and
-/// the perturbation a seed applies (seed 0: none). Throws std::runtime_error
+/// A scene file: robot, hand ("gripper": kind, finger length, opening,
+/// joints), table height, objects and their poses, and the perturbation a
+/// seed applies (seed 0: none). Throws std::runtime_error
 /// naming the file and the entry.
 world load_scene(const std::string& path, unsigned seed = 0);
 

@@ -388,3 +388,47 @@ TEST_CASE("a connection that drops mid-trajectory stops the arm there",
   CHECK(io::base64_decode(io::base64_encode({1, 2, 3, 250, 0}))
         == std::vector<uint8_t>{1, 2, 3, 250, 0});
 }
+
+SCENARIO("the iCub grasps with its hand through its own body schema",
+         "[actors][acting][icub]") {
+  GIVEN("the iCub's table: its PMP, its camera, the fuse in reach") {
+    auto icub = [](node_context& c) {
+      c.pmp_robot = "icub";
+      c.world_scene = "icub_table";
+      c.vision_camera = "icub_table";
+      c.world_seed = 2;
+      c.request_timeout = std::chrono::seconds(20);
+    };
+    node_fixture f{builtin_services(), cell_services, 3, false, icub};
+    auto grasp = f.lookup<grasp_actor>("grasp");
+    WHEN("the fuse is grasped") {
+      auto g = f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1");
+      THEN("the palm reached what vision saw and every finger joint "
+           "stopped on the fuse") {
+        REQUIRE(g);
+        CHECK(g->holding);
+        CHECK(g->width_m == Approx(0.005));
+        REQUIRE(g->hand_joints_deg.size() == 9);
+        const auto closed = io::load_scene("icub_table").hand().closed_deg;
+        for (std::size_t k = 0; k < closed.size(); ++k) {
+          CHECK(g->hand_joints_deg[k] > 0.9 * closed[k]);
+          CHECK(g->hand_joints_deg[k] < closed[k]);
+        }
+        auto r = f.ask<gripper_state>(grasp, release_atom::value);
+        REQUIRE(r);
+        CHECK(r->released.outcome == "dropped");
+        auto opc = f.lookup<opc_actor>("opc");
+        auto s = f.ask<scene>(opc, scene_atom::value);
+        REQUIRE(s);
+        bool seen = false;
+        for (const auto& o : s->objects)
+          if (o.object_class == "fuse") {
+            seen = true;
+            // On the iCub's table again, 6 cm below its root.
+            CHECK(o.X_world_object.p.z == Approx(-0.06).margin(0.002));
+          }
+        CHECK(seen);
+      }
+    }
+  }
+}

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <fstream>
 
 #include <catch2/catch.hpp>
 
@@ -159,4 +160,76 @@ TEST_CASE("the cell names what it refuses", "[io][world]") {
   CHECK_THROWS_WITH(w.set_joints(q), Catch::Contains("URDF limits"));
   CHECK_THROWS_WITH(w.set_joints(Eigen::VectorXd::Zero(2)),
                     Catch::Contains("6 joints"));
+}
+
+SCENARIO("the iCub's hand closes all its finger joints on what it grasps",
+         "[io][world][icub]") {
+  GIVEN("the iCub at its table, a fuse at the palm") {
+    auto w = io::load_scene("icub_table");
+    REQUIRE(w.robot().name == "icub");
+    REQUIRE(w.hand().kind == "icub_hand");
+    REQUIRE(w.table_z() == Approx(-0.06));
+    const auto& closed = w.hand().closed_deg;
+    REQUIRE(closed.size() == 9);
+    WHEN("the hand closes on nothing") {
+      auto g = w.close_gripper();
+      THEN("every finger joint reaches its closed angle, a trickle current") {
+        CHECK_FALSE(g.holding);
+        REQUIRE(g.joints_deg.size() == 9);
+        for (std::size_t k = 0; k < 9; ++k)
+          CHECK(g.joints_deg[k] == Approx(closed[k]));
+        CHECK(g.current_a == Approx(w.hand().empty_current_a));
+        CHECK(g.opening_m == Approx(0));
+      }
+    }
+    WHEN("it closes on the fuse and lets go") {
+      fuse_at_tool(w, "fuse#9");
+      auto g = w.close_gripper();
+      THEN("the fingers stop on the fuse's 5 mm, the current rises") {
+        REQUIRE(g.holding);
+        CHECK(g.object == "fuse#9");
+        const double closure = 1 - 0.005 / w.hand().max_opening_m;
+        for (std::size_t k = 0; k < 9; ++k)
+          CHECK(g.joints_deg[k] == Approx(closure * closed[k]));
+        CHECK(g.current_a == Approx(w.hand().holding_current_a));
+        auto r = w.open_gripper();
+        CHECK(r.what == io::release_outcome::kind::dropped);
+        // It lands on this cell's table, 6 cm below the iCub's root.
+        CHECK(w.object("fuse#9").pose.translation().z() == Approx(-0.06));
+        auto open = w.gripper();
+        for (double a : open.joints_deg)
+          CHECK(a == Approx(0));
+      }
+    }
+  }
+  GIVEN("the industrial cell") {
+    THEN("its two-finger gripper has no finger joints to report") {
+      auto w = cell();
+      CHECK(w.hand().kind == "two_finger");
+      CHECK(w.close_gripper().joints_deg.empty());
+      CHECK(w.table_z() == 0);
+    }
+  }
+}
+
+TEST_CASE("a scene's hand and table are checked", "[io][world]") {
+  const auto dir = std::string(DARWIN_SOURCE_DIR) + "/config/scenes/";
+  auto scene_with = [&](const std::string& gripper, const std::string& table) {
+    const std::string path = "/tmp/darwin_world_test_scene.json";
+    std::ofstream(path) << R"({"robot": "icub", "models": ")" << dir
+                        << R"(objects.json", "gripper": )" << gripper
+                        << R"(, "table": )" << table << R"(, "objects": []})";
+    return path;
+  };
+  CHECK_THROWS_WITH(io::load_scene(scene_with(R"({"kind": "claw"})", "{}")),
+                    Catch::Contains("gripper kind 'claw'"));
+  CHECK_THROWS_WITH(
+    io::load_scene(scene_with(
+      R"({"kind": "icub_hand", "joints": ["a", "b"], "closed_deg": [1]})",
+      "{}")),
+    Catch::Contains("2 finger joints but 1 closed angles"));
+  CHECK_THROWS_WITH(
+    io::load_scene(scene_with(R"({"kind": "icub_hand"})",
+                              R"({"min_xy_m": [0, 0], "max_xy_m": [-1, 1]})")),
+    Catch::Contains("max_xy_m must exceed"));
 }
