@@ -23,6 +23,7 @@
 #include "actors/cell_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/robot/align.hpp"
 #include "io/robot/controller.hpp"
 #include "io/robot/posture.hpp"
 #include "io/world/world.hpp"
@@ -502,17 +503,16 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
         T * m.holes[static_cast<std::size_t>(j->hole)];
       const Eigen::Vector3d axis = T.linear().col(2);
       // The fuse's frame sits at its tip (the centre of its bottom face).
-      const Eigen::Vector3d tip = from_pose(held->X_world_object).translation();
-      const Eigen::Vector3d d = entry - tip;
-      const double along = -d.dot(axis); // tip above the entry
-      const Eigen::Vector3d side = d + along * axis;
-      j->report.sideways_mm = side.norm() * 1e3;
+      const auto off = io::measure_alignment(
+        entry, axis, from_pose(held->X_world_object).translation());
+      j->report.sideways_mm = off.side.norm() * 1e3;
       if (j->report.iterations == 0)
         j->report.first_sideways_mm = j->report.sideways_mm;
-      j->report.height_mm = along * 1e3;
-      const double want = j->descended ? P.release_m : P.hover_m;
+      j->report.height_mm = off.height_m * 1e3;
+      io::align_tolerance tol;
+      tol.sideways_m = P.aligned_m;
       const bool aligned =
-        side.norm() <= P.aligned_m && std::abs(along - want) <= 0.0015;
+        io::is_aligned(off, j->descended ? P.release_m : P.hover_m, tol);
       if (aligned && j->descended) {
         align_release(self, ctx, j);
         return;
@@ -526,7 +526,8 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
                       "not aligned after %d corrections: vision still sees "
                       "%.2f mm sideways, %.1f mm above the entry; the fuse is "
                       "still held",
-                      P.max_iterations, side.norm() * 1e3, along * 1e3);
+                      P.max_iterations, off.side.norm() * 1e3,
+                      off.height_m * 1e3);
         j->report.why = buf;
         j->rp.deliver(j->report);
         return;
@@ -536,9 +537,8 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
       ++j->report.iterations;
       // The measured offset plus where the forward model says the tool is:
       // the next goal (manual 7.3.2).
-      const Eigen::Vector3d goal =
-        j->tcp + side + (j->descended ? P.release_m : P.hover_m) * axis
-        - along * axis;
+      const Eigen::Vector3d goal = io::next_tool_goal(
+        j->tcp, off, axis, j->descended ? P.release_m : P.hover_m);
       align_move(self, ctx, j, goal);
     },
     detect_atom::value);

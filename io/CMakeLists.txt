@@ -15,6 +15,7 @@ add_library(darwin_io STATIC
   robot/error_plot.cpp
   robot/kinematics.cpp
   robot/controller.cpp
+  robot/align.cpp
   robot/posture.cpp
   robot/robot_config.cpp
   rpc/line_server.cpp

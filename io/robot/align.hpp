@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// The geometry of the closed-loop alignment (manual 7.3.2, ALGORITHMS 4):
+/// from what vision sees (a hole's entry and axis, the held fuse's tip) and
+/// where the forward model says the tool point is, the offset to correct
+/// and the next tool goal. No CAF, no vision, no robot: the align service
+/// runs this in its loop.
+
+#include <Eigen/Core>
+
+namespace darwin::io {
+
+/// The held object's tip against a hole, as vision measured both.
+struct align_offset {
+  Eigen::Vector3d side = Eigen::Vector3d::Zero(); ///< tip -> axis, in the
+                                                  ///< hole's plane, m
+  double height_m = 0; ///< tip above the entry, along the hole's axis
+};
+
+struct align_tolerance {
+  double sideways_m = 0.0005; ///< |side| counted aligned
+  double height_m = 0.0015;   ///< |height - wanted| counted aligned
+};
+
+/// The offset of `tip` from the hole whose entry and (unit, outward) axis
+/// are given.
+align_offset measure_alignment(const Eigen::Vector3d& entry,
+                               const Eigen::Vector3d& axis,
+                               const Eigen::Vector3d& tip);
+
+/// Aligned at the wanted height above the entry.
+bool is_aligned(const align_offset& o, double wanted_height_m,
+                const align_tolerance& t = {});
+
+/// The next tool goal: the tool point the forward model reports, moved by
+/// the measured offset so the tip ends on the axis, `height_m` above the
+/// entry. With an exact model and a rigid grasp the next measurement is
+/// zero sideways at that height.
+Eigen::Vector3d next_tool_goal(const Eigen::Vector3d& tcp,
+                               const align_offset& o,
+                               const Eigen::Vector3d& axis, double height_m);
+
+} // namespace darwin::io
