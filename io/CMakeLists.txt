@@ -3,7 +3,8 @@ find_package(urdfdom REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
-             COMPONENTS common search kdtree sample_consensus segmentation)
+             COMPONENTS common search kdtree octree sample_consensus
+                        segmentation)
 
 add_library(darwin_io STATIC
   files/atomic_file.cpp
@@ -56,7 +57,7 @@ target_include_directories(darwin_pcl SYSTEM PRIVATE ${darwin_pcl_includes})
 target_link_libraries(darwin_pcl PRIVATE Eigen3::Eigen)
 set_target_properties(darwin_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
-foreach(lib pcl_common pcl_search pcl_kdtree pcl_sample_consensus
+foreach(lib pcl_common pcl_search pcl_kdtree pcl_octree pcl_sample_consensus
             pcl_segmentation)
   target_link_libraries(darwin_pcl PRIVATE $<TARGET_FILE:${lib}>)
 endforeach()

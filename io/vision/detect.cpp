@@ -128,8 +128,10 @@ std::vector<detection> detect(const rgbd_frame& frame,
                stats.at<int>(l, cv::CC_STAT_TOP),
                stats.at<int>(l, cv::CC_STAT_WIDTH),
                stats.at<int>(l, cv::CC_STAT_HEIGHT)};
-      // 3D: the component's points with depth, in the base frame.
-      std::vector<Eigen::Vector3d> pts;
+      // 3D: the component's points with depth, in the base frame, less
+      // the table's (shadows and mixed pixels at the object's foot).
+      std::vector<Eigen::Vector3d> all;
+      std::vector<cv::Point> where;
       for (int v = d.box.y; v < d.box.y + d.box.height; ++v)
         for (int u = d.box.x; u < d.box.x + d.box.width; ++u) {
           if (labels.at<int>(v, u) != l)
@@ -137,94 +139,137 @@ std::vector<detection> detect(const rgbd_frame& frame,
           const uint16_t z = f.depth.at<uint16_t>(v, u);
           if (z == 0)
             continue;
-          pts.push_back(back_project(f.cam, u, v, z / 1000.0));
+          const Eigen::Vector3d p = back_project(f.cam, u, v, z / 1000.0);
+          if (p.z() < o.table_z + o.table_threshold_m)
+            continue;
+          all.push_back(p);
+          where.emplace_back(u, v);
         }
-      if (pts.size() < 10) {
+      if (all.size() < 10) {
         out.push_back(d);
         continue;
       }
-      // The top face: the points near the highest ones (robust: the 90th
-      // percentile of z).
-      std::vector<double> zs;
-      for (const auto& p : pts)
-        zs.push_back(p.z());
-      std::nth_element(zs.begin(), zs.begin() + long(zs.size() * 9 / 10),
-                       zs.end());
-      const double top = zs[zs.size() * 9 / 10];
-      std::vector<cv::Point2f> xy;
-      for (const auto& p : pts)
-        if (std::abs(p.z() - top) < o.top_band_m)
-          xy.emplace_back(float(p.x()), float(p.y()));
-      // Its height above the table: this kind's, or clearly more for a
-      // kind without holes (held in the gripper, or standing in a hole):
-      // then the top face sets where it is.
-      const double lift = top - o.table_z - m.size.z();
-      const bool elevated = lift > 0.008 && m.holes.empty();
-      if (xy.size() < 5 || (std::abs(lift) > 0.008 && !elevated)) {
-        out.push_back(d); // not this kind's height: no pose
+      // One colour component can hold objects apart in depth (a fuse in
+      // the gripper over one on the table): Euclidean clusters split it;
+      // small ones beside a large one (hole pockets, flying pixels) are not
+      // objects.
+      std::vector<float> xyz;
+      xyz.reserve(3 * all.size());
+      for (const auto& p : all)
+        xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+      std::vector<int> cluster(all.size());
+      const int clusters =
+        pcl_core::euclidean_clusters(xyz.data(), static_cast<int>(all.size()),
+                                     o.cluster_tolerance_m, 10, cluster.data());
+      if (clusters == 0) {
+        out.push_back(d); // only specks: seen, no pose
         continue;
       }
-      const cv::RotatedRect rr = cv::minAreaRect(xy);
-      // minAreaRect's angle is of its "width" side; align it with the
-      // model's longer side (x).
-      double yaw = rr.angle * M_PI / 180.0;
-      double wide = rr.size.width, narrow = rr.size.height;
-      if (wide < narrow) {
-        std::swap(wide, narrow);
-        yaw += M_PI / 2;
-      }
-      d.footprint_m = {wide, narrow};
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.translation() = Eigen::Vector3d{
-        rr.center.x, rr.center.y, elevated ? top - m.size.z() : o.table_z};
-      pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
-      // The hole pattern breaks the 180 degree symmetry: count the pocket
-      // readings at each hypothesis' hole mouths.
-      if (!m.holes.empty()) {
-        int best = -1;
-        Eigen::Isometry3d chosen = pose;
-        for (int flip = 0; flip < 2; ++flip) {
-          Eigen::Isometry3d p = pose;
-          if (flip)
-            p.linear() =
-              p.linear()
-              * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
-          int deep = 0;
-          for (const auto& h : m.holes) {
-            Eigen::Vector2d uv;
-            if (!f.cam.project(p * h, uv))
-              continue;
-            const int u = int(std::lround(uv.x())),
-                      v = int(std::lround(uv.y()));
-            if (u < 0 || v < 0 || u >= W || v >= H)
-              continue;
-            const uint16_t z = f.depth.at<uint16_t>(v, u);
-            if (z == 0)
-              continue;
-            const Eigen::Vector3d q = back_project(f.cam, u, v, z / 1000.0);
-            deep += q.z() < top - 0.006;
+      std::size_t largest = 0;
+      for (int c : cluster)
+        largest += c == 0;
+      const detection component = d;
+      for (int c = 0; c < clusters; ++c) {
+        std::vector<Eigen::Vector3d> pts;
+        cv::Rect box;
+        for (std::size_t k = 0; k < all.size(); ++k)
+          if (cluster[k] == c) {
+            pts.push_back(all[k]);
+            box = pts.size() == 1 ? cv::Rect(where[k], cv::Size(1, 1))
+                                  : (box | cv::Rect(where[k], cv::Size(1, 1)));
           }
-          if (deep > best) {
-            best = deep;
-            chosen = p;
-          }
+        if (c > 0 && pts.size() * 10 < largest)
+          continue;
+        d = component;
+        if (clusters > 1) {
+          d.box = box;
+          d.pixels = static_cast<int>(pts.size());
         }
-        pose = chosen;
-      } else {
-        // Symmetric under 180 degrees: report yaw in (-90, 90].
-        double y = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
-        if (y > M_PI / 2)
-          y -= M_PI;
-        if (y <= -M_PI / 2)
-          y += M_PI;
-        pose.linear() = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
+        // The top face: the points near the highest ones (robust: the 90th
+        // percentile of z).
+        std::vector<double> zs;
+        for (const auto& p : pts)
+          zs.push_back(p.z());
+        std::nth_element(zs.begin(), zs.begin() + long(zs.size() * 9 / 10),
+                         zs.end());
+        const double top = zs[zs.size() * 9 / 10];
+        std::vector<cv::Point2f> xy;
+        for (const auto& p : pts)
+          if (std::abs(p.z() - top) < o.top_band_m)
+            xy.emplace_back(float(p.x()), float(p.y()));
+        // Its height above the table: this kind's, or clearly more for a
+        // kind without holes (held in the gripper, or standing in a hole):
+        // then the top face sets where it is.
+        const double lift = top - o.table_z - m.size.z();
+        const bool elevated = lift > 0.008 && m.holes.empty();
+        if (xy.size() < 5 || (std::abs(lift) > 0.008 && !elevated)) {
+          out.push_back(d); // not this kind's height: no pose
+          continue;
+        }
+        const cv::RotatedRect rr = cv::minAreaRect(xy);
+        // minAreaRect's angle is of its "width" side; align it with the
+        // model's longer side (x).
+        double yaw = rr.angle * M_PI / 180.0;
+        double wide = rr.size.width, narrow = rr.size.height;
+        if (wide < narrow) {
+          std::swap(wide, narrow);
+          yaw += M_PI / 2;
+        }
+        d.footprint_m = {wide, narrow};
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.translation() = Eigen::Vector3d{
+          rr.center.x, rr.center.y, elevated ? top - m.size.z() : o.table_z};
+        pose.linear() =
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+        // The hole pattern breaks the 180 degree symmetry: count the pocket
+        // readings at each hypothesis' hole mouths.
+        if (!m.holes.empty()) {
+          int best = -1;
+          Eigen::Isometry3d chosen = pose;
+          for (int flip = 0; flip < 2; ++flip) {
+            Eigen::Isometry3d p = pose;
+            if (flip)
+              p.linear() =
+                p.linear()
+                * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
+            int deep = 0;
+            for (const auto& h : m.holes) {
+              Eigen::Vector2d uv;
+              if (!f.cam.project(p * h, uv))
+                continue;
+              const int u = int(std::lround(uv.x())),
+                        v = int(std::lround(uv.y()));
+              if (u < 0 || v < 0 || u >= W || v >= H)
+                continue;
+              const uint16_t z = f.depth.at<uint16_t>(v, u);
+              if (z == 0)
+                continue;
+              const Eigen::Vector3d q = back_project(f.cam, u, v, z / 1000.0);
+              deep += q.z() < top - 0.006;
+            }
+            if (deep > best) {
+              best = deep;
+              chosen = p;
+            }
+          }
+          pose = chosen;
+        } else {
+          // Symmetric under 180 degrees: report yaw in (-90, 90].
+          double y = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
+          if (y > M_PI / 2)
+            y -= M_PI;
+          if (y <= -M_PI / 2)
+            y += M_PI;
+          pose.linear() =
+            Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
+        }
+        d.pose = pose;
+        d.has_pose = true;
+        const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
+                           * std::min(narrow / m.size.y(), m.size.y() / narrow);
+        d.confidence = std::clamp(fit, 0.0, 1.0);
+        out.push_back(d);
       }
-      d.pose = pose;
-      d.has_pose = true;
-      const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
-                         * std::min(narrow / m.size.y(), m.size.y() / narrow);
-      d.confidence = std::clamp(fit, 0.0, 1.0);
-      out.push_back(d);
     }
   }
   return out;

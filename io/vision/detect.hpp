@@ -1,9 +1,12 @@
 #pragma once
 /// @file
-/// The vision pipeline without ground truth: 2D detection on the colour
-/// image (each object kind by its colour, connected components, size
-/// checks), then a 6D pose from the depth: the detection's pixels are
-/// back-projected into the robot's base frame, the top face's points give
+/// The vision pipeline without ground truth: the table plane from the
+/// depth (PCL RANSAC; it corrects the camera's height and tilt), 2D
+/// detection on the colour image (each object kind by its colour,
+/// connected components, size checks), then a 6D pose from the depth: the
+/// detection's pixels are back-projected into the robot's base frame, the
+/// table's points removed, the rest split into Euclidean clusters (PCL;
+/// one object each), and per cluster the top face's points give
 /// the footprint (centre and yaw, minimum-area rectangle), the object rests
 /// on the table, and the hole pattern settles the 180 degree ambiguity of
 /// the boxes. Works the same on rendered and on recorded frames.
@@ -40,7 +43,10 @@ struct detect_options {
   bool fit_table = true;
   double table_threshold_m = 0.003; ///< RANSAC inlier distance
   int table_stride = 4;             ///< every k-th pixel in u and v
-  double max_tilt_deg = 5;          ///< larger corrections are refused
+  /// Points of one object chain closer than this (PCL Euclidean
+  /// clusters of a colour component's points above the table).
+  double cluster_tolerance_m = 0.005;
+  double max_tilt_deg = 5; ///< larger corrections are refused
   double max_shift_m = 0.03;
   /// Smaller corrections are within the fit's own noise (measured: about
   /// 0.01 deg and 0.1 mm): the camera file is kept.

@@ -9,6 +9,8 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 namespace darwin::io::pcl_core {
@@ -49,6 +51,33 @@ bool fit_plane(const float* xyz, int n, const double axis[3], double eps_deg,
   coef[3] = side * d / norm;
   *inliers = static_cast<int>(in.indices.size());
   return true;
+}
+
+int euclidean_clusters(const float* xyz, int n, double tolerance_m,
+                       int min_size, int* labels) {
+  for (int i = 0; i < n; ++i)
+    labels[i] = -1;
+  if (n <= 0)
+    return 0;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>);
+  c->reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    c->push_back({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(
+    new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(c);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance_m);
+  ec.setMinClusterSize(std::max(1, min_size));
+  ec.setMaxClusterSize(n);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(c);
+  std::vector<pcl::PointIndices> found; // PCL sorts them, largest first
+  ec.extract(found);
+  for (std::size_t k = 0; k < found.size(); ++k)
+    for (int i : found[k].indices)
+      labels[i] = static_cast<int>(k);
+  return static_cast<int>(found.size());
 }
 
 } // namespace darwin::io::pcl_core

@@ -20,4 +20,12 @@ DARWIN_PCL_API bool fit_plane(const float* xyz, int n, const double axis[3],
                               double eps_deg, double threshold_m,
                               double min_share, double coef[4], int* inliers);
 
+/// Euclidean clusters (PCL's EuclideanClusterExtraction on a kd-tree):
+/// points closer than tolerance_m chain into one cluster; clusters of fewer
+/// than min_size points are dropped. labels[i]: the cluster of point i
+/// (0 = largest), or -1. Returns the number of clusters.
+DARWIN_PCL_API int euclidean_clusters(const float* xyz, int n,
+                                      double tolerance_m, int min_size,
+                                      int* labels);
+
 } // namespace darwin::io::pcl_core

@@ -170,3 +170,48 @@ SCENARIO("the table in the depth corrects a miscalibrated camera",
     }
   }
 }
+
+SCENARIO("objects of one colour apart in depth are told apart",
+         "[io][vision][detect][clusters]") {
+  const auto cam = io::load_camera(io::camera_path("carmine"));
+  GIVEN("a fuse held 30 mm over another, 7 mm aside: one red blob in the "
+        "image") {
+    auto w = io::load_scene("fuse_box", 0);
+    const auto below = w.object("fuse#1").pose;
+    Eigen::Isometry3d above = below;
+    above.translation() += Eigen::Vector3d{0, 0.007, 0.030};
+    w.add_object("fuse#2", "fuse", above);
+    io::render_options ro;
+    ro.seed = 4;
+    const auto f = io::render(w, cam, ro);
+    auto fuses = [&](double tolerance) {
+      io::detect_options o;
+      o.cluster_tolerance_m = tolerance;
+      std::vector<io::detection> out;
+      for (const auto& d : io::detect(f, w.models(), o))
+        if (d.kind == "fuse")
+          out.push_back(d);
+      return out;
+    };
+    THEN("the depth clusters give two fuses, each where it is") {
+      const auto ds = fuses(0.005);
+      REQUIRE(ds.size() == 2);
+      int near_below = 0, near_above = 0;
+      for (const auto& d : ds) {
+        REQUIRE(d.has_pose);
+        const Eigen::Vector3d t = d.pose.translation();
+        near_below += (t - below.translation()).norm() < 0.002;
+        near_above += (t - above.translation()).norm() < 0.002;
+      }
+      CHECK(near_below == 1);
+      CHECK(near_above == 1);
+    }
+    THEN("as one cluster they are one blob with a wrong pose") {
+      const auto ds = fuses(1.0);
+      CHECK(ds.size() == 1);
+      for (const auto& d : ds)
+        if (d.has_pose)
+          CHECK((d.pose.translation() - below.translation()).norm() > 0.002);
+    }
+  }
+}
