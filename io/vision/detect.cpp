@@ -153,14 +153,25 @@ std::vector<detection> detect(const rgbd_frame& frame,
       // the gripper over one on the table): Euclidean clusters split it;
       // small ones beside a large one (hole pockets, flying pixels) are not
       // objects.
-      std::vector<float> xyz;
-      xyz.reserve(3 * all.size());
-      for (const auto& p : all)
-        xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
-      std::vector<int> cluster(all.size());
-      const int clusters =
-        pcl_core::euclidean_clusters(xyz.data(), static_cast<int>(all.size()),
-                                     o.cluster_tolerance_m, 10, cluster.data());
+      // Points spanning no more than the kind's height are one object
+      // (the usual case, and the costly one to cluster: a stand is 10 000
+      // points): only a taller spread is clustered.
+      double zlo = all[0].z(), zhi = all[0].z();
+      for (const auto& p : all) {
+        zlo = std::min(zlo, p.z());
+        zhi = std::max(zhi, p.z());
+      }
+      std::vector<int> cluster(all.size(), 0);
+      int clusters = 1;
+      if (zhi - zlo > m.size.z() + o.cluster_tolerance_m) {
+        std::vector<float> xyz;
+        xyz.reserve(3 * all.size());
+        for (const auto& p : all)
+          xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+        clusters = pcl_core::euclidean_clusters(
+          xyz.data(), static_cast<int>(all.size()), o.cluster_tolerance_m, 10,
+          cluster.data());
+      }
       if (clusters == 0) {
         out.push_back(d); // only specks: seen, no pose
         continue;
