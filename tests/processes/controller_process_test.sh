@@ -16,9 +16,11 @@ for _ in $(seq 100); do
 done
 address=$(sed -n 's/^listening on \([^ ]*\).*/\1/p' "$tmp/ctl.log")
 [ -n "$address" ] || { echo "controller-sim did not start:"; cat "$tmp/ctl.log"; exit 1; }
+# Generous: under the sanitizers every rendered frame and PMP solve is
+# several times slower, and the insert is one request.
 run_node() {
   "$darwin" run --deployment config/deployments/controller_cell.ini \
-    --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=6s \
+    --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=30s \
     --darwin.vision.source="tcp://$address" \
     --darwin.robot.controller="tcp://$address"
 }
