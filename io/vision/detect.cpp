@@ -30,6 +30,115 @@ void check_frame(const rgbd_frame& f) {
                                 "must have the same size");
 }
 
+// Euclidean clusters (PCL) of an object's points, labels per point, 0 the
+// largest; points spanning no more than `height` are one object (the usual
+// case, and the costly one to cluster: a stand is 10 000 points), so only
+// a taller spread is clustered.
+int depth_clusters(const std::vector<Eigen::Vector3d>& pts, double height,
+                   double tolerance, std::vector<int>& labels) {
+  labels.assign(pts.size(), 0);
+  double lo = pts[0].z(), hi = pts[0].z();
+  for (const auto& p : pts) {
+    lo = std::min(lo, p.z());
+    hi = std::max(hi, p.z());
+  }
+  if (hi - lo <= height + tolerance)
+    return 1;
+  std::vector<float> xyz;
+  xyz.reserve(3 * pts.size());
+  for (const auto& p : pts)
+    xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+  return pcl_core::euclidean_clusters(xyz.data(), static_cast<int>(pts.size()),
+                                      tolerance, 10, labels.data());
+}
+
+// The pose of one object of model m from its points (base frame): the top
+// face's footprint, resting on the table or, for a kind without holes held
+// clearly above its height, placed by that face; the hole pattern picks
+// the 180 degree hypothesis. Leaves d without a pose when the points are
+// not this kind's.
+void place(const rgbd_frame& f, const object_model& m, const detect_options& o,
+           const std::vector<Eigen::Vector3d>& pts, detection& d) {
+  const int W = f.colour.cols, H = f.colour.rows;
+  // The top face: the points near the highest ones (robust: the 90th
+  // percentile of z).
+  std::vector<double> zs;
+  for (const auto& p : pts)
+    zs.push_back(p.z());
+  std::nth_element(zs.begin(), zs.begin() + long(zs.size() * 9 / 10), zs.end());
+  const double top = zs[zs.size() * 9 / 10];
+  std::vector<cv::Point2f> xy;
+  for (const auto& p : pts)
+    if (std::abs(p.z() - top) < o.top_band_m)
+      xy.emplace_back(float(p.x()), float(p.y()));
+  // Its height above the table: this kind's, or clearly more for a
+  // kind without holes (held in the gripper, or standing in a hole):
+  // then the top face sets where it is.
+  const double lift = top - o.table_z - m.size.z();
+  const bool elevated = lift > 0.008 && m.holes.empty();
+  if (xy.size() < 5 || (std::abs(lift) > 0.008 && !elevated))
+    return; // not this kind's height: no pose
+  const cv::RotatedRect rr = cv::minAreaRect(xy);
+  // minAreaRect's angle is of its "width" side; align it with the
+  // model's longer side (x).
+  double yaw = rr.angle * M_PI / 180.0;
+  double wide = rr.size.width, narrow = rr.size.height;
+  if (wide < narrow) {
+    std::swap(wide, narrow);
+    yaw += M_PI / 2;
+  }
+  d.footprint_m = {wide, narrow};
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d{rr.center.x, rr.center.y,
+                                       elevated ? top - m.size.z() : o.table_z};
+  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+  // The hole pattern breaks the 180 degree symmetry: count the pocket
+  // readings at each hypothesis' hole mouths.
+  if (!m.holes.empty()) {
+    int best = -1;
+    Eigen::Isometry3d chosen = pose;
+    for (int flip = 0; flip < 2; ++flip) {
+      Eigen::Isometry3d p = pose;
+      if (flip)
+        p.linear() =
+          p.linear()
+          * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
+      int deep = 0;
+      for (const auto& h : m.holes) {
+        Eigen::Vector2d uv;
+        if (!f.cam.project(p * h, uv))
+          continue;
+        const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+        if (u < 0 || v < 0 || u >= W || v >= H)
+          continue;
+        const uint16_t z = f.depth.at<uint16_t>(v, u);
+        if (z == 0)
+          continue;
+        const Eigen::Vector3d q = back_project(f.cam, u, v, z / 1000.0);
+        deep += q.z() < top - 0.006;
+      }
+      if (deep > best) {
+        best = deep;
+        chosen = p;
+      }
+    }
+    pose = chosen;
+  } else {
+    // Symmetric under 180 degrees: report yaw in (-90, 90].
+    double y = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
+    if (y > M_PI / 2)
+      y -= M_PI;
+    if (y <= -M_PI / 2)
+      y += M_PI;
+    pose.linear() = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
+  }
+  d.pose = pose;
+  d.has_pose = true;
+  const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
+                     * std::min(narrow / m.size.y(), m.size.y() / narrow);
+  d.confidence = std::clamp(fit, 0.0, 1.0);
+}
+
 } // namespace
 
 table_estimate estimate_table(const rgbd_frame& f, const detect_options& o) {
@@ -150,28 +259,11 @@ std::vector<detection> detect(const rgbd_frame& frame,
         continue;
       }
       // One colour component can hold objects apart in depth (a fuse in
-      // the gripper over one on the table): Euclidean clusters split it;
-      // small ones beside a large one (hole pockets, flying pixels) are not
-      // objects.
-      // Points spanning no more than the kind's height are one object
-      // (the usual case, and the costly one to cluster: a stand is 10 000
-      // points): only a taller spread is clustered.
-      double zlo = all[0].z(), zhi = all[0].z();
-      for (const auto& p : all) {
-        zlo = std::min(zlo, p.z());
-        zhi = std::max(zhi, p.z());
-      }
-      std::vector<int> cluster(all.size(), 0);
-      int clusters = 1;
-      if (zhi - zlo > m.size.z() + o.cluster_tolerance_m) {
-        std::vector<float> xyz;
-        xyz.reserve(3 * all.size());
-        for (const auto& p : all)
-          xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
-        clusters = pcl_core::euclidean_clusters(
-          xyz.data(), static_cast<int>(all.size()), o.cluster_tolerance_m, 10,
-          cluster.data());
-      }
+      // the gripper over one on the table); small clusters beside a large
+      // one (hole pockets, flying pixels) are not objects.
+      std::vector<int> cluster;
+      const int clusters =
+        depth_clusters(all, m.size.z(), o.cluster_tolerance_m, cluster);
       if (clusters == 0) {
         out.push_back(d); // only specks: seen, no pose
         continue;
@@ -196,89 +288,7 @@ std::vector<detection> detect(const rgbd_frame& frame,
           d.box = box;
           d.pixels = static_cast<int>(pts.size());
         }
-        // The top face: the points near the highest ones (robust: the 90th
-        // percentile of z).
-        std::vector<double> zs;
-        for (const auto& p : pts)
-          zs.push_back(p.z());
-        std::nth_element(zs.begin(), zs.begin() + long(zs.size() * 9 / 10),
-                         zs.end());
-        const double top = zs[zs.size() * 9 / 10];
-        std::vector<cv::Point2f> xy;
-        for (const auto& p : pts)
-          if (std::abs(p.z() - top) < o.top_band_m)
-            xy.emplace_back(float(p.x()), float(p.y()));
-        // Its height above the table: this kind's, or clearly more for a
-        // kind without holes (held in the gripper, or standing in a hole):
-        // then the top face sets where it is.
-        const double lift = top - o.table_z - m.size.z();
-        const bool elevated = lift > 0.008 && m.holes.empty();
-        if (xy.size() < 5 || (std::abs(lift) > 0.008 && !elevated)) {
-          out.push_back(d); // not this kind's height: no pose
-          continue;
-        }
-        const cv::RotatedRect rr = cv::minAreaRect(xy);
-        // minAreaRect's angle is of its "width" side; align it with the
-        // model's longer side (x).
-        double yaw = rr.angle * M_PI / 180.0;
-        double wide = rr.size.width, narrow = rr.size.height;
-        if (wide < narrow) {
-          std::swap(wide, narrow);
-          yaw += M_PI / 2;
-        }
-        d.footprint_m = {wide, narrow};
-        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-        pose.translation() = Eigen::Vector3d{
-          rr.center.x, rr.center.y, elevated ? top - m.size.z() : o.table_z};
-        pose.linear() =
-          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
-        // The hole pattern breaks the 180 degree symmetry: count the pocket
-        // readings at each hypothesis' hole mouths.
-        if (!m.holes.empty()) {
-          int best = -1;
-          Eigen::Isometry3d chosen = pose;
-          for (int flip = 0; flip < 2; ++flip) {
-            Eigen::Isometry3d p = pose;
-            if (flip)
-              p.linear() =
-                p.linear()
-                * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).matrix();
-            int deep = 0;
-            for (const auto& h : m.holes) {
-              Eigen::Vector2d uv;
-              if (!f.cam.project(p * h, uv))
-                continue;
-              const int u = int(std::lround(uv.x())),
-                        v = int(std::lround(uv.y()));
-              if (u < 0 || v < 0 || u >= W || v >= H)
-                continue;
-              const uint16_t z = f.depth.at<uint16_t>(v, u);
-              if (z == 0)
-                continue;
-              const Eigen::Vector3d q = back_project(f.cam, u, v, z / 1000.0);
-              deep += q.z() < top - 0.006;
-            }
-            if (deep > best) {
-              best = deep;
-              chosen = p;
-            }
-          }
-          pose = chosen;
-        } else {
-          // Symmetric under 180 degrees: report yaw in (-90, 90].
-          double y = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
-          if (y > M_PI / 2)
-            y -= M_PI;
-          if (y <= -M_PI / 2)
-            y += M_PI;
-          pose.linear() =
-            Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
-        }
-        d.pose = pose;
-        d.has_pose = true;
-        const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
-                           * std::min(narrow / m.size.y(), m.size.y() / narrow);
-        d.confidence = std::clamp(fit, 0.0, 1.0);
+        place(f, m, o, pts, d);
         out.push_back(d);
       }
     }
