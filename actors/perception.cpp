@@ -408,7 +408,7 @@ service_factory vision_service() {
       io::load_object_models(io::config_directory() + "/scenes/objects.json");
     // Where the table is: a property of the cell, which its scene file
     // describes (also for a real cell).
-    bundle->detect.table_z = io::load_scene(ctx->world_scene, 0).table_z();
+    bundle->detect.table_z = io::load_table(ctx->world_scene).z_m;
     if (ctx->vision_source.rfind("tcp://", 0) == 0) {
       auto [host, port] = io::parse_endpoint(ctx->vision_source);
       bundle->controller = host + ":" + std::to_string(port);

@@ -175,7 +175,7 @@ int world_main(const std::vector<std::string>& args) {
       throw std::invalid_argument("snapshot needs --scene or --frames");
     }
     if (o.count("frames") && o.count("scene"))
-      opts.table_z = io::load_scene(o["scene"], 0).table_z();
+      opts.table_z = io::load_table(o["scene"]).z_m;
     auto ds = io::detect(f, models, opts);
     const auto out = std::filesystem::path(o["out"]);
     std::filesystem::create_directories(out);

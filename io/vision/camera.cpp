@@ -106,4 +106,16 @@ std::string camera_path(const std::string& name_or_path) {
   return config_directory() + "/cameras/" + name_or_path + ".json";
 }
 
+camera turned_about_centre(const camera& c, const Eigen::Vector3d& axis,
+                           double angle_deg, const Eigen::Vector3d& shift_m) {
+  const Eigen::Vector3d C = c.base_from_camera.translation();
+  Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
+  err.linear() =
+    Eigen::AngleAxisd(angle_deg * M_PI / 180, axis.normalized()).matrix();
+  err.translation() = C - err.linear() * C + shift_m;
+  camera out = c;
+  out.base_from_camera = err * c.base_from_camera;
+  return out;
+}
+
 } // namespace darwin::io

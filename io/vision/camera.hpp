@@ -39,5 +39,10 @@ camera load_camera(const std::string& path);
 void save_camera(const camera& c, const std::string& path);
 /// config/cameras/NAME.json, or a path.
 std::string camera_path(const std::string& name_or_path);
+/// The camera turned by angle_deg about `axis` through its own centre,
+/// then shifted (base frame): what a calibration error or a bumped camera
+/// does to its pose.
+camera turned_about_centre(const camera& c, const Eigen::Vector3d& axis,
+                           double angle_deg, const Eigen::Vector3d& shift_m);
 
 } // namespace darwin::io

@@ -30,6 +30,38 @@ Eigen::Vector3d vec3(const json& j, const std::string& what) {
   return {v[0], v[1], v[2]};
 }
 
+Eigen::Vector2d vec2(const json& j, const std::string& what) {
+  auto v = j.get<std::vector<double>>();
+  if (v.size() != 2)
+    throw std::invalid_argument(what + " takes 2 numbers");
+  return {v[0], v[1]};
+}
+
+// A scene document's table (defaults: the industrial cell's).
+table_model table_of(const json& doc) {
+  table_model table;
+  if (!doc.contains("table"))
+    return table;
+  const auto& t = doc.at("table");
+  table.z_m = t.value("z_m", table.z_m);
+  if (t.contains("min_xy_m"))
+    table.min_xy = vec2(t.at("min_xy_m"), "table: min_xy_m");
+  if (t.contains("max_xy_m"))
+    table.max_xy = vec2(t.at("max_xy_m"), "table: max_xy_m");
+  if ((table.max_xy.array() <= table.min_xy.array()).any())
+    throw std::invalid_argument("table: max_xy_m must exceed min_xy_m");
+  return table;
+}
+
+json read_scene(const std::string& path) {
+  try {
+    return json::parse(read_file(path));
+  } catch (const json::exception& e) {
+    throw std::runtime_error("scene '" + path + "': not valid JSON (" + e.what()
+                             + ")");
+  }
+}
+
 } // namespace
 
 world::world(robot_config robot, std::map<std::string, object_model> models,
@@ -323,13 +355,7 @@ std::string scene_path(const std::string& name_or_path) {
 
 world load_scene(const std::string& name_or_path, unsigned seed) {
   const auto path = scene_path(name_or_path);
-  json doc;
-  try {
-    doc = json::parse(read_file(path));
-  } catch (const json::exception& e) {
-    throw std::runtime_error("scene '" + path + "': not valid JSON (" + e.what()
-                             + ")");
-  }
+  const json doc = read_scene(path);
   try {
     auto dir = std::filesystem::path(path).parent_path();
     auto models =
@@ -356,25 +382,7 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
       hand.joints = g.value("joints", hand.joints);
       hand.closed_deg = g.value("closed_deg", hand.closed_deg);
     }
-    table_model table;
-    if (doc.contains("table")) {
-      const auto& t = doc.at("table");
-      table.z_m = t.value("z_m", table.z_m);
-      if (t.contains("min_xy_m")) {
-        auto v = t.at("min_xy_m").get<std::vector<double>>();
-        if (v.size() != 2)
-          throw std::invalid_argument("table: min_xy_m takes 2 numbers");
-        table.min_xy = {v[0], v[1]};
-      }
-      if (t.contains("max_xy_m")) {
-        auto v = t.at("max_xy_m").get<std::vector<double>>();
-        if (v.size() != 2)
-          throw std::invalid_argument("table: max_xy_m takes 2 numbers");
-        table.max_xy = {v[0], v[1]};
-      }
-      if ((table.max_xy.array() <= table.min_xy.array()).any())
-        throw std::invalid_argument("table: max_xy_m must exceed min_xy_m");
-    }
+    const table_model table = table_of(doc);
     world w(load_robot(doc.at("robot").get<std::string>()), models, tol, hand,
             table);
     std::mt19937 rng(seed);
@@ -398,6 +406,16 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
   } catch (const world_error& e) {
     throw std::runtime_error("scene '" + path + "': " + e.what());
   } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("scene '" + path + "': " + e.what());
+  }
+}
+
+table_model load_table(const std::string& name_or_path) {
+  const auto path = scene_path(name_or_path);
+  const json doc = read_scene(path);
+  try {
+    return table_of(doc);
+  } catch (const std::exception& e) {
     throw std::runtime_error("scene '" + path + "': " + e.what());
   }
 }

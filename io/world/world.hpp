@@ -189,6 +189,10 @@ std::map<std::string, object_model> load_object_models(const std::string& path);
 /// naming the file and the entry.
 world load_scene(const std::string& path, unsigned seed = 0);
 
+/// Only the table of a scene file (what vision needs to know of the cell),
+/// without loading its robot. Throws std::runtime_error like load_scene.
+table_model load_table(const std::string& name_or_path);
+
 /// config/scenes/NAME.json, or a path.
 std::string scene_path(const std::string& name_or_path);
 

@@ -36,6 +36,14 @@ std::function<void(node_context&)> cell(unsigned seed,
   };
 }
 
+// The first object of a class the OPC knows, or null.
+const object_pose* first_of(const scene& s, const std::string& cls) {
+  for (const auto& o : s.objects)
+    if (o.object_class == cls)
+      return &o;
+  return nullptr;
+}
+
 // A controller-sim on a real socket, in this process.
 struct controller_fixture {
   explicit controller_fixture(unsigned seed)
@@ -172,14 +180,10 @@ SCENARIO("a push slides the object on the table", "[actors][acting][push]") {
         CHECK(done->executed);
         auto after = f.ask<scene>(opc, scene_atom::value);
         REQUIRE(after);
-        bool seen = false;
-        for (const auto& o : after->objects)
-          if (o.object_class == "stan") {
-            seen = true;
-            CHECK(o.X_world_object.p.x - c.x() == Approx(0.03).margin(0.006));
-            CHECK(o.X_world_object.p.y - c.y() == Approx(0).margin(0.003));
-          }
-        CHECK(seen);
+        const object_pose* o = first_of(*after, "stan");
+        REQUIRE(o);
+        CHECK(o->X_world_object.p.x - c.x() == Approx(0.03).margin(0.006));
+        CHECK(o->X_world_object.p.y - c.y() == Approx(0).margin(0.003));
       }
     }
     WHEN("the push has no start point") {
@@ -263,15 +267,11 @@ SCENARIO("pick and place: the fuse is put down somewhere else",
         CHECK(g->released.object == "fuse#1");
         auto s = f.ask<scene>(opc, scene_atom::value);
         REQUIRE(s);
-        bool seen = false;
-        for (const auto& o : s->objects)
-          if (o.object_class == "fuse") {
-            seen = true;
-            CHECK(o.X_world_object.p.x == Approx(0.64).margin(0.002));
-            CHECK(o.X_world_object.p.y == Approx(0.04).margin(0.002));
-            CHECK(o.X_world_object.p.z == Approx(0).margin(0.001));
-          }
-        CHECK(seen);
+        const object_pose* o = first_of(*s, "fuse");
+        REQUIRE(o);
+        CHECK(o->X_world_object.p.x == Approx(0.64).margin(0.002));
+        CHECK(o->X_world_object.p.y == Approx(0.04).margin(0.002));
+        CHECK(o->X_world_object.p.z == Approx(0).margin(0.001));
       }
     }
     WHEN("the tool cannot point down at the place") {
@@ -420,14 +420,10 @@ SCENARIO("the iCub grasps with its hand through its own body schema",
         auto opc = f.lookup<opc_actor>("opc");
         auto s = f.ask<scene>(opc, scene_atom::value);
         REQUIRE(s);
-        bool seen = false;
-        for (const auto& o : s->objects)
-          if (o.object_class == "fuse") {
-            seen = true;
-            // On the iCub's table again, 6 cm below its root.
-            CHECK(o.X_world_object.p.z == Approx(-0.06).margin(0.002));
-          }
-        CHECK(seen);
+        const object_pose* o = first_of(*s, "fuse");
+        REQUIRE(o);
+        // On the iCub's table again, 6 cm below its root.
+        CHECK(o->X_world_object.p.z == Approx(-0.06).margin(0.002));
       }
     }
   }

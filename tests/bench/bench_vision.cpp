@@ -48,16 +48,8 @@ int main(int argc, char** argv) {
   auto cam = io::load_camera(io::camera_path("carmine"));
   // A camera file that is wrong as a quick calibration can be: 6 mm too
   // high, turned by 1.5 degrees about its centre.
-  io::camera wrong = cam;
-  {
-    const Eigen::Vector3d C = cam.base_from_camera.translation();
-    Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
-    err.linear() = Eigen::AngleAxisd(1.5 * M_PI / 180,
-                                     Eigen::Vector3d{1, 0.4, 0}.normalized())
-                     .matrix();
-    err.translation() = C - err.linear() * C + Eigen::Vector3d{0, 0, 0.006};
-    wrong.base_from_camera = err * cam.base_from_camera;
-  }
+  const io::camera wrong = io::turned_about_centre(
+    cam, {1, 0.4, 0}, 1.5, Eigen::Vector3d{0, 0, 0.006});
   struct variant {
     const char* name;
     bool fit_table, miscalibrated;

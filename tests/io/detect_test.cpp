@@ -108,14 +108,8 @@ SCENARIO("the table in the depth corrects a miscalibrated camera",
   const auto truth = io::load_camera(io::camera_path("carmine"));
   GIVEN("frames rendered by the true camera, read with a camera file 6 mm "
         "too high and tilted by 1.5 degrees") {
-    io::camera wrong = truth;
-    const Eigen::Vector3d C = truth.base_from_camera.translation();
-    Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
-    err.linear() = Eigen::AngleAxisd(1.5 * M_PI / 180,
-                                     Eigen::Vector3d{1, 0.4, 0}.normalized())
-                     .matrix();
-    err.translation() = C - err.linear() * C + Eigen::Vector3d{0, 0, 0.006};
-    wrong.base_from_camera = err * truth.base_from_camera;
+    const io::camera wrong = io::turned_about_centre(
+      truth, {1, 0.4, 0}, 1.5, Eigen::Vector3d{0, 0, 0.006});
     std::vector<double> fitted, plain;
     int found_fitted = 0, found_plain = 0, total = 0;
     for (unsigned s = 1; s <= 6; ++s) {

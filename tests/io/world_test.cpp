@@ -169,6 +169,7 @@ SCENARIO("the iCub's hand closes all its finger joints on what it grasps",
     REQUIRE(w.robot().name == "icub");
     REQUIRE(w.hand().kind == "icub_hand");
     REQUIRE(w.table_z() == Approx(-0.06));
+    CHECK(io::load_table("icub_table").z_m == Approx(-0.06));
     const auto& closed = w.hand().closed_deg;
     REQUIRE(closed.size() == 9);
     WHEN("the hand closes on nothing") {
