@@ -17,30 +17,64 @@
 
 namespace darwin::neural::memory {
 
-/// Recall dynamics; the defaults are the original C++ code's tested values.
+/// How episodes are laid down. Beside the 1000 units of the sheet the
+/// memory has `context_units` hidden context units; every stored episode
+/// recruits its own `context_per_episode` of them (a sparse random code,
+/// fixed by the episode's index: see context_code) and T joins all of them,
+/// sheet and context, clipped Hebbian. Context units are never shown or
+/// cued; they make every episode a clique no other unit is part of, which
+/// the sheet alone cannot (at 235 episodes 9 % of them have a unit outside
+/// connected to all of theirs, so no recall reading the sheet's T alone
+/// could return them exactly). `context_units = 0` is the original model.
+struct storage_params {
+  int context_units = 2000;
+  int context_per_episode = 32;
+};
+
+/// Recall dynamics; alpha, beta, dt, lambda and steps are the original C++
+/// code's tested values. The context units have their own inhibitory pool,
+///   I_ctx = max(0, -context_alpha + context_beta sum V_ctx),
+/// as the sheet's I_inh counts only the sheet's units (so with no context
+/// units the dynamics are the original's), and they rest below threshold:
+/// a recall starts them at u = context_rest instead of 0, so a context unit
+/// joins only once the cue and the recalled units drive it, not at the
+/// first step because one cue unit touches it.
 struct recall_params {
   double alpha = 30;
   double beta = 3.5;
   double dt = 0.0015;
   double lambda = 0.01;
   int steps = 500;
+  double context_alpha = 15;
+  double context_beta = 3.5;
+  double context_rest = -0.3;
 };
+
+/// The context code of the episode stored `index`-th: `per_episode`
+/// distinct units of 0..units-1, ascending, drawn by rejection from the raw
+/// output of std::mt19937 seeded with index + 1 (so the same on every
+/// platform and after every restart; a memory directory stores no codes).
+/// Throws std::invalid_argument when per_episode > units.
+std::vector<int> context_code(std::size_t index, int units, int per_episode);
 
 /// Outcome of one recall.
 struct recall_result {
-  /// Recalled neurons: V > 0 and excited by the other recalled units
+  /// Recalled sheet neurons: V > 0 and excited by the other recalled units
   /// (T V > 0), ascending.
   std::vector<int> active;
-  int steps = 0;    ///< relaxation steps run
-  int rebuilds = 0; ///< times the set of active units changed
+  int steps = 0;        ///< relaxation steps run
+  int rebuilds = 0;     ///< times the set of active units changed
+  long evaluations = 0; ///< inactive units evaluated (closed form)
+  int most_active = 0;  ///< largest number of active units at once
 };
 
 class episodic_memory {
 public:
-  episodic_memory();
+  explicit episodic_memory(storage_params s = {});
 
   /// Stores an episode (active neurons, each < 1000) online: T_ij = 1 for
-  /// every co-active pair i != j. Returns its index. Throws sheet_error for
+  /// every co-active pair i != j of its sheet units and its context code.
+  /// Returns its index. Throws sheet_error for
   /// an empty episode or a neuron off the sheet.
   std::size_t store(std::vector<int> active);
 
@@ -59,13 +93,35 @@ public:
   const std::vector<std::vector<int>>& episodes() const noexcept {
     return episodes_;
   }
-  /// Share of ones in T (off the diagonal).
+  /// The context units of stored episode k, ascending (indices into the
+  /// context population; unit c is row 1000 + c of T).
+  std::vector<int> context_of(std::size_t k) const;
+  const storage_params& storage() const noexcept { return storage_; }
+
+  /// Share of ones in the sheet's block of T (off the diagonal).
   double density() const;
-  /// T as 0/1 floats, column j = the units that j excites.
-  const Eigen::MatrixXf& connectivity() const noexcept { return T_; }
+  /// Whether T_ij = 1 (units of the sheet 0-999, then the context units).
+  bool linked(int i, int j) const noexcept {
+    return (bits_[static_cast<std::size_t>(j) * words_
+                  + static_cast<std::size_t>(i >> 6)]
+            >> (i & 63))
+           & 1u;
+  }
+  /// Number of units: the sheet's, then the context units.
+  int units() const noexcept { return units_; }
+  /// The sheet's block of T as 0/1 floats (1000 x 1000, the original's
+  /// connectivity), column j = the units that j excites. Built on demand.
+  Eigen::MatrixXf connectivity() const;
+  /// All of T as 0/1 floats, units() x units(). Built on demand.
+  Eigen::MatrixXf full_connectivity() const;
 
 private:
-  Eigen::MatrixXf T_;
+  void set(int i, int j);
+
+  storage_params storage_;
+  int units_ = 0;
+  std::size_t words_ = 0;      // 64-bit words per column of T
+  std::vector<uint64_t> bits_; // T, column-major bits (T is symmetric)
   std::vector<std::vector<int>> episodes_;
   std::size_t ones_ = 0;
 };

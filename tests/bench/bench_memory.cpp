@@ -9,10 +9,14 @@
 ///     single right answer);
 /// and compared with the stored sheet: exact (no missing, no false unit),
 /// mean missing and false units, time per recall. Side by side in the same
-/// run: the original's dense loop (500 Euler steps of the full 1000 x 1000
-/// product, readout V > 0), on the same cues.
+/// run, on the same cues: the memory with its context units (the default
+/// storage), the sheet alone (the original's storage, recalled by the same
+/// event-driven code) and the original's dense loop on the sheet alone (500
+/// Euler steps of the full 1000 x 1000 product, readout V > 0).
 ///
 ///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
+///       [--context-units H] [--context-per-episode K] [--steps K]
+///       [--alpha A] [--beta B] [--dt DT] [--rest U]
 
 #include <algorithm>
 #include <chrono>
@@ -101,6 +105,7 @@ int main(int argc, char** argv) {
   int dense_max = 1 << 30;
   unsigned seed = 7;
   recall_params params;
+  storage_params storage;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--dense-max") && i + 1 < argc)
       dense_max = std::stoi(argv[++i]);
@@ -112,65 +117,89 @@ int main(int argc, char** argv) {
       params.beta = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--dt") && i + 1 < argc)
       params.dt = std::stod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--context-units") && i + 1 < argc)
+      storage.context_units = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--context-per-episode") && i + 1 < argc)
+      storage.context_per_episode = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--rest") && i + 1 < argc)
+      params.context_rest = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
       seed = static_cast<unsigned>(std::stoul(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: bench_memory [--dense-max P] [--seed S]\n");
+      std::fprintf(stderr,
+                   "usage: bench_memory [--dense-max P] [--seed S] "
+                   "[--context-units H] [--context-per-episode K] [--steps K] "
+                   "[--alpha A] [--beta B] [--dt DT] [--rest U]\n");
       return 2;
     }
   }
-  std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d, seed %u\n\n",
+  std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d; context: %d "
+              "units, %d per episode, alpha %g beta %g rest %g; seed %u\n\n",
               params.alpha, params.beta, params.dt, params.lambda, params.steps,
+              storage.context_units, storage.context_per_episode,
+              params.context_alpha, params.context_beta, params.context_rest,
               seed);
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall |\n|---|---|---|---|---|---|---|\n");
   for (int P : {10, 25, 50, 100, 150, 235, 300}) {
     synthetic_world world(seed);
     auto episodes = world.episodes(P);
-    episodic_memory mem;
+    episodic_memory mem(storage), sheet(storage_params{0, 0});
     double active = 0;
     for (auto& e : episodes) {
       mem.store(encode(e));
+      sheet.store(encode(e));
       active += static_cast<double>(mem.episodes().back().size());
     }
-    tally two, one, dense_two;
+    const Eigen::MatrixXf sheet_T = sheet.connectivity();
+    tally two, one, two_sheet, one_sheet, dense_two;
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       const auto& want = mem.episodes()[k];
       auto cue2 = goal_rows(want);
       std::vector<int> got;
       two.add(want, got, timed([&] { got = mem.recall(cue2, params).active; }));
+      two_sheet.add(want, got,
+                    timed([&] { got = sheet.recall(cue2, params).active; }));
       if (P <= dense_max)
-        dense_two.add(want, got, timed([&] {
-                        got = dense_recall(mem.connectivity(), cue2, params);
-                      }));
+        dense_two.add(
+          want, got, timed([&] { got = dense_recall(sheet_T, cue2, params); }));
       auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
         shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
-      if (!shared)
+      if (!shared) {
         one.add(want, got,
                 timed([&] { got = mem.recall(cue1, params).active; }));
+        one_sheet.add(want, got,
+                      timed([&] { got = sheet.recall(cue1, params).active; }));
+      }
     }
     // No recall that reads only T can return an episode exactly when some
     // unit outside it is connected to every unit of it (a stored clique that
     // is not maximal): the share of episodes without such a unit bounds
     // every method from above.
-    int maximal = 0;
-    const auto& T = mem.connectivity();
-    for (const auto& e : mem.episodes()) {
-      bool outsider = false;
-      for (int x = 0; x < neurons && !outsider; ++x) {
-        if (std::binary_search(e.begin(), e.end(), x))
-          continue;
-        outsider = std::all_of(e.begin(), e.end(),
-                               [&](int j) { return T(x, j) != 0.0f; });
+    auto ceiling = [&](const episodic_memory& m) {
+      int maximal = 0;
+      for (std::size_t k = 0; k < m.episodes().size(); ++k) {
+        std::vector<int> e = m.episodes()[k];
+        for (int c : m.storage().context_units > 0 ? m.context_of(k)
+                                                   : std::vector<int>{})
+          e.push_back(neurons + c);
+        bool outsider = false;
+        for (int x = 0; x < m.units() && !outsider; ++x) {
+          if (std::find(e.begin(), e.end(), x) != e.end())
+            continue;
+          outsider = std::all_of(e.begin(), e.end(),
+                                 [&](int j) { return m.linked(x, j); });
+        }
+        maximal += !outsider;
       }
-      maximal += !outsider;
-    }
-    std::printf("| %3d | %-22s |      | %.1f units active, T %.1f %% ones, "
-                "ceiling %.1f %% |\n",
-                P, "stored", active / P, 100 * mem.density(),
-                100.0 * maximal / P);
+      return 100.0 * maximal / static_cast<double>(m.episodes().size());
+    };
+    std::printf("| %3d | %-22s |      | %.1f units active, sheet's T %.1f %% "
+                "ones; ceiling: sheet alone %.1f %%, with context %.1f %% |\n",
+                P, "stored", active / P, 100 * mem.density(), ceiling(sheet),
+                ceiling(mem));
     // Plan requests: the goal of every 5th stored episode, its object in
     // the scene; the plan is right when it is the best stored plan for
     // that verb and object.
@@ -219,9 +248,11 @@ int main(int argc, char** argv) {
         same = r.steps[i].action == best[i].action;
       right += same;
     }
-    two.print("2-row, sparse", P);
+    two.print("2-row, context", P);
+    two_sheet.print("2-row, sheet alone", P);
     dense_two.print("2-row, dense original", P);
-    one.print("1-row, sparse", P);
+    one.print("1-row, context", P);
+    one_sheet.print("1-row, sheet alone", P);
     std::printf("| %3d | plan requests          | %4d | %6.1f %% right | "
                 "%.1f cues | mean %.1f ms, max %.1f ms |\n",
                 P, plans, 100.0 * right / plans,

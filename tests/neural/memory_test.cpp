@@ -100,23 +100,40 @@ TEST_CASE("a cue of nothing stored recalls nothing", "[neural][memory]") {
 namespace {
 
 // The dynamics of ALGORITHMS 2.3 stepped plainly: every unit, every step,
-// the full product T V; read out as recall() does (V > 0 and T V > 0).
-std::vector<int> stepped_recall(const Eigen::MatrixXf& T,
+// the product T V (over the columns of the units with V > 0), the sheet's
+// and the context units' inhibition each from its own units, context units
+// starting at rest; read out as recall() does (sheet units with V > 0 and
+// T V > 0).
+std::vector<int> stepped_recall(const episodic_memory& mem,
                                 const std::vector<int>& cue,
                                 const recall_params& p) {
-  Eigen::VectorXf u = Eigen::VectorXf::Zero(neurons);
+  const Eigen::MatrixXf T = mem.full_connectivity();
+  const long N = T.rows(), H = N - neurons;
+  Eigen::VectorXf u = Eigen::VectorXf::Zero(N);
+  u.tail(H).setConstant(static_cast<float>(p.context_rest));
   for (int n : cue)
     u[n] = 1;
   const auto dt = static_cast<float>(p.dt);
   const auto leak = static_cast<float>(p.lambda);
+  Eigen::VectorXf inh(N), TV(N);
+  auto product = [&](const Eigen::VectorXf& V) {
+    TV.setZero();
+    for (long j = 0; j < N; ++j)
+      if (V[j] > 0)
+        TV += V[j] * T.col(j);
+    return TV;
+  };
   for (int k = 0; k < p.steps; ++k) {
     const Eigen::VectorXf V = u.cwiseMax(0.0f);
-    const float inh =
-      std::max(0.0f, static_cast<float>(-p.alpha + p.beta * V.sum()));
-    u += dt * (T * V - leak * u - Eigen::VectorXf::Constant(neurons, inh));
+    inh.head(neurons).setConstant(std::max(
+      0.0f, static_cast<float>(-p.alpha + p.beta * V.head(neurons).sum())));
+    inh.tail(H).setConstant(std::max(
+      0.0f,
+      static_cast<float>(-p.context_alpha + p.context_beta * V.tail(H).sum())));
+    u += dt * (product(V) - leak * u - inh);
   }
   const Eigen::VectorXf V = u.cwiseMax(0.0f);
-  const Eigen::VectorXf held = T * V;
+  const Eigen::VectorXf held = product(V);
   std::vector<int> out;
   for (int i = 0; i < neurons; ++i)
     if (V[i] > 0 && held[i] > 0)
@@ -128,24 +145,86 @@ std::vector<int> stepped_recall(const Eigen::MatrixXf& T,
 
 TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
           "[neural][memory]") {
-  // 60 episodes: enough for recalls that are not exact (false and missing
-  // units), where a wrong shortcut would show.
+  // 60 episodes: with the sheet alone enough for recalls that are not exact
+  // (false and missing units), where a wrong shortcut would show; and the
+  // same with a small context population (200 units, 6 per episode), whose
+  // codes overlap, and with the default one.
   synthetic_world w(7, 12);
-  episodic_memory mem;
-  std::vector<std::vector<int>> sheets;
-  for (const auto& e : w.episodes(60)) {
-    sheets.push_back(encode(e));
-    mem.store(sheets.back());
-  }
+  const auto rows = w.episodes(60);
   const recall_params p;
-  int differing_from_stored = 0;
-  for (std::size_t k = 0; k < sheets.size(); k += 6) {
-    for (const auto& cue : {goal_rows(sheets[k]), goal_object_row(sheets[k])}) {
-      const auto got = mem.recall(cue, p);
-      CHECK(got.active == stepped_recall(mem.connectivity(), cue, p));
-      CHECK(got.steps == p.steps);
-      differing_from_stored += got.active != sheets[k];
+  for (const storage_params storage :
+       {storage_params{0, 0}, storage_params{200, 6}, storage_params{}}) {
+    CAPTURE(storage.context_units, storage.context_per_episode);
+    episodic_memory mem(storage);
+    std::vector<std::vector<int>> sheets;
+    for (const auto& e : rows) {
+      sheets.push_back(encode(e));
+      mem.store(sheets.back());
     }
+    int differing_from_stored = 0;
+    for (std::size_t k = 0; k < sheets.size(); k += 6) {
+      for (const auto& cue :
+           {goal_rows(sheets[k]), goal_object_row(sheets[k])}) {
+        const auto got = mem.recall(cue, p);
+        CHECK(got.active == stepped_recall(mem, cue, p));
+        CHECK(got.steps == p.steps);
+        differing_from_stored += got.active != sheets[k];
+      }
+    }
+    if (storage.context_units == 0)
+      CHECK(differing_from_stored > 0); // the comparison saw hard cases too
   }
-  CHECK(differing_from_stored > 0); // the comparison saw hard cases too
+}
+
+TEST_CASE("context units recall 235 stored episodes from their goal rows",
+          "[neural][memory]") {
+  // ALGORITHMS 2.5's claim: 235 episodes in the sheet. With the sheet's T
+  // alone some stored episodes have a unit outside them connected to all of
+  // theirs, so no recall can return them exactly; with context units every
+  // episode is a clique of its own. Every 5th of 235 episodes shaped like
+  // the real ones, from its 2-row goal cue (the benchmark does all of them).
+  synthetic_world w(11);
+  const auto rows = w.episodes(235);
+  episodic_memory with_context, sheet_only(storage_params{0, 0});
+  std::vector<std::vector<int>> sheets;
+  for (const auto& e : rows) {
+    sheets.push_back(encode(e));
+    with_context.store(sheets.back());
+    sheet_only.store(sheets.back());
+  }
+  REQUIRE(with_context.context_of(3).size() == 32);
+  CHECK(with_context.context_of(3) != with_context.context_of(4));
+  int exact = 0, exact_sheet_only = 0, n = 0;
+  for (std::size_t k = 0; k < sheets.size(); k += 5) {
+    const auto cue = goal_rows(sheets[k]);
+    ++n;
+    exact += with_context.recall(cue).active == sheets[k];
+    exact_sheet_only += sheet_only.recall(cue).active == sheets[k];
+  }
+  CHECK(exact >= n - 1);
+  CHECK(exact_sheet_only < n / 2);
+}
+
+TEST_CASE("context codes are fixed by the episode's index",
+          "[neural][memory]") {
+  const auto a = context_code(41, 2000, 32);
+  CHECK(a.size() == 32);
+  CHECK(std::is_sorted(a.begin(), a.end()));
+  CHECK(std::adjacent_find(a.begin(), a.end()) == a.end());
+  CHECK(a.front() >= 0);
+  CHECK(a.back() < 2000);
+  CHECK(context_code(41, 2000, 32) == a);
+  CHECK(context_code(42, 2000, 32) != a);
+  // A stored memory rebuilt from its episodes has the same T.
+  episodic_memory m1, m2;
+  for (const auto& e : synthetic_world(3).episodes(20)) {
+    m1.store(encode(e));
+    m2.store(encode(e));
+  }
+  CHECK(m1.full_connectivity() == m2.full_connectivity());
+  CHECK(m1.linked(neurons + m1.context_of(0)[0], m1.episodes()[0][0]));
+  CHECK_THROWS_AS(context_code(0, 10, 11), std::invalid_argument);
+  CHECK_THROWS_AS(episodic_memory(storage_params{10, 11}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(m1.context_of(20), std::out_of_range);
 }
