@@ -160,7 +160,9 @@ service_factory memory_service() {
       st.store = std::make_unique<io::memory_store>(ctx->memory_dir);
       st.version = st.store->current();
       auto snap = st.store->load(st.version);
-      st.mem = io::memory_of(snap);
+      st.mem = io::memory_of(
+        snap, {static_cast<int>(ctx->memory_context_units),
+               static_cast<int>(ctx->memory_context_per_episode)});
       for (auto& e : snap.episodes)
         st.notes.push_back(e.note);
       st.params.recall.steps = static_cast<int>(ctx->memory_recall_steps);

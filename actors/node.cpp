@@ -52,7 +52,12 @@ node_config::node_config() {
     .add(memory_initial, "initial",
          "the shipped memory (config/memory/NAME) that seeds an empty dir")
     .add(memory_recall_steps, "recall-steps",
-         "Euler steps of every recall (the original: 500)");
+         "Euler steps of every recall (the original: 500)")
+    .add(memory_context_units, "context-units",
+         "hidden context units beside the sheet (0: the original's sheet "
+         "alone)")
+    .add(memory_context_per_episode, "context-per-episode",
+         "context units each stored episode recruits");
   opt_group{custom_options_, "darwin.world"}
     .add(world_scene, "scene", "the simulated cell's scene (config/scenes)")
     .add(world_seed, "seed", "perturbation seed of the scene (0: none)");
@@ -93,6 +98,8 @@ const std::map<std::string, want>& option_types() {
     {"memory.dir", want::string},
     {"memory.initial", want::string},
     {"memory.recall-steps", want::integer},
+    {"memory.context-units", want::integer},
+    {"memory.context-per-episode", want::integer},
     {"world", want::group},
     {"world.scene", want::string},
     {"world.seed", want::integer},
@@ -232,6 +239,12 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "darwin.pmp.rpc-port must be a TCP port (0-65535)";
   if (cfg.memory_recall_steps < 1 || cfg.memory_recall_steps > 100000)
     return "darwin.memory.recall-steps must be 1-100000";
+  if (cfg.memory_context_units > 20000)
+    return "darwin.memory.context-units must be 0-20000";
+  if (cfg.memory_context_per_episode > cfg.memory_context_units
+      || (cfg.memory_context_units > 0 && cfg.memory_context_per_episode == 0))
+    return "darwin.memory.context-per-episode must be 1 to "
+           "darwin.memory.context-units (0 when there are none)";
   if (cfg.memory_dir.empty())
     return "darwin.memory.dir must not be empty";
   if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
@@ -268,6 +281,9 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
   ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);
+  ctx->memory_context_units = static_cast<uint32_t>(cfg.memory_context_units);
+  ctx->memory_context_per_episode =
+    static_cast<uint32_t>(cfg.memory_context_per_episode);
   if (!cfg.trace.empty())
     ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
   return ctx;

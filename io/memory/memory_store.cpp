@@ -226,8 +226,9 @@ memory_snapshot snapshot_of(const mm::episodic_memory& mem,
   return s;
 }
 
-mm::episodic_memory memory_of(const memory_snapshot& s) {
-  mm::episodic_memory mem;
+mm::episodic_memory memory_of(const memory_snapshot& s,
+                              const mm::storage_params& storage) {
+  mm::episodic_memory mem(storage);
   for (const auto& e : s.episodes)
     mem.store(e.active);
   for (auto [i, j] : s.unexplained)

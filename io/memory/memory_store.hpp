@@ -74,7 +74,11 @@ private:
 
 memory_snapshot snapshot_of(const neural::memory::episodic_memory& mem,
                             const std::vector<std::string>& notes = {});
-neural::memory::episodic_memory memory_of(const memory_snapshot& s);
+/// The memory of a snapshot: its episodes stored in order (so every episode
+/// gets the context code of its index) and the unexplained connections.
+neural::memory::episodic_memory
+memory_of(const memory_snapshot& s,
+          const neural::memory::storage_params& storage = {});
 
 /// The original's files: `WMems77N.txt` (1000 lines of 1000 0/1 values),
 /// `episodes.txt` (one line of 1000 0/1 values per episode; the original

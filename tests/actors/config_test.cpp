@@ -51,13 +51,19 @@ TEST_CASE("nested sections of the deployment file arrive, and the command "
   // CAF 0.17.6 alone skips [darwin.X] sections: load_config carries them.
   auto path = write_ini("[darwin]\nnode=\"n\"\n[darwin.pmp]\nrobot=\"tx90l\"\n"
                         "rpc-port=10600\n[darwin.memory]\ndir=\"/tmp/m\"\n"
-                        "recall-steps=800\n");
+                        "recall-steps=800\ncontext-units=0\n"
+                        "context-per-episode=0\n");
   node_config cfg;
   CHECK(load_config(cfg, {}, path).empty());
   CHECK(cfg.pmp_robot == "tx90l");
   CHECK(cfg.pmp_rpc_port == 10600);
   CHECK(cfg.memory_dir == "/tmp/m");
   CHECK(cfg.memory_recall_steps == 800);
+  CHECK(cfg.memory_context_units == 0);
+  node_config bad;
+  CHECK(load_config(bad, {"--darwin.memory.context-per-episode=3000"}, path)
+        == "darwin.memory.context-per-episode must be 1 to "
+           "darwin.memory.context-units (0 when there are none)");
   node_config over;
   CHECK(load_config(over, {"--darwin.pmp.robot=rx130b"}, path).empty());
   CHECK(over.pmp_robot == "rx130b");
