@@ -144,14 +144,18 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   //   a = 1 - dt lambda,  Ah_k(t) = sum_{s<t} a^-(s+1) V_k(s),
   //   Bh_pool(t) = sum_{s<t} a^-(s+1) inh_pool(s)
   // (pool = the sheet or the context units, each with its own inhibition),
-  // where only units that were ever active have Ah_k != 0. The active set S
-  // is stepped (|S|^2 per step). An inactive unit at distance d = -u below
-  // zero rises by at most g(t) = dt max(0, sum V - inh_pool) per step
-  // (T <= 1), and the leak shrinks d by at most the factor a per step, so
-  // it cannot cross zero before its pool's summed g reaches a^K d: it is
-  // evaluated (by the closed form, |ever active| terms) only then, from a
-  // min-heap per pool on that key. Units no active unit ever reached had no
-  // input: they are not watched, and their u is a^t (u(0) - dt Bh).
+  // where only units that were ever active have Ah_k != 0, and the part of
+  // the sum over units that were active and are not now no longer changes
+  // ("frozen", updated as units leave and rejoin). The active set S is
+  // stepped (|S|^2 per step, T between S's units kept by slot: a unit
+  // joins a free slot and writes its row and column). An inactive unit at
+  // distance d = -u below zero rises by at most g(t) = dt max(0, sum V -
+  // inh_pool) per step (T <= 1), and the leak shrinks d by at most the
+  // factor a per step, so it cannot cross zero before its pool's summed g
+  // reaches a^K d: it is evaluated (the closed form over the active units
+  // linked to it, found by AND-ing bit columns) only then, from a min-heap
+  // per pool on that key. Units no active unit ever reached had no input:
+  // they are not watched, and their u is a^t (u(0) - dt Bh).
   const float a = 1.0f - dt * leak;
   const float shrink =
     std::pow(a, static_cast<float>(std::max(1, p.steps))) * 0.999f;
@@ -173,15 +177,19 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   Eigen::VectorXf frozen = Eigen::VectorXf::Zero(N);
   std::vector<char> is_ever(static_cast<std::size_t>(N), 0);
   std::vector<char> watched(static_cast<std::size_t>(N), 0);
-  std::vector<int> support; // the active units, ascending (sheet first)
-  Eigen::VectorXf uS, cS, inhS, Ah_S; // Ah_S: Ah of the active units
+  // The active set by slot: a unit joins a free slot and leaves it free
+  // (u = Ah = 0, so it adds nothing); TSS is T between the slots' units.
+  std::vector<int> unit_of, free_slots;
+  Eigen::VectorXf uS, AhS, sheetS, liveS, cS;
   Eigen::MatrixXf TSS;
-  long sheet_n = 0; // active sheet units: support[0, sheet_n)
-  for (int i = 0; i < N; ++i)
-    if (u0[i] > 0)
-      support.push_back(i);
+  long slots = 0, active = 0;
+  std::vector<uint64_t> active_bits(words_, 0);
+  std::vector<long> slot_of(static_cast<std::size_t>(N), 0);
   auto column = [&](int j) {
     return bits_.data() + static_cast<std::size_t>(j) * words_;
+  };
+  auto bit = [](const uint64_t* col, int i) {
+    return static_cast<float>((col[i >> 6] >> (i & 63)) & 1u);
   };
   auto for_each_linked = [&](int j, auto&& f) {
     const uint64_t* col = column(j);
@@ -193,14 +201,11 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     ++res.evaluations;
     float c = frozen[i];
     const uint64_t* col = column(i); // T is symmetric: T_ik = T_ki
-    const int* idx = support.data();
-    const float* AhS = Ah_S.data();
-    const auto n = static_cast<long>(support.size());
-#pragma omp simd reduction(+ : c)
-    for (long m = 0; m < n; ++m) {
-      const int k = idx[m];
-      c += static_cast<float>((col[k >> 6] >> (k & 63)) & 1u) * AhS[m];
-    }
+    // The active units linked to i: column i's bits AND the active set's.
+    for (std::size_t w = 0; w < words_; ++w)
+      for (uint64_t b = col[w] & active_bits[w]; b != 0; b &= b - 1)
+        c +=
+          AhS[slot_of[w * 64 + static_cast<std::size_t>(__builtin_ctzll(b))]];
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
   auto watch = [&](int i, float ui) {
@@ -209,58 +214,98 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       std::max(q.G + shrink * -ui, std::nextafter(q.G, 1e30f)), i);
     std::push_heap(q.heap.begin(), q.heap.end(), later);
   };
-  // S changed: its block of T, and every unit a newly active unit reaches
-  // watched from now on.
-  auto take = [&](const std::vector<int>& joined) {
-    const auto n = static_cast<long>(support.size());
-    TSS.resize(n, n);
-    Ah_S.resize(n);
-    sheet_n = 0;
-    for (long c = 0; c < n; ++c) {
-      const int j = support[static_cast<std::size_t>(c)];
-      const uint64_t* col = column(j);
-      sheet_n += j < neurons;
-      Ah_S[c] = Ah[j];
-      const int* idx = support.data();
-      float* out = TSS.col(c).data();
-#pragma omp simd
-      for (long r = 0; r < n; ++r) {
-        const int i = idx[r];
-        out[r] = static_cast<float>((col[i >> 6] >> (i & 63)) & 1u);
-      }
-    }
-    for (int j : joined)
-      watched[static_cast<std::size_t>(j)] = 1;
-    for (int j : joined) {
-      const bool was = is_ever[static_cast<std::size_t>(j)];
-      is_ever[static_cast<std::size_t>(j)] = 1;
-      const float Aj = Ah[j];
-      for_each_linked(j, [&](int i) {
-        if (was)
-          frozen[i] -= Aj;
-        if (!watched[static_cast<std::size_t>(i)]) {
-          watched[static_cast<std::size_t>(i)] = 1;
-          // Never reached before: no input so far.
-          watch(i, pow_a * (u0[i] - dt * pool_of(i).Bh));
-        }
-      });
-    }
-    ++res.rebuilds;
-    res.most_active = std::max(res.most_active, static_cast<int>(n));
+  auto reserve = [&](long want) {
+    if (want <= uS.size())
+      return;
+    const long cap = std::max<long>(64, 2 * want);
+    for (Eigen::VectorXf* v : {&uS, &AhS, &sheetS, &liveS})
+      v->conservativeResize(cap);
+    TSS.conservativeResize(cap, cap);
   };
-  uS.resize(static_cast<long>(support.size()));
-  for (std::size_t k = 0; k < support.size(); ++k)
-    uS[static_cast<long>(k)] = u0[support[k]];
-  if (!support.empty())
-    take(support);
-  std::vector<int> joined, next;
-  std::vector<std::pair<int, float>> joined_at;
-  std::vector<float> next_u;
-  for (int k = 0; k < p.steps && !support.empty(); ++k) {
-    const long n = uS.size();
-    const float sum_sheet = uS.head(sheet_n).sum();
-    const float sum_context = uS.tail(n - sheet_n).sum();
-    const float sum = sum_sheet + sum_context;
+  // Few live slots among many: pack them (TSS rebuilt once).
+  auto compact = [&] {
+    long to = 0;
+    for (long c = 0; c < slots; ++c)
+      if (liveS[c] > 0) {
+        unit_of[static_cast<std::size_t>(to)] =
+          unit_of[static_cast<std::size_t>(c)];
+        uS[to] = uS[c];
+        AhS[to] = AhS[c];
+        sheetS[to] = sheetS[c];
+        liveS[to] = 1;
+        slot_of[static_cast<std::size_t>(
+          unit_of[static_cast<std::size_t>(to)])] = to;
+        ++to;
+      }
+    slots = to;
+    unit_of.resize(static_cast<std::size_t>(slots));
+    free_slots.clear();
+    for (long c = 0; c < slots; ++c) {
+      const uint64_t* col = column(unit_of[static_cast<std::size_t>(c)]);
+      for (long r = 0; r < slots; ++r)
+        TSS(r, c) = bit(col, unit_of[static_cast<std::size_t>(r)]);
+    }
+  };
+  auto join = [&](int j, float uj) {
+    long c;
+    if (!free_slots.empty()) {
+      c = free_slots.back();
+      free_slots.pop_back();
+    } else {
+      reserve(slots + 1);
+      c = slots++;
+      unit_of.push_back(j);
+    }
+    const auto s = static_cast<std::size_t>(c);
+    unit_of[s] = j;
+    const uint64_t* col = column(j);
+    for (long r = 0; r < slots; ++r) {
+      const float t = bit(col, unit_of[static_cast<std::size_t>(r)]);
+      TSS(r, c) = t;
+      TSS(c, r) = t;
+    }
+    const bool was = is_ever[static_cast<std::size_t>(j)];
+    is_ever[static_cast<std::size_t>(j)] = 1;
+    const float Aj = Ah[j];
+    for_each_linked(j, [&](int i) {
+      if (was)
+        frozen[i] -= Aj;
+      if (!watched[static_cast<std::size_t>(i)]) {
+        watched[static_cast<std::size_t>(i)] = 1;
+        // Never reached before: no input so far.
+        watch(i, pow_a * (u0[i] - dt * pool_of(i).Bh));
+      }
+    });
+    uS[c] = uj;
+    AhS[c] = Aj;
+    slot_of[static_cast<std::size_t>(j)] = c;
+    active_bits[static_cast<std::size_t>(j >> 6)] |= uint64_t{1} << (j & 63);
+    sheetS[c] = j < neurons ? 1.0f : 0.0f;
+    liveS[c] = 1;
+    ++active;
+  };
+  auto leave = [&](long c) {
+    const int k = unit_of[static_cast<std::size_t>(c)];
+    const float Ak = AhS[c];
+    Ah[k] = Ak;
+    for_each_linked(k, [&](int i) { frozen[i] += Ak; });
+    watch(k, uS[c]);
+    uS[c] = AhS[c] = sheetS[c] = liveS[c] = 0;
+    active_bits[static_cast<std::size_t>(k >> 6)] &= ~(uint64_t{1} << (k & 63));
+    free_slots.push_back(static_cast<int>(c));
+    --active;
+  };
+  for (int i = 0; i < neurons; ++i) // the cue: none of it is watched
+    watched[static_cast<std::size_t>(i)] = u0[i] > 0;
+  for (int i = 0; i < neurons; ++i)
+    if (u0[i] > 0)
+      join(i, u0[i]);
+  std::vector<std::pair<int, float>> joined;
+  for (int k = 0; k < p.steps && active > 0; ++k) {
+    const auto u = uS.head(slots);
+    const float sum_sheet = sheetS.head(slots).dot(u);
+    const float sum = u.sum();
+    const float sum_context = sum - sum_sheet;
     const float inh_sheet = std::max(
       0.0f,
       static_cast<float>(-p.alpha + p.beta * static_cast<double>(sum_sheet)));
@@ -268,20 +313,22 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       0.0f,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
-    inhS.resize(n);
-    inhS.head(sheet_n).setConstant(inh_sheet);
-    inhS.tail(n - sheet_n).setConstant(inh_context);
-    cS.noalias() = TSS * uS;
-    Ah_S += inv_next * uS;
+    cS.noalias() = TSS.topLeftCorner(slots, slots) * u;
+    AhS.head(slots) += inv_next * u;
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
     inv_next /= a;
     sheet.G += dt * std::max(0.0f, sum - inh_sheet);
     context.G += dt * std::max(0.0f, sum - inh_context);
-    uS = a * uS + dt * (cS - inhS);
+    // inh per slot: the context's, plus the difference on sheet slots.
+    uS.head(slots) = liveS.head(slots).cwiseProduct(
+      a * u
+      + dt
+          * (cS - Eigen::VectorXf::Constant(slots, inh_context)
+             - (inh_sheet - inh_context) * sheetS.head(slots)));
     res.steps = k + 1;
-    joined_at.clear();
+    joined.clear();
     for (pool* q : {&sheet, &context}) {
       auto& heap = q->heap;
       while (!heap.empty() && heap.front().first <= q->G) {
@@ -290,56 +337,40 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         heap.pop_back();
         const float ui = closed_form(i);
         if (ui > 0)
-          joined_at.emplace_back(i, ui);
+          joined.emplace_back(i, ui);
         else
           watch(i, ui); // later than now, also for a unit sitting at zero
       }
     }
-    const bool left = (uS.array() <= 0).any();
-    if (joined_at.empty() && !left)
-      continue;
-    for (std::size_t c = 0; c < support.size(); ++c)
-      Ah[support[c]] = Ah_S[static_cast<long>(c)];
-    // The new active set, ascending; units that left are watched again.
-    std::sort(joined_at.begin(), joined_at.end());
-    joined.clear();
-    for (auto [i, ui] : joined_at)
-      joined.push_back(i);
-    next.clear();
-    next_u.clear();
-    std::size_t jn = 0;
-    for (std::size_t c = 0; c <= support.size(); ++c) {
-      const int here = c < support.size() ? support[c] : N;
-      for (; jn < joined.size() && joined[jn] < here; ++jn) {
-        next.push_back(joined[jn]);
-        next_u.push_back(joined_at[jn].second);
+    bool changed = !joined.empty();
+    for (long c = 0; c < slots; ++c)
+      if (liveS[c] > 0 && uS[c] <= 0) {
+        leave(c);
+        changed = true;
       }
-      if (c == support.size())
-        break;
-      const float uc = uS[static_cast<long>(c)];
-      if (uc > 0) {
-        next.push_back(here);
-        next_u.push_back(uc);
-      } else {
-        watch(here, uc);
-        const float Ak = Ah[here];
-        for_each_linked(here, [&](int i) { frozen[i] += Ak; });
-      }
+    for (auto [i, ui] : joined)
+      watched[static_cast<std::size_t>(i)] = 1;
+    for (auto [i, ui] : joined)
+      join(i, ui);
+    if (changed) {
+      ++res.rebuilds;
+      res.most_active = std::max(res.most_active, static_cast<int>(active));
+      if (slots > 32 && 2 * active < slots)
+        compact();
     }
-    support.swap(next);
-    uS = Eigen::Map<const Eigen::VectorXf>(next_u.data(),
-                                           static_cast<long>(next_u.size()));
-    take(joined);
   }
   // Read out the sheet units that are active AND held by the network: a
   // cue unit that no stored episode connects to keeps its start value (the
   // leak is slow and inhibition only engages above alpha / beta active
   // units), but it is not a memory.
-  if (!support.empty()) {
-    cS.noalias() = TSS * uS;
-    for (long c = 0; c < sheet_n; ++c)
-      if (uS[c] > 0 && cS[c] > 0)
-        res.active.push_back(support[static_cast<std::size_t>(c)]);
+  if (slots > 0) {
+    cS.noalias() = TSS.topLeftCorner(slots, slots) * uS.head(slots);
+    for (long c = 0; c < slots; ++c) {
+      const int i = unit_of[static_cast<std::size_t>(c)];
+      if (liveS[c] > 0 && i < neurons && uS[c] > 0 && cS[c] > 0)
+        res.active.push_back(i);
+    }
+    std::sort(res.active.begin(), res.active.end());
   }
   return res;
 }
