@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
               seed);
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall |\n|---|---|---|---|---|---|---|\n");
-  for (int P : {10, 25, 50, 100, 150, 235, 300}) {
+  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
     synthetic_world world(seed);
     auto episodes = world.episodes(P);
     episodic_memory mem(storage), sheet(storage_params{0, 0});
