@@ -1,11 +1,12 @@
 #pragma once
 /// @file
 /// The neural episodic memory (ALGORITHMS 2.2-2.3): clipped Hebbian storage
-/// of sparse 20 x 50 episodes into a 1000 x 1000 connectivity, and recall
+/// of sparse 20 x 50 episodes, each with its own code of hidden context
+/// units (see storage_params), into one binary connectivity T, and recall
 /// from a partial cue through the relaxation dynamics
-///   I_inh = max(0, -alpha + beta sum V)
+///   I_inh = max(0, -alpha + beta sum V)   (per pool: sheet, context)
 ///   u += dt (-lambda u + T V - I_inh),  V = max(u, 0)
-/// which only ever touches the columns of T whose unit is active.
+/// computed event by event: only the active units are stepped.
 
 #include <cstdint>
 #include <utility>
