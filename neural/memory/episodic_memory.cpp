@@ -184,6 +184,32 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   Eigen::MatrixXf TSS;
   long slots = 0, active = 0;
   std::vector<uint64_t> active_bits(words_, 0);
+  auto is_active = [&](int i) {
+    return (active_bits[static_cast<std::size_t>(i >> 6)] >> (i & 63)) & 1u;
+  };
+  // A tighter growth bound for the context pool: an inactive context unit
+  // gets at most sum V_sheet + m V_ctx,max from the active units, m the
+  // number of active context units linked to it. links[c] = m of context
+  // unit c, count[m] = how many inactive context units have m, top = the
+  // largest m with count[m] > 0.
+  const int H = N - neurons;
+  std::vector<int> links(static_cast<std::size_t>(H), 0);
+  std::vector<int> count(static_cast<std::size_t>(H) + 1, 0);
+  count[0] = H;
+  int top = 0;
+  auto relink = [&](int i, int by) { // context unit i, inactive or not
+    auto& m = links[static_cast<std::size_t>(i - neurons)];
+    if (!is_active(i)) {
+      --count[static_cast<std::size_t>(m)];
+      ++count[static_cast<std::size_t>(m + by)];
+      top = std::max(top, m + by);
+    }
+    m += by;
+  };
+  auto settle_top = [&] {
+    while (top > 0 && count[static_cast<std::size_t>(top)] == 0)
+      --top;
+  };
   std::vector<long> slot_of(static_cast<std::size_t>(N), 0);
   auto column = [&](int j) {
     return bits_.data() + static_cast<std::size_t>(j) * words_;
@@ -267,9 +293,15 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     const bool was = is_ever[static_cast<std::size_t>(j)];
     is_ever[static_cast<std::size_t>(j)] = 1;
     const float Aj = Ah[j];
+    const bool ctx_j = j >= neurons;
+    if (ctx_j) // j is no longer an inactive context unit
+      --count[static_cast<std::size_t>(
+        links[static_cast<std::size_t>(j - neurons)])];
     for_each_linked(j, [&](int i) {
       if (was)
         frozen[i] -= Aj;
+      if (ctx_j && i >= neurons)
+        relink(i, 1);
       if (!watched[static_cast<std::size_t>(i)]) {
         watched[static_cast<std::size_t>(i)] = 1;
         // Never reached before: no input so far.
@@ -283,15 +315,27 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     sheetS[c] = j < neurons ? 1.0f : 0.0f;
     liveS[c] = 1;
     ++active;
+    settle_top();
   };
   auto leave = [&](long c) {
     const int k = unit_of[static_cast<std::size_t>(c)];
     const float Ak = AhS[c];
     Ah[k] = Ak;
-    for_each_linked(k, [&](int i) { frozen[i] += Ak; });
+    const bool ctx_k = k >= neurons;
+    for_each_linked(k, [&](int i) {
+      frozen[i] += Ak;
+      if (ctx_k && i >= neurons)
+        relink(i, -1);
+    });
     watch(k, uS[c]);
     uS[c] = AhS[c] = sheetS[c] = liveS[c] = 0;
     active_bits[static_cast<std::size_t>(k >> 6)] &= ~(uint64_t{1} << (k & 63));
+    if (ctx_k) { // an inactive context unit again
+      const int m = links[static_cast<std::size_t>(k - neurons)];
+      ++count[static_cast<std::size_t>(m)];
+      top = std::max(top, m);
+    }
+    settle_top();
     free_slots.push_back(static_cast<int>(c));
     --active;
   };
@@ -320,7 +364,15 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     pow_a *= a;
     inv_next /= a;
     sheet.G += dt * std::max(0.0f, sum - inh_sheet);
-    context.G += dt * std::max(0.0f, sum - inh_context);
+    float ctx_max = 0;
+    for (long c = 0; c < slots; ++c)
+      if (sheetS[c] == 0)
+        ctx_max = std::max(ctx_max, uS[c]); // 0 for free slots
+    context.G +=
+      dt
+      * std::max(0.0f,
+                 std::min(sum, sum_sheet + static_cast<float>(top) * ctx_max)
+                   - inh_context);
     // inh per slot: the context's, plus the difference on sheet slots.
     uS.head(slots) = liveS.head(slots).cwiseProduct(
       a * u
