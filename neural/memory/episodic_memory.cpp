@@ -180,7 +180,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // The active set by slot: a unit joins a free slot and leaves it free
   // (u = Ah = 0, so it adds nothing); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
-  Eigen::VectorXf uS, AhS, sheetS, liveS, cS;
+  Eigen::VectorXf uS, sheetS, liveS, cS; // Ah of an active unit: in Ah
   Eigen::MatrixXf TSS;
   long slots = 0, active = 0;
   std::vector<uint64_t> active_bits(words_, 0);
@@ -210,7 +210,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     while (top > 0 && count[static_cast<std::size_t>(top)] == 0)
       --top;
   };
-  std::vector<long> slot_of(static_cast<std::size_t>(N), 0);
   auto column = [&](int j) {
     return bits_.data() + static_cast<std::size_t>(j) * words_;
   };
@@ -231,7 +230,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     for (std::size_t w = 0; w < words_; ++w)
       for (uint64_t b = col[w] & active_bits[w]; b != 0; b &= b - 1)
         c +=
-          AhS[slot_of[w * 64 + static_cast<std::size_t>(__builtin_ctzll(b))]];
+          Ah[static_cast<long>(w * 64) + static_cast<long>(__builtin_ctzll(b))];
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
   auto watch = [&](int i, float ui) {
@@ -244,7 +243,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     if (want <= uS.size())
       return;
     const long cap = std::max<long>(64, 2 * want);
-    for (Eigen::VectorXf* v : {&uS, &AhS, &sheetS, &liveS})
+    for (Eigen::VectorXf* v : {&uS, &sheetS, &liveS})
       v->conservativeResize(cap);
     TSS.conservativeResize(cap, cap);
   };
@@ -256,11 +255,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         unit_of[static_cast<std::size_t>(to)] =
           unit_of[static_cast<std::size_t>(c)];
         uS[to] = uS[c];
-        AhS[to] = AhS[c];
         sheetS[to] = sheetS[c];
         liveS[to] = 1;
-        slot_of[static_cast<std::size_t>(
-          unit_of[static_cast<std::size_t>(to)])] = to;
         ++to;
       }
     slots = to;
@@ -309,8 +305,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       }
     });
     uS[c] = uj;
-    AhS[c] = Aj;
-    slot_of[static_cast<std::size_t>(j)] = c;
     active_bits[static_cast<std::size_t>(j >> 6)] |= uint64_t{1} << (j & 63);
     sheetS[c] = j < neurons ? 1.0f : 0.0f;
     liveS[c] = 1;
@@ -319,8 +313,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   };
   auto leave = [&](long c) {
     const int k = unit_of[static_cast<std::size_t>(c)];
-    const float Ak = AhS[c];
-    Ah[k] = Ak;
+    const float Ak = Ah[k];
     const bool ctx_k = k >= neurons;
     for_each_linked(k, [&](int i) {
       frozen[i] += Ak;
@@ -328,7 +321,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         relink(i, -1);
     });
     watch(k, uS[c]);
-    uS[c] = AhS[c] = sheetS[c] = liveS[c] = 0;
+    uS[c] = sheetS[c] = liveS[c] = 0;
     active_bits[static_cast<std::size_t>(k >> 6)] &= ~(uint64_t{1} << (k & 63));
     if (ctx_k) { // an inactive context unit again
       const int m = links[static_cast<std::size_t>(k - neurons)];
@@ -358,7 +351,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
     cS.noalias() = TSS.topLeftCorner(slots, slots) * u;
-    AhS.head(slots) += inv_next * u;
+    for (long c = 0; c < slots; ++c)
+      if (liveS[c] > 0)
+        Ah[unit_of[static_cast<std::size_t>(c)]] += inv_next * uS[c];
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
