@@ -178,7 +178,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   std::vector<char> is_ever(static_cast<std::size_t>(N), 0);
   std::vector<char> watched(static_cast<std::size_t>(N), 0);
   // The active set by slot: a unit joins a free slot and leaves it free
-  // (u = Ah = 0, so it adds nothing); TSS is T between the slots' units.
+  // (u = 0 there, so it adds nothing to the step; the closed form only sums
+  // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
   Eigen::VectorXf uS, sheetS, liveS, cS; // Ah of an active unit: in Ah
   Eigen::MatrixXf TSS;
