@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 #include <random>
 #include <stdexcept>
 
@@ -48,18 +47,10 @@ void episodic_memory::set(int i, int j) {
         + static_cast<std::size_t>(i >> 6)] |= uint64_t{1} << (i & 63);
 }
 
-Eigen::MatrixXf episodic_memory::full_connectivity() const {
-  Eigen::MatrixXf T(units_, units_);
-  for (int j = 0; j < units_; ++j)
-    for (int i = 0; i < units_; ++i)
-      T(i, j) = linked(i, j) ? 1.0f : 0.0f;
-  return T;
-}
-
-Eigen::MatrixXf episodic_memory::connectivity() const {
-  Eigen::MatrixXf T(neurons, neurons);
-  for (int j = 0; j < neurons; ++j)
-    for (int i = 0; i < neurons; ++i)
+Eigen::MatrixXf episodic_memory::dense(int n) const {
+  Eigen::MatrixXf T(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
       T(i, j) = linked(i, j) ? 1.0f : 0.0f;
   return T;
 }

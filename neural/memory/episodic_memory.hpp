@@ -112,12 +112,13 @@ public:
   int units() const noexcept { return units_; }
   /// The sheet's block of T as 0/1 floats (1000 x 1000, the original's
   /// connectivity), column j = the units that j excites. Built on demand.
-  Eigen::MatrixXf connectivity() const;
+  Eigen::MatrixXf connectivity() const { return dense(neurons); }
   /// All of T as 0/1 floats, units() x units(). Built on demand.
-  Eigen::MatrixXf full_connectivity() const;
+  Eigen::MatrixXf full_connectivity() const { return dense(units_); }
 
 private:
   void set(int i, int j);
+  Eigen::MatrixXf dense(int n) const; // T's first n units as 0/1 floats
 
   storage_params storage_;
   int units_ = 0;
