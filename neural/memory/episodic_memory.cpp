@@ -2,10 +2,172 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
+#ifdef __AVX2__
+#include <immintrin.h>
+#endif
+
 namespace darwin::neural::memory {
+
+namespace {
+
+// Bit-column helpers of the recall: a column of T is n 64-bit words, bit k
+// of word w = unit 64 w + k. With AVX2 they expand 8 or 32 bits at a time
+// into lanes; without it they loop over the set bits. Both give the same
+// results (the float sums are laid out the same way).
+#ifdef __AVX2__
+// Byte k of the result is 0xff when bit k of v is set.
+__m256i byte_mask(uint32_t v) {
+  const __m256i spread =
+    _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2,
+                     2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+  const __m256i select =
+    _mm256_set1_epi64x(static_cast<long long>(0x8040201008040201ull));
+  const __m256i b =
+    _mm256_shuffle_epi8(_mm256_set1_epi32(static_cast<int>(v)), spread);
+  return _mm256_cmpeq_epi8(_mm256_and_si256(b, select), select);
+}
+// Float lane k of the result is all ones when bit k of v is set.
+__m256 lane_mask(unsigned v) {
+  const __m256i pick = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  return _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+    _mm256_and_si256(_mm256_set1_epi32(static_cast<int>(v)), pick), pick));
+}
+#endif
+
+// dst[k] |= flag (on) or &= ~flag (off) for every set bit k of col.
+void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
+          unsigned char flag, bool on) {
+  for (std::size_t w = 0; w < n; ++w) {
+    uint64_t x = col[w];
+    if (x == 0)
+      continue;
+    unsigned char* out = dst + 64 * w;
+#ifdef __AVX2__
+    const __m256i f = _mm256_set1_epi8(static_cast<char>(flag));
+    for (int h = 0; h < 2; ++h) {
+      auto* at = reinterpret_cast<__m256i*>(out + 32 * h);
+      const __m256i m =
+        _mm256_and_si256(byte_mask(static_cast<uint32_t>(x >> (32 * h))), f);
+      const __m256i v = _mm256_loadu_si256(at);
+      _mm256_storeu_si256(at, on ? _mm256_or_si256(v, m)
+                                 : _mm256_andnot_si256(m, v));
+    }
+#else
+    for (; x != 0; x &= x - 1) {
+      unsigned char& o = out[__builtin_ctzll(x)];
+      o = on ? static_cast<unsigned char>(o | flag)
+             : static_cast<unsigned char>(o & ~flag);
+    }
+#endif
+  }
+}
+
+// v[k] += x for every set bit k of col (v has 64 n floats).
+void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(col);
+  for (std::size_t g = 0; g < 8 * n; ++g) {
+    if (bytes[g] == 0)
+      continue;
+#ifdef __AVX2__
+    float* at = v + 8 * g;
+    _mm256_storeu_ps(
+      at, _mm256_add_ps(_mm256_loadu_ps(at),
+                        _mm256_and_ps(lane_mask(bytes[g]), _mm256_set1_ps(x))));
+#else
+    for (int l = 0; l < 8; ++l)
+      if ((bytes[g] >> l) & 1u)
+        v[8 * g + l] += x;
+#endif
+  }
+}
+
+// The units waiting to be evaluated, by key, for one pool of the recall:
+// its summed growth bound G only grows, and a unit is due once G reaches
+// its key. Buckets of `width` in a ring of `buckets` (beyond it, one
+// overflow list), each a list threaded through next_, so a push is O(1)
+// and a drain visits the buckets G passed. A unit is in a queue at most
+// once.
+class due_queue {
+public:
+  due_queue(int units, float width, long buckets)
+    : width_(width)
+    , ring_(buckets)
+    , key_(static_cast<std::size_t>(units))
+    , next_(static_cast<std::size_t>(units))
+    , head_(static_cast<std::size_t>(buckets), -1) {}
+
+  void push(int i, float key) {
+    key_[static_cast<std::size_t>(i)] = key;
+    const double b = std::floor(static_cast<double>(key) / width_);
+    if (b >= static_cast<double>(base_ + ring_)) {
+      link(over_, i);
+      over_min_ = std::min(over_min_, key);
+      return;
+    }
+    link(head_[slot(std::max(base_, static_cast<long>(b)))], i);
+  }
+
+  /// Moves every unit whose key <= G to `out` (in a fixed order).
+  void drain(float G, std::vector<int>& out) {
+    const auto last = static_cast<long>(std::floor(G / width_));
+    for (;; ++base_) {
+      if (over_ >= 0
+          && std::floor(static_cast<double>(over_min_) / width_)
+               < static_cast<double>(base_ + ring_))
+        refill();
+      int& h = head_[slot(base_)];
+      int keep = -1;
+      for (int i = h; i >= 0;) {
+        const int n = next_[static_cast<std::size_t>(i)];
+        if (key_[static_cast<std::size_t>(i)] <= G)
+          out.push_back(i);
+        else
+          link(keep, i);
+        i = n;
+      }
+      h = -1;
+      if (base_ >= last) {
+        h = keep;
+        return;
+      }
+      for (int i = keep; i >= 0;) { // not due after all: G's bucket
+        const int n = next_[static_cast<std::size_t>(i)];
+        link(head_[slot(last)], i);
+        i = n;
+      }
+    }
+  }
+
+private:
+  std::size_t slot(long b) const { return static_cast<std::size_t>(b % ring_); }
+  void link(int& head, int i) {
+    next_[static_cast<std::size_t>(i)] = head;
+    head = i;
+  }
+  void refill() { // the overflow entries that fit in the ring now
+    int i = over_;
+    over_ = -1;
+    over_min_ = std::numeric_limits<float>::infinity();
+    while (i >= 0) {
+      const int n = next_[static_cast<std::size_t>(i)];
+      push(i, key_[static_cast<std::size_t>(i)]);
+      i = n;
+    }
+  }
+
+  double width_;
+  long ring_, base_ = 0;
+  std::vector<float> key_;
+  std::vector<int> next_, head_;
+  int over_ = -1;
+  float over_min_ = std::numeric_limits<float>::infinity();
+};
+
+} // namespace
 
 std::vector<int> context_code(std::size_t index, int units, int per_episode) {
   if (units < 0 || per_episode < 0 || per_episode > units)
@@ -151,29 +313,39 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   const float shrink =
     std::pow(a, static_cast<float>(std::max(1, p.steps))) * 0.999f;
   recall_result res;
-  using entry = std::pair<float, int>; // key, unit
   struct pool {
-    std::vector<entry> heap;
+    due_queue due;
     float Bh = 0, G = 0; // scaled summed inhibition, summed growth bound
   };
-  pool sheet, context;
+  pool sheet{due_queue(N, 1.0f / 256, 2048)},
+    context{due_queue(N, 1.0f / 256, 2048)};
   auto pool_of = [&](int i) -> pool& { return i < neurons ? sheet : context; };
-  const auto later = std::greater<>{};
   float pow_a = 1;        // a^t
   float inv_next = 1 / a; // a^-(t+1)
   Eigen::VectorXf Ah = Eigen::VectorXf::Zero(N);
   // sum_k T_ik Ah_k over the units k that were active and are not now: their
   // Ah no longer changes, so this input is kept up to date as they leave
   // and rejoin, and the closed form costs |S| terms.
-  Eigen::VectorXf frozen = Eigen::VectorXf::Zero(N);
+  const long stride = static_cast<long>(words_) * 64; // N, padded
+  Eigen::VectorXf frozen = Eigen::VectorXf::Zero(stride);
   std::vector<char> is_ever(static_cast<std::size_t>(N), 0);
-  std::vector<char> watched(static_cast<std::size_t>(N), 0);
+  std::vector<uint64_t> watched(words_, 0); // bits: reached, or the cue
+  auto set_watched = [&](int i) {
+    watched[static_cast<std::size_t>(i >> 6)] |= uint64_t{1} << (i & 63);
+  };
   // The active set by slot: a unit joins a free slot and leaves it free
   // (u = 0 there, so it adds nothing to the step; the closed form only sums
   // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
-  Eigen::VectorXf uS, sheetS, liveS, cS; // Ah of an active unit: in Ah
+  Eigen::VectorXf uS, sheetS, liveS, cS, AhS; // AhS: Ah of the slot's unit
   Eigen::MatrixXf TSS;
+  // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
+  // byte (c / 8, i) set when slot c is live and its unit is linked to unit
+  // i. A join or leave marks its slot's bit in the bytes of its column of
+  // T, 32 units at a time; an evaluation sums AhS under unit i's bytes, 8
+  // slots at a time.
+  std::vector<unsigned char> reach;
+  auto reach_of = [&](long c) { return reach.data() + (c >> 3) * stride; };
   long slots = 0, active = 0;
   std::vector<uint64_t> active_bits(words_, 0);
   auto is_active = [&](int i) {
@@ -208,36 +380,68 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   auto bit = [](const uint64_t* col, int i) {
     return static_cast<float>((col[i >> 6] >> (i & 63)) & 1u);
   };
-  auto for_each_linked = [&](int j, auto&& f) {
+  auto mark_slot = [&](long c, bool on) {
+    mark(reach_of(c), column(unit_of[static_cast<std::size_t>(c)]), words_,
+         static_cast<unsigned char>(1u << (c & 7)), on);
+  };
+  auto for_each_linked_context = [&](int j, auto&& f) {
     const uint64_t* col = column(j);
-    for (std::size_t w = 0; w < words_; ++w)
-      for (uint64_t b = col[w]; b != 0; b &= b - 1)
+    const auto first = static_cast<std::size_t>(neurons >> 6);
+    for (std::size_t w = first; w < words_; ++w) {
+      uint64_t b = col[w];
+      if (w == first) // the sheet's last units share this word
+        b &= ~uint64_t{0} << (neurons & 63);
+      for (; b != 0; b &= b - 1)
         f(static_cast<int>(w * 64) + __builtin_ctzll(b));
+    }
   };
   auto closed_form = [&](int i) {
     ++res.evaluations;
+    // The active units linked to i: its reach bits over the slots. Eight
+    // lanes, each summing every eighth slot, then the lanes in order: the
+    // same sum with or without AVX2.
+    const unsigned char* bytes = reach.data() + i;
+    const long groups = (slots + 7) / 8;
+    float lane[8];
+#ifdef __AVX2__
+    __m256 acc = _mm256_setzero_ps();
+    for (long g = 0; g < groups; ++g) {
+      const unsigned m = bytes[g * stride];
+      if (m != 0)
+        acc = _mm256_add_ps(
+          acc,
+          _mm256_and_ps(lane_mask(m), _mm256_loadu_ps(AhS.data() + 8 * g)));
+    }
+    _mm256_storeu_ps(lane, acc);
+#else
+    for (float& l : lane)
+      l = 0;
+    for (long g = 0; g < groups; ++g)
+      for (int l = 0; l < 8; ++l)
+        if ((bytes[g * stride] >> l) & 1u)
+          lane[l] += AhS[8 * g + l];
+#endif
     float c = frozen[i];
-    const uint64_t* col = column(i); // T is symmetric: T_ik = T_ki
-    // The active units linked to i: column i's bits AND the active set's.
-    for (std::size_t w = 0; w < words_; ++w)
-      for (uint64_t b = col[w] & active_bits[w]; b != 0; b &= b - 1)
-        c +=
-          Ah[static_cast<long>(w * 64) + static_cast<long>(__builtin_ctzll(b))];
+    for (float l : lane)
+      c += l;
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
   auto watch = [&](int i, float ui) {
     pool& q = pool_of(i);
-    q.heap.emplace_back(
-      std::max(q.G + shrink * -ui, std::nextafter(q.G, 1e30f)), i);
-    std::push_heap(q.heap.begin(), q.heap.end(), later);
+    q.due.push(i, std::max(q.G + shrink * -ui, std::nextafter(q.G, 1e30f)));
   };
   auto reserve = [&](long want) {
     if (want <= uS.size())
       return;
-    const long cap = std::max<long>(64, 2 * want);
-    for (Eigen::VectorXf* v : {&uS, &sheetS, &liveS})
+    const long words = std::max<long>(2, (2 * want + 63) / 64);
+    const long cap = 64 * words;
+    const long had = uS.size();
+    for (Eigen::VectorXf* v : {&uS, &sheetS, &liveS, &AhS}) {
       v->conservativeResize(cap);
+      v->tail(cap - had).setZero();
+    }
     TSS.conservativeResize(cap, cap);
+    reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
   // Few live slots among many: pack them (TSS rebuilt once).
   auto compact = [&] {
@@ -248,16 +452,19 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
           unit_of[static_cast<std::size_t>(c)];
         uS[to] = uS[c];
         sheetS[to] = sheetS[c];
+        AhS[to] = AhS[c];
         liveS[to] = 1;
         ++to;
       }
     slots = to;
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
+    std::fill(reach.begin(), reach.end(), 0);
     for (long c = 0; c < slots; ++c) {
       const uint64_t* col = column(unit_of[static_cast<std::size_t>(c)]);
       for (long r = 0; r < slots; ++r)
         TSS(r, c) = bit(col, unit_of[static_cast<std::size_t>(r)]);
+      mark_slot(c, true);
     }
   };
   auto join = [&](int j, float uj) {
@@ -272,9 +479,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     const auto s = static_cast<std::size_t>(c);
     unit_of[s] = j;
-    const uint64_t* col = column(j);
-    for (long r = 0; r < slots; ++r) {
-      const float t = bit(col, unit_of[static_cast<std::size_t>(r)]);
+    for (long r = 0; r < slots; ++r) { // the live slots linked to j
+      const float t = static_cast<float>((reach_of(r)[j] >> (r & 7)) & 1u);
       TSS(r, c) = t;
       TSS(c, r) = t;
     }
@@ -285,18 +491,22 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     if (ctx_j) // j is no longer an inactive context unit
       --count[static_cast<std::size_t>(
         links[static_cast<std::size_t>(j - neurons)])];
-    for_each_linked(j, [&](int i) {
-      if (was)
-        frozen[i] -= Aj;
-      if (ctx_j && i >= neurons)
-        relink(i, 1);
-      if (!watched[static_cast<std::size_t>(i)]) {
-        watched[static_cast<std::size_t>(i)] = 1;
-        // Never reached before: no input so far.
+    mark_slot(c, true);
+    const uint64_t* col = column(j);
+    if (was)
+      add_where(frozen.data(), col, words_, -Aj);
+    if (ctx_j)
+      for_each_linked_context(j, [&](int i) { relink(i, 1); });
+    for (std::size_t w = 0; w < words_; ++w) {     // never reached before: no
+      const uint64_t fresh = col[w] & ~watched[w]; // input so far
+      watched[w] |= fresh;
+      for (uint64_t b = fresh; b != 0; b &= b - 1) {
+        const int i = static_cast<int>(w * 64) + __builtin_ctzll(b);
         watch(i, pow_a * (u0[i] - dt * pool_of(i).Bh));
       }
-    });
+    }
     uS[c] = uj;
+    AhS[c] = Aj;
     active_bits[static_cast<std::size_t>(j >> 6)] |= uint64_t{1} << (j & 63);
     sheetS[c] = j < neurons ? 1.0f : 0.0f;
     liveS[c] = 1;
@@ -305,13 +515,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   };
   auto leave = [&](long c) {
     const int k = unit_of[static_cast<std::size_t>(c)];
-    const float Ak = Ah[k];
+    const float Ak = AhS[c];
+    Ah[k] = Ak;
     const bool ctx_k = k >= neurons;
-    for_each_linked(k, [&](int i) {
-      frozen[i] += Ak;
-      if (ctx_k && i >= neurons)
-        relink(i, -1);
-    });
+    mark_slot(c, false);
+    add_where(frozen.data(), column(k), words_, Ak);
+    if (ctx_k)
+      for_each_linked_context(k, [&](int i) { relink(i, -1); });
     watch(k, uS[c]);
     uS[c] = sheetS[c] = liveS[c] = 0;
     active_bits[static_cast<std::size_t>(k >> 6)] &= ~(uint64_t{1} << (k & 63));
@@ -325,11 +535,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     --active;
   };
   for (int i = 0; i < neurons; ++i) // the cue: none of it is watched
-    watched[static_cast<std::size_t>(i)] = u0[i] > 0;
+    if (u0[i] > 0)
+      set_watched(i);
   for (int i = 0; i < neurons; ++i)
     if (u0[i] > 0)
       join(i, u0[i]);
   std::vector<std::pair<int, float>> joined;
+  std::vector<int> due;
   for (int k = 0; k < p.steps && active > 0; ++k) {
     const auto u = uS.head(slots);
     const float sum_sheet = sheetS.head(slots).dot(u);
@@ -343,9 +555,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
     cS.noalias() = TSS.topLeftCorner(slots, slots) * u;
-    for (long c = 0; c < slots; ++c)
-      if (liveS[c] > 0)
-        Ah[unit_of[static_cast<std::size_t>(c)]] += inv_next * uS[c];
+    AhS.head(slots) += inv_next * uS.head(slots); // free slots: u = 0
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
@@ -369,11 +579,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     res.steps = k + 1;
     joined.clear();
     for (pool* q : {&sheet, &context}) {
-      auto& heap = q->heap;
-      while (!heap.empty() && heap.front().first <= q->G) {
-        std::pop_heap(heap.begin(), heap.end(), later);
-        const int i = heap.back().second;
-        heap.pop_back();
+      due.clear();
+      q->due.drain(q->G, due);
+      for (int i : due) {
         const float ui = closed_form(i);
         if (ui > 0)
           joined.emplace_back(i, ui);
@@ -388,7 +596,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         changed = true;
       }
     for (auto [i, ui] : joined)
-      watched[static_cast<std::size_t>(i)] = 1;
+      set_watched(i);
     for (auto [i, ui] : joined)
       join(i, ui);
     if (changed) {
