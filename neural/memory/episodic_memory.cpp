@@ -68,21 +68,21 @@ void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
 
 // v[k] += x for every set bit k of col (v has 64 n floats).
 void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(col);
-  for (std::size_t g = 0; g < 8 * n; ++g) {
-    if (bytes[g] == 0)
-      continue;
 #ifdef __AVX2__
+  // Every group, not only those with a set bit: adding +0 changes nothing,
+  // and a branch per group would be mispredicted half of the time.
+  const auto* bytes = reinterpret_cast<const unsigned char*>(col);
+  const __m256 add = _mm256_set1_ps(x);
+  for (std::size_t g = 0; g < 8 * n; ++g) {
     float* at = v + 8 * g;
-    _mm256_storeu_ps(
-      at, _mm256_add_ps(_mm256_loadu_ps(at),
-                        _mm256_and_ps(lane_mask(bytes[g]), _mm256_set1_ps(x))));
-#else
-    for (int l = 0; l < 8; ++l)
-      if ((bytes[g] >> l) & 1u)
-        v[8 * g + l] += x;
-#endif
+    _mm256_storeu_ps(at, _mm256_add_ps(_mm256_loadu_ps(at),
+                                       _mm256_and_ps(lane_mask(bytes[g]), add)));
   }
+#else
+  for (std::size_t w = 0; w < n; ++w)
+    for (uint64_t b = col[w]; b != 0; b &= b - 1)
+      v[64 * w + static_cast<std::size_t>(__builtin_ctzll(b))] += x;
+#endif
 }
 
 // The units waiting to be evaluated, by key, for one pool of the recall:
@@ -405,13 +405,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     float lane[8];
 #ifdef __AVX2__
     __m256 acc = _mm256_setzero_ps();
-    for (long g = 0; g < groups; ++g) {
-      const unsigned m = bytes[g * stride];
-      if (m != 0)
-        acc = _mm256_add_ps(
-          acc,
-          _mm256_and_ps(lane_mask(m), _mm256_loadu_ps(AhS.data() + 8 * g)));
-    }
+    for (long g = 0; g < groups; ++g) // no branch: adding +0 is exact
+      acc = _mm256_add_ps(acc, _mm256_and_ps(lane_mask(bytes[g * stride]),
+                                             _mm256_loadu_ps(AhS.data()
+                                                             + 8 * g)));
     _mm256_storeu_ps(lane, acc);
 #else
     for (float& l : lane)
