@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -75,8 +76,9 @@ void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
   const __m256 add = _mm256_set1_ps(x);
   for (std::size_t g = 0; g < 8 * n; ++g) {
     float* at = v + 8 * g;
-    _mm256_storeu_ps(at, _mm256_add_ps(_mm256_loadu_ps(at),
-                                       _mm256_and_ps(lane_mask(bytes[g]), add)));
+    _mm256_storeu_ps(at,
+                     _mm256_add_ps(_mm256_loadu_ps(at),
+                                   _mm256_and_ps(lane_mask(bytes[g]), add)));
   }
 #else
   for (std::size_t w = 0; w < n; ++w)
@@ -85,16 +87,26 @@ void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
 #endif
 }
 
+// The next float above x >= 0 (std::nextafter without the library call).
+float next_up(float x) {
+  uint32_t b;
+  std::memcpy(&b, &x, sizeof b);
+  ++b;
+  std::memcpy(&x, &b, sizeof b);
+  return x;
+}
+
 // The units waiting to be evaluated, by key, for one pool of the recall:
 // its summed growth bound G only grows, and a unit is due once G reaches
-// its key. Buckets of `width` in a ring of `buckets` (beyond it, one
+// its key. Buckets of 1 / per_unit in a ring of `buckets` (beyond it, one
 // overflow list), each a list threaded through next_, so a push is O(1)
 // and a drain visits the buckets G passed. A unit is in a queue at most
 // once.
 class due_queue {
 public:
-  due_queue(int units, float width, long buckets)
-    : width_(width)
+  /// Buckets of 1 / per_unit of key; `buckets` a power of two.
+  due_queue(int units, float per_unit, long buckets)
+    : per_unit_(per_unit)
     , ring_(buckets)
     , key_(static_cast<std::size_t>(units))
     , next_(static_cast<std::size_t>(units))
@@ -102,8 +114,8 @@ public:
 
   void push(int i, float key) {
     key_[static_cast<std::size_t>(i)] = key;
-    const double b = std::floor(static_cast<double>(key) / width_);
-    if (b >= static_cast<double>(base_ + ring_)) {
+    const float b = key * per_unit_; // keys are >= 0: truncation = floor
+    if (b >= static_cast<float>(base_ + ring_)) {
       link(over_, i);
       over_min_ = std::min(over_min_, key);
       return;
@@ -113,11 +125,10 @@ public:
 
   /// Moves every unit whose key <= G to `out` (in a fixed order).
   void drain(float G, std::vector<int>& out) {
-    const auto last = static_cast<long>(std::floor(G / width_));
+    const auto last = static_cast<long>(G * per_unit_);
     for (;; ++base_) {
       if (over_ >= 0
-          && std::floor(static_cast<double>(over_min_) / width_)
-               < static_cast<double>(base_ + ring_))
+          && over_min_ * per_unit_ < static_cast<float>(base_ + ring_))
         refill();
       int& h = head_[slot(base_)];
       int keep = -1;
@@ -143,7 +154,9 @@ public:
   }
 
 private:
-  std::size_t slot(long b) const { return static_cast<std::size_t>(b % ring_); }
+  std::size_t slot(long b) const {
+    return static_cast<std::size_t>(b & (ring_ - 1));
+  }
   void link(int& head, int i) {
     next_[static_cast<std::size_t>(i)] = head;
     head = i;
@@ -159,7 +172,7 @@ private:
     }
   }
 
-  double width_;
+  float per_unit_;
   long ring_, base_ = 0;
   std::vector<float> key_;
   std::vector<int> next_, head_;
@@ -317,8 +330,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     due_queue due;
     float Bh = 0, G = 0; // scaled summed inhibition, summed growth bound
   };
-  pool sheet{due_queue(N, 1.0f / 256, 2048)},
-    context{due_queue(N, 1.0f / 256, 2048)};
+  pool sheet{due_queue(N, 256, 2048)}, context{due_queue(N, 256, 2048)};
   auto pool_of = [&](int i) -> pool& { return i < neurons ? sheet : context; };
   float pow_a = 1;        // a^t
   float inv_next = 1 / a; // a^-(t+1)
@@ -406,9 +418,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
 #ifdef __AVX2__
     __m256 acc = _mm256_setzero_ps();
     for (long g = 0; g < groups; ++g) // no branch: adding +0 is exact
-      acc = _mm256_add_ps(acc, _mm256_and_ps(lane_mask(bytes[g * stride]),
-                                             _mm256_loadu_ps(AhS.data()
-                                                             + 8 * g)));
+      acc =
+        _mm256_add_ps(acc, _mm256_and_ps(lane_mask(bytes[g * stride]),
+                                         _mm256_loadu_ps(AhS.data() + 8 * g)));
     _mm256_storeu_ps(lane, acc);
 #else
     for (float& l : lane)
@@ -425,7 +437,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   };
   auto watch = [&](int i, float ui) {
     pool& q = pool_of(i);
-    q.due.push(i, std::max(q.G + shrink * -ui, std::nextafter(q.G, 1e30f)));
+    q.due.push(i, std::max(q.G + shrink * -ui, next_up(q.G)));
   };
   auto reserve = [&](long want) {
     if (want <= uS.size())
@@ -558,10 +570,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     pow_a *= a;
     inv_next /= a;
     sheet.G += dt * std::max(0.0f, sum - inh_sheet);
-    float ctx_max = 0;
-    for (long c = 0; c < slots; ++c)
-      if (sheetS[c] == 0)
-        ctx_max = std::max(ctx_max, uS[c]); // 0 for free slots
+    const float ctx_max = // >= 0: dead slots and sheet slots count 0
+      (u.array() * (1.0f - sheetS.head(slots).array())).maxCoeff();
     context.G +=
       dt
       * std::max(0.0f,
@@ -587,11 +597,12 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       }
     }
     bool changed = !joined.empty();
-    for (long c = 0; c < slots; ++c)
-      if (liveS[c] > 0 && uS[c] <= 0) {
-        leave(c);
-        changed = true;
-      }
+    if ((liveS.head(slots).array() > 0 && uS.head(slots).array() <= 0).any())
+      for (long c = 0; c < slots; ++c)
+        if (liveS[c] > 0 && uS[c] <= 0) {
+          leave(c);
+          changed = true;
+        }
     for (auto [i, ui] : joined)
       set_watched(i);
     for (auto [i, ui] : joined)
@@ -599,7 +610,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     if (changed) {
       ++res.rebuilds;
       res.most_active = std::max(res.most_active, static_cast<int>(active));
-      if (slots > 32 && 2 * active < slots)
+      if (slots > 32 && 4 * (slots - active) > slots)
         compact();
     }
   }
