@@ -389,9 +389,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   auto column = [&](int j) {
     return bits_.data() + static_cast<std::size_t>(j) * words_;
   };
-  auto bit = [](const uint64_t* col, int i) {
-    return static_cast<float>((col[i >> 6] >> (i & 63)) & 1u);
-  };
   auto mark_slot = [&](long c, bool on) {
     mark(reach_of(c), column(unit_of[static_cast<std::size_t>(c)]), words_,
          static_cast<unsigned char>(1u << (c & 7)), on);
@@ -452,6 +449,18 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     TSS.conservativeResize(cap, cap);
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
+  // Column c of TSS (rows 0..slots-1) from the reach bytes of its unit:
+  // the live slots linked to it.
+  auto slot_column = [&](long c) {
+    const unsigned char* own =
+      reach.data() + unit_of[static_cast<std::size_t>(c)];
+    float* out = TSS.col(c).data();
+    for (long g = 0; 8 * g < slots; ++g) {
+      const unsigned m = own[g * stride];
+      for (long l = 0; l < 8; ++l)
+        out[8 * g + l] = static_cast<float>((m >> l) & 1u);
+    }
+  };
   // Few live slots among many: pack them (TSS rebuilt once).
   auto compact = [&] {
     long to = 0;
@@ -469,12 +478,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
     std::fill(reach.begin(), reach.end(), 0);
-    for (long c = 0; c < slots; ++c) {
-      const uint64_t* col = column(unit_of[static_cast<std::size_t>(c)]);
-      for (long r = 0; r < slots; ++r)
-        TSS(r, c) = bit(col, unit_of[static_cast<std::size_t>(r)]);
+    for (long c = 0; c < slots; ++c)
       mark_slot(c, true);
-    }
+    for (long c = 0; c < slots; ++c) // T between the slots, from reach
+      slot_column(c);
   };
   auto join = [&](int j, float uj) {
     long c;
@@ -486,13 +493,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       c = slots++;
       unit_of.push_back(j);
     }
-    const auto s = static_cast<std::size_t>(c);
-    unit_of[s] = j;
-    for (long r = 0; r < slots; ++r) { // the live slots linked to j
-      const float t = static_cast<float>((reach_of(r)[j] >> (r & 7)) & 1u);
-      TSS(r, c) = t;
-      TSS(c, r) = t;
-    }
+    unit_of[static_cast<std::size_t>(c)] = j;
+    slot_column(c); // j's own slot is not among them: T_jj = 0
+    for (long r = 0; r < slots; ++r)
+      TSS(c, r) = TSS(r, c);
     const bool was = is_ever[static_cast<std::size_t>(j)];
     is_ever[static_cast<std::size_t>(j)] = 1;
     const float Aj = Ah[j];
