@@ -87,6 +87,25 @@ void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
 #endif
 }
 
+// v[k] += x for every set bit k of the `groups` bytes (v has 8 groups ints).
+void add_where(int32_t* v, const unsigned char* bytes, std::size_t groups,
+               int32_t x) {
+#ifdef __AVX2__
+  const __m256i add = _mm256_set1_epi32(x);
+  for (std::size_t g = 0; g < groups; ++g) {
+    auto* at = reinterpret_cast<__m256i*>(v + 8 * g);
+    const __m256i m = _mm256_castps_si256(lane_mask(bytes[g]));
+    _mm256_storeu_si256(
+      at, _mm256_add_epi32(_mm256_loadu_si256(at), _mm256_and_si256(m, add)));
+  }
+#else
+  for (std::size_t g = 0; g < groups; ++g)
+    for (int l = 0; l < 8; ++l)
+      if ((bytes[g] >> l) & 1u)
+        v[8 * g + static_cast<std::size_t>(l)] += x;
+#endif
+}
+
 // The next float above x >= 0 (std::nextafter without the library call).
 float next_up(float x) {
   uint32_t b;
@@ -314,12 +333,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // the sum over units that were active and are not now no longer changes
   // ("frozen", updated as units leave and rejoin). The active set S is
   // stepped (|S|^2 per step, T between S's units kept by slot: a unit
-  // joins a free slot and writes its row and column). An inactive unit at
-  // distance d = -u below zero rises by at most g(t) = dt max(0, sum V -
-  // inh_pool) per step (T <= 1), and the leak shrinks d by at most the
-  // factor a per step, so it cannot cross zero before its pool's summed g
-  // reaches a^K d: it is evaluated (the closed form over the active units
-  // linked to it, found by AND-ing bit columns) only then, from a min-heap
+  // joins a free slot and writes its row and column; the live slots are
+  // packed once a quarter of them is free). An inactive unit at distance d = -u
+  // below zero rises by at most g(t) = dt max(0, sum V - inh_pool) per step
+  // (T <= 1), and the leak shrinks d by at most the factor a per step, so
+  // it cannot cross zero before its pool's summed g reaches a^K d: it is
+  // evaluated (the closed form over the active units linked to it: a
+  // masked sum over the slots, see reach) only then, from a bucketed queue
   // per pool on that key. Units no active unit ever reached had no input:
   // they are not watched, and their u is a^t (u(0) - dt Bh).
   const float a = 1.0f - dt * leak;
@@ -359,51 +379,35 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   std::vector<unsigned char> reach;
   auto reach_of = [&](long c) { return reach.data() + (c >> 3) * stride; };
   long slots = 0, active = 0;
-  std::vector<uint64_t> active_bits(words_, 0);
-  auto is_active = [&](int i) {
-    return (active_bits[static_cast<std::size_t>(i >> 6)] >> (i & 63)) & 1u;
+  auto column = [&](int j) {
+    return bits_.data() + static_cast<std::size_t>(j) * words_;
   };
   // A tighter growth bound for the context pool: an inactive context unit
   // gets at most sum V_sheet + m V_ctx,max from the active units, m the
   // number of active context units linked to it. links[c] = m of context
-  // unit c, count[m] = how many inactive context units have m, top = the
-  // largest m with count[m] > 0.
+  // unit c, less `busy` while c is active itself (and for the padding), so
+  // top = the largest m of an inactive context unit = max(0, max links),
+  // taken again after a context unit joined or left.
+  static_assert(neurons % 8 == 0, "context units start at a byte");
   const int H = N - neurons;
-  std::vector<int> links(static_cast<std::size_t>(H), 0);
-  std::vector<int> count(static_cast<std::size_t>(H) + 1, 0);
-  count[0] = H;
+  const auto ctx_groups = static_cast<std::size_t>((H + 7) / 8);
+  constexpr int32_t busy = 1 << 24;
+  std::vector<int32_t> links(8 * ctx_groups, -busy);
+  std::fill_n(links.begin(), H, 0);
   int top = 0;
-  auto relink = [&](int i, int by) { // context unit i, inactive or not
-    auto& m = links[static_cast<std::size_t>(i - neurons)];
-    if (!is_active(i)) {
-      --count[static_cast<std::size_t>(m)];
-      ++count[static_cast<std::size_t>(m + by)];
-      top = std::max(top, m + by);
-    }
-    m += by;
-  };
-  auto settle_top = [&] {
-    while (top > 0 && count[static_cast<std::size_t>(top)] == 0)
-      --top;
-  };
-  auto column = [&](int j) {
-    return bits_.data() + static_cast<std::size_t>(j) * words_;
+  bool top_stale = false;
+  auto relink = [&](int j, int32_t by) { // context unit j joins or leaves
+    links[static_cast<std::size_t>(j - neurons)] -= by * busy;
+    add_where(links.data(),
+              reinterpret_cast<const unsigned char*>(column(j)) + neurons / 8,
+              ctx_groups, by);
+    top_stale = true;
   };
   auto mark_slot = [&](long c, bool on) {
     mark(reach_of(c), column(unit_of[static_cast<std::size_t>(c)]), words_,
          static_cast<unsigned char>(1u << (c & 7)), on);
   };
-  auto for_each_linked_context = [&](int j, auto&& f) {
-    const uint64_t* col = column(j);
-    const auto first = static_cast<std::size_t>(neurons >> 6);
-    for (std::size_t w = first; w < words_; ++w) {
-      uint64_t b = col[w];
-      if (w == first) // the sheet's last units share this word
-        b &= ~uint64_t{0} << (neurons & 63);
-      for (; b != 0; b &= b - 1)
-        f(static_cast<int>(w * 64) + __builtin_ctzll(b));
-    }
-  };
+
   auto closed_form = [&](int i) {
     ++res.evaluations;
     // The active units linked to i: its reach bits over the slots. Eight
@@ -501,15 +505,12 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     is_ever[static_cast<std::size_t>(j)] = 1;
     const float Aj = Ah[j];
     const bool ctx_j = j >= neurons;
-    if (ctx_j) // j is no longer an inactive context unit
-      --count[static_cast<std::size_t>(
-        links[static_cast<std::size_t>(j - neurons)])];
     mark_slot(c, true);
     const uint64_t* col = column(j);
     if (was)
       add_where(frozen.data(), col, words_, -Aj);
     if (ctx_j)
-      for_each_linked_context(j, [&](int i) { relink(i, 1); });
+      relink(j, 1);
     for (std::size_t w = 0; w < words_; ++w) {     // never reached before: no
       const uint64_t fresh = col[w] & ~watched[w]; // input so far
       watched[w] |= fresh;
@@ -520,11 +521,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     uS[c] = uj;
     AhS[c] = Aj;
-    active_bits[static_cast<std::size_t>(j >> 6)] |= uint64_t{1} << (j & 63);
     sheetS[c] = j < neurons ? 1.0f : 0.0f;
     liveS[c] = 1;
     ++active;
-    settle_top();
   };
   auto leave = [&](long c) {
     const int k = unit_of[static_cast<std::size_t>(c)];
@@ -534,16 +533,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     mark_slot(c, false);
     add_where(frozen.data(), column(k), words_, Ak);
     if (ctx_k)
-      for_each_linked_context(k, [&](int i) { relink(i, -1); });
+      relink(k, -1);
     watch(k, uS[c]);
     uS[c] = sheetS[c] = liveS[c] = 0;
-    active_bits[static_cast<std::size_t>(k >> 6)] &= ~(uint64_t{1} << (k & 63));
-    if (ctx_k) { // an inactive context unit again
-      const int m = links[static_cast<std::size_t>(k - neurons)];
-      ++count[static_cast<std::size_t>(m)];
-      top = std::max(top, m);
-    }
-    settle_top();
     free_slots.push_back(static_cast<int>(c));
     --active;
   };
@@ -576,6 +568,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     sheet.G += dt * std::max(0.0f, sum - inh_sheet);
     const float ctx_max = // >= 0: dead slots and sheet slots count 0
       (u.array() * (1.0f - sheetS.head(slots).array())).maxCoeff();
+    if (top_stale) {
+      top = std::max(0, *std::max_element(links.begin(), links.end()));
+      top_stale = false;
+    }
     context.G +=
       dt
       * std::max(0.0f,
