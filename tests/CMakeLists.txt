@@ -22,6 +22,22 @@ darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
 target_link_libraries(test_neural PRIVATE darwin_neural)
 darwin_forbid_caf(test_neural)
 
+# The recall has AVX2 paths and portable ones (the same sums in the same
+# order): this target builds the memory and its tests without -march, so the
+# portable paths are run too.
+set(DARWIN_MEMORY_SOURCES episodic_memory sheet synthetic schemas)
+list(TRANSFORM DARWIN_MEMORY_SOURCES
+  REPLACE "(.+)" "${PROJECT_SOURCE_DIR}/neural/memory/\\1.cpp")
+add_executable(test_memory_portable neural/memory_test.cpp
+  ${DARWIN_MEMORY_SOURCES} $<TARGET_OBJECTS:darwin_catch_main>)
+target_link_libraries(test_memory_portable PRIVATE Catch2::Catch2
+                      Eigen3::Eigen)
+target_include_directories(test_memory_portable PRIVATE ${PROJECT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR})
+darwin_forbid_caf(test_memory_portable)
+catch_discover_tests(test_memory_portable TEST_PREFIX "portable: "
+                     PROPERTIES TIMEOUT 120)
+
 darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/body_schema_test.cpp io/rpc_test.cpp io/memory_store_test.cpp
             io/hubs_test.cpp io/world_test.cpp io/render_test.cpp
