@@ -160,9 +160,6 @@ int main(int argc, char** argv) {
       two.add(want, got, timed([&] { got = mem.recall(cue2, params).active; }));
       two_sheet.add(want, got,
                     timed([&] { got = sheet.recall(cue2, params).active; }));
-      if (P <= dense_max)
-        dense_two.add(
-          want, got, timed([&] { got = dense_recall(sheet_T, cue2, params); }));
       auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
@@ -173,6 +170,15 @@ int main(int argc, char** argv) {
         one_sheet.add(want, got,
                       timed([&] { got = sheet.recall(cue1, params).active; }));
       }
+    }
+    // The dense loop in a pass of its own: its 4 MB product would push the
+    // event-driven recalls' state out of the caches between them.
+    for (std::size_t k = 0; k < episodes.size() && P <= dense_max; ++k) {
+      const auto& want = mem.episodes()[k];
+      auto cue2 = goal_rows(want);
+      std::vector<int> got;
+      dense_two.add(want, got,
+                    timed([&] { got = dense_recall(sheet_T, cue2, params); }));
     }
     // No recall that reads only T can return an episode exactly when some
     // unit outside it is connected to every unit of it (a stored clique that
