@@ -147,13 +147,16 @@ TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
           "[neural][memory]") {
   // 60 episodes: with the sheet alone enough for recalls that are not exact
   // (false and missing units), where a wrong shortcut would show; and the
-  // same with a small context population (200 units, 6 per episode), whose
-  // codes overlap, and with the default one.
+  // same with a small context population (203 units, 6 per episode), whose
+  // codes overlap and whose size is not a multiple of the 8 units the
+  // recall handles at once, and with the default one. Cues: the goal rows,
+  // the goal-object row, and every other unit of the episode with a unit
+  // it does not have.
   synthetic_world w(7, 12);
   const auto rows = w.episodes(60);
   const recall_params p;
   for (const storage_params storage :
-       {storage_params{0, 0}, storage_params{200, 6}, storage_params{}}) {
+       {storage_params{0, 0}, storage_params{203, 6}, storage_params{}}) {
     CAPTURE(storage.context_units, storage.context_per_episode);
     episodic_memory mem(storage);
     std::vector<std::vector<int>> sheets;
@@ -163,8 +166,17 @@ TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
     }
     int differing_from_stored = 0;
     for (std::size_t k = 0; k < sheets.size(); k += 6) {
+      const std::vector<int>& stored = mem.episodes()[k]; // ascending
+      std::vector<int> partial;
+      for (std::size_t n = 0; n < stored.size(); n += 2)
+        partial.push_back(stored[n]);
+      for (int n = 0; n < neurons; ++n)
+        if (!std::binary_search(stored.begin(), stored.end(), n)) {
+          partial.push_back(n); // the first unit the episode does not have
+          break;
+        }
       for (const auto& cue :
-           {goal_rows(sheets[k]), goal_object_row(sheets[k])}) {
+           {goal_rows(sheets[k]), goal_object_row(sheets[k]), partial}) {
         const auto got = mem.recall(cue, p);
         CHECK(got.active == stepped_recall(mem, cue, p));
         CHECK(got.steps == p.steps);
