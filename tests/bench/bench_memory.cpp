@@ -8,11 +8,12 @@
 ///     no other stored episode shares at that place: a shared cue has no
 ///     single right answer);
 /// and compared with the stored sheet: exact (no missing, no false unit),
-/// mean missing and false units, time per recall. Side by side in the same
-/// run, on the same cues: the memory with its context units (the default
-/// storage), the sheet alone (the original's storage, recalled by the same
-/// event-driven code) and the original's dense loop on the sheet alone (500
-/// Euler steps of the full 1000 x 1000 product, readout V > 0).
+/// mean missing and false units, time per recall, and for the event-driven
+/// recall its mean evaluations of inactive units and largest active set. Side
+/// by side in the same run, on the same cues: the memory with its context units
+/// (the default storage), the sheet alone (the original's storage, recalled by
+/// the same event-driven code) and the original's dense loop on the sheet alone
+/// (500 Euler steps of the full 1000 x 1000 product, readout V > 0).
 ///
 ///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
 ///       [--context-units H] [--context-per-episode K] [--steps K]
@@ -78,17 +79,26 @@ struct tally {
     extra += static_cast<long>(more.size());
     seconds += s;
   }
+  // The event-driven recall's diagnostics (recall_result), summed.
+  long evaluations = 0, most_active = 0;
+  bool event_driven = false;
   void print(const char* what, int P) const {
     if (recalls == 0) {
-      std::printf(
-        "| %3d | %-22s |    - |       - |     - |     - |        - |\n", P,
-        what);
+      std::printf("| %3d | %-22s |    - |       - |     - |     - |        - "
+                  "|       - |    - |\n",
+                  P, what);
       return;
     }
-    std::printf("| %3d | %-22s | %4d | %6.1f %% | %5.2f | %5.2f | %8.3f |\n", P,
+    std::printf("| %3d | %-22s | %4d | %6.1f %% | %5.2f | %5.2f | %8.3f |", P,
                 what, recalls, 100.0 * exact / recalls,
                 static_cast<double>(missing) / recalls,
                 static_cast<double>(extra) / recalls, 1e3 * seconds / recalls);
+    if (event_driven)
+      std::printf(" %7.0f | %4.0f |\n",
+                  static_cast<double>(evaluations) / recalls,
+                  static_cast<double>(most_active) / recalls);
+    else
+      std::printf("       - |    - |\n");
   }
 };
 
@@ -140,7 +150,8 @@ int main(int argc, char** argv) {
               params.context_alpha, params.context_beta, params.context_rest,
               seed);
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
-              "| ms/recall |\n|---|---|---|---|---|---|---|\n");
+              "| ms/recall | evals | most active |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
   for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
     synthetic_world world(seed);
     auto episodes = world.episodes(P);
@@ -156,19 +167,24 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       const auto& want = mem.episodes()[k];
       auto cue2 = goal_rows(want);
-      std::vector<int> got;
-      two.add(want, got, timed([&] { got = mem.recall(cue2, params).active; }));
-      two_sheet.add(want, got,
-                    timed([&] { got = sheet.recall(cue2, params).active; }));
+      auto recall_into = [&](tally& t, const episodic_memory& m,
+                             const std::vector<int>& cue) {
+        recall_result r;
+        const double s = timed([&] { r = m.recall(cue, params); });
+        t.add(want, r.active, s);
+        t.evaluations += r.evaluations;
+        t.most_active += r.most_active;
+        t.event_driven = true;
+      };
+      recall_into(two, mem, cue2);
+      recall_into(two_sheet, sheet, cue2);
       auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
         shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
       if (!shared) {
-        one.add(want, got,
-                timed([&] { got = mem.recall(cue1, params).active; }));
-        one_sheet.add(want, got,
-                      timed([&] { got = sheet.recall(cue1, params).active; }));
+        recall_into(one, mem, cue1);
+        recall_into(one_sheet, sheet, cue1);
       }
     }
     // The dense loop in a pass of its own: its 4 MB product would push the
