@@ -604,8 +604,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
           changed = true;
         }
     for (auto [i, ui] : joined)
-      set_watched(i);
-    for (auto [i, ui] : joined)
       join(i, ui);
     if (changed) {
       ++res.rebuilds;
