@@ -410,26 +410,39 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
 
   auto closed_form = [&](int i) {
     ++res.evaluations;
-    // The active units linked to i: its reach bits over the slots. Eight
-    // lanes, each summing every eighth slot, then the lanes in order: the
-    // same sum with or without AVX2.
+    // The active units linked to i: its reach bits over the slots. Two sets
+    // of eight lanes, the even and the odd groups of eight slots (two
+    // chains of adds instead of one), lane l summing every eighth slot;
+    // then the two sets lane by lane, then the lanes in order: the same sum
+    // with or without AVX2.
     const unsigned char* bytes = reach.data() + i;
     const long groups = (slots + 7) / 8;
     float lane[8];
 #ifdef __AVX2__
-    __m256 acc = _mm256_setzero_ps();
-    for (long g = 0; g < groups; ++g) // no branch: adding +0 is exact
-      acc =
-        _mm256_add_ps(acc, _mm256_and_ps(lane_mask(bytes[g * stride]),
-                                         _mm256_loadu_ps(AhS.data() + 8 * g)));
-    _mm256_storeu_ps(lane, acc);
+    // No branch: adding +0 is exact.
+    auto group = [&](long g) {
+      return _mm256_and_ps(lane_mask(bytes[g * stride]),
+                           _mm256_loadu_ps(AhS.data() + 8 * g));
+    };
+    __m256 even = _mm256_setzero_ps(), odd = _mm256_setzero_ps();
+    long g = 0;
+    for (; g + 1 < groups; g += 2) {
+      even = _mm256_add_ps(even, group(g));
+      odd = _mm256_add_ps(odd, group(g + 1));
+    }
+    if (g < groups)
+      even = _mm256_add_ps(even, group(g));
+    _mm256_storeu_ps(lane, _mm256_add_ps(even, odd));
 #else
-    for (float& l : lane)
-      l = 0;
+    float odd[8];
+    for (int l = 0; l < 8; ++l)
+      lane[l] = odd[l] = 0;
     for (long g = 0; g < groups; ++g)
       for (int l = 0; l < 8; ++l)
         if ((bytes[g * stride] >> l) & 1u)
-          lane[l] += AhS[8 * g + l];
+          (g % 2 ? odd : lane)[l] += AhS[8 * g + l];
+    for (int l = 0; l < 8; ++l)
+      lane[l] += odd[l];
 #endif
     float c = frozen[i];
     for (float l : lane)
@@ -450,7 +463,11 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       v->conservativeResize(cap);
       v->tail(cap - had).setZero();
     }
-    TSS.conservativeResize(cap, cap);
+    // Rows padded by a cache line: a power-of-two column stride would put
+    // a row of TSS in one cache set.
+    TSS.conservativeResize(cap + 16, cap);
+    TSS.bottomRows(cap + 16 - had).setZero(); // every entry finite: a free
+    TSS.rightCols(cap - had).setZero();       // slot's column times u = 0
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
   // Column c of TSS (rows 0..slots-1) from the reach bytes of its unit:
@@ -461,8 +478,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     float* out = TSS.col(c).data();
     for (long g = 0; 8 * g < slots; ++g) {
       const unsigned m = own[g * stride];
+#ifdef __AVX2__
+      _mm256_storeu_ps(out + 8 * g,
+                       _mm256_and_ps(lane_mask(m), _mm256_set1_ps(1.0f)));
+#else
       for (long l = 0; l < 8; ++l)
         out[8 * g + l] = static_cast<float>((m >> l) & 1u);
+#endif
     }
   };
   // Few live slots among many: pack them (TSS rebuilt once).
@@ -478,14 +500,33 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         liveS[to] = 1;
         ++to;
       }
+    std::fill_n(reach.begin(), (slots + 7) / 8 * stride, 0); // rows in use
     slots = to;
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
-    std::fill(reach.begin(), reach.end(), 0);
     for (long c = 0; c < slots; ++c)
       mark_slot(c, true);
     for (long c = 0; c < slots; ++c) // T between the slots, from reach
       slot_column(c);
+  };
+  // T between the slots after a step's joins: the new slots' columns from
+  // reach, and their rows copied from them (T is symmetric) - or, when many
+  // joined, every live column from reach (cheaper than rows scattered over
+  // the columns).
+  std::vector<long> fresh_slots;
+  auto update_TSS = [&] {
+    if (8 * static_cast<long>(fresh_slots.size()) > slots) {
+      for (long c = 0; c < slots; ++c)
+        if (liveS[c] > 0)
+          slot_column(c);
+    } else {
+      for (long c : fresh_slots)
+        slot_column(c); // its own slot is not among them: T_jj = 0
+      for (long c : fresh_slots)
+        for (long r = 0; r < slots; ++r)
+          TSS(c, r) = TSS(r, c);
+    }
+    fresh_slots.clear();
   };
   auto join = [&](int j, float uj) {
     long c;
@@ -498,9 +539,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       unit_of.push_back(j);
     }
     unit_of[static_cast<std::size_t>(c)] = j;
-    slot_column(c); // j's own slot is not among them: T_jj = 0
-    for (long r = 0; r < slots; ++r)
-      TSS(c, r) = TSS(r, c);
+    fresh_slots.push_back(c);
     const bool was = is_ever[static_cast<std::size_t>(j)];
     is_ever[static_cast<std::size_t>(j)] = 1;
     const float Aj = Ah[j];
@@ -545,6 +584,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   for (int i = 0; i < neurons; ++i)
     if (u0[i] > 0)
       join(i, u0[i]);
+  update_TSS();
   std::vector<std::pair<int, float>> joined;
   std::vector<int> due;
   for (int k = 0; k < p.steps && active > 0; ++k) {
@@ -605,6 +645,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         }
     for (auto [i, ui] : joined)
       join(i, ui);
+    update_TSS();
     if (changed) {
       ++res.rebuilds;
       res.most_active = std::max(res.most_active, static_cast<int>(active));
