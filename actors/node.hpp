@@ -38,7 +38,7 @@ public:
   std::string memory_initial = "reach_only";
   size_t memory_recall_steps = 500;
   size_t memory_context_units = 2000;
-  size_t memory_context_per_episode = 32;
+  size_t memory_context_per_episode = 20;
   std::string world_scene = "fuse_box";
   size_t world_seed = 0;
   std::string vision_camera = "carmine";

@@ -40,7 +40,7 @@ struct node_context {
   std::string memory_initial = "reach_only"; ///< config/memory/NAME seed
   uint32_t memory_recall_steps = 500;        ///< K of the recall dynamics
   uint32_t memory_context_units = 2000;      ///< 0: the sheet alone
-  uint32_t memory_context_per_episode = 32;  ///< context code size
+  uint32_t memory_context_per_episode = 20;  ///< context code size
   // Groups darwin.world and darwin.vision.
   std::string world_scene = "fuse_box";  ///< config/scenes/NAME or a path
   uint32_t world_seed = 0;               ///< perturbation seed (0: none)

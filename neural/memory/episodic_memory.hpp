@@ -29,7 +29,7 @@ namespace darwin::neural::memory {
 /// could return them exactly). `context_units = 0` is the original model.
 struct storage_params {
   int context_units = 2000;
-  int context_per_episode = 32;
+  int context_per_episode = 20;
 };
 
 /// Recall dynamics; alpha, beta, dt, lambda and steps are the original C++

@@ -204,7 +204,8 @@ TEST_CASE("context units recall 235 stored episodes from their goal rows",
     with_context.store(sheets.back());
     sheet_only.store(sheets.back());
   }
-  REQUIRE(with_context.context_of(3).size() == 32);
+  REQUIRE(with_context.context_of(3).size()
+          == static_cast<std::size_t>(storage_params{}.context_per_episode));
   CHECK(with_context.context_of(3) != with_context.context_of(4));
   int exact = 0, exact_sheet_only = 0, n = 0;
   for (std::size_t k = 0; k < sheets.size(); k += 5) {
