@@ -115,20 +115,128 @@ float next_up(float x) {
   return x;
 }
 
-// The units waiting to be evaluated, by key, for one pool of the recall:
+// One pass over the slots' u (8 at a time, slots padded with u = 0): the
+// sums of V over all, the sheet's and the cue's slots, and the largest V
+// of a context slot and of a cue slot (u >= 0 on every slot at a step's
+// start: a slot whose u fell to 0 or below was left).
+struct step_sums {
+  float all = 0, sheet = 0, cue = 0, context_max = 0, cue_max = 0;
+};
+step_sums sum_slots(const float* u, const float* sheet, const float* cue,
+                    long groups) {
+  step_sums r;
+#ifdef __AVX2__
+  __m256 all = _mm256_setzero_ps(), sh = all, cu = all, cmax = all, qmax = all;
+  const __m256 one = _mm256_set1_ps(1.0f);
+  for (long g = 0; g < groups; ++g) {
+    const __m256 x = _mm256_loadu_ps(u + 8 * g);
+    const __m256 s = _mm256_loadu_ps(sheet + 8 * g);
+    const __m256 q = _mm256_mul_ps(x, _mm256_loadu_ps(cue + 8 * g));
+    all = _mm256_add_ps(all, x);
+    sh = _mm256_add_ps(sh, _mm256_mul_ps(x, s));
+    cu = _mm256_add_ps(cu, q);
+    cmax = _mm256_max_ps(cmax, _mm256_mul_ps(x, _mm256_sub_ps(one, s)));
+    qmax = _mm256_max_ps(qmax, q);
+  }
+  float l[5][8];
+  _mm256_storeu_ps(l[0], all);
+  _mm256_storeu_ps(l[1], sh);
+  _mm256_storeu_ps(l[2], cu);
+  _mm256_storeu_ps(l[3], cmax);
+  _mm256_storeu_ps(l[4], qmax);
+  for (int k = 0; k < 8; ++k) {
+    r.all += l[0][k];
+    r.sheet += l[1][k];
+    r.cue += l[2][k];
+    r.context_max = std::max(r.context_max, l[3][k]);
+    r.cue_max = std::max(r.cue_max, l[4][k]);
+  }
+#else
+  float l[3][8] = {};
+  for (long g = 0; g < groups; ++g)
+    for (int k = 0; k < 8; ++k) {
+      const long c = 8 * g + k;
+      l[0][k] += u[c];
+      l[1][k] += u[c] * sheet[c];
+      l[2][k] += u[c] * cue[c];
+      r.context_max = std::max(r.context_max, u[c] * (1.0f - sheet[c]));
+      r.cue_max = std::max(r.cue_max, u[c] * cue[c]);
+    }
+  for (int k = 0; k < 8; ++k) {
+    r.all += l[0][k];
+    r.sheet += l[1][k];
+    r.cue += l[2][k];
+  }
+#endif
+  return r;
+}
+
+// The step of the slots, 8 at a time: Ah += inv_next u, then u = live (a u
+// + dt (c - inh - d sheet)); whether a live slot's u fell to 0 or below.
+bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
+                const float* live, long groups, float a, float dt,
+                float inv_next, float inh, float d) {
+#ifdef __AVX2__
+  const __m256 va = _mm256_set1_ps(a), vdt = _mm256_set1_ps(dt),
+               vn = _mm256_set1_ps(inv_next), vi = _mm256_set1_ps(inh),
+               vd = _mm256_set1_ps(d), zero = _mm256_setzero_ps();
+  __m256 fell = zero;
+  for (long g = 0; g < groups; ++g) {
+    const __m256 x = _mm256_loadu_ps(u + 8 * g);
+    const __m256 lv = _mm256_loadu_ps(live + 8 * g);
+    _mm256_storeu_ps(Ah + 8 * g, _mm256_add_ps(_mm256_loadu_ps(Ah + 8 * g),
+                                               _mm256_mul_ps(vn, x)));
+    const __m256 in =
+      _mm256_sub_ps(_mm256_sub_ps(_mm256_loadu_ps(c + 8 * g), vi),
+                    _mm256_mul_ps(vd, _mm256_loadu_ps(sheet + 8 * g)));
+    const __m256 y = _mm256_mul_ps(
+      lv, _mm256_add_ps(_mm256_mul_ps(va, x), _mm256_mul_ps(vdt, in)));
+    _mm256_storeu_ps(u + 8 * g, y);
+    fell =
+      _mm256_or_ps(fell, _mm256_and_ps(_mm256_cmp_ps(lv, zero, _CMP_GT_OQ),
+                                       _mm256_cmp_ps(y, zero, _CMP_LE_OQ)));
+  }
+  return !_mm256_testz_ps(fell, fell);
+#else
+  bool fell = false;
+  for (long k = 0; k < 8 * groups; ++k) {
+    Ah[k] += inv_next * u[k];
+    u[k] = live[k] * (a * u[k] + dt * (c[k] - inh - d * sheet[k]));
+    fell = fell || (live[k] > 0 && u[k] <= 0);
+  }
+  return fell;
+#endif
+}
+
+// Lanes of due queues per pool in a recall, by the number of cue units a
+// unit is linked to (0 .. 14, then 15 or more).
+constexpr int max_cue_classes = 16;
+
+// Every unit's key and list link, shared by the due queues of a recall (a
+// unit waits in one queue at a time).
+struct due_links {
+  explicit due_links(int units)
+    : key(static_cast<std::size_t>(units))
+    , next(static_cast<std::size_t>(units)) {}
+  std::vector<float> key;
+  std::vector<int> next;
+};
+
+// The units waiting to be evaluated, by key, for one lane of the recall:
 // its summed growth bound G only grows, and a unit is due once G reaches
 // its key. Buckets of 1 / per_unit in a ring of `buckets` (beyond it, one
-// overflow list), each a list threaded through next_, so a push is O(1)
-// and a drain visits the buckets G passed. A unit is in a queue at most
-// once.
+// overflow list), each a list threaded through next, so a push is O(1)
+// and a drain visits the buckets G passed; the least key of G's bucket is
+// kept, so a drain with nothing due costs a comparison (a lane whose G
+// grows slowly keeps its bucket for many steps).
 class due_queue {
 public:
   /// Buckets of 1 / per_unit of key; `buckets` a power of two.
-  due_queue(int units, float per_unit, long buckets)
+  due_queue(due_links& links, float per_unit, long buckets)
     : per_unit_(per_unit)
     , ring_(buckets)
-    , key_(static_cast<std::size_t>(units))
-    , next_(static_cast<std::size_t>(units))
+    , key_(links.key.data())
+    , next_(links.next.data())
     , head_(static_cast<std::size_t>(buckets), -1) {}
 
   void push(int i, float key) {
@@ -139,31 +247,51 @@ public:
       over_min_ = std::min(over_min_, key);
       return;
     }
-    link(head_[slot(std::max(base_, static_cast<long>(b)))], i);
+    const long at = std::max(base_, static_cast<long>(b));
+    if (at == base_)
+      base_min_ = std::min(base_min_, key);
+    link(head_[slot(at)], i);
+  }
+
+  /// Whether a drain at G may find a unit due (false: none is).
+  bool may_be_due(float G) const {
+    return G * per_unit_ >= static_cast<float>(base_ + 1) || G >= base_min_;
   }
 
   /// Moves every unit whose key <= G to `out` (in a fixed order).
   void drain(float G, std::vector<int>& out) {
-    const auto last = static_cast<long>(G * per_unit_);
+    // G's bucket, at most a ring ahead (a G that is not finite, from
+    // parameters that let u grow without bound, ends the drain too).
+    const float b = G * per_unit_;
+    const long last = b < static_cast<float>(base_ + ring_)
+                        ? static_cast<long>(b)
+                        : base_ + ring_;
     for (;; ++base_) {
       if (over_ >= 0
           && over_min_ * per_unit_ < static_cast<float>(base_ + ring_))
         refill();
       int& h = head_[slot(base_)];
       int keep = -1;
+      float kept_min = std::numeric_limits<float>::infinity();
       for (int i = h; i >= 0;) {
         const int n = next_[static_cast<std::size_t>(i)];
-        if (key_[static_cast<std::size_t>(i)] <= G)
+        const float k = key_[static_cast<std::size_t>(i)];
+        if (k <= G) {
           out.push_back(i);
-        else
+        } else {
           link(keep, i);
+          kept_min = std::min(kept_min, k);
+        }
         i = n;
       }
       h = -1;
       if (base_ >= last) {
         h = keep;
+        base_min_ = kept_min;
         return;
       }
+      // The next bucket is scanned before its least key is used.
+      base_min_ = std::numeric_limits<float>::infinity();
       for (int i = keep; i >= 0;) { // not due after all: G's bucket
         const int n = next_[static_cast<std::size_t>(i)];
         link(head_[slot(last)], i);
@@ -193,10 +321,12 @@ private:
 
   float per_unit_;
   long ring_, base_ = 0;
-  std::vector<float> key_;
-  std::vector<int> next_, head_;
+  float* key_;
+  int* next_;
+  std::vector<int> head_;
   int over_ = -1;
   float over_min_ = std::numeric_limits<float>::infinity();
+  float base_min_ = -1; // least key in bucket base_ (-1: not scanned yet)
 };
 
 } // namespace
@@ -340,18 +470,61 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // it cannot cross zero before its pool's summed g reaches a^K d: it is
   // evaluated (the closed form over the active units linked to it: a
   // masked sum over the slots, see reach) only then, from a bucketed queue
-  // per pool on that key. Units no active unit ever reached had no input:
-  // they are not watched, and their u is a^t (u(0) - dt Bh).
+  // on that key. Units no active unit ever reached had no input: they are
+  // not watched, and their u is a^t (u(0) - dt Bh).
+  //   The bound is kept per lane: a pool's units by how many cue units
+  // they are linked to, w. A unit's input from the active cue units is at
+  // most min(w Vc, sum_cue) (Vc the largest V among them, sum_cue their
+  // sum), from the others at most their sum, so lane w's g is dt max(0,
+  // sum V - sum_cue + min(w Vc, sum_cue) - inh_pool); the context pool's
+  // lanes bound the context part further (see links). The cue units hold
+  // most of V for many steps, so a unit linked to few of them waits longer
+  // (2-row cues at 235 episodes: 7100 -> 1100 evaluations per recall).
   const float a = 1.0f - dt * leak;
   const float shrink =
     std::pow(a, static_cast<float>(std::max(1, p.steps))) * 0.999f;
   recall_result res;
   struct pool {
-    due_queue due;
-    float Bh = 0, G = 0; // scaled summed inhibition, summed growth bound
+    float Bh = 0; // scaled summed inhibition
   };
-  pool sheet{due_queue(N, 256, 2048)}, context{due_queue(N, 256, 2048)};
+  pool sheet, context;
   auto pool_of = [&](int i) -> pool& { return i < neurons ? sheet : context; };
+  // Lanes: w = 0 .. classes - 1 cue units linked, the last lane for w >=
+  // classes - 1 bounded with w = the cue's size; the sheet's, then the
+  // context's.
+  std::vector<char> is_cue(static_cast<std::size_t>(N), 0);
+  int cue_units = 0;
+  for (int n : cue)
+    if (!is_cue[static_cast<std::size_t>(n)]) {
+      is_cue[static_cast<std::size_t>(n)] = 1;
+      ++cue_units;
+    }
+  const int classes = std::min(cue_units, max_cue_classes - 1) + 1;
+  std::vector<int> lane_of_unit(static_cast<std::size_t>(N), 0);
+  for (int n = 0; n < neurons; ++n) { // first: w, the cue units linked
+    if (!is_cue[static_cast<std::size_t>(n)])
+      continue;
+    const uint64_t* col = bits_.data() + static_cast<std::size_t>(n) * words_;
+    for (std::size_t w = 0; w < words_; ++w)
+      for (uint64_t b = col[w]; b != 0; b &= b - 1)
+        ++lane_of_unit[64 * w + static_cast<std::size_t>(__builtin_ctzll(b))];
+  }
+  for (int i = 0; i < N; ++i) {
+    int& l = lane_of_unit[static_cast<std::size_t>(i)];
+    l = std::min(l, classes - 1) + (i < neurons ? 0 : classes);
+  }
+  struct lane {
+    due_queue due;
+    float G = 0; // summed growth bound
+  };
+  due_links links_of_due(N);
+  std::vector<lane> lanes;
+  lanes.reserve(static_cast<std::size_t>(2 * classes));
+  for (int l = 0; l < 2 * classes; ++l)
+    lanes.push_back(lane{due_queue(links_of_due, 256, 1024)});
+  auto lane_of = [&](int i) -> lane& {
+    return lanes[lane_of_unit[static_cast<std::size_t>(i)]];
+  };
   float pow_a = 1;        // a^t
   float inv_next = 1 / a; // a^-(t+1)
   Eigen::VectorXf Ah = Eigen::VectorXf::Zero(N);
@@ -369,7 +542,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // (u = 0 there, so it adds nothing to the step; the closed form only sums
   // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
-  Eigen::VectorXf uS, sheetS, liveS, cS, AhS; // AhS: Ah of the slot's unit
+  Eigen::VectorXf uS, sheetS, cueS, liveS, cS, AhS; // AhS: Ah of the
+                                                    // slot's unit
   Eigen::MatrixXf TSS;
   // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
   // byte (c / 8, i) set when slot c is live and its unit is linked to unit
@@ -450,7 +624,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
   auto watch = [&](int i, float ui) {
-    pool& q = pool_of(i);
+    lane& q = lane_of(i);
     q.due.push(i, std::max(q.G + shrink * -ui, next_up(q.G)));
   };
   auto reserve = [&](long want) {
@@ -459,15 +633,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     const long words = std::max<long>(2, (2 * want + 63) / 64);
     const long cap = 64 * words;
     const long had = uS.size();
-    for (Eigen::VectorXf* v : {&uS, &sheetS, &liveS, &AhS}) {
+    for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS}) {
       v->conservativeResize(cap);
       v->tail(cap - had).setZero();
     }
     // Rows padded by a cache line: a power-of-two column stride would put
     // a row of TSS in one cache set.
     TSS.conservativeResize(cap + 16, cap);
-    TSS.bottomRows(cap + 16 - had).setZero(); // every entry finite: a free
-    TSS.rightCols(cap - had).setZero();       // slot's column times u = 0
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
   // Column c of TSS (rows 0..slots-1) from the reach bytes of its unit:
@@ -496,11 +668,14 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
           unit_of[static_cast<std::size_t>(c)];
         uS[to] = uS[c];
         sheetS[to] = sheetS[c];
+        cueS[to] = cueS[c];
         AhS[to] = AhS[c];
         liveS[to] = 1;
         ++to;
       }
     std::fill_n(reach.begin(), (slots + 7) / 8 * stride, 0); // rows in use
+    for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &AhS, &liveS})
+      v->segment(to, slots - to).setZero(); // read 8 slots at a time
     slots = to;
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
@@ -511,14 +686,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   };
   // T between the slots after a step's joins: the new slots' columns from
   // reach, and their rows copied from them (T is symmetric) - or, when many
-  // joined, every live column from reach (cheaper than rows scattered over
+  // joined, every column from reach (cheaper than rows scattered over
   // the columns).
   std::vector<long> fresh_slots;
   auto update_TSS = [&] {
     if (8 * static_cast<long>(fresh_slots.size()) > slots) {
-      for (long c = 0; c < slots; ++c)
-        if (liveS[c] > 0)
-          slot_column(c);
+      for (long c = 0; c < slots; ++c) // free slots too: the product reads
+        slot_column(c);                // them (times u = 0), never unset
     } else {
       for (long c : fresh_slots)
         slot_column(c); // its own slot is not among them: T_jj = 0
@@ -561,6 +735,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     uS[c] = uj;
     AhS[c] = Aj;
     sheetS[c] = j < neurons ? 1.0f : 0.0f;
+    cueS[c] = is_cue[static_cast<std::size_t>(j)] ? 1.0f : 0.0f;
     liveS[c] = 1;
     ++active;
   };
@@ -574,7 +749,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     if (ctx_k)
       relink(k, -1);
     watch(k, uS[c]);
-    uS[c] = sheetS[c] = liveS[c] = 0;
+    uS[c] = sheetS[c] = cueS[c] = liveS[c] = 0;
     free_slots.push_back(static_cast<int>(c));
     --active;
   };
@@ -589,8 +764,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   std::vector<int> due;
   for (int k = 0; k < p.steps && active > 0; ++k) {
     const auto u = uS.head(slots);
-    const float sum_sheet = sheetS.head(slots).dot(u);
-    const float sum = u.sum();
+    const step_sums sums =
+      sum_slots(uS.data(), sheetS.data(), cueS.data(), (slots + 7) / 8);
+    const float sum_sheet = sums.sheet, sum = sums.all;
     const float sum_context = sum - sum_sheet;
     const float inh_sheet = std::max(
       0.0f,
@@ -599,33 +775,49 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       0.0f,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
-    cS.noalias() = TSS.topLeftCorner(slots, slots) * u;
-    AhS.head(slots) += inv_next * uS.head(slots); // free slots: u = 0
+    cS.head(slots).noalias() = TSS.topLeftCorner(slots, slots) * u;
+    // inh per slot: the context's, plus the difference on sheet slots; AhS
+    // of free slots gains nothing (u = 0 there).
+    const bool any_leaves = step_slots(
+      uS.data(), AhS.data(), cS.data(), sheetS.data(), liveS.data(),
+      (slots + 7) / 8, a, dt, inv_next, inh_context, inh_sheet - inh_context);
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
     inv_next /= a;
-    sheet.G += dt * std::max(0.0f, sum - inh_sheet);
-    const float ctx_max = // >= 0: dead slots and sheet slots count 0
-      (u.array() * (1.0f - sheetS.head(slots).array())).maxCoeff();
+    const float ctx_max = sums.context_max, sum_cue = sums.cue,
+                cue_max = sums.cue_max;
     if (top_stale) {
-      top = std::max(0, *std::max_element(links.begin(), links.end()));
+      int32_t m = 0;
+      for (const int32_t l : links) // vectorised
+        m = std::max(m, l);
+      top = m;
       top_stale = false;
     }
-    context.G +=
-      dt
-      * std::max(0.0f,
-                 std::min(sum, sum_sheet + static_cast<float>(top) * ctx_max)
-                   - inh_context);
-    // inh per slot: the context's, plus the difference on sheet slots.
-    uS.head(slots) = liveS.head(slots).cwiseProduct(
-      a * u
-      + dt
-          * (cS - Eigen::VectorXf::Constant(slots, inh_context)
-             - (inh_sheet - inh_context) * sheetS.head(slots)));
+    // The lanes' bounds, each raised by a 1e-5 of sum V against the
+    // rounding of the subtraction.
+    const float slack = 1e-5f * sum;
+    const float ctx_part =
+      std::min(sum_context, static_cast<float>(top) * ctx_max);
+    for (int w = 0; w < classes; ++w) {
+      const float linked_cue = std::min(
+        static_cast<float>(w < classes - 1 ? w : cue_units) * cue_max, sum_cue);
+      lanes[static_cast<std::size_t>(w)].G +=
+        dt
+        * std::max(0.0f, std::min(sum, sum - sum_cue + linked_cue + slack)
+                           - inh_sheet);
+      lanes[static_cast<std::size_t>(classes + w)].G +=
+        dt
+        * std::max(0.0f, std::min(sum, sum_sheet - sum_cue + linked_cue
+                                         + ctx_part + slack)
+                           - inh_context);
+    }
     res.steps = k + 1;
     joined.clear();
-    for (pool* q : {&sheet, &context}) {
+    for (lane& ql : lanes) {
+      lane* q = &ql;
+      if (!q->due.may_be_due(q->G))
+        continue;
       due.clear();
       q->due.drain(q->G, due);
       for (int i : due) {
@@ -637,7 +829,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       }
     }
     bool changed = !joined.empty();
-    if ((liveS.head(slots).array() > 0 && uS.head(slots).array() <= 0).any())
+    if (any_leaves)
       for (long c = 0; c < slots; ++c)
         if (liveS[c] > 0 && uS[c] <= 0) {
           leave(c);
@@ -646,6 +838,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     for (auto [i, ui] : joined)
       join(i, ui);
     update_TSS();
+    res.activity += active;
     if (changed) {
       ++res.rebuilds;
       res.most_active = std::max(res.most_active, static_cast<int>(active));
@@ -658,7 +851,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // leak is slow and inhibition only engages above alpha / beta active
   // units), but it is not a memory.
   if (slots > 0) {
-    cS.noalias() = TSS.topLeftCorner(slots, slots) * uS.head(slots);
+    cS.head(slots).noalias() = TSS.topLeftCorner(slots, slots) * uS.head(slots);
     for (long c = 0; c < slots; ++c) {
       const int i = unit_of[static_cast<std::size_t>(c)];
       if (liveS[c] > 0 && i < neurons && uS[c] > 0 && cS[c] > 0)

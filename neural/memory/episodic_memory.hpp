@@ -67,6 +67,9 @@ struct recall_result {
   int rebuilds = 0;     ///< times the set of active units changed
   long evaluations = 0; ///< inactive units evaluated (closed form)
   int most_active = 0;  ///< largest number of active units at once
+  /// Active units summed over the steps (after each step): the timing of
+  /// every join and leave in one number, comparable with a stepped run.
+  long activity = 0;
 };
 
 class episodic_memory {

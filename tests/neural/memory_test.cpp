@@ -103,10 +103,11 @@ namespace {
 // the product T V (over the columns of the units with V > 0), the sheet's
 // and the context units' inhibition each from its own units, context units
 // starting at rest; read out as recall() does (sheet units with V > 0 and
-// T V > 0).
+// T V > 0). `activity`: the units with V > 0 after each step, summed.
 std::vector<int> stepped_recall(const episodic_memory& mem,
                                 const std::vector<int>& cue,
-                                const recall_params& p) {
+                                const recall_params& p,
+                                long* activity = nullptr) {
   const Eigen::MatrixXf T = mem.full_connectivity();
   const long N = T.rows(), H = N - neurons;
   Eigen::VectorXf u = Eigen::VectorXf::Zero(N);
@@ -131,6 +132,8 @@ std::vector<int> stepped_recall(const episodic_memory& mem,
       0.0f,
       static_cast<float>(-p.context_alpha + p.context_beta * V.tail(H).sum())));
     u += dt * (product(V) - leak * u - inh);
+    if (activity)
+      *activity += (u.array() > 0).count();
   }
   const Eigen::VectorXf V = u.cwiseMax(0.0f);
   const Eigen::VectorXf held = product(V);
@@ -178,7 +181,12 @@ TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
       for (const auto& cue :
            {goal_rows(sheets[k]), goal_object_row(sheets[k]), partial}) {
         const auto got = mem.recall(cue, p);
-        CHECK(got.active == stepped_recall(mem, cue, p));
+        long activity = 0;
+        CHECK(got.active == stepped_recall(mem, cue, p, &activity));
+        // Every join and leave at the same step (a unit evaluated too late
+        // would join later): up to a unit or two at zero, where the two
+        // sums round differently.
+        CHECK(std::abs(got.activity - activity) <= 2);
         CHECK(got.steps == p.steps);
         differing_from_stored += got.active != sheets[k];
       }
