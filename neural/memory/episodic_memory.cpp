@@ -44,10 +44,14 @@ void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
           unsigned char flag, bool on) {
   for (std::size_t w = 0; w < n; ++w) {
     uint64_t x = col[w];
+#ifndef __AVX2__
     if (x == 0)
       continue;
+#endif
     unsigned char* out = dst + 64 * w;
 #ifdef __AVX2__
+    // Every word, also an empty one (its mask is 0): context units' sparse
+    // columns made the test a mispredicted branch.
     const __m256i f = _mm256_set1_epi8(static_cast<char>(flag));
     for (int h = 0; h < 2; ++h) {
       auto* at = reinterpret_cast<__m256i*>(out + 32 * h);
