@@ -271,8 +271,13 @@ public:
                         ? static_cast<long>(b)
                         : base_ + ring_;
     for (;; ++base_) {
+      // Refilled once the overflow's least key is half a ring ahead, and
+      // then everything that fits the ring: at least half a ring of
+      // buckets passes before the next refill (refilling whenever that key
+      // entered the ring re-pushed the whole overflow at every bucket when
+      // many keys lay just beyond it: plan requests 12 -> 38 ms).
       if (over_ >= 0
-          && over_min_ * per_unit_ < static_cast<float>(base_ + ring_))
+          && over_min_ * per_unit_ < static_cast<float>(base_ + ring_ / 2))
         refill();
       int& h = head_[slot(base_)];
       int keep = -1;
