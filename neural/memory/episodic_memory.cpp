@@ -600,7 +600,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     // with or without AVX2.
     const unsigned char* bytes = reach.data() + i;
     const long groups = (slots + 7) / 8;
-    float lane[8];
+    float part[8]; // the eight lanes
 #ifdef __AVX2__
     // No branch: adding +0 is exact.
     auto group = [&](long g) {
@@ -615,20 +615,20 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     if (g < groups)
       even = _mm256_add_ps(even, group(g));
-    _mm256_storeu_ps(lane, _mm256_add_ps(even, odd));
+    _mm256_storeu_ps(part, _mm256_add_ps(even, odd));
 #else
     float odd[8];
     for (int l = 0; l < 8; ++l)
-      lane[l] = odd[l] = 0;
+      part[l] = odd[l] = 0;
     for (long g = 0; g < groups; ++g)
       for (int l = 0; l < 8; ++l)
         if ((bytes[g * stride] >> l) & 1u)
-          (g % 2 ? odd : lane)[l] += AhS[8 * g + l];
+          (g % 2 ? odd : part)[l] += AhS[8 * g + l];
     for (int l = 0; l < 8; ++l)
-      lane[l] += odd[l];
+      part[l] += odd[l];
 #endif
     float c = frozen[i];
-    for (float l : lane)
+    for (float l : part)
       c += l;
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
