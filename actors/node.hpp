@@ -13,6 +13,7 @@
 
 #include "actors/node_context.hpp"
 #include "messages/interfaces.hpp"
+#include "neural/memory/defaults.hpp"
 
 namespace darwin {
 
@@ -36,9 +37,10 @@ public:
   std::string hubs_vocabulary;
   std::string memory_dir = "darwin-memory";
   std::string memory_initial = "reach_only";
-  size_t memory_recall_steps = 500;
-  size_t memory_context_units = 2000;
-  size_t memory_context_per_episode = 20;
+  size_t memory_recall_steps = neural::memory::default_recall_steps;
+  size_t memory_context_units = neural::memory::default_context_units;
+  size_t memory_context_per_episode =
+    neural::memory::default_context_per_episode;
   std::string world_scene = "fuse_box";
   size_t world_seed = 0;
   std::string vision_camera = "carmine";

@@ -12,6 +12,7 @@
 #include <caf/timespan.hpp>
 
 #include "io/trace/trace_sink.hpp"
+#include "neural/memory/defaults.hpp"
 
 namespace darwin {
 
@@ -38,9 +39,12 @@ struct node_context {
   // Group darwin.memory.
   std::string memory_dir = "darwin-memory";  ///< the versioned directory
   std::string memory_initial = "reach_only"; ///< config/memory/NAME seed
-  uint32_t memory_recall_steps = 500;        ///< K of the recall dynamics
-  uint32_t memory_context_units = 2000;      ///< 0: the sheet alone
-  uint32_t memory_context_per_episode = 20;  ///< context code size
+  uint32_t memory_recall_steps =
+    neural::memory::default_recall_steps; ///< K of the recall dynamics
+  uint32_t memory_context_units =
+    neural::memory::default_context_units; ///< 0: the sheet alone
+  uint32_t memory_context_per_episode =
+    neural::memory::default_context_per_episode; ///< context code size
   // Groups darwin.world and darwin.vision.
   std::string world_scene = "fuse_box";  ///< config/scenes/NAME or a path
   uint32_t world_seed = 0;               ///< perturbation seed (0: none)

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "neural/memory/defaults.hpp"
 #include "neural/memory/sheet.hpp"
 
 namespace darwin::neural::memory {
@@ -28,8 +29,8 @@ namespace darwin::neural::memory {
 /// connected to all of theirs, so no recall reading the sheet's T alone
 /// could return them exactly). `context_units = 0` is the original model.
 struct storage_params {
-  int context_units = 2000;
-  int context_per_episode = 20;
+  int context_units = default_context_units;
+  int context_per_episode = default_context_per_episode;
 };
 
 /// Recall dynamics; alpha, beta, dt, lambda and steps are the original C++
@@ -45,7 +46,7 @@ struct recall_params {
   double beta = 3.5;
   double dt = 0.0015;
   double lambda = 0.01;
-  int steps = 500;
+  int steps = default_recall_steps;
   double context_alpha = 15;
   double context_beta = 3.5;
   double context_rest = -0.3;
