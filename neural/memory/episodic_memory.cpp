@@ -823,12 +823,11 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     res.steps = k + 1;
     joined.clear();
-    for (lane& ql : lanes) {
-      lane* q = &ql;
-      if (!q->due.may_be_due(q->G))
+    for (lane& q : lanes) {
+      if (!q.due.may_be_due(q.G))
         continue;
       due.clear();
-      q->due.drain(q->G, due);
+      q.due.drain(q.G, due);
       for (int i : due) {
         const float ui = closed_form(i);
         if (ui > 0)
