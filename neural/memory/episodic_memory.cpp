@@ -71,6 +71,36 @@ void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
   }
 }
 
+// For every set bit k of col: off[k] &= ~off_flag and on[k] |= on_flag (a
+// slot's marks moved to another slot; off and on are different rows).
+void move_marks(unsigned char* off, unsigned char off_flag, unsigned char* on,
+                unsigned char on_flag, const uint64_t* col, std::size_t n) {
+  for (std::size_t w = 0; w < n; ++w) {
+    uint64_t x = col[w];
+#ifdef __AVX2__
+    const __m256i f = _mm256_set1_epi8(static_cast<char>(off_flag));
+    const __m256i t = _mm256_set1_epi8(static_cast<char>(on_flag));
+    for (int h = 0; h < 2; ++h) {
+      const std::size_t at = 64 * w + 32 * h;
+      const __m256i m = byte_mask(static_cast<uint32_t>(x >> (32 * h)));
+      auto* a = reinterpret_cast<__m256i*>(off + at);
+      auto* b = reinterpret_cast<__m256i*>(on + at);
+      _mm256_storeu_si256(
+        a, _mm256_andnot_si256(_mm256_and_si256(m, f), _mm256_loadu_si256(a)));
+      _mm256_storeu_si256(
+        b, _mm256_or_si256(_mm256_and_si256(m, t), _mm256_loadu_si256(b)));
+    }
+#else
+    for (; x != 0; x &= x - 1) {
+      const std::size_t k =
+        64 * w + static_cast<std::size_t>(__builtin_ctzll(x));
+      off[k] = static_cast<unsigned char>(off[k] & ~off_flag);
+      on[k] = static_cast<unsigned char>(on[k] | on_flag);
+    }
+#endif
+  }
+}
+
 // v[k] += x for every set bit k of col (v has 64 n floats).
 void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
 #ifdef __AVX2__
@@ -209,6 +239,105 @@ bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
     fell = fell || (live[k] > 0 && u[k] <= 0);
   }
   return fell;
+#endif
+}
+
+// c = T u for the first n rows and columns of a column-major matrix T with
+// leading dimension ld (a multiple of 8, at least n rounded up to 8): 64
+// rows at a time held in registers while the columns stream by, a column
+// with u = 0 (a free slot) skipped. Eigen's general product re-reads and
+// re-writes c per few columns; at the recall's 60-100 slots this is 2-3x
+// faster.
+#ifdef __AVX2__
+template <int R> // R groups of 8 rows
+void product_rows(const float* T, long ld, const float* u, long n, float* c,
+                  long rows) {
+  __m256 acc[R];
+  for (int r = 0; r < R; ++r)
+    acc[r] = _mm256_setzero_ps();
+  for (long j = 0; j < n; ++j) {
+    if (u[j] == 0)
+      continue;
+    const __m256 x = _mm256_set1_ps(u[j]);
+    const float* col = T + j * ld;
+    for (int r = 0; r < R; ++r)
+#ifdef __FMA__
+      acc[r] = _mm256_fmadd_ps(_mm256_loadu_ps(col + 8 * r), x, acc[r]);
+#else
+      acc[r] =
+        _mm256_add_ps(acc[r], _mm256_mul_ps(_mm256_loadu_ps(col + 8 * r), x));
+#endif
+  }
+  for (int r = 0; r < R; ++r) {
+    const long left = rows - 8 * r; // the last group may be partial
+    if (left >= 8) {
+      _mm256_storeu_ps(c + 8 * r, acc[r]);
+    } else {
+      float part[8];
+      _mm256_storeu_ps(part, acc[r]);
+      std::copy_n(part, left, c + 8 * r);
+    }
+  }
+}
+#endif
+
+void slot_product(const float* T, long ld, const float* u, long n, float* c) {
+#ifdef __AVX2__
+  // Blocks of at most 12 groups of 8 rows, as even as they come: 12
+  // independent sums are enough to hide an add's latency.
+  const long groups = (n + 7) / 8;
+  const long blocks = (groups + 11) / 12;
+  for (long b = 0, g0 = 0; b < blocks; ++b) {
+    const long g1 = groups * (b + 1) / blocks;
+    const long r0 = 8 * g0;
+    const long rows = std::min(n, 8 * g1) - r0;
+    const float* t = T + r0;
+    float* out = c + r0;
+    switch (g1 - g0) {
+    case 1:
+      product_rows<1>(t, ld, u, n, out, rows);
+      break;
+    case 2:
+      product_rows<2>(t, ld, u, n, out, rows);
+      break;
+    case 3:
+      product_rows<3>(t, ld, u, n, out, rows);
+      break;
+    case 4:
+      product_rows<4>(t, ld, u, n, out, rows);
+      break;
+    case 5:
+      product_rows<5>(t, ld, u, n, out, rows);
+      break;
+    case 6:
+      product_rows<6>(t, ld, u, n, out, rows);
+      break;
+    case 7:
+      product_rows<7>(t, ld, u, n, out, rows);
+      break;
+    case 8:
+      product_rows<8>(t, ld, u, n, out, rows);
+      break;
+    case 9:
+      product_rows<9>(t, ld, u, n, out, rows);
+      break;
+    case 10:
+      product_rows<10>(t, ld, u, n, out, rows);
+      break;
+    case 11:
+      product_rows<11>(t, ld, u, n, out, rows);
+      break;
+    default:
+      product_rows<12>(t, ld, u, n, out, rows);
+      break;
+    }
+    g0 = g1;
+  }
+#else
+  Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>> M(
+    T, n, n, Eigen::OuterStride<>(ld));
+  Eigen::Map<Eigen::VectorXf>(c, n).noalias() =
+    M * Eigen::Map<const Eigen::VectorXf>(u, n);
 #endif
 }
 
@@ -668,30 +797,55 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
 #endif
     }
   };
-  // Few live slots among many: pack them (TSS rebuilt once).
+  // Few live slots among many: the live slots past the first `active` move
+  // into the free ones before them, with their reach bits, their row and
+  // column of TSS and their values, and the rest is cut off (the free
+  // slots' reach bits were cleared as their units left). Moving only those
+  // costs a fraction of re-marking and rebuilding every slot.
+  std::vector<std::pair<long, long>> moves; // (from, to)
+  std::vector<char> moved;
   auto compact = [&] {
-    long to = 0;
-    for (long c = 0; c < slots; ++c)
+    const long n = slots;
+    moves.clear();
+    long hole = 0; // as many free slots below `active` as live ones above
+    for (long c = active; c < n; ++c)
       if (liveS[c] > 0) {
-        unit_of[static_cast<std::size_t>(to)] =
-          unit_of[static_cast<std::size_t>(c)];
-        uS[to] = uS[c];
-        sheetS[to] = sheetS[c];
-        cueS[to] = cueS[c];
-        AhS[to] = AhS[c];
-        liveS[to] = 1;
-        ++to;
+        while (liveS[hole] > 0)
+          ++hole;
+        moves.emplace_back(c, hole++);
       }
-    std::fill_n(reach.begin(), (slots + 7) / 8 * stride, 0); // rows in use
+    float* T = TSS.data();
+    const long ld = TSS.rows();
+    moved.assign(static_cast<std::size_t>(active), 0);
+    for (auto [from, to] : moves) {
+      const int j = unit_of[static_cast<std::size_t>(from)];
+      unit_of[static_cast<std::size_t>(to)] = j;
+      move_marks(reach_of(from), static_cast<unsigned char>(1u << (from & 7)),
+                 reach_of(to), static_cast<unsigned char>(1u << (to & 7)),
+                 column(j), words_);
+      uS[to] = uS[from];
+      sheetS[to] = sheetS[from];
+      cueS[to] = cueS[from];
+      AhS[to] = AhS[from];
+      liveS[to] = 1;
+      std::copy_n(T + from * ld, active, T + to * ld); // its column
+      moved[static_cast<std::size_t>(to)] = 1;
+    }
+    // Rows: T is symmetric, so row `to` of a slot's column is the slot's
+    // row of column `to` (slot by slot, so each column is written in one
+    // place), and between two moved slots it is the old entry.
+    for (long x = 0; x < active; ++x)
+      if (!moved[static_cast<std::size_t>(x)])
+        for (auto [from, to] : moves)
+          T[x * ld + to] = T[to * ld + x];
+    for (auto [from, to] : moves)
+      for (auto [from2, to2] : moves)
+        T[to * ld + to2] = T[from * ld + from2]; // 0 for the slot itself
     for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &AhS, &liveS})
-      v->segment(to, slots - to).setZero(); // read 8 slots at a time
-    slots = to;
+      v->segment(active, n - active).setZero(); // read 8 slots at a time
+    slots = active;
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
-    for (long c = 0; c < slots; ++c)
-      mark_slot(c, true);
-    for (long c = 0; c < slots; ++c) // T between the slots, from reach
-      slot_column(c);
   };
   // T between the slots after a step's joins: the new slots' columns from
   // reach, and their rows copied from them (T is symmetric) - or, when many
@@ -772,7 +926,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   std::vector<std::pair<int, float>> joined;
   std::vector<int> due;
   for (int k = 0; k < p.steps && active > 0; ++k) {
-    const auto u = uS.head(slots);
     const step_sums sums =
       sum_slots(uS.data(), sheetS.data(), cueS.data(), (slots + 7) / 8);
     const float sum_sheet = sums.sheet, sum = sums.all;
@@ -784,7 +937,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       0.0f,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
-    cS.head(slots).noalias() = TSS.topLeftCorner(slots, slots) * u;
+    slot_product(TSS.data(), TSS.rows(), uS.data(), slots, cS.data());
     // inh per slot: the context's, plus the difference on sheet slots; AhS
     // of free slots gains nothing (u = 0 there).
     const bool any_leaves = step_slots(
