@@ -31,11 +31,21 @@ __m256i byte_mask(uint32_t v) {
     _mm256_shuffle_epi8(_mm256_set1_epi32(static_cast<int>(v)), spread);
   return _mm256_cmpeq_epi8(_mm256_and_si256(b, select), select);
 }
-// Float lane k of the result is all ones when bit k of v is set.
+// Float lane k of the result is all ones when bit k of the byte v is set:
+// one load from a table of the 256 masks (8 KiB; expanding the byte in
+// registers takes five instructions).
+struct lane_masks {
+  alignas(32) uint32_t mask[256][8];
+  lane_masks() {
+    for (unsigned v = 0; v < 256; ++v)
+      for (unsigned k = 0; k < 8; ++k)
+        mask[v][k] = (v >> k) & 1u ? 0xffffffffu : 0u;
+  }
+};
+const lane_masks masks_of_bytes;
 __m256 lane_mask(unsigned v) {
-  const __m256i pick = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-  return _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-    _mm256_and_si256(_mm256_set1_epi32(static_cast<int>(v)), pick), pick));
+  return _mm256_load_ps(
+    reinterpret_cast<const float*>(masks_of_bytes.mask[v & 255u]));
 }
 #endif
 
