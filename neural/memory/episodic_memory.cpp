@@ -111,18 +111,40 @@ void move_marks(unsigned char* off, unsigned char off_flag, unsigned char* on,
   }
 }
 
+#ifdef __AVX2__
+// Lane l of quarter q's mask is all ones when bit 8 q + l of the 32-bit
+// word broadcast in b is set: shifted to the sign bit and spread. Four of
+// them cost one broadcast, where four table masks cost four byte loads.
+struct quarter_masks {
+  __m256i to_sign[4];
+  quarter_masks() {
+    for (int q = 0; q < 4; ++q)
+      to_sign[q] =
+        _mm256_setr_epi32(31 - 8 * q, 30 - 8 * q, 29 - 8 * q, 28 - 8 * q,
+                          27 - 8 * q, 26 - 8 * q, 25 - 8 * q, 24 - 8 * q);
+  }
+  __m256i operator()(__m256i b, int q) const {
+    return _mm256_srai_epi32(_mm256_sllv_epi32(b, to_sign[q]), 31);
+  }
+};
+#endif
+
 // v[k] += x for every set bit k of col (v has 64 n floats).
 void add_where(float* v, const uint64_t* col, std::size_t n, float x) {
 #ifdef __AVX2__
   // Every group, not only those with a set bit: adding +0 changes nothing,
   // and a branch per group would be mispredicted half of the time.
-  const auto* bytes = reinterpret_cast<const unsigned char*>(col);
   const __m256 add = _mm256_set1_ps(x);
-  for (std::size_t g = 0; g < 8 * n; ++g) {
-    float* at = v + 8 * g;
-    _mm256_storeu_ps(at,
-                     _mm256_add_ps(_mm256_loadu_ps(at),
-                                   _mm256_and_ps(lane_mask(bytes[g]), add)));
+  const quarter_masks quarter_mask;
+  const auto* halves = reinterpret_cast<const uint32_t*>(col); // little end
+  for (std::size_t h = 0; h < 2 * n; ++h) { // 32 bits at a time
+    const __m256i b = _mm256_set1_epi32(static_cast<int>(halves[h]));
+    for (int q = 0; q < 4; ++q) {
+      float* at = v + 32 * h + 8 * q;
+      const __m256 m = _mm256_castsi256_ps(quarter_mask(b, q));
+      _mm256_storeu_ps(
+        at, _mm256_add_ps(_mm256_loadu_ps(at), _mm256_and_ps(m, add)));
+    }
   }
 #else
   for (std::size_t w = 0; w < n; ++w)
@@ -136,12 +158,22 @@ void add_where(int32_t* v, const unsigned char* bytes, std::size_t groups,
                int32_t x) {
 #ifdef __AVX2__
   const __m256i add = _mm256_set1_epi32(x);
-  for (std::size_t g = 0; g < groups; ++g) {
+  const quarter_masks quarter_mask;
+  auto group = [&](std::size_t g, __m256i m) {
     auto* at = reinterpret_cast<__m256i*>(v + 8 * g);
-    const __m256i m = _mm256_castps_si256(lane_mask(bytes[g]));
     _mm256_storeu_si256(
       at, _mm256_add_epi32(_mm256_loadu_si256(at), _mm256_and_si256(m, add)));
+  };
+  std::size_t g = 0;
+  for (; g + 4 <= groups; g += 4) { // 32 bits at a time
+    uint32_t word;
+    std::memcpy(&word, bytes + g, sizeof word);
+    const __m256i b = _mm256_set1_epi32(static_cast<int>(word));
+    for (int q = 0; q < 4; ++q)
+      group(g + static_cast<std::size_t>(q), quarter_mask(b, q));
   }
+  for (; g < groups; ++g)
+    group(g, _mm256_castps_si256(lane_mask(bytes[g])));
 #else
   for (std::size_t g = 0; g < groups; ++g)
     for (int l = 0; l < 8; ++l)
