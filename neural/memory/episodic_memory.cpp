@@ -509,6 +509,24 @@ private:
   float base_min_ = -1; // least key in bucket base_ (-1: not scanned yet)
 };
 
+// What a recall keeps by slot, kept by each thread from one recall to the
+// next: T between the slots grows to a few MB in the 1-row cues' burst (500
+// slots), and allocating, copying and first touching it anew in every
+// recall cost 4-5 % of the recall. Between recalls the reach bytes are all
+// zero (cleared as a recall ends, wholly if one ended by an exception) and
+// the per-slot vectors are zeroed as one starts; T between the slots needs
+// no clearing (no entry is read before it was written in the recall).
+struct recall_scratch {
+  Eigen::VectorXf uS, sheetS, cueS, liveS, cS, AhS; // capacity = size
+  Eigen::MatrixXf TSS;
+  std::vector<unsigned char> reach;
+  bool reach_clean = true;
+};
+recall_scratch& scratch_of_thread() {
+  thread_local recall_scratch s;
+  return s;
+}
+
 } // namespace
 
 std::vector<int> context_code(std::size_t index, int units, int per_episode) {
@@ -722,15 +740,25 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // (u = 0 there, so it adds nothing to the step; the closed form only sums
   // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
-  Eigen::VectorXf uS, sheetS, cueS, liveS, cS, AhS; // AhS: Ah of the
-                                                    // slot's unit
-  Eigen::MatrixXf TSS;
+  recall_scratch& scratch = scratch_of_thread();
+  Eigen::VectorXf &uS = scratch.uS, &sheetS = scratch.sheetS,
+                  &cueS = scratch.cueS, &liveS = scratch.liveS,
+                  &cS = scratch.cS, &AhS = scratch.AhS; // AhS: Ah of the
+                                                        // slot's unit
+  for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS})
+    v->setZero();
+  Eigen::MatrixXf& TSS = scratch.TSS;
   // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
   // byte (c / 8, i) set when slot c is live and its unit is linked to unit
   // i. A join or leave marks its slot's bit in the bytes of its column of
   // T, 32 units at a time; an evaluation sums AhS under unit i's bytes, 8
   // slots at a time.
-  std::vector<unsigned char> reach;
+  std::vector<unsigned char>& reach = scratch.reach;
+  if (!scratch.reach_clean)
+    std::fill(reach.begin(), reach.end(), 0);
+  scratch.reach_clean = false;
+  // This memory's rows (another memory's units may number otherwise).
+  reach.resize(static_cast<std::size_t>(uS.size() / 8 * stride), 0);
   auto reach_of = [&](long c) { return reach.data() + (c >> 3) * stride; };
   long slots = 0, active = 0;
   auto column = [&](int j) {
@@ -810,7 +838,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   auto reserve = [&](long want) {
     if (want <= uS.size())
       return;
-    const long words = std::max<long>(2, (2 * want + 63) / 64);
+    // A quarter more than asked for: the capacity stays for the thread's
+    // later recalls, and a tighter T between the slots spans fewer pages.
+    const long words = std::max<long>(2, (5 * want / 4 + 63) / 64);
     const long cap = 64 * words;
     const long had = uS.size();
     for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS}) {
@@ -818,8 +848,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       v->tail(cap - had).setZero();
     }
     // Rows padded by a cache line: a power-of-two column stride would put
-    // a row of TSS in one cache set.
-    TSS.conservativeResize(cap + 16, cap);
+    // a row of TSS in one cache set. New entries zero: the product reads
+    // whole groups of 8 rows (past the last slot into unset memory, whose
+    // bits might be slow denormals).
+    TSS.conservativeResizeLike(Eigen::MatrixXf::Zero(cap + 16, cap));
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
   // Column c of TSS (rows 0..slots-1) from the reach bytes of its unit:
@@ -1062,6 +1094,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     std::sort(res.active.begin(), res.active.end());
   }
+  // The rows in use hold the live slots' marks; past them all are clear.
+  std::fill_n(reach.begin(), (slots + 7) / 8 * stride, 0);
+  scratch.reach_clean = true;
   return res;
 }
 

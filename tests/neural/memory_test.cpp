@@ -196,6 +196,42 @@ TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
   }
 }
 
+TEST_CASE("a thread's recalls do not depend on its earlier recalls",
+          "[neural][memory]") {
+  // A thread keeps the recall's per-slot state between recalls: memories
+  // of different sizes in turn (the large one's 1-row cues grow it most),
+  // each recall the same as the memory's first.
+  synthetic_world w(3, 12);
+  const auto rows = w.episodes(120);
+  episodic_memory big, small(storage_params{203, 6}),
+    sheet(storage_params{0, 0});
+  for (const auto& e : rows) {
+    const auto active = encode(e);
+    big.store(active);
+    small.store(active);
+    sheet.store(active);
+  }
+  std::vector<std::vector<int>> cues;
+  for (std::size_t k = 0; k < rows.size(); k += 20) {
+    cues.push_back(goal_object_row(encode(rows[k])));
+    cues.push_back(goal_rows(encode(rows[k])));
+  }
+  std::vector<std::vector<recall_result>> first(3);
+  const episodic_memory* mems[] = {&sheet, &small, &big};
+  for (int m = 0; m < 3; ++m)
+    for (const auto& cue : cues)
+      first[static_cast<std::size_t>(m)].push_back(mems[m]->recall(cue));
+  for (int round = 0; round < 2; ++round)
+    for (std::size_t c = 0; c < cues.size(); ++c)
+      for (int m : {2, 0, 1}) {
+        const auto again = mems[m]->recall(cues[c]);
+        const auto& was = first[static_cast<std::size_t>(m)][c];
+        CHECK(again.active == was.active);
+        CHECK(again.activity == was.activity);
+        CHECK(again.evaluations == was.evaluations);
+      }
+}
+
 TEST_CASE("context units recall 235 stored episodes from their goal rows",
           "[neural][memory]") {
   // ALGORITHMS 2.5's claim: 235 episodes in the sheet. With the sheet's T
