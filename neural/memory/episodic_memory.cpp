@@ -20,16 +20,25 @@ namespace {
 // into lanes; without it they loop over the set bits. Both give the same
 // results (the float sums are laid out the same way).
 #ifdef __AVX2__
-// Byte k of the result is 0xff when bit k of v is set.
-__m256i byte_mask(uint32_t v) {
-  const __m256i spread =
-    _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2,
-                     2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+// Byte k of half h's result is 0xff when bit 32 h + k of *w is set: the
+// word broadcast once from memory, each half's bytes spread by a shuffle.
+struct byte_masks {
+  __m256i half[2];
+};
+byte_masks byte_mask(const uint64_t* w) {
   const __m256i select =
     _mm256_set1_epi64x(static_cast<long long>(0x8040201008040201ull));
-  const __m256i b =
-    _mm256_shuffle_epi8(_mm256_set1_epi32(static_cast<int>(v)), spread);
-  return _mm256_cmpeq_epi8(_mm256_and_si256(b, select), select);
+  const __m256i x = _mm256_set1_epi64x(static_cast<long long>(*w));
+  const __m256i lo =
+    _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2,
+                     2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3);
+  const __m256i hi = _mm256_add_epi8(lo, _mm256_set1_epi8(4));
+  byte_masks r;
+  r.half[0] = _mm256_cmpeq_epi8(
+    _mm256_and_si256(_mm256_shuffle_epi8(x, lo), select), select);
+  r.half[1] = _mm256_cmpeq_epi8(
+    _mm256_and_si256(_mm256_shuffle_epi8(x, hi), select), select);
+  return r;
 }
 // Float lane k of the result is all ones when bit k of the byte v is set:
 // one load from a table of the 256 masks (8 KiB; expanding the byte in
@@ -52,63 +61,59 @@ __m256 lane_mask(unsigned v) {
 // dst[k] |= flag (on) or &= ~flag (off) for every set bit k of col.
 void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
           unsigned char flag, bool on) {
-  for (std::size_t w = 0; w < n; ++w) {
-    uint64_t x = col[w];
-#ifndef __AVX2__
-    if (x == 0)
-      continue;
-#endif
-    unsigned char* out = dst + 64 * w;
 #ifdef __AVX2__
-    // Every word, also an empty one (its mask is 0): context units' sparse
-    // columns made the test a mispredicted branch.
-    const __m256i f = _mm256_set1_epi8(static_cast<char>(flag));
+  // Every word, also an empty one (its mask is 0): context units' sparse
+  // columns made the test a mispredicted branch.
+  const __m256i f = _mm256_set1_epi8(static_cast<char>(flag));
+  for (std::size_t w = 0; w < n; ++w) {
+    const byte_masks bm = byte_mask(col + w);
     for (int h = 0; h < 2; ++h) {
-      auto* at = reinterpret_cast<__m256i*>(out + 32 * h);
-      const __m256i m =
-        _mm256_and_si256(byte_mask(static_cast<uint32_t>(x >> (32 * h))), f);
+      auto* at = reinterpret_cast<__m256i*>(dst + 64 * w + 32 * h);
+      const __m256i m = _mm256_and_si256(bm.half[h], f);
       const __m256i v = _mm256_loadu_si256(at);
       _mm256_storeu_si256(at, on ? _mm256_or_si256(v, m)
                                  : _mm256_andnot_si256(m, v));
     }
+  }
 #else
-    for (; x != 0; x &= x - 1) {
-      unsigned char& o = out[__builtin_ctzll(x)];
+  for (std::size_t w = 0; w < n; ++w)
+    for (uint64_t x = col[w]; x != 0; x &= x - 1) {
+      unsigned char& o =
+        dst[64 * w + static_cast<std::size_t>(__builtin_ctzll(x))];
       o = on ? static_cast<unsigned char>(o | flag)
              : static_cast<unsigned char>(o & ~flag);
     }
 #endif
-  }
 }
 
 // For every set bit k of col: off[k] &= ~off_flag and on[k] |= on_flag (a
 // slot's marks moved to another slot; off and on are different rows).
 void move_marks(unsigned char* off, unsigned char off_flag, unsigned char* on,
                 unsigned char on_flag, const uint64_t* col, std::size_t n) {
-  for (std::size_t w = 0; w < n; ++w) {
-    uint64_t x = col[w];
 #ifdef __AVX2__
-    const __m256i f = _mm256_set1_epi8(static_cast<char>(off_flag));
-    const __m256i t = _mm256_set1_epi8(static_cast<char>(on_flag));
+  const __m256i f = _mm256_set1_epi8(static_cast<char>(off_flag));
+  const __m256i t = _mm256_set1_epi8(static_cast<char>(on_flag));
+  for (std::size_t w = 0; w < n; ++w) {
+    const byte_masks bm = byte_mask(col + w);
     for (int h = 0; h < 2; ++h) {
-      const std::size_t at = 64 * w + 32 * h;
-      const __m256i m = byte_mask(static_cast<uint32_t>(x >> (32 * h)));
-      auto* a = reinterpret_cast<__m256i*>(off + at);
-      auto* b = reinterpret_cast<__m256i*>(on + at);
-      _mm256_storeu_si256(
-        a, _mm256_andnot_si256(_mm256_and_si256(m, f), _mm256_loadu_si256(a)));
-      _mm256_storeu_si256(
-        b, _mm256_or_si256(_mm256_and_si256(m, t), _mm256_loadu_si256(b)));
+      auto* a = reinterpret_cast<__m256i*>(off + 64 * w + 32 * h);
+      auto* b = reinterpret_cast<__m256i*>(on + 64 * w + 32 * h);
+      _mm256_storeu_si256(a,
+                          _mm256_andnot_si256(_mm256_and_si256(bm.half[h], f),
+                                              _mm256_loadu_si256(a)));
+      _mm256_storeu_si256(b, _mm256_or_si256(_mm256_and_si256(bm.half[h], t),
+                                             _mm256_loadu_si256(b)));
     }
+  }
 #else
-    for (; x != 0; x &= x - 1) {
+  for (std::size_t w = 0; w < n; ++w)
+    for (uint64_t x = col[w]; x != 0; x &= x - 1) {
       const std::size_t k =
         64 * w + static_cast<std::size_t>(__builtin_ctzll(x));
       off[k] = static_cast<unsigned char>(off[k] & ~off_flag);
       on[k] = static_cast<unsigned char>(on[k] | on_flag);
     }
 #endif
-  }
 }
 
 #ifdef __AVX2__
