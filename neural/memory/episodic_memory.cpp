@@ -253,15 +253,16 @@ step_sums sum_slots(const float* u, const float* sheet, const float* cue,
 }
 
 // The step of the slots, 8 at a time: Ah += inv_next u, then u = live (a u
-// + dt (c - inh - d sheet)); whether a live slot's u fell to 0 or below.
+// + dt (c - inh - d sheet)); bit l of fell[g] set when live slot 8 g + l's
+// u fell to 0 or below; whether any did.
 bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
-                const float* live, long groups, float a, float dt,
-                float inv_next, float inh, float d) {
+                const float* live, unsigned char* fell, long groups, float a,
+                float dt, float inv_next, float inh, float d) {
 #ifdef __AVX2__
   const __m256 va = _mm256_set1_ps(a), vdt = _mm256_set1_ps(dt),
                vn = _mm256_set1_ps(inv_next), vi = _mm256_set1_ps(inh),
                vd = _mm256_set1_ps(d), zero = _mm256_setzero_ps();
-  __m256 fell = zero;
+  int any = 0;
   for (long g = 0; g < groups; ++g) {
     const __m256 x = _mm256_loadu_ps(u + 8 * g);
     const __m256 lv = _mm256_loadu_ps(live + 8 * g);
@@ -273,19 +274,26 @@ bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
     const __m256 y = _mm256_mul_ps(
       lv, _mm256_add_ps(_mm256_mul_ps(va, x), _mm256_mul_ps(vdt, in)));
     _mm256_storeu_ps(u + 8 * g, y);
-    fell =
-      _mm256_or_ps(fell, _mm256_and_ps(_mm256_cmp_ps(lv, zero, _CMP_GT_OQ),
-                                       _mm256_cmp_ps(y, zero, _CMP_LE_OQ)));
+    const int f = _mm256_movemask_ps(_mm256_and_ps(
+      _mm256_cmp_ps(lv, zero, _CMP_GT_OQ), _mm256_cmp_ps(y, zero, _CMP_LE_OQ)));
+    fell[g] = static_cast<unsigned char>(f);
+    any |= f;
   }
-  return !_mm256_testz_ps(fell, fell);
+  return any != 0;
 #else
-  bool fell = false;
-  for (long k = 0; k < 8 * groups; ++k) {
-    Ah[k] += inv_next * u[k];
-    u[k] = live[k] * (a * u[k] + dt * (c[k] - inh - d * sheet[k]));
-    fell = fell || (live[k] > 0 && u[k] <= 0);
+  bool any = false;
+  for (long g = 0; g < groups; ++g) {
+    fell[g] = 0;
+    for (long l = 0; l < 8; ++l) {
+      const long k = 8 * g + l;
+      Ah[k] += inv_next * u[k];
+      u[k] = live[k] * (a * u[k] + dt * (c[k] - inh - d * sheet[k]));
+      if (live[k] > 0 && u[k] <= 0)
+        fell[g] = static_cast<unsigned char>(fell[g] | (1u << l));
+    }
+    any = any || fell[g] != 0;
   }
-  return fell;
+  return any;
 #endif
 }
 
@@ -1004,6 +1012,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   update_TSS();
   std::vector<std::pair<int, float>> joined;
   std::vector<int> due;
+  std::vector<unsigned char> fell; // per 8 slots: which left at this step
   for (int k = 0; k < p.steps && active > 0; ++k) {
     const step_sums sums =
       sum_slots(uS.data(), sheetS.data(), cueS.data(), (slots + 7) / 8);
@@ -1019,9 +1028,12 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     slot_product(TSS.data(), TSS.rows(), uS.data(), slots, cS.data());
     // inh per slot: the context's, plus the difference on sheet slots; AhS
     // of free slots gains nothing (u = 0 there).
-    const bool any_leaves = step_slots(
-      uS.data(), AhS.data(), cS.data(), sheetS.data(), liveS.data(),
-      (slots + 7) / 8, a, dt, inv_next, inh_context, inh_sheet - inh_context);
+    const long groups = (slots + 7) / 8;
+    fell.resize(static_cast<std::size_t>(groups));
+    const bool any_leaves =
+      step_slots(uS.data(), AhS.data(), cS.data(), sheetS.data(), liveS.data(),
+                 fell.data(), groups, a, dt, inv_next, inh_context,
+                 inh_sheet - inh_context);
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
@@ -1069,12 +1081,12 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       }
     }
     bool changed = !joined.empty();
-    if (any_leaves)
-      for (long c = 0; c < slots; ++c)
-        if (liveS[c] > 0 && uS[c] <= 0) {
-          leave(c);
-          changed = true;
-        }
+    if (any_leaves) {
+      changed = true;
+      for (long g = 0; g < groups; ++g)
+        for (unsigned f = fell[static_cast<std::size_t>(g)]; f != 0; f &= f - 1)
+          leave(8 * g + __builtin_ctz(f));
+    }
     for (auto [i, ui] : joined)
       join(i, ui);
     update_TSS();
