@@ -867,13 +867,13 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     TSS.conservativeResizeLike(Eigen::MatrixXf::Zero(cap + 16, cap));
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
-  // Column c of TSS (rows 0..slots-1) from the reach bytes of its unit:
-  // the live slots linked to it.
-  auto slot_column = [&](long c) {
+  // Column c of TSS (rows 8 from .. slots-1) from the reach bytes of its
+  // unit: the live slots linked to it.
+  auto slot_column = [&](long c, long from = 0) {
     const unsigned char* own =
       reach.data() + unit_of[static_cast<std::size_t>(c)];
     float* out = TSS.col(c).data();
-    for (long g = 0; 8 * g < slots; ++g) {
+    for (long g = from; 8 * g < slots; ++g) {
       const unsigned m = own[g * stride];
 #ifdef __AVX2__
       _mm256_storeu_ps(out + 8 * g,
@@ -934,13 +934,22 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
   };
-  // T between the slots after a step's joins: the new slots' columns from
-  // reach, and their rows copied from them (T is symmetric) - or, when many
-  // joined, every column from reach (cheaper than rows scattered over
-  // the columns).
+  // T between the slots after a step's joins (`before`: the slots there
+  // were before them): the new slots' columns from reach, and their rows
+  // copied from them (T is symmetric) - or, when many joined, every column
+  // from reach (cheaper than rows scattered over the columns); when all
+  // new slots were added past the old ones (the 1-row cues' burst: 155
+  // joins to 331 slots), the old columns' rows from there on only.
   std::vector<long> fresh_slots;
-  auto update_TSS = [&] {
-    if (8 * static_cast<long>(fresh_slots.size()) > slots) {
+  auto update_TSS = [&](long before) {
+    const bool past_old = std::all_of(fresh_slots.begin(), fresh_slots.end(),
+                                      [&](long c) { return c >= before; });
+    if (past_old && 8 * static_cast<long>(fresh_slots.size()) > slots) {
+      for (long c = 0; c < before; ++c) // free slots too: the product reads
+        slot_column(c, before / 8);     // them (times u = 0), never unset
+      for (long c = before; c < slots; ++c)
+        slot_column(c);
+    } else if (8 * static_cast<long>(fresh_slots.size()) > slots) {
       for (long c = 0; c < slots; ++c) // free slots too: the product reads
         slot_column(c);                // them (times u = 0), never unset
     } else {
@@ -1009,7 +1018,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   for (int i = 0; i < neurons; ++i)
     if (u0[i] > 0)
       join(i, u0[i]);
-  update_TSS();
+  update_TSS(0);
   std::vector<std::pair<int, float>> joined;
   std::vector<int> due;
   std::vector<unsigned char> fell; // per 8 slots: which left at this step
@@ -1087,9 +1096,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         for (unsigned f = fell[static_cast<std::size_t>(g)]; f != 0; f &= f - 1)
           leave(8 * g + __builtin_ctz(f));
     }
+    const long before = slots;
     for (auto [i, ui] : joined)
       join(i, ui);
-    update_TSS();
+    update_TSS(before);
     res.activity += active;
     if (changed) {
       ++res.rebuilds;
