@@ -164,29 +164,42 @@ int main(int argc, char** argv) {
     }
     const Eigen::MatrixXf sheet_T = sheet.connectivity();
     tally two, one, two_sheet, one_sheet, dense_two;
+    // Every episode's goal rows, and its goal-object row when no other
+    // episode has the same one.
+    std::vector<std::size_t> of_one;
+    std::vector<std::vector<int>> cues_two, cues_one;
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       const auto& want = mem.episodes()[k];
-      auto cue2 = goal_rows(want);
-      auto recall_into = [&](tally& t, const episodic_memory& m,
-                             const std::vector<int>& cue) {
-        recall_result r;
-        const double s = timed([&] { r = m.recall(cue, params); });
-        t.add(want, r.active, s);
-        t.evaluations += r.evaluations;
-        t.most_active += r.most_active;
-        t.event_driven = true;
-      };
-      recall_into(two, mem, cue2);
-      recall_into(two_sheet, sheet, cue2);
+      cues_two.push_back(goal_rows(want));
       auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
         shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
       if (!shared) {
-        recall_into(one, mem, cue1);
-        recall_into(one_sheet, sheet, cue1);
+        cues_one.push_back(cue1);
+        of_one.push_back(k);
       }
     }
+    // Each method and kind of cue in a pass of its own, as recalls come in
+    // a plan request (one memory, one after the other): interleaved, each
+    // memory's recalls would find the other's state in the caches.
+    auto pass = [&](tally& t, const episodic_memory& m,
+                    const std::vector<std::vector<int>>& cues,
+                    const std::vector<std::size_t>* of) {
+      for (std::size_t c = 0; c < cues.size(); ++c) {
+        const auto& want = mem.episodes()[of ? (*of)[c] : c];
+        recall_result r;
+        const double s = timed([&] { r = m.recall(cues[c], params); });
+        t.add(want, r.active, s);
+        t.evaluations += r.evaluations;
+        t.most_active += r.most_active;
+        t.event_driven = true;
+      }
+    };
+    pass(two, mem, cues_two, nullptr);
+    pass(two_sheet, sheet, cues_two, nullptr);
+    pass(one, mem, cues_one, &of_one);
+    pass(one_sheet, sheet, cues_one, &of_one);
     // The dense loop in a pass of its own: its 4 MB product would push the
     // event-driven recalls' state out of the caches between them.
     for (std::size_t k = 0; k < episodes.size() && P <= dense_max; ++k) {
