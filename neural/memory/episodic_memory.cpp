@@ -58,61 +58,45 @@ __m256 lane_mask(unsigned v) {
 }
 #endif
 
-// dst[k] |= flag (on) or &= ~flag (off) for every set bit k of col.
-void mark(unsigned char* dst, const uint64_t* col, std::size_t n,
-          unsigned char flag, bool on) {
+// A slot's bit `flag` in dst (one byte per unit): cleared where the column
+// was_col (the unit that had the slot, or null) has a set bit, then set
+// where col has one. One pass over the bytes.
+void replace_marks(unsigned char* dst, unsigned char flag,
+                   const uint64_t* was_col, const uint64_t* col,
+                   std::size_t n) {
 #ifdef __AVX2__
   // Every word, also an empty one (its mask is 0): context units' sparse
   // columns made the test a mispredicted branch.
   const __m256i f = _mm256_set1_epi8(static_cast<char>(flag));
   for (std::size_t w = 0; w < n; ++w) {
-    const byte_masks bm = byte_mask(col + w);
-    for (int h = 0; h < 2; ++h) {
-      auto* at = reinterpret_cast<__m256i*>(dst + 64 * w + 32 * h);
-      const __m256i m = _mm256_and_si256(bm.half[h], f);
-      const __m256i v = _mm256_loadu_si256(at);
-      _mm256_storeu_si256(at, on ? _mm256_or_si256(v, m)
-                                 : _mm256_andnot_si256(m, v));
+    const byte_masks now = byte_mask(col + w);
+    if (was_col) {
+      const byte_masks was = byte_mask(was_col + w);
+      for (int h = 0; h < 2; ++h) {
+        auto* at = reinterpret_cast<__m256i*>(dst + 64 * w + 32 * h);
+        const __m256i v = _mm256_andnot_si256(_mm256_and_si256(was.half[h], f),
+                                              _mm256_loadu_si256(at));
+        _mm256_storeu_si256(
+          at, _mm256_or_si256(v, _mm256_and_si256(now.half[h], f)));
+      }
+    } else {
+      for (int h = 0; h < 2; ++h) {
+        auto* at = reinterpret_cast<__m256i*>(dst + 64 * w + 32 * h);
+        _mm256_storeu_si256(at,
+                            _mm256_or_si256(_mm256_loadu_si256(at),
+                                            _mm256_and_si256(now.half[h], f)));
+      }
     }
   }
 #else
-  for (std::size_t w = 0; w < n; ++w)
-    for (uint64_t x = col[w]; x != 0; x &= x - 1) {
-      unsigned char& o =
-        dst[64 * w + static_cast<std::size_t>(__builtin_ctzll(x))];
-      o = on ? static_cast<unsigned char>(o | flag)
-             : static_cast<unsigned char>(o & ~flag);
-    }
-#endif
-}
-
-// For every set bit k of col: off[k] &= ~off_flag and on[k] |= on_flag (a
-// slot's marks moved to another slot; off and on are different rows).
-void move_marks(unsigned char* off, unsigned char off_flag, unsigned char* on,
-                unsigned char on_flag, const uint64_t* col, std::size_t n) {
-#ifdef __AVX2__
-  const __m256i f = _mm256_set1_epi8(static_cast<char>(off_flag));
-  const __m256i t = _mm256_set1_epi8(static_cast<char>(on_flag));
   for (std::size_t w = 0; w < n; ++w) {
-    const byte_masks bm = byte_mask(col + w);
-    for (int h = 0; h < 2; ++h) {
-      auto* a = reinterpret_cast<__m256i*>(off + 64 * w + 32 * h);
-      auto* b = reinterpret_cast<__m256i*>(on + 64 * w + 32 * h);
-      _mm256_storeu_si256(a,
-                          _mm256_andnot_si256(_mm256_and_si256(bm.half[h], f),
-                                              _mm256_loadu_si256(a)));
-      _mm256_storeu_si256(b, _mm256_or_si256(_mm256_and_si256(bm.half[h], t),
-                                             _mm256_loadu_si256(b)));
-    }
+    if (was_col)
+      for (uint64_t x = was_col[w]; x != 0; x &= x - 1)
+        dst[64 * w + static_cast<std::size_t>(__builtin_ctzll(x))] &=
+          static_cast<unsigned char>(~flag);
+    for (uint64_t x = col[w]; x != 0; x &= x - 1)
+      dst[64 * w + static_cast<std::size_t>(__builtin_ctzll(x))] |= flag;
   }
-#else
-  for (std::size_t w = 0; w < n; ++w)
-    for (uint64_t x = col[w]; x != 0; x &= x - 1) {
-      const std::size_t k =
-        64 * w + static_cast<std::size_t>(__builtin_ctzll(x));
-      off[k] = static_cast<unsigned char>(off[k] & ~off_flag);
-      on[k] = static_cast<unsigned char>(on[k] | on_flag);
-    }
 #endif
 }
 
@@ -762,10 +746,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     v->setZero();
   Eigen::MatrixXf& TSS = scratch.TSS;
   // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
-  // byte (c / 8, i) set when slot c is live and its unit is linked to unit
-  // i. A join or leave marks its slot's bit in the bytes of its column of
-  // T, 32 units at a time; an evaluation sums AhS under unit i's bytes, 8
-  // slots at a time.
+  // byte (c / 8, i) set when slot c's unit is linked to unit i (for a free
+  // slot, its last unit: see marked_of). A join marks its slot's bit in the
+  // bytes of its column of T, 32 units at a time; an evaluation sums AhS
+  // under unit i's bytes, 8 slots at a time.
   std::vector<unsigned char>& reach = scratch.reach;
   if (!scratch.reach_clean)
     std::fill(reach.begin(), reach.end(), 0);
@@ -798,9 +782,20 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
               ctx_groups, by);
     top_stale = true;
   };
-  auto mark_slot = [&](long c, bool on) {
-    mark(reach_of(c), column(unit_of[static_cast<std::size_t>(c)]), words_,
-         static_cast<unsigned char>(1u << (c & 7)), on);
+  // The unit whose column slot c's bits in reach are (-1: none). A unit
+  // leaving keeps them there (its AhS is set to 0, so they add nothing to
+  // an evaluation, and the product skips the slot): they are replaced by
+  // the next unit's in one pass, or stay past the slots in use after a
+  // compaction; the rows of every slot once used are cleared as the recall
+  // ends.
+  std::vector<int> marked_of;
+  auto mark_for = [&](long c, int j) {
+    if (static_cast<long>(marked_of.size()) <= c)
+      marked_of.resize(static_cast<std::size_t>(c + 1), -1);
+    int& was = marked_of[static_cast<std::size_t>(c)];
+    replace_marks(reach_of(c), static_cast<unsigned char>(1u << (c & 7)),
+                  was >= 0 ? column(was) : nullptr, column(j), words_);
+    was = j;
   };
 
   auto closed_form = [&](int i) {
@@ -886,9 +881,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   };
   // Few live slots among many: the live slots past the first `active` move
   // into the free ones before them, with their reach bits, their row and
-  // column of TSS and their values, and the rest is cut off (the free
-  // slots' reach bits were cleared as their units left). Moving only those
-  // costs a fraction of re-marking and rebuilding every slot.
+  // column of TSS and their values, and the rest is cut off. Moving only
+  // those costs a fraction of re-marking and rebuilding every slot.
   std::vector<std::pair<long, long>> moves; // (from, to)
   std::vector<char> moved;
   auto compact = [&] {
@@ -907,9 +901,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     for (auto [from, to] : moves) {
       const int j = unit_of[static_cast<std::size_t>(from)];
       unit_of[static_cast<std::size_t>(to)] = j;
-      move_marks(reach_of(from), static_cast<unsigned char>(1u << (from & 7)),
-                 reach_of(to), static_cast<unsigned char>(1u << (to & 7)),
-                 column(j), words_);
+      mark_for(to, j); // `from` keeps its marks: past the slots in use
       uS[to] = uS[from];
       sheetS[to] = sheetS[from];
       cueS[to] = cueS[from];
@@ -977,7 +969,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     is_ever[static_cast<std::size_t>(j)] = 1;
     const float Aj = Ah[j];
     const bool ctx_j = j >= neurons;
-    mark_slot(c, true);
+    mark_for(c, j);
     const uint64_t* col = column(j);
     if (was)
       add_where(frozen.data(), col, words_, -Aj);
@@ -1003,12 +995,11 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     const float Ak = AhS[c];
     Ah[k] = Ak;
     const bool ctx_k = k >= neurons;
-    mark_slot(c, false);
     add_where(frozen.data(), column(k), words_, Ak);
     if (ctx_k)
       relink(k, -1);
     watch(k, uS[c]);
-    uS[c] = sheetS[c] = cueS[c] = liveS[c] = 0;
+    uS[c] = sheetS[c] = cueS[c] = liveS[c] = AhS[c] = 0; // marks stay
     free_slots.push_back(static_cast<int>(c));
     --active;
   };
@@ -1121,8 +1112,9 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     }
     std::sort(res.active.begin(), res.active.end());
   }
-  // The rows in use hold the live slots' marks; past them all are clear.
-  std::fill_n(reach.begin(), (slots + 7) / 8 * stride, 0);
+  // The rows of every slot once used hold marks; past them all are clear.
+  std::fill_n(reach.begin(),
+              (static_cast<long>(marked_of.size()) + 7) / 8 * stride, 0);
   scratch.reach_clean = true;
   return res;
 }
