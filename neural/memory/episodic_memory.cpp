@@ -839,10 +839,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       c += l;
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
-  auto watch = [&](int i, float ui) {
-    lane& q = lane_of(i);
+  auto watch_in = [&](lane& q, int i, float ui) {
     q.due.push(i, std::max(q.G + shrink * -ui, next_up(q.G)));
   };
+  auto watch = [&](int i, float ui) { watch_in(lane_of(i), i, ui); };
   auto reserve = [&](long want) {
     if (want <= uS.size())
       return;
@@ -1077,7 +1077,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         if (ui > 0)
           joined.emplace_back(i, ui);
         else
-          watch(i, ui); // later than now, also for a unit sitting at zero
+          watch_in(q, i, ui); // later than now, also for a unit at zero
       }
     }
     bool changed = !joined.empty();
