@@ -282,11 +282,10 @@ bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
 }
 
 // c = T u for the first n rows and columns of a column-major matrix T with
-// leading dimension ld (a multiple of 8, at least n rounded up to 8): 64
-// rows at a time held in registers while the columns stream by, a column
-// with u = 0 (a free slot) skipped. Eigen's general product re-reads and
-// re-writes c per few columns; at the recall's 60-100 slots this is 2-3x
-// faster.
+// leading dimension ld (a multiple of 8, at least n rounded up to 8): up to
+// 96 rows at a time held in registers while the columns stream by, a
+// column with u = 0 (a free slot) skipped. Eigen's general product re-reads
+// and re-writes c every few columns (15 % more time in the product).
 #ifdef __AVX2__
 template <int R> // R groups of 8 rows
 void product_rows(const float* T, long ld, const float* u, long n, float* c,
@@ -509,7 +508,7 @@ private:
 // What a recall keeps by slot, kept by each thread from one recall to the
 // next: T between the slots grows to a few MB in the 1-row cues' burst (500
 // slots), and allocating, copying and first touching it anew in every
-// recall cost 4-5 % of the recall. Between recalls the reach bytes are all
+// recall cost about 5 % of the recall. Between recalls the reach bytes are all
 // zero (cleared as a recall ends, wholly if one ended by an exception) and
 // the per-slot vectors are zeroed as one starts; T between the slots needs
 // no clearing (no entry is read before it was written in the recall).
@@ -748,7 +747,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
   // byte (c / 8, i) set when slot c's unit is linked to unit i (for a free
   // slot, its last unit: see marked_of). A join marks its slot's bit in the
-  // bytes of its column of T, 32 units at a time; an evaluation sums AhS
+  // bytes of its column of T, 64 units at a time; an evaluation sums AhS
   // under unit i's bytes, 8 slots at a time.
   std::vector<unsigned char>& reach = scratch.reach;
   if (!scratch.reach_clean)
