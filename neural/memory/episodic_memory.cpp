@@ -323,6 +323,11 @@ void slot_product(const float* T, long ld, const float* u, long n, float* c) {
 #ifdef __AVX2__
   // Blocks of at most 12 groups of 8 rows, as even as they come: 12
   // independent sums are enough to hide an add's latency.
+  using kernel = void (*)(const float*, long, const float*, long, float*, long);
+  static constexpr kernel kernels[12] = {
+    product_rows<1>, product_rows<2>,  product_rows<3>,  product_rows<4>,
+    product_rows<5>, product_rows<6>,  product_rows<7>,  product_rows<8>,
+    product_rows<9>, product_rows<10>, product_rows<11>, product_rows<12>};
   const long groups = (n + 7) / 8;
   const long blocks = (groups + 11) / 12;
   for (long b = 0, g0 = 0; b < blocks; ++b) {
@@ -331,44 +336,7 @@ void slot_product(const float* T, long ld, const float* u, long n, float* c) {
     const long rows = std::min(n, 8 * g1) - r0;
     const float* t = T + r0;
     float* out = c + r0;
-    switch (g1 - g0) {
-    case 1:
-      product_rows<1>(t, ld, u, n, out, rows);
-      break;
-    case 2:
-      product_rows<2>(t, ld, u, n, out, rows);
-      break;
-    case 3:
-      product_rows<3>(t, ld, u, n, out, rows);
-      break;
-    case 4:
-      product_rows<4>(t, ld, u, n, out, rows);
-      break;
-    case 5:
-      product_rows<5>(t, ld, u, n, out, rows);
-      break;
-    case 6:
-      product_rows<6>(t, ld, u, n, out, rows);
-      break;
-    case 7:
-      product_rows<7>(t, ld, u, n, out, rows);
-      break;
-    case 8:
-      product_rows<8>(t, ld, u, n, out, rows);
-      break;
-    case 9:
-      product_rows<9>(t, ld, u, n, out, rows);
-      break;
-    case 10:
-      product_rows<10>(t, ld, u, n, out, rows);
-      break;
-    case 11:
-      product_rows<11>(t, ld, u, n, out, rows);
-      break;
-    default:
-      product_rows<12>(t, ld, u, n, out, rows);
-      break;
-    }
+    kernels[g1 - g0 - 1](t, ld, u, n, out, rows);
     g0 = g1;
   }
 #else
@@ -935,14 +903,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   auto update_TSS = [&](long before) {
     const bool past_old = std::all_of(fresh_slots.begin(), fresh_slots.end(),
                                       [&](long c) { return c >= before; });
-    if (past_old && 8 * static_cast<long>(fresh_slots.size()) > slots) {
-      for (long c = 0; c < before; ++c) // free slots too: the product reads
-        slot_column(c, before / 8);     // them (times u = 0), never unset
-      for (long c = before; c < slots; ++c)
-        slot_column(c);
-    } else if (8 * static_cast<long>(fresh_slots.size()) > slots) {
-      for (long c = 0; c < slots; ++c) // free slots too: the product reads
-        slot_column(c);                // them (times u = 0), never unset
+    if (8 * static_cast<long>(fresh_slots.size()) > slots) {
+      // Free slots too: the product reads them (times u = 0), never unset.
+      for (long c = 0; c < slots; ++c)
+        slot_column(c, past_old && c < before ? before / 8 : 0);
     } else {
       for (long c : fresh_slots)
         slot_column(c); // its own slot is not among them: T_jj = 0

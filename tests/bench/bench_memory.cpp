@@ -166,48 +166,43 @@ int main(int argc, char** argv) {
     tally two, one, two_sheet, one_sheet, dense_two;
     // Every episode's goal rows, and its goal-object row when no other
     // episode has the same one.
-    std::vector<std::size_t> of_one;
-    std::vector<std::vector<int>> cues_two, cues_one;
+    using cue_list = std::vector<std::pair<std::size_t, std::vector<int>>>;
+    cue_list cues_two, cues_one; // (episode, cue)
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       const auto& want = mem.episodes()[k];
-      cues_two.push_back(goal_rows(want));
+      cues_two.emplace_back(k, goal_rows(want));
       auto cue1 = goal_object_row(want);
       bool shared = false;
       for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
         shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
-      if (!shared) {
-        cues_one.push_back(cue1);
-        of_one.push_back(k);
-      }
+      if (!shared)
+        cues_one.emplace_back(k, cue1);
     }
     // Each method and kind of cue in a pass of its own, as recalls come in
     // a plan request (one memory, one after the other): interleaved, each
     // memory's recalls would find the other's state in the caches.
-    auto pass = [&](tally& t, const episodic_memory& m,
-                    const std::vector<std::vector<int>>& cues,
-                    const std::vector<std::size_t>* of) {
-      for (std::size_t c = 0; c < cues.size(); ++c) {
-        const auto& want = mem.episodes()[of ? (*of)[c] : c];
+    auto pass = [&](tally& t, const episodic_memory& m, const cue_list& of) {
+      for (const auto& [k, cue] : of) {
         recall_result r;
-        const double s = timed([&] { r = m.recall(cues[c], params); });
-        t.add(want, r.active, s);
+        const double s = timed([&] { r = m.recall(cue, params); });
+        t.add(mem.episodes()[k], r.active, s);
         t.evaluations += r.evaluations;
         t.most_active += r.most_active;
         t.event_driven = true;
       }
     };
-    pass(two, mem, cues_two, nullptr);
-    pass(two_sheet, sheet, cues_two, nullptr);
-    pass(one, mem, cues_one, &of_one);
-    pass(one_sheet, sheet, cues_one, &of_one);
-    // The dense loop in a pass of its own: its 4 MB product would push the
-    // event-driven recalls' state out of the caches between them.
-    for (std::size_t k = 0; k < episodes.size() && P <= dense_max; ++k) {
-      const auto& want = mem.episodes()[k];
-      auto cue2 = goal_rows(want);
+    pass(two, mem, cues_two);
+    pass(two_sheet, sheet, cues_two);
+    pass(one, mem, cues_one);
+    pass(one_sheet, sheet, cues_one);
+    // The dense loop on the same 2-row cues (its 4 MB product evicts
+    // everything else from the caches).
+    for (const auto& [k, cue] : cues_two) {
+      if (P > dense_max)
+        break;
       std::vector<int> got;
-      dense_two.add(want, got,
-                    timed([&] { got = dense_recall(sheet_T, cue2, params); }));
+      dense_two.add(mem.episodes()[k], got,
+                    timed([&] { got = dense_recall(sheet_T, cue, params); }));
     }
     // No recall that reads only T can return an episode exactly when some
     // unit outside it is connected to every unit of it (a stored clique that
