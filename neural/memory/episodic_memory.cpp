@@ -1,9 +1,11 @@
 #include "neural/memory/episodic_memory.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <random>
 #include <stdexcept>
 
@@ -15,10 +17,17 @@ namespace darwin::neural::memory {
 
 namespace {
 
+// The recall's kernels: those of the build (`narrow`: AVX2 with -march
+// x86-64-v3, else portable loops) and, in an AVX2 build, AVX-512 ones
+// (`wide`) chosen at run time on a CPU that has them. All give the same
+// results: the float sums are laid out the same way (lanes are units or
+// slots, summed in the same order), so a recall does not depend on the
+// machine.
+namespace narrow {
+
 // Bit-column helpers of the recall: a column of T is n 64-bit words, bit k
 // of word w = unit 64 w + k. With AVX2 they expand 8 or 32 bits at a time
-// into lanes; without it they loop over the set bits. Both give the same
-// results (the float sums are laid out the same way).
+// into lanes; without it they loop over the set bits.
 #ifdef __AVX2__
 // Byte k of half h's result is 0xff when bit 32 h + k of *w is set: the
 // word broadcast once from memory, each half's bytes spread by a shuffle.
@@ -347,6 +356,271 @@ void slot_product(const float* T, long ld, const float* u, long n, float* c) {
 #endif
 }
 
+// The sum of Ah over the slots whose bit is set in the `groups` bytes (one
+// per 8 slots, `stride` apart), in eight lanes: lane l sums every eighth
+// slot, the even and the odd groups of eight in two chains of adds, then
+// the two lane by lane.
+void reach_sum(const unsigned char* bytes, long stride, const float* Ah,
+               long groups, float part[8]) {
+#ifdef __AVX2__
+  // No branch: adding +0 is exact.
+  auto group = [&](long g) {
+    return _mm256_and_ps(lane_mask(bytes[g * stride]),
+                         _mm256_loadu_ps(Ah + 8 * g));
+  };
+  __m256 even = _mm256_setzero_ps(), odd = _mm256_setzero_ps();
+  long g = 0;
+  for (; g + 1 < groups; g += 2) {
+    even = _mm256_add_ps(even, group(g));
+    odd = _mm256_add_ps(odd, group(g + 1));
+  }
+  if (g < groups)
+    even = _mm256_add_ps(even, group(g));
+  _mm256_storeu_ps(part, _mm256_add_ps(even, odd));
+#else
+  float odd[8];
+  for (int l = 0; l < 8; ++l)
+    part[l] = odd[l] = 0;
+  for (long g = 0; g < groups; ++g)
+    for (int l = 0; l < 8; ++l)
+      if ((bytes[g * stride] >> l) & 1u)
+        (g % 2 ? odd : part)[l] += Ah[8 * g + l];
+  for (int l = 0; l < 8; ++l)
+    part[l] += odd[l];
+#endif
+}
+
+// out[8 g + l] = bit l of byte g (1 or 0) for the groups from .. to - 1,
+// the bytes `stride` apart.
+void lanes_of_bytes(float* out, const unsigned char* bytes, long stride,
+                    long from, long to) {
+  for (long g = from; g < to; ++g) {
+    const unsigned m = bytes[g * stride];
+#ifdef __AVX2__
+    _mm256_storeu_ps(out + 8 * g,
+                     _mm256_and_ps(lane_mask(m), _mm256_set1_ps(1.0f)));
+#else
+    for (long l = 0; l < 8; ++l)
+      out[8 * g + l] = static_cast<float>((m >> l) & 1u);
+#endif
+  }
+}
+
+} // namespace narrow
+
+#ifdef __AVX2__
+#define DARWIN_RECALL_WIDE 1
+#define DARWIN_WIDE                                                            \
+  __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq")))
+// The AVX-512 kernels: 16 lanes where the narrow ones have 8, masks from
+// the bits themselves; each mirrors its narrow twin's sums (see there).
+namespace wide {
+
+DARWIN_WIDE void replace_marks(unsigned char* dst, unsigned char flag,
+                               const uint64_t* was_col, const uint64_t* col,
+                               std::size_t n) {
+  // (and with ~flag: GCC 12 warns about _mm512_andnot_si512's undefined
+  // operand)
+  const __m512i f = _mm512_set1_epi8(static_cast<char>(flag)),
+                not_f = _mm512_set1_epi8(static_cast<char>(~flag));
+  for (std::size_t w = 0; w < n; ++w) {
+    auto* at = dst + 64 * w;
+    __m512i v = _mm512_loadu_si512(at);
+    if (was_col)
+      v = _mm512_mask_mov_epi8(v, _cvtu64_mask64(was_col[w]),
+                               _mm512_and_si512(v, not_f));
+    v = _mm512_mask_mov_epi8(v, _cvtu64_mask64(col[w]), _mm512_or_si512(v, f));
+    _mm512_storeu_si512(at, v);
+  }
+}
+
+DARWIN_WIDE void add_where(float* v, const uint64_t* col, std::size_t n,
+                           float x) {
+  const __m512 add = _mm512_set1_ps(x);
+  for (std::size_t w = 0; w < n; ++w)
+    for (int q = 0; q < 4; ++q) {
+      float* at = v + 64 * w + 16 * q;
+      const __m512 y = _mm512_loadu_ps(at);
+      const auto m = static_cast<unsigned>(col[w] >> (16 * q)) & 0xffffu;
+      _mm512_storeu_ps(at, _mm512_mask_add_ps(y, _cvtu32_mask16(m), y, add));
+    }
+}
+
+DARWIN_WIDE void add_where(int32_t* v, const unsigned char* bytes,
+                           std::size_t groups, int32_t x) {
+  const __m512i add = _mm512_set1_epi32(x);
+  std::size_t g = 0;
+  for (; g + 2 <= groups; g += 2) {
+    uint16_t m;
+    std::memcpy(&m, bytes + g, sizeof m);
+    auto* at = v + 8 * g;
+    const __m512i y = _mm512_loadu_si512(at);
+    _mm512_storeu_si512(at,
+                        _mm512_mask_add_epi32(y, _cvtu32_mask16(m), y, add));
+  }
+  if (g < groups)
+    narrow::add_where(v + 8 * g, bytes + g, 1, x);
+}
+
+DARWIN_WIDE void reach_sum(const unsigned char* bytes, long stride,
+                           const float* Ah, long groups, float part[8]) {
+  __m512 sum = _mm512_setzero_ps(); // lanes 0-7 the even groups, 8-15 odd
+  long g = 0;
+  for (; g + 1 < groups; g += 2) {
+    const unsigned m =
+      bytes[g * stride] | unsigned{bytes[(g + 1) * stride]} << 8;
+    sum =
+      _mm512_add_ps(sum, _mm512_maskz_loadu_ps(_cvtu32_mask16(m), Ah + 8 * g));
+  }
+  if (g < groups) // +0 to the odd lanes
+    sum = _mm512_add_ps(sum, _mm512_maskz_loadu_ps(
+                               _cvtu32_mask16(bytes[g * stride]), Ah + 8 * g));
+  _mm256_storeu_ps(part, _mm256_add_ps(_mm512_extractf32x8_ps(sum, 0),
+                                       _mm512_extractf32x8_ps(sum, 1)));
+}
+
+DARWIN_WIDE void lanes_of_bytes(float* out, const unsigned char* bytes,
+                                long stride, long from, long to) {
+  const __m512 one = _mm512_set1_ps(1.0f);
+  long g = from;
+  for (; g + 1 < to; g += 2) {
+    const unsigned m =
+      bytes[g * stride] | unsigned{bytes[(g + 1) * stride]} << 8;
+    _mm512_storeu_ps(out + 8 * g, _mm512_maskz_mov_ps(_cvtu32_mask16(m), one));
+  }
+  if (g < to)
+    narrow::lanes_of_bytes(out, bytes, stride, g, to);
+}
+
+DARWIN_WIDE bool step_slots(float* u, float* Ah, const float* c,
+                            const float* sheet, const float* live,
+                            unsigned char* fell, long groups, float a, float dt,
+                            float inv_next, float inh, float d) {
+  const __m512 va = _mm512_set1_ps(a), vdt = _mm512_set1_ps(dt),
+               vn = _mm512_set1_ps(inv_next), vi = _mm512_set1_ps(inh),
+               vd = _mm512_set1_ps(d), zero = _mm512_setzero_ps();
+  unsigned any = 0;
+  long g = 0;
+  for (; g + 1 < groups; g += 2) {
+    const long k = 8 * g;
+    const __m512 x = _mm512_loadu_ps(u + k);
+    const __m512 lv = _mm512_loadu_ps(live + k);
+    _mm512_storeu_ps(
+      Ah + k, _mm512_add_ps(_mm512_loadu_ps(Ah + k), _mm512_mul_ps(vn, x)));
+    const __m512 in =
+      _mm512_sub_ps(_mm512_sub_ps(_mm512_loadu_ps(c + k), vi),
+                    _mm512_mul_ps(vd, _mm512_loadu_ps(sheet + k)));
+    const __m512 y = _mm512_mul_ps(
+      lv, _mm512_add_ps(_mm512_mul_ps(va, x), _mm512_mul_ps(vdt, in)));
+    _mm512_storeu_ps(u + k, y);
+    const unsigned f = _cvtmask16_u32(_mm512_mask_cmp_ps_mask(
+      _mm512_cmp_ps_mask(lv, zero, _CMP_GT_OQ), y, zero, _CMP_LE_OQ));
+    fell[g] = static_cast<unsigned char>(f);
+    fell[g + 1] = static_cast<unsigned char>(f >> 8);
+    any |= f;
+  }
+  if (g < groups)
+    any |=
+      narrow::step_slots(u + 8 * g, Ah + 8 * g, c + 8 * g, sheet + 8 * g,
+                         live + 8 * g, fell + g, 1, a, dt, inv_next, inh, d);
+  return any != 0;
+}
+
+// c = T u as narrow::slot_product, 16 rows to a register (T's leading
+// dimension at least n rounded up to 16).
+template <int R> // R groups of 16 rows
+DARWIN_WIDE void product_rows(const float* T, long ld, const float* u, long n,
+                              float* c, long rows) {
+  __m512 acc[R];
+  for (int r = 0; r < R; ++r)
+    acc[r] = _mm512_setzero_ps();
+  for (long j = 0; j < n; ++j) {
+    if (u[j] == 0)
+      continue;
+    const __m512 x = _mm512_set1_ps(u[j]);
+    const float* col = T + j * ld;
+    for (int r = 0; r < R; ++r)
+      acc[r] = _mm512_fmadd_ps(_mm512_loadu_ps(col + 16 * r), x, acc[r]);
+  }
+  for (int r = 0; r < R; ++r) {
+    const long left = rows - 16 * r; // the last group may be partial
+    if (left >= 16)
+      _mm512_storeu_ps(c + 16 * r, acc[r]);
+    else
+      _mm512_mask_storeu_ps(c + 16 * r, _cvtu32_mask16((1u << left) - 1u),
+                            acc[r]);
+  }
+}
+
+DARWIN_WIDE void slot_product(const float* T, long ld, const float* u, long n,
+                              float* c) {
+  // Blocks of at most 12 groups of 16 rows (8 or 16: 1-8 % slower).
+  using kernel = void (*)(const float*, long, const float*, long, float*, long);
+  static constexpr kernel kernels[12] = {
+    product_rows<1>, product_rows<2>,  product_rows<3>,  product_rows<4>,
+    product_rows<5>, product_rows<6>,  product_rows<7>,  product_rows<8>,
+    product_rows<9>, product_rows<10>, product_rows<11>, product_rows<12>};
+  const long groups = (n + 15) / 16;
+  const long blocks = (groups + 11) / 12;
+  for (long b = 0, g0 = 0; b < blocks; ++b) {
+    const long g1 = groups * (b + 1) / blocks;
+    const long r0 = 16 * g0;
+    const long rows = std::min(n, 16 * g1) - r0;
+    kernels[g1 - g0 - 1](T + r0, ld, u, n, c + r0, rows);
+    g0 = g1;
+  }
+}
+
+} // namespace wide
+#endif
+
+std::atomic<int>& kernels_chosen() {
+  static std::atomic<int> k{static_cast<int>(best_recall_kernels())};
+  return k;
+}
+
+// The kernels one recall runs.
+struct kernel_set {
+  bool wide = false;
+#ifdef DARWIN_RECALL_WIDE
+#define DARWIN_KERNEL(name, ...)                                               \
+  return wide ? wide::name(__VA_ARGS__) : narrow::name(__VA_ARGS__)
+#else
+#define DARWIN_KERNEL(name, ...) return narrow::name(__VA_ARGS__)
+#endif
+  void replace_marks(unsigned char* dst, unsigned char flag,
+                     const uint64_t* was_col, const uint64_t* col,
+                     std::size_t n) const {
+    DARWIN_KERNEL(replace_marks, dst, flag, was_col, col, n);
+  }
+  void add_where(float* v, const uint64_t* col, std::size_t n, float x) const {
+    DARWIN_KERNEL(add_where, v, col, n, x);
+  }
+  void add_where(int32_t* v, const unsigned char* bytes, std::size_t groups,
+                 int32_t x) const {
+    DARWIN_KERNEL(add_where, v, bytes, groups, x);
+  }
+  void reach_sum(const unsigned char* bytes, long stride, const float* Ah,
+                 long groups, float part[8]) const {
+    DARWIN_KERNEL(reach_sum, bytes, stride, Ah, groups, part);
+  }
+  void lanes_of_bytes(float* out, const unsigned char* bytes, long stride,
+                      long from, long to) const {
+    DARWIN_KERNEL(lanes_of_bytes, out, bytes, stride, from, to);
+  }
+  bool step_slots(float* u, float* Ah, const float* c, const float* sheet,
+                  const float* live, unsigned char* fell, long groups, float a,
+                  float dt, float inv_next, float inh, float d) const {
+    DARWIN_KERNEL(step_slots, u, Ah, c, sheet, live, fell, groups, a, dt,
+                  inv_next, inh, d);
+  }
+  void slot_product(const float* T, long ld, const float* u, long n,
+                    float* c) const {
+    DARWIN_KERNEL(slot_product, T, ld, u, n, c);
+  }
+#undef DARWIN_KERNEL
+};
+
 // Lanes of due queues per pool in a recall, by the number of cue units a
 // unit is linked to (0 .. 14, then 15 or more).
 constexpr int max_cue_classes = 16;
@@ -473,6 +747,31 @@ private:
   float base_min_ = -1; // least key in bucket base_ (-1: not scanned yet)
 };
 
+// Allocations on whole cache lines (64 bytes), so an AVX-512 load of 16
+// floats never spans two: Eigen aligns to 32 bytes in an AVX2 build, and
+// the wide kernels on such arrays were 5 % slower than the AVX2 ones
+// instead of 8 % faster.
+template <class T>
+struct line_allocator {
+  using value_type = T;
+  static constexpr std::align_val_t line{64};
+  line_allocator() = default;
+  template <class U>
+  line_allocator(const line_allocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(::operator new(n * sizeof(T), line));
+  }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, line); }
+  friend bool operator==(const line_allocator&, const line_allocator&) {
+    return true;
+  }
+  friend bool operator!=(const line_allocator&, const line_allocator&) {
+    return false;
+  }
+};
+template <class T>
+using lines = std::vector<T, line_allocator<T>>;
+
 // What a recall keeps by slot, kept by each thread from one recall to the
 // next: T between the slots grows to a few MB in the 1-row cues' burst (500
 // slots), and allocating, copying and first touching it anew in every
@@ -481,9 +780,10 @@ private:
 // the per-slot vectors are zeroed as one starts; T between the slots needs
 // no clearing (no entry is read before it was written in the recall).
 struct recall_scratch {
-  Eigen::VectorXf uS, sheetS, cueS, liveS, cS, AhS; // capacity = size
-  Eigen::MatrixXf TSS;
-  std::vector<unsigned char> reach;
+  lines<float> uS, sheetS, cueS, liveS, cS, AhS; // capacity = size
+  lines<float> TSS; // column-major, ld rows by uS.size() columns
+  long ld = 0;
+  lines<unsigned char> reach;
   bool reach_clean = true;
 };
 recall_scratch& scratch_of_thread() {
@@ -492,6 +792,49 @@ recall_scratch& scratch_of_thread() {
 }
 
 } // namespace
+
+recall_kernels best_recall_kernels() {
+#ifdef DARWIN_RECALL_WIDE
+  static const bool wide =
+    __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")
+    && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+  return wide ? recall_kernels::avx512 : recall_kernels::avx2;
+#elif defined(__AVX2__)
+  return recall_kernels::avx2;
+#else
+  return recall_kernels::portable;
+#endif
+}
+
+recall_kernels recall_kernels_in_use() {
+  return static_cast<recall_kernels>(kernels_chosen().load());
+}
+
+void use_recall_kernels(recall_kernels k) {
+  const recall_kernels best = best_recall_kernels();
+  // An AVX2 build has the AVX2 kernels and, where the CPU has AVX-512,
+  // those; a build without -march has the portable ones only.
+  const bool available =
+    k == best || (best == recall_kernels::avx512 && k == recall_kernels::avx2);
+  if (!available)
+    throw std::invalid_argument(
+      std::string("recall kernels ") + to_string(k)
+      + " are not available in this build on this CPU (best: " + to_string(best)
+      + ")");
+  kernels_chosen().store(static_cast<int>(k));
+}
+
+const char* to_string(recall_kernels k) {
+  switch (k) {
+  case recall_kernels::portable:
+    return "portable";
+  case recall_kernels::avx2:
+    return "avx2";
+  case recall_kernels::avx512:
+    return "avx512";
+  }
+  return "unknown";
+}
 
 std::vector<int> context_code(std::size_t index, int units, int per_episode) {
   if (units < 0 || per_episode < 0 || per_episode > units)
@@ -614,6 +957,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   }
   const auto dt = static_cast<float>(p.dt);
   const auto leak = static_cast<float>(p.lambda);
+  const kernel_set kern{recall_kernels_in_use() == recall_kernels::avx512};
   // Event-driven, exact up to rounding. Every unit obeys the same linear
   // update whether it is active or not (T_ii = 0: its own V never feeds
   // it), only V = max(u, 0) is not linear, so after t steps
@@ -694,7 +1038,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // Ah no longer changes, so this input is kept up to date as they leave
   // and rejoin, and the closed form costs |S| terms.
   const long stride = static_cast<long>(words_) * 64; // N, padded
-  Eigen::VectorXf frozen = Eigen::VectorXf::Zero(stride);
+  lines<float> frozen(static_cast<std::size_t>(stride), 0.0f);
   std::vector<char> is_ever(static_cast<std::size_t>(N), 0);
   std::vector<uint64_t> watched(words_, 0); // bits: reached, or the cue
   auto set_watched = [&](int i) {
@@ -705,24 +1049,25 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
   recall_scratch& scratch = scratch_of_thread();
-  Eigen::VectorXf &uS = scratch.uS, &sheetS = scratch.sheetS,
-                  &cueS = scratch.cueS, &liveS = scratch.liveS,
-                  &cS = scratch.cS, &AhS = scratch.AhS; // AhS: Ah of the
-                                                        // slot's unit
-  for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS})
-    v->setZero();
-  Eigen::MatrixXf& TSS = scratch.TSS;
+  lines<float>&uS = scratch.uS, &sheetS = scratch.sheetS, &cueS = scratch.cueS,
+  &liveS = scratch.liveS, &cS = scratch.cS,
+  &AhS = scratch.AhS; // AhS: Ah of the
+                      // slot's unit
+  for (lines<float>* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS})
+    std::fill(v->begin(), v->end(), 0.0f);
+  lines<float>& TSS = scratch.TSS;
+  long& ld = scratch.ld;
   // reach: for every 8 slots a row of one byte per unit, bit c % 8 of
   // byte (c / 8, i) set when slot c's unit is linked to unit i (for a free
   // slot, its last unit: see marked_of). A join marks its slot's bit in the
   // bytes of its column of T, 64 units at a time; an evaluation sums AhS
   // under unit i's bytes, 8 slots at a time.
-  std::vector<unsigned char>& reach = scratch.reach;
+  lines<unsigned char>& reach = scratch.reach;
   if (!scratch.reach_clean)
     std::fill(reach.begin(), reach.end(), 0);
   scratch.reach_clean = false;
   // This memory's rows (another memory's units may number otherwise).
-  reach.resize(static_cast<std::size_t>(uS.size() / 8 * stride), 0);
+  reach.resize(uS.size() / 8 * static_cast<std::size_t>(stride), 0);
   auto reach_of = [&](long c) { return reach.data() + (c >> 3) * stride; };
   long slots = 0, active = 0;
   auto column = [&](int j) {
@@ -738,15 +1083,16 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   const int H = N - neurons;
   const auto ctx_groups = static_cast<std::size_t>((H + 7) / 8);
   constexpr int32_t busy = 1 << 24;
-  std::vector<int32_t> links(8 * ctx_groups, -busy);
+  lines<int32_t> links(8 * ctx_groups, -busy);
   std::fill_n(links.begin(), H, 0);
   int top = 0;
   bool top_stale = false;
   auto relink = [&](int j, int32_t by) { // context unit j joins or leaves
     links[static_cast<std::size_t>(j - neurons)] -= by * busy;
-    add_where(links.data(),
-              reinterpret_cast<const unsigned char*>(column(j)) + neurons / 8,
-              ctx_groups, by);
+    kern.add_where(links.data(),
+                   reinterpret_cast<const unsigned char*>(column(j))
+                     + neurons / 8,
+                   ctx_groups, by);
     top_stale = true;
   };
   // The unit whose column slot c's bits in reach are (-1: none). A unit
@@ -760,91 +1106,54 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     if (static_cast<long>(marked_of.size()) <= c)
       marked_of.resize(static_cast<std::size_t>(c + 1), -1);
     int& was = marked_of[static_cast<std::size_t>(c)];
-    replace_marks(reach_of(c), static_cast<unsigned char>(1u << (c & 7)),
-                  was >= 0 ? column(was) : nullptr, column(j), words_);
+    kern.replace_marks(reach_of(c), static_cast<unsigned char>(1u << (c & 7)),
+                       was >= 0 ? column(was) : nullptr, column(j), words_);
     was = j;
   };
 
   auto closed_form = [&](int i) {
     ++res.evaluations;
-    // The active units linked to i: its reach bits over the slots. Two sets
-    // of eight lanes, the even and the odd groups of eight slots (two
-    // chains of adds instead of one), lane l summing every eighth slot;
-    // then the two sets lane by lane, then the lanes in order: the same sum
-    // with or without AVX2.
-    const unsigned char* bytes = reach.data() + i;
-    const long groups = (slots + 7) / 8;
-    float part[8]; // the eight lanes
-#ifdef __AVX2__
-    // No branch: adding +0 is exact.
-    auto group = [&](long g) {
-      return _mm256_and_ps(lane_mask(bytes[g * stride]),
-                           _mm256_loadu_ps(AhS.data() + 8 * g));
-    };
-    __m256 even = _mm256_setzero_ps(), odd = _mm256_setzero_ps();
-    long g = 0;
-    for (; g + 1 < groups; g += 2) {
-      even = _mm256_add_ps(even, group(g));
-      odd = _mm256_add_ps(odd, group(g + 1));
-    }
-    if (g < groups)
-      even = _mm256_add_ps(even, group(g));
-    _mm256_storeu_ps(part, _mm256_add_ps(even, odd));
-#else
-    float odd[8];
-    for (int l = 0; l < 8; ++l)
-      part[l] = odd[l] = 0;
-    for (long g = 0; g < groups; ++g)
-      for (int l = 0; l < 8; ++l)
-        if ((bytes[g * stride] >> l) & 1u)
-          (g % 2 ? odd : part)[l] += AhS[8 * g + l];
-    for (int l = 0; l < 8; ++l)
-      part[l] += odd[l];
-#endif
+    // The active units linked to i: its reach bits over the slots, in eight
+    // lanes, then the lanes in order.
+    float part[8];
+    kern.reach_sum(reach.data() + i, stride, AhS.data(), (slots + 7) / 8, part);
     float c = frozen[i];
     for (float l : part)
       c += l;
     return pow_a * (u0[i] + dt * (c - pool_of(i).Bh));
   };
   auto watch_in = [&](lane& q, int i, float ui) {
-    q.due.push(i, std::max(q.G + shrink * -ui, next_up(q.G)));
+    q.due.push(i, std::max(q.G + shrink * -ui, narrow::next_up(q.G)));
   };
   auto watch = [&](int i, float ui) { watch_in(lane_of(i), i, ui); };
   auto reserve = [&](long want) {
-    if (want <= uS.size())
+    if (want <= static_cast<long>(uS.size()))
       return;
     // A quarter more than asked for: the capacity stays for the thread's
     // later recalls, and a tighter T between the slots spans fewer pages.
     const long words = std::max<long>(2, (5 * want / 4 + 63) / 64);
     const long cap = 64 * words;
-    const long had = uS.size();
-    for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS}) {
-      v->conservativeResize(cap);
-      v->tail(cap - had).setZero();
-    }
+    const long had = static_cast<long>(uS.size());
+    for (lines<float>* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS})
+      v->resize(static_cast<std::size_t>(cap), 0.0f);
     // Rows padded by a cache line: a power-of-two column stride would put
     // a row of TSS in one cache set. New entries zero: the product reads
     // whole groups of 8 rows (past the last slot into unset memory, whose
     // bits might be slow denormals).
-    TSS.conservativeResizeLike(Eigen::MatrixXf::Zero(cap + 16, cap));
+    const long new_ld = cap + 16;
+    lines<float> grown(static_cast<std::size_t>(new_ld * cap), 0.0f);
+    for (long c = 0; c < had; ++c)
+      std::copy_n(TSS.data() + c * ld, had, grown.data() + c * new_ld);
+    TSS.swap(grown);
+    ld = new_ld;
     reach.resize(static_cast<std::size_t>(cap / 8 * stride), 0);
   };
   // Column c of TSS (rows 8 from .. slots-1) from the reach bytes of its
   // unit: the live slots linked to it.
   auto slot_column = [&](long c, long from = 0) {
-    const unsigned char* own =
-      reach.data() + unit_of[static_cast<std::size_t>(c)];
-    float* out = TSS.col(c).data();
-    for (long g = from; 8 * g < slots; ++g) {
-      const unsigned m = own[g * stride];
-#ifdef __AVX2__
-      _mm256_storeu_ps(out + 8 * g,
-                       _mm256_and_ps(lane_mask(m), _mm256_set1_ps(1.0f)));
-#else
-      for (long l = 0; l < 8; ++l)
-        out[8 * g + l] = static_cast<float>((m >> l) & 1u);
-#endif
-    }
+    kern.lanes_of_bytes(TSS.data() + c * ld,
+                        reach.data() + unit_of[static_cast<std::size_t>(c)],
+                        stride, from, (slots + 7) / 8);
   };
   // Few live slots among many: the live slots past the first `active` move
   // into the free ones before them, with their reach bits, their row and
@@ -863,7 +1172,6 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         moves.emplace_back(c, hole++);
       }
     float* T = TSS.data();
-    const long ld = TSS.rows();
     moved.assign(static_cast<std::size_t>(active), 0);
     for (auto [from, to] : moves) {
       const int j = unit_of[static_cast<std::size_t>(from)];
@@ -887,8 +1195,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     for (auto [from, to] : moves)
       for (auto [from2, to2] : moves)
         T[to * ld + to2] = T[from * ld + from2]; // 0 for the slot itself
-    for (Eigen::VectorXf* v : {&uS, &sheetS, &cueS, &AhS, &liveS})
-      v->segment(active, n - active).setZero(); // read 8 slots at a time
+    for (lines<float>* v : {&uS, &sheetS, &cueS, &AhS, &liveS})
+      std::fill_n(v->begin() + active, n - active, 0.0f); // read 8 at a time
     slots = active;
     unit_of.resize(static_cast<std::size_t>(slots));
     free_slots.clear();
@@ -912,7 +1220,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
         slot_column(c); // its own slot is not among them: T_jj = 0
       for (long c : fresh_slots)
         for (long r = 0; r < slots; ++r)
-          TSS(c, r) = TSS(r, c);
+          TSS[static_cast<std::size_t>(r * ld + c)] =
+            TSS[static_cast<std::size_t>(c * ld + r)];
     }
     fresh_slots.clear();
   };
@@ -935,7 +1244,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     mark_for(c, j);
     const uint64_t* col = column(j);
     if (was)
-      add_where(frozen.data(), col, words_, -Aj);
+      kern.add_where(frozen.data(), col, words_, -Aj);
     if (ctx_j)
       relink(j, 1);
     for (std::size_t w = 0; w < words_; ++w) {     // never reached before: no
@@ -958,7 +1267,7 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
     const float Ak = AhS[c];
     Ah[k] = Ak;
     const bool ctx_k = k >= neurons;
-    add_where(frozen.data(), column(k), words_, Ak);
+    kern.add_where(frozen.data(), column(k), words_, Ak);
     if (ctx_k)
       relink(k, -1);
     watch(k, uS[c]);
@@ -977,8 +1286,8 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   std::vector<int> due;
   std::vector<unsigned char> fell; // per 8 slots: which left at this step
   for (int k = 0; k < p.steps && active > 0; ++k) {
-    const step_sums sums =
-      sum_slots(uS.data(), sheetS.data(), cueS.data(), (slots + 7) / 8);
+    const narrow::step_sums sums =
+      narrow::sum_slots(uS.data(), sheetS.data(), cueS.data(), (slots + 7) / 8);
     const float sum_sheet = sums.sheet, sum = sums.all;
     const float sum_context = sum - sum_sheet;
     const float inh_sheet = std::max(
@@ -988,15 +1297,15 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
       0.0f,
       static_cast<float>(-p.context_alpha
                          + p.context_beta * static_cast<double>(sum_context)));
-    slot_product(TSS.data(), TSS.rows(), uS.data(), slots, cS.data());
+    kern.slot_product(TSS.data(), ld, uS.data(), slots, cS.data());
     // inh per slot: the context's, plus the difference on sheet slots; AhS
     // of free slots gains nothing (u = 0 there).
     const long groups = (slots + 7) / 8;
     fell.resize(static_cast<std::size_t>(groups));
     const bool any_leaves =
-      step_slots(uS.data(), AhS.data(), cS.data(), sheetS.data(), liveS.data(),
-                 fell.data(), groups, a, dt, inv_next, inh_context,
-                 inh_sheet - inh_context);
+      kern.step_slots(uS.data(), AhS.data(), cS.data(), sheetS.data(),
+                      liveS.data(), fell.data(), groups, a, dt, inv_next,
+                      inh_context, inh_sheet - inh_context);
     sheet.Bh += inv_next * inh_sheet;
     context.Bh += inv_next * inh_context;
     pow_a *= a;
@@ -1067,7 +1376,10 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // leak is slow and inhibition only engages above alpha / beta active
   // units), but it is not a memory.
   if (slots > 0) {
-    cS.head(slots).noalias() = TSS.topLeftCorner(slots, slots) * uS.head(slots);
+    Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>> T(
+      TSS.data(), slots, slots, Eigen::OuterStride<>(ld));
+    Eigen::Map<Eigen::VectorXf>(cS.data(), slots).noalias() =
+      T * Eigen::Map<const Eigen::VectorXf>(uS.data(), slots);
     for (long c = 0; c < slots; ++c) {
       const int i = unit_of[static_cast<std::size_t>(c)];
       if (liveS[c] > 0 && i < neurons && uS[c] > 0 && cS[c] > 0)

@@ -52,6 +52,23 @@ struct recall_params {
   double context_rest = -0.3;
 };
 
+/// The instruction sets of the recall's inner loops. A build with AVX2
+/// (DARWIN_ARCH x86-64-v3, the default) has the AVX2 kernels and AVX-512
+/// ones, used where the CPU has AVX-512 (F, BW, VL, DQ); a build without
+/// -march has portable loops only. All give the same recall, to the bit:
+/// the choice is speed only.
+enum class recall_kernels { portable, avx2, avx512 };
+/// The fastest kernels of this build on this CPU.
+recall_kernels best_recall_kernels();
+/// The kernels recalls use now (process-wide; best_recall_kernels() at
+/// first).
+recall_kernels recall_kernels_in_use();
+/// Chooses the kernels of later recalls (tests, benchmarks). Throws
+/// std::invalid_argument for kernels this build or CPU does not have.
+void use_recall_kernels(recall_kernels k);
+/// "portable", "avx2" or "avx512".
+const char* to_string(recall_kernels k);
+
 /// The context code of the episode stored `index`-th: `per_episode`
 /// distinct units of 0..units-1, ascending, drawn by rejection from the raw
 /// output of std::mt19937 seeded with index + 1 (so the same on every

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 
@@ -230,6 +231,58 @@ TEST_CASE("a thread's recalls do not depend on its earlier recalls",
         CHECK(again.activity == was.activity);
         CHECK(again.evaluations == was.evaluations);
       }
+}
+
+TEST_CASE("the recall's kernels give the same recall", "[neural][memory]") {
+  // A build without -march has the portable kernels only, an AVX2 build
+  // the AVX2 ones and, on a CPU with AVX-512, the wide ones: each build
+  // refuses the kernels it lacks.
+  const recall_kernels best = best_recall_kernels();
+  CHECK(recall_kernels_in_use() == best);
+  CHECK_THROWS_AS(use_recall_kernels(best == recall_kernels::portable
+                                       ? recall_kernels::avx2
+                                       : recall_kernels::portable),
+                  std::invalid_argument);
+  if (best != recall_kernels::avx512) {
+    WARN("no AVX-512 kernels here (" << to_string(best)
+                                     << "): nothing to compare");
+    return;
+  }
+  // The 1-row cues' burst fills hundreds of slots (odd numbers of groups of
+  // 8 too), the 2-row cues few; memories of both context sizes and the
+  // sheet alone; every field of the result the same with either kernels.
+  struct restore {
+    ~restore() { use_recall_kernels(recall_kernels::avx512); }
+  } restore_best;
+  synthetic_world w(5, 12);
+  const auto rows = w.episodes(235);
+  for (const storage_params storage :
+       {storage_params{}, storage_params{203, 6}, storage_params{0, 0}}) {
+    CAPTURE(storage.context_units);
+    episodic_memory mem(storage);
+    for (const auto& e : rows)
+      mem.store(encode(e));
+    long compared = 0, most = 0;
+    for (std::size_t k = 0; k < rows.size(); k += 9)
+      for (const auto& cue :
+           {goal_object_row(encode(rows[k])), goal_rows(encode(rows[k]))}) {
+        use_recall_kernels(recall_kernels::avx512);
+        const auto wide = mem.recall(cue);
+        use_recall_kernels(recall_kernels::avx2);
+        const auto narrow = mem.recall(cue);
+        CHECK(wide.active == narrow.active);
+        CHECK(wide.activity == narrow.activity);
+        CHECK(wide.evaluations == narrow.evaluations);
+        CHECK(wide.rebuilds == narrow.rebuilds);
+        CHECK(wide.most_active == narrow.most_active);
+        CHECK(wide.steps == narrow.steps);
+        ++compared;
+        most = std::max<long>(most, wide.most_active);
+      }
+    CHECK(compared == 54);
+    if (storage.context_units > 0)
+      CHECK(most > 300); // the burst: many slots
+  }
 }
 
 TEST_CASE("context units recall 235 stored episodes from their goal rows",
