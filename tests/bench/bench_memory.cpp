@@ -13,16 +13,21 @@
 /// by side in the same run, on the same cues: the memory with its context units
 /// (the default storage), the sheet alone (the original's storage, recalled by
 /// the same event-driven code) and the original's dense loop on the sheet alone
-/// (500 Euler steps of the full 1000 x 1000 product, readout V > 0).
+/// (500 Euler steps of the full 1000 x 1000 product, readout V > 0). The
+/// event-driven recalls run the fastest kernels this CPU has (--kernels
+/// chooses); on a CPU with AVX-512 the memory with context units is
+/// recalled with the AVX2 kernels too, side by side.
 ///
 ///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
 ///       [--context-units H] [--context-per-episode K] [--steps K]
 ///       [--alpha A] [--beta B] [--dt DT] [--rest U]
+///       [--kernels portable|avx2|avx512]
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -114,6 +119,7 @@ double timed(F&& f) {
 int main(int argc, char** argv) {
   int dense_max = 1 << 30;
   unsigned seed = 7;
+  bool chosen = false; // --kernels given
   recall_params params;
   storage_params storage;
   for (int i = 1; i < argc; ++i) {
@@ -135,20 +141,47 @@ int main(int argc, char** argv) {
       params.context_rest = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
       seed = static_cast<unsigned>(std::stoul(argv[++i]));
-    else {
+    else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
+      const std::string k = argv[++i];
+      bool known = false;
+      for (auto c : {recall_kernels::portable, recall_kernels::avx2,
+                     recall_kernels::avx512})
+        if (k == to_string(c)) {
+          known = true;
+          try {
+            use_recall_kernels(c);
+          } catch (const std::invalid_argument& e) {
+            std::fprintf(stderr, "bench_memory: %s\n", e.what());
+            return 2;
+          }
+        }
+      if (!known) {
+        std::fprintf(stderr,
+                     "bench_memory: unknown kernels '%s' (portable, "
+                     "avx2 or avx512)\n",
+                     k.c_str());
+        return 2;
+      }
+      chosen = true;
+    } else {
       std::fprintf(stderr,
                    "usage: bench_memory [--dense-max P] [--seed S] "
                    "[--context-units H] [--context-per-episode K] [--steps K] "
-                   "[--alpha A] [--beta B] [--dt DT] [--rest U]\n");
+                   "[--alpha A] [--beta B] [--dt DT] [--rest U] "
+                   "[--kernels portable|avx2|avx512]\n");
       return 2;
     }
   }
+  // Without --kernels on a CPU with AVX-512: the AVX2 kernels side by side.
+  const recall_kernels kernels = recall_kernels_in_use();
+  const bool both = !chosen && kernels == recall_kernels::avx512;
   std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d; context: %d "
-              "units, %d per episode, alpha %g beta %g rest %g; seed %u\n\n",
+              "units, %d per episode, alpha %g beta %g rest %g; seed %u; "
+              "kernels %s%s\n\n",
               params.alpha, params.beta, params.dt, params.lambda, params.steps,
               storage.context_units, storage.context_per_episode,
               params.context_alpha, params.context_beta, params.context_rest,
-              seed);
+              seed, to_string(kernels), both ? " (and avx2)" : "");
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall | evals | most active |\n"
               "|---|---|---|---|---|---|---|---|---|\n");
@@ -163,7 +196,7 @@ int main(int argc, char** argv) {
       active += static_cast<double>(mem.episodes().back().size());
     }
     const Eigen::MatrixXf sheet_T = sheet.connectivity();
-    tally two, one, two_sheet, one_sheet, dense_two;
+    tally two, one, two_sheet, one_sheet, dense_two, two_avx2, one_avx2;
     // Every episode's goal rows, and its goal-object row when no other
     // episode has the same one.
     using cue_list = std::vector<std::pair<std::size_t, std::vector<int>>>;
@@ -195,6 +228,12 @@ int main(int argc, char** argv) {
     pass(two_sheet, sheet, cues_two);
     pass(one, mem, cues_one);
     pass(one_sheet, sheet, cues_one);
+    if (both) {
+      use_recall_kernels(recall_kernels::avx2);
+      pass(two_avx2, mem, cues_two);
+      pass(one_avx2, mem, cues_one);
+      use_recall_kernels(kernels);
+    }
     // The dense loop on the same 2-row cues (its 4 MB product evicts
     // everything else from the caches).
     for (const auto& [k, cue] : cues_two) {
@@ -279,9 +318,13 @@ int main(int argc, char** argv) {
       right += same;
     }
     two.print("2-row, context", P);
+    if (both)
+      two_avx2.print("2-row, context, avx2", P);
     two_sheet.print("2-row, sheet alone", P);
     dense_two.print("2-row, dense original", P);
     one.print("1-row, context", P);
+    if (both)
+      one_avx2.print("1-row, context, avx2", P);
     one_sheet.print("1-row, sheet alone", P);
     std::printf("| %3d | plan requests          | %4d | %6.1f %% right | "
                 "%.1f cues | mean %.1f ms, max %.1f ms |\n",
