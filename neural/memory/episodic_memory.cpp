@@ -1049,10 +1049,14 @@ recall_result episodic_memory::recall(const std::vector<int>& cue,
   // over active units); TSS is T between the slots' units.
   std::vector<int> unit_of, free_slots;
   recall_scratch& scratch = scratch_of_thread();
-  lines<float>&uS = scratch.uS, &sheetS = scratch.sheetS, &cueS = scratch.cueS,
-  &liveS = scratch.liveS, &cS = scratch.cS,
-  &AhS = scratch.AhS; // AhS: Ah of the
-                      // slot's unit
+  // The slots' u, sheet and cue flags, live flags, input and Ah (their
+  // units').
+  lines<float>& uS = scratch.uS;
+  lines<float>& sheetS = scratch.sheetS;
+  lines<float>& cueS = scratch.cueS;
+  lines<float>& liveS = scratch.liveS;
+  lines<float>& cS = scratch.cS;
+  lines<float>& AhS = scratch.AhS;
   for (lines<float>* v : {&uS, &sheetS, &cueS, &liveS, &AhS, &cS})
     std::fill(v->begin(), v->end(), 0.0f);
   lines<float>& TSS = scratch.TSS;
