@@ -16,12 +16,16 @@
 /// (500 Euler steps of the full 1000 x 1000 product, readout V > 0). The
 /// event-driven recalls run the fastest kernels this CPU has (--kernels
 /// chooses); on a CPU with AVX-512 the memory with context units is
-/// recalled with the AVX2 kernels too, side by side.
+/// recalled with the AVX2 kernels too, side by side. The event-driven
+/// passes over the cues (one method, one kind of cue each) run in turn,
+/// --passes rounds (3): the time per recall is the fastest pass's, beside
+/// the median pass's (the machine's speed changes from second to second);
+/// the dense loop runs once.
 ///
 ///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
 ///       [--context-units H] [--context-per-episode K] [--steps K]
 ///       [--alpha A] [--beta B] [--dt DT] [--rest U]
-///       [--kernels portable|avx2|avx512]
+///       [--kernels portable|avx2|avx512] [--passes N]
 
 #include <algorithm>
 #include <chrono>
@@ -71,6 +75,7 @@ struct tally {
   int recalls = 0, exact = 0;
   long missing = 0, extra = 0;
   double seconds = 0;
+  double median_seconds = -1; // of the passes, when there were several
   void add(const std::vector<int>& want, const std::vector<int>& got,
            double s) {
     std::vector<int> miss, more;
@@ -90,7 +95,7 @@ struct tally {
   void print(const char* what, int P) const {
     if (recalls == 0) {
       std::printf("| %3d | %-22s |    - |       - |     - |     - |        - "
-                  "|       - |    - |\n",
+                  "|      - |       - |    - |\n",
                   P, what);
       return;
     }
@@ -98,6 +103,10 @@ struct tally {
                 what, recalls, 100.0 * exact / recalls,
                 static_cast<double>(missing) / recalls,
                 static_cast<double>(extra) / recalls, 1e3 * seconds / recalls);
+    if (median_seconds >= 0)
+      std::printf(" %6.3f |", 1e3 * median_seconds / recalls);
+    else
+      std::printf("      - |");
     if (event_driven)
       std::printf(" %7.0f | %4.0f |\n",
                   static_cast<double>(evaluations) / recalls,
@@ -120,6 +129,7 @@ int main(int argc, char** argv) {
   int dense_max = 1 << 30;
   unsigned seed = 7;
   bool chosen = false; // --kernels given
+  int passes = 3;
   recall_params params;
   storage_params storage;
   for (int i = 1; i < argc; ++i) {
@@ -141,6 +151,8 @@ int main(int argc, char** argv) {
       params.context_rest = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
       seed = static_cast<unsigned>(std::stoul(argv[++i]));
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
+      passes = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
       const std::string k = argv[++i];
       bool known = false;
@@ -168,7 +180,7 @@ int main(int argc, char** argv) {
                    "usage: bench_memory [--dense-max P] [--seed S] "
                    "[--context-units H] [--context-per-episode K] [--steps K] "
                    "[--alpha A] [--beta B] [--dt DT] [--rest U] "
-                   "[--kernels portable|avx2|avx512]\n");
+                   "[--kernels portable|avx2|avx512] [--passes N]\n");
       return 2;
     }
   }
@@ -183,8 +195,8 @@ int main(int argc, char** argv) {
               params.context_alpha, params.context_beta, params.context_rest,
               seed, to_string(kernels), both ? " (and avx2)" : "");
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
-              "| ms/recall | evals | most active |\n"
-              "|---|---|---|---|---|---|---|---|---|\n");
+              "| ms/recall, best pass | median pass | evals | most active |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
     synthetic_world world(seed);
     auto episodes = world.episodes(P);
@@ -214,25 +226,45 @@ int main(int argc, char** argv) {
     // Each method and kind of cue in a pass of its own, as recalls come in
     // a plan request (one memory, one after the other): interleaved, each
     // memory's recalls would find the other's state in the caches.
-    auto pass = [&](tally& t, const episodic_memory& m, const cue_list& of) {
-      for (const auto& [k, cue] : of) {
-        recall_result r;
-        const double s = timed([&] { r = m.recall(cue, params); });
-        t.add(mem.episodes()[k], r.active, s);
-        t.evaluations += r.evaluations;
-        t.most_active += r.most_active;
-        t.event_driven = true;
-      }
+    // The passes of every method in turn, `passes` rounds: the fastest and
+    // the median of a method's passes come from different moments.
+    struct job {
+      tally* t;
+      const episodic_memory* m;
+      const cue_list* of;
+      recall_kernels with;
+      std::vector<double> took; // per pass
     };
-    pass(two, mem, cues_two);
-    pass(two_sheet, sheet, cues_two);
-    pass(one, mem, cues_one);
-    pass(one_sheet, sheet, cues_one);
+    std::vector<job> jobs = {{&two, &mem, &cues_two, kernels, {}},
+                             {&two_sheet, &sheet, &cues_two, kernels, {}},
+                             {&one, &mem, &cues_one, kernels, {}},
+                             {&one_sheet, &sheet, &cues_one, kernels, {}}};
     if (both) {
-      use_recall_kernels(recall_kernels::avx2);
-      pass(two_avx2, mem, cues_two);
-      pass(one_avx2, mem, cues_one);
-      use_recall_kernels(kernels);
+      jobs.push_back({&two_avx2, &mem, &cues_two, recall_kernels::avx2, {}});
+      jobs.push_back({&one_avx2, &mem, &cues_one, recall_kernels::avx2, {}});
+    }
+    for (int n = 0; n < passes; ++n)
+      for (job& j : jobs) {
+        use_recall_kernels(j.with);
+        double s = 0;
+        for (const auto& [k, cue] : *j.of) {
+          recall_result r;
+          s += timed([&] { r = j.m->recall(cue, params); });
+          if (n == 0) { // the outcomes are the same in every pass
+            j.t->add(mem.episodes()[k], r.active, 0);
+            j.t->evaluations += r.evaluations;
+            j.t->most_active += r.most_active;
+          }
+        }
+        j.took.push_back(s);
+      }
+    use_recall_kernels(kernels);
+    for (job& j : jobs) {
+      j.t->event_driven = true;
+      std::sort(j.took.begin(), j.took.end());
+      j.t->seconds = j.took.front();
+      if (passes > 1)
+        j.t->median_seconds = j.took[j.took.size() / 2];
     }
     // The dense loop on the same 2-row cues (its 4 MB product evicts
     // everything else from the caches).
