@@ -795,9 +795,13 @@ recall_scratch& scratch_of_thread() {
 
 recall_kernels best_recall_kernels() {
 #ifdef DARWIN_RECALL_WIDE
-  static const bool wide =
-    __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")
-    && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+  static const bool wide = [] {
+    __builtin_cpu_init(); // also when called before the constructors ran
+    return __builtin_cpu_supports("avx512f")
+           && __builtin_cpu_supports("avx512bw")
+           && __builtin_cpu_supports("avx512vl")
+           && __builtin_cpu_supports("avx512dq");
+  }();
   return wide ? recall_kernels::avx512 : recall_kernels::avx2;
 #elif defined(__AVX2__)
   return recall_kernels::avx2;
