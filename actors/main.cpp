@@ -438,7 +438,7 @@ public:
           std::cout << "memory " << s.dir << ": version " << s.version << ", "
                     << s.episodes << " episodes, T "
                     << 100 * s.connectivity_density << " % ones, " << s.recalls
-                    << " recalls\n";
+                    << " recalls (" << s.recall_kernels << " kernels)\n";
         },
         [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
   }

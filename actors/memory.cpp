@@ -139,6 +139,8 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
       s.version = static_cast<uint32_t>(st.version);
       s.connectivity_density = st.mem.density();
       s.recalls = st.recalls;
+      s.recall_kernels =
+        neural::memory::to_string(neural::memory::recall_kernels_in_use());
       return s;
     },
   };
@@ -151,6 +153,9 @@ service_factory memory_service() {
     // Seed and load once before any actor runs: a damaged memory is a clear
     // start-up error naming the file.
     seed_memory(ctx->memory_dir, ctx->memory_initial);
+    if (ctx->memory_recall_kernels != "auto") // process-wide; checked
+      neural::memory::use_recall_kernels(     // with the configuration
+        neural::memory::recall_kernels_named(ctx->memory_recall_kernels));
     io::memory_store probe(ctx->memory_dir);
     probe.load(probe.current());
     auto behavior = [ctx](memory_impl* self) {

@@ -15,6 +15,7 @@
 #include "actors/traced.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
+#include "neural/memory/episodic_memory.hpp"
 
 namespace darwin {
 
@@ -57,7 +58,10 @@ node_config::node_config() {
          "hidden context units beside the sheet (0: the original's sheet "
          "alone)")
     .add(memory_context_per_episode, "context-per-episode",
-         "context units each stored episode recruits");
+         "context units each stored episode recruits")
+    .add(memory_recall_kernels, "recall-kernels",
+         "the recall's inner loops: auto (the fastest this CPU has), "
+         "avx512, avx2 or portable (the same recalls, at other speeds)");
   opt_group{custom_options_, "darwin.world"}
     .add(world_scene, "scene", "the simulated cell's scene (config/scenes)")
     .add(world_seed, "seed", "perturbation seed of the scene (0: none)");
@@ -100,6 +104,7 @@ const std::map<std::string, want>& option_types() {
     {"memory.recall-steps", want::integer},
     {"memory.context-units", want::integer},
     {"memory.context-per-episode", want::integer},
+    {"memory.recall-kernels", want::string},
     {"world", want::group},
     {"world.scene", want::string},
     {"world.seed", want::integer},
@@ -247,6 +252,21 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
            "darwin.memory.context-units (0 when there are none)";
   if (cfg.memory_dir.empty())
     return "darwin.memory.dir must not be empty";
+  if (cfg.memory_recall_kernels != "auto") {
+    try {
+      const auto k =
+        neural::memory::recall_kernels_named(cfg.memory_recall_kernels);
+      const auto best = neural::memory::best_recall_kernels();
+      if (k != best
+          && !(best == neural::memory::recall_kernels::avx512
+               && k == neural::memory::recall_kernels::avx2))
+        return "darwin.memory.recall-kernels " + cfg.memory_recall_kernels
+               + " are not available in this build on this CPU (best: "
+               + neural::memory::to_string(best) + ")";
+    } catch (const std::invalid_argument& e) {
+      return std::string("darwin.memory.recall-kernels: ") + e.what();
+    }
+  }
   if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
            + cfg.on_escalation + "\"";
@@ -284,6 +304,7 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->memory_context_units = static_cast<uint32_t>(cfg.memory_context_units);
   ctx->memory_context_per_episode =
     static_cast<uint32_t>(cfg.memory_context_per_episode);
+  ctx->memory_recall_kernels = cfg.memory_recall_kernels;
   if (!cfg.trace.empty())
     ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
   return ctx;

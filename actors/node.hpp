@@ -39,6 +39,7 @@ public:
   std::string memory_initial = "reach_only";
   size_t memory_recall_steps = neural::memory::default_recall_steps;
   size_t memory_context_units = neural::memory::default_context_units;
+  std::string memory_recall_kernels = "auto";
   size_t memory_context_per_episode =
     neural::memory::default_context_per_episode;
   std::string world_scene = "fuse_box";

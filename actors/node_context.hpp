@@ -45,6 +45,9 @@ struct node_context {
     neural::memory::default_context_units; ///< 0: the sheet alone
   uint32_t memory_context_per_episode =
     neural::memory::default_context_per_episode; ///< context code size
+  /// The recall's inner loops: "auto" (the fastest this CPU has), or
+  /// "avx512", "avx2", "portable" (checked at start-up).
+  std::string memory_recall_kernels = "auto";
   // Groups darwin.world and darwin.vision.
   std::string world_scene = "fuse_box";  ///< config/scenes/NAME or a path
   uint32_t world_seed = 0;               ///< perturbation seed (0: none)

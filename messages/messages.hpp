@@ -174,12 +174,13 @@ struct memory_stats {
   uint32_t version = 0; ///< persisted version in use
   double connectivity_density = 0;
   uint64_t recalls = 0;
+  std::string recall_kernels; ///< the recall's inner loops on its node
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, memory_stats& x) {
   return f(caf::meta::type_name("memory_stats"), x.dir, x.episodes, x.version,
-           x.connectivity_density, x.recalls);
+           x.connectivity_density, x.recalls, x.recall_kernels);
 }
 
 // -- PMP (manual 6.4.1) -------------------------------------------------------

@@ -840,6 +840,15 @@ const char* to_string(recall_kernels k) {
   return "unknown";
 }
 
+recall_kernels recall_kernels_named(const std::string& name) {
+  for (auto k :
+       {recall_kernels::portable, recall_kernels::avx2, recall_kernels::avx512})
+    if (name == to_string(k))
+      return k;
+  throw std::invalid_argument("unknown recall kernels '" + name
+                              + "' (portable, avx2 or avx512)");
+}
+
 std::vector<int> context_code(std::size_t index, int units, int per_episode) {
   if (units < 0 || per_episode < 0 || per_episode > units)
     throw std::invalid_argument("context code: " + std::to_string(per_episode)

@@ -9,6 +9,7 @@
 /// computed event by event: only the active units are stepped.
 
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -68,6 +69,9 @@ recall_kernels recall_kernels_in_use();
 void use_recall_kernels(recall_kernels k);
 /// "portable", "avx2" or "avx512".
 const char* to_string(recall_kernels k);
+/// The kernels of that name (to_string's); throws std::invalid_argument
+/// naming the known ones for any other.
+recall_kernels recall_kernels_named(const std::string& name);
 
 /// The context code of the episode stored `index`-th: `per_episode`
 /// distinct units of 0..units-1, ascending, drawn by rejection from the raw

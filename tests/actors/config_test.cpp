@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/node.hpp"
+#include "neural/memory/episodic_memory.hpp"
 
 using namespace darwin;
 
@@ -101,6 +102,18 @@ TEST_CASE("bad deployment values get errors that name them",
              Catch::Contains("unknown option darwin.restrat-window"));
   CHECK_THAT(load("[darwin]\non-escalation=\"panic\"\n"),
              Catch::Contains("on-escalation"));
+  CHECK_THAT(load("[darwin.memory]\nrecall-kernels=\"avx3\"\n"),
+             Catch::Contains("darwin.memory.recall-kernels")
+               && Catch::Contains("unknown recall kernels 'avx3'"));
+  // An AVX2 build has no portable kernels, a portable build no AVX2 ones.
+  const bool portable = neural::memory::best_recall_kernels()
+                        == neural::memory::recall_kernels::portable;
+  const std::string lacking = portable ? "avx2" : "portable",
+                    having = portable ? "portable" : "avx2";
+  CHECK_THAT(load("[darwin.memory]\nrecall-kernels=\"" + lacking + "\"\n"),
+             Catch::Contains("recall-kernels " + lacking
+                             + " are not available in this build"));
+  CHECK(load("[darwin.memory]\nrecall-kernels=\"" + having + "\"\n").empty());
   node_config cfg;
   CHECK_THAT(load_config(cfg, {}, "/nonexistent/deployment.ini"),
              Catch::Contains("cannot open deployment file"));

@@ -88,6 +88,7 @@ SCENARIO("the memory actor plans, learns online, persists and survives a "
     REQUIRE(stats);
     CHECK(stats->episodes == 1);
     CHECK(stats->version == 1);
+    CHECK(stats->recall_kernels == mm::to_string(mm::recall_kernels_in_use()));
     WHEN("rea fbox is asked and its search fails with an empty scene") {
       auto first = f.ask<plan>(mem, request(mm::act::reach, "fbox"));
       REQUIRE(first);

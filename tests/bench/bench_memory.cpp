@@ -154,24 +154,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
       passes = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
-      const std::string k = argv[++i];
-      bool known = false;
-      for (auto c : {recall_kernels::portable, recall_kernels::avx2,
-                     recall_kernels::avx512})
-        if (k == to_string(c)) {
-          known = true;
-          try {
-            use_recall_kernels(c);
-          } catch (const std::invalid_argument& e) {
-            std::fprintf(stderr, "bench_memory: %s\n", e.what());
-            return 2;
-          }
-        }
-      if (!known) {
-        std::fprintf(stderr,
-                     "bench_memory: unknown kernels '%s' (portable, "
-                     "avx2 or avx512)\n",
-                     k.c_str());
+      try {
+        use_recall_kernels(recall_kernels_named(argv[++i]));
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "bench_memory: %s\n", e.what());
         return 2;
       }
       chosen = true;
