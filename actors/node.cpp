@@ -254,15 +254,13 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "darwin.memory.dir must not be empty";
   if (cfg.memory_recall_kernels != "auto") {
     try {
-      const auto k =
-        neural::memory::recall_kernels_named(cfg.memory_recall_kernels);
-      const auto best = neural::memory::best_recall_kernels();
-      if (k != best
-          && !(best == neural::memory::recall_kernels::avx512
-               && k == neural::memory::recall_kernels::avx2))
+      if (!neural::memory::has_recall_kernels(
+            neural::memory::recall_kernels_named(cfg.memory_recall_kernels)))
         return "darwin.memory.recall-kernels " + cfg.memory_recall_kernels
                + " are not available in this build on this CPU (best: "
-               + neural::memory::to_string(best) + ")";
+               + neural::memory::to_string(
+                 neural::memory::best_recall_kernels())
+               + ")";
     } catch (const std::invalid_argument& e) {
       return std::string("darwin.memory.recall-kernels: ") + e.what();
     }

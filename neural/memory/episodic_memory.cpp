@@ -814,13 +814,17 @@ recall_kernels recall_kernels_in_use() {
   return static_cast<recall_kernels>(kernels_chosen().load());
 }
 
-void use_recall_kernels(recall_kernels k) {
-  const recall_kernels best = best_recall_kernels();
+bool has_recall_kernels(recall_kernels k) {
   // An AVX2 build has the AVX2 kernels and, where the CPU has AVX-512,
   // those; a build without -march has the portable ones only.
-  const bool available =
-    k == best || (best == recall_kernels::avx512 && k == recall_kernels::avx2);
-  if (!available)
+  const recall_kernels best = best_recall_kernels();
+  return k == best
+         || (best == recall_kernels::avx512 && k == recall_kernels::avx2);
+}
+
+void use_recall_kernels(recall_kernels k) {
+  const recall_kernels best = best_recall_kernels();
+  if (!has_recall_kernels(k))
     throw std::invalid_argument(
       std::string("recall kernels ") + to_string(k)
       + " are not available in this build on this CPU (best: " + to_string(best)

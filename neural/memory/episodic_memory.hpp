@@ -64,6 +64,9 @@ recall_kernels best_recall_kernels();
 /// The kernels recalls use now (process-wide; best_recall_kernels() at
 /// first).
 recall_kernels recall_kernels_in_use();
+/// Whether this build on this CPU has those kernels: the best and, where
+/// the best are the AVX-512 ones, the AVX2 ones too.
+bool has_recall_kernels(recall_kernels k);
 /// Chooses the kernels of later recalls (tests, benchmarks). Throws
 /// std::invalid_argument for kernels this build or CPU does not have.
 void use_recall_kernels(recall_kernels k);
