@@ -328,26 +328,33 @@ void product_rows(const float* T, long ld, const float* u, long n, float* c,
 }
 #endif
 
-void slot_product(const float* T, long ld, const float* u, long n, float* c) {
 #ifdef __AVX2__
-  // Blocks of at most 12 groups of 8 rows, as even as they come: 12
-  // independent sums are enough to hide an add's latency.
-  using kernel = void (*)(const float*, long, const float*, long, float*, long);
-  static constexpr kernel kernels[12] = {
-    product_rows<1>, product_rows<2>,  product_rows<3>,  product_rows<4>,
-    product_rows<5>, product_rows<6>,  product_rows<7>,  product_rows<8>,
-    product_rows<9>, product_rows<10>, product_rows<11>, product_rows<12>};
-  const long groups = (n + 7) / 8;
+// The product's row blocks: n rows in groups of `width` (8 or 16, one
+// register each), the groups in blocks of at most 12 (12 independent sums
+// hide an add's latency), as even as they come; kernels[k - 1] does k.
+using product_kernel = void (*)(const float*, long, const float*, long, float*,
+                                long);
+void by_row_blocks(const product_kernel (&kernels)[12], long width,
+                   const float* T, long ld, const float* u, long n, float* c) {
+  const long groups = (n + width - 1) / width;
   const long blocks = (groups + 11) / 12;
   for (long b = 0, g0 = 0; b < blocks; ++b) {
     const long g1 = groups * (b + 1) / blocks;
-    const long r0 = 8 * g0;
-    const long rows = std::min(n, 8 * g1) - r0;
-    const float* t = T + r0;
-    float* out = c + r0;
-    kernels[g1 - g0 - 1](t, ld, u, n, out, rows);
+    const long r0 = width * g0;
+    const long rows = std::min(n, width * g1) - r0;
+    kernels[g1 - g0 - 1](T + r0, ld, u, n, c + r0, rows);
     g0 = g1;
   }
+}
+#endif
+
+void slot_product(const float* T, long ld, const float* u, long n, float* c) {
+#ifdef __AVX2__
+  static constexpr product_kernel kernels[12] = {
+    product_rows<1>, product_rows<2>,  product_rows<3>,  product_rows<4>,
+    product_rows<5>, product_rows<6>,  product_rows<7>,  product_rows<8>,
+    product_rows<9>, product_rows<10>, product_rows<11>, product_rows<12>};
+  by_row_blocks(kernels, 8, T, ld, u, n, c);
 #else
   Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>> M(
     T, n, n, Eigen::OuterStride<>(ld));
@@ -555,20 +562,11 @@ DARWIN_WIDE void product_rows(const float* T, long ld, const float* u, long n,
 DARWIN_WIDE void slot_product(const float* T, long ld, const float* u, long n,
                               float* c) {
   // Blocks of at most 12 groups of 16 rows (8 or 16: 1-8 % slower).
-  using kernel = void (*)(const float*, long, const float*, long, float*, long);
-  static constexpr kernel kernels[12] = {
+  static constexpr narrow::product_kernel kernels[12] = {
     product_rows<1>, product_rows<2>,  product_rows<3>,  product_rows<4>,
     product_rows<5>, product_rows<6>,  product_rows<7>,  product_rows<8>,
     product_rows<9>, product_rows<10>, product_rows<11>, product_rows<12>};
-  const long groups = (n + 15) / 16;
-  const long blocks = (groups + 11) / 12;
-  for (long b = 0, g0 = 0; b < blocks; ++b) {
-    const long g1 = groups * (b + 1) / blocks;
-    const long r0 = 16 * g0;
-    const long rows = std::min(n, 16 * g1) - r0;
-    kernels[g1 - g0 - 1](T + r0, ld, u, n, c + r0, rows);
-    g0 = g1;
-  }
+  narrow::by_row_blocks(kernels, 16, T, ld, u, n, c);
 }
 
 } // namespace wide
