@@ -6,7 +6,6 @@ add_library(darwin_actors STATIC
   node.cpp
   hubs.cpp
   pmp.cpp
-  memory_cli.cpp
   memory.cpp
   perception.cpp
   acting.cpp)
@@ -14,5 +13,23 @@ target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)
 
-add_executable(darwin main.cpp body_schema_cli.cpp world_cli.cpp)
+# The command line (actors/cli/): one CLI11 application, a file per
+# subcommand; only run.cpp and console.cpp see CAF.
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp)
+if(NOT CLI11_INCLUDE_DIR)
+  message(FATAL_ERROR "CLI11 not found: install libcli11-dev (bash .ci/setup does)")
+endif()
+add_executable(darwin
+  cli/main.cpp
+  cli/run.cpp
+  cli/console.cpp
+  cli/rpc.cpp
+  cli/trace.cpp
+  cli/body_schema.cpp
+  cli/memory.cpp
+  cli/world.cpp
+  cli/calibrate.cpp
+  cli/controller_sim.cpp)
+target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
+target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(darwin PRIVATE darwin_actors)

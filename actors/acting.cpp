@@ -228,10 +228,6 @@ Eigen::Vector3d m_of(const vec3& mm) {
   return Eigen::Vector3d{mm.x, mm.y, mm.z} * 1e-3;
 }
 
-std::string kind_of(const std::string& id) {
-  return id.substr(0, id.find('#'));
-}
-
 std::string fmt_mm(const Eigen::Vector3d& v) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.1f %.1f %.1f) mm", v.x() * 1e3,
@@ -550,40 +546,40 @@ align_actor::behavior_type align_behavior(align_impl* self,
     [self](ping_atom) { return self->state.info; },
     [self, ctx](align_atom, const std::string& object,
                 const std::string& target_spec) -> caf::result<align_report> {
+      // Every check on the request before the response promise: an error
+      // returned after make_response_promise would never be delivered.
+      io::align_target t;
+      try {
+        t = io::parse_align_target(target_spec);
+      } catch (const std::invalid_argument& e) {
+        return make_error(errc::invalid_argument, e.what());
+      }
+      const auto& b = *self->state.bundle;
+      const auto object_kind = io::kind_of(object);
+      auto om = b.models.find(object_kind);
+      auto tm = b.models.find(t.kind);
+      if (om == b.models.end() || tm == b.models.end())
+        return make_error(errc::not_supported,
+                          "align knows no model of '"
+                            + (om == b.models.end() ? object_kind : t.kind)
+                            + "'");
+      if (tm->second.holes.empty())
+        return make_error(errc::invalid_argument,
+                          "'" + t.id + "' has no holes to insert into");
+      if (t.hole >= static_cast<int>(tm->second.holes.size()))
+        return make_error(errc::invalid_argument,
+                          "'" + t.id + "' has holes 0-"
+                            + std::to_string(tm->second.holes.size() - 1)
+                            + ", not " + std::to_string(t.hole));
       auto j = std::make_shared<align_job>();
       j->rp = self->make_response_promise<align_report>();
       j->object = object;
-      j->object_kind = kind_of(object);
-      // "stan#1" or "stan#1/2" (hole 2, counted from 0).
-      auto slash = target_spec.find('/');
-      j->target = target_spec.substr(0, slash);
-      j->target_kind = kind_of(j->target);
-      if (slash != std::string::npos) {
-        try {
-          j->hole = std::stoi(target_spec.substr(slash + 1));
-        } catch (const std::exception&) {
-          return make_error(errc::invalid_argument,
-                            "align target '" + target_spec
-                              + "': the hole after / must be a number");
-        }
-      }
+      j->object_kind = object_kind;
+      j->target = t.id;
+      j->target_kind = t.kind;
+      j->hole = t.hole;
       j->report.object = object;
       j->report.target = j->target;
-      const auto& b = *self->state.bundle;
-      auto om = b.models.find(j->object_kind);
-      auto tm = b.models.find(j->target_kind);
-      if (om == b.models.end() || tm == b.models.end())
-        return make_error(
-          errc::not_supported,
-          "align knows no model of '"
-            + (om == b.models.end() ? j->object_kind : j->target_kind) + "'");
-      if (tm->second.holes.empty())
-        return make_error(errc::invalid_argument,
-                          "'" + j->target + "' has no holes to insert into");
-      if (j->hole >= static_cast<int>(tm->second.holes.size()))
-        return make_error(errc::invalid_argument,
-                          "'" + j->target + "' has holes 0-"
-                            + std::to_string(tm->second.holes.size() - 1));
       j->tip_below_tcp = om->second.grasp.z();
       gripper(
         self, ctx, j->rp, gripper_action::stop,
@@ -611,22 +607,16 @@ align_actor::behavior_type align_behavior(align_impl* self,
               const auto& m = self->state.bundle->models.at(j->target_kind);
               if (j->hole < 0) {
                 // The first hole no seen object sits in.
-                for (std::size_t k = 0; k < m.holes.size() && j->hole < 0;
-                     ++k) {
-                  const Eigen::Vector3d e = j->target_pose * m.holes[k];
-                  bool taken = false;
-                  for (const auto& o : s.objects)
-                    taken = taken
-                            || (o.object_class != j->target_kind
-                                && o.X_world_object.p.z < e.z() + 0.005
-                                && (Eigen::Vector2d{o.X_world_object.p.x,
-                                                    o.X_world_object.p.y}
-                                    - e.head<2>())
-                                       .norm()
-                                     < 0.004);
-                  if (!taken)
+                std::vector<Eigen::Vector3d> entries, others;
+                for (const auto& h : m.holes)
+                  entries.push_back(j->target_pose * h);
+                for (const auto& o : s.objects)
+                  if (o.object_class != j->target_kind)
+                    others.push_back(from_pose(o.X_world_object).translation());
+                const auto free = io::free_holes(entries, others);
+                for (std::size_t k = 0; k < free.size() && j->hole < 0; ++k)
+                  if (free[k])
                     j->hole = static_cast<int>(k);
-                }
                 if (j->hole < 0) {
                   j->rp.deliver(
                     make_error(errc::not_found,

@@ -6,7 +6,6 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
-#include "actors/memory_cli.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/memory/memory_store.hpp"
@@ -152,7 +151,7 @@ service_factory memory_service() {
   return [](const node_context_ptr& ctx) -> service_launcher {
     // Seed and load once before any actor runs: a damaged memory is a clear
     // start-up error naming the file.
-    seed_memory(ctx->memory_dir, ctx->memory_initial);
+    io::seed_memory(ctx->memory_dir, ctx->memory_initial);
     if (ctx->memory_recall_kernels != "auto") // process-wide; checked
       neural::memory::use_recall_kernels(     // with the configuration
         neural::memory::recall_kernels_named(ctx->memory_recall_kernels));

@@ -7,6 +7,7 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
+#include <caf/pec.hpp>
 #include <caf/settings.hpp>
 #include <caf/typed_event_based_actor.hpp>
 
@@ -121,8 +122,8 @@ bool holds(const caf::config_value& v, want w) {
   switch (w) {
   case want::string:
     return caf::holds_alternative<std::string>(v);
-  case want::integer:
-    return caf::holds_alternative<int64_t>(v);
+  case want::integer: // every darwin count, port, seed is >= 0
+    return caf::holds_alternative<int64_t>(v) && caf::get<int64_t>(v) >= 0;
   case want::timespan:
     return caf::holds_alternative<caf::timespan>(v);
   case want::group:
@@ -144,7 +145,7 @@ const char* describe(want w) {
   case want::string:
     return "a quoted string";
   case want::integer:
-    return "an integer";
+    return "a whole number >= 0";
   case want::timespan:
     return "a duration such as 5s or 250ms";
   case want::string_list:
@@ -192,6 +193,35 @@ std::string check_file_types(const std::string& path) {
   return msg;
 }
 
+/// CAF's parser errors ("parser_error(not_an_option, ...)") as a user
+/// would say them, naming the option and what is wrong with its value.
+std::string describe_parse_error(const caf::error& err) {
+  const auto text = caf::to_string(err);
+  if (err.category() != caf::atom("parser"))
+    return "invalid configuration: " + darwin::describe(err);
+  std::string arg;
+  const std::string tag = "\"argument\" = \"";
+  if (auto at = text.find(tag); at != std::string::npos) {
+    auto from = at + tag.size();
+    arg = text.substr(from, text.find('"', from) - from);
+  }
+  const auto eq = arg.find('=');
+  const auto name = arg.substr(0, eq);
+  const auto value = eq == std::string::npos ? "" : arg.substr(eq + 1);
+  const auto code = static_cast<caf::pec>(err.code());
+  if (code == caf::pec::not_an_option)
+    return "unknown node option '" + name
+           + "' ('darwin run --long-help' lists them)";
+  if (arg.empty())
+    return "invalid configuration: " + caf::to_string(code);
+  auto key = name.rfind("--", 0) == 0 ? name.substr(2) : name;
+  auto i = key.rfind("darwin.", 0) == 0 ? option_types().find(key.substr(7))
+                                        : option_types().end();
+  return "node option " + name + ": '" + value + "' is not "
+         + (i != option_types().end() ? describe(i->second) : "a valid value")
+         + " (" + caf::to_string(code) + ")";
+}
+
 } // namespace
 
 std::string load_config(node_config& cfg, std::vector<std::string> args,
@@ -227,7 +257,7 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
                ? cfg.parse(std::move(args))
                : cfg.parse(std::move(args), deployment.c_str());
   if (err)
-    return "invalid configuration: " + darwin::describe(err);
+    return describe_parse_error(err);
   if (cfg.cli_helptext_printed)
     return "help";
   if (!cfg.remainder.empty())
@@ -268,6 +298,14 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
            + cfg.on_escalation + "\"";
+  if (cfg.actors.empty())
+    return "darwin.actors names no service: the node would run nothing "
+           "(e.g. actors=[\"hubs\", \"memory\"])";
+  for (std::size_t i = 0; i < cfg.actors.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (cfg.actors[i] == cfg.actors[k])
+        return "darwin.actors names service '" + cfg.actors[i]
+               + "' twice: each service runs once per node";
   for (auto& name : cfg.actors)
     if (builtin_services().count(name) == 0) {
       std::string known;

@@ -65,3 +65,9 @@ add_test(NAME controller_sim_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/controller_process_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(controller_sim_process PROPERTIES TIMEOUT 120)
+
+# The command line: help on every subcommand, exit codes, flag errors.
+add_test(NAME cli_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/cli_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(cli_process PROPERTIES TIMEOUT 120)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/files/atomic_file.hpp"
+#include "io/robot/robot_config.hpp"
 
 namespace darwin::io {
 
@@ -114,10 +115,22 @@ std::string memory_store::path_of(int v) const {
   return (fs::path(dir_) / name).string();
 }
 
+std::vector<int> memory_store::versions() const {
+  return versions_in(dir_);
+}
+
 std::vector<memory_version_info> memory_store::list() const {
   std::vector<memory_version_info> out;
-  for (int v : versions_in(dir_))
-    out.push_back(info(v));
+  for (int v : versions_in(dir_)) {
+    try {
+      out.push_back(info(v));
+    } catch (const std::exception& e) {
+      memory_version_info bad;
+      bad.number = v;
+      bad.damaged = e.what();
+      out.push_back(std::move(bad));
+    }
+  }
   return out;
 }
 
@@ -127,8 +140,28 @@ memory_version_info memory_store::info(int v) const {
 
 int memory_store::current() const {
   auto path = (fs::path(dir_) / "current").string();
-  if (!fs::exists(path))
-    return 0;
+  if (!fs::exists(path)) {
+    auto all = versions_in(dir_);
+    if (all.empty())
+      return 0;
+    int whole = 0;
+    for (auto it = all.rbegin(); it != all.rend() && whole == 0; ++it)
+      try {
+        parse_checked(path_of(*it));
+        whole = *it;
+      } catch (const std::exception&) {
+      }
+    std::string msg = "memory '" + dir_ + "' holds versions "
+                      + std::to_string(all.front()) + "-"
+                      + std::to_string(all.back())
+                      + " but no 'current' file saying which is in use; ";
+    if (whole == 0)
+      throw std::runtime_error(msg + "none of them loads");
+    throw std::runtime_error(msg + "the newest whole version is "
+                             + std::to_string(whole) + ": choose one with "
+                             + "'darwin memory use " + std::to_string(whole)
+                             + " --dir " + dir_ + "'");
+  }
   auto text = read_file(path);
   try {
     std::size_t used = 0;
@@ -214,6 +247,22 @@ void memory_store::use(int v) {
   load(v); // must be whole
   write_file_atomically((fs::path(dir_) / "current").string(),
                         std::to_string(v) + "\n");
+}
+
+bool seed_memory(const std::string& dir, const std::string& initial) {
+  memory_store st(dir, true);
+  if (!st.versions().empty()) {
+    st.current(); // throws when `current` is missing
+    return false;
+  }
+  auto from = (fs::path(config_directory()) / "memory" / initial).string();
+  if (!fs::is_directory(from))
+    throw std::runtime_error("no shipped memory '" + initial + "' (" + from
+                             + " does not exist)");
+  memory_store src(from);
+  int v = src.current();
+  st.save(src.load(v), "seeded from " + from + " version " + std::to_string(v));
+  return true;
 }
 
 memory_snapshot snapshot_of(const mm::episodic_memory& mem,

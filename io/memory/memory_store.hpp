@@ -42,6 +42,7 @@ struct memory_version_info {
   std::string note;
   std::size_t episodes = 0;
   std::size_t unexplained = 0;
+  std::string damaged; ///< why the file does not load; empty when it does
 };
 
 class memory_store {
@@ -52,9 +53,14 @@ public:
 
   const std::string& dir() const noexcept { return dir_; }
 
-  /// Every version, oldest first.
+  /// Every version, oldest first; a version whose file does not load is
+  /// listed with `damaged` saying why (only its number is known then).
   std::vector<memory_version_info> list() const;
-  /// The version in use, 0 when the directory holds none.
+  /// The numbers of the version files in the directory, ascending.
+  std::vector<int> versions() const;
+  /// The version in use, 0 when the directory holds none. Throws
+  /// std::runtime_error when versions exist but `current` is missing,
+  /// naming the newest whole version and the command that chooses one.
   int current() const;
   /// Reads version `v`; throws std::runtime_error naming the file when it
   /// is missing, not ours, or damaged (checksum).
@@ -71,6 +77,13 @@ public:
 private:
   std::string dir_;
 };
+
+/// Seeds memory directory `dir` (created if missing) from the shipped
+/// memory `initial` (CONFIG/memory/<initial>) when it holds no version
+/// file at all; returns true when it seeded. A directory holding versions
+/// is never re-seeded (a missing `current` there is an error, see
+/// memory_store::current).
+bool seed_memory(const std::string& dir, const std::string& initial);
 
 memory_snapshot snapshot_of(const neural::memory::episodic_memory& mem,
                             const std::vector<std::string>& notes = {});

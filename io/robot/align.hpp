@@ -6,6 +6,9 @@
 /// and the next tool goal. No CAF, no vision, no robot: the align service
 /// runs this in its loop.
 
+#include <string>
+#include <vector>
+
 #include <Eigen/Core>
 
 namespace darwin::io {
@@ -39,5 +42,26 @@ bool is_aligned(const align_offset& o, double wanted_height_m,
 Eigen::Vector3d next_tool_goal(const Eigen::Vector3d& tcp,
                                const align_offset& o,
                                const Eigen::Vector3d& axis, double height_m);
+
+/// What an `insert OBJECT TARGET` names as its target: "stan#1" (the first
+/// free hole) or "stan#1/2" (hole 2, counted from 0).
+struct align_target {
+  std::string id;   ///< "stan#1"
+  std::string kind; ///< "stan"
+  int hole = -1;    ///< -1: the first free one
+};
+
+/// Reads a target spec; throws std::invalid_argument naming the spec when
+/// the id is empty or the hole is not an integer from 0 to `max_hole`.
+align_target parse_align_target(const std::string& spec, int max_hole = 999);
+
+/// The kind of an object id: "fuse" of "fuse#1" (the id itself without #).
+std::string kind_of(const std::string& id);
+
+/// Which of a target's holes are free: hole k is taken when one of
+/// `others` (positions of the other objects seen, world frame) sits on its
+/// entry: within 4 mm sideways and no higher than 5 mm above it.
+std::vector<bool> free_holes(const std::vector<Eigen::Vector3d>& entries,
+                             const std::vector<Eigen::Vector3d>& others);
 
 } // namespace darwin::io

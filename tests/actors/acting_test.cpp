@@ -214,6 +214,37 @@ SCENARIO("pick, align and insert the fuse into the fuse box",
         CHECK_THAT(describe(r.error()), Catch::Contains("grasp fuse#1 first"));
       }
     }
+    WHEN("the target names a hole that is not there, or no object") {
+      // Each is answered at once with what is wrong (the handler once
+      // returned these after making its response promise: a timeout).
+      struct bad {
+        const char* object;
+        const char* target;
+        errc code;
+        const char* says;
+      };
+      const bad cases[] = {
+        {"fuse#1", "stan#1/99", errc::invalid_argument, "has holes 0-"},
+        {"fuse#1", "stan#1/abc", errc::invalid_argument, "'abc'"},
+        {"fuse#1", "stan#1/99999999999", errc::invalid_argument,
+         "integer from 0 to 999"},
+        {"fuse#1", "stan#1/-5", errc::invalid_argument, "'-5'"},
+        {"fuse#1", "stan#1/", errc::invalid_argument, "the hole after /"},
+        {"fuse#1", "/1", errc::invalid_argument, "names no object"},
+        {"fuse#1", "xyz#1", errc::not_supported, "no model of 'xyz'"},
+        {"fuse#1", "fuse#1", errc::invalid_argument, "has no holes"},
+      };
+      for (const auto& c : cases) {
+        auto r =
+          f.ask<align_report>(align, align_atom::value, std::string{c.object},
+                              std::string{c.target});
+        INFO(c.target);
+        REQUIRE_FALSE(r);
+        INFO(describe(r.error()));
+        CHECK(is(r.error(), c.code));
+        CHECK_THAT(describe(r.error()), Catch::Contains(c.says));
+      }
+    }
     WHEN("the fuse is grasped and aligned over the stand") {
       REQUIRE(f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1"));
       auto r =

@@ -50,10 +50,11 @@ TEST_CASE("nested sections of the deployment file arrive, and the command "
           "line still wins",
           "[actors][config]") {
   // CAF 0.17.6 alone skips [darwin.X] sections: load_config carries them.
-  auto path = write_ini("[darwin]\nnode=\"n\"\n[darwin.pmp]\nrobot=\"tx90l\"\n"
-                        "rpc-port=10600\n[darwin.memory]\ndir=\"/tmp/m\"\n"
-                        "recall-steps=800\ncontext-units=0\n"
-                        "context-per-episode=0\n");
+  auto path = write_ini(
+    "[darwin]\nnode=\"n\"\nactors=[\"hubs\"]\n[darwin.pmp]\nrobot=\"tx90l\"\n"
+    "rpc-port=10600\n[darwin.memory]\ndir=\"/tmp/m\"\n"
+    "recall-steps=800\ncontext-units=0\n"
+    "context-per-episode=0\n");
   node_config cfg;
   CHECK(load_config(cfg, {}, path).empty());
   CHECK(cfg.pmp_robot == "tx90l");
@@ -86,7 +87,7 @@ TEST_CASE("a value of the wrong type is an error, not silently dropped",
           "[actors][config]") {
   CHECK_THAT(load("[darwin]\nmax-restarts=\"five\"\n"),
              Catch::Contains("darwin.max-restarts")
-               && Catch::Contains("is not an integer"));
+               && Catch::Contains("is not a whole number >= 0"));
   CHECK_THAT(load("[darwin]\nrequest-timeout=5\n"),
              Catch::Contains("is not a duration"));
   CHECK_THAT(load("[darwin]\nactors=\"hubs\"\n"),
@@ -113,8 +114,44 @@ TEST_CASE("bad deployment values get errors that name them",
   CHECK_THAT(load("[darwin.memory]\nrecall-kernels=\"" + lacking + "\"\n"),
              Catch::Contains("recall-kernels " + lacking
                              + " are not available in this build"));
-  CHECK(load("[darwin.memory]\nrecall-kernels=\"" + having + "\"\n").empty());
+  CHECK(load("[darwin]\nactors=[\"hubs\"]\n[darwin.memory]\nrecall-kernels=\""
+             + having + "\"\n")
+          .empty());
   node_config cfg;
   CHECK_THAT(load_config(cfg, {}, "/nonexistent/deployment.ini"),
              Catch::Contains("cannot open deployment file"));
+}
+
+TEST_CASE("a service listed twice, or none, is refused at start-up",
+          "[actors][config]") {
+  auto twice = load("[darwin]\nactors=[\"hubs\", \"memory\", \"hubs\"]\n");
+  CHECK(twice.find("'hubs' twice") != std::string::npos);
+  auto none = load("[darwin]\nactors=[]\n");
+  CHECK(none.find("names no service") != std::string::npos);
+  auto missing = load("[darwin]\nnode=\"n\"\n");
+  CHECK(missing.find("names no service") != std::string::npos);
+  auto only_nested = load("[darwin.pmp]\nrobot=\"tx90l\"\n");
+  CHECK(!only_nested.empty());
+}
+
+TEST_CASE("negative counts and ports are refused by name, in the file and on "
+          "the command line",
+          "[actors][config]") {
+  auto m = load("[darwin]\nactors=[\"hubs\"]\nmax-restarts=-3\n");
+  CHECK(m.find("darwin.max-restarts = -3 is not a whole number >= 0")
+        != std::string::npos);
+  auto p = load("[darwin]\nactors=[\"hubs\"]\n[darwin.pmp]\nrpc-port=-1\n");
+  CHECK(p.find("darwin.pmp.rpc-port = -1") != std::string::npos);
+  node_config cfg;
+  auto c = load_config(
+    cfg, {"--darwin.actors=[\"hubs\"]", "--darwin.pmp.rpc-port=-1"}, "");
+  CHECK(c.find("node option --darwin.pmp.rpc-port: '-1' is not a whole "
+               "number >= 0")
+        != std::string::npos);
+  CHECK(c.find("parser_error") == std::string::npos);
+  node_config cfg2;
+  auto u = load_config(cfg2, {"--darwin.bogus=3"}, "");
+  CHECK(u
+        == "unknown node option '--darwin.bogus' ('darwin run --long-help' "
+           "lists them)");
 }

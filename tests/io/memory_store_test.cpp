@@ -96,6 +96,53 @@ TEST_CASE("a damaged version is refused by name", "[io][memory]") {
                     Catch::Contains("does not exist"));
 }
 
+TEST_CASE("a directory of versions without 'current' is refused, never "
+          "re-seeded",
+          "[io][memory]") {
+  temp_dir d;
+  io::memory_store store(d.path.string(), true);
+  auto all = sheets(3);
+  for (std::size_t n = 1; n <= 3; ++n)
+    store.save(first(all, n), "v" + std::to_string(n));
+  fs::remove(d.path / "current");
+  // The newest whole version is named, with the command that chooses it;
+  // a damaged newest one is passed over.
+  CHECK_THROWS_WITH(store.current(),
+                    Catch::Contains("holds versions 1-3")
+                      && Catch::Contains("newest whole version is 3")
+                      && Catch::Contains("darwin memory use 3"));
+  std::ofstream(store.path_of(3)) << "{";
+  CHECK_THROWS_WITH(store.current(),
+                    Catch::Contains("newest whole version is 2"));
+  // Seeding a directory that holds versions: the same error, no version 4.
+  CHECK_THROWS_WITH(io::seed_memory(d.path.string(), "fuse_box"),
+                    Catch::Contains("newest whole version is 2"));
+  CHECK(store.versions() == std::vector<int>{1, 2, 3});
+  CHECK_FALSE(fs::exists(d.path / "current"));
+  // An empty directory is seeded.
+  temp_dir e;
+  CHECK(io::seed_memory(e.path.string(), "fuse_box"));
+  CHECK(io::memory_store(e.path.string()).current() == 1);
+  CHECK_FALSE(io::seed_memory(e.path.string(), "fuse_box"));
+}
+
+TEST_CASE("a damaged old version is listed as damaged, the rest as they are",
+          "[io][memory]") {
+  temp_dir d;
+  io::memory_store store(d.path.string(), true);
+  auto all = sheets(3);
+  for (std::size_t n = 1; n <= 3; ++n)
+    store.save(first(all, n), "v" + std::to_string(n));
+  std::ofstream(store.path_of(1)) << "not json";
+  auto list = store.list();
+  REQUIRE(list.size() == 3);
+  CHECK(list[0].number == 1);
+  CHECK_THAT(list[0].damaged, Catch::Contains(store.path_of(1)));
+  CHECK(list[1].damaged.empty());
+  CHECK(list[2].episodes == 3);
+  CHECK(store.current() == 3);
+}
+
 SCENARIO("a kill -9 in the middle of saves leaves the versions whole",
          "[io][memory]") {
   auto all = sheets(240);

@@ -1,69 +1,27 @@
-/// @file
-/// The `darwin` executable: run a node from a deployment file, and turn
-/// traces into pictures. `darwin help` lists the commands.
+#include "actors/cli/console.hpp"
 
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <memory>
-#include <pthread.h>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <caf/actor_system.hpp>
 #include <caf/scoped_actor.hpp>
 
-#include "actors/body_schema_cli.hpp"
-#include "actors/memory_cli.hpp"
-#include "actors/node.hpp"
-#include "actors/world_cli.hpp"
-#include "io/rpc/line_server.hpp"
-#include "io/rpc/pmp_text.hpp"
-#include "io/trace/trace_convert.hpp"
-#include "io/trace/trace_sink.hpp"
+#include "io/text/numbers.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
+namespace darwin::cli {
+
 namespace {
 
-using namespace darwin;
+using ping_actor = caf::typed_actor<ping_iface>;
 
-constexpr const char* usage = R"(usage: darwin COMMAND [ARGS]
-
-commands:
-  run --deployment FILE [--trace FILE] [--script FILE] [--wait]
-      [--darwin.X=V ...]
-      boot a node from a deployment file (CAF INI) and read console
-      commands from stdin (or FILE) until 'quit' or end of input; with
-      --wait, stay up after that until SIGINT or SIGTERM
-  rpc pmp [--host H] [--port P]
-      a text RPC client (like 'yarp rpc /PMP/PMPreply:io'): sends each
-      stdin line to the PMP, prints each reply
-  trace FILE --to perfetto|mermaid OUT
-      convert a JSON-lines trace to Chrome trace JSON (open it in
-      Perfetto) or to a Mermaid sequence diagram (Markdown)
-  body-schema generate|train|evaluate|import|export|regenerate ...
-      learn a robot's forward model ('darwin body-schema help')
-  memory list|show|use|init|export|import|plot ...
-      the episodic memory's versions ('darwin memory help')
-  world show|render --scene S ...
-      the simulated cell: its objects, and RGB-D frames of it
-      ('darwin world help')
-  controller-sim [--scene S] [--seed N] [--port P]
-      a simulated robot controller in its own process: the
-      darwin-controller line protocol over the simulated cell, for
-      robot_io's TCP backend ('darwin controller-sim help')
-  calibrate render|solve ...
-      camera intrinsics and pose from checkerboard images
-      ('darwin calibrate help')
-  help
-      this text; 'darwin run --help' lists every option
-
+constexpr const char* console_help = R"(console commands (darwin run):
 console commands (darwin run):
   status              restarts and health of every service
   names               every name the directory knows
@@ -87,18 +45,11 @@ console commands (darwin run):
   quit                shut the node down
 )";
 
-int fail(const std::string& msg) {
-  std::cerr << "darwin: " << msg << "\n";
-  return 2;
-}
+} // namespace
 
-using ping_actor = caf::typed_actor<ping_iface>;
-
-// -- darwin run -------------------------------------------------------------
-
-class console {
+class console::impl {
 public:
-  console(caf::actor_system& sys, node_handles node, node_context_ptr ctx)
+  impl(caf::actor_system& sys, node_handles node, node_context_ptr ctx)
     : self_(sys)
     , node_(std::move(node))
     , ctx_(std::move(ctx)) {
@@ -118,7 +69,7 @@ public:
     if (cmd == "quit" || cmd == "exit")
       return false;
     if (cmd == "help")
-      std::cout << usage;
+      std::cout << console_help;
     else if (cmd == "status")
       status();
     else if (cmd == "names")
@@ -241,11 +192,14 @@ public:
 
   void reach(const std::vector<std::string>& xyz) {
     io::pmp_command c;
+    static const char* axis[] = {"reach X (mm)", "reach Y (mm)",
+                                 "reach Z (mm)"};
     try {
       for (int i = 0; i < 3; ++i)
-        c.target_mm[i] = std::stod(xyz[static_cast<std::size_t>(i)]);
-    } catch (const std::exception&) {
-      std::cout << "error: reach takes three numbers in mm\n";
+        c.target_mm[i] =
+          io::parse_double(xyz[static_cast<std::size_t>(i)], axis[i]);
+    } catch (const std::exception& e) {
+      std::cout << "error: " << e.what() << "\n";
       return;
     }
     c.has_target = true;
@@ -483,209 +437,22 @@ private:
   node_context_ptr ctx_;
 };
 
-int run(std::vector<std::string> args) {
-  std::string deployment;
-  std::string script;
-  bool wait = false;
-  std::vector<std::string> caf_args;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto& a = args[i];
-    auto value = [&](const char* opt) -> std::string {
-      if (i + 1 >= args.size())
-        throw std::invalid_argument(std::string{opt} + " needs a value");
-      return args[++i];
-    };
-    if (a == "--deployment")
-      deployment = value("--deployment");
-    else if (a == "--trace")
-      caf_args.push_back("--darwin.trace=" + value("--trace"));
-    else if (a == "--script")
-      script = value("--script");
-    else if (a == "--wait")
-      wait = true;
-    else
-      caf_args.push_back(a);
-  }
-  if (deployment.empty() && caf_args.empty())
-    return fail("run: give --deployment FILE (e.g. "
-                "config/deployments/single_node.ini)");
-  node_config cfg;
-  auto msg = load_config(cfg, caf_args, deployment);
-  if (msg == "help")
-    return 0;
-  if (!msg.empty())
-    return fail(msg);
-  node_context_ptr ctx;
-  try {
-    ctx = make_context(cfg);
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  }
-  std::ifstream script_file;
-  if (!script.empty()) {
-    script_file.open(script);
-    if (!script_file)
-      return fail("cannot open script '" + script + "'");
-  }
-  std::istream& in = script.empty() ? std::cin : script_file;
-  int rc = 0;
-  // Block the stop signals before CAF starts its threads, so that --wait
-  // can take them with sigwait.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  if (wait)
-    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  {
-    caf::actor_system sys{cfg};
-    node_handles node;
-    try {
-      node = start_node(sys, ctx, cfg.actors);
-    } catch (const std::exception& e) {
-      return fail(e.what());
-    }
-    std::cout << "darwin node '" << ctx->node << "' up with "
-              << cfg.actors.size() << " service(s)" << std::endl;
-    {
-      console con{sys, node, ctx};
-      std::unique_ptr<io::line_server> rpc;
-      if (ctx->pmp_rpc_port != 0) {
-        // Each connection is one session of the original PMP protocol; a
-        // REA becomes a pmp_request through the directory.
-        try {
-          rpc = std::make_unique<io::line_server>(
-            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx] {
-              auto c = std::make_shared<console>(sys, node, ctx);
-              auto session = std::make_shared<io::pmp_text_session>(
-                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); });
-              return [session](const std::string& line) {
-                return session->handle(line);
-              };
-            });
-        } catch (const std::exception& e) {
-          caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
-          return fail(e.what());
-        }
-        std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":"
-                  << rpc->port() << " ('darwin rpc pmp --port " << rpc->port()
-                  << "')" << std::endl;
-      }
-      con.status();
-      for (std::string line; std::getline(in, line);) {
-        if (!script.empty())
-          std::cout << "> " << line << "\n";
-        if (!con.handle(line))
-          break;
-      }
-      if (wait) {
-        std::cout << "waiting for SIGINT or SIGTERM" << std::endl;
-        int sig = 0;
-        sigwait(&stop_signals, &sig);
-        std::cout << "stopping on signal " << sig << std::endl;
-      }
-    }
-    caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
-  }
-  if (ctx->sink) {
-    ctx->sink->flush();
-    std::cout << "trace: " << ctx->sink->recorded() << " message(s) -> "
-              << cfg.trace;
-    if (ctx->sink->dropped() > 0)
-      std::cout << " (" << ctx->sink->dropped() << " dropped)";
-    std::cout << "\n";
-  }
-  return rc;
+console::console(caf::actor_system& sys, node_handles node,
+                 node_context_ptr ctx)
+  : impl_(std::make_unique<impl>(sys, std::move(node), std::move(ctx))) {}
+
+console::~console() = default;
+
+bool console::handle(const std::string& line) {
+  return impl_->handle(line);
 }
 
-// -- darwin rpc -------------------------------------------------------------
-
-int rpc(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] != "pmp")
-    return fail("usage: darwin rpc pmp [--host H] [--port P]");
-  std::string host = "127.0.0.1";
-  long port = 10500;
-  for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--host" && i + 1 < args.size())
-      host = args[++i];
-    else if (args[i] == "--port" && i + 1 < args.size()) {
-      try {
-        port = std::stol(args[++i]);
-      } catch (const std::exception&) {
-        port = -1;
-      }
-      if (port <= 0 || port > 65535)
-        return fail("--port must be a TCP port, not '" + args[i] + "'");
-    } else {
-      return fail("unexpected argument '" + args[i] + "'");
-    }
-  }
-  return io::run_line_client(host, static_cast<uint16_t>(port), std::cin,
-                             std::cout, !::isatty(0));
+void console::status() {
+  impl_->status();
 }
 
-// -- darwin trace -----------------------------------------------------------
-
-int trace(const std::vector<std::string>& args) {
-  if (args.size() != 4 || args[1] != "--to")
-    return fail("usage: darwin trace FILE --to perfetto|mermaid OUT");
-  const auto& in = args[0];
-  const auto& format = args[2];
-  const auto& out = args[3];
-  if (format != "perfetto" && format != "mermaid")
-    return fail("unknown trace format '" + format
-                + "' (use perfetto or mermaid)");
-  std::vector<trace_record> records;
-  try {
-    records = io::read_trace(in);
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  }
-  auto text =
-    format == "perfetto" ? io::to_perfetto(records) : io::to_mermaid(records);
-  auto tmp = out + ".tmp";
-  {
-    std::ofstream f{tmp, std::ios::trunc};
-    if (!f || !(f << text) || !f.flush())
-      return fail("cannot write '" + tmp + "'");
-  }
-  if (std::rename(tmp.c_str(), out.c_str()) != 0)
-    return fail("cannot rename '" + tmp + "' to '" + out + "'");
-  std::cout << "wrote " << out << " (" << records.size() << " records, "
-            << format << ")\n";
-  return 0;
+io::pmp_answer console::run_pmp(const io::pmp_command& c) {
+  return impl_->run_pmp(c);
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "help" || args[0] == "--help"
-      || args[0] == "-h") {
-    std::cout << usage;
-    return args.empty() ? 2 : 0;
-  }
-  auto cmd = args[0];
-  args.erase(args.begin());
-  try {
-    if (cmd == "run")
-      return run(args);
-    if (cmd == "trace")
-      return trace(args);
-    if (cmd == "body-schema")
-      return body_schema_main(args);
-    if (cmd == "memory")
-      return memory_main(args);
-    if (cmd == "world")
-      return world_main(args);
-    if (cmd == "calibrate")
-      return calibrate_main(args);
-    if (cmd == "controller-sim")
-      return controller_sim_main(args);
-    if (cmd == "rpc")
-      return rpc(args);
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  }
-  return fail("unknown command '" + cmd + "' (try 'darwin help')");
-}
+} // namespace darwin::cli

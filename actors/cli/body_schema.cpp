@@ -1,0 +1,405 @@
+/// @file
+/// `darwin body-schema ...`: learn a robot's forward model (its body
+/// schema) from URDF kinematics, evaluate it, and read or write the
+/// original's sample files.
+
+#include "io/robot/body_schema.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "actors/cli/cli.hpp"
+#include "io/robot/robot_config.hpp"
+
+namespace darwin::cli {
+
+namespace {
+
+// A progress bar on a terminal, a line per 10 % otherwise.
+class progress_bar {
+public:
+  explicit progress_bar(std::string title)
+    : title_(std::move(title))
+    , tty_(::isatty(2) != 0)
+    , start_(std::chrono::steady_clock::now()) {}
+
+  void update(double frac, const std::string& detail) {
+    frac = std::clamp(frac, 0.0, 1.0);
+    double el =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+        .count();
+    double left = frac > 0.01 ? el * (1 - frac) / frac : 0;
+    char line[256];
+    int filled = static_cast<int>(frac * 30);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.resize(30, '.');
+    std::snprintf(line, sizeof line,
+                  "%s [%s] %3.0f%% %s, %4.0f s, ~%4.0f s left", title_.c_str(),
+                  bar.c_str(), frac * 100, detail.c_str(), el, left);
+    if (tty_) {
+      std::fprintf(stderr, "\r%s", line);
+    } else if (static_cast<int>(frac * 10) > last_decile_) {
+      last_decile_ = static_cast<int>(frac * 10);
+      std::fprintf(stderr, "%s\n", line);
+    }
+  }
+  void done() {
+    if (tty_)
+      std::fprintf(stderr, "\n");
+  }
+
+private:
+  std::string title_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  int last_decile_ = -1;
+};
+
+struct train_flags {
+  std::vector<int> hidden; ///< empty: the robot's own
+  double max_time_s = 280;
+  uint64_t seed = 1;
+  int adam_epochs = neural::train_options{}.adam_epochs;
+  int batch = neural::train_options{}.batch;
+  double lr = neural::train_options{}.learning_rate;
+};
+
+void add_train_flags(CLI::App* c, train_flags& t) {
+  c->add_option("--max-time", t.max_time_s,
+                "wall-clock budget of the training in seconds")
+    ->check(CLI::PositiveNumber)
+    ->capture_default_str();
+  c->add_option("--adam-epochs", t.adam_epochs,
+                "minibatch epochs before L-BFGS")
+    ->check(CLI::NonNegativeNumber)
+    ->capture_default_str();
+  c->add_option("--batch", t.batch, "minibatch size")
+    ->check(CLI::PositiveNumber)
+    ->capture_default_str();
+  c->add_option("--lr", t.lr, "Adam's learning rate")
+    ->check(CLI::PositiveNumber)
+    ->capture_default_str();
+}
+
+neural::train_report train_robot(const io::robot_config& robot,
+                                 const io::body_samples& data,
+                                 const std::vector<int>& hidden,
+                                 const train_flags& t, neural::mlp& net) {
+  if (data.q.rows() != static_cast<Eigen::Index>(robot.chain.dof()))
+    throw std::invalid_argument("the data has " + std::to_string(data.q.rows())
+                                + " joints, robot " + robot.name + " has "
+                                + std::to_string(robot.chain.dof()));
+  std::vector<int> sizes{static_cast<int>(robot.chain.dof())};
+  sizes.insert(sizes.end(), hidden.begin(), hidden.end());
+  sizes.push_back(3);
+  net = neural::mlp{sizes};
+  net.init_random(t.seed);
+  neural::train_options opt;
+  opt.seed = t.seed;
+  opt.max_seconds = t.max_time_s;
+  opt.adam_epochs = t.adam_epochs;
+  opt.batch = t.batch;
+  opt.learning_rate = t.lr;
+  progress_bar bar{"train " + robot.name};
+  opt.progress = [&](const char* phase, double frac, double loss, double val) {
+    char d[96];
+    std::snprintf(d, sizeof d, "%-5s loss %.2e val %.3f mm", phase, loss,
+                  val * 1e3);
+    bar.update(frac, d);
+  };
+  auto rep = neural::train(net, data.q, data.x, opt);
+  bar.done();
+  return rep;
+}
+
+void print_report(const neural::train_report& r) {
+  std::printf("trained in %.0f s (%d Adam epochs, %d L-BFGS iterations, %s): "
+              "validation RMS %.3f mm, p95 %.3f mm, max %.3f mm on %zu "
+              "held-out samples\n",
+              r.seconds, r.adam_epochs, r.lbfgs_iterations,
+              r.stop_reason.c_str(), r.val_rms * 1e3, r.val_p95 * 1e3,
+              r.val_max * 1e3, r.validation_samples);
+}
+
+nlohmann::json errors_json(const io::model_errors& e) {
+  return {{"samples", e.samples},
+          {"rms_mm", e.rms_mm},
+          {"mean_mm", e.mean_mm},
+          {"p95_mm", e.p95_mm},
+          {"max_mm", e.max_mm}};
+}
+
+struct evaluate_flags {
+  std::string robot, model, data, plot;
+  std::size_t samples = 20000;
+  uint64_t seed = 9001;
+  bool json = false;
+};
+
+int evaluate(const io::robot_config& robot, const std::string& model_path,
+             const evaluate_flags& o) {
+  std::string model_robot;
+  auto net = io::load_model(model_path, &model_robot);
+  if (!model_robot.empty() && model_robot != robot.name)
+    throw std::invalid_argument("model '" + model_path + "' is for robot '"
+                                + model_robot + "', not '" + robot.name + "'");
+  io::body_samples s =
+    !o.data.empty()
+      ? io::load_samples(o.data)
+      : io::generate_samples(robot, o.samples, o.seed, io::sample_space::task);
+  // The bars are about the task workspace; the margin is reported apart.
+  io::body_samples task, margin;
+  std::vector<Eigen::Index> in_task, in_margin;
+  for (Eigen::Index i = 0; i < s.x.cols(); ++i)
+    (robot.in_task_workspace(s.x.col(i)) ? in_task : in_margin).push_back(i);
+  auto pick = [&](const std::vector<Eigen::Index>& idx, io::body_samples& out) {
+    out.q.resize(s.q.rows(), static_cast<Eigen::Index>(idx.size()));
+    out.x.resize(3, static_cast<Eigen::Index>(idx.size()));
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      out.q.col(static_cast<Eigen::Index>(k)) = s.q.col(idx[k]);
+      out.x.col(static_cast<Eigen::Index>(k)) = s.x.col(idx[k]);
+    }
+  };
+  pick(in_task, task);
+  pick(in_margin, margin);
+  auto et = io::evaluate_model(net, task);
+  auto em = io::evaluate_model(net, margin);
+  if (!o.plot.empty() && !io::plot_errors(net, s, robot, o.plot))
+    throw std::runtime_error("cannot write '" + o.plot + "'");
+  if (o.json) {
+    nlohmann::json j = {{"robot", robot.name},
+                        {"model", model_path},
+                        {"task_workspace", errors_json(et)},
+                        {"margin", errors_json(em)}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s, model %s\n  task workspace: %zu samples, RMS %.3f mm, "
+                "p95 %.3f mm, max %.3f mm\n  margin:         %zu samples, "
+                "RMS %.3f mm, p95 %.3f mm, max %.3f mm\n",
+                robot.name.c_str(), model_path.c_str(), et.samples, et.rms_mm,
+                et.p95_mm, et.max_mm, em.samples, em.rms_mm, em.p95_mm,
+                em.max_mm);
+    if (!o.plot.empty())
+      std::printf("  error map: %s\n", o.plot.c_str());
+  }
+  return 0;
+}
+
+} // namespace
+
+void add_body_schema(CLI::App& app, action& act) {
+  auto* bs = app.add_subcommand(
+    "body-schema", "Learn a robot's forward model (its body schema) from its "
+                   "URDF: sample, train, evaluate; the original's files.");
+  bs->require_subcommand(1);
+  const char* robot_help =
+    "a robot name in config/robots (tx90l, rx130b, icub) or a robot.json";
+
+  {
+    struct flags {
+      std::string robot, out, space = "task";
+      std::size_t samples = 300000;
+      uint64_t seed = 1;
+    };
+    auto o = std::make_shared<flags>();
+    auto* c = bs->add_subcommand(
+      "generate", "Sample joint configurations and their tip positions (URDF "
+                  "kinematics).");
+    c->add_option("--robot", o->robot, robot_help)->required();
+    c->add_option("--samples", o->samples, "how many")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+    c->add_option("--out", o->out, "the samples file to write")->required();
+    c->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    c->add_option("--space", o->space,
+                  "task: within the robot's sample ranges, tip inside the "
+                  "task workspace plus its margin; joint: anywhere within the "
+                  "URDF limits")
+      ->check(CLI::IsMember({"task", "joint"}))
+      ->capture_default_str();
+    c->callback([o, &act] {
+      act = [o] {
+        auto robot = io::load_robot(o->robot);
+        auto t0 = std::chrono::steady_clock::now();
+        auto s =
+          io::generate_samples(robot, o->samples, o->seed,
+                               o->space == "task" ? io::sample_space::task
+                                                  : io::sample_space::joint);
+        double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count();
+        io::save_samples(s, o->out);
+        std::cout << "wrote " << o->samples << " samples of " << robot.name
+                  << " to " << o->out << " in " << sec << " s\n";
+        return 0;
+      };
+    });
+  }
+  {
+    struct flags {
+      std::string robot, data, out;
+      train_flags t;
+    };
+    auto o = std::make_shared<flags>();
+    auto* c = bs->add_subcommand("train", "Train the forward model.");
+    c->add_option("--robot", o->robot, robot_help)->required();
+    c->add_option("--data", o->data, "the samples file (generate or import)")
+      ->required();
+    c->add_option("--out", o->out,
+                  "the model file to write (default: the robot's shipped "
+                  "model)");
+    c->add_option("--hidden", o->t.hidden,
+                  "hidden layer sizes, e.g. 32,41 (default: the robot's)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+    c->add_option("--seed", o->t.seed, "random seed")->capture_default_str();
+    add_train_flags(c, o->t);
+    c->callback([o, &act] {
+      act = [o] {
+        auto robot = io::load_robot(o->robot);
+        auto data = io::load_samples(o->data);
+        neural::mlp net;
+        auto rep = train_robot(robot, data,
+                               o->t.hidden.empty() ? robot.hidden : o->t.hidden,
+                               o->t, net);
+        print_report(rep);
+        auto out = o->out.empty() ? robot.weights_path : o->out;
+        io::save_model(net, robot.name, rep, out);
+        std::cout << "wrote " << out << "\n";
+        return 0;
+      };
+    });
+  }
+  {
+    auto o = std::make_shared<evaluate_flags>();
+    auto* c = bs->add_subcommand(
+      "evaluate", "Held-out errors in mm (RMS, p95, max) against the URDF, "
+                  "on fresh samples unless --data is given.");
+    c->add_option("--robot", o->robot, robot_help)->required();
+    c->add_option("--model", o->model,
+                  "the model file (default: the robot's shipped model)");
+    auto* data = c->add_option("--data", o->data, "a samples file");
+    c->add_option("--samples", o->samples, "fresh samples")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->excludes(data);
+    c->add_option("--seed", o->seed, "seed of the fresh samples")
+      ->capture_default_str()
+      ->excludes(data);
+    c->add_flag("--json", o->json, "print the errors as JSON");
+    c->add_option("--plot", o->plot, "write an error map PNG");
+    c->callback([o, &act] {
+      act = [o] {
+        auto robot = io::load_robot(o->robot);
+        return evaluate(robot, o->model.empty() ? robot.weights_path : o->model,
+                        *o);
+      };
+    });
+  }
+  {
+    struct flags {
+      std::string robot, proximal, distal, out;
+    };
+    auto o = std::make_shared<flags>();
+    auto* c = bs->add_subcommand(
+      "import", "Read the original's Proximal.txt (deg) and Distal.txt (mm).");
+    c->add_option("--robot", o->robot, robot_help)->required();
+    c->add_option("--proximal", o->proximal, "Proximal.txt")->required();
+    c->add_option("--distal", o->distal, "Distal.txt")->required();
+    c->add_option("--out", o->out, "the samples file to write")->required();
+    c->callback([o, &act] {
+      act = [o] {
+        auto robot = io::load_robot(o->robot);
+        auto s = io::import_proximal_distal(robot.name, o->proximal, o->distal);
+        if (s.q.rows() != static_cast<Eigen::Index>(robot.chain.dof()))
+          throw std::invalid_argument(
+            o->proximal + " has " + std::to_string(s.q.rows())
+            + " joint angles per line; " + robot.name + " has "
+            + std::to_string(robot.chain.dof()));
+        io::save_samples(s, o->out);
+        std::cout << "imported " << s.q.cols() << " samples into " << o->out
+                  << "\n";
+        return 0;
+      };
+    });
+  }
+  {
+    struct flags {
+      std::string data, proximal, distal;
+    };
+    auto o = std::make_shared<flags>();
+    auto* c = bs->add_subcommand(
+      "export", "Write a samples file as the original's Proximal.txt and "
+                "Distal.txt.");
+    c->add_option("--data", o->data, "the samples file")->required();
+    c->add_option("--proximal", o->proximal, "Proximal.txt to write")
+      ->required();
+    c->add_option("--distal", o->distal, "Distal.txt to write")->required();
+    c->callback([o, &act] {
+      act = [o] {
+        auto s = io::load_samples(o->data);
+        io::export_proximal_distal(s, o->proximal, o->distal);
+        std::cout << "exported " << s.q.cols() << " samples\n";
+        return 0;
+      };
+    });
+  }
+  {
+    struct flags {
+      std::string robot, out_dir;
+      std::size_t samples = 300000;
+      train_flags t;
+    };
+    auto o = std::make_shared<flags>();
+    auto* c = bs->add_subcommand(
+      "regenerate", "Rebuild the shipped models (all robots unless --robot): "
+                    "generate, train, save, evaluate.");
+    c->add_option("--robot", o->robot, robot_help);
+    c->add_option("--samples", o->samples, "training samples per robot")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+    c->add_option("--out-dir", o->out_dir,
+                  "write DIR/ROBOT/body_schema.json instead of the robot's "
+                  "own model file");
+    add_train_flags(c, o->t);
+    c->callback([o, &act] {
+      act = [o] {
+        std::vector<std::string> robots;
+        if (!o->robot.empty())
+          robots.push_back(o->robot);
+        else
+          robots = io::shipped_robots();
+        for (auto& name : robots) {
+          auto robot = io::load_robot(name);
+          std::cout << "== " << robot.name << ": " << o->samples
+                    << " samples\n";
+          auto data =
+            io::generate_samples(robot, o->samples, 1, io::sample_space::task);
+          neural::mlp net;
+          auto rep = train_robot(robot, data, robot.hidden, o->t, net);
+          print_report(rep);
+          std::string out = robot.weights_path;
+          if (!o->out_dir.empty()) {
+            auto dir = std::filesystem::path(o->out_dir) / robot.name;
+            std::filesystem::create_directories(dir);
+            out = (dir / "body_schema.json").string();
+          }
+          io::save_model(net, robot.name, rep, out);
+          std::cout << "wrote " << out << "\n";
+          evaluate(robot, out, evaluate_flags{});
+        }
+        return 0;
+      };
+    });
+  }
+}
+
+} // namespace darwin::cli

@@ -1,0 +1,71 @@
+/// @file
+/// `darwin controller-sim`: the darwin-controller line protocol over a
+/// simulated cell, in its own process (robot_io's TCP backend talks to it
+/// as to a real controller).
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <pthread.h>
+
+#include <CLI/CLI.hpp>
+
+#include "actors/cli/cli.hpp"
+#include "io/robot/controller.hpp"
+#include "io/rpc/line_server.hpp"
+#include "io/vision/render.hpp"
+
+namespace darwin::cli {
+
+void add_controller_sim(CLI::App& app, action& act) {
+  struct flags {
+    std::string scene = "fuse_box", camera = "carmine", host = "127.0.0.1";
+    unsigned seed = 0;
+    uint16_t port = 7300;
+  };
+  auto o = std::make_shared<flags>();
+  auto* c = app.add_subcommand(
+    "controller-sim",
+    "Serve the darwin-controller line protocol (robot, gripper, and the "
+    "camera as a simulator extension) over a simulated cell until SIGINT or "
+    "SIGTERM. Prints 'listening on HOST:PORT' once it accepts connections; "
+    "the protocol is in docs/protocols.md.");
+  c->add_option("--scene", o->scene, "a scene in config/scenes or a path")
+    ->capture_default_str();
+  c->add_option("--seed", o->seed, "perturb the scene as it says")
+    ->capture_default_str();
+  c->add_option("--camera", o->camera, "a camera in config/cameras")
+    ->capture_default_str();
+  c->add_option("--host", o->host, "the address to listen on")
+    ->capture_default_str();
+  c->add_option("--port", o->port, "the TCP port (0: any free one)")
+    ->capture_default_str();
+  c->callback([o, &act] {
+    act = [o] {
+      auto cell = std::make_shared<io::sim_cell>(
+        io::sim_cell{io::load_scene(o->scene, o->seed),
+                     io::load_camera(io::camera_path(o->camera)),
+                     {},
+                     0});
+      sigset_t set;
+      sigemptyset(&set);
+      sigaddset(&set, SIGINT);
+      sigaddset(&set, SIGTERM);
+      pthread_sigmask(SIG_BLOCK, &set, nullptr); // the server thread too
+      io::line_server server{
+        o->host, o->port, [cell] {
+          auto s = std::make_shared<io::controller_session>(cell, &std::cerr);
+          return [s](const std::string& line) { return s->handle(line); };
+        }};
+      std::cout << "listening on " << o->host << ":" << server.port()
+                << " (robot " << cell->cell.robot().name << ", scene "
+                << o->scene << ", seed " << o->seed << ")" << std::endl;
+      int sig = 0;
+      sigwait(&set, &sig);
+      std::cout << "controller-sim: stopped by signal " << sig << std::endl;
+      return 0;
+    };
+  });
+}
+
+} // namespace darwin::cli

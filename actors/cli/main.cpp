@@ -1,0 +1,162 @@
+/// @file
+/// The `darwin` executable: a dispatcher over the subcommands in
+/// actors/cli/ (one CLI11 application; `darwin --help` lists them).
+
+#include <algorithm>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "actors/cli/cli.hpp"
+
+namespace darwin::cli {
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min(
+        {row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Edit distance counting a swap of two neighbours as one edit.
+std::size_t typo_distance(const std::string& a, const std::string& b) {
+  std::size_t d = edit_distance(a, b);
+  for (std::size_t i = 0; i + 1 < a.size(); ++i) {
+    std::string s = a;
+    std::swap(s[i], s[i + 1]);
+    d = std::min(d, 1 + edit_distance(s, b));
+  }
+  return d;
+}
+
+/// The full name of a parsed (sub)command: "darwin memory list".
+std::string path_of(const CLI::App* a) {
+  std::string out;
+  for (; a != nullptr; a = a->get_parent())
+    out = a->get_name() + (out.empty() ? "" : " " + out);
+  return out;
+}
+
+/// The deepest subcommand the command line chose.
+CLI::App* chosen(CLI::App& app) {
+  CLI::App* a = &app;
+  while (!a->get_subcommands().empty())
+    a = a->get_subcommands().front();
+  return a;
+}
+
+int usage(const CLI::App& a, const std::string& msg) {
+  std::cerr << path_of(&a) << ": " << msg << " (try '" << path_of(&a)
+            << " --help')\n";
+  return 2;
+}
+
+} // namespace
+
+/// "unknown option '--bogus' (did you mean '--seed'?)", or the valid ones.
+std::string unknown_option(const CLI::App& a, const std::string& arg) {
+  const auto name = arg.substr(0, arg.find('='));
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  std::string all;
+  for (const auto* o : a.get_options()) {
+    for (const auto& l : o->get_lnames()) {
+      const auto d = typo_distance(name, "--" + l);
+      if (d < best_d) {
+        best_d = d;
+        best = "--" + l;
+      }
+      all += (all.empty() ? "" : ", ") + ("--" + l);
+    }
+  }
+  std::string msg = "unknown option '" + name + "'";
+  if (!best.empty()
+      && best_d <= std::max<std::size_t>(1, (name.size() - 2) / 3))
+    return msg + " (did you mean '" + best + "'?)";
+  return msg + (all.empty() ? "" : " (options: " + all + ")");
+}
+
+int dispatch(int argc, char** argv) {
+  CLI::App app{"darwin: the DARWIN cognitive architecture for assembly "
+               "robots, as supervised CAF actors.",
+               "darwin"};
+  app.set_version_flag("--version", "darwin " DARWIN_VERSION);
+  app.require_subcommand(1);
+  app.allow_extras(); // checked below, so that the closest flag is named
+  action act;
+  add_run(app, act);
+  add_rpc(app, act);
+  add_trace(app, act);
+  add_body_schema(app, act);
+  add_memory(app, act);
+  add_world(app, act);
+  add_calibrate(app, act);
+  add_controller_sim(app, act);
+
+  // The original's words: `darwin help`, `darwin memory help`.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (std::size_t i = 0; i < args.size() && i < 2; ++i)
+    if (args[i] == "help") {
+      args[i] = "--help";
+      break;
+    }
+  if (args.empty()) {
+    std::cerr << app.help();
+    return 2;
+  }
+  std::reverse(args.begin(), args.end()); // CLI11 takes them last first
+  // Arguments nobody took, innermost command first (also when a required
+  // option is missing: the typo is the likelier cause).
+  auto leftovers = [&app]() -> int {
+    for (CLI::App* a = chosen(app); a != nullptr; a = a->get_parent()) {
+      if (a->get_name() == "run" && a->get_parent() == &app)
+        continue; // run hands the node options on (checked there)
+      for (const auto& x : a->remaining())
+        return usage(*a, x.rfind("-", 0) == 0 && x.size() > 1
+                           ? unknown_option(*a, x)
+                           : "unexpected argument '" + x + "'");
+    }
+    return 0;
+  };
+  try {
+    app.parse(args);
+  } catch (const CLI::Success& e) {
+    return app.exit(e); // --help, --version
+  } catch (const CLI::ParseError& e) {
+    if (int rc = leftovers())
+      return rc;
+    return usage(*chosen(app), e.what());
+  }
+  if (int rc = leftovers())
+    return rc;
+  if (!act)
+    return usage(*chosen(app), "a command is required");
+  try {
+    return act();
+  } catch (const usage_error& e) {
+    return usage(*chosen(app), e.what());
+  } catch (const std::exception& e) {
+    std::cerr << path_of(chosen(app)) << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace darwin::cli
+
+int main(int argc, char** argv) {
+  return darwin::cli::dispatch(argc, argv);
+}

@@ -1,0 +1,161 @@
+/// @file
+/// `darwin run`: boot a node from a deployment file, serve its console on
+/// stdin (or a script) and, if configured, the PMP text RPC.
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <pthread.h>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <caf/actor_system.hpp>
+#include <caf/send.hpp>
+
+#include "actors/cli/cli.hpp"
+#include "actors/cli/console.hpp"
+#include "actors/node.hpp"
+#include "io/rpc/line_server.hpp"
+#include "io/rpc/pmp_text.hpp"
+#include "io/trace/trace_sink.hpp"
+
+namespace darwin::cli {
+
+namespace {
+
+struct run_options {
+  std::string deployment;
+  std::string trace;
+  std::string script;
+  bool wait = false;
+  bool long_help = false;
+};
+
+int run_node(const run_options& o, const CLI::App& cmd,
+             std::vector<std::string> caf_args) {
+  if (!o.trace.empty())
+    caf_args.push_back("--darwin.trace=" + o.trace);
+  if (o.long_help)
+    caf_args.push_back("--long-help");
+  if (o.deployment.empty() && caf_args.empty())
+    throw usage_error("give --deployment FILE (e.g. "
+                      "config/deployments/single_node.ini)");
+  for (const auto& a : caf_args)
+    if (a.rfind("--darwin.", 0) != 0 && a.rfind("--caf.", 0) != 0
+        && a != "--long-help")
+      throw usage_error(unknown_option(cmd, a)
+                        + "; node options are --darwin.NAME=VALUE ('darwin "
+                          "run --long-help' lists them)");
+  node_config cfg;
+  auto msg = load_config(cfg, caf_args, o.deployment);
+  if (msg == "help")
+    return 0;
+  if (!msg.empty())
+    throw std::runtime_error(msg);
+  node_context_ptr ctx = make_context(cfg);
+  std::ifstream script_file;
+  if (!o.script.empty()) {
+    script_file.open(o.script);
+    if (!script_file)
+      throw std::runtime_error("cannot open script '" + o.script + "'");
+  }
+  std::istream& in = o.script.empty() ? std::cin : script_file;
+  // Block the stop signals before CAF starts its threads, so that --wait
+  // can take them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  if (o.wait)
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  {
+    caf::actor_system sys{cfg};
+    node_handles node = start_node(sys, ctx, cfg.actors);
+    std::cout << "darwin node '" << ctx->node << "' up with "
+              << cfg.actors.size() << " service(s)" << std::endl;
+    {
+      console con{sys, node, ctx};
+      std::unique_ptr<io::line_server> rpc;
+      if (ctx->pmp_rpc_port != 0) {
+        // Each connection is one session of the original PMP protocol; a
+        // REA becomes a pmp_request through the directory.
+        try {
+          rpc = std::make_unique<io::line_server>(
+            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx] {
+              auto c = std::make_shared<console>(sys, node, ctx);
+              auto session = std::make_shared<io::pmp_text_session>(
+                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); });
+              return [session](const std::string& line) {
+                return session->handle(line);
+              };
+            });
+        } catch (const std::exception&) {
+          caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+          throw;
+        }
+        std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":"
+                  << rpc->port() << " ('darwin rpc pmp --port " << rpc->port()
+                  << "')" << std::endl;
+      }
+      con.status();
+      for (std::string line; std::getline(in, line);) {
+        if (!o.script.empty())
+          std::cout << "> " << line << "\n";
+        if (!con.handle(line))
+          break;
+      }
+      if (o.wait) {
+        std::cout << "waiting for SIGINT or SIGTERM" << std::endl;
+        int sig = 0;
+        sigwait(&stop_signals, &sig);
+        std::cout << "stopping on signal " << sig << std::endl;
+      }
+    }
+    caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+  }
+  if (ctx->sink) {
+    ctx->sink->flush();
+    std::cout << "trace: " << ctx->sink->recorded() << " message(s) -> "
+              << cfg.trace;
+    if (ctx->sink->dropped() > 0)
+      std::cout << " (" << ctx->sink->dropped() << " dropped)";
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+} // namespace
+
+void add_run(CLI::App& app, action& act) {
+  auto o = std::make_shared<run_options>();
+  auto* run = app.add_subcommand(
+    "run", "Boot a node from a deployment file (CAF INI) and read console "
+           "commands from stdin (or --script) until 'quit' or end of input.");
+  run->add_option("-d,--deployment", o->deployment,
+                  "the deployment file, e.g. "
+                  "config/deployments/single_node.ini");
+  run->add_option("--trace", o->trace,
+                  "record every message as JSON lines in FILE "
+                  "(same as --darwin.trace=FILE)");
+  run->add_option("--script", o->script,
+                  "read console commands from FILE instead of stdin");
+  run->add_flag("--wait", o->wait,
+                "after the console's input ends, stay up until SIGINT or "
+                "SIGTERM");
+  run->add_flag("--long-help", o->long_help,
+                "list every node option (--darwin.NAME=VALUE) with its "
+                "default, then exit");
+  run->footer("Node options: --darwin.NAME=VALUE overrides the deployment "
+              "file (e.g. --darwin.world.seed=3); 'darwin run --long-help' "
+              "lists them, docs/configuration.md explains them. Console "
+              "commands: 'help' at the prompt, or docs/console.md.");
+  run->allow_extras(); // --darwin.NAME=VALUE, checked by run_node
+  run->callback([o, run, &act] {
+    act = [o, run] { return run_node(*o, *run, run->remaining()); };
+  });
+}
+
+} // namespace darwin::cli

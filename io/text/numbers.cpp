@@ -1,0 +1,58 @@
+#include "io/text/numbers.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace darwin::io {
+
+std::optional<double> to_double(std::string_view text) {
+  if (text.empty() || text.size() > 64)
+    return std::nullopt;
+  const std::string s{text}; // strtod needs the terminating zero
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)
+      || std::isspace(static_cast<unsigned char>(s.front())))
+    return std::nullopt;
+  return v;
+}
+
+std::optional<long long> to_integer(std::string_view text) {
+  if (text.empty() || text.size() > 32)
+    return std::nullopt;
+  const std::string s{text};
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (end != s.c_str() + s.size() || errno == ERANGE
+      || std::isspace(static_cast<unsigned char>(s.front())))
+    return std::nullopt;
+  return v;
+}
+
+std::string quoted(std::string_view text) {
+  if (text.size() <= 40)
+    return "'" + std::string{text} + "'";
+  return "'" + std::string{text.substr(0, 37)} + "...'";
+}
+
+double parse_double(std::string_view text, const std::string& what) {
+  if (auto v = to_double(text))
+    return *v;
+  throw std::invalid_argument(what + " must be a number, not " + quoted(text));
+}
+
+long long parse_integer(std::string_view text, const std::string& what,
+                        long long lo, long long hi) {
+  auto v = to_integer(text);
+  if (v && *v >= lo && *v <= hi)
+    return *v;
+  throw std::invalid_argument(what + " must be an integer from "
+                              + std::to_string(lo) + " to " + std::to_string(hi)
+                              + ", not " + quoted(text));
+}
+
+} // namespace darwin::io

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The command line as a user meets it: every subcommand answers --help
+# with its options (exit 0), --version works, an unknown flag exits 2
+# naming it (and the closest valid one), a malformed number exits 2 naming
+# the flag, a runtime error exits 1.
+#   cli_test.sh DARWIN_EXECUTABLE
+set -uo pipefail
+darwin=$1
+cd "$(dirname "$0")/../.."
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failed=0
+passed=0
+
+# expect CODE PATTERN ARGS...: exit code CODE, PATTERN in stdout+stderr.
+expect() {
+  local code=$1 pattern=$2
+  shift 2
+  "$darwin" "$@" >"$tmp/out" 2>&1 </dev/null
+  local rc=$?
+  if [ "$rc" -ne "$code" ] || ! grep -qF -- "$pattern" "$tmp/out"; then
+    echo "FAIL: darwin $* -> exit $rc (wanted $code, output with '$pattern'):"
+    sed 's/^/    /' "$tmp/out" | head -n 20
+    failed=$((failed + 1))
+  else
+    passed=$((passed + 1))
+  fi
+}
+
+for cmd in "" run rpc "rpc pmp" trace body-schema "body-schema generate" \
+  "body-schema train" "body-schema evaluate" "body-schema import" \
+  "body-schema export" "body-schema regenerate" memory "memory list" \
+  "memory show" "memory use" "memory init" "memory export" "memory import" \
+  "memory plot" "memory make-shipped" world "world show" "world render" \
+  "world snapshot" "world record" calibrate "calibrate render" \
+  "calibrate solve" controller-sim; do
+  # shellcheck disable=SC2086
+  expect 0 "Usage: darwin $cmd" $cmd --help
+done
+expect 0 "Usage: darwin memory" memory help
+expect 0 "Usage: darwin [OPTIONS] SUBCOMMAND" help
+expect 0 "--long-help" run --help
+expect 0 "darwin 0." --version
+
+expect 2 "Usage: darwin" # nothing at all: the help, as a usage error
+expect 2 "unknown option '--bogus'" body-schema generate --bogus 3
+expect 2 "unknown option '--bogus'" world show --bogus 3
+expect 2 "did you mean '--seed'" world show --scene fuse_box --sede 3
+expect 2 "did you mean '--deployment'" run --deploymnt x
+expect 2 "unexpected argument 'extra'" trace a.jsonl --to mermaid b.md extra
+expect 2 "--views" calibrate render --views abc --out "$tmp/c"
+expect 2 "--port" rpc pmp --port 70000
+expect 2 "--seed" world show --scene fuse_box --seed -1
+expect 2 "--to" trace a.jsonl --to png b
+expect 2 "--robot is required" body-schema generate --samples 3 --out x
+expect 2 "nothing to import" memory import --dir "$tmp/m"
+expect 2 "A subcommand is required" memory
+
+expect 1 "does not exist" memory list --dir "$tmp/nonexistent"
+expect 1 "fuse_bux" world show --scene fuse_bux
+expect 1 "cannot open deployment file" run --deployment "$tmp/none.ini"
+expect 1 "no version 7" memory show 7 --dir config/memory/fuse_box
+expect 0 "robot tx90l" world show --scene fuse_box --seed 2
+printf '[darwin]\nactors=["hubs", "memory", "hubs"]\n' >"$tmp/twice.ini"
+expect 1 "'hubs' twice" run --deployment "$tmp/twice.ini"
+expect 1 "--darwin.max-restarts: '-3' is not a whole number >= 0" \
+  run --deployment config/deployments/single_node.ini \
+  --darwin.max-restarts=-3 --darwin.memory.dir="$tmp/mem"
+sed 's/^max-restarts=5/max-restarts=-3/' config/deployments/single_node.ini \
+  >"$tmp/negative.ini"
+expect 1 "darwin.max-restarts = -3 is not a whole number >= 0" \
+  run --deployment "$tmp/negative.ini" --darwin.memory.dir="$tmp/mem"
+expect 1 "'-1' is not a whole number >= 0" \
+  run --deployment config/deployments/single_node.ini \
+  --darwin.pmp.rpc-port=-1 --darwin.memory.dir="$tmp/mem"
+
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
