@@ -31,9 +31,11 @@ private:
     asio::async_read_until(
       socket_, buf_, '\n', [self](boost::system::error_code ec, std::size_t n) {
         if (ec == asio::error::not_found) {
-          self->reply_ = "fail line too long\n";
-          asio::async_write(self->socket_, asio::buffer(self->reply_),
-                            [self](boost::system::error_code, std::size_t) {});
+          // A line over max_line: drop what came and read on to its end;
+          // the connection stays.
+          self->buf_.consume(self->buf_.size());
+          self->too_long_ = true;
+          self->read();
           return;
         }
         if (ec)
@@ -42,10 +44,16 @@ private:
                          asio::buffers_begin(self->buf_.data()) + n - 1};
         self->buf_.consume(n);
         std::string reply;
-        try {
-          reply = self->handler_(line);
-        } catch (const std::exception& e) {
-          reply = std::string{"fail "} + e.what();
+        if (self->too_long_) {
+          self->too_long_ = false;
+          reply = "fail line too long (over " + std::to_string(max_line)
+                  + " bytes); ignored";
+        } else {
+          try {
+            reply = self->handler_(line);
+          } catch (const std::exception& e) {
+            reply = std::string{"fail "} + e.what();
+          }
         }
         self->reply_ = reply + "\n";
         asio::async_write(self->socket_, asio::buffer(self->reply_),
@@ -60,6 +68,7 @@ private:
   line_handler handler_;
   asio::streambuf buf_;
   std::string reply_;
+  bool too_long_ = false; ///< the line being read is dropped
 };
 
 } // namespace
@@ -69,11 +78,22 @@ struct line_server::impl {
   tcp::acceptor acceptor{io};
   session_factory factory;
   std::thread thread;
+  asio::steady_timer retry{io};
 
   void accept() {
     acceptor.async_accept([this](boost::system::error_code ec, tcp::socket s) {
-      if (ec)
+      if (ec == asio::error::operation_aborted)
+        return; // the server is stopping
+      if (ec) {
+        // Out of descriptors (EMFILE) and the like pass: try again soon,
+        // never give up listening.
+        retry.expires_after(std::chrono::milliseconds(50));
+        retry.async_wait([this](boost::system::error_code e) {
+          if (!e)
+            accept();
+        });
         return;
+      }
       std::make_shared<session>(std::move(s), factory())->start();
       accept();
     });

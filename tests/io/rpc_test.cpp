@@ -1,6 +1,14 @@
+#include <filesystem>
 #include <sstream>
+#include <thread>
+#include <unistd.h>
 
+#include <arpa/inet.h>
 #include <catch2/catch.hpp>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/time.h>
 
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
@@ -18,6 +26,52 @@ pmp_answer echo_target(const pmp_command& c) {
   std::copy(c.target_mm, c.target_mm + 3, a.position_mm);
   a.joints_deg = {10, -20.5};
   return a;
+}
+
+/// A blocking loopback client with a 10 s receive limit (a listener that
+/// stopped accepting shows as an empty reply, not a hang).
+struct raw_client {
+  int fd = -1;
+  explicit raw_client(uint16_t port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd < 0)
+      return;
+    timeval tv{10, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(port);
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  ~raw_client() {
+    if (fd >= 0)
+      ::close(fd);
+  }
+  bool send(const std::string& text) {
+    std::size_t done = 0;
+    while (done < text.size()) {
+      auto n = ::write(fd, text.data() + done, text.size() - done);
+      if (n <= 0)
+        return false;
+      done += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+  std::string line() {
+    std::string out;
+    char c = 0;
+    while (::read(fd, &c, 1) == 1 && c != '\n')
+      out += c;
+    return out;
+  }
+};
+
+line_handler echo_lines() {
+  return [](const std::string& l) { return "echo " + l; };
 }
 
 } // namespace
@@ -72,4 +126,49 @@ TEST_CASE("the line client reports a refused connection", "[io][rpc]") {
   std::istringstream in{"REA\n"};
   std::ostringstream out;
   CHECK(run_line_client("127.0.0.1", 1, in, out, false) == 2);
+}
+
+TEST_CASE("a listener accepts again after running out of descriptors",
+          "[io][rpc]") {
+  line_server server{"127.0.0.1", 0, echo_lines};
+  rlimit old{};
+  REQUIRE(::getrlimit(RLIMIT_NOFILE, &old) == 0);
+  std::size_t open_now = 0;
+  for (auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    (void)e;
+    ++open_now;
+  }
+  rlimit low = old;
+  low.rlim_cur = open_now + 6;
+  REQUIRE(::setrlimit(RLIMIT_NOFILE, &low) == 0);
+  {
+    // Clients take the last descriptors, so the server's accept fails with
+    // EMFILE while they wait in the backlog.
+    std::vector<std::unique_ptr<raw_client>> clients;
+    for (int k = 0; k < 20; ++k) {
+      clients.push_back(std::make_unique<raw_client>(server.port()));
+      if (clients.back()->fd < 0)
+        break;
+    }
+    // Give the server's thread several accept attempts (bounded; the check
+    // below holds however many it made).
+    for (int k = 0; k < 20; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(::setrlimit(RLIMIT_NOFILE, &old) == 0);
+  raw_client c{server.port()};
+  REQUIRE(c.fd >= 0);
+  REQUIRE(c.send("still there\n"));
+  CHECK(c.line() == "echo still there");
+}
+
+TEST_CASE("a line over 64 KiB is refused and the connection stays",
+          "[io][rpc]") {
+  line_server server{"127.0.0.1", 0, echo_lines};
+  raw_client c{server.port()};
+  REQUIRE(c.fd >= 0);
+  REQUIRE(c.send(std::string(200 * 1024, 'x') + "\n"));
+  CHECK(c.line() == "fail line too long (over 65536 bytes); ignored");
+  REQUIRE(c.send("short\n"));
+  CHECK(c.line() == "echo short");
 }
