@@ -17,7 +17,8 @@ namespace darwin::neural {
 struct train_options {
   uint64_t seed = 1;
   double validation_fraction = 0.1;
-  double max_seconds = 280; ///< wall-clock budget of both phases
+  double max_seconds = 280; ///< wall-clock budget of both phases (infinity:
+                            ///< bounded by the iteration counts alone)
   int adam_epochs = 400;    ///< minibatch epochs before L-BFGS
   int batch = 256;
   double learning_rate = 2e-3; ///< Adam, decayed to 1 % over the epochs

@@ -405,7 +405,7 @@ TEST_CASE("a connection that drops mid-trajectory stops the arm there",
     CHECK(c.call(pts.str()) == "ok 4");
   } // the client goes away after 4 of 10 points
   // The session ends when the server notices the closed socket.
-  for (int i = 0; i < 100 && ctl.log.str().empty(); ++i)
+  for (int i = 0; i < 1000 && ctl.log.str().empty(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   CHECK_THAT(ctl.log.str(), Catch::Contains("after point 4 of 10"));
   CHECK(ctl.cell->cell.joints()[0] > rest[0]);

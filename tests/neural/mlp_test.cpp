@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -65,7 +66,9 @@ TEST_CASE("training fits a smooth map and keeps the best weights",
   darwin::neural::train_options opt;
   opt.adam_epochs = 30;
   opt.lbfgs_iterations = 500;
-  opt.max_seconds = 60;
+  // Bounded by iterations alone (a wall-time budget stops earlier on a
+  // loaded machine and the fit would depend on its speed).
+  opt.max_seconds = std::numeric_limits<double>::infinity();
   int calls = 0;
   opt.progress = [&](const char*, double, double, double) { ++calls; };
   auto rep = darwin::neural::train(net, X, Y, opt);
