@@ -363,12 +363,19 @@ namespace {
 
 struct directory_state {
   std::map<std::string, caf::actor> entries;
+  int64_t started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
 };
 
 using directory_impl = traced_actor<directory_state, directory_actor::base>;
 
 directory_actor::behavior_type directory_behavior(directory_impl* self) {
   return {
+    [self](ping_atom) {
+      return service_info{"directory", self->context().node, 0,
+                          self->state.started_ns};
+    },
     [self](register_atom, std::string& name, caf::actor& who) {
       self->state.entries[name] = std::move(who);
       return true;
@@ -400,6 +407,9 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
 struct root_state {
   std::map<std::string, child_report> children;
   std::map<std::string, caf::actor> fronts;
+  int64_t started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
 };
 
 using root_impl = traced_actor<root_state, supervisor_actor::base>;
@@ -453,6 +463,10 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
       enter(name, front);
     }
     return supervisor_actor::behavior_type{
+      [self](ping_atom) {
+        return service_info{"supervisor", self->context().node, 0,
+                            self->state.started_ns};
+      },
       [self](report_atom) {
         node_report r;
         r.node = self->context().node;

@@ -21,6 +21,7 @@ using ping_iface = caf::replies_to<ping_atom>::with<service_info>;
 
 /// Finds actors by name, local or remote alike.
 using directory_actor = caf::typed_actor<
+  ping_iface,
   // Registers (or replaces) the actor serving `name` on this node.
   caf::replies_to<register_atom, std::string, caf::actor>::with<bool>,
   // The actor serving `name`, or errc::not_found.
@@ -30,7 +31,7 @@ using directory_actor = caf::typed_actor<
 
 /// A node's root supervisor.
 using supervisor_actor = caf::typed_actor<
-  caf::replies_to<report_atom>::with<node_report>,
+  ping_iface, caf::replies_to<report_atom>::with<node_report>,
   // Stops and respawns the named service (not counted against the limit).
   caf::replies_to<restart_atom, std::string>::with<bool>,
   // A service's front reports each start, restart and escalation.

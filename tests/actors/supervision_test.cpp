@@ -217,3 +217,22 @@ TEST_CASE("the directory names what it does not know", "[actors]") {
   CHECK(*names
         == std::vector<std::string>{"crashy", "directory", "supervisor"});
 }
+
+TEST_CASE("every name the directory knows answers ping", "[actors]") {
+  node_fixture f{crashy_table(), {"crashy"}};
+  auto names =
+    f.ask<std::vector<std::string>>(f.node.directory, lookup_atom::value);
+  REQUIRE(names);
+  for (const auto& n : *names) {
+    auto a = f.ask<caf::actor>(f.node.directory, lookup_atom::value, n);
+    REQUIRE(a);
+    auto info =
+      f.ask<service_info>(caf::actor_cast<caf::typed_actor<ping_iface>>(*a),
+                          ping_atom::value);
+    INFO(n);
+    REQUIRE(info);
+    CHECK(info->name == n);
+    CHECK(info->node == "test");
+  }
+}
+
