@@ -26,6 +26,7 @@
 #include "io/robot/align.hpp"
 #include "io/robot/controller.hpp"
 #include "io/robot/posture.hpp"
+#include "io/text/numbers.hpp"
 #include "io/world/world.hpp"
 
 namespace darwin {
@@ -228,13 +229,6 @@ Eigen::Vector3d m_of(const vec3& mm) {
   return Eigen::Vector3d{mm.x, mm.y, mm.z} * 1e-3;
 }
 
-std::string fmt_mm(const Eigen::Vector3d& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.1f %.1f %.1f) mm", v.x() * 1e3,
-                v.y() * 1e3, v.z() * 1e3);
-  return buf;
-}
-
 // An executed reach that puts the tool point at `tcp` (tool down when the
 // robot has the couplings).
 pmp_request reach_tcp(const cell_bundle& b, const Eigen::Vector3d& tcp,
@@ -278,7 +272,7 @@ void move_tcp(Self* self, const node_context_ptr& ctx, Promise rp,
       if (!r.success || !r.executed) {
         rp.deliver(make_error(errc::not_converged,
                               "the PMP did not converge " + what + " at "
-                                + fmt_mm(tcp) + ": not executed"));
+                                + io::format_mm(tcp) + ": not executed"));
         return;
       }
       next(r);
@@ -477,20 +471,20 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
       if (target == nullptr || held == nullptr) {
         std::string sees;
         for (const auto& o : seen)
-          sees +=
-            (sees.empty() ? "" : ", ") + o.object_class + " at "
-            + fmt_mm(Eigen::Vector3d{o.X_world_object.p.x, o.X_world_object.p.y,
-                                     o.X_world_object.p.z});
+          sees += (sees.empty() ? "" : ", ") + o.object_class + " at "
+                  + io::format_mm(Eigen::Vector3d{o.X_world_object.p.x,
+                                                  o.X_world_object.p.y,
+                                                  o.X_world_object.p.z});
         const Eigen::Vector3d where =
           target == nullptr
             ? Eigen::Vector3d(j->target_pose.translation())
             : Eigen::Vector3d(j->tcp - Eigen::Vector3d{0, 0, j->tip_below_tcp});
-        j->rp.deliver(
-          make_error(errc::not_found,
-                     "align: vision does not see "
-                       + (target == nullptr ? j->target : j->object)
-                       + " within 30 mm of " + fmt_mm(where) + " (it sees "
-                       + (sees.empty() ? std::string("nothing") : sees) + ")"));
+        j->rp.deliver(make_error(
+          errc::not_found,
+          "align: vision does not see "
+            + (target == nullptr ? j->target : j->object) + " within 30 mm of "
+            + io::format_mm(where) + " (it sees "
+            + (sees.empty() ? std::string("nothing") : sees) + ")"));
         return;
       }
       const auto& m = b.models.at(j->target_kind);

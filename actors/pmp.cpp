@@ -16,6 +16,7 @@
 #include "actors/supervisor.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/text/numbers.hpp"
 #include "io/world/world.hpp"
 
 namespace darwin {
@@ -41,9 +42,7 @@ struct pmp_state {
 using pmp_impl = traced_actor<pmp_state, pmp_actor::base>;
 
 std::string mm(const vec3& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.1f %.1f %.1f) mm", v.x, v.y, v.z);
-  return buf;
+  return io::format_mm(v.x * 1e-3, v.y * 1e-3, v.z * 1e-3);
 }
 
 pmp_reply make_reply(const pmp_bundle& b, const neural::pmp_result& r,
@@ -69,12 +68,9 @@ caf::error tool_down_error(const pmp_bundle& b, const neural::pmp_result& r,
                            const Eigen::Vector3d& x) {
   const auto& j =
     b.robot.chain.joints()[static_cast<std::size_t>(r.broken_coupling)];
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.1f %.1f %.1f) mm", x.x() * 1e3,
-                x.y() * 1e3, x.z() * 1e3);
   return make_error(
     errc::unreachable_target,
-    std::string("the tool cannot point down at ") + buf + ": " + j.name
+    "the tool cannot point down at " + io::format_mm(x) + ": " + j.name
       + " would leave the range where the body schema is "
         "trusted (off by "
       + std::to_string(r.coupling_error * 180 / M_PI) + " deg)");
@@ -115,11 +111,31 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
                         + " has no tool_down couplings in its robot.json");
   neural::pmp_goal_spec g;
   g.tool_down = req.tool_down;
+  const auto& p = b.robot.pmp;
   if (req.use_wrist) {
+    // The wrist angle is the wrist joint's rest value: outside the range
+    // where the schema is sampled it would be clamped without a word.
+    if (p.wrist_joint < 0)
+      return make_error(errc::not_supported,
+                        "robot " + b.robot.name
+                          + " has no wrist joint for WRIO in its robot.json");
+    const auto w = static_cast<Eigen::Index>(p.wrist_joint);
+    const double lo = b.robot.sample_lower[w] / deg,
+                 hi = b.robot.sample_upper[w] / deg;
+    if (!(req.wrist_deg >= lo && req.wrist_deg <= hi)) {
+      char buf[160];
+      std::snprintf(
+        buf, sizeof buf,
+        "wrist angle %.4g deg is outside %s's range [%.1f, %.1f] "
+        "deg",
+        req.wrist_deg,
+        b.robot.chain.joints()[static_cast<std::size_t>(w)].name.c_str(), lo,
+        hi);
+      return make_error(errc::invalid_argument, buf);
+    }
     g.has_wrist = true;
     g.wrist = req.wrist_deg * deg;
   }
-  const auto& p = b.robot.pmp;
   const double dt = p.duration_s / p.steps;
   auto run = [&](const Eigen::VectorXd& q0, const neural::pmp_goal_spec& goal) {
     return neural::run_pmp(*st.model, p, q0, b.robot.rest, b.robot.sample_lower,

@@ -137,7 +137,7 @@ int run_line_client(const std::string& host, uint16_t port, std::istream& in,
   } catch (const std::exception& e) {
     std::cerr << "darwin rpc: cannot connect to " << host << ":" << port << ": "
               << e.what() << "\n";
-    return 2;
+    return 1;
   }
   asio::streambuf buf;
   for (std::string line; std::getline(in, line);) {
@@ -152,7 +152,7 @@ int run_line_client(const std::string& host, uint16_t port, std::istream& in,
     if (ec) {
       std::cerr << "darwin rpc: connection to " << host << ":" << port
                 << " lost: " << ec.message() << "\n";
-      return 2;
+      return 1;
     }
     std::istream reply{&buf};
     std::string r;

@@ -37,7 +37,7 @@ private:
 
 /// Connects to host:port, sends each line of `in`, writes each reply line
 /// to `out` (prefixed by "> " echo of the command when `echo`). Returns 0,
-/// or 2 with a message on stderr if it cannot connect or the peer goes away.
+/// or 1 with a message on stderr if it cannot connect or the peer goes away.
 int run_line_client(const std::string& host, uint16_t port, std::istream& in,
                     std::ostream& out, bool echo);
 

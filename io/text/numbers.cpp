@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -31,6 +32,20 @@ std::optional<long long> to_integer(std::string_view text) {
       || std::isspace(static_cast<unsigned char>(s.front())))
     return std::nullopt;
   return v;
+}
+
+std::string format_mm(double x_m, double y_m, double z_m) {
+  std::string out = "(";
+  for (double v : {x_m, y_m, z_m}) {
+    const double mm = v * 1e3;
+    char buf[32];
+    if (std::isfinite(mm) && std::abs(mm) < 1e7)
+      std::snprintf(buf, sizeof buf, "%.1f", mm);
+    else
+      std::snprintf(buf, sizeof buf, "%.4g", mm);
+    out += (out.size() > 1 ? " " : "") + std::string{buf};
+  }
+  return out + ") mm";
 }
 
 std::string quoted(std::string_view text) {

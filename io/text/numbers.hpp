@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include <Eigen/Core>
+
 namespace darwin::io {
 
 /// The number `text` spells, or nothing ("500abc", "", "nan", "1e999").
@@ -26,6 +28,13 @@ double parse_double(std::string_view text, const std::string& what);
 /// "WHAT must be an integer from LO to HI, not 'TEXT'".
 long long parse_integer(std::string_view text, const std::string& what,
                         long long lo, long long hi);
+
+/// A point given in metres as people read it: "(650.0 50.0 200.0) mm"
+/// (one decimal; huge or odd values in %g form, so a message stays short).
+std::string format_mm(double x_m, double y_m, double z_m);
+inline std::string format_mm(const Eigen::Vector3d& p_m) {
+  return format_mm(p_m.x(), p_m.y(), p_m.z());
+}
 
 /// `text` quoted for an error message, cut to 40 characters with "...".
 std::string quoted(std::string_view text);

@@ -68,6 +68,38 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
         CHECK_THAT(describe(r.error()), Catch::Contains("learnt workspace"));
       }
     }
+    WHEN("the target's numbers are huge") {
+      pmp_request req;
+      req.target_mm = {1e308, 1e308, 1e308};
+      auto r = f.ask<pmp_reply>(pmp, req);
+      THEN("the error text stays short and whole") {
+        REQUIRE_FALSE(r);
+        CHECK_THAT(describe(r.error()),
+                   Catch::Contains("target (1e+308 1e+308 1e+308) mm is "
+                                   "outside the learnt workspace of tx90l"));
+      }
+    }
+    WHEN("the wrist angle is outside the wrist joint's range") {
+      pmp_request req;
+      req.target_mm = {700, 50, 200};
+      req.use_wrist = true;
+      req.wrist_deg = 1e308;
+      auto r = f.ask<pmp_reply>(pmp, req);
+      THEN("it is refused by name, not clamped") {
+        REQUIRE_FALSE(r);
+        CHECK(is(r.error(), errc::invalid_argument));
+        CHECK_THAT(describe(r.error()),
+                   Catch::Contains("wrist angle 1e+308 deg is outside "
+                                   "joint_6's range"));
+      }
+      AND_THEN("an angle inside it is used") {
+        req.wrist_deg = 10;
+        auto ok = f.ask<pmp_reply>(pmp, req);
+        INFO((ok ? "" : describe(ok.error())));
+        REQUIRE(ok);
+        CHECK(ok->joints_deg[5] == Approx(10).margin(0.5));
+      }
+    }
     WHEN("it is asked to execute") {
       pmp_request req;
       req.target_mm = {700, 50, 200};

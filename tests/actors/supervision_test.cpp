@@ -226,13 +226,11 @@ TEST_CASE("every name the directory knows answers ping", "[actors]") {
   for (const auto& n : *names) {
     auto a = f.ask<caf::actor>(f.node.directory, lookup_atom::value, n);
     REQUIRE(a);
-    auto info =
-      f.ask<service_info>(caf::actor_cast<caf::typed_actor<ping_iface>>(*a),
-                          ping_atom::value);
+    auto info = f.ask<service_info>(
+      caf::actor_cast<caf::typed_actor<ping_iface>>(*a), ping_atom::value);
     INFO(n);
     REQUIRE(info);
     CHECK(info->name == n);
     CHECK(info->node == "test");
   }
 }
-

@@ -125,7 +125,7 @@ TEST_CASE("the line server serves sessions over TCP on loopback", "[io][rpc]") {
 TEST_CASE("the line client reports a refused connection", "[io][rpc]") {
   std::istringstream in{"REA\n"};
   std::ostringstream out;
-  CHECK(run_line_client("127.0.0.1", 1, in, out, false) == 2);
+  CHECK(run_line_client("127.0.0.1", 1, in, out, false) == 1);
 }
 
 TEST_CASE("a listener accepts again after running out of descriptors",
