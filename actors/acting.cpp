@@ -23,6 +23,7 @@
 #include "actors/cell_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/files/token.hpp"
 #include "io/robot/align.hpp"
 #include "io/robot/controller.hpp"
 #include "io/robot/posture.hpp"
@@ -39,6 +40,7 @@ struct robot_bundle {
   std::string robot;
   io::posture_limits limits;
   std::string controller; ///< "" world service, else host:port
+  std::string token;      ///< the controller's, for motion control
 };
 
 struct robot_io_state {
@@ -60,6 +62,10 @@ errc errc_of(const io::controller_error& e) {
     return errc::not_found;
   if (c == "not_supported")
     return errc::not_supported;
+  if (c == "unauthorized")
+    return errc::unauthorized;
+  if (c == "busy")
+    return errc::busy;
   return errc::hardware_failure;
 }
 
@@ -647,6 +653,17 @@ service_factory robot_io_service() {
     if (ctx->robot_controller != "world") {
       auto [host, port] = io::parse_endpoint(ctx->robot_controller);
       bundle->controller = host + ":" + std::to_string(port);
+      const auto path = ctx->robot_token_file.empty() ? io::default_token_path()
+                                                      : ctx->robot_token_file;
+      try {
+        bundle->token = io::read_token(path);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(
+          std::string("robot_io needs the controller's token for motion: ")
+          + e.what()
+          + " (darwin controller-sim writes it when it starts; "
+            "darwin.robot.token-file names another)");
+      }
     }
     std::shared_ptr<const robot_bundle> shared = bundle;
     auto behavior = [shared, ctx](robot_io_impl* self) {
@@ -659,7 +676,8 @@ service_factory robot_io_service() {
           host, port,
           std::chrono::duration_cast<std::chrono::milliseconds>(
             ctx->request_timeout)
-            / 2);
+            / 2,
+          shared->token);
       }
       return robot_io_behavior(self, ctx);
     };

@@ -44,7 +44,11 @@ node_config::node_config() {
          "body-schema model file (default: the robot's "
          "shipped one)")
     .add(pmp_rpc_host, "rpc-host", "address of the PMP text RPC")
-    .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)");
+    .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)")
+    .add(pmp_rpc_token_file, "rpc-token-file",
+         "token file (mode 600) a client must match with AUTH before the "
+         "RPC executes on the robot (empty: the RPC only simulates; needed "
+         "for an rpc-host other than loopback)");
   opt_group{custom_options_, "darwin.hubs"}.add(
     hubs_vocabulary, "vocabulary",
     "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
@@ -72,10 +76,13 @@ node_config::node_config() {
          "\"world\", a directory of recorded frames, "
          "tcp://HOST:PORT (a darwin controller-sim's camera), or "
          "openni[:URI or FILE.oni] (a real sensor through OpenNI2)");
-  opt_group{custom_options_, "darwin.robot"}.add(
-    robot_controller, "controller",
-    "\"world\" (the world service) or tcp://HOST:PORT of a controller "
-    "speaking the darwin-controller line protocol");
+  opt_group{custom_options_, "darwin.robot"}
+    .add(robot_controller, "controller",
+         "\"world\" (the world service) or tcp://HOST:PORT of a controller "
+         "speaking the darwin-controller line protocol")
+    .add(robot_token_file, "token-file",
+         "the controller's token for motion control (default: "
+         "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
 }
 
 namespace {
@@ -97,6 +104,7 @@ const std::map<std::string, want>& option_types() {
     {"pmp.model", want::string},
     {"pmp.rpc-host", want::string},
     {"pmp.rpc-port", want::integer},
+    {"pmp.rpc-token-file", want::string},
     {"hubs", want::group},
     {"hubs.vocabulary", want::string},
     {"memory", want::group},
@@ -114,6 +122,7 @@ const std::map<std::string, want>& option_types() {
     {"vision.source", want::string},
     {"robot", want::group},
     {"robot.controller", want::string},
+    {"robot.token-file", want::string},
   };
   return types;
 }
@@ -334,6 +343,8 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->vision_camera = cfg.vision_camera;
   ctx->vision_source = cfg.vision_source;
   ctx->robot_controller = cfg.robot_controller;
+  ctx->robot_token_file = cfg.robot_token_file;
+  ctx->pmp_rpc_token_file = cfg.pmp_rpc_token_file;
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
   ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);

@@ -34,6 +34,7 @@ public:
   std::string pmp_model;
   std::string pmp_rpc_host = "127.0.0.1";
   size_t pmp_rpc_port = 0;
+  std::string pmp_rpc_token_file;
   std::string hubs_vocabulary;
   std::string memory_dir = "darwin-memory";
   std::string memory_initial = "reach_only";
@@ -47,6 +48,7 @@ public:
   std::string vision_camera = "carmine";
   std::string vision_source = "world";
   std::string robot_controller = "world";
+  std::string robot_token_file;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then

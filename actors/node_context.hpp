@@ -34,6 +34,9 @@ struct node_context {
   std::string pmp_model;          ///< "": the robot's shipped model
   std::string pmp_rpc_host = "127.0.0.1";
   uint16_t pmp_rpc_port = 0; ///< 0: no text RPC
+  /// The token the RPC asks before it executes on the robot (AUTH); empty:
+  /// the RPC only simulates.
+  std::string pmp_rpc_token_file;
   // Group darwin.hubs.
   std::string hubs_vocabulary; ///< "": config/hubs/vocabulary.json
   // Group darwin.memory.
@@ -57,6 +60,8 @@ struct node_context {
   std::string vision_source = "world";
   // Group darwin.robot: "world" or tcp://HOST:PORT of a controller.
   std::string robot_controller = "world";
+  /// The controller's token (motion control); empty: io::default_token_path.
+  std::string robot_token_file;
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

@@ -8,6 +8,7 @@ find_package(PCL 1.13 REQUIRED
 
 add_library(darwin_io STATIC
   files/atomic_file.cpp
+  files/token.cpp
   text/numbers.cpp
   memory/memory_store.cpp
   memory/memory_plot.cpp

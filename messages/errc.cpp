@@ -38,6 +38,10 @@ const char* to_string(errc x) {
     return "grasp_failed";
   case errc::internal:
     return "internal";
+  case errc::unauthorized:
+    return "unauthorized";
+  case errc::busy:
+    return "busy";
   }
   return "unknown";
 }

@@ -31,6 +31,8 @@ enum class errc : uint8_t {
   persist_failed,     ///< a store could not be written: nothing changed
   grasp_failed,       ///< the fingers closed on nothing, or it slipped out
   internal,           ///< a bug: an actor threw
+  unauthorized,       ///< motion without the credential it needs
+  busy,               ///< another client holds motion control
 };
 
 /// The error category atom for darwin::errc.

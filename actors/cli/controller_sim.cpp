@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "actors/cli/cli.hpp"
+#include "io/files/token.hpp"
 #include "io/robot/controller.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/vision/render.hpp"
@@ -22,6 +23,9 @@ void add_controller_sim(CLI::App& app, action& act) {
     std::string scene = "fuse_box", camera = "carmine", host = "127.0.0.1";
     unsigned seed = 0;
     uint16_t port = 7300;
+    std::string token_file = io::default_token_path();
+    bool allow_scene_paths = false;
+    double lease_timeout_s = 30;
   };
   auto o = std::make_shared<flags>();
   auto* c = app.add_subcommand(
@@ -40,6 +44,18 @@ void add_controller_sim(CLI::App& app, action& act) {
     ->capture_default_str();
   c->add_option("--port", o->port, "the TCP port (0: any free one)")
     ->capture_default_str();
+  c->add_option("--token-file", o->token_file,
+                "motion needs the token in this file (mode 600; created with "
+                "a random token when missing)")
+    ->capture_default_str();
+  c->add_flag("--allow-scene-paths", o->allow_scene_paths,
+              "let 'load' read scene files by path, not only scene names "
+              "from the configuration");
+  c->add_option("--lease-timeout", o->lease_timeout_s,
+                "seconds without a command after which the client holding "
+                "motion control loses it")
+    ->check(CLI::Range(0.1, 86400.0))
+    ->capture_default_str();
   c->callback([o, &act] {
     act = [o] {
       auto cell = std::make_shared<io::sim_cell>(
@@ -47,6 +63,15 @@ void add_controller_sim(CLI::App& app, action& act) {
                      io::load_camera(io::camera_path(o->camera)),
                      {},
                      0});
+      cell->policy.token = io::ensure_token(o->token_file);
+      cell->policy.allow_scene_paths = o->allow_scene_paths;
+      cell->policy.lease_timeout_s = o->lease_timeout_s;
+      if (!io::is_loopback(o->host))
+        std::cerr << "controller-sim: warning: listening on " << o->host
+                  << ", not a loopback address: anyone who reaches it can "
+                     "read the arm's state and the camera; motion needs the "
+                     "token in "
+                  << o->token_file << std::endl;
       sigset_t set;
       sigemptyset(&set);
       sigaddset(&set, SIGINT);

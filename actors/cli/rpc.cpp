@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "actors/cli/cli.hpp"
+#include "io/files/token.hpp"
 #include "io/rpc/line_server.hpp"
 
 namespace darwin::cli {
@@ -18,6 +19,7 @@ void add_rpc(CLI::App& app, action& act) {
   struct options {
     std::string host = "127.0.0.1";
     uint16_t port = 10500;
+    std::string token_file;
   };
   auto o = std::make_shared<options>();
   auto* rpc = app.add_subcommand("rpc", "Text RPC clients of a running node.");
@@ -30,10 +32,16 @@ void add_rpc(CLI::App& app, action& act) {
   pmp->add_option("--port", o->port, "the node's PMP RPC port")
     ->check(CLI::Range(1, 65535))
     ->capture_default_str();
+  pmp->add_option("--token-file", o->token_file,
+                  "send AUTH with the token in FILE first (execution on the "
+                  "robot, MSIM 1, needs it)");
   pmp->callback([o, &act] {
     act = [o] {
+      std::vector<std::string> preamble;
+      if (!o->token_file.empty())
+        preamble.push_back("AUTH " + io::read_token(o->token_file));
       return io::run_line_client(o->host, o->port, std::cin, std::cout,
-                                 !::isatty(0));
+                                 !::isatty(0), preamble);
     };
   });
 }

@@ -18,6 +18,7 @@
 #include "actors/cli/cli.hpp"
 #include "actors/cli/console.hpp"
 #include "actors/node.hpp"
+#include "io/files/token.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
 #include "io/trace/trace_sink.hpp"
@@ -83,11 +84,27 @@ int run_node(const run_options& o, const CLI::App& cmd,
         // Each connection is one session of the original PMP protocol; a
         // REA becomes a pmp_request through the directory.
         try {
+          std::string token;
+          if (!ctx->pmp_rpc_token_file.empty())
+            token = io::read_token(ctx->pmp_rpc_token_file);
+          if (!io::is_loopback(ctx->pmp_rpc_host)) {
+            if (token.empty())
+              throw std::runtime_error(
+                "darwin.pmp.rpc-host " + ctx->pmp_rpc_host
+                + " is not a loopback address: the PMP RPC listens there "
+                  "only with darwin.pmp.rpc-token-file set");
+            std::cerr << "warning: the PMP text RPC listens on "
+                      << ctx->pmp_rpc_host
+                      << ", not a loopback address: anyone who reaches it "
+                         "can simulate reaches; execution needs AUTH"
+                      << std::endl;
+          }
           rpc = std::make_unique<io::line_server>(
-            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx] {
+            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx, token] {
               auto c = std::make_shared<console>(sys, node, ctx);
               auto session = std::make_shared<io::pmp_text_session>(
-                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); });
+                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); },
+                token);
               return [session](const std::string& line) {
                 return session->handle(line);
               };

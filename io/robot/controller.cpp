@@ -3,10 +3,14 @@
 #include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <regex>
 #include <sstream>
 
 #include <boost/asio.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include "io/files/token.hpp"
+#include "io/text/numbers.hpp"
 
 namespace darwin::io {
 
@@ -183,13 +187,184 @@ controller_session::controller_session(std::shared_ptr<sim_cell> cell,
                                        std::ostream* log)
   : c_(std::move(cell))
   , log_(log)
-  , servo_(c_->cell, c_->servo) {}
+  , servo_(c_->cell, c_->servo)
+  , id_(++c_->sessions) {}
 
 controller_session::~controller_session() {
   if (expected_ >= 0 && log_ != nullptr)
     *log_ << "controller: connection lost during a trajectory after point "
           << done_ << " of " << expected_ << ": the arm stopped there"
           << std::endl;
+  if (c_->lease_holder == id_)
+    c_->lease_holder = 0;
+}
+
+namespace {
+
+/// Reads exactly `n` joint values and nothing after them.
+bool read_joints(std::istringstream& in, Eigen::Index n, Eigen::VectorXd& q,
+                 bool last) {
+  q.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::string tok;
+    if (!(in >> tok))
+      return false;
+    auto v = to_double(tok);
+    if (!v)
+      return false;
+    q[i] = *v;
+  }
+  std::string extra;
+  return !last || !(in >> extra);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t)
+    .count();
+}
+
+} // namespace
+
+std::string controller_session::may_move(const std::string& cmd) {
+  if (!authenticated_)
+    return err("unauthorized",
+               cmd
+                 + " moves the arm: it needs the controller's token "
+                   "('hello TOKEN'); this connection may only read state");
+  auto& c = *c_;
+  if (c.lease_holder != id_) {
+    const double idle = seconds_since(c.lease_seen);
+    if (c.lease_holder != 0 && idle < c.policy.lease_timeout_s) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "%s refused: motion control is held by client %llu (its "
+                    "last command %.1f s ago; the lease ends when it "
+                    "disconnects or after %.0f s idle)",
+                    cmd.c_str(),
+                    static_cast<unsigned long long>(c.lease_holder), idle,
+                    c.policy.lease_timeout_s);
+      return err("busy", why);
+    }
+    if (c.lease_holder != 0 && log_ != nullptr)
+      *log_ << "controller: client " << c.lease_holder << " idle for " << idle
+            << " s: motion control passes to client " << id_ << std::endl;
+    c.lease_holder = id_;
+  }
+  c.lease_seen = std::chrono::steady_clock::now();
+  return {};
+}
+
+std::string controller_session::hello(const std::string& token) {
+  auto& w = c_->cell;
+  std::string out = "ok darwin-controller 2 " + w.robot().name + " "
+                    + std::to_string(w.joints().size());
+  for (const auto& j : w.robot().chain.joints())
+    out += " " + j.name;
+  if (!token.empty()) {
+    if (!same_token(token, c_->policy.token))
+      return err("unauthorized", "wrong token: this connection may only "
+                                 "read state");
+    authenticated_ = true;
+  }
+  if (!authenticated_)
+    return out + " read-only (no token: state and frames only)";
+  if (c_->lease_holder != 0 && c_->lease_holder != id_
+      && seconds_since(c_->lease_seen) < c_->policy.lease_timeout_s)
+    return out + " read-only (motion control is held by client "
+           + std::to_string(c_->lease_holder) + ")";
+  c_->lease_holder = id_;
+  c_->lease_seen = std::chrono::steady_clock::now();
+  return out + " control";
+}
+
+std::string controller_session::points(std::istringstream& in) {
+  if (expected_ < 0)
+    return err("invalid_argument", "pts outside a trajectory: send traj N");
+  const auto n = c_->cell.joints().size();
+  std::string tok;
+  auto refuse = [&](const std::string& code, const std::string& why) {
+    expected_ = -1;
+    check_.reset();
+    return err(code, why);
+  };
+  while (in >> tok) {
+    auto t = to_double(tok);
+    Eigen::VectorXd q;
+    if (!t || !read_joints(in, n, q, false))
+      return refuse("invalid_argument",
+                    "point " + std::to_string(done_ + 1) + " needs a time and "
+                      + std::to_string(n) + " joint values (finite numbers)");
+    if (done_ >= expected_)
+      return refuse("invalid_argument", "more points than announced");
+    try {
+      check_->add(*t, q);
+    } catch (const posture_error& e) {
+      return refuse("invalid_argument",
+                    std::string(e.what()) + "; the trajectory is refused");
+    }
+    try {
+      servo_.command(*t, q);
+    } catch (const world_error& e) {
+      return refuse("hardware_failure", "stopped at point "
+                                          + std::to_string(done_ + 1) + ": "
+                                          + e.what());
+    }
+    ++done_;
+  }
+  return "ok " + std::to_string(done_);
+}
+
+std::string controller_session::move(std::istringstream& in) {
+  auto& w = c_->cell;
+  const auto n = w.joints().size();
+  Eigen::VectorXd q;
+  if (!read_joints(in, n, q, true))
+    return err("invalid_argument", "move takes " + std::to_string(n)
+                                     + " joint values (finite numbers)");
+  // Timed within the limits (minimum jerk), then run like a trajectory.
+  timed_trajectory traj;
+  try {
+    traj = time_path({w.joints(), q}, limits_of(w.robot().chain));
+  } catch (const posture_error& e) {
+    return err("invalid_argument", std::string("move refused: ") + e.what());
+  }
+  servo_.reset();
+  try {
+    for (std::size_t k = 0; k < traj.t.size(); ++k)
+      servo_.command(traj.t[k], traj.q[k]);
+  } catch (const world_error& e) {
+    return err("hardware_failure", e.what());
+  }
+  servo_.settle();
+  return state_line(w, servo_.max_tracking_rad());
+}
+
+std::string controller_session::load(std::istringstream& in) {
+  std::string scene, seed_text, extra;
+  if (!(in >> scene >> seed_text) || (in >> extra))
+    return err("invalid_argument", "load takes a scene name and a seed");
+  auto seed = to_integer(seed_text);
+  if (!seed || *seed < 0 || *seed > 0xffffffffLL)
+    return err("invalid_argument", "load's seed must be an integer from 0 to "
+                                   "4294967295, not "
+                                     + io::quoted(seed_text));
+  static const std::regex name{"[A-Za-z0-9_-]{1,64}"};
+  if (!c_->policy.allow_scene_paths && !std::regex_match(scene, name))
+    return err("invalid_argument",
+               "load takes a scene name from the configuration's scenes/ "
+               "(e.g. fuse_box), not "
+                 + io::quoted(scene)
+                 + "; a controller started with --allow-scene-paths loads "
+                   "files");
+  try {
+    c_->cell = load_scene(scene, static_cast<unsigned>(*seed));
+  } catch (const std::exception& e) {
+    return err("not_found", e.what());
+  }
+  c_->seq = 0;
+  servo_.reset();
+  expected_ = -1;
+  return "ok load " + std::to_string(c_->cell.objects().size());
 }
 
 std::string controller_session::handle(const std::string& line) {
@@ -197,60 +372,41 @@ std::string controller_session::handle(const std::string& line) {
   std::string cmd;
   in >> cmd;
   auto& w = c_->cell;
-  const auto n = static_cast<int>(w.joints().size());
-  auto read_q = [&](Eigen::VectorXd& q) {
-    q.resize(n);
-    for (int i = 0; i < n; ++i)
-      if (!(in >> q[i]))
-        return false;
-    return true;
-  };
+  static const char* motion[] = {"traj", "pts", "end", "move", "stop", "load"};
+  bool moves =
+    std::find(std::begin(motion), std::end(motion), cmd) != std::end(motion);
+  std::string grip_what;
+  if (cmd == "grip") {
+    in >> grip_what;
+    moves = grip_what == "close" || grip_what == "open";
+  }
+  if (moves)
+    if (auto no = may_move(cmd == "grip" ? "grip " + grip_what : cmd);
+        !no.empty())
+      return no;
   if (cmd == "hello") {
-    std::string out =
-      "ok darwin-controller 1 " + w.robot().name + " " + std::to_string(n);
-    for (const auto& j : w.robot().chain.joints())
-      out += " " + j.name;
-    return out;
+    std::string token;
+    in >> token;
+    return hello(token);
   }
   if (cmd == "state")
     return state_line(w, 0);
   if (cmd == "traj") {
-    int k = -1;
-    if (!(in >> k) || k < 1)
-      return err("invalid_argument", "traj takes the number of points (>= 1)");
-    expected_ = k;
+    std::string k_text;
+    in >> k_text;
+    auto k = to_integer(k_text);
+    if (!k || *k < 1 || *k > 10000000)
+      return err("invalid_argument",
+                 "traj takes the number of points (1-10000000)");
+    expected_ = static_cast<int>(*k);
     done_ = 0;
     servo_.reset();
+    check_ = std::make_unique<trajectory_check>(limits_of(w.robot().chain),
+                                                w.joints());
     return "ok";
   }
-  if (cmd == "pts") {
-    if (expected_ < 0)
-      return err("invalid_argument", "pts outside a trajectory: send traj N");
-    double t = 0;
-    while (in >> t) {
-      Eigen::VectorXd q;
-      if (!read_q(q)) {
-        expected_ = -1;
-        return err("invalid_argument", "point " + std::to_string(done_ + 1)
-                                         + " needs a time and "
-                                         + std::to_string(n) + " joints");
-      }
-      if (done_ >= expected_) {
-        expected_ = -1;
-        return err("invalid_argument", "more points than announced");
-      }
-      try {
-        servo_.command(t, q);
-      } catch (const world_error& e) {
-        expected_ = -1;
-        return err("hardware_failure", "stopped at point "
-                                         + std::to_string(done_ + 1) + ": "
-                                         + e.what());
-      }
-      ++done_;
-    }
-    return "ok " + std::to_string(done_);
-  }
+  if (cmd == "pts")
+    return points(in);
   if (cmd == "end") {
     if (expected_ < 0)
       return err("invalid_argument", "end outside a trajectory");
@@ -264,31 +420,16 @@ std::string controller_session::handle(const std::string& line) {
     servo_.settle();
     return state_line(w, servo_.max_tracking_rad());
   }
-  if (cmd == "move") {
-    Eigen::VectorXd q;
-    if (!read_q(q))
-      return err("invalid_argument",
-                 "move takes " + std::to_string(n) + " joint values");
-    servo_.reset();
-    try {
-      servo_.command(0, w.joints());
-      servo_.command(1.0, q);
-    } catch (const world_error& e) {
-      return err("hardware_failure", e.what());
-    }
-    servo_.settle();
-    return state_line(w, servo_.max_tracking_rad());
-  }
+  if (cmd == "move")
+    return move(in);
   if (cmd == "stop") {
     expected_ = -1;
     return state_line(w, 0);
   }
   if (cmd == "grip") {
-    std::string what;
-    in >> what;
-    if (what == "close")
+    if (grip_what == "close")
       return grip_line(w.close_gripper());
-    if (what == "open") {
+    if (grip_what == "open") {
       auto r = w.open_gripper();
       std::ostringstream o;
       o << std::setprecision(17) << grip_line(w.gripper()) << " release "
@@ -297,25 +438,12 @@ std::string controller_session::handle(const std::string& line) {
         << ' ' << r.height_m << ' ' << r.angle_deg;
       return o.str();
     }
-    if (what == "stop")
+    if (grip_what == "stop")
       return grip_line(w.gripper());
     return err("invalid_argument", "grip takes close, open or stop");
   }
-  if (cmd == "load") {
-    std::string scene;
-    unsigned seed = 0;
-    if (!(in >> scene >> seed))
-      return err("invalid_argument", "load takes a scene and a seed");
-    try {
-      w = load_scene(scene, seed);
-    } catch (const std::exception& e) {
-      return err("not_found", e.what());
-    }
-    c_->seq = 0;
-    servo_.reset();
-    expected_ = -1;
-    return "ok load " + std::to_string(w.objects().size());
-  }
+  if (cmd == "load")
+    return load(in);
   if (cmd == "frame") {
     render_options o;
     o.seed = static_cast<unsigned>(++c_->seq);
@@ -327,8 +455,8 @@ std::string controller_session::handle(const std::string& line) {
            + " " + base64_encode(depth);
   }
   return err("invalid_argument",
-             "unknown command '" + cmd
-               + "' (hello state traj pts end move stop grip load frame)");
+             "unknown command " + io::quoted(cmd)
+               + " (hello state traj pts end move stop grip load frame)");
 }
 
 // -- client -------------------------------------------------------------------
@@ -340,8 +468,10 @@ struct controller_client::impl {
   asio::io_context io;
   std::unique_ptr<tcp::socket> socket;
   asio::streambuf buf;
+  std::string token;
   std::string robot;
   std::vector<std::string> joints;
+  std::string mode;
 
   [[noreturn]] void lost(const std::string& why) {
     socket.reset();
@@ -380,11 +510,48 @@ struct controller_client::impl {
     run_until(done);
     if (ec)
       lost("refused the connection: " + ec.message());
+    handshake();
+  }
+
+  // hello (with the token when there is one) on every new connection.
+  void handshake() {
+    const auto reply = exchange(token.empty() ? "hello" : "hello " + token);
+    std::istringstream in{reply};
+    std::string head, tag;
+    int version = 0, n = 0;
+    in >> head;
+    if (head == "err") {
+      socket.reset();
+      std::string code, rest;
+      in >> code;
+      std::getline(in, rest);
+      throw controller_error(code, "controller " + host + ":"
+                                     + std::to_string(port) + ":" + rest);
+    }
+    in >> tag >> version >> robot >> n;
+    if (head != "ok" || tag != "darwin-controller" || version != 2 || n <= 0
+        || n > 64) {
+      socket.reset();
+      throw controller_error("not_supported",
+                             "controller " + host + ":" + std::to_string(port)
+                               + " does not speak darwin-controller 2: '"
+                               + reply.substr(0, 80) + "'");
+    }
+    joints.resize(static_cast<std::size_t>(n));
+    for (auto& j : joints)
+      in >> j;
+    std::getline(in, mode);
+    if (!mode.empty() && mode[0] == ' ')
+      mode.erase(0, 1);
   }
 
   std::string call(const std::string& line) {
     if (!socket)
       connect();
+    return exchange(line);
+  }
+
+  std::string exchange(const std::string& line) {
     const std::string out = line + "\n";
     boost::system::error_code wec, rec;
     bool wrote = false, read = false;
@@ -414,8 +581,10 @@ struct controller_client::impl {
 };
 
 controller_client::controller_client(std::string host, uint16_t port,
-                                     std::chrono::milliseconds timeout)
+                                     std::chrono::milliseconds timeout,
+                                     std::string token)
   : impl_(std::make_unique<impl>()) {
+  impl_->token = std::move(token);
   impl_->host = std::move(host);
   impl_->port = port;
   impl_->timeout = timeout;
@@ -489,22 +658,15 @@ std::string controller_client::robot() {
 }
 
 std::vector<std::string> controller_client::joints() {
-  if (impl_->joints.empty()) {
-    auto reply = call("hello");
-    auto in = expect_ok(reply, "hello");
-    std::string tag;
-    int version = 0, n = 0;
-    in >> tag >> version >> impl_->robot >> n;
-    if (tag != "darwin-controller" || version != 1 || n <= 0)
-      throw controller_error("not_supported",
-                             "controller " + address_
-                               + " does not speak darwin-controller 1: '"
-                               + reply.substr(0, 80) + "'");
-    impl_->joints.resize(static_cast<std::size_t>(n));
-    for (auto& j : impl_->joints)
-      in >> j;
-  }
+  if (!impl_->socket)
+    impl_->connect();
   return impl_->joints;
+}
+
+std::string controller_client::mode() {
+  if (!impl_->socket)
+    impl_->connect();
+  return impl_->mode;
 }
 
 Eigen::VectorXd controller_client::state(double* track) {

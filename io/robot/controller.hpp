@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// The robot controller line protocol (version 1) and both of its ends: the
+/// The robot controller line protocol (version 2) and both of its ends: the
 /// simulated controller that serves it over a simulated cell (`darwin
-/// controller-sim`, and in-process for the world service), and the blocking
-/// client robot_io uses to drive any controller that speaks it. One command
-/// per line, one reply line per command; numbers in SI units (rad, s, m, A);
-/// replies start with `ok` or with `err CODE message`.
+/// controller-sim`), and the blocking client robot_io uses to drive any
+/// controller that speaks it. One command per line, one reply line per
+/// command; numbers in SI units (rad, s, m, A); replies start with `ok` or
+/// with `err CODE message`. docs/protocols.md has the whole protocol.
 ///
-///   hello                      ok darwin-controller 1 ROBOT N JOINT...
+///   hello [TOKEN]              ok darwin-controller 2 ROBOT N JOINT... MODE
+///                              (MODE: control, or read-only and why)
 ///   state                      ok state Q1..QN TRACK_RAD
 ///   traj N                     ok            (a trajectory of N points)
 ///   pts T Q1..QN [T Q1..QN]... ok DONE       (points run as they arrive)
@@ -18,13 +19,23 @@
 ///   grip open                  ok grip WIDTH CURRENT HOLDING OBJECT
 ///                                 release OUTCOME OBJECT HOLDER HOLE
 ///                                 SIDE_M HEIGHT_M ANGLE_DEG
+///   grip stop                  ok grip ...   (where the fingers are)
 ///   load SCENE SEED            ok load OBJECTS        (simulator only)
 ///   frame                      ok frame SEQ COLOUR_PNG64 DEPTH_PNG64
 ///                                                     (simulator only)
-/// `-` stands for an empty name. A point outside the joint limits stops
-/// the arm where it is: `err hardware_failure stopped at point K: ...`. A
-/// connection that drops mid-trajectory stops it too: the arm rests at the
-/// last point that arrived.
+/// `-` stands for an empty name.
+///
+/// Protection, as a real controller gives it: motion (traj, pts, end, move,
+/// stop, grip close/open, load) needs the controller's token at `hello`
+/// (else `err unauthorized`), and one client at a time holds motion control:
+/// a lease taken by the first authenticated client that moves, released
+/// when it disconnects or after `lease_timeout_s` without a command; others
+/// get `err busy` naming the holder. Every trajectory point is checked
+/// against the URDF's position, velocity and acceleration limits and for
+/// finite, strictly increasing times before the arm moves (`err
+/// invalid_argument point K: JOINT ...`); a `move` is timed within the
+/// limits. A connection that drops mid-trajectory stops the arm at the last
+/// point that arrived.
 
 #include <chrono>
 #include <cstdint>
@@ -35,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include "io/robot/posture.hpp"
 #include "io/vision/camera.hpp"
 #include "io/vision/render.hpp"
 #include "io/world/world.hpp"
@@ -87,11 +99,22 @@ private:
 
 /// A simulated cell behind the protocol: the robot, its gripper, and (as
 /// simulator extensions) scene loading and camera frames.
+/// Who may move the arm of a sim_cell.
+struct controller_policy {
+  std::string token;              ///< needed at hello for motion; empty: none
+  bool allow_scene_paths = false; ///< `load` takes files, not only names
+  double lease_timeout_s = 30;    ///< an idle holder loses motion control
+};
+
 struct sim_cell {
   world cell;
   camera cam;
   servo_model servo;
   uint64_t seq = 0; ///< frames rendered since the last load
+  controller_policy policy = {};
+  uint64_t sessions = 0;     ///< connections so far (their numbers)
+  uint64_t lease_holder = 0; ///< the session holding motion control, 0: none
+  std::chrono::steady_clock::time_point lease_seen{}; ///< its last command
 };
 
 /// The server side of one connection over `cell` (the cell outlives it).
@@ -104,11 +127,22 @@ public:
   std::string handle(const std::string& line);
 
 private:
+  /// Empty when this session may move the arm now (taking the lease when it
+  /// is free or expired), else the refusal.
+  std::string may_move(const std::string& cmd);
+  std::string hello(const std::string& token);
+  std::string points(std::istringstream& in);
+  std::string move(std::istringstream& in);
+  std::string load(std::istringstream& in);
+
   std::shared_ptr<sim_cell> c_;
   std::ostream* log_;
   servo servo_;
+  uint64_t id_;
+  bool authenticated_ = false;
   int expected_ = -1; ///< points of the trajectory in progress, -1: none
   int done_ = 0;
+  std::unique_ptr<trajectory_check> check_; ///< of that trajectory
 };
 
 struct controller_gripper {
@@ -121,12 +155,15 @@ struct controller_gripper {
 /// "connection_lost" and the next call connects again.
 class controller_client {
 public:
+  /// `token`: presented at hello for motion control (empty: read-only).
   controller_client(std::string host, uint16_t port,
-                    std::chrono::milliseconds timeout);
+                    std::chrono::milliseconds timeout, std::string token = {});
   ~controller_client();
 
   std::string robot();               ///< from hello
   std::vector<std::string> joints(); ///< from hello
+  /// "control", or "read-only ..." with the controller's reason (hello).
+  std::string mode();
   Eigen::VectorXd state(double* track_rad = nullptr);
   /// Runs a timed trajectory (t, q per point); returns the final state.
   Eigen::VectorXd run(const std::vector<double>& t,

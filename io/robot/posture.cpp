@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace darwin::io {
 
@@ -128,6 +129,74 @@ timed_trajectory emergency_stop(const Eigen::VectorXd& q0,
   out.duration_s = out.t.back();
   out.limited_by = "emergency stop";
   return out;
+}
+
+trajectory_check::trajectory_check(posture_limits lim, Eigen::VectorXd start,
+                                   double tolerance, double period_s,
+                                   double max_duration_s)
+  : lim_(std::move(lim))
+  , start_(std::move(start))
+  , tol_(tolerance)
+  , period_(period_s)
+  , max_t_(max_duration_s) {}
+
+void trajectory_check::add(double t, const Eigen::VectorXd& q) {
+  const int k = k_ + 1;
+  const auto n = lim_.lower.size();
+  auto fail = [&](const std::string& what) {
+    throw posture_error("point " + std::to_string(k) + ": " + what);
+  };
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string{b};
+  };
+  if (q.size() != n)
+    fail("has " + std::to_string(q.size()) + " joint values, the robot has "
+         + std::to_string(n));
+  if (!std::isfinite(t))
+    fail("time " + num(t) + " is not a finite number");
+  if (t < 0 || t > max_t_)
+    fail("time " + num(t) + " s is outside 0-" + num(max_t_) + " s");
+  if (k > 1 && !(t > t_prev_))
+    fail("time " + num(t) + " s does not come after point "
+         + std::to_string(k - 1) + "'s " + num(t_prev_) + " s");
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& name = lim_.names[static_cast<std::size_t>(i)];
+    if (!std::isfinite(q[i]))
+      fail(name + " value " + num(q[i]) + " is not a finite number");
+    if (q[i] < lim_.lower[i] || q[i] > lim_.upper[i])
+      fail(name + " at " + num(q[i]) + " rad is outside its limits ["
+           + num(lim_.lower[i]) + ", " + num(lim_.upper[i]) + "] rad");
+  }
+  const double slack = 1 + tol_;
+  if (k == 1) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (std::abs(q[i] - start_[i]) > lim_.velocity[i] * period_ * slack)
+        fail("the trajectory starts " + num(q[i] - start_[i]) + " rad from "
+             + lim_.names[static_cast<std::size_t>(i)]
+             + "'s position: it must start where the arm is");
+  } else {
+    const double dt = t - t_prev_;
+    const Eigen::VectorXd v = (q - q_prev_) / dt;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (std::abs(v[i]) > lim_.velocity[i] * slack)
+        fail(lim_.names[static_cast<std::size_t>(i)] + " velocity " + num(v[i])
+             + " rad/s over its limit " + num(lim_.velocity[i]) + " rad/s");
+    if (k > 2) {
+      const Eigen::VectorXd a = (v - v_prev_) / (0.5 * (t - t_prev2_));
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (std::abs(a[i]) > lim_.acceleration[i] * slack)
+          fail(lim_.names[static_cast<std::size_t>(i)] + " acceleration "
+               + num(a[i]) + " rad/s^2 over its limit "
+               + num(lim_.acceleration[i]) + " rad/s^2");
+    }
+    v_prev_ = v;
+  }
+  t_prev2_ = t_prev_;
+  t_prev_ = t;
+  q_prev_ = q;
+  k_ = k;
 }
 
 } // namespace darwin::io

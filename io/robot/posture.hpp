@@ -65,4 +65,32 @@ timed_trajectory emergency_stop(const Eigen::VectorXd& q,
                                 const posture_limits& lim,
                                 const posture_options& o = {});
 
+/// What a controller checks of a trajectory as its points arrive, before
+/// any of them moves the arm: finite times, strictly increasing, from 0 up
+/// to `max_duration_s`; the first point where the arm is (within what the
+/// velocity limit allows in one `period_s`); every point within the
+/// position limits; every segment within the velocity limits and every pair
+/// of segments within the acceleration limits (finite differences), each
+/// with `tolerance` (a share) for the sampling.
+class trajectory_check {
+public:
+  trajectory_check(posture_limits lim, Eigen::VectorXd start,
+                   double tolerance = 0.02, double period_s = 0.004,
+                   double max_duration_s = 3600);
+
+  /// Takes point (t, q); throws posture_error naming the point (counted
+  /// from 1), the joint and the limit it breaks.
+  void add(double t, const Eigen::VectorXd& q);
+
+  int points() const noexcept { return k_; }
+
+private:
+  posture_limits lim_;
+  Eigen::VectorXd start_;
+  double tol_, period_, max_t_;
+  int k_ = 0;
+  double t_prev_ = 0, t_prev2_ = 0;
+  Eigen::VectorXd q_prev_, v_prev_;
+};
+
 } // namespace darwin::io

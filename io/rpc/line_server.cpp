@@ -127,8 +127,17 @@ uint16_t line_server::port() const noexcept {
   return impl_->acceptor.local_endpoint().port();
 }
 
+bool is_loopback(const std::string& host) {
+  if (host == "localhost")
+    return true;
+  boost::system::error_code ec;
+  auto a = asio::ip::make_address(host, ec);
+  return !ec && a.is_loopback();
+}
+
 int run_line_client(const std::string& host, uint16_t port, std::istream& in,
-                    std::ostream& out, bool echo) {
+                    std::ostream& out, bool echo,
+                    const std::vector<std::string>& preamble) {
   asio::io_context io;
   tcp::socket socket{io};
   try {
@@ -140,11 +149,8 @@ int run_line_client(const std::string& host, uint16_t port, std::istream& in,
     return 1;
   }
   asio::streambuf buf;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty())
-      continue;
-    if (echo)
-      out << "> " << line << "\n";
+  // One exchange; false (with a message) when the connection went away.
+  auto exchange = [&](const std::string& line, std::string& reply) {
     boost::system::error_code ec;
     asio::write(socket, asio::buffer(line + "\n"), ec);
     if (!ec)
@@ -152,12 +158,29 @@ int run_line_client(const std::string& host, uint16_t port, std::istream& in,
     if (ec) {
       std::cerr << "darwin rpc: connection to " << host << ":" << port
                 << " lost: " << ec.message() << "\n";
+      return false;
+    }
+    std::istream r{&buf};
+    std::getline(r, reply);
+    return true;
+  };
+  std::string reply;
+  for (const auto& line : preamble) {
+    if (!exchange(line, reply))
+      return 1;
+    if (reply.rfind("fail", 0) == 0) {
+      std::cerr << "darwin rpc: " << reply << "\n";
       return 1;
     }
-    std::istream reply{&buf};
-    std::string r;
-    std::getline(reply, r);
-    out << r << std::endl;
+  }
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty())
+      continue;
+    if (echo)
+      out << "> " << line << "\n";
+    if (!exchange(line, reply))
+      return 1;
+    out << reply << std::endl;
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace darwin::io {
 
@@ -35,10 +36,17 @@ private:
   std::unique_ptr<impl> impl_;
 };
 
+/// True for 127.0.0.0/8, ::1 and "localhost"; false for any other address
+/// (and for text that is no address).
+bool is_loopback(const std::string& host);
+
 /// Connects to host:port, sends each line of `in`, writes each reply line
 /// to `out` (prefixed by "> " echo of the command when `echo`). Returns 0,
 /// or 1 with a message on stderr if it cannot connect or the peer goes away.
+/// `preamble`: lines sent first, neither echoed nor their replies printed
+/// unless they fail (e.g. AUTH TOKEN).
 int run_line_client(const std::string& host, uint16_t port, std::istream& in,
-                    std::ostream& out, bool echo);
+                    std::ostream& out, bool echo,
+                    const std::vector<std::string>& preamble = {});
 
 } // namespace darwin::io

@@ -7,6 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/files/token.hpp"
+#include "io/text/numbers.hpp"
+
 namespace darwin::io {
 
 namespace {
@@ -72,8 +75,17 @@ std::string pmp_text_session::handle(const std::string& raw) {
   auto word = upper(line.substr(0, sp));
   auto rest = sp == std::string::npos ? std::string{} : line.substr(sp);
   auto bad = [&](const char* what) {
-    return "fail " + word + " needs " + what + ", got '" + line + "'";
+    return "fail " + word + " needs " + what + ", got " + quoted(line);
   };
+  if (word == "AUTH") {
+    if (token_.empty())
+      return "fail AUTH: this node executes nothing over the RPC (it has no "
+             "darwin.pmp.rpc-token-file)";
+    std::string given = rest;
+    given.erase(0, given.find_first_not_of(" \t"));
+    authenticated_ = same_token(given, token_);
+    return authenticated_ ? "ok" : "fail AUTH: wrong token";
+  }
   // The integer settings: which values each takes, and where it goes.
   struct int_setting {
     const char* word;
@@ -107,6 +119,11 @@ std::string pmp_text_session::handle(const std::string& raw) {
         || std::find(setting.allowed.begin(), setting.allowed.end(), v)
              == setting.allowed.end())
       return bad(setting.expects);
+    if (word == "MSIM" && v == 1 && !authenticated_)
+      return token_.empty()
+               ? "fail MSIM 1 executes on the robot: this node allows it "
+                 "only with darwin.pmp.rpc-token-file and AUTH"
+               : "fail MSIM 1 executes on the robot: send AUTH TOKEN first";
     setting.set(v);
     return "ok";
   }
@@ -137,8 +154,8 @@ std::string pmp_text_session::handle(const std::string& raw) {
       return std::string{"fail "} + e.what();
     }
   } else {
-    return "fail unknown command '" + word
-           + "' (CACT BCHA MSIM TRAJ WRIO MICG OBST REA)";
+    return "fail unknown command " + quoted(word)
+           + " (CACT BCHA MSIM TRAJ WRIO MICG OBST REA AUTH)";
   }
   return "ok";
 }

@@ -11,7 +11,10 @@
 ///   MICG (x y z)     target in mm, robot base frame
 ///   OBST (x y z)     via point (obstacle avoidance) in mm
 ///   REA              run it: "221 <success 0|1> <x> <y> <z> <joints deg> ok"
+///   AUTH <token>     present the node's RPC token (darwin.pmp.rpc-token-file)
 ///
+/// Execution moves the arm: MSIM 1 needs AUTH with the node's token first
+/// (a node without a token file only simulates over the RPC).
 /// Setters answer "ok"; anything else answers "fail <reason>" and the
 /// session goes on. Commands are case-insensitive.
 
@@ -49,8 +52,10 @@ public:
   /// std::runtime_error whose message becomes "fail <message>".
   using runner = std::function<pmp_answer(const pmp_command&)>;
 
-  explicit pmp_text_session(runner run)
-    : run_(std::move(run)) {}
+  /// `token`: what AUTH must present before MSIM 1 (empty: no execution).
+  explicit pmp_text_session(runner run, std::string token = {})
+    : run_(std::move(run))
+    , token_(std::move(token)) {}
 
   /// Handles one line (without its newline) and returns the reply line.
   std::string handle(const std::string& line);
@@ -59,6 +64,8 @@ public:
 
 private:
   runner run_;
+  std::string token_;
+  bool authenticated_ = false;
   pmp_command cmd_;
 };
 

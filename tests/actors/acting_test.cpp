@@ -2,7 +2,10 @@
 // actors (issue: acting): reach, grasp, push, pick-and-place and insert,
 // each with its failure case, in-process and over the TCP controller path.
 
+#include <cstdio>
+#include <fcntl.h>
 #include <sstream>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 
@@ -20,6 +23,22 @@ namespace {
 const std::vector<std::string> cell_services = {
   "world", "vision", "opc", "pmp", "robot_io", "grasp", "align"};
 
+// The token of the tests' controllers, in a file only its owner reads.
+const std::string test_token = "0123456789abcdef-test";
+const std::string& test_token_file() {
+  static const std::string path = [] {
+    auto p = "/tmp/darwin_token_" + std::to_string(::getpid());
+    std::remove(p.c_str());
+    const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+    REQUIRE(fd >= 0);
+    REQUIRE(::write(fd, test_token.data(), test_token.size())
+            == static_cast<ssize_t>(test_token.size()));
+    ::close(fd);
+    return p;
+  }();
+  return path;
+}
+
 // The fuse-box cell with the TX90L's PMP; `controller`: robot_io and vision
 // through a TCP controller instead of the world service.
 std::function<void(node_context&)> cell(unsigned seed,
@@ -32,6 +51,7 @@ std::function<void(node_context&)> cell(unsigned seed,
     if (!controller.empty()) {
       c.robot_controller = "tcp://" + controller;
       c.vision_source = "tcp://" + controller;
+      c.robot_token_file = test_token_file();
     }
   };
 }
@@ -51,7 +71,8 @@ struct controller_fixture {
       io::sim_cell{io::load_scene("fuse_box", seed),
                    io::load_camera(io::camera_path("carmine")),
                    {},
-                   0}))
+                   0,
+                   {test_token}}))
     , server("127.0.0.1", 0, [this] {
       auto s = std::make_shared<io::controller_session>(cell, &log);
       return [s](const std::string& line) { return s->handle(line); };
@@ -390,7 +411,7 @@ TEST_CASE("a connection that drops mid-trajectory stops the arm there",
   const Eigen::VectorXd rest = ctl.cell->cell.joints();
   {
     io::controller_client c{"127.0.0.1", ctl.server.port(),
-                            std::chrono::milliseconds(2000)};
+                            std::chrono::milliseconds(2000), test_token};
     REQUIRE(c.robot() == "tx90l");
     REQUIRE(c.call("traj 10").rfind("ok", 0) == 0);
     std::ostringstream pts;
@@ -411,7 +432,7 @@ TEST_CASE("a connection that drops mid-trajectory stops the arm there",
   CHECK(ctl.cell->cell.joints()[0] > rest[0]);
   CHECK(ctl.cell->cell.joints()[0] < rest[0] + 0.04 + 1e-9);
   io::controller_client c{"127.0.0.1", ctl.server.port(),
-                          std::chrono::milliseconds(2000)};
+                          std::chrono::milliseconds(2000), test_token};
   CHECK_THAT(c.call("end"), Catch::StartsWith("err invalid_argument"));
   CHECK_THAT(c.call("launch"), Catch::Contains("unknown command 'launch'"));
   CHECK_THROWS_WITH(io::parse_endpoint("tcp://host"),

@@ -119,7 +119,7 @@ TEST_CASE("the line server serves sessions over TCP on loopback", "[io][rpc]") {
   CHECK(out.str()
         == "ok\n221 1 1.000 2.000 3.000 10.000 -20.500 ok\n"
            "fail unknown command 'BAD' (CACT BCHA MSIM TRAJ WRIO MICG OBST "
-           "REA)\n221 1 1.000 2.000 3.000 10.000 -20.500 ok\n");
+           "REA AUTH)\n221 1 1.000 2.000 3.000 10.000 -20.500 ok\n");
 }
 
 TEST_CASE("the line client reports a refused connection", "[io][rpc]") {

@@ -8,7 +8,8 @@ darwin=$1
 cd "$(dirname "$0")/../.."
 tmp=$(mktemp -d)
 trap 'kill -TERM ${ctl:-0} 2>/dev/null || true; rm -rf "$tmp"' EXIT
-"$darwin" controller-sim --scene fuse_box --seed 5 --port 0 >"$tmp/ctl.log" 2>&1 &
+"$darwin" controller-sim --scene fuse_box --seed 5 --port 0 \
+  --token-file "$tmp/token" >"$tmp/ctl.log" 2>&1 &
 ctl=$!
 for _ in $(seq 100); do
   grep -q listening "$tmp/ctl.log" && break
@@ -22,7 +23,8 @@ run_node() {
   "$darwin" run --deployment config/deployments/controller_cell.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=30s \
     --darwin.vision.source="tcp://$address" \
-    --darwin.robot.controller="tcp://$address"
+    --darwin.robot.controller="tcp://$address" \
+    --darwin.robot.token-file="$tmp/token"
 }
 printf 'grasp fuse#1\ninsert fuse#1 stan#1\nquit\n' | run_node >"$tmp/node.log" 2>&1
 cat "$tmp/node.log"

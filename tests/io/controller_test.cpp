@@ -1,0 +1,200 @@
+// The simulated controller protects the arm as a real one would: limits,
+// credentials, one client in control at a time, scene names only.
+#include <chrono>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "io/robot/controller.hpp"
+#include "io/robot/posture.hpp"
+
+using namespace darwin;
+using Catch::Contains;
+using Catch::StartsWith;
+
+namespace {
+
+const std::string token = "sesame-0123456789";
+
+std::shared_ptr<io::sim_cell> make_cell(double lease_timeout_s = 30) {
+  auto c = std::make_shared<io::sim_cell>(
+    io::sim_cell{io::load_scene("fuse_box", 0),
+                 io::load_camera(io::camera_path("carmine")),
+                 {},
+                 0,
+                 {token, false, lease_timeout_s}});
+  return c;
+}
+
+/// "pts t q1..qn" for the arm's current joints with joint 0 set to `j0`.
+std::string point(const io::sim_cell& c, double t, double j0) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "pts " << t;
+  auto q = c.cell.joints();
+  q[0] = j0;
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    o << ' ' << q[i];
+  return o.str();
+}
+
+} // namespace
+
+TEST_CASE("the controller refuses over-limit and badly timed trajectories, "
+          "naming joint, point and limit",
+          "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  const double q0 = cell->cell.joints()[0];
+  const auto before = cell->cell.joints();
+
+  // A tester's trajectory: joint 1 from where it is to 3.1 rad in 1 ms.
+  CHECK(s.handle("traj 2") == "ok");
+  CHECK(s.handle(point(*cell, 0, q0)) == "ok 1");
+  CHECK_THAT(s.handle(point(*cell, 0.001, 3.1)),
+             StartsWith("err invalid_argument point 2: joint_1 velocity")
+               && Contains("over its limit"));
+  CHECK(cell->cell.joints() == before); // nothing moved towards it
+
+  // Times going backwards, equal, not finite, far beyond any trajectory.
+  CHECK(s.handle("traj 3") == "ok");
+  CHECK(s.handle(point(*cell, 0, q0)) == "ok 1");
+  CHECK(s.handle(point(*cell, 0.1, q0 + 0.001)) == "ok 2");
+  CHECK_THAT(s.handle(point(*cell, 0.05, q0 + 0.002)),
+             Contains("point 3: time 0.05 s does not come after point 2's "
+                      "0.1 s"));
+  CHECK(s.handle("traj 2") == "ok");
+  CHECK_THAT(s.handle(point(*cell, 1e308, q0)),
+             Contains("point 1: time 1e+308 s is outside 0-3600 s"));
+  CHECK(s.handle("traj 2") == "ok");
+  CHECK_THAT(s.handle(point(*cell, 0, q0) + " nan"),
+             StartsWith("err invalid_argument"));
+  CHECK(s.handle("traj 1") == "ok");
+  CHECK_THAT(s.handle("pts 0 nan 0 0 0 0 0"),
+             Contains("point 1 needs a time and 6 joint values"));
+
+  // A start away from where the arm is.
+  CHECK(s.handle("traj 2") == "ok");
+  CHECK_THAT(s.handle(point(*cell, 0, q0 + 0.5)),
+             Contains("point 1: the trajectory starts")
+               && Contains("joint_1's position"));
+
+  // Within the velocity limit but an abrupt change of speed.
+  io::trajectory_check chk{io::limits_of(cell->cell.robot().chain), before};
+  const auto lim = io::limits_of(cell->cell.robot().chain);
+  Eigen::VectorXd q = before;
+  chk.add(0, q);
+  q[0] += 0.5 * lim.velocity[0] * 0.01;
+  chk.add(0.01, q); // half the velocity limit, at once from rest: 5 x a_max
+  q[0] -= 0.5 * lim.velocity[0] * 0.01;
+  CHECK_THROWS_WITH(chk.add(0.02, q), Contains("point 3: joint_1 acceleration")
+                                        && Contains("rad/s^2 over its limit"));
+
+  // A position outside the URDF limits.
+  io::trajectory_check pos{lim, before};
+  pos.add(0, before);
+  Eigen::VectorXd far = before;
+  far[1] = lim.upper[1] + 0.1;
+  CHECK_THROWS_WITH(pos.add(100, far), Contains("point 2: joint_2 at")
+                                         && Contains("outside its limits"));
+}
+
+TEST_CASE("a smooth trajectory within the limits is run", "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  auto start = cell->cell.joints();
+  Eigen::VectorXd goal = start;
+  goal[0] += 0.3;
+  auto traj =
+    io::time_path({start, goal}, io::limits_of(cell->cell.robot().chain));
+  CHECK(s.handle("traj " + std::to_string(traj.t.size())) == "ok");
+  std::ostringstream o;
+  o.precision(17);
+  o << "pts";
+  for (std::size_t k = 0; k < traj.t.size(); ++k) {
+    o << ' ' << traj.t[k];
+    for (Eigen::Index i = 0; i < traj.q[k].size(); ++i)
+      o << ' ' << traj.q[k][i];
+  }
+  CHECK(s.handle(o.str()) == "ok " + std::to_string(traj.t.size()));
+  CHECK_THAT(s.handle("end"), StartsWith("ok state"));
+  CHECK(cell->cell.joints()[0] == Approx(goal[0]).margin(1e-6));
+}
+
+TEST_CASE("motion needs the token; without it a connection only reads",
+          "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session anon{cell};
+  CHECK_THAT(anon.handle("hello"), Contains("read-only"));
+  CHECK_THAT(anon.handle("state"), StartsWith("ok state"));
+  for (const char* motion :
+       {"traj 2", "pts 0 0 0 0 0 0 0", "end", "move 0 0 0 0 0 0", "stop",
+        "grip close", "grip open", "load fuse_box 1"})
+    CHECK_THAT(anon.handle(motion), StartsWith("err unauthorized"));
+  CHECK_THAT(anon.handle("grip stop"), StartsWith("ok grip"));
+  io::controller_session wrong{cell};
+  CHECK_THAT(wrong.handle("hello guess"),
+             StartsWith("err unauthorized wrong token"));
+  CHECK_THAT(wrong.handle("move 0 0 0 0 0 0"), StartsWith("err unauthorized"));
+}
+
+TEST_CASE("one client at a time holds motion control", "[io][controller]") {
+  auto cell = make_cell();
+  auto first = std::make_unique<io::controller_session>(cell);
+  io::controller_session second{cell};
+  CHECK_THAT(first->handle("hello " + token), Contains(" control"));
+  CHECK_THAT(second.handle("hello " + token),
+             Contains("read-only (motion control is held by client 1)"));
+  CHECK(first->handle("traj 2") == "ok");
+  // The second's motion in the middle of the first's trajectory.
+  CHECK_THAT(second.handle("move 0 0 0 0 0 0"),
+             StartsWith("err busy move refused: motion control is held by "
+                        "client 1"));
+  CHECK_THAT(second.handle("traj 3"), StartsWith("err busy"));
+  CHECK_THAT(second.handle("state"), StartsWith("ok state"));
+  CHECK(first->handle("stop").rfind("ok state", 0) == 0);
+  first.reset(); // the holder disconnects: the lease is free
+  const auto q = cell->cell.joints();
+  std::ostringstream m;
+  m.precision(17);
+  m << "move";
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    m << ' ' << q[i] + (i == 0 ? 0.05 : 0.0);
+  CHECK_THAT(second.handle(m.str()), StartsWith("ok state"));
+}
+
+TEST_CASE("an idle holder loses motion control after the lease timeout",
+          "[io][controller]") {
+  auto cell = make_cell(0.05);
+  io::controller_session first{cell}, second{cell};
+  CHECK_THAT(first.handle("hello " + token), Contains(" control"));
+  CHECK_THAT(second.handle("hello " + token), Contains("read-only"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  CHECK_THAT(second.handle("stop"), StartsWith("ok state"));
+  CHECK_THAT(first.handle("stop"), StartsWith("err busy"));
+}
+
+TEST_CASE("move checks its values; load takes scene names only",
+          "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  CHECK_THAT(s.handle("move 0 0 0 0 0 0 0"),
+             Contains("move takes 6 joint values"));
+  CHECK_THAT(s.handle("move 0 0 0 0 0"), Contains("move takes 6 joint values"));
+  CHECK_THAT(s.handle("move 0 0 0 0 0 1e308"), Contains("move refused"));
+  CHECK_THAT(s.handle("load /etc/passwd 1"),
+             StartsWith("err invalid_argument load takes a scene name")
+               && Contains("--allow-scene-paths"));
+  CHECK_THAT(s.handle("load ../scenes/fuse_box 1"),
+             Contains("not '../scenes/fuse_box'"));
+  CHECK_THAT(s.handle("load nosuchscene 1"), StartsWith("err not_found"));
+  CHECK_THAT(s.handle("load fuse_box -1"), Contains("seed must be"));
+  CHECK_THAT(s.handle("load fuse_box 2"), StartsWith("ok load"));
+  CHECK_THAT(s.handle(std::string(100, 'x')),
+             Contains("unknown command 'xxxxxxxx") && Contains("...'"));
+}
