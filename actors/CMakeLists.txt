@@ -8,13 +8,15 @@ add_library(darwin_actors STATIC
   pmp.cpp
   memory.cpp
   perception.cpp
-  acting.cpp)
+  acting.cpp
+  cli/console.cpp)
 target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)
 
 # The command line (actors/cli/): one CLI11 application, a file per
-# subcommand; only run.cpp and console.cpp see CAF.
+# subcommand; only run.cpp sees CAF (the console, in darwin_actors, is
+# fuzzed by the tests).
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp)
 if(NOT CLI11_INCLUDE_DIR)
   message(FATAL_ERROR "CLI11 not found: install libcli11-dev (bash .ci/setup does)")
@@ -22,7 +24,6 @@ endif()
 add_executable(darwin
   cli/main.cpp
   cli/run.cpp
-  cli/console.cpp
   cli/rpc.cpp
   cli/trace.cpp
   cli/body_schema.cpp

@@ -42,7 +42,8 @@ darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/body_schema_test.cpp io/rpc_test.cpp io/memory_store_test.cpp
             io/hubs_test.cpp io/world_test.cpp io/render_test.cpp
             io/detect_test.cpp io/calibrate_test.cpp io/posture_test.cpp
-            io/openni_test.cpp io/align_test.cpp io/controller_test.cpp)
+            io/openni_test.cpp io/align_test.cpp io/controller_test.cpp
+            io/fuzz_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io)
@@ -54,7 +55,7 @@ target_link_libraries(test_messages PRIVATE darwin_messages)
 darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
             actors/pmp_actor_test.cpp actors/memory_actor_test.cpp
             actors/perception_test.cpp actors/robot_io_test.cpp
-            actors/acting_test.cpp)
+            actors/acting_test.cpp actors/console_fuzz_test.cpp)
 target_link_libraries(test_actors PRIVATE darwin_actors)
 target_compile_definitions(test_actors PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -21,6 +21,15 @@ namespace {
 
 using ping_actor = caf::typed_actor<ping_iface>;
 
+/// printf to std::cout (all of the console's replies go through one
+/// stream, so a caller can redirect them).
+template <class... Ts>
+void say(const char* format, Ts... xs) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, format, xs...);
+  std::cout << buf;
+}
+
 constexpr const char* console_help = R"(console commands (darwin run):
 console commands (darwin run):
   status              restarts and health of every service
@@ -98,8 +107,8 @@ public:
     else if (cmd == "arm" && args.empty())
       arm();
     else
-      std::cout << "error: unknown command or wrong arguments: '" << line
-                << "' (try 'help')\n";
+      std::cout << "error: unknown command or wrong arguments: "
+                << io::quoted(line) << " (try 'help')\n";
     return true;
   }
 
@@ -297,10 +306,10 @@ public:
           for (const auto& o : s.objects) {
             const auto& p = o.X_world_object;
             const double yaw = 2 * std::atan2(p.qz, p.qw) * 180 / M_PI;
-            std::printf("  %-8s at (%.1f %.1f %.1f) mm, yaw %.1f deg, "
-                        "confidence %.2f\n",
-                        o.object_id.c_str(), p.p.x * 1e3, p.p.y * 1e3,
-                        p.p.z * 1e3, yaw, o.confidence);
+            say("  %-8s at (%.1f %.1f %.1f) mm, yaw %.1f deg, "
+                "confidence %.2f\n",
+                o.object_id.c_str(), p.p.x * 1e3, p.p.y * 1e3, p.p.z * 1e3, yaw,
+                o.confidence);
           }
           for (const auto& e : s.events)
             std::cout << "  event: " << e << "\n";
@@ -309,15 +318,14 @@ public:
   }
 
   static void print_gripper(const gripper_state& g) {
-    std::printf("  gripper %.1f mm, %.2f A, %s\n", g.width_m * 1e3, g.current_a,
-                g.holding ? "holding" : "empty");
+    say("  gripper %.1f mm, %.2f A, %s\n", g.width_m * 1e3, g.current_a,
+        g.holding ? "holding" : "empty");
     const auto& r = g.released;
     if (!r.outcome.empty())
-      std::printf("  released %s: %s %s hole %d (simulator: %.2f mm "
-                  "sideways, %.1f mm high, %.1f deg)\n",
-                  r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
-                  r.sim_sideways_error_m * 1e3, r.sim_height_m * 1e3,
-                  r.sim_angle_deg);
+      say("  released %s: %s %s hole %d (simulator: %.2f mm "
+          "sideways, %.1f mm high, %.1f deg)\n",
+          r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
+          r.sim_sideways_error_m * 1e3, r.sim_height_m * 1e3, r.sim_angle_deg);
   }
 
   void grasp(const std::string& id) {
@@ -353,12 +361,12 @@ public:
                 align_atom::value, object, target)
       .receive(
         [](align_report& r) {
-          std::printf("  %s (hole %d; before correcting: %.2f mm sideways; "
-                      "robot time %.1f s)\n",
-                      r.why.c_str(), r.hole, r.first_sideways_mm, r.motion_s);
+          say("  %s (hole %d; before correcting: %.2f mm sideways; "
+              "robot time %.1f s)\n",
+              r.why.c_str(), r.hole, r.first_sideways_mm, r.motion_s);
           if (!r.released.outcome.empty())
-            std::printf("  simulator: %.2f mm sideways at release\n",
-                        r.released.sim_sideways_error_m * 1e3);
+            say("  simulator: %.2f mm sideways at release\n",
+                r.released.sim_sideways_error_m * 1e3);
         },
         [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
   }
@@ -374,7 +382,7 @@ public:
         [](joint_state& s) {
           std::cout << "  " << s.chain << " joints (deg):";
           for (double q : s.q)
-            std::printf(" %.1f", q * 180 / M_PI);
+            say(" %.1f", q * 180 / M_PI);
           std::cout << "\n";
         },
         [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });

@@ -36,3 +36,7 @@ add_executable(bench_insert bench_insert.cpp)
 target_link_libraries(bench_insert PRIVATE darwin_actors)
 target_compile_definitions(bench_insert PRIVATE DARWIN_EXE="$<TARGET_FILE:darwin>")
 add_dependencies(bench_insert darwin)
+
+add_executable(bench_fuzz bench_fuzz.cpp)
+target_include_directories(bench_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_fuzz PRIVATE darwin_io)
