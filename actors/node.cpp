@@ -83,12 +83,16 @@ node_config::node_config() {
     .add(robot_token_file, "token-file",
          "the controller's token for motion control (default: "
          "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
+  opt_group{custom_options_, "darwin.debug"}.add(
+    debug_faults, "faults",
+    "accept the console's 'fault NAME' (a service fails as if it threw): "
+    "for exercising restarts and escalation, off in production");
 }
 
 namespace {
 
 // What each darwin option must hold in an INI file.
-enum class want { string, integer, timespan, string_list, group };
+enum class want { string, integer, boolean, timespan, string_list, group };
 
 const std::map<std::string, want>& option_types() {
   static const std::map<std::string, want> types = {
@@ -123,6 +127,8 @@ const std::map<std::string, want>& option_types() {
     {"robot", want::group},
     {"robot.controller", want::string},
     {"robot.token-file", want::string},
+    {"debug", want::group},
+    {"debug.faults", want::boolean},
   };
   return types;
 }
@@ -131,6 +137,8 @@ bool holds(const caf::config_value& v, want w) {
   switch (w) {
   case want::string:
     return caf::holds_alternative<std::string>(v);
+  case want::boolean:
+    return caf::holds_alternative<bool>(v);
   case want::integer: // every darwin count, port, seed is >= 0
     return caf::holds_alternative<int64_t>(v) && caf::get<int64_t>(v) >= 0;
   case want::timespan:
@@ -155,6 +163,8 @@ const char* describe(want w) {
     return "a quoted string";
   case want::integer:
     return "a whole number >= 0";
+  case want::boolean:
+    return "true or false";
   case want::timespan:
     return "a duration such as 5s or 250ms";
   case want::string_list:
@@ -262,6 +272,24 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
             }
     args.insert(args.begin(), from_file.begin(), from_file.end());
   }
+  // CAF takes a boolean option as a bare flag: accept NAME=true/false too.
+  for (auto it = args.begin(); it != args.end();) {
+    const auto eq = it->find('=');
+    const auto key = it->substr(0, eq);
+    auto t = key.rfind("--darwin.", 0) == 0 ? option_types().find(key.substr(9))
+                                            : option_types().end();
+    if (t != option_types().end() && t->second == want::boolean
+        && eq != std::string::npos) {
+      const auto value = it->substr(eq + 1);
+      if (value == "true") {
+        *it = key;
+      } else if (value == "false") {
+        it = args.erase(it);
+        continue;
+      }
+    }
+    ++it;
+  }
   auto err = deployment.empty()
                ? cfg.parse(std::move(args))
                : cfg.parse(std::move(args), deployment.c_str());
@@ -344,6 +372,7 @@ node_context_ptr make_context(const node_config& cfg) {
   ctx->vision_source = cfg.vision_source;
   ctx->robot_controller = cfg.robot_controller;
   ctx->robot_token_file = cfg.robot_token_file;
+  ctx->debug_faults = cfg.debug_faults;
   ctx->pmp_rpc_token_file = cfg.pmp_rpc_token_file;
   ctx->memory_dir = cfg.memory_dir;
   ctx->memory_initial = cfg.memory_initial;
@@ -491,9 +520,22 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
           return make_error(errc::not_found, "no service named '" + name
                                                + "' on node "
                                                + self->context().node);
-        using control = caf::typed_actor<front_control>;
-        return self->delegate(caf::actor_cast<control>(i->second),
+        return self->delegate(caf::actor_cast<front_control>(i->second),
                               restart_atom::value);
+      },
+      [self](fault_atom, const std::string& name) -> caf::result<bool> {
+        if (!self->context().debug_faults)
+          return make_error(errc::not_supported,
+                            "fault injection is off on node "
+                              + self->context().node
+                              + " (darwin.debug.faults=true turns it on)");
+        auto i = self->state.fronts.find(name);
+        if (i == self->state.fronts.end())
+          return make_error(errc::not_found, "no service named '" + name
+                                               + "' on node "
+                                               + self->context().node);
+        return self->delegate(caf::actor_cast<front_control>(i->second),
+                              fault_atom::value);
       },
       [self](child_report& r) {
         auto name = r.name;

@@ -49,6 +49,7 @@ public:
   std::string vision_source = "world";
   std::string robot_controller = "world";
   std::string robot_token_file;
+  bool debug_faults = false;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then

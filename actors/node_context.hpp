@@ -62,6 +62,8 @@ struct node_context {
   std::string robot_controller = "world";
   /// The controller's token (motion control); empty: io::default_token_path.
   std::string robot_token_file;
+  /// darwin.debug.faults: the console's `fault NAME` is accepted.
+  bool debug_faults = false;
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

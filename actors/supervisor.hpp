@@ -44,11 +44,13 @@
 namespace darwin {
 
 /// A front's control messages, added to the child's interface.
-using front_control = caf::replies_to<restart_atom>::with<bool>;
+using front_control =
+  caf::typed_actor<caf::replies_to<restart_atom>::with<bool>,
+                   caf::replies_to<fault_atom>::with<bool>>;
 
 /// The typed handle of a front for interface `Iface`.
 template <class Iface>
-using front_actor = typename Iface::template extend<front_control>;
+using front_actor = typename Iface::template extend_with<front_control>;
 
 /// How to start (and restart) the actor behind a service.
 template <class Iface>
@@ -225,6 +227,19 @@ front_behavior(front_impl<Iface>* self, caf::detail::type_list<Sigs...>) {
       self->send_exit(st.child, caf::exit_reason::kill);
       return true;
     },
+    [self](fault_atom) {
+      // The root supervisor lets this through only with darwin.debug.faults:
+      // the child ends with an error, as when it throws.
+      auto& st = self->state;
+      if (!st.child)
+        return false;
+      self->send_exit(st.child, make_error(errc::internal,
+                                           "debug fault injected into "
+                                             + std::string{self->actor_name()}
+                                             + " generation "
+                                             + std::to_string(st.generation)));
+      return true;
+    },
   };
 }
 
@@ -265,11 +280,13 @@ spawn_supervised(caf::local_actor* parent, node_context_ptr ctx,
         st.escalated = true;
         trace_event(ctx, *self, "escalate",
                     std::string{self->actor_name()} + ": " + st.last_failure);
+        // The root hears first: whoever is told "escalated" and then asks
+        // for the status finds it there.
+        detail::report(self, root);
         auto jobs = std::move(st.pending);
         st.pending.clear();
         for (auto& job : jobs)
           job.second(detail::escalated_error(self));
-        detail::report(self, root);
         return;
       }
       if (!requested)

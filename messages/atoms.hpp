@@ -23,6 +23,8 @@ using scene_atom = caf::atom_constant<caf::atom("scene")>;
 using detect_atom = caf::atom_constant<caf::atom("detect")>;
 using crash_atom = caf::atom_constant<caf::atom("crash")>;
 using restart_atom = caf::atom_constant<caf::atom("restart")>;
+/// Debug only (darwin.debug.faults): make a service fail as if it threw.
+using fault_atom = caf::atom_constant<caf::atom("fault")>;
 using verb_atom = caf::atom_constant<caf::atom("verb")>;
 using noun_atom = caf::atom_constant<caf::atom("noun")>;
 using explore_atom = caf::atom_constant<caf::atom("explore")>;

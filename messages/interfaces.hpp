@@ -34,6 +34,9 @@ using supervisor_actor = caf::typed_actor<
   ping_iface, caf::replies_to<report_atom>::with<node_report>,
   // Stops and respawns the named service (not counted against the limit).
   caf::replies_to<restart_atom, std::string>::with<bool>,
+  // Debug only (darwin.debug.faults): the named service fails as if it had
+  // thrown, so restarts and escalation can be exercised on a real node.
+  caf::replies_to<fault_atom, std::string>::with<bool>,
   // A service's front reports each start, restart and escalation.
   caf::reacts_to<child_report>>;
 

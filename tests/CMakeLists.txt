@@ -72,3 +72,9 @@ add_test(NAME cli_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/cli_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(cli_process PROPERTIES TIMEOUT 120)
+
+# Supervision in a real node process (darwin.debug.faults).
+add_test(NAME escalation_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/escalation_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(escalation_process PROPERTIES TIMEOUT 120)

@@ -37,6 +37,8 @@ console commands (darwin run):
   ping NAME           who serves NAME (generation, start time)
   encode WORD...      the hubs' stimulus code of each word
   restart NAME        stop and respawn a service
+  fault NAME          make a service fail as if it threw (only with
+                      darwin.debug.faults=true: exercises supervision)
   reach X Y Z         simulate a PMP reach to (X Y Z) mm
   plan VERB NOUN [in NOUN...]
                       ask memory for a plan (hubs turn the words into hub
@@ -90,6 +92,8 @@ public:
         encode(w);
     else if (cmd == "restart" && args.size() == 1)
       restart(args[0]);
+    else if (cmd == "fault" && args.size() == 1)
+      fault(args[0]);
     else if (cmd == "reach" && args.size() == 3)
       reach(args);
     else if (cmd == "plan" && args.size() >= 2)
@@ -197,6 +201,15 @@ public:
                [](caf::error& e) {
                  std::cout << "error: restart: " << describe(e) << "\n";
                });
+  }
+
+  void fault(const std::string& name) {
+    self_->request(node_.root, ctx_->request_timeout, fault_atom::value, name)
+      .receive(
+        [&](bool) { std::cout << "fault injected into " << name << "\n"; },
+        [](caf::error& e) {
+          std::cout << "error: fault: " << describe(e) << "\n";
+        });
   }
 
   void reach(const std::vector<std::string>& xyz) {
