@@ -78,3 +78,11 @@ add_test(NAME escalation_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/escalation_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(escalation_process PROPERTIES TIMEOUT 120)
+
+# kill -9 of a node process while its memory stores episodes.
+add_executable(memory_writer processes/memory_writer.cpp)
+target_link_libraries(memory_writer PRIVATE darwin_actors)
+add_test(NAME memory_kill_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/memory_kill_test.sh
+                 $<TARGET_FILE:memory_writer> $<TARGET_FILE:darwin>)
+set_tests_properties(memory_kill_process PROPERTIES TIMEOUT 300)
