@@ -1,6 +1,6 @@
 # darwin: the DARWIN cognitive architecture as supervised CAF actors.
 #
-# Targets and the dependency rule (see README "Layout"):
+# Targets and the dependency rule (see README, Layout):
 #   darwin_messages  typed messages, CAF core + std only
 #   darwin_neural    neural models, Eigen only (never CAF)
 #   darwin_io        kinematics, world, vision, sockets, files (never CAF)
