@@ -454,6 +454,16 @@ struct root_state {
 
 using root_impl = traced_actor<root_state, supervisor_actor::base>;
 
+/// Hands a control message (restart, fault) to the front of service `name`.
+template <class Atom>
+caf::result<bool> to_front(root_impl* self, const std::string& name, Atom a) {
+  auto i = self->state.fronts.find(name);
+  if (i == self->state.fronts.end())
+    return make_error(errc::not_found, "no service named '" + name
+                                         + "' on node " + self->context().node);
+  return self->delegate(caf::actor_cast<front_control>(i->second), a);
+}
+
 } // namespace
 
 directory_actor spawn_directory(caf::actor_system& sys, node_context_ptr ctx) {
@@ -515,13 +525,7 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
         return r;
       },
       [self](restart_atom, const std::string& name) -> caf::result<bool> {
-        auto i = self->state.fronts.find(name);
-        if (i == self->state.fronts.end())
-          return make_error(errc::not_found, "no service named '" + name
-                                               + "' on node "
-                                               + self->context().node);
-        return self->delegate(caf::actor_cast<front_control>(i->second),
-                              restart_atom::value);
+        return to_front(self, name, restart_atom::value);
       },
       [self](fault_atom, const std::string& name) -> caf::result<bool> {
         if (!self->context().debug_faults)
@@ -529,13 +533,7 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
                             "fault injection is off on node "
                               + self->context().node
                               + " (darwin.debug.faults=true turns it on)");
-        auto i = self->state.fronts.find(name);
-        if (i == self->state.fronts.end())
-          return make_error(errc::not_found, "no service named '" + name
-                                               + "' on node "
-                                               + self->context().node);
-        return self->delegate(caf::actor_cast<front_control>(i->second),
-                              fault_atom::value);
+        return to_front(self, name, fault_atom::value);
       },
       [self](child_report& r) {
         auto name = r.name;

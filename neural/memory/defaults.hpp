@@ -8,7 +8,8 @@ namespace darwin::neural::memory {
 
 /// Hidden context units beside the 1000 of the sheet (0: the sheet alone).
 inline constexpr int default_context_units = 2000;
-/// Context units each stored episode recruits (docs/memory_and_hubs.md, "Context units").
+/// Context units each stored episode recruits (docs/memory_and_hubs.md,
+/// "Context units").
 inline constexpr int default_context_per_episode = 20;
 /// Euler steps of a recall (the original C++ code's K).
 inline constexpr int default_recall_steps = 500;

@@ -5,18 +5,14 @@
 // crash or hang, and the simulated arm stays within its limits.
 #include <atomic>
 #include <thread>
-#include <unistd.h>
 
-#include <arpa/inet.h>
 #include <catch2/catch.hpp>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <sys/time.h>
 
 #include "fuzz_lines.hpp"
 #include "io/robot/controller.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
+#include "loopback_client.hpp"
 
 using namespace darwin;
 
@@ -40,40 +36,6 @@ bool pmp_reply_ok(const std::string& r) {
   return !r.empty() && r.find('\n') == std::string::npos && r.size() < 600
          && (r == "ok" || r.rfind("221 ", 0) == 0
              || (r.rfind("fail ", 0) == 0 && r.size() > 8));
-}
-
-int connect_loopback(uint16_t port) {
-  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  timeval tv{20, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-bool send_all(int fd, const std::string& s) {
-  std::size_t done = 0;
-  while (done < s.size()) {
-    auto n = ::send(fd, s.data() + done, s.size() - done, MSG_NOSIGNAL);
-    if (n <= 0)
-      return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-std::string read_line(int fd) {
-  std::string out;
-  char c = 0;
-  while (::read(fd, &c, 1) == 1 && c != '\n')
-    out += c;
-  return out;
 }
 
 } // namespace
@@ -112,25 +74,24 @@ TEST_CASE("fuzz: the line server with concurrent clients, dropped "
     clients.emplace_back([&, c] {
       fuzz::lines gen{100 + static_cast<uint64_t>(c), pmp_words};
       for (int round = 0; round < 6; ++round) {
-        int fd = connect_loopback(server.port());
-        if (fd < 0) {
+        test::raw_client client{server.port()};
+        if (client.fd < 0) {
           ++bad;
           return;
         }
         const bool drop = round % 3 == 2; // leave without reading replies
         for (int i = 0; i < 60; ++i) {
-          if (!send_all(fd, gen.next() + "\n")) {
+          if (!client.send(gen.next() + "\n")) {
             ++bad;
             break;
           }
           if (drop)
             continue;
-          auto r = read_line(fd);
+          auto r = client.line();
           if (!pmp_reply_ok(r))
             ++bad;
           ++replies;
         }
-        ::close(fd);
       }
     });
   for (auto& t : clients)
@@ -138,12 +99,11 @@ TEST_CASE("fuzz: the line server with concurrent clients, dropped "
   CHECK(bad == 0);
   CHECK(replies == 4 * 4 * 60);
   // Still serving.
-  int fd = connect_loopback(server.port());
-  REQUIRE(fd >= 0);
-  REQUIRE(send_all(fd, "MICG (1 2 3)\nREA\n"));
-  CHECK(read_line(fd) == "ok");
-  CHECK(read_line(fd).rfind("221 1 1.000 2.000 3.000", 0) == 0);
-  ::close(fd);
+  test::raw_client last{server.port()};
+  REQUIRE(last.fd >= 0);
+  REQUIRE(last.send("MICG (1 2 3)\nREA\n"));
+  CHECK(last.line() == "ok");
+  CHECK(last.line().rfind("221 1 1.000 2.000 3.000", 0) == 0);
 }
 
 TEST_CASE("fuzz: the controller protocol answers ok or err and keeps the arm "

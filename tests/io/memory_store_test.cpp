@@ -47,6 +47,15 @@ io::memory_snapshot first(const std::vector<std::vector<int>>& all,
   return s;
 }
 
+/// A store holding versions 1-3 (1, 2 and 3 episodes).
+io::memory_store three_versions(const temp_dir& d) {
+  io::memory_store store(d.path.string(), true);
+  auto all = sheets(3);
+  for (std::size_t n = 1; n <= 3; ++n)
+    store.save(first(all, n), "v" + std::to_string(n));
+  return store;
+}
+
 } // namespace
 
 SCENARIO("every store makes a version the user can keep or roll back",
@@ -100,10 +109,7 @@ TEST_CASE("a directory of versions without 'current' is refused, never "
           "re-seeded",
           "[io][memory]") {
   temp_dir d;
-  io::memory_store store(d.path.string(), true);
-  auto all = sheets(3);
-  for (std::size_t n = 1; n <= 3; ++n)
-    store.save(first(all, n), "v" + std::to_string(n));
+  auto store = three_versions(d);
   fs::remove(d.path / "current");
   // The newest whole version is named, with the command that chooses it;
   // a damaged newest one is passed over.
@@ -129,10 +135,7 @@ TEST_CASE("a directory of versions without 'current' is refused, never "
 TEST_CASE("a damaged old version is listed as damaged, the rest as they are",
           "[io][memory]") {
   temp_dir d;
-  io::memory_store store(d.path.string(), true);
-  auto all = sheets(3);
-  for (std::size_t n = 1; n <= 3; ++n)
-    store.save(first(all, n), "v" + std::to_string(n));
+  auto store = three_versions(d);
   std::ofstream(store.path_of(1)) << "not json";
   auto list = store.list();
   REQUIRE(list.size() == 3);

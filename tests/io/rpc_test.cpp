@@ -3,17 +3,15 @@
 #include <thread>
 #include <unistd.h>
 
-#include <arpa/inet.h>
 #include <catch2/catch.hpp>
-#include <netinet/in.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
-#include <sys/time.h>
 
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
+#include "loopback_client.hpp"
 
 using namespace darwin::io;
+using darwin::test::raw_client;
 
 namespace {
 
@@ -27,48 +25,6 @@ pmp_answer echo_target(const pmp_command& c) {
   a.joints_deg = {10, -20.5};
   return a;
 }
-
-/// A blocking loopback client with a 10 s receive limit (a listener that
-/// stopped accepting shows as an empty reply, not a hang).
-struct raw_client {
-  int fd = -1;
-  explicit raw_client(uint16_t port) {
-    fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (fd < 0)
-      return;
-    timeval tv{10, 0};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(port);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      ::close(fd);
-      fd = -1;
-    }
-  }
-  ~raw_client() {
-    if (fd >= 0)
-      ::close(fd);
-  }
-  bool send(const std::string& text) {
-    std::size_t done = 0;
-    while (done < text.size()) {
-      auto n = ::write(fd, text.data() + done, text.size() - done);
-      if (n <= 0)
-        return false;
-      done += static_cast<std::size_t>(n);
-    }
-    return true;
-  }
-  std::string line() {
-    std::string out;
-    char c = 0;
-    while (::read(fd, &c, 1) == 1 && c != '\n')
-      out += c;
-    return out;
-  }
-};
 
 line_handler echo_lines() {
   return [](const std::string& l) { return "echo " + l; };
