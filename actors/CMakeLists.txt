@@ -8,7 +8,9 @@ add_library(darwin_actors STATIC
   pmp.cpp
   memory.cpp
   perception.cpp
-  acting.cpp
+  robot_io.cpp
+  grasp.cpp
+  align.cpp
   cli/console.cpp)
 target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural

@@ -31,7 +31,8 @@ service_factory vision_service();
 /// appeared / moved / vanished events.
 service_factory opc_service();
 
-/// Robot I/O with posture control (actors/acting.cpp), on the simulated
+/// Robot I/O with posture control (actors/robot_io.cpp), grasp
+/// (actors/grasp.cpp) and align (actors/align.cpp), on the simulated
 /// cell's world service.
 service_factory robot_io_service();
 service_factory grasp_service();

@@ -7,15 +7,18 @@
 /// pipeline (detection + pose; the rendering is timed apart).
 ///
 ///   build-bench/tests/bench/bench_vision [--scenes N] [--scene NAME]
+///       [--camera NAME]   (default: the scene's own camera, else carmine)
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "io/robot/robot_config.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/pose_error.hpp"
 
@@ -40,12 +43,20 @@ double pct(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   int scenes = 200;
   std::string scene_name = "fuse_box";
+  std::string camera_name; // default: the scene's own camera if there is one
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
       scenes = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--scene") && i + 1 < argc)
       scene_name = argv[++i];
-  auto cam = io::load_camera(io::camera_path("carmine"));
+    else if (!std::strcmp(argv[i], "--camera") && i + 1 < argc)
+      camera_name = argv[++i];
+  if (camera_name.empty())
+    camera_name = std::filesystem::exists(io::config_directory() + "/cameras/"
+                                          + scene_name + ".json")
+                    ? scene_name
+                    : "carmine";
+  auto cam = io::load_camera(io::camera_path(camera_name));
   // A camera file that is wrong as a quick calibration can be: 6 mm too
   // high, turned by 1.5 degrees about its centre.
   const io::camera wrong = io::turned_about_centre(
@@ -93,9 +104,10 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("scene %s, %d seeds, camera carmine (640x480), noise on; the "
+  std::printf("scene %s, %d seeds, camera %s (%dx%d), noise on; the "
               "same frames through each variant\n\n",
-              scene_name.c_str(), scenes);
+              scene_name.c_str(), scenes, camera_name.c_str(), cam.width,
+              cam.height);
   std::printf("| variant | object | detected | t median | t p95 | r median | "
               "r p95 | ADD(-S) < 10 %% diam | ms/frame median, p95 |\n"
               "|---|---|---|---|---|---|---|---|---|\n");

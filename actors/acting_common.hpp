@@ -1,0 +1,120 @@
+#pragma once
+/// @file
+/// What the grasp and align services share (actors/grasp.cpp,
+/// actors/align.cpp): what they know of the cell, and the asks they make
+/// of the PMP and robot_io. Internal to the actors layer.
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "actors/ask_service.hpp"
+#include "actors/cell_messages.hpp"
+#include "actors/node_context.hpp"
+#include "io/text/numbers.hpp"
+#include "io/world/world.hpp"
+#include "messages/interfaces.hpp"
+
+namespace darwin::acting {
+
+// -- what grasp and align know of the cell
+// -------------------------------------
+
+struct cell_bundle {
+  std::map<std::string, io::object_model> models;
+  double finger_length_m = 0;
+  /// The robot has tool-down couplings (the industrial arms): grasp and
+  /// align point the tool at the table. Without (the iCub) the hand's
+  /// grasp point is the flange itself and reaches leave the wrist to the
+  /// PMP's comfort.
+  bool tool_down = false;
+};
+
+inline std::shared_ptr<const cell_bundle>
+load_cell(const node_context_ptr& ctx) {
+  auto b = std::make_shared<cell_bundle>();
+  auto cell = io::load_scene(ctx->world_scene, ctx->world_seed);
+  b->models = cell.models();
+  b->finger_length_m = cell.finger_length();
+  b->tool_down = !cell.robot().pmp.tool_down.empty();
+  if (!b->tool_down && b->finger_length_m > 0)
+    throw std::runtime_error(
+      "scene '" + ctx->world_scene + "': the hand's tool point is "
+      + std::to_string(b->finger_length_m) + " m off the flange, but robot "
+      + cell.robot().name
+      + " has no tool_down couplings to point it (set finger_length_m 0)");
+  return b;
+}
+
+inline vec3 mm_of(const Eigen::Vector3d& m) {
+  return {m.x() * 1e3, m.y() * 1e3, m.z() * 1e3};
+}
+
+inline Eigen::Vector3d m_of(const vec3& mm) {
+  return Eigen::Vector3d{mm.x, mm.y, mm.z} * 1e-3;
+}
+
+// An executed reach that puts the tool point at `tcp` (tool down when the
+// robot has the couplings).
+inline pmp_request reach_tcp(const cell_bundle& b, const Eigen::Vector3d& tcp,
+                             const std::string& object) {
+  pmp_request r;
+  r.goal = pmp_goal::reach;
+  r.execute = true;
+  r.tool_down = b.tool_down;
+  r.object_id = object;
+  // Tool down: the flange sits the finger length above the fingertips.
+  r.target_mm = mm_of(tcp + Eigen::Vector3d{0, 0, b.finger_length_m});
+  return r;
+}
+
+// The tool point the forward model predicts for a tool-down reply.
+inline Eigen::Vector3d tcp_of(const cell_bundle& b, const pmp_reply& r) {
+  return m_of(r.predicted_mm) - Eigen::Vector3d{0, 0, b.finger_length_m};
+}
+
+// Executes a tool-down reach through the PMP; a reach that does not
+// converge is an error naming what it was for.
+template <class Self, class Promise, class Next>
+void move_tcp(Self* self, const node_context_ptr& ctx, Promise rp,
+              const cell_bundle& b, const Eigen::Vector3d& tcp,
+              const std::string& object, const std::string& what, Next next) {
+  ask_service<pmp_actor>(
+    self, ctx, "pmp", rp, errc::unavailable, "acting needs the pmp service",
+    [rp, what, tcp, next](pmp_reply& r) mutable {
+      if (!r.success || !r.executed) {
+        rp.deliver(make_error(errc::not_converged,
+                              "the PMP did not converge " + what + " at "
+                                + io::format_mm(tcp) + ": not executed"));
+        return;
+      }
+      next(r);
+    },
+    reach_tcp(b, tcp, object));
+}
+
+template <class Self, class Promise, class Next>
+void gripper(Self* self, const node_context_ptr& ctx, Promise rp,
+             gripper_action a, Next next) {
+  gripper_command c;
+  c.action = a;
+  c.width_m = io::world::max_opening_m;
+  ask_service<robot_io_actor>(self, ctx, "robot_io", rp, errc::unavailable,
+                              "acting needs the robot_io service", next, c);
+}
+
+inline const object_pose* find_object(const scene& s, const std::string& id) {
+  for (const auto& o : s.objects)
+    if (o.object_id == id)
+      return &o;
+  return nullptr;
+}
+
+inline std::string seen_list(const scene& s) {
+  std::string out;
+  for (const auto& o : s.objects)
+    out += (out.empty() ? "" : ", ") + o.object_id;
+  return out.empty() ? "nothing" : out;
+}
+
+} // namespace darwin::acting

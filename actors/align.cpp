@@ -1,0 +1,294 @@
+/// @file
+/// align (the observer's Align, manual 7.3.2): the vision-measured offset
+/// from the held object's tip to the hole entry plus the forward model's
+/// position sets the next PMP goal, until aligned; then it descends and
+/// releases. The geometry and the choice of hole are io/robot/align.*.
+/// Every failure is a clear error naming it; none hangs.
+
+#include "io/robot/align.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/acting_common.hpp"
+#include "actors/ask_service.hpp"
+#include "actors/cell_messages.hpp"
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+
+namespace darwin {
+
+namespace {
+
+using namespace acting;
+
+// -- align --------------------------------------------------------------------
+
+struct align_params {
+  double hover_m = 0.006;    ///< fuse tip above the entry while aligning
+  double release_m = 0.002;  ///< fuse tip above the entry when released
+  double aligned_m = 0.0005; ///< sideways offset (vision) counted aligned
+  int max_iterations = 8;
+};
+
+struct align_state {
+  service_info info;
+  std::shared_ptr<const cell_bundle> bundle;
+  align_params params;
+};
+
+using align_impl = traced_actor<align_state, align_actor::base>;
+
+/// One alignment in progress.
+struct align_job {
+  caf::typed_response_promise<align_report> rp;
+  std::string object, target;
+  std::string target_kind, object_kind;
+  Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();
+  int hole = -1;
+  Eigen::Vector3d tcp = Eigen::Vector3d::Zero(); ///< forward model, now
+  double tip_below_tcp = 0; ///< the held object's grasp height
+  bool descended = false;
+  align_report report;
+};
+
+using job_ptr = std::shared_ptr<align_job>;
+
+void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j);
+
+// Executes a correction of the tool point and measures again.
+void align_move(align_impl* self, const node_context_ptr& ctx, job_ptr j,
+                const Eigen::Vector3d& tcp) {
+  const auto& b = *self->state.bundle;
+  move_tcp(self, ctx, j->rp, b, tcp, j->object, "aligning over " + j->target,
+           [self, ctx, j](pmp_reply& r) {
+             j->tcp = tcp_of(*self->state.bundle, r);
+             j->report.motion_s += r.motion_s;
+             align_measure(self, ctx, j);
+           });
+}
+
+void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
+  gripper(self, ctx, j->rp, gripper_action::open, [j](gripper_state& g) {
+    j->report.released = g.released;
+    j->report.inserted = g.released.outcome == "inserted";
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%s after %u corrections: vision offset %.2f mm sideways, "
+                  "%.1f mm above the entry",
+                  j->report.inserted ? "inserted" : "released, not inserted,",
+                  j->report.iterations, j->report.sideways_mm,
+                  j->report.height_mm);
+    j->report.why = buf;
+    j->rp.deliver(j->report);
+  });
+}
+
+void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
+  ask_service<vision_actor>(
+    self, ctx, "vision", j->rp, errc::unavailable, "align needs vision",
+    [self, ctx, j](std::vector<object_pose>& seen) {
+      const auto& b = *self->state.bundle;
+      const auto& P = self->state.params;
+      // The target: the object of its kind nearest where the OPC had it;
+      // the held object: the one of its kind nearest the tool point.
+      const object_pose *target = nullptr, *held = nullptr;
+      double dt = 0.03, dh = 0.03;
+      for (const auto& o : seen) {
+        const Eigen::Vector3d p{o.X_world_object.p.x, o.X_world_object.p.y,
+                                o.X_world_object.p.z};
+        if (o.object_class == j->target_kind
+            && (p - j->target_pose.translation()).norm() < dt) {
+          dt = (p - j->target_pose.translation()).norm();
+          target = &o;
+        }
+        const Eigen::Vector3d tip =
+          j->tcp - Eigen::Vector3d{0, 0, j->tip_below_tcp};
+        if (o.object_class == j->object_kind && (p - tip).norm() < dh) {
+          dh = (p - tip).norm();
+          held = &o;
+        }
+      }
+      if (target == nullptr || held == nullptr) {
+        std::string sees;
+        for (const auto& o : seen)
+          sees += (sees.empty() ? "" : ", ") + o.object_class + " at "
+                  + io::format_mm(Eigen::Vector3d{o.X_world_object.p.x,
+                                                  o.X_world_object.p.y,
+                                                  o.X_world_object.p.z});
+        const Eigen::Vector3d where =
+          target == nullptr
+            ? Eigen::Vector3d(j->target_pose.translation())
+            : Eigen::Vector3d(j->tcp - Eigen::Vector3d{0, 0, j->tip_below_tcp});
+        j->rp.deliver(make_error(
+          errc::not_found,
+          "align: vision does not see "
+            + (target == nullptr ? j->target : j->object) + " within 30 mm of "
+            + io::format_mm(where) + " (it sees "
+            + (sees.empty() ? std::string("nothing") : sees) + ")"));
+        return;
+      }
+      const auto& m = b.models.at(j->target_kind);
+      const Eigen::Isometry3d T = from_pose(target->X_world_object);
+      const Eigen::Vector3d entry =
+        T * m.holes[static_cast<std::size_t>(j->hole)];
+      const Eigen::Vector3d axis = T.linear().col(2);
+      // The fuse's frame sits at its tip (the centre of its bottom face).
+      const auto off = io::measure_alignment(
+        entry, axis, from_pose(held->X_world_object).translation());
+      j->report.sideways_mm = off.side.norm() * 1e3;
+      if (j->report.iterations == 0)
+        j->report.first_sideways_mm = j->report.sideways_mm;
+      j->report.height_mm = off.height_m * 1e3;
+      io::align_tolerance tol;
+      tol.sideways_m = P.aligned_m;
+      const bool aligned =
+        io::is_aligned(off, j->descended ? P.release_m : P.hover_m, tol);
+      if (aligned && j->descended) {
+        align_release(self, ctx, j);
+        return;
+      }
+      // Aligned at the hover height: descend (always allowed); otherwise
+      // correct, within the budget.
+      if (!aligned
+          && static_cast<int>(j->report.iterations) >= P.max_iterations) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "not aligned after %d corrections: vision still sees "
+                      "%.2f mm sideways, %.1f mm above the entry; the fuse is "
+                      "still held",
+                      P.max_iterations, off.side.norm() * 1e3,
+                      off.height_m * 1e3);
+        j->report.why = buf;
+        j->rp.deliver(j->report);
+        return;
+      }
+      if (aligned)
+        j->descended = true;
+      ++j->report.iterations;
+      // The measured offset plus where the forward model says the tool is:
+      // the next goal (manual 7.3.2).
+      const Eigen::Vector3d goal = io::next_tool_goal(
+        j->tcp, off, axis, j->descended ? P.release_m : P.hover_m);
+      align_move(self, ctx, j, goal);
+    },
+    detect_atom::value);
+}
+
+align_actor::behavior_type align_behavior(align_impl* self,
+                                          node_context_ptr ctx) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self, ctx](align_atom, const std::string& object,
+                const std::string& target_spec) -> caf::result<align_report> {
+      // Every check on the request before the response promise: an error
+      // returned after make_response_promise would never be delivered.
+      io::align_target t;
+      try {
+        t = io::parse_align_target(target_spec);
+      } catch (const std::invalid_argument& e) {
+        return make_error(errc::invalid_argument, e.what());
+      }
+      const auto& b = *self->state.bundle;
+      const auto object_kind = io::kind_of(object);
+      auto om = b.models.find(object_kind);
+      auto tm = b.models.find(t.kind);
+      if (om == b.models.end() || tm == b.models.end())
+        return make_error(errc::not_supported,
+                          "align knows no model of '"
+                            + (om == b.models.end() ? object_kind : t.kind)
+                            + "'");
+      if (tm->second.holes.empty())
+        return make_error(errc::invalid_argument,
+                          "'" + t.id + "' has no holes to insert into");
+      if (t.hole >= static_cast<int>(tm->second.holes.size()))
+        return make_error(errc::invalid_argument,
+                          "'" + t.id + "' has holes 0-"
+                            + std::to_string(tm->second.holes.size() - 1)
+                            + ", not " + std::to_string(t.hole));
+      auto j = std::make_shared<align_job>();
+      j->rp = self->make_response_promise<align_report>();
+      j->object = object;
+      j->object_kind = object_kind;
+      j->target = t.id;
+      j->target_kind = t.kind;
+      j->hole = t.hole;
+      j->report.object = object;
+      j->report.target = j->target;
+      j->tip_below_tcp = om->second.grasp.z();
+      gripper(
+        self, ctx, j->rp, gripper_action::stop,
+        [self, ctx, j](gripper_state& g) {
+          if (!g.holding) {
+            j->rp.deliver(make_error(errc::invalid_argument,
+                                     "align: the gripper holds nothing; "
+                                     "grasp "
+                                       + j->object + " first"));
+            return;
+          }
+          ask_service<opc_actor>(
+            self, ctx, "opc", j->rp, errc::unavailable,
+            "align needs the opc service",
+            [self, ctx, j](scene& s) {
+              const auto* t = find_object(s, j->target);
+              if (t == nullptr) {
+                j->rp.deliver(
+                  make_error(errc::not_found, "no '" + j->target
+                                                + "' in the scene (it sees "
+                                                + seen_list(s) + ")"));
+                return;
+              }
+              j->target_pose = from_pose(t->X_world_object);
+              const auto& m = self->state.bundle->models.at(j->target_kind);
+              if (j->hole < 0) {
+                // The first hole no seen object sits in.
+                std::vector<Eigen::Vector3d> entries, others;
+                for (const auto& h : m.holes)
+                  entries.push_back(j->target_pose * h);
+                for (const auto& o : s.objects)
+                  if (o.object_class != j->target_kind)
+                    others.push_back(from_pose(o.X_world_object).translation());
+                const auto free = io::free_holes(entries, others);
+                for (std::size_t k = 0; k < free.size() && j->hole < 0; ++k)
+                  if (free[k])
+                    j->hole = static_cast<int>(k);
+                if (j->hole < 0) {
+                  j->rp.deliver(
+                    make_error(errc::not_found,
+                               "every hole of " + j->target + " is taken"));
+                  return;
+                }
+              }
+              j->report.hole = j->hole;
+              const Eigen::Vector3d entry =
+                j->target_pose * m.holes[static_cast<std::size_t>(j->hole)];
+              // Over the hole on the body model alone; vision corrects.
+              const Eigen::Vector3d tcp =
+                entry
+                + Eigen::Vector3d{
+                  0, 0, self->state.params.hover_m + j->tip_below_tcp};
+              align_move(self, ctx, j, tcp);
+            },
+            scene_atom::value);
+        });
+      return j->rp;
+    },
+  };
+}
+
+} // namespace
+
+service_factory align_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto shared = load_cell(ctx);
+    auto behavior = [shared, ctx](align_impl* self) {
+      self->state.bundle = shared;
+      return align_behavior(self, ctx);
+    };
+    return make_service<align_actor, align_state>("align", behavior)(ctx);
+  };
+}
+
+} // namespace darwin
