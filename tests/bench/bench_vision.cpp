@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
     for (auto& v : variants) {
       io::detect_options opt;
       opt.fit_table = v.fit_table;
+      opt.table_z = w.table_z(); // the scene's table (the iCub's: -0.06 m)
       f.cam = v.miscalibrated ? wrong : cam;
       io::table_estimate t;
       auto a = std::chrono::steady_clock::now();
