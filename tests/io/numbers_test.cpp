@@ -1,0 +1,28 @@
+// The one number parser of every text edge: whole tokens, finite, in range.
+#include <catch2/catch.hpp>
+
+#include "io/text/numbers.hpp"
+
+using namespace darwin;
+
+TEST_CASE("numbers are whole tokens, finite and in range", "[io][text]") {
+  CHECK(io::to_double("500") == 500.0);
+  CHECK(io::to_double("-1.5e2") == -150.0);
+  CHECK_FALSE(io::to_double("500abc")); // the console once read it as 500
+  CHECK_FALSE(io::to_double(""));
+  CHECK_FALSE(io::to_double(" 5"));
+  CHECK_FALSE(io::to_double("nan"));
+  CHECK_FALSE(io::to_double("inf"));
+  CHECK_FALSE(io::to_double("1e999"));
+  CHECK_FALSE(io::to_double(std::string(100, '1')));
+  CHECK(io::to_integer("42") == 42);
+  CHECK_FALSE(io::to_integer("4.2"));
+  CHECK_FALSE(io::to_integer("99999999999999999999"));
+  CHECK_THROWS_WITH(io::parse_double("500abc", "reach X (mm)"),
+                    "reach X (mm) must be a number, not '500abc'");
+  CHECK_THROWS_WITH(io::parse_integer("99", "the hole", 0, 2),
+                    "the hole must be an integer from 0 to 2, not '99'");
+  CHECK(io::quoted(std::string(100, 'x')).size() == 42);
+  CHECK(io::format_mm(0.65, 0.05, 0.2) == "(650.0 50.0 200.0) mm");
+  CHECK(io::format_mm(1e305, 0, -1e305) == "(1e+308 0.0 -1e+308) mm");
+}
