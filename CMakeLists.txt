@@ -53,41 +53,16 @@ if(DARWIN_SANITIZERS)
   add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${DARWIN_SANITIZERS})
+  # Whoever links the installed, sanitized libraries needs the runtime too.
+  target_link_options(darwin_arch INTERFACE -fsanitize=${DARWIN_SANITIZERS})
   # GCC 12 reports false maybe-uninitialized warnings in <regex> and
   # <functional> under the sanitizers' instrumentation.
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
-# -- CAF: Debian ships no CMake config, so wrap it in imported targets -------
-find_path(CAF_INCLUDE_DIR caf/all.hpp)
-find_library(CAF_CORE_LIBRARY caf_core)
-find_library(CAF_IO_LIBRARY caf_io)
-find_library(CAF_OPENSSL_LIBRARY caf_openssl)
-if(NOT CAF_INCLUDE_DIR OR NOT CAF_CORE_LIBRARY OR NOT CAF_IO_LIBRARY)
-  message(FATAL_ERROR "CAF not found: install libcaf-dev (bash .ci/setup does)")
-endif()
-file(STRINGS "${CAF_INCLUDE_DIR}/caf/config.hpp" _caf_version_line
-     REGEX "^#define CAF_VERSION [0-9]+")
-string(REGEX REPLACE ".* ([0-9]+)$" "\\1" CAF_VERSION "${_caf_version_line}")
-if(CAF_VERSION LESS 1706 OR NOT CAF_VERSION LESS 1800)
-  message(FATAL_ERROR "darwin needs CAF 0.17.6+ (0.17 series), found ${CAF_VERSION}")
-endif()
-find_package(Threads REQUIRED)
-add_library(CAF::core UNKNOWN IMPORTED)
-set_target_properties(CAF::core PROPERTIES
-  IMPORTED_LOCATION "${CAF_CORE_LIBRARY}"
-  INTERFACE_INCLUDE_DIRECTORIES "${CAF_INCLUDE_DIR}"
-  INTERFACE_LINK_LIBRARIES Threads::Threads)
-add_library(CAF::io UNKNOWN IMPORTED)
-set_target_properties(CAF::io PROPERTIES
-  IMPORTED_LOCATION "${CAF_IO_LIBRARY}"
-  INTERFACE_LINK_LIBRARIES CAF::core)
-if(CAF_OPENSSL_LIBRARY)
-  add_library(CAF::openssl UNKNOWN IMPORTED)
-  set_target_properties(CAF::openssl PROPERTIES
-    IMPORTED_LOCATION "${CAF_OPENSSL_LIBRARY}"
-    INTERFACE_LINK_LIBRARIES CAF::io)
-endif()
+# -- CAF: Debian ships no CMake config; cmake/darwin_caf.cmake wraps it in
+# imported targets (and is installed, for find_package(darwin)).
+include(${PROJECT_SOURCE_DIR}/cmake/darwin_caf.cmake)
 message(STATUS "CAF ${CAF_VERSION}: ${CAF_CORE_LIBRARY}")
 
 # -- other dependencies -------------------------------------------------------
@@ -112,10 +87,58 @@ function(darwin_forbid_caf target)
   target_include_directories(${target} BEFORE PRIVATE "${DARWIN_NOCAF_DIR}")
 endfunction()
 
+# -- where things go on `cmake --install` (GNU layout under the prefix) ------
+include(GNUInstallDirs)
+set(DARWIN_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_FULL_DATADIR}/darwin/config")
+# darwin_public_headers(target): the repository root on the include path in
+# the build tree ("neural/mlp/mlp.hpp"), include/darwin when installed.
+function(darwin_public_headers target)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/darwin>)
+endfunction()
+
 add_subdirectory(messages)
 add_subdirectory(neural)
 add_subdirectory(io)
 add_subdirectory(actors)
+
+# -- the installable package: find_package(darwin) gives darwin::messages,
+# darwin::neural, darwin::io, darwin::actors (docs/installing.md) ----------
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(darwin_arch PROPERTIES EXPORT_NAME arch)
+set_target_properties(darwin_messages PROPERTIES EXPORT_NAME messages)
+set_target_properties(darwin_neural PROPERTIES EXPORT_NAME neural)
+set_target_properties(darwin_io PROPERTIES EXPORT_NAME io)
+set_target_properties(darwin_pcl PROPERTIES EXPORT_NAME pcl
+  INSTALL_RPATH "$ORIGIN")
+set_target_properties(darwin_actors PROPERTIES EXPORT_NAME actors)
+set_target_properties(darwin PROPERTIES
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS darwin_arch darwin_messages darwin_neural darwin_io darwin_pcl
+                darwin_actors
+        EXPORT darwin-targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS darwin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir messages neural io actors)
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/darwin/${dir}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/config)
+set(DARWIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/darwin)
+install(EXPORT darwin-targets NAMESPACE darwin:: DESTINATION ${DARWIN_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+set(DARWIN_CONFIG_REL ${CMAKE_INSTALL_DATADIR}/darwin/config)
+configure_package_config_file(cmake/darwin-config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/darwin-config.cmake
+  INSTALL_DESTINATION ${DARWIN_CMAKE_DIR} PATH_VARS DARWIN_CONFIG_REL)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/darwin-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/darwin-config.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/darwin-config-version.cmake
+              cmake/darwin_caf.cmake
+        DESTINATION ${DARWIN_CMAKE_DIR})
 
 if(DARWIN_BUILD_TESTS)
   enable_testing()

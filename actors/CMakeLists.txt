@@ -12,7 +12,7 @@ add_library(darwin_actors STATIC
   grasp.cpp
   align.cpp
   cli/console.cpp)
-target_include_directories(darwin_actors PUBLIC ${PROJECT_SOURCE_DIR})
+darwin_public_headers(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)
 

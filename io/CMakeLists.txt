@@ -32,7 +32,7 @@ add_library(darwin_io STATIC
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)
-target_include_directories(darwin_io PUBLIC ${PROJECT_SOURCE_DIR})
+darwin_public_headers(darwin_io)
 target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
@@ -41,8 +41,9 @@ target_link_libraries(darwin_io
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(darwin_io PUBLIC
-  DARWIN_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# Where config/ is looked for after $DARWIN_CONFIG_DIR (io/robot/robot_config.hpp).
+set_source_files_properties(robot/robot_config.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DARWIN_SOURCE_CONFIG_DIR=\"${PROJECT_SOURCE_DIR}/config\";DARWIN_INSTALL_CONFIG_DIR=\"${DARWIN_INSTALL_CONFIG_DIR}\"")
 # PCL, behind its own shared library (io/vision/pcl_core.hpp says why):
 # SSE2 baseline (no darwin_arch), hidden symbols, nothing Eigen across.
 # Only PCL's own headers, not the VTK/Qt paths its imported targets carry

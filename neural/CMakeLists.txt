@@ -14,7 +14,7 @@ add_library(darwin_neural STATIC
   memory/planner.cpp
   memory/schemas.cpp
   pmp/pmp.cpp)
-target_include_directories(darwin_neural PUBLIC ${PROJECT_SOURCE_DIR})
+darwin_public_headers(darwin_neural)
 target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
 # Training runs Eigen's matrix products on both cores.
 if(OpenMP_CXX_FOUND)

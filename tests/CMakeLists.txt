@@ -67,6 +67,13 @@ add_test(NAME controller_sim_process
                  $<TARGET_FILE:darwin>)
 set_tests_properties(controller_sim_process PROPERTIES TIMEOUT 120)
 
+# The package: cmake --install into a temporary prefix, then a consumer
+# project built against it (tests/install/consumer).
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
 # The command line: help on every subcommand, exit codes, flag errors.
 add_test(NAME cli_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/cli_test.sh

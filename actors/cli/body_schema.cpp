@@ -372,6 +372,11 @@ void add_body_schema(CLI::App& app, action& act) {
     add_train_flags(c, o->t);
     c->callback([o, &act] {
       act = [o] {
+        if (o->out_dir.empty() && !io::is_source_config(io::config_directory()))
+          throw std::runtime_error(
+            "the models live in " + io::config_directory()
+            + ", which is not darwin's source tree: give --out-dir DIR "
+              "(an installed tree is never rewritten)");
         std::vector<std::string> robots;
         if (!o->robot.empty())
           robots.push_back(o->robot);

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "actors/cli/cli.hpp"
+#include "io/robot/robot_config.hpp"
 
 namespace darwin::cli {
 
@@ -94,7 +95,10 @@ int dispatch(int argc, char** argv) {
   CLI::App app{"darwin: the DARWIN cognitive architecture for assembly "
                "robots, as supervised CAF actors.",
                "darwin"};
-  app.set_version_flag("--version", "darwin " DARWIN_VERSION);
+  app.set_version_flag("--version", [] {
+    return std::string{"darwin " DARWIN_VERSION "\nconfig: "}
+           + io::config_directory();
+  });
   app.require_subcommand(1);
   app.allow_extras(); // checked below, so that the closest flag is named
   action act;

@@ -21,12 +21,35 @@ bool robot_config::in_trusted_workspace(const Eigen::Vector3d& p) const {
          && (p.array() <= trusted_max().array()).all();
 }
 
+namespace {
+
+/// <prefix>/share/darwin/config for the running program when it sits in
+/// <prefix>/bin (an installed darwin, or a consumer installed beside it).
+std::string beside_executable() {
+  std::error_code ec;
+  auto exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec)
+    return {};
+  auto dir = exe.parent_path().parent_path() / "share" / "darwin" / "config";
+  return fs::is_directory(dir / "robots", ec) ? dir.string() : std::string{};
+}
+
+} // namespace
+
 std::string config_directory() {
   if (const char* env = std::getenv("DARWIN_CONFIG_DIR"); env && *env)
     return env;
-  if (fs::is_directory("config/robots"))
-    return "config";
-  return DARWIN_DEFAULT_CONFIG_DIR;
+  if (auto dir = beside_executable(); !dir.empty())
+    return dir;
+  std::error_code ec;
+  if (fs::is_directory(fs::path{DARWIN_INSTALL_CONFIG_DIR} / "robots", ec))
+    return DARWIN_INSTALL_CONFIG_DIR;
+  return DARWIN_SOURCE_CONFIG_DIR;
+}
+
+bool is_source_config(const std::string& dir) {
+  std::error_code ec;
+  return fs::equivalent(dir, DARWIN_SOURCE_CONFIG_DIR, ec);
 }
 
 std::vector<std::string> shipped_robots() {

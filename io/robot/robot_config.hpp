@@ -39,8 +39,14 @@ struct robot_config {
 };
 
 /// The directory of the shipped configuration: $DARWIN_CONFIG_DIR, else
-/// ./config if it holds robots/, else the source tree's config/.
+/// the install prefix's share/darwin/config (that of the running program,
+/// then the configured CMAKE_INSTALL_PREFIX), else the source tree's
+/// config/. `darwin --version` prints which one is in use.
 std::string config_directory();
+
+/// Whether DIR is the source tree's config/ (the only one the shipped
+/// models and memories may be rewritten in without naming an output).
+bool is_source_config(const std::string& dir);
 
 /// Loads a robot by name ("tx90l": config/robots/tx90l/robot.json) or by the
 /// path of its robot.json. Throws std::runtime_error (kinematics_error for
