@@ -1,6 +1,6 @@
 # darwin: the DARWIN cognitive architecture as supervised CAF actors.
 #
-# Targets and the dependency rule (see README, Layout):
+# Targets and the dependency rule (see README.md, Layout):
 #   darwin_messages  typed messages, CAF core + std only
 #   darwin_neural    neural models, Eigen only (never CAF)
 #   darwin_io        kinematics, world, vision, sockets, files (never CAF)
@@ -80,7 +80,7 @@ file(GLOB_RECURSE _caf_headers RELATIVE "${CAF_INCLUDE_DIR}"
 foreach(_h IN LISTS _caf_headers)
   if(NOT EXISTS "${DARWIN_NOCAF_DIR}/${_h}")
     file(WRITE "${DARWIN_NOCAF_DIR}/${_h}"
-         "#error \"neural/ and io/ must not include CAF (${_h}); see README, Layout\"\n")
+         "#error \"neural/ and io/ must not include CAF (${_h}); see README.md, Layout\"\n")
   endif()
 endforeach()
 function(darwin_forbid_caf target)

@@ -59,8 +59,8 @@ typename Inspector::result_type inspect(Inspector& f, user_goal& x) {
   return f(caf::meta::type_name("user_goal"), x.verb, x.nouns);
 }
 
-/// A word encoded as a binary stimulus (ALGORITHMS 1.1): the indices of the
-/// active units of the position-by-letter vector.
+/// A word encoded as a binary stimulus (docs/memory_and_hubs.md, Hubs): the
+/// indices of the active units of the position-by-letter vector.
 struct word_code {
   std::string word;
   uint32_t size = 0;            ///< length of the stimulus vector
@@ -335,7 +335,7 @@ typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
            x.moving, x.holding, x.released, x.hand_joints_deg);
 }
 
-/// How an align-and-insert ended (manual 7.3.2, issue: acting).
+/// How an align-and-insert ended (manual 7.3.2).
 struct align_report {
   bool inserted = false;
   std::string object, target; ///< "fuse#1" into "stan#1"

@@ -74,6 +74,11 @@ add_test(NAME install_consumer
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
+# Every link, path and section named in docs and comments is there.
+add_test(NAME references_resolve
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/references_test.sh
+                 ${PROJECT_SOURCE_DIR})
+
 # The command line: help on every subcommand, exit codes, flag errors.
 add_test(NAME cli_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/cli_test.sh

@@ -167,7 +167,7 @@ void add_run(CLI::App& app, action& act) {
                 "default, then exit");
   run->footer("Node options: --darwin.NAME=VALUE overrides the deployment "
               "file (e.g. --darwin.world.seed=3); 'darwin run --long-help' "
-              "lists them, docs/configuration.md explains them. Console "
+              "lists them, docs/running.md explains them. Console "
               "commands: 'help' at the prompt, or docs/console.md.");
   run->allow_extras(); // --darwin.NAME=VALUE, checked by run_node
   run->callback([o, run, &act] {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The geometry of the closed-loop alignment (manual 7.3.2, ALGORITHMS 4):
+/// The geometry of the closed-loop alignment (manual 7.3.2, docs/acting.md):
 /// from what vision sees (a hole's entry and axis, the held fuse's tip) and
 /// where the forward model says the tool point is, the offset to correct
 /// and the next tool goal. No CAF, no vision, no robot: the align service

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The PMP's text RPC in the original vocabulary (manual 6.3-6.4,
-/// ALGORITHMS 3.4), one command per line:
+/// docs/protocols.md), one command per line:
 ///
 ///   CACT <1|19|21>   goal code: 1 reach, 19 initialise, 21 reach via a curve
 ///   BCHA <0|1|2>     body chain: 0 right arm (+torso), 1 left, 2 both

@@ -42,7 +42,7 @@ struct object_model {
   double speed = 1.0;
 };
 
-/// Tolerances of an insertion (ALGORITHMS 4, issue: acting): separate
+/// Tolerances of an insertion (docs/acting.md): separate
 /// sideways and approach tolerances instead of one distance.
 struct insertion_tolerance {
   double sideways_m = 0.002; ///< hole clearance

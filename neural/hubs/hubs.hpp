@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The observer's hubs (ALGORITHMS 1.2-1.3, manual 7.3.1): words to the
-/// action hub (verbs) and through the word map to the object hub (nouns),
+/// The observer's hubs (docs/memory_and_hubs.md, Hubs, manual 7.3.1): words to
+/// the action hub (verbs) and through the word map to the object hub (nouns),
 /// vision's colour and shape descriptors through their maps to the same
 /// object hub, retro-activation between maps and hub, and the body hub's
 /// map to the action hub that proposes explorative actions.

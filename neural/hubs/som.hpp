@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Self-organising maps (ALGORITHMS 1.2, manual eq. 6): Gaussian-kernel
-/// activation with lateral inhibition, and Kohonen training on a line of
-/// neurons.
+/// Self-organising maps (docs/memory_and_hubs.md, Hubs, manual eq. 6):
+/// Gaussian-kernel activation with lateral inhibition, and Kohonen training on
+/// a line of neurons.
 
 #include <cstdint>
 #include <vector>
@@ -57,7 +57,7 @@ public:
 ///   h += rate (-h + (1 - beta) W x)
 ///   x += rate (-x + (1 - beta) s + beta W^T h)
 /// with the stimulus s held as the maps' bottom-up input; values below
-/// `floor` are set to 0. (ALGORITHMS 1.3's form without the held stimulus
+/// `floor` are set to 0. (The Euler form without the held stimulus
 /// and with gain 1.3 on the top-down term is a power iteration: it forgets
 /// the stimulus and settles on W's leading pattern, whatever was shown.)
 /// Stable while beta (1 - beta) lambda_max(W^T W) < 1. Returns h; `x` is

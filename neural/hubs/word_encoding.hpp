@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Words to binary stimulus vectors (ALGORITHMS 1.1, manual 7.3.1).
+/// Words to binary stimulus vectors (docs/memory_and_hubs.md, Hubs,
+/// manual 7.3.1).
 
 #include <cstddef>
 #include <stdexcept>

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The neural episodic memory (ALGORITHMS 2.2-2.3): clipped Hebbian storage
-/// of sparse 20 x 50 episodes, each with its own code of hidden context
-/// units (see storage_params), into one binary connectivity T, and recall
-/// from a partial cue through the relaxation dynamics
+/// The neural episodic memory (docs/memory_and_hubs.md, Memory): clipped
+/// Hebbian storage of sparse 20 x 50 episodes, each with its own code of hidden
+/// context units (see storage_params), into one binary connectivity T, and
+/// recall from a partial cue through the relaxation dynamics
 ///   I_inh = max(0, -alpha + beta sum V)   (per pool: sheet, context)
 ///   u += dt (-lambda u + T V - I_inh),  V = max(u, 0)
 /// computed event by event: only the active units are stepped.

@@ -165,7 +165,8 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
       cues.push_back(std::move(c));
   };
   // Only an episode of the goal's verb can answer the goal, so only those
-  // give cues (the gating by episode k's own units of ALGORITHMS 2.4).
+  // give cues (the gating by episode k's own units of docs/memory_and_hubs.md,
+  // Memory).
   std::vector<const std::vector<int>*> own;
   for (const auto& e : mem.episodes())
     for (int r : rows_tagged(e, {48, 49}, true))

@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// From a request to a plan (ALGORITHMS 2.4, the original's MemControl):
-/// RememberPast builds one partial cue per stored episode from the request's
-/// context and runs each through the recall dynamics; TDMemCompHub lets the
-/// recalled memories of the goal compete through the object hub, weighed by
-/// their anticipated reward; TDMemCompBodyHub picks the cheapest memory not
-/// tried yet when a plan failed; FindOverlap/MemComb join winning chunks.
-/// The answer is a plan or "no relevant memory".
+/// From a request to a plan (docs/memory_and_hubs.md, Memory, the original's
+/// MemControl): RememberPast builds one partial cue per stored episode from the
+/// request's context and runs each through the recall dynamics; TDMemCompHub
+/// lets the recalled memories of the goal compete through the object hub,
+/// weighed by their anticipated reward; TDMemCompBodyHub picks the cheapest
+/// memory not tried yet when a plan failed; FindOverlap/MemComb join winning
+/// chunks. The answer is a plan or "no relevant memory".
 
 #include <string>
 #include <vector>

@@ -12,7 +12,7 @@
 
 namespace darwin::neural::memory {
 
-/// Action-hub slots (ALGORITHMS 1.2).
+/// Action-hub slots (docs/memory_and_hubs.md, The sheet).
 namespace act {
 constexpr int reach = 0, grasp = 1, search = 2, push = 3, pick_place = 4,
               seek_help = 5, terminate = 6, stack = 7, assemble = 9,
@@ -23,7 +23,8 @@ constexpr int reach = 0, grasp = 1, search = 2, push = 3, pick_place = 4,
 /// fbox); throws sheet_error for another word.
 const std::vector<int>& object_code(const std::string& noun);
 
-/// Body-hub outcome codes of the industrial observer (ALGORITHMS 2.1).
+/// Body-hub outcome codes of the industrial observer (docs/memory_and_hubs.md,
+/// The sheet).
 namespace body {
 extern const std::vector<int> search_ok, search_fail, reach_ok, reach_fail,
   grasp_ok, grasp_fail;

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The episodic memory's 20 x 50 sheet and its row grammar (ALGORITHMS 2.1):
-/// columns 0-41 carry hub activity, columns 42-49 tag what a row means.
-/// Neuron index = row * 50 + column.
+/// The episodic memory's 20 x 50 sheet and its row grammar
+/// (docs/memory_and_hubs.md, The sheet): columns 0-41 carry hub activity,
+/// columns 42-49 tag what a row means. Neuron index = row * 50 + column.
 
 #include <cstdint>
 #include <initializer_list>

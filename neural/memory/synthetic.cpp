@@ -20,7 +20,8 @@ std::vector<int> random_code(std::mt19937& rng, int lo, int hi, int size) {
 }
 
 // The verbs a user gives as goals and the actions a plan executes
-// (ALGORITHMS 1.2's slots; 5 seek help and 6 terminate are not goals).
+// (the action slots of docs/memory_and_hubs.md, The sheet; 5 seek help and 6
+// terminate are not goals).
 const std::vector<int> goal_verbs = {0, 1, 2, 3, 4, 7, 9, 10, 11};
 const std::vector<int> plan_actions = {0, 1, 2, 3, 4, 7, 10, 11};
 constexpr int max_actions = 6;
@@ -46,7 +47,8 @@ synthetic_world::synthetic_world(unsigned seed, int objects)
     ok_[a] = random_code(rng_, 0, 41, size(rng_));
     fail_[a] = random_code(rng_, 0, 41, size(rng_));
   }
-  // The original industrial observer's codes (ALGORITHMS 2.1).
+  // The original industrial observer's codes (docs/memory_and_hubs.md, The
+  // sheet).
   ok_[2] = {18, 19, 23};
   fail_[2] = {20, 21, 22};
   ok_[0] = {0, 1, 24};

@@ -4,8 +4,8 @@
 /// a seeded vocabulary of object-hub codes and body-hub outcome codes, and
 /// episodes of 1-6 actions, each followed by its body state, then
 /// terminate, a self-reward (#actions / 2 + 2) and the two goal rows
-/// (ALGORITHMS 2.1). Every episode has its own (verb, object, length), so
-/// its 2-row goal cue is its own.
+/// (docs/memory_and_hubs.md, The sheet). Every episode has its own (verb,
+/// object, length), so its 2-row goal cue is its own.
 
 #include <cstdint>
 #include <random>

@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// The Passive Motion Paradigm (manual 6.4, ALGORITHMS 3): a virtual target
-/// moves along a time base generator from the start to the goal (optionally
-/// through a via point); a force field pulls the end effector towards it; the
-/// Jacobian transpose of the body model turns the force into joint torques;
-/// an admittance turns torques into joint motion. A comfort field pulls the
-/// joints towards a rest posture inside the task's null space, joint limits
-/// are never crossed, and a terminal hold lets the last millimetres settle.
+/// The Passive Motion Paradigm (manual 6.4, docs/body_schema_and_pmp.md): a
+/// virtual target moves along a time base generator from the start to the goal
+/// (optionally through a via point); a force field pulls the end effector
+/// towards it; the Jacobian transpose of the body model turns the force into
+/// joint torques; an admittance turns torques into joint motion. A comfort
+/// field pulls the joints towards a rest posture inside the task's null space,
+/// joint limits are never crossed, and a terminal hold lets the last
+/// millimetres settle.
 
 #include <functional>
 #include <memory>

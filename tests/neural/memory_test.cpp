@@ -11,8 +11,9 @@ using namespace darwin::neural::memory;
 
 namespace {
 
-// ALGORITHMS 2.1's example: search ok, reach, reach ok, terminate, reward
-// 2, then the goal rows (rea + the object's hub neurons).
+// The basic reach of docs/memory_and_hubs.md, The sheet: search ok, reach,
+// reach ok, terminate, reward 2, then the goal rows (rea + the object's hub
+// neurons).
 std::vector<sheet_row> reach_episode() {
   return {
     {row_kind::action, {2}},    {row_kind::body_state, {18, 19, 23}},
@@ -100,10 +101,10 @@ TEST_CASE("a cue of nothing stored recalls nothing", "[neural][memory]") {
 
 namespace {
 
-// The dynamics of ALGORITHMS 2.3 stepped plainly: every unit, every step,
-// the product T V (over the columns of the units with V > 0), the sheet's
-// and the context units' inhibition each from its own units, context units
-// starting at rest; read out as recall() does (sheet units with V > 0 and
+// The dynamics (docs/memory_and_hubs.md, Memory) stepped plainly: every unit,
+// every step, the product T V (over the columns of the units with V > 0), the
+// sheet's and the context units' inhibition each from its own units, context
+// units starting at rest; read out as recall() does (sheet units with V > 0 and
 // T V > 0). `activity`: the units with V > 0 after each step, summed.
 std::vector<int> stepped_recall(const episodic_memory& mem,
                                 const std::vector<int>& cue,
@@ -287,11 +288,12 @@ TEST_CASE("the recall's kernels give the same recall", "[neural][memory]") {
 
 TEST_CASE("context units recall 235 stored episodes from their goal rows",
           "[neural][memory]") {
-  // ALGORITHMS 2.5's claim: 235 episodes in the sheet. With the sheet's T
-  // alone some stored episodes have a unit outside them connected to all of
-  // theirs, so no recall can return them exactly; with context units every
-  // episode is a clique of its own. Every 5th of 235 episodes shaped like
-  // the real ones, from its 2-row goal cue (the benchmark does all of them).
+  // The claim of 235 episodes (docs/memory_and_hubs.md, Capacity) in the sheet.
+  // With the sheet's T alone some stored episodes have a unit outside them
+  // connected to all of theirs, so no recall can return them exactly; with
+  // context units every episode is a clique of its own. Every 5th of 235
+  // episodes shaped like the real ones, from its 2-row goal cue (the benchmark
+  // does all of them).
   synthetic_world w(11);
   const auto rows = w.episodes(235);
   episodic_memory with_context, sheet_only(storage_params{0, 0});

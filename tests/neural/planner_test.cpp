@@ -6,7 +6,8 @@ using namespace darwin::neural::memory;
 
 namespace {
 
-// Object-hub codes of the fuse-box world and the actions (ALGORITHMS 1.2).
+// Object-hub codes of the fuse-box world and the actions
+// (docs/memory_and_hubs.md, The sheet).
 const std::vector<int> fuse{38, 39, 40, 41}, stan{30, 31, 32}, comf{12, 13, 14},
   fbox{20, 21, 22};
 constexpr int rea = 0, fin = 2, pnp = 4, help = 5, term = 6, asm_ = 9,
