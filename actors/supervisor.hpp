@@ -38,6 +38,7 @@
 
 #include "actors/node.hpp"
 #include "actors/traced.hpp"
+#include "io/log/log.hpp"
 #include "messages/interfaces.hpp"
 #include "messages/registry.hpp"
 
@@ -280,6 +281,9 @@ spawn_supervised(caf::local_actor* parent, node_context_ptr ctx,
         st.escalated = true;
         trace_event(ctx, *self, "escalate",
                     std::string{self->actor_name()} + ": " + st.last_failure);
+        log::error(std::string{self->actor_name()} + " escalated after "
+                   + std::to_string(st.restarts.size())
+                   + " restart(s): " + st.last_failure);
         // The root hears first: whoever is told "escalated" and then asks
         // for the status finds it there.
         detail::report(self, root);
@@ -297,6 +301,9 @@ spawn_supervised(caf::local_actor* parent, node_context_ptr ctx,
                   std::string{self->actor_name()} + " generation "
                     + std::to_string(st.generation) + " after "
                     + st.last_failure);
+      (requested ? log::info : log::warn)(
+        std::string{self->actor_name()} + " restarted as generation "
+        + std::to_string(st.generation) + " after " + st.last_failure);
       detail::start_child(self, spec);
       detail::report(self, root);
     });

@@ -1,5 +1,7 @@
 # I/O: files, sockets, kinematics, world, vision. Never CAF.
 find_package(urdfdom REQUIRED)
+# spdlog: only io/log/log.cpp includes it (io/log/log.hpp is the facade).
+find_package(spdlog REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
@@ -9,6 +11,7 @@ find_package(PCL 1.13 REQUIRED
 add_library(darwin_io STATIC
   files/atomic_file.cpp
   files/token.cpp
+  log/log.cpp
   text/numbers.cpp
   memory/memory_store.cpp
   memory/memory_plot.cpp
@@ -37,7 +40,7 @@ target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
-  PRIVATE ${urdfdom_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

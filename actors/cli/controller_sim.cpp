@@ -12,6 +12,7 @@
 
 #include "actors/cli/cli.hpp"
 #include "io/files/token.hpp"
+#include "io/log/log.hpp"
 #include "io/robot/controller.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/vision/render.hpp"
@@ -67,11 +68,11 @@ void add_controller_sim(CLI::App& app, action& act) {
       cell->policy.allow_scene_paths = o->allow_scene_paths;
       cell->policy.lease_timeout_s = o->lease_timeout_s;
       if (!io::is_loopback(o->host))
-        std::cerr << "controller-sim: warning: listening on " << o->host
-                  << ", not a loopback address: anyone who reaches it can "
-                     "read the arm's state and the camera; motion needs the "
-                     "token in "
-                  << o->token_file << std::endl;
+        log::warn("controller-sim listens on " + o->host
+                  + ", not a loopback address: anyone who reaches it can "
+                    "read the arm's state and the camera; motion needs the "
+                    "token in "
+                  + o->token_file);
       sigset_t set;
       sigemptyset(&set);
       sigaddset(&set, SIGINT);
@@ -79,15 +80,17 @@ void add_controller_sim(CLI::App& app, action& act) {
       pthread_sigmask(SIG_BLOCK, &set, nullptr); // the server thread too
       io::line_server server{
         o->host, o->port, [cell] {
-          auto s = std::make_shared<io::controller_session>(cell, &std::cerr);
-          return [s](const std::string& line) { return s->handle(line); };
+          // Each session reports dropped trajectories and lost leases.
+          auto out = std::make_shared<log::line_stream>(log::level::warn);
+          auto s = std::make_shared<io::controller_session>(cell, out.get());
+          return [s, out](const std::string& line) { return s->handle(line); };
         }};
       std::cout << "listening on " << o->host << ":" << server.port()
                 << " (robot " << cell->cell.robot().name << ", scene "
                 << o->scene << ", seed " << o->seed << ")" << std::endl;
       int sig = 0;
       sigwait(&set, &sig);
-      std::cout << "controller-sim: stopped by signal " << sig << std::endl;
+      log::info("controller-sim stopped by signal " + std::to_string(sig));
       return 0;
     };
   });

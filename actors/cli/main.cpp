@@ -3,6 +3,7 @@
 /// actors/cli/ (one CLI11 application; `darwin --help` lists them).
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "actors/cli/cli.hpp"
+#include "io/log/log.hpp"
 #include "io/robot/robot_config.hpp"
 
 namespace darwin::cli {
@@ -110,6 +112,24 @@ int dispatch(int argc, char** argv) {
   add_world(app, act);
   add_calibrate(app, act);
   add_controller_sim(app, act);
+  // Every command takes the log's options (io/log/log.hpp).
+  log::options log_opts;
+  std::string log_level = "info";
+  std::function<void(CLI::App*)> add_log_flags = [&](CLI::App* a) {
+    a->add_option("--log-level", log_level,
+                  "diagnostics at or above this level go to stderr (and "
+                  "--log-file): trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str()
+      ->group("Logging");
+    a->add_option("--log-file", log_opts.file,
+                  "also append the diagnostics to this file")
+      ->group("Logging");
+    for (auto* sub : a->get_subcommands({}))
+      add_log_flags(sub);
+  };
+  for (auto* sub : app.get_subcommands({}))
+    add_log_flags(sub);
 
   // The original's words: `darwin help`, `darwin memory help`.
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -150,6 +170,11 @@ int dispatch(int argc, char** argv) {
   if (!act)
     return usage(*chosen(app), "a command is required");
   try {
+    log_opts.threshold = log::parse_level(log_level);
+    log::setup(log_opts);
+    struct flush_log {
+      ~flush_log() { log::flush(); }
+    } flush_at_end;
     return act();
   } catch (const usage_error& e) {
     return usage(*chosen(app), e.what());

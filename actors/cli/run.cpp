@@ -19,6 +19,7 @@
 #include "actors/cli/console.hpp"
 #include "actors/node.hpp"
 #include "io/files/token.hpp"
+#include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
 #include "io/trace/trace_sink.hpp"
@@ -75,8 +76,8 @@ int run_node(const run_options& o, const CLI::App& cmd,
   {
     caf::actor_system sys{cfg};
     node_handles node = start_node(sys, ctx, cfg.actors);
-    std::cout << "darwin node '" << ctx->node << "' up with "
-              << cfg.actors.size() << " service(s)" << std::endl;
+    log::info("darwin node '" + ctx->node + "' up with "
+              + std::to_string(cfg.actors.size()) + " service(s)");
     {
       console con{sys, node, ctx};
       std::unique_ptr<io::line_server> rpc;
@@ -93,11 +94,9 @@ int run_node(const run_options& o, const CLI::App& cmd,
                 "darwin.pmp.rpc-host " + ctx->pmp_rpc_host
                 + " is not a loopback address: the PMP RPC listens there "
                   "only with darwin.pmp.rpc-token-file set");
-            std::cerr << "warning: the PMP text RPC listens on "
-                      << ctx->pmp_rpc_host
-                      << ", not a loopback address: anyone who reaches it "
-                         "can simulate reaches; execution needs AUTH"
-                      << std::endl;
+            log::warn("the PMP text RPC listens on " + ctx->pmp_rpc_host
+                      + ", not a loopback address: anyone who reaches it "
+                        "can simulate reaches; execution needs AUTH");
           }
           rpc = std::make_unique<io::line_server>(
             ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx, token] {
@@ -125,21 +124,21 @@ int run_node(const run_options& o, const CLI::App& cmd,
           break;
       }
       if (o.wait) {
-        std::cout << "waiting for SIGINT or SIGTERM" << std::endl;
+        log::info("waiting for SIGINT or SIGTERM");
         int sig = 0;
         sigwait(&stop_signals, &sig);
-        std::cout << "stopping on signal " << sig << std::endl;
+        log::info("stopping on signal " + std::to_string(sig));
       }
     }
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
   }
   if (ctx->sink) {
     ctx->sink->flush();
-    std::cout << "trace: " << ctx->sink->recorded() << " message(s) -> "
-              << cfg.trace;
+    std::string what = "trace: " + std::to_string(ctx->sink->recorded())
+                       + " message(s) -> " + cfg.trace;
     if (ctx->sink->dropped() > 0)
-      std::cout << " (" << ctx->sink->dropped() << " dropped)";
-    std::cout << "\n";
+      what += " (" + std::to_string(ctx->sink->dropped()) + " dropped)";
+    log::info(what);
   }
   return 0;
 }

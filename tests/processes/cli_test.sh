@@ -74,5 +74,20 @@ expect 1 "'-1' is not a whole number >= 0" \
   run --deployment config/deployments/single_node.ini \
   --darwin.pmp.rpc-port=-1 --darwin.memory.dir="$tmp/mem"
 
+# The log: a level by name, a file that must be somewhere real, node
+# events in it while console replies stay on stdout.
+expect 2 "--log-level: loud not in" world show --scene fuse_box --log-level loud
+expect 1 "there is no folder '$tmp/nowhere'" \
+  world show --scene fuse_box --log-file "$tmp/nowhere/x.log"
+[ ! -e "$tmp/nowhere" ] || { echo "FAIL --log-file made a folder"; failed=$((failed + 1)); }
+echo status | "$darwin" run --deployment config/deployments/single_node.ini \
+  --darwin.memory.dir="$tmp/mem" --log-file "$tmp/node.log" >"$tmp/stdout" 2>/dev/null
+if grep -q "info    darwin node 'cell' up with" "$tmp/node.log" &&
+   grep -q "memory: " "$tmp/stdout" && ! grep -q "up with" "$tmp/stdout"; then
+  passed=$((passed + 1))
+else
+  echo "FAIL run --log-file: node events in the file, replies on stdout"
+  failed=$((failed + 1))
+fi
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

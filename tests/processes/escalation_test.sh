@@ -2,7 +2,8 @@
 # Supervision exercised in a real node process: with darwin.debug.faults a
 # service is made to fail as if it threw, it restarts under the same name,
 # and a crash loop escalates after the restart-intensity limit; `status`
-# shows it and requests to it answer `escalated` at once. Without the
+# shows it and requests to it answer `escalated` at once; the log file
+# (--log-file) records each restart and the escalation. Without the
 # option the console refuses to inject.
 #   escalation_test.sh DARWIN_EXECUTABLE
 set -euo pipefail
@@ -15,14 +16,19 @@ trap 'rm -rf "$tmp"' EXIT
 printf 'fault hubs\nencode asm\nfault hubs\nfault hubs\nencode asm\nstatus\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.debug.faults=true \
-    --darwin.max-restarts=2 --darwin.restart-window=60s >"$tmp/on.log" 2>&1
+    --darwin.max-restarts=2 --darwin.restart-window=60s \
+    --log-level warn --log-file "$tmp/node.log" >"$tmp/on.log" 2>&1
 cat "$tmp/on.log"
 grep -q "asm -> " "$tmp/on.log" # the first restart answers again
 grep -q "hubs: ESCALATED, 2 restart(s), last failure: darwin::internal: debug fault injected" "$tmp/on.log"
 grep -q "error: darwin::escalated: hubs is out of service" "$tmp/on.log"
 grep -q "memory: up, 0 restart(s)" "$tmp/on.log" # the others stay up
+# The log holds the restarts and the escalation, and (at warn) not the start.
+grep -q "warning hubs restarted as generation 1 after darwin::internal: debug fault" "$tmp/node.log"
+grep -q "error   hubs escalated after 2 restart(s)" "$tmp/node.log"
+! grep -q "up with" "$tmp/node.log"
 printf 'fault hubs\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" >"$tmp/off.log" 2>&1
 grep -q "fault injection is off" "$tmp/off.log"
-echo "escalation: 6 passed, 0 failed"
+echo "escalation: 9 passed, 0 failed"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every reference resolves inside the repository: relative links in the
-# Markdown files, paths named in code comments and docs (docs/x.md,
+# Markdown files, paths named in code comments and docs (docs/tests.md,
 # io/robot/align.hpp, config/scenes/assembly.json, ...), and the sections
 # they name ("docs/memory_and_hubs.md, The sheet" needs a heading "The
 # sheet" there).
