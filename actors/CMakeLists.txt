@@ -7,7 +7,10 @@ add_library(darwin_actors STATIC
   hubs.cpp
   pmp.cpp
   memory.cpp
-  perception.cpp
+  cell_messages.cpp
+  world.cpp
+  vision.cpp
+  opc.cpp
   robot_io.cpp
   grasp.cpp
   align.cpp

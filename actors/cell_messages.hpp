@@ -1,8 +1,11 @@
 #pragma once
 /// @file
-/// Maps the simulated cell's io types to messages (shared by the world
-/// service and robot_io's TCP backend, so both report alike).
+/// Maps the simulated cell's io types to messages and back (shared by the
+/// world, vision and robot_io services, so all report alike).
 
+#include <string>
+
+#include "io/vision/render.hpp"
 #include "io/world/world.hpp"
 #include "messages/messages.hpp"
 
@@ -10,7 +13,16 @@ namespace darwin {
 
 gripper_state gripper_of(const io::gripper_reading& g);
 release_report release_of(const io::release_outcome& r);
-/// A pose message as a transform.
+/// A transform as a pose message, and back.
+pose6d to_pose(const Eigen::Isometry3d& p);
 Eigen::Isometry3d from_pose(const pose6d& p);
+/// The arm's joints as a message (velocities 0: it rests).
+joint_state state_of(const std::string& chain, const Eigen::VectorXd& q);
+/// A frame as a message (seq and the camera's name), and back: `base` gives
+/// what the message does not carry (distortion, depth range); throws
+/// std::invalid_argument when the image sizes do not match.
+rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
+                      uint64_t seq);
+io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base);
 
 } // namespace darwin

@@ -8,8 +8,7 @@
 /// clear error naming it; none hangs (every request has the node's
 /// timeout).
 
-#include <cmath>
-#include <cstdio>
+#include <map>
 
 #include <caf/typed_event_based_actor.hpp>
 
@@ -18,15 +17,13 @@
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/files/token.hpp"
-#include "io/robot/controller.hpp"
 #include "io/robot/posture.hpp"
+#include "io/robot/robot_backend.hpp"
 #include "io/world/world.hpp"
 
 namespace darwin {
 
 namespace {
-
-// -- robot_io -----------------------------------------------------------------
 
 struct robot_bundle {
   std::string robot;
@@ -35,80 +32,150 @@ struct robot_bundle {
   std::string token;      ///< the controller's, for motion control
 };
 
+struct robot_io_state;
+using robot_io_impl = traced_actor<robot_io_state, robot_io_actor::base>;
+template <class T>
+using promise = caf::typed_response_promise<T>;
+
+/// Where robot_io's commands go, chosen once when the actor starts: the
+/// world service's cell (through the node, so it may live elsewhere) or an
+/// io::robot_backend (a TCP controller). Each call delivers to `rp`.
+struct robot_link {
+  virtual ~robot_link() = default;
+  virtual void run(robot_io_impl* self, promise<joint_state> rp,
+                   const io::timed_trajectory& tr) = 0;
+  virtual void state(robot_io_impl* self, promise<joint_state> rp) = 0;
+  virtual void stop(robot_io_impl* self, promise<joint_state> rp) = 0;
+  virtual void gripper(robot_io_impl* self, promise<gripper_state> rp,
+                       const gripper_command& c) = 0;
+};
+
 struct robot_io_state {
   service_info info;
   std::shared_ptr<const robot_bundle> bundle;
-  std::unique_ptr<io::controller_client> ctl;
-  bool checked = false; ///< the controller's robot was compared to ours
+  std::unique_ptr<robot_link> link;
 };
 
-using robot_io_impl = traced_actor<robot_io_state, robot_io_actor::base>;
-
 errc errc_of(const io::controller_error& e) {
-  const auto& c = e.code();
-  if (c == "connection_lost")
-    return errc::connection_lost;
-  if (c == "invalid_argument")
-    return errc::invalid_argument;
-  if (c == "not_found")
-    return errc::not_found;
-  if (c == "not_supported")
-    return errc::not_supported;
-  if (c == "unauthorized")
-    return errc::unauthorized;
-  if (c == "busy")
-    return errc::busy;
-  return errc::hardware_failure;
+  static const std::map<std::string, errc> codes{
+    {"connection_lost", errc::connection_lost},
+    {"invalid_argument", errc::invalid_argument},
+    {"not_found", errc::not_found},
+    {"not_supported", errc::not_supported},
+    {"unauthorized", errc::unauthorized},
+    {"busy", errc::busy}};
+  auto i = codes.find(e.code());
+  return i == codes.end() ? errc::hardware_failure : i->second;
 }
 
-// Sends `msg` to the world service and delivers its answer to `rp`.
-template <class Reply, class Promise, class... Ts>
-void via_world(robot_io_impl* self, const node_context_ptr& ctx, Promise rp,
-               Ts... msg) {
-  ask_service<world_actor>(
-    self, ctx, "world", rp, errc::connection_lost,
-    "robot_io has no robot: the world service is not reachable",
-    [rp](Reply& r) mutable { rp.deliver(std::move(r)); }, std::move(msg)...);
-}
+/// A backend in this process: blocking calls within its deadline.
+class backend_link : public robot_link {
+public:
+  backend_link(std::unique_ptr<io::robot_backend> b, std::string robot)
+    : backend_(std::move(b))
+    , robot_(std::move(robot)) {}
 
-// Runs `f` against the TCP controller; its errors become caf errors.
-template <class F>
-auto via_tcp(robot_io_impl* self, F f) -> caf::result<decltype(f())> {
-  auto& st = self->state;
-  try {
-    if (!st.checked) {
-      auto robot = st.ctl->robot();
-      if (robot != st.bundle->robot)
-        return make_error(errc::invalid_argument,
-                          "controller " + st.ctl->address() + " drives robot '"
-                            + robot + "', this cell's robot is '"
-                            + st.bundle->robot + "'");
-      st.checked = true;
-    }
-    return f();
-  } catch (const io::controller_error& e) {
-    if (e.code() == "connection_lost")
-      st.checked = false;
-    return make_error(errc_of(e), e.what());
+  void run(robot_io_impl*, promise<joint_state> rp,
+           const io::timed_trajectory& tr) override {
+    deliver(rp, [&] {
+      double track = 0;
+      auto s = state_of(robot_, backend_->run(tr, &track));
+      s.max_tracking_error_rad = track;
+      s.duration_s = tr.duration_s;
+      return s;
+    });
   }
+  void state(robot_io_impl*, promise<joint_state> rp) override {
+    deliver(rp, [&] { return state_of(robot_, backend_->state()); });
+  }
+  void stop(robot_io_impl*, promise<joint_state> rp) override {
+    deliver(rp, [&] { return state_of(robot_, backend_->stop()); });
+  }
+  void gripper(robot_io_impl*, promise<gripper_state> rp,
+               const gripper_command& c) override {
+    deliver(rp, [&] {
+      if (c.action == gripper_action::stop)
+        return gripper_of(backend_->grip_state());
+      auto g = backend_->grip(c.action == gripper_action::close);
+      auto s = gripper_of(g.reading);
+      if (c.action == gripper_action::open)
+        s.released = release_of(g.released);
+      return s;
+    });
+  }
+
+private:
+  template <class T, class F>
+  static void deliver(promise<T>& rp, F f) {
+    try {
+      rp.deliver(f());
+    } catch (const io::controller_error& e) {
+      rp.deliver(make_error(errc_of(e), e.what()));
+    }
+  }
+  std::unique_ptr<io::robot_backend> backend_;
+  std::string robot_;
+};
+
+// Delivers the world service's answer as it is.
+template <class T>
+auto forward(promise<T> rp) {
+  return [rp](T& r) mutable { rp.deliver(std::move(r)); };
 }
 
-joint_state state_msg(const robot_bundle& b, const Eigen::VectorXd& q,
-                      double track) {
-  joint_state s;
-  s.chain = b.robot;
-  s.q.assign(q.data(), q.data() + q.size());
-  s.qd.assign(static_cast<std::size_t>(q.size()), 0.0);
-  s.stamp_ns = io::trace_sink::now_ns();
-  s.max_tracking_error_rad = track;
-  return s;
-}
+/// The world service's cell, asked through the node's directory.
+class world_link : public robot_link {
+public:
+  explicit world_link(node_context_ptr ctx)
+    : ctx_(std::move(ctx)) {}
 
-robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,
-                                                node_context_ptr ctx) {
+  void run(robot_io_impl* self, promise<joint_state> rp,
+           const io::timed_trajectory& tr) override {
+    const auto& b = *self->state.bundle;
+    joint_trajectory timed;
+    timed.chain = b.robot;
+    timed.joints = b.limits.names;
+    for (std::size_t k = 0; k < tr.q.size(); ++k)
+      timed.points.push_back(
+        {tr.t[k],
+         std::vector<double>(tr.q[k].data(), tr.q[k].data() + tr.q[k].size())});
+    const double duration = tr.duration_s;
+    ask(
+      self, rp,
+      [rp, duration](joint_state& s) mutable {
+        s.duration_s = duration;
+        rp.deliver(std::move(s));
+      },
+      std::move(timed));
+  }
+  void state(robot_io_impl* self, promise<joint_state> rp) override {
+    ask(self, rp, forward(rp), state_atom::value);
+  }
+  // The in-process arm runs a whole trajectory per request: nothing is in
+  // flight to stop; report where it rests.
+  void stop(robot_io_impl* self, promise<joint_state> rp) override {
+    ask(self, rp, forward(rp), state_atom::value);
+  }
+  void gripper(robot_io_impl* self, promise<gripper_state> rp,
+               const gripper_command& c) override {
+    ask(self, rp, forward(rp), c);
+  }
+
+private:
+  template <class Promise, class OnReply, class... Ts>
+  void ask(robot_io_impl* self, Promise rp, OnReply on_reply, Ts... msg) {
+    ask_service<world_actor>(
+      self, ctx_, "world", rp, errc::connection_lost,
+      "robot_io has no robot: the world service is not reachable",
+      std::move(on_reply), std::move(msg)...);
+  }
+  node_context_ptr ctx_;
+};
+
+robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
-    [self, ctx](const joint_trajectory& in) -> caf::result<joint_state> {
+    [self](const joint_trajectory& in) -> caf::result<joint_state> {
       const auto& b = *self->state.bundle;
       std::vector<Eigen::VectorXd> path;
       for (const auto& p : in.points)
@@ -125,67 +192,23 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self,
                                       "trajectory: ")
                             + e.what());
       }
-      if (self->state.ctl)
-        return via_tcp(self, [&] {
-          double track = 0;
-          auto q = self->state.ctl->run(tr.t, tr.q, &track);
-          auto s = state_msg(b, q, track);
-          s.duration_s = tr.duration_s;
-          return s;
-        });
-      joint_trajectory timed;
-      timed.chain = b.robot;
-      timed.joints = b.limits.names;
-      timed.speed = in.speed;
-      for (std::size_t k = 0; k < tr.q.size(); ++k)
-        timed.points.push_back(
-          {tr.t[k], std::vector<double>(tr.q[k].data(),
-                                        tr.q[k].data() + tr.q[k].size())});
       auto rp = self->make_response_promise<joint_state>();
-      const double duration = tr.duration_s;
-      ask_service<world_actor>(
-        self, ctx, "world", rp, errc::connection_lost,
-        "robot_io has no robot: the world service is not reachable",
-        [rp, duration](joint_state& s) mutable {
-          s.duration_s = duration;
-          rp.deliver(std::move(s));
-        },
-        std::move(timed));
+      self->state.link->run(self, rp, tr);
       return rp;
     },
-    [self, ctx](state_atom) -> caf::result<joint_state> {
-      if (self->state.ctl)
-        return via_tcp(self, [&] {
-          return state_msg(*self->state.bundle, self->state.ctl->state(), 0);
-        });
+    [self](state_atom) -> caf::result<joint_state> {
       auto rp = self->make_response_promise<joint_state>();
-      via_world<joint_state>(self, ctx, rp, state_atom::value);
+      self->state.link->state(self, rp);
       return rp;
     },
-    [self, ctx](const gripper_command& c) -> caf::result<gripper_state> {
-      if (self->state.ctl)
-        return via_tcp(self, [&] {
-          if (c.action == gripper_action::stop)
-            return gripper_of(self->state.ctl->grip_state());
-          auto g = self->state.ctl->grip(c.action == gripper_action::close);
-          auto s = gripper_of(g.reading);
-          if (c.action == gripper_action::open)
-            s.released = release_of(g.released);
-          return s;
-        });
+    [self](const gripper_command& c) -> caf::result<gripper_state> {
       auto rp = self->make_response_promise<gripper_state>();
-      via_world<gripper_state>(self, ctx, rp, c);
+      self->state.link->gripper(self, rp, c);
       return rp;
     },
-    [self, ctx](stop_atom) -> caf::result<joint_state> {
-      if (self->state.ctl)
-        return via_tcp(self, [&] {
-          return state_msg(*self->state.bundle, self->state.ctl->stop(), 0);
-        });
-      // The in-process arm runs a whole trajectory per request: nothing is
-      // in flight to stop; report where it rests.
+    [self](stop_atom) -> caf::result<joint_state> {
       auto rp = self->make_response_promise<joint_state>();
-      via_world<joint_state>(self, ctx, rp, state_atom::value);
+      self->state.link->stop(self, rp);
       return rp;
     },
   };
@@ -218,18 +241,22 @@ service_factory robot_io_service() {
     std::shared_ptr<const robot_bundle> shared = bundle;
     auto behavior = [shared, ctx](robot_io_impl* self) {
       self->state.bundle = shared;
-      if (!shared->controller.empty()) {
+      if (shared->controller.empty()) {
+        self->state.link = std::make_unique<world_link>(ctx);
+      } else {
         auto [host, port] = io::parse_endpoint(shared->controller);
         // Half the request timeout: the client's deadline expires before
         // the caller's, so the caller hears connection_lost, not timeout.
-        self->state.ctl = std::make_unique<io::controller_client>(
-          host, port,
-          std::chrono::duration_cast<std::chrono::milliseconds>(
-            ctx->request_timeout)
-            / 2,
-          shared->token);
+        self->state.link = std::make_unique<backend_link>(
+          io::open_controller_robot(
+            host, port,
+            std::chrono::duration_cast<std::chrono::milliseconds>(
+              ctx->request_timeout)
+              / 2,
+            shared->token, shared->robot),
+          shared->robot);
       }
-      return robot_io_behavior(self, ctx);
+      return robot_io_behavior(self);
     };
     return make_service<robot_io_actor, robot_io_state>("robot_io",
                                                         behavior)(ctx);

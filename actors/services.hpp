@@ -19,16 +19,17 @@ service_factory pmp_service();
 /// node starts; every store is persisted before it is acknowledged.
 service_factory memory_service();
 
-/// The simulated cell (actors/perception.cpp): owns io::world, renders
-/// RGB-D frames through the configured camera.
+/// The simulated cell (actors/world.cpp): owns io::world, moves its arm,
+/// renders RGB-D frames through the configured camera.
 service_factory world_service();
 
-/// Vision: grabber (the world service, or recorded frames) -> detection ->
-/// 6D poses, from pixels only.
+/// Vision (actors/vision.cpp): frames (the world service, recorded frames,
+/// a controller's camera or an OpenNI2 sensor) -> detection -> 6D poses,
+/// from pixels only.
 service_factory vision_service();
 
-/// The object property collector: what and where per object, with
-/// appeared / moved / vanished events.
+/// The object property collector (actors/opc.cpp): what and where per
+/// object, with appeared / moved / vanished events.
 service_factory opc_service();
 
 /// Robot I/O with posture control (actors/robot_io.cpp), grasp

@@ -21,6 +21,8 @@ add_library(darwin_io STATIC
   robot/error_plot.cpp
   robot/kinematics.cpp
   robot/controller.cpp
+  robot/sim_robot.cpp
+  robot/controller_robot.cpp
   robot/align.cpp
   robot/posture.cpp
   robot/robot_config.cpp
@@ -32,6 +34,10 @@ add_library(darwin_io STATIC
   vision/pose_error.cpp
   vision/calibrate.cpp
   vision/openni.cpp
+  vision/frame_source.cpp
+  vision/match_objects.cpp
+  vision/recorded_frames.cpp
+  vision/controller_camera.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp)

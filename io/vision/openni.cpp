@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "io/vision/frame_source.hpp"
+
 #ifdef DARWIN_WITH_OPENNI2
 #include <OpenNI.h>
 #include <cstring>
@@ -189,5 +191,34 @@ const std::string& openni_grabber::description() const {
 }
 
 #endif
+
+namespace {
+
+/// The grabber as vision's frame source (opened once per node).
+class openni_source : public frame_source {
+public:
+  openni_source(const std::string& uri, camera cam)
+    : grabber_(uri)
+    , cam_(std::move(cam)) {}
+  rgbd_frame grab() override {
+    try {
+      return grabber_.grab(cam_);
+    } catch (const std::exception& e) {
+      throw frame_error("hardware_failure", e.what());
+    }
+  }
+  std::string describe() const override { return grabber_.description(); }
+
+private:
+  openni_grabber grabber_;
+  camera cam_;
+};
+
+} // namespace
+
+std::shared_ptr<frame_source> open_openni(const std::string& uri,
+                                          const camera& cam) {
+  return std::make_shared<openni_source>(uri, cam);
+}
 
 } // namespace darwin::io

@@ -11,24 +11,39 @@ darwin=$1
 cd "$(dirname "$0")/../.."
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# Each 'encode' waits for the service's answer (or its escalated error),
+passed=0
+# need PATTERN FILE: PATTERN is in FILE, else say which and show the file.
+need() {
+  if grep -q -- "$1" "$2"; then
+    passed=$((passed + 1))
+  else
+    echo "FAIL: '$1' not in $(basename "$2"):"
+    sed 's/^/     /' "$2"
+    exit 1
+  fi
+}
+# Each `encode` (and `memory`) waits for the service's answer (or its escalated error),
 # so the status after it sees the escalation.
-printf 'fault hubs\nencode asm\nfault hubs\nfault hubs\nencode asm\nstatus\nquit\n' |
+printf 'fault hubs\nencode asm\nfault hubs\nfault hubs\nencode asm\nmemory\nstatus\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.debug.faults=true \
     --darwin.max-restarts=2 --darwin.restart-window=60s \
     --log-level warn --log-file "$tmp/node.log" >"$tmp/on.log" 2>&1
 cat "$tmp/on.log"
-grep -q "asm -> " "$tmp/on.log" # the first restart answers again
-grep -q "hubs: ESCALATED, 2 restart(s), last failure: darwin::internal: debug fault injected" "$tmp/on.log"
-grep -q "error: darwin::escalated: hubs is out of service" "$tmp/on.log"
-grep -q "memory: up, 0 restart(s)" "$tmp/on.log" # the others stay up
+need "asm -> " "$tmp/on.log" # the first restart answers again
+need "hubs: ESCALATED, 2 restart(s), last failure: darwin::internal: debug fault injected" "$tmp/on.log"
+need "error: darwin::escalated: hubs is out of service" "$tmp/on.log"
+need "memory: up, 0 restart(s)" "$tmp/on.log" # the others stay up
 # The log holds the restarts and the escalation, and (at warn) not the start.
-grep -q "warning hubs restarted as generation 1 after darwin::internal: debug fault" "$tmp/node.log"
-grep -q "error   hubs escalated after 2 restart(s)" "$tmp/node.log"
-! grep -q "up with" "$tmp/node.log"
+need "warning hubs restarted as generation 1 after darwin::internal: debug fault" "$tmp/node.log"
+need "error   hubs escalated after 2 restart(s)" "$tmp/node.log"
+if grep -q "up with" "$tmp/node.log"; then
+  echo "FAIL: the start logged at --log-level warn"
+  exit 1
+fi
+passed=$((passed + 1))
 printf 'fault hubs\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" >"$tmp/off.log" 2>&1
-grep -q "fault injection is off" "$tmp/off.log"
-echo "escalation: 9 passed, 0 failed"
+need "fault injection is off" "$tmp/off.log"
+echo "escalation: $passed passed, 0 failed"

@@ -1,0 +1,102 @@
+/// @file
+/// The cell's io types as messages and back (actors/cell_messages.hpp).
+
+#include "actors/cell_messages.hpp"
+
+#include "io/trace/trace_sink.hpp"
+
+namespace darwin {
+
+pose6d to_pose(const Eigen::Isometry3d& p) {
+  Eigen::Quaterniond q(p.linear());
+  const Eigen::Vector3d t = p.translation();
+  return {{t.x(), t.y(), t.z()}, q.w(), q.x(), q.y(), q.z()};
+}
+
+Eigen::Isometry3d from_pose(const pose6d& p) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.translation() = Eigen::Vector3d{p.p.x, p.p.y, p.p.z};
+  x.linear() = Eigen::Quaterniond(p.qw, p.qx, p.qy, p.qz).toRotationMatrix();
+  return x;
+}
+
+rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
+                      uint64_t seq) {
+  rgbd_image m;
+  m.info.camera = camera;
+  m.info.seq = seq;
+  m.info.stamp_ns = io::trace_sink::now_ns();
+  m.info.width_px = static_cast<uint32_t>(f.colour.cols);
+  m.info.height_px = static_cast<uint32_t>(f.colour.rows);
+  m.info.fx = f.cam.fx;
+  m.info.fy = f.cam.fy;
+  m.info.cx = f.cam.cx;
+  m.info.cy = f.cam.cy;
+  m.info.depth_scale_m = 0.001;
+  m.info.X_world_camera = to_pose(f.cam.base_from_camera);
+  m.colour_bgr.assign(f.colour.data, f.colour.data + f.colour.total() * 3);
+  m.depth.assign(f.depth.ptr<uint16_t>(),
+                 f.depth.ptr<uint16_t>() + f.depth.total());
+  return m;
+}
+
+io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base) {
+  const int w = static_cast<int>(m.info.width_px),
+            h = static_cast<int>(m.info.height_px);
+  if (m.colour_bgr.size() != static_cast<std::size_t>(w) * h * 3
+      || m.depth.size() != static_cast<std::size_t>(w) * h)
+    throw std::invalid_argument("frame " + std::to_string(m.info.seq)
+                                + ": image sizes do not match "
+                                + std::to_string(w) + "x" + std::to_string(h));
+  io::rgbd_frame f;
+  f.colour =
+    cv::Mat(h, w, CV_8UC3, const_cast<uint8_t*>(m.colour_bgr.data())).clone();
+  f.depth =
+    cv::Mat(h, w, CV_16UC1, const_cast<uint16_t*>(m.depth.data())).clone();
+  if (m.info.depth_scale_m != 0.001)
+    f.depth.convertTo(f.depth, CV_16UC1, m.info.depth_scale_m / 0.001);
+  f.cam = base;
+  f.cam.width = w;
+  f.cam.height = h;
+  f.cam.fx = m.info.fx;
+  f.cam.fy = m.info.fy;
+  f.cam.cx = m.info.cx;
+  f.cam.cy = m.info.cy;
+  f.cam.base_from_camera = from_pose(m.info.X_world_camera);
+  return f;
+}
+
+joint_state state_of(const std::string& chain, const Eigen::VectorXd& q) {
+  joint_state s;
+  s.chain = chain;
+  s.q.assign(q.data(), q.data() + q.size());
+  s.qd.assign(static_cast<std::size_t>(q.size()), 0.0);
+  s.stamp_ns = io::trace_sink::now_ns();
+  return s;
+}
+
+gripper_state gripper_of(const io::gripper_reading& g) {
+  gripper_state s;
+  s.width_m = g.opening_m;
+  s.current_a = g.current_a;
+  s.holding = g.holding;
+  s.hand_joints_deg = g.joints_deg;
+  return s;
+}
+
+release_report release_of(const io::release_outcome& r) {
+  release_report x;
+  using k = io::release_outcome::kind;
+  x.outcome = r.what == k::inserted  ? "inserted"
+              : r.what == k::dropped ? "dropped"
+                                     : "";
+  x.object = r.object;
+  x.holder = r.holder;
+  x.hole = r.hole;
+  x.sim_sideways_error_m = r.sideways_error_m;
+  x.sim_height_m = r.height_m;
+  x.sim_angle_deg = r.angle_deg;
+  return x;
+}
+
+} // namespace darwin

@@ -1,0 +1,79 @@
+/// @file
+/// The object property collector: what and where per object, with
+/// appeared / moved / vanished events, from what vision sees (matching in
+/// io/vision/match_objects.hpp).
+
+#include <map>
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/ask_service.hpp"
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "io/trace/trace_sink.hpp"
+#include "io/vision/match_objects.hpp"
+
+namespace darwin {
+
+namespace {
+
+struct opc_state {
+  service_info info;
+  std::vector<object_pose> known;
+  std::map<std::string, int> counters;
+};
+
+using opc_impl = traced_actor<opc_state, opc_actor::base>;
+
+io::sighting sighting_of(const object_pose& o) {
+  const auto& p = o.X_world_object.p;
+  return {o.object_id, o.object_class, Eigen::Vector3d{p.x, p.y, p.z}};
+}
+
+scene update(opc_state& st, std::vector<object_pose> seen) {
+  std::vector<io::sighting> known, now;
+  for (const auto& o : st.known)
+    known.push_back(sighting_of(o));
+  for (const auto& o : seen)
+    now.push_back(sighting_of(o));
+  auto m = io::match_objects(known, now, st.counters);
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    seen[i].object_id = m.ids[i];
+  scene out;
+  out.stamp_ns = io::trace_sink::now_ns();
+  out.events = std::move(m.events);
+  st.known = seen;
+  out.objects = std::move(seen);
+  return out;
+}
+
+opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self, ctx](scene_atom) -> caf::result<scene> {
+      auto rp = self->make_response_promise<scene>();
+      ask_service<vision_actor>(
+        self, ctx, "vision", rp, errc::unavailable,
+        "the OPC needs the vision service",
+        [self, rp](std::vector<object_pose>& seen) mutable {
+          auto s = update(self->state, std::move(seen));
+          for (const auto& e : s.events)
+            trace_event(self->context(), *self, "opc", e);
+          rp.deliver(std::move(s));
+        },
+        detect_atom::value);
+      return rp;
+    },
+  };
+}
+
+} // namespace
+
+service_factory opc_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto behavior = [ctx](opc_impl* self) { return opc_behavior(self, ctx); };
+    return make_service<opc_actor, opc_state>("opc", behavior)(ctx);
+  };
+}
+
+} // namespace darwin

@@ -1,0 +1,117 @@
+/// @file
+/// The vision service: frames -> detection -> 6D poses, from pixels only.
+/// Frames come from the world service's simulated camera or from a frame
+/// source (io/vision/frame_source.hpp), chosen once from
+/// darwin.vision.source.
+
+#include <chrono>
+#include <memory>
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/ask_service.hpp"
+#include "actors/cell_messages.hpp"
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "io/robot/robot_config.hpp"
+#include "io/vision/detect.hpp"
+#include "io/vision/frame_source.hpp"
+
+namespace darwin {
+
+namespace {
+
+struct vision_bundle {
+  io::camera cam;
+  std::map<std::string, io::object_model> models;
+  io::detect_options detect; ///< table height from the cell's scene file
+  /// nullptr: frames from the world service. Opened once when the node
+  /// starts (a missing sensor stops it there, naming it) and kept across
+  /// restarts of the vision actor.
+  std::shared_ptr<io::frame_source> source;
+};
+
+struct vision_state {
+  service_info info;
+  std::shared_ptr<const vision_bundle> bundle;
+};
+
+using vision_impl = traced_actor<vision_state, vision_actor::base>;
+
+std::vector<object_pose> poses_of(const io::rgbd_frame& f,
+                                  const vision_bundle& b) {
+  std::vector<object_pose> out;
+  const auto stamp = io::trace_sink::now_ns();
+  for (const auto& d : io::detect(f, b.models, b.detect))
+    if (d.has_pose)
+      out.push_back({"", d.kind, to_pose(d.pose), d.confidence, stamp});
+  return out;
+}
+
+errc errc_of(const io::frame_error& e) {
+  if (e.code() == "connection_lost")
+    return errc::connection_lost;
+  if (e.code() == "not_found")
+    return errc::not_found;
+  return errc::hardware_failure;
+}
+
+vision_actor::behavior_type vision_behavior(vision_impl* self,
+                                            node_context_ptr ctx) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self, ctx](detect_atom) -> caf::result<std::vector<object_pose>> {
+      auto bundle = self->state.bundle;
+      if (bundle->source) {
+        // A blocking grab, within the source's deadline.
+        try {
+          return poses_of(bundle->source->grab(), *bundle);
+        } catch (const io::frame_error& e) {
+          return make_error(errc_of(e), e.what());
+        }
+      }
+      auto rp = self->make_response_promise<std::vector<object_pose>>();
+      ask_service<world_actor>(
+        self, ctx, "world", rp, errc::unavailable,
+        "vision needs the world service for frames",
+        [rp, bundle](rgbd_image& img) mutable {
+          try {
+            rp.deliver(poses_of(from_message(img, bundle->cam), *bundle));
+          } catch (const std::exception& e) {
+            rp.deliver(make_error(errc::invalid_argument, e.what()));
+          }
+        },
+        grab_atom::value);
+      return rp;
+    },
+  };
+}
+
+} // namespace
+
+service_factory vision_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto bundle = std::make_shared<vision_bundle>();
+    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
+    bundle->models =
+      io::load_object_models(io::config_directory() + "/scenes/objects.json");
+    // Where the table is: a property of the cell, which its scene file
+    // describes (also for a real cell).
+    bundle->detect.table_z = io::load_table(ctx->world_scene).z_m;
+    // A TCP grab's deadline is half the request timeout: the caller hears
+    // connection_lost, not its own timeout.
+    bundle->source = io::open_frame_source(
+      io::parse_frame_source(ctx->vision_source), bundle->cam,
+      std::chrono::duration_cast<std::chrono::milliseconds>(
+        ctx->request_timeout)
+        / 2);
+    std::shared_ptr<const vision_bundle> shared = bundle;
+    auto behavior = [shared, ctx](vision_impl* self) {
+      self->state.bundle = shared;
+      return vision_behavior(self, ctx);
+    };
+    return make_service<vision_actor, vision_state>("vision", behavior)(ctx);
+  };
+}
+
+} // namespace darwin

@@ -1,0 +1,113 @@
+/// @file
+/// The world service: the simulated cell (io::world), its arm moved through
+/// the in-process robot backend (io/robot/sim_robot.cpp) and its RGB-D
+/// frames rendered by the simulated camera (io::sim_camera).
+
+#include <memory>
+
+#include <caf/typed_event_based_actor.hpp>
+
+#include "actors/cell_messages.hpp"
+#include "actors/services.hpp"
+#include "actors/supervisor.hpp"
+#include "io/robot/robot_backend.hpp"
+#include "io/vision/frame_source.hpp"
+
+namespace darwin {
+
+namespace {
+
+struct world_bundle {
+  io::camera cam;
+  std::string camera_name;
+};
+
+struct world_state {
+  service_info info;
+  std::shared_ptr<const world_bundle> bundle;
+  std::unique_ptr<io::world> cell;
+  std::unique_ptr<io::robot_backend> arm;
+  std::unique_ptr<io::sim_camera> camera;
+
+  void open(io::world w) {
+    cell = std::make_unique<io::world>(std::move(w));
+    arm = io::open_sim_robot(*cell);
+    // Frame numbers (and noise seeds) go on counting across scenes.
+    camera = std::make_unique<io::sim_camera>(*cell, bundle->cam,
+                                              camera ? camera->frames() : 0);
+  }
+};
+
+using world_impl = traced_actor<world_state, world_actor::base>;
+
+world_actor::behavior_type world_behavior(world_impl* self) {
+  return {
+    [self](ping_atom) { return self->state.info; },
+    [self](const joint_trajectory& in) -> caf::result<joint_state> {
+      auto& st = self->state;
+      io::timed_trajectory tr;
+      for (const auto& p : in.points) {
+        tr.t.push_back(p.t);
+        tr.q.push_back(Eigen::Map<const Eigen::VectorXd>(
+          p.q.data(), static_cast<Eigen::Index>(p.q.size())));
+      }
+      try {
+        double track = 0;
+        auto q = st.arm->run(tr, &track);
+        auto s = state_of(st.cell->robot().name, q);
+        s.max_tracking_error_rad = track;
+        return s;
+      } catch (const io::controller_error& e) {
+        return make_error(errc::hardware_failure, e.what());
+      }
+    },
+    [self](state_atom) {
+      auto& st = self->state;
+      return state_of(st.cell->robot().name, st.arm->state());
+    },
+    [self](const gripper_command& c) {
+      auto& arm = *self->state.arm;
+      if (c.action == gripper_action::stop)
+        return gripper_of(arm.grip_state());
+      auto g = arm.grip(c.action == gripper_action::close);
+      auto s = gripper_of(g.reading);
+      if (c.action == gripper_action::open)
+        s.released = release_of(g.released);
+      return s;
+    },
+    [self](grab_atom) {
+      auto& st = self->state;
+      auto f = st.camera->grab();
+      return to_message(f, st.bundle->camera_name, st.camera->frames());
+    },
+    [self](load_atom, const std::string& scene,
+           uint32_t seed) -> caf::result<uint32_t> {
+      try {
+        self->state.open(io::load_scene(scene, seed));
+        return static_cast<uint32_t>(self->state.cell->objects().size());
+      } catch (const std::exception& e) {
+        return make_error(errc::not_found, e.what());
+      }
+    },
+  };
+}
+
+} // namespace
+
+service_factory world_service() {
+  return [](const node_context_ptr& ctx) -> service_launcher {
+    auto bundle = std::make_shared<world_bundle>();
+    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
+    bundle->camera_name = ctx->vision_camera;
+    io::load_scene(ctx->world_scene, ctx->world_seed); // fails early
+    std::shared_ptr<const world_bundle> shared = bundle;
+    auto behavior = [shared, ctx](world_impl* self) {
+      self->state.bundle = shared;
+      self->state.open(io::load_scene(ctx->world_scene, ctx->world_seed));
+      return world_behavior(self);
+    };
+    return make_service<world_actor, world_state>("world", behavior)(ctx);
+  };
+}
+
+} // namespace darwin

@@ -1,0 +1,61 @@
+/// @file
+/// The in-process simulated cell as a robot backend.
+
+#include "io/robot/robot_backend.hpp"
+
+namespace darwin::io {
+
+namespace {
+
+class sim_robot : public robot_backend {
+public:
+  explicit sim_robot(world& w)
+    : w_(&w) {}
+
+  Eigen::VectorXd run(const timed_trajectory& tr,
+                      double* max_track_rad) override {
+    // The same servo as `darwin controller-sim`: the arm lags the points.
+    servo s{*w_};
+    try {
+      for (std::size_t k = 0; k < tr.t.size(); ++k)
+        s.command(tr.t[k], tr.q[k]);
+    } catch (const world_error& e) {
+      // The arm stops where it was when the bad point came.
+      throw controller_error("hardware_failure",
+                             std::string("the simulated robot stopped: ")
+                               + e.what());
+    }
+    s.settle();
+    if (max_track_rad != nullptr)
+      *max_track_rad = s.max_tracking_rad();
+    return w_->joints();
+  }
+  Eigen::VectorXd state() override { return w_->joints(); }
+  // A whole trajectory runs per call: nothing is in flight to stop.
+  Eigen::VectorXd stop() override { return w_->joints(); }
+  controller_gripper grip(bool close) override {
+    controller_gripper g;
+    if (close) {
+      g.reading = w_->close_gripper();
+    } else {
+      g.released = w_->open_gripper();
+      g.reading = w_->gripper();
+    }
+    return g;
+  }
+  gripper_reading grip_state() override { return w_->gripper(); }
+  std::string describe() const override {
+    return "the simulated cell (" + w_->robot().name + ")";
+  }
+
+private:
+  world* w_;
+};
+
+} // namespace
+
+std::unique_ptr<robot_backend> open_sim_robot(world& w) {
+  return std::make_unique<sim_robot>(w);
+}
+
+} // namespace darwin::io

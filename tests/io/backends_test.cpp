@@ -1,0 +1,132 @@
+// The backends behind robot_io and vision (io/robot/robot_backend.hpp,
+// io/vision/frame_source.hpp), and the OPC's matching of sightings.
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "io/robot/robot_backend.hpp"
+#include "io/vision/frame_source.hpp"
+#include "io/vision/match_objects.hpp"
+
+using namespace darwin;
+
+namespace {
+
+io::sighting at(std::string id, std::string cls, double x, double y) {
+  return {std::move(id), std::move(cls), Eigen::Vector3d{x, y, 0}};
+}
+
+} // namespace
+
+TEST_CASE("the OPC's matching keeps ids, reports moves, appearances and "
+          "losses",
+          "[io][opc]") {
+  std::map<std::string, int> counters;
+  SECTION("a first look names every object CLASS#N") {
+    auto m = io::match_objects(
+      {}, {at("", "fuse", 0, 0), at("", "stan", 1, 0), at("", "fuse", 0.5, 0)},
+      counters);
+    CHECK(m.ids == std::vector<std::string>{"fuse#1", "stan#1", "fuse#2"});
+    CHECK(m.events
+          == std::vector<std::string>{"appeared fuse#1", "appeared stan#1",
+                                      "appeared fuse#2"});
+  }
+  SECTION("within 5 mm nothing moved; within 5 cm the same object moved") {
+    std::vector<io::sighting> known{at("fuse#1", "fuse", 0, 0),
+                                    at("fuse#2", "fuse", 0.3, 0)};
+    auto m = io::match_objects(
+      known, {at("", "fuse", 0.32, 0), at("", "fuse", 0.004, 0)}, counters);
+    CHECK(m.ids == std::vector<std::string>{"fuse#2", "fuse#1"});
+    CHECK(m.events == std::vector<std::string>{"moved fuse#2 20.0 mm"});
+  }
+  SECTION("a carried object keeps its id however far it went") {
+    counters["fuse"] = 1;
+    auto m = io::match_objects({at("fuse#1", "fuse", 0, 0)},
+                               {at("", "fuse", 0.4, 0.3)}, counters);
+    CHECK(m.ids == std::vector<std::string>{"fuse#1"});
+    CHECK(m.events == std::vector<std::string>{"moved fuse#1 500.0 mm"});
+  }
+  SECTION("classes never mix; the unmatched vanish") {
+    counters["fuse"] = 1;
+    auto m = io::match_objects({at("fuse#1", "fuse", 0, 0)},
+                               {at("", "stan", 0, 0)}, counters);
+    CHECK(m.ids == std::vector<std::string>{"stan#1"});
+    CHECK(m.events
+          == std::vector<std::string>{"appeared stan#1", "vanished fuse#1"});
+  }
+}
+
+TEST_CASE("darwin.vision.source names one of four frame sources",
+          "[io][vision][backend]") {
+  using k = io::frame_source_spec::kind;
+  CHECK(io::parse_frame_source("world").what == k::world);
+  auto tcp = io::parse_frame_source("tcp://127.0.0.1:7000");
+  CHECK(tcp.what == k::controller);
+  CHECK(tcp.where == "127.0.0.1:7000");
+  CHECK(io::parse_frame_source("openni").what == k::openni);
+  CHECK(io::parse_frame_source("openni:take.oni").where == "take.oni");
+  CHECK(io::parse_frame_source("frames/take1").what == k::recorded);
+  CHECK_THROWS_WITH(io::parse_frame_source(""),
+                    Catch::Contains("darwin.vision.source is empty"));
+  CHECK_THROWS_WITH(io::parse_frame_source("tcp://nohost"),
+                    Catch::Contains("darwin.vision.source 'tcp://nohost'"));
+  auto cam = io::load_camera(io::camera_path("carmine"));
+  CHECK(io::open_frame_source(io::parse_frame_source("world"), cam,
+                              std::chrono::milliseconds(100))
+        == nullptr);
+  CHECK_THROWS_WITH(
+    io::open_frame_source(io::parse_frame_source("/no/such/take"), cam,
+                          std::chrono::milliseconds(100)),
+    Catch::Contains("no rgb/ in it"));
+}
+
+TEST_CASE("recorded frames play in a loop; the simulated camera counts its "
+          "frames",
+          "[io][vision][backend]") {
+  auto w = io::load_scene("fuse_box");
+  auto cam = io::load_camera(io::camera_path("carmine"));
+  io::sim_camera sim{w, cam, 4};
+  auto a = sim.grab();
+  CHECK(sim.frames() == 5);
+  CHECK(a.colour.cols == cam.width);
+  auto dir = std::filesystem::temp_directory_path() / "darwin_backends_test";
+  std::filesystem::remove_all(dir);
+  io::write_frame(dir.string(), 0, a);
+  io::write_frame(dir.string(), 1, sim.grab());
+  auto rec = io::open_recorded_frames(dir.string());
+  CHECK(rec->describe().find("(2)") != std::string::npos);
+  auto f0 = rec->grab();
+  rec->grab();
+  auto f2 = rec->grab(); // frame 0 again
+  CHECK(cv::norm(f0.depth, f2.depth, cv::NORM_INF) == 0);
+  CHECK(cv::norm(f0.depth, a.depth, cv::NORM_INF) == 0);
+  std::filesystem::remove_all(dir / "rgb" / "000001.png");
+  std::filesystem::remove_all(dir / "rgb" / "000000.png");
+  CHECK_THROWS_WITH(io::open_recorded_frames(dir.string()),
+                    Catch::Contains("no frames in"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the in-process robot backend moves the cell's arm and grips",
+          "[io][robot][backend]") {
+  auto w = io::load_scene("fuse_box");
+  auto arm = io::open_sim_robot(w);
+  CHECK(arm->describe() == "the simulated cell (" + w.robot().name + ")");
+  const Eigen::VectorXd q0 = arm->state();
+  Eigen::VectorXd q1 = q0;
+  q1[0] += 0.1;
+  io::timed_trajectory tr;
+  tr.t = {0.0, 1.0, 2.0};
+  tr.q = {q0, 0.5 * (q0 + q1), q1};
+  double track = -1;
+  auto q = arm->run(tr, &track);
+  CHECK((q - q1).norm() < 1e-3);
+  CHECK(track >= 0);
+  CHECK((arm->stop() - q).norm() == 0);
+  auto g = arm->grip(true);
+  CHECK_FALSE(g.reading.holding); // nothing between the fingers
+  CHECK(arm->grip(false).released.what == io::release_outcome::kind::nothing);
+  io::timed_trajectory bad = tr;
+  bad.q[2][0] = 1e3; // far beyond the joint's limit
+  CHECK_THROWS_AS(arm->run(bad, nullptr), io::controller_error);
+}
