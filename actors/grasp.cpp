@@ -1,10 +1,11 @@
 /// @file
 /// grasp (the manual's Grasp module): reaches the object where vision sees
-/// it, closes, checks opening and current, lifts, checks again. Every
+/// it, closes, checks opening and current, lifts, checks again: the steps
+/// of io::plan_grasp, run one after the other. Every
 /// failure is a clear error naming it; none hangs.
 
-#include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <caf/typed_event_based_actor.hpp>
 
@@ -13,6 +14,7 @@
 #include "actors/cell_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/robot/grasp_plan.hpp"
 
 namespace darwin {
 
@@ -29,8 +31,56 @@ struct grasp_state {
 
 using grasp_impl = traced_actor<grasp_state, grasp_actor::base>;
 
-constexpr double approach_m = 0.05; // above the grasp point before descending
-constexpr double lift_m = 0.08;
+using steps_ptr = std::shared_ptr<const std::vector<io::grasp_step>>;
+
+// Runs step i of a grasp, then the next; delivers the gripper's last state
+// after the last, or the first failure.
+void run_step(grasp_impl* self, const node_context_ptr& ctx,
+              caf::typed_response_promise<gripper_state> rp,
+              std::shared_ptr<const cell_bundle> b, steps_ptr steps,
+              std::size_t i, std::string id, gripper_state last) {
+  if (i == steps->size()) {
+    rp.deliver(last);
+    return;
+  }
+  const auto& step = (*steps)[i];
+  auto next = [=](gripper_state g) {
+    run_step(self, ctx, rp, b, steps, i + 1, id, std::move(g));
+  };
+  using k = io::grasp_step::kind;
+  switch (step.what) {
+  case k::open:
+    gripper(self, ctx, rp, gripper_action::open,
+            [next](gripper_state& g) { next(g); });
+    return;
+  case k::move:
+    move_tcp(self, ctx, rp, *b, step.tcp_m, id, step.text,
+             [next, last](pmp_reply&) { next(last); });
+    return;
+  case k::close:
+  case k::check: {
+    const bool close = step.what == k::close;
+    const std::string text = step.text;
+    gripper(self, ctx, rp, close ? gripper_action::close : gripper_action::stop,
+            [rp, next, close, text](gripper_state& g) mutable {
+              if (g.holding) {
+                next(g);
+                return;
+              }
+              std::string why = text;
+              if (close) {
+                char buf[96];
+                std::snprintf(buf, sizeof buf,
+                              ": the fingers closed to %.1f mm at %.2f A",
+                              g.width_m * 1e3, g.current_a);
+                why += buf;
+              }
+              rp.deliver(make_error(errc::grasp_failed, why));
+            });
+    return;
+  }
+  }
+}
 
 grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                                           node_context_ptr ctx) {
@@ -57,45 +107,9 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                                   "no model of '" + o->object_class + "'"));
             return;
           }
-          const Eigen::Vector3d at =
-            from_pose(o->X_world_object) * m->second.grasp;
-          const Eigen::Vector3d up{0, 0, approach_m};
-          gripper(self, ctx, rp, gripper_action::open, [=](gripper_state&) {
-            move_tcp(
-              self, ctx, rp, *b, at + up, id, "over " + id, [=](pmp_reply&) {
-                move_tcp(
-                  self, ctx, rp, *b, at, id, "down to " + id, [=](pmp_reply&) {
-                    gripper(self, ctx, rp, gripper_action::close,
-                            [=](gripper_state& g) mutable {
-                              if (!g.holding) {
-                                char buf[160];
-                                std::snprintf(buf, sizeof buf,
-                                              "empty grasp of %s: the fingers "
-                                              "closed to %.1f mm at %.2f A",
-                                              id.c_str(), g.width_m * 1e3,
-                                              g.current_a);
-                                rp.deliver(make_error(errc::grasp_failed, buf));
-                                return;
-                              }
-                              const Eigen::Vector3d lift{0, 0, lift_m};
-                              move_tcp(
-                                self, ctx, rp, *b, at + lift, id,
-                                "lifting " + id, [=](pmp_reply&) {
-                                  gripper(
-                                    self, ctx, rp, gripper_action::stop,
-                                    [=](gripper_state& after) mutable {
-                                      if (!after.holding)
-                                        rp.deliver(make_error(
-                                          errc::grasp_failed,
-                                          id + " was lost while lifting"));
-                                      else
-                                        rp.deliver(after);
-                                    });
-                                });
-                            });
-                  });
-              });
-          });
+          auto steps = std::make_shared<const std::vector<io::grasp_step>>(
+            io::plan_grasp(id, from_pose(o->X_world_object) * m->second.grasp));
+          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{});
         },
         scene_atom::value);
       return rp;

@@ -148,30 +148,18 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
                         "runs from OBST to MICG");
     if (auto e = check(req.via_mm, "push start"))
       return e;
-    const Eigen::Vector3d start = to_m(req.via_mm), end = to_m(req.target_mm);
-    const Eigen::Vector3d up{0, 0, 0.06};
-    neural::pmp_result all;
-    all.success = true;
-    Eigen::VectorXd q = st.q;
-    for (const Eigen::Vector3d& x :
-         {Eigen::Vector3d(start + up), start, end, Eigen::Vector3d(end + up)}) {
+    const auto stroke =
+      neural::push_stroke(to_m(req.via_mm), to_m(req.target_mm));
+    for (const auto& x : stroke)
       if (!b.robot.in_trusted_workspace(x))
         return make_error(errc::unreachable_target,
                           "the push passes outside the learnt workspace");
-      g.target = x;
-      auto r = run(q, g);
-      if (r.broken_coupling >= 0)
-        return tool_down_error(b, r, x);
-      all.trajectory.insert(all.trajectory.end(), r.trajectory.begin(),
-                            r.trajectory.end());
-      all.success = all.success && r.success;
-      all.error = std::max(all.error, r.error);
-      q = r.q;
-      all.predicted = r.predicted;
-      all.q = r.q;
-      if (!r.success)
-        break;
-    }
+    int stopped = -1;
+    auto all = neural::run_pmp_through(
+      *st.model, p, st.q, b.robot.rest, b.robot.sample_lower,
+      b.robot.sample_upper, g, stroke, &stopped);
+    if (all.broken_coupling >= 0)
+      return tool_down_error(b, all, stroke[static_cast<std::size_t>(stopped)]);
     return make_reply(b, all, dt);
   }
   g.target = to_m(req.target_mm);

@@ -24,6 +24,7 @@ add_library(darwin_io STATIC
   robot/sim_robot.cpp
   robot/controller_robot.cpp
   robot/align.cpp
+  robot/grasp_plan.cpp
   robot/posture.cpp
   robot/robot_config.cpp
   rpc/line_server.cpp
@@ -35,6 +36,7 @@ add_library(darwin_io STATIC
   vision/calibrate.cpp
   vision/openni.cpp
   vision/frame_source.cpp
+  vision/sim_camera.cpp
   vision/match_objects.cpp
   vision/recorded_frames.cpp
   vision/controller_camera.cpp

@@ -47,14 +47,4 @@ open_frame_source(const frame_source_spec& s, const camera& cam,
   return nullptr;
 }
 
-rgbd_frame sim_camera::grab() {
-  render_options o;
-  o.seed = static_cast<unsigned>(++seq_);
-  return render(*world_, cam_, o);
-}
-
-std::string sim_camera::describe() const {
-  return "the simulated camera of the cell";
-}
-
 } // namespace darwin::io

@@ -337,4 +337,45 @@ void mlp_body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,
   x = impl_->y;
 }
 
+std::vector<Eigen::Vector3d> push_stroke(const Eigen::Vector3d& start,
+                                         const Eigen::Vector3d& end,
+                                         double clearance_m) {
+  const Eigen::Vector3d up{0, 0, clearance_m};
+  return {start + up, start, end, end + up};
+}
+
+pmp_result run_pmp_through(body_model& model, const pmp_params& params,
+                           const Eigen::Ref<const Eigen::VectorXd>& q0,
+                           const Eigen::Ref<const Eigen::VectorXd>& rest,
+                           const Eigen::Ref<const Eigen::VectorXd>& lower,
+                           const Eigen::Ref<const Eigen::VectorXd>& upper,
+                           pmp_goal_spec goal,
+                           const std::vector<Eigen::Vector3d>& waypoints,
+                           int* stopped_at) {
+  pmp_result all;
+  all.success = true;
+  all.q = q0;
+  if (stopped_at != nullptr)
+    *stopped_at = -1;
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    goal.target = waypoints[k];
+    auto r = run_pmp(model, params, all.q, rest, lower, upper, goal);
+    all.trajectory.insert(all.trajectory.end(), r.trajectory.begin(),
+                          r.trajectory.end());
+    all.success = all.success && r.success;
+    all.error = std::max(all.error, r.error);
+    all.q = r.q;
+    all.predicted = r.predicted;
+    all.coupling_error = r.coupling_error;
+    all.broken_coupling = r.broken_coupling;
+    all.hold_iterations += r.hold_iterations;
+    if (!r.success || r.broken_coupling >= 0) {
+      if (stopped_at != nullptr)
+        *stopped_at = static_cast<int>(k);
+      break;
+    }
+  }
+  return all;
+}
+
 } // namespace darwin::neural

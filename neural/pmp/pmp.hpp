@@ -134,6 +134,26 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
                    const Eigen::Ref<const Eigen::VectorXd>& upper,
                    const pmp_goal_spec& goal, bool keep_trajectory = true);
 
+/// The waypoints of a push (manual 6.4: the stroke runs from OBST to MICG):
+/// over the start by `clearance_m`, the start, the end, over the end.
+std::vector<Eigen::Vector3d> push_stroke(const Eigen::Vector3d& start,
+                                         const Eigen::Vector3d& end,
+                                         double clearance_m = 0.06);
+
+/// Reaches `goal` (its target replaced by each waypoint in turn) one after
+/// the other from `q0`, joined into one trajectory: the result's q and
+/// predicted are the last reach's, its error the largest, success that of
+/// all. Stops at the first reach that fails or breaks a coupling; its index
+/// goes to `stopped_at` (else -1).
+pmp_result run_pmp_through(body_model& model, const pmp_params& params,
+                           const Eigen::Ref<const Eigen::VectorXd>& q0,
+                           const Eigen::Ref<const Eigen::VectorXd>& rest,
+                           const Eigen::Ref<const Eigen::VectorXd>& lower,
+                           const Eigen::Ref<const Eigen::VectorXd>& upper,
+                           pmp_goal_spec goal,
+                           const std::vector<Eigen::Vector3d>& waypoints,
+                           int* stopped_at = nullptr);
+
 class mlp;
 
 /// The neural body model: an mlp with 3 outputs.

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "io/robot/grasp_plan.hpp"
 #include "io/robot/robot_backend.hpp"
 #include "io/vision/frame_source.hpp"
 #include "io/vision/match_objects.hpp"
@@ -129,4 +130,27 @@ TEST_CASE("the in-process robot backend moves the cell's arm and grips",
   io::timed_trajectory bad = tr;
   bad.q[2][0] = 1e3; // far beyond the joint's limit
   CHECK_THROWS_AS(arm->run(bad, nullptr), io::controller_error);
+}
+
+TEST_CASE("a grasp is six steps: open, over, down, close, lift, check",
+          "[io][robot][grasp]") {
+  using k = io::grasp_step::kind;
+  const Eigen::Vector3d at{0.6, 0.15, 0.02};
+  auto steps = io::plan_grasp("fuse#1", at);
+  REQUIRE(steps.size() == 6);
+  std::vector<k> kinds;
+  for (const auto& s : steps)
+    kinds.push_back(s.what);
+  CHECK(
+    kinds
+    == std::vector<k>{k::open, k::move, k::move, k::close, k::move, k::check});
+  CHECK((steps[1].tcp_m - (at + Eigen::Vector3d{0, 0, 0.05})).norm() < 1e-12);
+  CHECK((steps[2].tcp_m - at).norm() < 1e-12);
+  CHECK((steps[4].tcp_m - (at + Eigen::Vector3d{0, 0, 0.08})).norm() < 1e-12);
+  CHECK(steps[1].text == "over fuse#1");
+  CHECK(steps[3].text == "empty grasp of fuse#1");
+  CHECK(steps[5].text == "fuse#1 was lost while lifting");
+  io::grasp_options o;
+  o.approach_m = 0.1;
+  CHECK(io::plan_grasp("x", at, o)[1].tcp_m.z() == Approx(0.12));
 }

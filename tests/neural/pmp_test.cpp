@@ -136,3 +136,38 @@ TEST_CASE("the comfort field works in the null space only", "[neural][pmp]") {
   CHECK_THROWS_AS(run_pmp(arm, p, Eigen::VectorXd::Zero(2), rest, lo, hi, goal),
                   std::invalid_argument);
 }
+
+TEST_CASE("a push is four reaches through its stroke, joined; it stops at "
+          "the first that fails",
+          "[neural][pmp]") {
+  const Eigen::Vector3d start{0.1, 0.2, 0.3}, end{0.4, 0.2, 0.3};
+  auto stroke = push_stroke(start, end, 0.06);
+  REQUIRE(stroke.size() == 4);
+  CHECK((stroke[0] - Eigen::Vector3d{0.1, 0.2, 0.36}).norm() < 1e-12);
+  CHECK(stroke[1] == start);
+  CHECK(stroke[2] == end);
+  CHECK((stroke[3] - Eigen::Vector3d{0.4, 0.2, 0.36}).norm() < 1e-12);
+
+  three_link arm;
+  pmp_params p;
+  Eigen::Vector3d lo{-2, -1, 0.1}, hi{2, 1.5, 2.5};
+  Eigen::Vector3d rest{0, 0.5, 1.2};
+  std::vector<Eigen::Vector3d> through{
+    position(arm, Eigen::Vector3d{0.2, 0.4, 1.0}),
+    position(arm, Eigen::Vector3d{0.4, 0.5, 0.9}),
+    position(arm, Eigen::Vector3d{0.6, 0.4, 1.1})};
+  int stopped = 7;
+  auto r = run_pmp_through(arm, p, rest, rest, lo, hi, pmp_goal_spec{}, through,
+                           &stopped);
+  CHECK(r.success);
+  CHECK(stopped == -1);
+  CHECK(r.trajectory.size() == 3 * (static_cast<std::size_t>(p.steps) + 1));
+  CHECK((position(arm, r.q) - through[2]).norm() < 1e-3);
+  // A waypoint out of reach (beyond the arm's length) ends the chain there.
+  through[1] = Eigen::Vector3d{0, 0, 50};
+  r = run_pmp_through(arm, p, rest, rest, lo, hi, pmp_goal_spec{}, through,
+                      &stopped);
+  CHECK_FALSE(r.success);
+  CHECK(stopped == 1);
+  CHECK(r.trajectory.size() == 2 * (static_cast<std::size_t>(p.steps) + 1));
+}
