@@ -11,6 +11,7 @@
 #include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
 #include "actors/node_context.hpp"
+#include "actors/supervisor.hpp"
 #include "io/text/numbers.hpp"
 #include "io/world/world.hpp"
 #include "messages/interfaces.hpp"
@@ -44,6 +45,22 @@ load_cell(const node_context_ptr& ctx) {
       + cell.robot().name
       + " has no tool_down couplings to point it (set finger_length_m 0)");
   return b;
+}
+
+// A service over the cell (grasp, align): the cell is read once when the
+// node starts, every generation shares it (State has `bundle`), and
+// `behavior(self, ctx)` gives the actor's handlers.
+template <class Iface, class State, class Behavior>
+service_factory cell_service(std::string name, Behavior behavior) {
+  return [name, behavior](const node_context_ptr& ctx) -> service_launcher {
+    auto shared = load_cell(ctx);
+    using impl = traced_actor<State, typename Iface::base>;
+    auto init = [shared, ctx, behavior](impl* self) {
+      self->state.bundle = shared;
+      return behavior(self, ctx);
+    };
+    return make_service<Iface, State>(name, init)(ctx);
+  };
 }
 
 inline vec3 mm_of(const Eigen::Vector3d& m) {

@@ -281,14 +281,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
 } // namespace
 
 service_factory align_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto shared = load_cell(ctx);
-    auto behavior = [shared, ctx](align_impl* self) {
-      self->state.bundle = shared;
-      return align_behavior(self, ctx);
-    };
-    return make_service<align_actor, align_state>("align", behavior)(ctx);
-  };
+  return cell_service<align_actor, align_state>("align", align_behavior);
 }
 
 } // namespace darwin

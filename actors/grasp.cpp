@@ -126,14 +126,7 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
 } // namespace
 
 service_factory grasp_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto shared = load_cell(ctx);
-    auto behavior = [shared, ctx](grasp_impl* self) {
-      self->state.bundle = shared;
-      return grasp_behavior(self, ctx);
-    };
-    return make_service<grasp_actor, grasp_state>("grasp", behavior)(ctx);
-  };
+  return cell_service<grasp_actor, grasp_state>("grasp", grasp_behavior);
 }
 
 } // namespace darwin

@@ -17,13 +17,14 @@
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/text/numbers.hpp"
+#include "io/units.hpp"
 #include "io/world/world.hpp"
 
 namespace darwin {
 
 namespace {
 
-constexpr double deg = M_PI / 180.0;
+using io::deg;
 
 /// What every generation shares: loaded once when the node starts.
 struct pmp_bundle {

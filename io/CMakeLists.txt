@@ -28,6 +28,7 @@ add_library(darwin_io STATIC
   robot/posture.cpp
   robot/robot_config.cpp
   rpc/line_server.cpp
+  rpc/line_client.cpp
   world/world.cpp
   vision/camera.cpp
   vision/render.cpp

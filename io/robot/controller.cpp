@@ -6,16 +6,13 @@
 #include <regex>
 #include <sstream>
 
-#include <boost/asio.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "io/files/token.hpp"
+#include "io/rpc/line_client.hpp"
 #include "io/text/numbers.hpp"
 
 namespace darwin::io {
-
-namespace asio = boost::asio;
-using tcp = asio::ip::tcp;
 
 // -- servo --------------------------------------------------------------------
 
@@ -462,54 +459,23 @@ std::string controller_session::handle(const std::string& line) {
 // -- client -------------------------------------------------------------------
 
 struct controller_client::impl {
-  std::string host;
-  uint16_t port = 0;
-  std::chrono::milliseconds timeout{};
-  asio::io_context io;
-  std::unique_ptr<tcp::socket> socket;
-  asio::streambuf buf;
+  std::unique_ptr<line_client> line;
   std::string token;
   std::string robot;
   std::vector<std::string> joints;
   std::string mode;
 
-  [[noreturn]] void lost(const std::string& why) {
-    socket.reset();
-    buf.consume(buf.size());
-    throw controller_error("connection_lost", "controller " + host + ":"
-                                                + std::to_string(port) + " "
-                                                + why);
-  }
-
-  // Runs the pending asynchronous work until done or the deadline.
-  void run_until(bool& done) {
-    io.restart();
-    io.run_for(timeout);
-    if (!done) {
-      socket->close();
-      io.restart();
-      io.run_for(std::chrono::milliseconds(100)); // let handlers cancel
-      lost("did not answer within " + std::to_string(timeout.count()) + " ms");
-    }
+  [[noreturn]] void lost(const line_error& e) {
+    throw controller_error("connection_lost",
+                           "controller " + line->address() + " " + e.what());
   }
 
   void connect() {
-    socket = std::make_unique<tcp::socket>(io);
-    boost::system::error_code ec = asio::error::would_block;
-    bool done = false;
-    tcp::resolver resolver{io};
-    boost::system::error_code rec;
-    auto eps = resolver.resolve(host, std::to_string(port), rec);
-    if (rec)
-      lost("cannot be resolved: " + rec.message());
-    asio::async_connect(*socket, eps,
-                        [&](boost::system::error_code e, const tcp::endpoint&) {
-                          ec = e;
-                          done = true;
-                        });
-    run_until(done);
-    if (ec)
-      lost("refused the connection: " + ec.message());
+    try {
+      line->connect();
+    } catch (const line_error& e) {
+      lost(e);
+    }
     handshake();
   }
 
@@ -521,19 +487,19 @@ struct controller_client::impl {
     int version = 0, n = 0;
     in >> head;
     if (head == "err") {
-      socket.reset();
+      line->close();
       std::string code, rest;
       in >> code;
       std::getline(in, rest);
-      throw controller_error(code, "controller " + host + ":"
-                                     + std::to_string(port) + ":" + rest);
+      throw controller_error(code,
+                             "controller " + line->address() + ":" + rest);
     }
     in >> tag >> version >> robot >> n;
     if (head != "ok" || tag != "darwin-controller" || version != 2 || n <= 0
         || n > 64) {
-      socket.reset();
+      line->close();
       throw controller_error("not_supported",
-                             "controller " + host + ":" + std::to_string(port)
+                             "controller " + line->address()
                                + " does not speak darwin-controller 2: '"
                                + reply.substr(0, 80) + "'");
     }
@@ -545,38 +511,18 @@ struct controller_client::impl {
       mode.erase(0, 1);
   }
 
-  std::string call(const std::string& line) {
-    if (!socket)
+  std::string call(const std::string& l) {
+    if (!line->connected())
       connect();
-    return exchange(line);
+    return exchange(l);
   }
 
-  std::string exchange(const std::string& line) {
-    const std::string out = line + "\n";
-    boost::system::error_code wec, rec;
-    bool wrote = false, read = false;
-    std::size_t n = 0;
-    asio::async_write(*socket, asio::buffer(out),
-                      [&](boost::system::error_code e, std::size_t) {
-                        wec = e;
-                        wrote = true;
-                      });
-    asio::async_read_until(*socket, buf, '\n',
-                           [&](boost::system::error_code e, std::size_t k) {
-                             rec = e;
-                             n = k;
-                             read = true;
-                           });
-    run_until(read);
-    if (wrote && wec)
-      lost("went away: " + wec.message());
-    if (rec)
-      lost("went away: " + rec.message());
-    std::string reply{asio::buffers_begin(buf.data()),
-                      asio::buffers_begin(buf.data())
-                        + static_cast<std::ptrdiff_t>(n - 1)};
-    buf.consume(n);
-    return reply;
+  std::string exchange(const std::string& l) {
+    try {
+      return line->exchange(l);
+    } catch (const line_error& e) {
+      lost(e);
+    }
   }
 };
 
@@ -585,10 +531,8 @@ controller_client::controller_client(std::string host, uint16_t port,
                                      std::string token)
   : impl_(std::make_unique<impl>()) {
   impl_->token = std::move(token);
-  impl_->host = std::move(host);
-  impl_->port = port;
-  impl_->timeout = timeout;
-  address_ = impl_->host + ":" + std::to_string(port);
+  impl_->line = std::make_unique<line_client>(std::move(host), port, timeout);
+  address_ = impl_->line->address();
 }
 
 controller_client::~controller_client() = default;
@@ -658,13 +602,13 @@ std::string controller_client::robot() {
 }
 
 std::vector<std::string> controller_client::joints() {
-  if (!impl_->socket)
+  if (!impl_->line->connected())
     impl_->connect();
   return impl_->joints;
 }
 
 std::string controller_client::mode() {
-  if (!impl_->socket)
+  if (!impl_->line->connected())
     impl_->connect();
   return impl_->mode;
 }

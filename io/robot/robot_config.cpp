@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/units.hpp"
+
 namespace darwin::io {
 
 namespace fs = std::filesystem;
@@ -64,8 +66,6 @@ std::vector<std::string> shipped_robots() {
 }
 
 namespace {
-
-constexpr double deg = M_PI / 180.0;
 
 struct reader {
   const std::string& file;

@@ -5,6 +5,8 @@
 
 #include <boost/asio.hpp>
 
+#include "io/rpc/line_client.hpp"
+
 namespace darwin::io {
 
 namespace asio = boost::asio;
@@ -138,31 +140,24 @@ bool is_loopback(const std::string& host) {
 int run_line_client(const std::string& host, uint16_t port, std::istream& in,
                     std::ostream& out, bool echo,
                     const std::vector<std::string>& preamble) {
-  asio::io_context io;
-  tcp::socket socket{io};
+  line_client client{host, port, std::chrono::milliseconds(0)};
   try {
-    tcp::resolver resolver{io};
-    asio::connect(socket, resolver.resolve(host, std::to_string(port)));
-  } catch (const std::exception& e) {
-    std::cerr << "darwin rpc: cannot connect to " << host << ":" << port << ": "
+    client.connect();
+  } catch (const line_error& e) {
+    std::cerr << "darwin rpc: cannot connect to " << client.address() << ": "
               << e.what() << "\n";
     return 1;
   }
-  asio::streambuf buf;
   // One exchange; false (with a message) when the connection went away.
   auto exchange = [&](const std::string& line, std::string& reply) {
-    boost::system::error_code ec;
-    asio::write(socket, asio::buffer(line + "\n"), ec);
-    if (!ec)
-      asio::read_until(socket, buf, '\n', ec);
-    if (ec) {
-      std::cerr << "darwin rpc: connection to " << host << ":" << port
-                << " lost: " << ec.message() << "\n";
+    try {
+      reply = client.exchange(line);
+      return true;
+    } catch (const line_error& e) {
+      std::cerr << "darwin rpc: connection to " << client.address() << " "
+                << e.what() << "\n";
       return false;
     }
-    std::istream r{&buf};
-    std::getline(r, reply);
-    return true;
   };
   std::string reply;
   for (const auto& line : preamble) {

@@ -7,14 +7,13 @@
 
 #include "io/files/atomic_file.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/units.hpp"
 
 namespace darwin::io {
 
 using json = nlohmann::json;
 
-namespace {
-constexpr double deg = M_PI / 180.0;
-}
+namespace {}
 
 bool camera::project(const Eigen::Vector3d& p_base, Eigen::Vector2d& uv) const {
   const Eigen::Vector3d p = base_from_camera.inverse() * p_base;

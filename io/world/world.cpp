@@ -7,14 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "io/files/atomic_file.hpp"
+#include "io/units.hpp"
 
 namespace darwin::io {
 
 using json = nlohmann::json;
 
 namespace {
-
-constexpr double deg = M_PI / 180.0;
 
 Eigen::Isometry3d on_table(double x, double y, double z, double yaw) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
