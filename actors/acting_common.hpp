@@ -63,12 +63,12 @@ service_factory cell_service(std::string name, Behavior behavior) {
   };
 }
 
-inline vec3 mm_of(const Eigen::Vector3d& m) {
-  return {m.x() * 1e3, m.y() * 1e3, m.z() * 1e3};
+inline vec3 vec_of(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
 }
 
-inline Eigen::Vector3d m_of(const vec3& mm) {
-  return Eigen::Vector3d{mm.x, mm.y, mm.z} * 1e-3;
+inline Eigen::Vector3d point_of(const vec3& v) {
+  return Eigen::Vector3d{v.x, v.y, v.z};
 }
 
 // An executed reach that puts the tool point at `tcp` (tool down when the
@@ -81,13 +81,13 @@ inline pmp_request reach_tcp(const cell_bundle& b, const Eigen::Vector3d& tcp,
   r.tool_down = b.tool_down;
   r.object_id = object;
   // Tool down: the flange sits the finger length above the fingertips.
-  r.target_mm = mm_of(tcp + Eigen::Vector3d{0, 0, b.finger_length_m});
+  r.target_m = vec_of(tcp + Eigen::Vector3d{0, 0, b.finger_length_m});
   return r;
 }
 
 // The tool point the forward model predicts for a tool-down reply.
 inline Eigen::Vector3d tcp_of(const cell_bundle& b, const pmp_reply& r) {
-  return m_of(r.predicted_mm) - Eigen::Vector3d{0, 0, b.finger_length_m};
+  return point_of(r.predicted_m) - Eigen::Vector3d{0, 0, b.finger_length_m};
 }
 
 // Executes a tool-down reach through the PMP; a reach that does not

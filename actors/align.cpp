@@ -17,6 +17,7 @@
 #include "actors/cell_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/units.hpp"
 
 namespace darwin {
 
@@ -79,8 +80,8 @@ void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
                   "%s after %u corrections: vision offset %.2f mm sideways, "
                   "%.1f mm above the entry",
                   j->report.inserted ? "inserted" : "released, not inserted,",
-                  j->report.iterations, j->report.sideways_mm,
-                  j->report.height_mm);
+                  j->report.iterations, j->report.sideways_m / io::mm,
+                  j->report.height_m / io::mm);
     j->report.why = buf;
     j->rp.deliver(j->report);
   });
@@ -138,10 +139,10 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
       // The fuse's frame sits at its tip (the centre of its bottom face).
       const auto off = io::measure_alignment(
         entry, axis, from_pose(held->X_world_object).translation());
-      j->report.sideways_mm = off.side.norm() * 1e3;
+      j->report.sideways_m = off.side.norm();
       if (j->report.iterations == 0)
-        j->report.first_sideways_mm = j->report.sideways_mm;
-      j->report.height_mm = off.height_m * 1e3;
+        j->report.first_sideways_m = j->report.sideways_m;
+      j->report.height_m = off.height_m;
       io::align_tolerance tol;
       tol.sideways_m = P.aligned_m;
       const bool aligned =

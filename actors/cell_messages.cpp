@@ -80,7 +80,7 @@ gripper_state gripper_of(const io::gripper_reading& g) {
   s.width_m = g.opening_m;
   s.current_a = g.current_a;
   s.holding = g.holding;
-  s.hand_joints_deg = g.joints_deg;
+  s.hand_joints_rad = g.joints_rad;
   return s;
 }
 
@@ -95,7 +95,7 @@ release_report release_of(const io::release_outcome& r) {
   x.hole = r.hole;
   x.sim_sideways_error_m = r.sideways_error_m;
   x.sim_height_m = r.height_m;
-  x.sim_angle_deg = r.angle_deg;
+  x.sim_angle_rad = r.angle_rad;
   return x;
 }
 

@@ -42,18 +42,16 @@ struct pmp_state {
 
 using pmp_impl = traced_actor<pmp_state, pmp_actor::base>;
 
-std::string mm(const vec3& v) {
-  return io::format_mm(v.x * 1e-3, v.y * 1e-3, v.z * 1e-3);
+Eigen::Vector3d point_of(const vec3& v) {
+  return {v.x, v.y, v.z};
 }
 
 pmp_reply make_reply(const pmp_bundle& b, const neural::pmp_result& r,
                      double dt) {
   pmp_reply out;
   out.success = r.success;
-  out.predicted_mm = {r.predicted.x() * 1e3, r.predicted.y() * 1e3,
-                      r.predicted.z() * 1e3};
-  for (Eigen::Index i = 0; i < r.q.size(); ++i)
-    out.joints_deg.push_back(r.q[i] / deg);
+  out.predicted_m = {r.predicted.x(), r.predicted.y(), r.predicted.z()};
+  out.joints_rad.assign(r.q.data(), r.q.data() + r.q.size());
   out.trajectory.chain = b.robot.name;
   for (auto& j : b.robot.chain.joints())
     out.trajectory.joints.push_back(j.name);
@@ -93,18 +91,16 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
     r.trajectory = {st.q, b.robot.rest};
     return make_reply(b, r, b.robot.pmp.duration_s);
   }
-  auto to_m = [](const vec3& v) -> Eigen::Vector3d {
-    return Eigen::Vector3d{v.x, v.y, v.z} * 1e-3;
-  };
   auto check = [&](const vec3& v, const char* what) -> caf::error {
-    if (!b.robot.in_trusted_workspace(to_m(v)))
-      return make_error(
-        errc::unreachable_target,
-        std::string(what) + " " + mm(v) + " is outside the learnt workspace of "
-          + b.robot.name + "; the body schema is not trusted there");
+    if (!b.robot.in_trusted_workspace(point_of(v)))
+      return make_error(errc::unreachable_target,
+                        std::string(what) + " " + io::format_mm(point_of(v))
+                          + " is outside the learnt workspace of "
+                          + b.robot.name
+                          + "; the body schema is not trusted there");
     return {};
   };
-  if (auto e = check(req.target_mm, "target"))
+  if (auto e = check(req.target_m, "target"))
     return e;
   if (req.tool_down && b.robot.pmp.tool_down.empty())
     return make_error(errc::not_supported,
@@ -123,19 +119,19 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
     const auto w = static_cast<Eigen::Index>(p.wrist_joint);
     const double lo = b.robot.sample_lower[w] / deg,
                  hi = b.robot.sample_upper[w] / deg;
-    if (!(req.wrist_deg >= lo && req.wrist_deg <= hi)) {
+    if (!(req.wrist_rad / deg >= lo && req.wrist_rad / deg <= hi)) {
       char buf[160];
       std::snprintf(
         buf, sizeof buf,
         "wrist angle %.4g deg is outside %s's range [%.1f, %.1f] "
         "deg",
-        req.wrist_deg,
+        req.wrist_rad / deg,
         b.robot.chain.joints()[static_cast<std::size_t>(w)].name.c_str(), lo,
         hi);
       return make_error(errc::invalid_argument, buf);
     }
     g.has_wrist = true;
-    g.wrist = req.wrist_deg * deg;
+    g.wrist = req.wrist_rad;
   }
   const double dt = p.duration_s / p.steps;
   auto run = [&](const Eigen::VectorXd& q0, const neural::pmp_goal_spec& goal) {
@@ -147,10 +143,10 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
       return make_error(errc::invalid_argument,
                         "a push needs its start point (OBST): the stroke "
                         "runs from OBST to MICG");
-    if (auto e = check(req.via_mm, "push start"))
+    if (auto e = check(req.via_m, "push start"))
       return e;
     const auto stroke =
-      neural::push_stroke(to_m(req.via_mm), to_m(req.target_mm));
+      neural::push_stroke(point_of(req.via_m), point_of(req.target_m));
     for (const auto& x : stroke)
       if (!b.robot.in_trusted_workspace(x))
         return make_error(errc::unreachable_target,
@@ -163,15 +159,15 @@ caf::expected<pmp_reply> solve(pmp_state& st, const pmp_request& req) {
       return tool_down_error(b, all, stroke[static_cast<std::size_t>(stopped)]);
     return make_reply(b, all, dt);
   }
-  g.target = to_m(req.target_mm);
+  g.target = point_of(req.target_m);
   if (req.goal == pmp_goal::reach_curve || req.trajectory_type == 1) {
     if (!req.has_via)
       return make_error(errc::invalid_argument,
                         "a curved reach needs a via point (OBST)");
-    if (auto e = check(req.via_mm, "via point"))
+    if (auto e = check(req.via_m, "via point"))
       return e;
     g.has_via = true;
-    g.via = to_m(req.via_mm);
+    g.via = point_of(req.via_m);
   }
   auto r = run(st.q, g);
   if (r.broken_coupling >= 0)

@@ -2,7 +2,9 @@
 /// @file
 /// The typed messages of the whole architecture: plain aggregates with
 /// public fields, default initialisers and a free inspect() (CAF 0.17 form).
-/// Units are SI unless the field name says otherwise (`_mm`, `_deg`, `_px`).
+/// Units are SI (metres, radians, seconds), named in the field (`_m`,
+/// `_rad`, `_s`; `_px` for pixels); millimetres and degrees only at the
+/// text edges (io/rpc/pmp_text.hpp, the console).
 /// Frames are in the names: `p_base` is a point in the robot's base frame.
 /// No Eigen/OpenCV/PCL types here: actors map std containers at the edge.
 
@@ -227,28 +229,28 @@ struct pmp_request {
   pmp_goal goal = pmp_goal::reach;
   bool execute = false;   ///< false: simulate only (MSIM 0)
   uint8_t body_chain = 0; ///< BCHA: 0 right arm+torso, 1 left, 2 both
-  double wrist_deg = 0;   ///< WRIO
+  double wrist_rad = 0;   ///< WRIO
   bool use_wrist = false;
   int32_t trajectory_type = 0; ///< TRAJ: 0 straight, 1 via point
   std::string object_id;       ///< for speed by context
-  vec3 target_mm;              ///< MICG, robot base frame
+  vec3 target_m;               ///< MICG, robot base frame
   bool has_via = false;
-  vec3 via_mm;            ///< OBST
+  vec3 via_m;             ///< OBST
   bool tool_down = false; ///< keep the tool pointing at the table
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, pmp_request& x) {
   return f(caf::meta::type_name("pmp_request"), x.goal, x.execute, x.body_chain,
-           x.wrist_deg, x.use_wrist, x.trajectory_type, x.object_id,
-           x.target_mm, x.has_via, x.via_mm, x.tool_down);
+           x.wrist_rad, x.use_wrist, x.trajectory_type, x.object_id, x.target_m,
+           x.has_via, x.via_m, x.tool_down);
 }
 
 /// The PMP's answer.
 struct pmp_reply {
   bool success = false;
-  vec3 predicted_mm; ///< forward model's final position
-  std::vector<double> joints_deg;
+  vec3 predicted_m; ///< forward model's final position
+  std::vector<double> joints_rad;
   joint_trajectory trajectory;
   bool executed = false;
   double motion_s = 0; ///< how long the executed motion took (robot time)
@@ -256,8 +258,8 @@ struct pmp_reply {
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, pmp_reply& x) {
-  return f(caf::meta::type_name("pmp_reply"), x.success, x.predicted_mm,
-           x.joints_deg, x.trajectory, x.executed, x.motion_s);
+  return f(caf::meta::type_name("pmp_reply"), x.success, x.predicted_m,
+           x.joints_rad, x.trajectory, x.executed, x.motion_s);
 }
 
 // -- robot I/O ----------------------------------------------------------------
@@ -307,14 +309,14 @@ struct release_report {
   int32_t hole = -1;
   double sim_sideways_error_m = 0;
   double sim_height_m = 0;
-  double sim_angle_deg = 0;
+  double sim_angle_rad = 0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, release_report& x) {
   return f(caf::meta::type_name("release_report"), x.outcome, x.object,
            x.holder, x.hole, x.sim_sideways_error_m, x.sim_height_m,
-           x.sim_angle_deg);
+           x.sim_angle_rad);
 }
 
 /// Gripper feedback: position and motor current.
@@ -324,15 +326,15 @@ struct gripper_state {
   bool moving = false;
   bool holding = false;
   release_report released; ///< set by an `open` that let something go
-  /// The finger joints of a hand that has them (the iCub's), in degrees;
-  /// empty for the two-finger gripper (and over controller protocol v1).
-  std::vector<double> hand_joints_deg;
+  /// The finger joints of a hand that has them (the iCub's); empty for the
+  /// two-finger gripper and over the darwin-controller protocol.
+  std::vector<double> hand_joints_rad;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
   return f(caf::meta::type_name("gripper_state"), x.width_m, x.current_a,
-           x.moving, x.holding, x.released, x.hand_joints_deg);
+           x.moving, x.holding, x.released, x.hand_joints_rad);
 }
 
 /// How an align-and-insert ended (manual 7.3.2).
@@ -342,11 +344,11 @@ struct align_report {
   int32_t hole = -1;          ///< the target's hole aimed at
   uint32_t iterations = 0;    ///< vision -> PMP corrections made
   /// The last vision-measured offset from the fuse tip to the hole entry,
-  /// sideways (in the hole's plane) and along the hole axis, mm.
-  double sideways_mm = 0;
-  double height_mm = 0;
-  double first_sideways_mm = 0; ///< before any correction: the body model's
-  double motion_s = 0;          ///< robot time of the align's motions
+  /// sideways (in the hole's plane) and along the hole axis.
+  double sideways_m = 0;
+  double height_m = 0;
+  double first_sideways_m = 0; ///< before any correction: the body model's
+  double motion_s = 0;         ///< robot time of the align's motions
   release_report released;
   std::string why; ///< how it ended, for people
 };
@@ -354,8 +356,8 @@ struct align_report {
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, align_report& x) {
   return f(caf::meta::type_name("align_report"), x.inserted, x.object, x.target,
-           x.hole, x.iterations, x.sideways_mm, x.height_mm,
-           x.first_sideways_mm, x.motion_s, x.released, x.why);
+           x.hole, x.iterations, x.sideways_m, x.height_m, x.first_sideways_m,
+           x.motion_s, x.released, x.why);
 }
 
 // -- vision -------------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include <caf/scoped_actor.hpp>
 
 #include "io/text/numbers.hpp"
+#include "io/units.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -338,7 +339,8 @@ public:
       say("  released %s: %s %s hole %d (simulator: %.2f mm "
           "sideways, %.1f mm high, %.1f deg)\n",
           r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
-          r.sim_sideways_error_m * 1e3, r.sim_height_m * 1e3, r.sim_angle_deg);
+          r.sim_sideways_error_m / io::mm, r.sim_height_m / io::mm,
+          r.sim_angle_rad / io::deg);
   }
 
   void grasp(const std::string& id) {
@@ -376,7 +378,7 @@ public:
         [](align_report& r) {
           say("  %s (hole %d; before correcting: %.2f mm sideways; "
               "robot time %.1f s)\n",
-              r.why.c_str(), r.hole, r.first_sideways_mm, r.motion_s);
+              r.why.c_str(), r.hole, r.first_sideways_m / io::mm, r.motion_s);
           if (!r.released.outcome.empty())
             say("  simulator: %.2f mm sideways at release\n",
                 r.released.sim_sideways_error_m * 1e3);
@@ -430,21 +432,25 @@ public:
     req.execute = c.execute;
     req.body_chain = static_cast<uint8_t>(c.body_chain);
     req.use_wrist = c.has_wrist;
-    req.wrist_deg = c.wrist_deg;
+    // The text RPC's millimetres and degrees become SI here.
+    req.wrist_rad = c.wrist_deg * io::deg;
     req.trajectory_type = c.trajectory_type;
-    req.target_mm = {c.target_mm[0], c.target_mm[1], c.target_mm[2]};
+    req.target_m = {c.target_mm[0] * io::mm, c.target_mm[1] * io::mm,
+                    c.target_mm[2] * io::mm};
     req.has_via = c.has_via;
-    req.via_mm = {c.via_mm[0], c.via_mm[1], c.via_mm[2]};
+    req.via_m = {c.via_mm[0] * io::mm, c.via_mm[1] * io::mm,
+                 c.via_mm[2] * io::mm};
     io::pmp_answer out;
     std::string failure;
     self_->request(caf::actor_cast<pmp_actor>(a), ctx_->request_timeout, req)
       .receive(
         [&](pmp_reply& r) {
           out.success = r.success;
-          out.position_mm[0] = r.predicted_mm.x;
-          out.position_mm[1] = r.predicted_mm.y;
-          out.position_mm[2] = r.predicted_mm.z;
-          out.joints_deg = r.joints_deg;
+          out.position_mm[0] = r.predicted_m.x / io::mm;
+          out.position_mm[1] = r.predicted_m.y / io::mm;
+          out.position_mm[2] = r.predicted_m.z / io::mm;
+          for (double q : r.joints_rad)
+            out.joints_deg.push_back(q / io::deg);
         },
         [&](caf::error& e) { failure = describe(e); });
     if (!failure.empty())

@@ -11,6 +11,7 @@
 #include "io/files/token.hpp"
 #include "io/rpc/line_client.hpp"
 #include "io/text/numbers.hpp"
+#include "io/units.hpp"
 
 namespace darwin::io {
 
@@ -432,7 +433,7 @@ std::string controller_session::handle(const std::string& line) {
       o << std::setprecision(17) << grip_line(w.gripper()) << " release "
         << outcome_name(r.what) << ' ' << name_or_dash(r.object) << ' '
         << name_or_dash(r.holder) << ' ' << r.hole << ' ' << r.sideways_error_m
-        << ' ' << r.height_m << ' ' << r.angle_deg;
+        << ' ' << r.height_m << ' ' << r.angle_rad / deg;
       return o.str();
     }
     if (grip_what == "stop")
@@ -664,8 +665,10 @@ controller_gripper controller_client::grip(bool close) {
   if (in >> rel && rel == "release") {
     std::string outcome, obj, holder;
     auto& r = g.released;
+    double angle_deg = 0; // the protocol's unit
     in >> outcome >> obj >> holder >> r.hole >> r.sideways_error_m >> r.height_m
-      >> r.angle_deg;
+      >> angle_deg;
+    r.angle_rad = angle_deg * deg;
     r.what = outcome == "inserted"  ? release_outcome::kind::inserted
              : outcome == "dropped" ? release_outcome::kind::dropped
                                     : release_outcome::kind::nothing;

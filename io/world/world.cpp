@@ -76,10 +76,10 @@ world::world(robot_config robot, std::map<std::string, object_model> models,
     throw world_error("the finger length must be >= 0 m");
   if (!(hand_.max_opening_m > 0))
     throw world_error("the hand's opening must be > 0 m");
-  if (hand_.joints.size() != hand_.closed_deg.size())
+  if (hand_.joints.size() != hand_.closed_rad.size())
     throw world_error("the hand has " + std::to_string(hand_.joints.size())
                       + " finger joints but "
-                      + std::to_string(hand_.closed_deg.size())
+                      + std::to_string(hand_.closed_rad.size())
                       + " closed angles");
 }
 
@@ -189,8 +189,8 @@ gripper_reading world::gripper() const {
   // Every finger joint as far along towards closed as the opening allows.
   const double closure =
     std::clamp(1.0 - opening_ / hand_.max_opening_m, 0.0, 1.0);
-  for (double c : hand_.closed_deg)
-    g.joints_deg.push_back(closure * c);
+  for (double c : hand_.closed_rad)
+    g.joints_rad.push_back(closure * c);
   return g;
 }
 
@@ -264,14 +264,13 @@ release_outcome world::open_gripper() {
       out.hole = static_cast<int>(k);
       out.sideways_error_m = side;
       out.height_m = height;
-      out.angle_deg =
-        std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0)) / deg;
+      out.angle_rad = std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0));
     }
   }
   const bool fits = !out.holder.empty()
                     && out.sideways_error_m <= tol_.sideways_m
                     && out.height_m >= -0.002 && out.height_m <= tol_.approach_m
-                    && out.angle_deg <= tol_.angle_deg && m.holes.empty();
+                    && out.angle_rad <= tol_.angle_rad && m.holes.empty();
   if (fits) {
     const auto& h = object(out.holder);
     o.held_by = h.id;
@@ -364,7 +363,7 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
       const auto& t = doc.at("insertion");
       tol.sideways_m = t.value("sideways_m", tol.sideways_m);
       tol.approach_m = t.value("approach_m", tol.approach_m);
-      tol.angle_deg = t.value("angle_deg", tol.angle_deg);
+      tol.angle_rad = t.value("angle_deg", tol.angle_rad / deg) * deg;
     }
     hand_model hand;
     if (doc.contains("gripper")) {
@@ -379,7 +378,8 @@ world load_scene(const std::string& name_or_path, unsigned seed) {
         g.value("holding_current_a", hand.holding_current_a);
       hand.empty_current_a = g.value("empty_current_a", hand.empty_current_a);
       hand.joints = g.value("joints", hand.joints);
-      hand.closed_deg = g.value("closed_deg", hand.closed_deg);
+      for (double a : g.value("closed_deg", std::vector<double>{}))
+        hand.closed_rad.push_back(a * deg);
     }
     const table_model table = table_of(doc);
     world w(load_robot(doc.at("robot").get<std::string>()), models, tol, hand,

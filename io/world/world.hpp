@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "io/robot/robot_config.hpp"
+#include "io/units.hpp"
 
 namespace darwin::io {
 
@@ -45,9 +46,9 @@ struct object_model {
 /// Tolerances of an insertion (docs/acting.md): separate
 /// sideways and approach tolerances instead of one distance.
 struct insertion_tolerance {
-  double sideways_m = 0.002; ///< hole clearance
-  double approach_m = 0.010; ///< tip height above the entry, at most
-  double angle_deg = 5;      ///< fuse axis against the hole axis
+  double sideways_m = 0.002;  ///< hole clearance
+  double approach_m = 0.010;  ///< tip height above the entry, at most
+  double angle_rad = 5 * deg; ///< fuse axis against the hole axis
 };
 
 /// The table top: a level rectangle in the robot's base frame.
@@ -80,7 +81,7 @@ struct hand_model {
   /// The finger joints a grasp drives and their closed angles (the iCub's
   /// nine hand motors); none for the two-finger gripper.
   std::vector<std::string> joints;
-  std::vector<double> closed_deg;
+  std::vector<double> closed_rad;
 };
 
 /// What the gripper's sensors say.
@@ -89,7 +90,7 @@ struct gripper_reading {
   double current_a = 0; ///< motor current: rises when fingers meet an object
   bool holding = false;
   std::string object;
-  std::vector<double> joints_deg; ///< finger joints (iCub hand), else empty
+  std::vector<double> joints_rad; ///< finger joints (iCub hand), else empty
 };
 
 /// What happened when the gripper opened.
@@ -99,7 +100,7 @@ struct release_outcome {
   int hole = -1;
   double sideways_error_m = 0; ///< to the nearest hole, in its plane
   double height_m = 0;         ///< tip above that hole's entry
-  double angle_deg = 0;
+  double angle_rad = 0;
 };
 
 class world {

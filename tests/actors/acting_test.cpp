@@ -97,7 +97,7 @@ pmp_request reach_mm(double x, double y, double z) {
   pmp_request r;
   r.execute = true;
   r.tool_down = true;
-  r.target_mm = {x, y, z};
+  r.target_m = {x * 1e-3, y * 1e-3, z * 1e-3};
   return r;
 }
 
@@ -193,8 +193,8 @@ SCENARIO("a push slides the object on the table", "[actors][acting][push]") {
       r.tool_down = true;
       r.has_via = true;
       const double z = 0.02 + 0.15; // fingertips 20 mm above the table
-      r.via_mm = {(c.x() - 0.11) * 1e3, c.y() * 1e3, z * 1e3};
-      r.target_mm = {(c.x() - 0.11 + 0.03 + 0.02) * 1e3, c.y() * 1e3, z * 1e3};
+      r.via_m = {c.x() - 0.11, c.y(), z};
+      r.target_m = {c.x() - 0.11 + 0.03 + 0.02, c.y(), z};
       auto done = f.ask<pmp_reply>(pmp, r);
       THEN("vision sees it about 30 mm further along +x") {
         REQUIRE(done);
@@ -211,7 +211,7 @@ SCENARIO("a push slides the object on the table", "[actors][acting][push]") {
       pmp_request r;
       r.goal = pmp_goal::push;
       r.execute = true;
-      r.target_mm = {700, 0, 170};
+      r.target_m = {0.700, 0, 0.170};
       auto done = f.ask<pmp_reply>(pmp, r);
       THEN("a clear error") {
         REQUIRE_FALSE(done);
@@ -460,11 +460,11 @@ SCENARIO("the iCub grasps with its hand through its own body schema",
         REQUIRE(g);
         CHECK(g->holding);
         CHECK(g->width_m == Approx(0.005));
-        REQUIRE(g->hand_joints_deg.size() == 9);
-        const auto closed = io::load_scene("icub_table").hand().closed_deg;
+        REQUIRE(g->hand_joints_rad.size() == 9);
+        const auto closed = io::load_scene("icub_table").hand().closed_rad;
         for (std::size_t k = 0; k < closed.size(); ++k) {
-          CHECK(g->hand_joints_deg[k] > 0.9 * closed[k]);
-          CHECK(g->hand_joints_deg[k] < closed[k]);
+          CHECK(g->hand_joints_rad[k] > 0.9 * closed[k]);
+          CHECK(g->hand_joints_rad[k] < closed[k]);
         }
         auto r = f.ask<gripper_state>(grasp, release_atom::value);
         REQUIRE(r);

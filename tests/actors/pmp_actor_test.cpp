@@ -45,14 +45,14 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
     auto pmp = f.lookup<pmp_actor>("pmp");
     WHEN("it is asked to reach a point of the task workspace") {
       pmp_request req;
-      req.target_mm = {700, 50, 200};
+      req.target_m = {0.700, 0.050, 0.200};
       auto r = f.ask<pmp_reply>(pmp, req);
       THEN("it answers with the prediction, the joints and the trajectory") {
         REQUIRE(r);
         CHECK(r->success);
-        CHECK(std::abs(r->predicted_mm.x - 700) < 1.0);
-        CHECK(std::abs(r->predicted_mm.z - 200) < 1.0);
-        CHECK(r->joints_deg.size() == 6);
+        CHECK(std::abs(r->predicted_m.x - 0.700) < 0.001);
+        CHECK(std::abs(r->predicted_m.z - 0.200) < 0.001);
+        CHECK(r->joints_rad.size() == 6);
         CHECK(r->trajectory.points.size() == 1001);
         CHECK(r->trajectory.joints.front() == "joint_1");
         CHECK_FALSE(r->executed);
@@ -60,7 +60,7 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
     }
     WHEN("the target is outside the learnt workspace") {
       pmp_request req;
-      req.target_mm = {0, 0, 3000};
+      req.target_m = {0, 0, 3.0};
       auto r = f.ask<pmp_reply>(pmp, req);
       THEN("it says so instead of trying") {
         REQUIRE_FALSE(r);
@@ -70,7 +70,7 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
     }
     WHEN("the target's numbers are huge") {
       pmp_request req;
-      req.target_mm = {1e308, 1e308, 1e308};
+      req.target_m = {1e305, 1e305, 1e305};
       auto r = f.ask<pmp_reply>(pmp, req);
       THEN("the error text stays short and whole") {
         REQUIRE_FALSE(r);
@@ -81,28 +81,28 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
     }
     WHEN("the wrist angle is outside the wrist joint's range") {
       pmp_request req;
-      req.target_mm = {700, 50, 200};
+      req.target_m = {0.700, 0.050, 0.200};
       req.use_wrist = true;
-      req.wrist_deg = 1e308;
+      req.wrist_rad = 1e300;
       auto r = f.ask<pmp_reply>(pmp, req);
       THEN("it is refused by name, not clamped") {
         REQUIRE_FALSE(r);
         CHECK(is(r.error(), errc::invalid_argument));
         CHECK_THAT(describe(r.error()),
-                   Catch::Contains("wrist angle 1e+308 deg is outside "
+                   Catch::Contains("wrist angle 5.73e+301 deg is outside "
                                    "joint_6's range"));
       }
       AND_THEN("an angle inside it is used") {
-        req.wrist_deg = 10;
+        req.wrist_rad = 10 * M_PI / 180;
         auto ok = f.ask<pmp_reply>(pmp, req);
         INFO((ok ? "" : describe(ok.error())));
         REQUIRE(ok);
-        CHECK(ok->joints_deg[5] == Approx(10).margin(0.5));
+        CHECK(ok->joints_rad[5] * 180 / M_PI == Approx(10).margin(0.5));
       }
     }
     WHEN("it is asked to execute") {
       pmp_request req;
-      req.target_mm = {700, 50, 200};
+      req.target_m = {0.700, 0.050, 0.200};
       req.execute = true;
       auto r = f.ask<pmp_reply>(pmp, req);
       THEN("without robot_io on the node it says so, nothing hangs") {

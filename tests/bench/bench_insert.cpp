@@ -216,7 +216,7 @@ void report(const char* mode, const mode_stats& m) {
     inserted += o.r.inserted;
     if (!o.r.released.outcome.empty())
       side.push_back(o.r.released.sim_sideways_error_m * 1e3);
-    first.push_back(o.r.first_sideways_mm);
+    first.push_back(o.r.first_sideways_m * 1e3);
     iters.push_back(o.r.iterations);
     robot_s.push_back(o.r.motion_s);
   }

@@ -136,7 +136,7 @@ SCENARIO("a fuse goes in only inside the hole's clearance, aligned",
     auto r = w.open_gripper();
     THEN("it does not go in") {
       CHECK(r.what == io::release_outcome::kind::dropped);
-      CHECK(r.angle_deg == Approx(10).margin(1e-6));
+      CHECK(r.angle_rad * 180 / M_PI == Approx(10).margin(1e-6));
     }
   }
   WHEN("it is released 3 cm above the hole") {
@@ -170,15 +170,15 @@ SCENARIO("the iCub's hand closes all its finger joints on what it grasps",
     REQUIRE(w.hand().kind == "icub_hand");
     REQUIRE(w.table_z() == Approx(-0.06));
     CHECK(io::load_table("icub_table").z_m == Approx(-0.06));
-    const auto& closed = w.hand().closed_deg;
+    const auto& closed = w.hand().closed_rad;
     REQUIRE(closed.size() == 9);
     WHEN("the hand closes on nothing") {
       auto g = w.close_gripper();
       THEN("every finger joint reaches its closed angle, a trickle current") {
         CHECK_FALSE(g.holding);
-        REQUIRE(g.joints_deg.size() == 9);
+        REQUIRE(g.joints_rad.size() == 9);
         for (std::size_t k = 0; k < 9; ++k)
-          CHECK(g.joints_deg[k] == Approx(closed[k]));
+          CHECK(g.joints_rad[k] == Approx(closed[k]));
         CHECK(g.current_a == Approx(w.hand().empty_current_a));
         CHECK(g.opening_m == Approx(0));
       }
@@ -191,14 +191,14 @@ SCENARIO("the iCub's hand closes all its finger joints on what it grasps",
         CHECK(g.object == "fuse#9");
         const double closure = 1 - 0.005 / w.hand().max_opening_m;
         for (std::size_t k = 0; k < 9; ++k)
-          CHECK(g.joints_deg[k] == Approx(closure * closed[k]));
+          CHECK(g.joints_rad[k] == Approx(closure * closed[k]));
         CHECK(g.current_a == Approx(w.hand().holding_current_a));
         auto r = w.open_gripper();
         CHECK(r.what == io::release_outcome::kind::dropped);
         // It lands on this cell's table, 6 cm below the iCub's root.
         CHECK(w.object("fuse#9").pose.translation().z() == Approx(-0.06));
         auto open = w.gripper();
-        for (double a : open.joints_deg)
+        for (double a : open.joints_rad)
           CHECK(a == Approx(0));
       }
     }
@@ -207,7 +207,7 @@ SCENARIO("the iCub's hand closes all its finger joints on what it grasps",
     THEN("its two-finger gripper has no finger joints to report") {
       auto w = cell();
       CHECK(w.hand().kind == "two_finger");
-      CHECK(w.close_gripper().joints_deg.empty());
+      CHECK(w.close_gripper().joints_rad.empty());
       CHECK(w.table_z() == 0);
     }
   }

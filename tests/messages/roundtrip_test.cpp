@@ -75,9 +75,9 @@ TEST_CASE("filled messages keep every field through serialization",
   darwin::pmp_request req;
   req.goal = darwin::pmp_goal::reach_curve;
   req.execute = true;
-  req.target_mm = {-350, 80, 80};
+  req.target_m = {-0.350, 0.080, 0.080};
   req.has_via = true;
-  req.via_mm = {-300, 0, 200};
+  req.via_m = {-0.300, 0, 0.200};
   req.object_id = "fuse#1";
   check_type(sys, "pmp_request", req);
 
