@@ -4,6 +4,7 @@
 add_library(darwin_actors STATIC
   traced.cpp
   node.cpp
+  node_config.cpp
   hubs.cpp
   pmp.cpp
   memory.cpp

@@ -16,7 +16,7 @@
 
 namespace darwin {
 
-/// Node-wide settings, validated once at start-up (see config.hpp).
+/// Node-wide settings, validated once at start-up (actors/node_config.cpp).
 struct node_context {
   std::string node = "local";
   caf::timespan request_timeout = std::chrono::seconds(5);
