@@ -348,4 +348,23 @@ model_errors evaluate_model(const neural::mlp& net, const body_samples& s) {
   return out;
 }
 
+std::pair<body_samples, body_samples>
+split_by_workspace(const robot_config& robot, const body_samples& s) {
+  std::vector<Eigen::Index> in_task, in_margin;
+  for (Eigen::Index i = 0; i < s.x.cols(); ++i)
+    (robot.in_task_workspace(s.x.col(i)) ? in_task : in_margin).push_back(i);
+  auto pick = [&](const std::vector<Eigen::Index>& idx) {
+    body_samples out;
+    out.robot = s.robot;
+    out.q.resize(s.q.rows(), static_cast<Eigen::Index>(idx.size()));
+    out.x.resize(3, static_cast<Eigen::Index>(idx.size()));
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      out.q.col(static_cast<Eigen::Index>(k)) = s.q.col(idx[k]);
+      out.x.col(static_cast<Eigen::Index>(k)) = s.x.col(idx[k]);
+    }
+    return out;
+  };
+  return {pick(in_task), pick(in_margin)};
+}
+
 } // namespace darwin::io

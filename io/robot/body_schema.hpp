@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -70,6 +71,11 @@ struct model_errors {
 };
 
 model_errors evaluate_model(const neural::mlp& net, const body_samples& s);
+
+/// The samples whose tip lies in the robot's task workspace, and the rest
+/// (the margin), each in their original order.
+std::pair<body_samples, body_samples>
+split_by_workspace(const robot_config& robot, const body_samples& s);
 
 /// A PNG of the error over the workspace: the task box seen from above
 /// (x-y), each pixel the largest error of the samples below it, colour

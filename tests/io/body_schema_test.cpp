@@ -107,3 +107,22 @@ TEST_CASE("an atomic write that fails leaves the old file whole",
   CHECK(io::read_file(path) == "new");
   std::remove(path.c_str());
 }
+
+TEST_CASE("samples split into the task workspace and its margin, in order",
+          "[io][body-schema]") {
+  auto robot = tx90l();
+  auto s = io::generate_samples(robot, 400, 3, io::sample_space::task);
+  auto [task, margin] = io::split_by_workspace(robot, s);
+  CHECK(task.x.cols() + margin.x.cols() == s.x.cols());
+  CHECK(task.x.cols() > 0);
+  CHECK(margin.x.cols() > 0); // the trusted box is larger than the task one
+  for (Eigen::Index i = 0; i < task.x.cols(); ++i)
+    CHECK(robot.in_task_workspace(task.x.col(i)));
+  for (Eigen::Index i = 0; i < margin.x.cols(); ++i)
+    CHECK_FALSE(robot.in_task_workspace(margin.x.col(i)));
+  // The first task sample is the first of s inside the task box.
+  Eigen::Index first = 0;
+  while (!robot.in_task_workspace(s.x.col(first)))
+    ++first;
+  CHECK(task.q.col(0) == s.q.col(first));
+}
