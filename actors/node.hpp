@@ -18,38 +18,13 @@
 namespace darwin {
 
 /// darwin's options on top of CAF's (group "darwin" in INI files and on the
-/// command line as --darwin.NAME=VALUE).
+/// command line as --darwin.NAME=VALUE), parsed into `values`; the option
+/// table in actors/node_config.cpp names each one once.
 class node_config : public caf::actor_system_config {
 public:
   node_config();
 
-  std::string node = "local";
-  std::vector<std::string> actors;
-  caf::timespan request_timeout = std::chrono::seconds(5);
-  size_t max_restarts = 5;
-  caf::timespan restart_window = std::chrono::seconds(10);
-  std::string on_escalation = "report";
-  std::string trace;
-  std::string pmp_robot = "icub";
-  std::string pmp_model;
-  std::string pmp_rpc_host = "127.0.0.1";
-  size_t pmp_rpc_port = 0;
-  std::string pmp_rpc_token_file;
-  std::string hubs_vocabulary;
-  std::string memory_dir = "darwin-memory";
-  std::string memory_initial = "reach_only";
-  size_t memory_recall_steps = neural::memory::default_recall_steps;
-  size_t memory_context_units = neural::memory::default_context_units;
-  std::string memory_recall_kernels = "auto";
-  size_t memory_context_per_episode =
-    neural::memory::default_context_per_episode;
-  std::string world_scene = "fuse_box";
-  size_t world_seed = 0;
-  std::string vision_camera = "carmine";
-  std::string vision_source = "world";
-  std::string robot_controller = "world";
-  std::string robot_token_file;
-  bool debug_faults = false;
+  node_context values;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then
@@ -59,9 +34,13 @@ public:
 std::string load_config(node_config& cfg, std::vector<std::string> args,
                         const std::string& deployment);
 
+/// Every darwin option's key after "darwin." ("node", "pmp.rpc-port", ...),
+/// in the order of the option table.
+std::vector<std::string> node_option_keys();
+
 /// Builds the shared node context from a parsed configuration; opens the
-/// trace sink if `cfg.trace` is set (throws std::runtime_error naming the
-/// file if it cannot be opened).
+/// trace sink if `cfg.values.trace` is set (throws std::runtime_error naming
+/// the file if it cannot be opened).
 node_context_ptr make_context(const node_config& cfg);
 
 /// Spawns one supervised service under the root supervisor `parent` and

@@ -5,8 +5,10 @@
 
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
@@ -19,127 +21,147 @@
 
 namespace darwin {
 
-// -- configuration ------------------------------------------------------------
-
-node_config::node_config() {
-  darwin::add_message_types(*this);
-  opt_group{custom_options_, "darwin"}
-    .add(node, "node", "name of this node in traces and reports")
-    .add(actors, "actors", "services this node hosts, e.g. [\"hubs\"]")
-    .add(request_timeout, "request-timeout",
-         "time limit of every request between actors")
-    .add(max_restarts, "max-restarts",
-         "restarts of one service allowed within restart-window")
-    .add(restart_window, "restart-window",
-         "window of the restart-intensity limit")
-    .add(on_escalation, "on-escalation",
-         "\"report\" (keep the node up) or \"shutdown\" (stop the node)")
-    .add(trace, "trace", "record every message into this JSON-lines file");
-  opt_group{custom_options_, "darwin.pmp"}
-    .add(pmp_robot, "robot",
-         "robot of the PMP: a name in config/robots or "
-         "the path of a robot.json")
-    .add(pmp_model, "model",
-         "body-schema model file (default: the robot's "
-         "shipped one)")
-    .add(pmp_rpc_host, "rpc-host", "address of the PMP text RPC")
-    .add(pmp_rpc_port, "rpc-port", "port of the PMP text RPC (0: off)")
-    .add(pmp_rpc_token_file, "rpc-token-file",
-         "token file (mode 600) a client must match with AUTH before the "
-         "RPC executes on the robot (empty: the RPC only simulates; needed "
-         "for an rpc-host other than loopback)");
-  opt_group{custom_options_, "darwin.hubs"}.add(
-    hubs_vocabulary, "vocabulary",
-    "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
-  opt_group{custom_options_, "darwin.memory"}
-    .add(memory_dir, "dir",
-         "the versioned memory directory (seeded when it holds no version)")
-    .add(memory_initial, "initial",
-         "the shipped memory (config/memory/NAME) that seeds an empty dir")
-    .add(memory_recall_steps, "recall-steps",
-         "Euler steps of every recall (the original: 500)")
-    .add(memory_context_units, "context-units",
-         "hidden context units beside the sheet (0: the original's sheet "
-         "alone)")
-    .add(memory_context_per_episode, "context-per-episode",
-         "context units each stored episode recruits")
-    .add(memory_recall_kernels, "recall-kernels",
-         "the recall's inner loops: auto (the fastest this CPU has), "
-         "avx512, avx2 or portable (the same recalls, at other speeds)");
-  opt_group{custom_options_, "darwin.world"}
-    .add(world_scene, "scene", "the simulated cell's scene (config/scenes)")
-    .add(world_seed, "seed", "perturbation seed of the scene (0: none)");
-  opt_group{custom_options_, "darwin.vision"}
-    .add(vision_camera, "camera", "the camera file (config/cameras)")
-    .add(vision_source, "source",
-         "\"world\", a directory of recorded frames, "
-         "tcp://HOST:PORT (a darwin controller-sim's camera), or "
-         "openni[:URI or FILE.oni] (a real sensor through OpenNI2)");
-  opt_group{custom_options_, "darwin.robot"}
-    .add(robot_controller, "controller",
-         "\"world\" (the world service) or tcp://HOST:PORT of a controller "
-         "speaking the darwin-controller line protocol")
-    .add(robot_token_file, "token-file",
-         "the controller's token for motion control (default: "
-         "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
-  opt_group{custom_options_, "darwin.debug"}.add(
-    debug_faults, "faults",
-    "accept the console's 'fault NAME' (a service fails as if it threw): "
-    "for exercising restarts and escalation, off in production");
-}
-
 namespace {
 
 // What each darwin option must hold in an INI file.
 enum class want { string, integer, boolean, timespan, string_list, group };
 
-const std::map<std::string, want>& option_types() {
-  static const std::map<std::string, want> types = {
-    {"node", want::string},
-    {"actors", want::string_list},
-    {"request-timeout", want::timespan},
-    {"max-restarts", want::integer},
-    {"restart-window", want::timespan},
-    {"on-escalation", want::string},
-    {"trace", want::string},
-    {"pmp", want::group},
-    {"pmp.robot", want::string},
-    {"pmp.model", want::string},
-    {"pmp.rpc-host", want::string},
-    {"pmp.rpc-port", want::integer},
-    {"pmp.rpc-token-file", want::string},
-    {"hubs", want::group},
-    {"hubs.vocabulary", want::string},
-    {"memory", want::group},
-    {"memory.dir", want::string},
-    {"memory.initial", want::string},
-    {"memory.recall-steps", want::integer},
-    {"memory.context-units", want::integer},
-    {"memory.context-per-episode", want::integer},
-    {"memory.recall-kernels", want::string},
-    {"world", want::group},
-    {"world.scene", want::string},
-    {"world.seed", want::integer},
-    {"vision", want::group},
-    {"vision.camera", want::string},
-    {"vision.source", want::string},
-    {"robot", want::group},
-    {"robot.controller", want::string},
-    {"robot.token-file", want::string},
-    {"debug", want::group},
-    {"debug.faults", want::boolean},
-  };
-  return types;
+template <class T>
+constexpr want kind_of_type() {
+  if constexpr (std::is_same_v<T, bool>)
+    return want::boolean;
+  else if constexpr (std::is_integral_v<T>)
+    return want::integer;
+  else if constexpr (std::is_same_v<T, caf::timespan>)
+    return want::timespan;
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return want::string_list;
+  else
+    return want::string;
 }
 
-bool holds(const caf::config_value& v, want w) {
-  switch (w) {
+/// An integer option's range (every darwin count, port and seed is >= 0).
+struct range {
+  int64_t min = 0, max = std::numeric_limits<int64_t>::max();
+};
+
+/// One option as the table knows it.
+struct option_entry {
+  want kind = want::string;
+  range limits;
+};
+
+// Visits every option once: `f(field, "group.name" or "name", help[, range])`.
+// This is the one list of the node's options; a new option is a field of
+// node_context and a line here (and a row in docs/running.md, which a test
+// checks).
+template <class F>
+void each_option(node_context& c, F&& f) {
+  f(c.node, "node", "name of this node in traces and reports");
+  f(c.actors, "actors", "services this node hosts, e.g. [\"hubs\"]");
+  f(c.request_timeout, "request-timeout",
+    "time limit of every request between actors");
+  f(c.max_restarts, "max-restarts",
+    "restarts of one service allowed within restart-window", range{1});
+  f(c.restart_window, "restart-window",
+    "window of the restart-intensity limit");
+  f(c.on_escalation, "on-escalation",
+    "\"report\" (keep the node up) or \"shutdown\" (stop the node)");
+  f(c.trace, "trace", "record every message into this JSON-lines file");
+  f(c.pmp_robot, "pmp.robot",
+    "robot of the PMP: a name in config/robots or the path of a robot.json");
+  f(c.pmp_model, "pmp.model",
+    "body-schema model file (default: the robot's shipped one)");
+  f(c.pmp_rpc_host, "pmp.rpc-host", "address of the PMP text RPC");
+  f(c.pmp_rpc_port, "pmp.rpc-port", "port of the PMP text RPC (0: off)",
+    range{0, 65535});
+  f(c.pmp_rpc_token_file, "pmp.rpc-token-file",
+    "token file (mode 600) a client must match with AUTH before the RPC "
+    "executes on the robot (empty: the RPC only simulates; needed for an "
+    "rpc-host other than loopback)");
+  f(c.hubs_vocabulary, "hubs.vocabulary",
+    "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
+  f(c.memory_dir, "memory.dir",
+    "the versioned memory directory (seeded when it holds no version)");
+  f(c.memory_initial, "memory.initial",
+    "the shipped memory (config/memory/NAME) that seeds an empty dir");
+  f(c.memory_recall_steps, "memory.recall-steps",
+    "Euler steps of every recall (the original: 500)", range{1, 100000});
+  f(c.memory_context_units, "memory.context-units",
+    "hidden context units beside the sheet (0: the original's sheet alone)",
+    range{0, 20000});
+  f(c.memory_context_per_episode, "memory.context-per-episode",
+    "context units each stored episode recruits", range{0, 20000});
+  f(c.memory_recall_kernels, "memory.recall-kernels",
+    "the recall's inner loops: auto (the fastest this CPU has), avx512, "
+    "avx2 or portable (the same recalls, at other speeds)");
+  f(c.world_scene, "world.scene", "the simulated cell's scene (config/scenes)");
+  f(c.world_seed, "world.seed", "perturbation seed of the scene (0: none)",
+    range{0, std::numeric_limits<uint32_t>::max()});
+  f(c.vision_camera, "vision.camera", "the camera file (config/cameras)");
+  f(c.vision_source, "vision.source",
+    "\"world\", a directory of recorded frames, tcp://HOST:PORT (a darwin "
+    "controller-sim's camera), or openni[:URI or FILE.oni] (a real sensor "
+    "through OpenNI2)");
+  f(c.robot_controller, "robot.controller",
+    "\"world\" (the world service) or tcp://HOST:PORT of a controller "
+    "speaking the darwin-controller line protocol");
+  f(c.robot_token_file, "robot.token-file",
+    "the controller's token for motion control (default: "
+    "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
+  f(c.debug_faults, "debug.faults",
+    "accept the console's 'fault NAME' (a service fails as if it threw): "
+    "for exercising restarts and escalation, off in production");
+}
+
+/// Every option's kind and range by key ("pmp.rpc-port"), and the groups.
+const std::map<std::string, option_entry>& option_table() {
+  static const std::map<std::string, option_entry> table = [] {
+    std::map<std::string, option_entry> t;
+    node_context probe;
+    each_option(probe,
+                [&](auto& field, const char* key, const char*, range r = {}) {
+                  using T = std::decay_t<decltype(field)>;
+                  option_entry e;
+                  e.kind = kind_of_type<T>();
+                  e.limits = r;
+                  std::string k = key;
+                  if (auto dot = k.find('.'); dot != std::string::npos)
+                    t[k.substr(0, dot)].kind = want::group;
+                  t[k] = std::move(e);
+                });
+    return t;
+  }();
+  return table;
+}
+
+} // namespace
+
+node_config::node_config() {
+  darwin::add_message_types(*this);
+  each_option(
+    values, [this](auto& field, const char* key, const char* help, range = {}) {
+      std::string k = key;
+      auto dot = k.rfind('.');
+      auto group = dot == std::string::npos ? std::string{"darwin"}
+                                            : "darwin." + k.substr(0, dot);
+      auto name = dot == std::string::npos ? k : k.substr(dot + 1);
+      opt_group{custom_options_, group}.add(field, name, help);
+    });
+}
+
+namespace {
+
+bool holds(const caf::config_value& v, const option_entry& o) {
+  switch (o.kind) {
   case want::string:
     return caf::holds_alternative<std::string>(v);
   case want::boolean:
     return caf::holds_alternative<bool>(v);
-  case want::integer: // every darwin count, port, seed is >= 0
-    return caf::holds_alternative<int64_t>(v) && caf::get<int64_t>(v) >= 0;
+  case want::integer:
+    return caf::holds_alternative<int64_t>(v)
+           && caf::get<int64_t>(v) >= o.limits.min
+           && caf::get<int64_t>(v) <= o.limits.max;
   case want::timespan:
     return caf::holds_alternative<caf::timespan>(v);
   case want::group:
@@ -156,12 +178,15 @@ bool holds(const caf::config_value& v, want w) {
   return false;
 }
 
-const char* describe(want w) {
-  switch (w) {
+std::string describe(const option_entry& o) {
+  switch (o.kind) {
   case want::string:
     return "a quoted string";
   case want::integer:
-    return "a whole number >= 0";
+    if (o.limits.max == std::numeric_limits<int64_t>::max())
+      return "a whole number >= " + std::to_string(o.limits.min);
+    return "a whole number from " + std::to_string(o.limits.min) + " to "
+           + std::to_string(o.limits.max);
   case want::boolean:
     return "true or false";
   case want::timespan:
@@ -193,8 +218,8 @@ std::string check_file_types(const std::string& path) {
       if (!msg.empty())
         return;
       auto key = prefix + kv.first;
-      auto i = option_types().find(key);
-      if (i == option_types().end()) {
+      auto i = option_table().find(key);
+      if (i == option_table().end()) {
         msg = "deployment file '" + path + "': unknown option darwin." + key;
         return;
       }
@@ -203,7 +228,7 @@ std::string check_file_types(const std::string& path) {
               + caf::to_string(kv.second) + " is not " + describe(i->second);
         return;
       }
-      if (i->second == want::group)
+      if (i->second.kind == want::group)
         check(caf::get<caf::settings>(kv.second), key + ".");
     }
   };
@@ -233,10 +258,10 @@ std::string describe_parse_error(const caf::error& err) {
   if (arg.empty())
     return "invalid configuration: " + caf::to_string(code);
   auto key = name.rfind("--", 0) == 0 ? name.substr(2) : name;
-  auto i = key.rfind("darwin.", 0) == 0 ? option_types().find(key.substr(7))
-                                        : option_types().end();
+  auto i = key.rfind("darwin.", 0) == 0 ? option_table().find(key.substr(7))
+                                        : option_table().end();
   return "node option " + name + ": '" + value + "' is not "
-         + (i != option_types().end() ? describe(i->second) : "a valid value")
+         + (i != option_table().end() ? describe(i->second) : "a valid value")
          + " (" + caf::to_string(code) + ")";
 }
 
@@ -275,9 +300,9 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   for (auto it = args.begin(); it != args.end();) {
     const auto eq = it->find('=');
     const auto key = it->substr(0, eq);
-    auto t = key.rfind("--darwin.", 0) == 0 ? option_types().find(key.substr(9))
-                                            : option_types().end();
-    if (t != option_types().end() && t->second == want::boolean
+    auto t = key.rfind("--darwin.", 0) == 0 ? option_table().find(key.substr(9))
+                                            : option_table().end();
+    if (t != option_table().end() && t->second.kind == want::boolean
         && eq != std::string::npos) {
       const auto value = it->substr(eq + 1);
       if (value == "true") {
@@ -298,31 +323,42 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "help";
   if (!cfg.remainder.empty())
     return "unexpected argument '" + cfg.remainder.front() + "'";
-  if (cfg.node.empty())
+  // Every integer within its range, every duration positive (the table).
+  std::string bad;
+  each_option(cfg.values, [&bad](auto& field, const char* key, const char*,
+                                 range r = {}) {
+    using T = std::decay_t<decltype(field)>;
+    if (!bad.empty())
+      return;
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      const auto v = static_cast<int64_t>(field);
+      if (v < r.min || v > r.max)
+        bad = std::string("darwin.") + key + " must be "
+              + (r.max == std::numeric_limits<int64_t>::max()
+                   ? "at least " + std::to_string(r.min)
+                   : std::to_string(r.min) + "-" + std::to_string(r.max))
+              + ", not " + std::to_string(v);
+    } else if constexpr (std::is_same_v<T, caf::timespan>) {
+      if (field <= caf::timespan{0})
+        bad = std::string("darwin.") + key + " must be positive";
+    }
+  });
+  if (!bad.empty())
+    return bad;
+  auto& v = cfg.values;
+  if (v.node.empty())
     return "darwin.node must not be empty";
-  if (cfg.request_timeout <= caf::timespan{0})
-    return "darwin.request-timeout must be positive";
-  if (cfg.max_restarts == 0)
-    return "darwin.max-restarts must be at least 1";
-  if (cfg.restart_window <= caf::timespan{0})
-    return "darwin.restart-window must be positive";
-  if (cfg.pmp_rpc_port > 65535)
-    return "darwin.pmp.rpc-port must be a TCP port (0-65535)";
-  if (cfg.memory_recall_steps < 1 || cfg.memory_recall_steps > 100000)
-    return "darwin.memory.recall-steps must be 1-100000";
-  if (cfg.memory_context_units > 20000)
-    return "darwin.memory.context-units must be 0-20000";
-  if (cfg.memory_context_per_episode > cfg.memory_context_units
-      || (cfg.memory_context_units > 0 && cfg.memory_context_per_episode == 0))
+  if (v.memory_context_per_episode > v.memory_context_units
+      || (v.memory_context_units > 0 && v.memory_context_per_episode == 0))
     return "darwin.memory.context-per-episode must be 1 to "
            "darwin.memory.context-units (0 when there are none)";
-  if (cfg.memory_dir.empty())
+  if (v.memory_dir.empty())
     return "darwin.memory.dir must not be empty";
-  if (cfg.memory_recall_kernels != "auto") {
+  if (v.memory_recall_kernels != "auto") {
     try {
       if (!neural::memory::has_recall_kernels(
-            neural::memory::recall_kernels_named(cfg.memory_recall_kernels)))
-        return "darwin.memory.recall-kernels " + cfg.memory_recall_kernels
+            neural::memory::recall_kernels_named(v.memory_recall_kernels)))
+        return "darwin.memory.recall-kernels " + v.memory_recall_kernels
                + " are not available in this build on this CPU (best: "
                + neural::memory::to_string(
                  neural::memory::best_recall_kernels())
@@ -331,18 +367,18 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
       return std::string("darwin.memory.recall-kernels: ") + e.what();
     }
   }
-  if (cfg.on_escalation != "report" && cfg.on_escalation != "shutdown")
+  if (v.on_escalation != "report" && v.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
-           + cfg.on_escalation + "\"";
-  if (cfg.actors.empty())
+           + v.on_escalation + "\"";
+  if (v.actors.empty())
     return "darwin.actors names no service: the node would run nothing "
            "(e.g. actors=[\"hubs\", \"memory\"])";
-  for (std::size_t i = 0; i < cfg.actors.size(); ++i)
+  for (std::size_t i = 0; i < v.actors.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
-      if (cfg.actors[i] == cfg.actors[k])
-        return "darwin.actors names service '" + cfg.actors[i]
+      if (v.actors[i] == v.actors[k])
+        return "darwin.actors names service '" + v.actors[i]
                + "' twice: each service runs once per node";
-  for (auto& name : cfg.actors)
+  for (auto& name : v.actors)
     if (builtin_services().count(name) == 0) {
       std::string known;
       for (auto& kv : builtin_services())
@@ -353,35 +389,21 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   return {};
 }
 
+std::vector<std::string> node_option_keys() {
+  std::vector<std::string> keys;
+  node_context probe;
+  each_option(probe, [&keys](auto&, const char* key, const char*, range = {}) {
+    keys.emplace_back(key);
+  });
+  return keys;
+}
+
 node_context_ptr make_context(const node_config& cfg) {
-  auto ctx = std::make_shared<node_context>();
-  ctx->node = cfg.node;
-  ctx->request_timeout = cfg.request_timeout;
-  ctx->max_restarts = static_cast<uint32_t>(cfg.max_restarts);
-  ctx->restart_window = cfg.restart_window;
-  ctx->shutdown_on_escalation = cfg.on_escalation == "shutdown";
-  ctx->pmp_robot = cfg.pmp_robot;
-  ctx->pmp_model = cfg.pmp_model;
-  ctx->pmp_rpc_host = cfg.pmp_rpc_host;
-  ctx->pmp_rpc_port = static_cast<uint16_t>(cfg.pmp_rpc_port);
-  ctx->hubs_vocabulary = cfg.hubs_vocabulary;
-  ctx->world_scene = cfg.world_scene;
-  ctx->world_seed = static_cast<uint32_t>(cfg.world_seed);
-  ctx->vision_camera = cfg.vision_camera;
-  ctx->vision_source = cfg.vision_source;
-  ctx->robot_controller = cfg.robot_controller;
-  ctx->robot_token_file = cfg.robot_token_file;
-  ctx->debug_faults = cfg.debug_faults;
-  ctx->pmp_rpc_token_file = cfg.pmp_rpc_token_file;
-  ctx->memory_dir = cfg.memory_dir;
-  ctx->memory_initial = cfg.memory_initial;
-  ctx->memory_recall_steps = static_cast<uint32_t>(cfg.memory_recall_steps);
-  ctx->memory_context_units = static_cast<uint32_t>(cfg.memory_context_units);
-  ctx->memory_context_per_episode =
-    static_cast<uint32_t>(cfg.memory_context_per_episode);
-  ctx->memory_recall_kernels = cfg.memory_recall_kernels;
-  if (!cfg.trace.empty())
-    ctx->sink = std::make_shared<io::trace_sink>(cfg.trace, cfg.node);
+  auto ctx = std::make_shared<node_context>(cfg.values);
+  ctx->shutdown_on_escalation = ctx->on_escalation == "shutdown";
+  ctx->directory = std::make_shared<caf::actor_addr>(); // this node's own
+  if (!ctx->trace.empty())
+    ctx->sink = std::make_shared<io::trace_sink>(ctx->trace, ctx->node);
   return ctx;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <caf/actor.hpp>
 #include <caf/actor_addr.hpp>
@@ -16,9 +17,14 @@
 
 namespace darwin {
 
-/// Node-wide settings, validated once at start-up (actors/node_config.cpp).
+/// Node-wide settings: every darwin.* option, validated once at start-up.
+/// Each option is a field here with its default, and one line of the
+/// option table in actors/node_config.cpp (its key, help and range).
 struct node_context {
   std::string node = "local";
+  std::vector<std::string> actors;      ///< the services this node hosts
+  std::string on_escalation = "report"; ///< or "shutdown"
+  std::string trace; ///< JSON-lines file of every message ("": off)
   caf::timespan request_timeout = std::chrono::seconds(5);
   uint32_t max_restarts = 5; ///< within the window
   caf::timespan restart_window = std::chrono::seconds(10);

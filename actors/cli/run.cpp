@@ -75,9 +75,9 @@ int run_node(const run_options& o, const CLI::App& cmd,
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   {
     caf::actor_system sys{cfg};
-    node_handles node = start_node(sys, ctx, cfg.actors);
+    node_handles node = start_node(sys, ctx, cfg.values.actors);
     log::info("darwin node '" + ctx->node + "' up with "
-              + std::to_string(cfg.actors.size()) + " service(s)");
+              + std::to_string(cfg.values.actors.size()) + " service(s)");
     {
       console con{sys, node, ctx};
       std::unique_ptr<io::line_server> rpc;
@@ -135,7 +135,7 @@ int run_node(const run_options& o, const CLI::App& cmd,
   if (ctx->sink) {
     ctx->sink->flush();
     std::string what = "trace: " + std::to_string(ctx->sink->recorded())
-                       + " message(s) -> " + cfg.trace;
+                       + " message(s) -> " + cfg.values.trace;
     if (ctx->sink->dropped() > 0)
       what += " (" + std::to_string(ctx->sink->dropped()) + " dropped)";
     log::info(what);

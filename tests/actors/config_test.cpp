@@ -35,15 +35,15 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   auto msg = load_config(
     cfg, {}, DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
   CHECK(msg.empty());
-  CHECK(cfg.node == "cell");
-  CHECK(cfg.max_restarts == 5);
-  CHECK(cfg.request_timeout == std::chrono::seconds(5));
-  CHECK(cfg.actors
+  CHECK(cfg.values.node == "cell");
+  CHECK(cfg.values.max_restarts == 5);
+  CHECK(cfg.values.request_timeout == std::chrono::seconds(5));
+  CHECK(cfg.values.actors
         == std::vector<std::string>{"hubs", "memory", "pmp", "world", "vision",
                                     "opc", "robot_io", "grasp", "align"});
-  CHECK(cfg.pmp_robot == "tx90l");
-  CHECK(cfg.robot_controller == "world");
-  CHECK(cfg.memory_initial == "fuse_box");
+  CHECK(cfg.values.pmp_robot == "tx90l");
+  CHECK(cfg.values.robot_controller == "world");
+  CHECK(cfg.values.memory_initial == "fuse_box");
 }
 
 TEST_CASE("nested sections of the deployment file arrive, and the command "
@@ -57,19 +57,19 @@ TEST_CASE("nested sections of the deployment file arrive, and the command "
     "context-per-episode=0\n");
   node_config cfg;
   CHECK(load_config(cfg, {}, path).empty());
-  CHECK(cfg.pmp_robot == "tx90l");
-  CHECK(cfg.pmp_rpc_port == 10600);
-  CHECK(cfg.memory_dir == "/tmp/m");
-  CHECK(cfg.memory_recall_steps == 800);
-  CHECK(cfg.memory_context_units == 0);
+  CHECK(cfg.values.pmp_robot == "tx90l");
+  CHECK(cfg.values.pmp_rpc_port == 10600);
+  CHECK(cfg.values.memory_dir == "/tmp/m");
+  CHECK(cfg.values.memory_recall_steps == 800);
+  CHECK(cfg.values.memory_context_units == 0);
   node_config bad;
   CHECK(load_config(bad, {"--darwin.memory.context-per-episode=3000"}, path)
         == "darwin.memory.context-per-episode must be 1 to "
            "darwin.memory.context-units (0 when there are none)");
   node_config over;
   CHECK(load_config(over, {"--darwin.pmp.robot=rx130b"}, path).empty());
-  CHECK(over.pmp_robot == "rx130b");
-  CHECK(over.memory_dir == "/tmp/m");
+  CHECK(over.values.pmp_robot == "rx130b");
+  CHECK(over.values.memory_dir == "/tmp/m");
   std::remove(path.c_str());
 }
 
@@ -80,14 +80,14 @@ TEST_CASE("the command line wins over the deployment file",
     load_config(cfg, {"--darwin.max-restarts=9"},
                 DARWIN_SOURCE_DIR "/config/deployments/single_node.ini");
   CHECK(msg.empty());
-  CHECK(cfg.max_restarts == 9);
+  CHECK(cfg.values.max_restarts == 9);
 }
 
 TEST_CASE("a value of the wrong type is an error, not silently dropped",
           "[actors][config]") {
   CHECK_THAT(load("[darwin]\nmax-restarts=\"five\"\n"),
              Catch::Contains("darwin.max-restarts")
-               && Catch::Contains("is not a whole number >= 0"));
+               && Catch::Contains("is not a whole number >= 1"));
   CHECK_THAT(load("[darwin]\nrequest-timeout=5\n"),
              Catch::Contains("is not a duration"));
   CHECK_THAT(load("[darwin]\nactors=\"hubs\"\n"),
@@ -96,7 +96,8 @@ TEST_CASE("a value of the wrong type is an error, not silently dropped",
 
 TEST_CASE("bad deployment values get errors that name them",
           "[actors][config]") {
-  CHECK_THAT(load("[darwin]\nmax-restarts=0\n"), Catch::Contains("at least 1"));
+  CHECK_THAT(load("[darwin]\nmax-restarts=0\n"),
+             Catch::Contains("max-restarts = 0 is not a whole number >= 1"));
   CHECK_THAT(load("[darwin]\nactors=[\"pmpx\"]\n"),
              Catch::Contains("unknown service 'pmpx'"));
   CHECK_THAT(load("[darwin]\nrestrat-window=1s\n"),
@@ -138,7 +139,7 @@ TEST_CASE("negative counts and ports are refused by name, in the file and on "
           "the command line",
           "[actors][config]") {
   auto m = load("[darwin]\nactors=[\"hubs\"]\nmax-restarts=-3\n");
-  CHECK(m.find("darwin.max-restarts = -3 is not a whole number >= 0")
+  CHECK(m.find("darwin.max-restarts = -3 is not a whole number >= 1")
         != std::string::npos);
   auto p = load("[darwin]\nactors=[\"hubs\"]\n[darwin.pmp]\nrpc-port=-1\n");
   CHECK(p.find("darwin.pmp.rpc-port = -1") != std::string::npos);
@@ -146,7 +147,7 @@ TEST_CASE("negative counts and ports are refused by name, in the file and on "
   auto c = load_config(
     cfg, {"--darwin.actors=[\"hubs\"]", "--darwin.pmp.rpc-port=-1"}, "");
   CHECK(c.find("node option --darwin.pmp.rpc-port: '-1' is not a whole "
-               "number >= 0")
+               "number from 0 to 65535")
         != std::string::npos);
   CHECK(c.find("parser_error") == std::string::npos);
   node_config cfg2;
@@ -154,4 +155,43 @@ TEST_CASE("negative counts and ports are refused by name, in the file and on "
   CHECK(u
         == "unknown node option '--darwin.bogus' ('darwin run --long-help' "
            "lists them)");
+}
+
+TEST_CASE("every option's range comes from the one option table",
+          "[actors][config]") {
+  CHECK_THAT(
+    load("[darwin]\nactors=[\"hubs\"]\n[darwin.pmp]\nrpc-port=70000\n"),
+    Catch::Contains("darwin.pmp.rpc-port = 70000 is not a whole "
+                    "number from 0 to 65535"));
+  CHECK_THAT(
+    load("[darwin]\nactors=[\"hubs\"]\n[darwin.memory]\nrecall-steps=0\n"),
+    Catch::Contains("darwin.memory.recall-steps = 0 is not a whole number "
+                    "from 1 to 100000"));
+  node_config cfg;
+  auto c = load_config(
+    cfg, {"--darwin.actors=[\"hubs\"]", "--darwin.memory.context-units=30000"},
+    "");
+  CHECK(c == "darwin.memory.context-units must be 0-20000, not 30000");
+  node_config big;
+  auto p = load_config(
+    big, {"--darwin.actors=[\"hubs\"]", "--darwin.pmp.rpc-port=70000"}, "");
+  CHECK_THAT(p, Catch::Contains("--darwin.pmp.rpc-port")
+                  && Catch::Contains("70000"));
+}
+
+TEST_CASE("every node option is documented in docs/running.md",
+          "[actors][config]") {
+  std::ifstream in{DARWIN_SOURCE_DIR "/docs/running.md"};
+  std::string doc{std::istreambuf_iterator<char>(in), {}};
+  REQUIRE(!doc.empty());
+  const auto keys = node_option_keys();
+  CHECK(keys.size() >= 25);
+  for (const auto& key : keys) {
+    // A row names it in full (`darwin.pmp.robot`) or after its group
+    // (`darwin.pmp.robot`, `.model`).
+    const auto last = key.substr(key.rfind('.') + 1);
+    INFO(key);
+    CHECK((doc.find("`darwin." + key + "`") != std::string::npos
+           || doc.find("`." + last + "`") != std::string::npos));
+  }
 }

@@ -63,14 +63,14 @@ expect 1 "no version 7" memory show 7 --dir config/memory/fuse_box
 expect 0 "robot tx90l" world show --scene fuse_box --seed 2
 printf '[darwin]\nactors=["hubs", "memory", "hubs"]\n' >"$tmp/twice.ini"
 expect 1 "'hubs' twice" run --deployment "$tmp/twice.ini"
-expect 1 "--darwin.max-restarts: '-3' is not a whole number >= 0" \
+expect 1 "--darwin.max-restarts: '-3' is not a whole number >= 1" \
   run --deployment config/deployments/single_node.ini \
   --darwin.max-restarts=-3 --darwin.memory.dir="$tmp/mem"
 sed 's/^max-restarts=5/max-restarts=-3/' config/deployments/single_node.ini \
   >"$tmp/negative.ini"
-expect 1 "darwin.max-restarts = -3 is not a whole number >= 0" \
+expect 1 "darwin.max-restarts = -3 is not a whole number >= 1" \
   run --deployment "$tmp/negative.ini" --darwin.memory.dir="$tmp/mem"
-expect 1 "'-1' is not a whole number >= 0" \
+expect 1 "'-1' is not a whole number from 0 to 65535" \
   run --deployment config/deployments/single_node.ini \
   --darwin.pmp.rpc-port=-1 --darwin.memory.dir="$tmp/mem"
 
