@@ -46,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include "io/coded_error.hpp"
 #include "io/robot/posture.hpp"
 #include "io/vision/camera.hpp"
 #include "io/vision/render.hpp"
@@ -86,15 +87,9 @@ private:
 
 /// Failure talking to a controller; `code` is an errc name
 /// ("connection_lost", "hardware_failure", "invalid_argument", ...).
-class controller_error : public std::runtime_error {
+class controller_error : public coded_error {
 public:
-  controller_error(std::string code, const std::string& what)
-    : std::runtime_error(what)
-    , code_(std::move(code)) {}
-  const std::string& code() const noexcept { return code_; }
-
-private:
-  std::string code_;
+  using coded_error::coded_error;
 };
 
 /// A simulated cell behind the protocol: the robot, its gripper, and (as

@@ -20,21 +20,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/coded_error.hpp"
 #include "io/vision/render.hpp"
 
 namespace darwin::io {
 
 /// A grab failed. `code`: "connection_lost" (a TCP camera went away),
 /// "not_found" (a recorded frame is missing) or "hardware_failure".
-class frame_error : public std::runtime_error {
+class frame_error : public coded_error {
 public:
-  frame_error(std::string code, const std::string& what)
-    : std::runtime_error(what)
-    , code_(std::move(code)) {}
-  const std::string& code() const noexcept { return code_; }
-
-private:
-  std::string code_;
+  using coded_error::coded_error;
 };
 
 class frame_source {
