@@ -3,6 +3,8 @@
 
 #include "actors/cell_messages.hpp"
 
+#include <map>
+
 #include "io/trace/trace_sink.hpp"
 
 namespace darwin {
@@ -97,6 +99,23 @@ release_report release_of(const io::release_outcome& r) {
   x.sim_height_m = r.height_m;
   x.sim_angle_rad = r.angle_rad;
   return x;
+}
+
+errc errc_of(const io::coded_error& e) {
+  static const std::map<std::string, errc> codes{
+    {"connection_lost", errc::connection_lost},
+    {"invalid_argument", errc::invalid_argument},
+    {"not_found", errc::not_found},
+    {"not_supported", errc::not_supported},
+    {"unauthorized", errc::unauthorized},
+    {"busy", errc::busy}};
+  auto i = codes.find(e.code());
+  return i == codes.end() ? errc::hardware_failure : i->second;
+}
+
+std::chrono::milliseconds backend_deadline(caf::timespan request_timeout) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(request_timeout)
+         / 2;
 }
 
 } // namespace darwin

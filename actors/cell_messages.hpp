@@ -3,10 +3,15 @@
 /// Maps the simulated cell's io types to messages and back (shared by the
 /// world, vision and robot_io services, so all report alike).
 
+#include <chrono>
 #include <string>
 
+#include <caf/timespan.hpp>
+
+#include "io/coded_error.hpp"
 #include "io/vision/render.hpp"
 #include "io/world/world.hpp"
+#include "messages/errc.hpp"
 #include "messages/messages.hpp"
 
 namespace darwin {
@@ -24,5 +29,15 @@ joint_state state_of(const std::string& chain, const Eigen::VectorXd& q);
 rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
                       uint64_t seq);
 io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base);
+
+/// A backend's failure (io::coded_error: a controller, a frame source, the
+/// simulated arm) as the typed error its code names; an unknown code is
+/// hardware_failure.
+errc errc_of(const io::coded_error& e);
+
+/// The deadline of a backend's blocking call: half the request timeout, so
+/// the caller hears the backend's error (connection_lost), not its own
+/// timeout.
+std::chrono::milliseconds backend_deadline(caf::timespan request_timeout);
 
 } // namespace darwin

@@ -8,7 +8,7 @@
 /// clear error naming it; none hangs (every request has the node's
 /// timeout).
 
-#include <map>
+#include <tuple>
 
 #include <caf/typed_event_based_actor.hpp>
 
@@ -28,8 +28,9 @@ namespace {
 struct robot_bundle {
   std::string robot;
   io::posture_limits limits;
-  std::string controller; ///< "" world service, else host:port
-  std::string token;      ///< the controller's, for motion control
+  std::string host; ///< the controller's; "" for the world service
+  uint16_t port = 0;
+  std::string token; ///< the controller's, for motion control
 };
 
 struct robot_io_state;
@@ -55,18 +56,6 @@ struct robot_io_state {
   std::shared_ptr<const robot_bundle> bundle;
   std::unique_ptr<robot_link> link;
 };
-
-errc errc_of(const io::controller_error& e) {
-  static const std::map<std::string, errc> codes{
-    {"connection_lost", errc::connection_lost},
-    {"invalid_argument", errc::invalid_argument},
-    {"not_found", errc::not_found},
-    {"not_supported", errc::not_supported},
-    {"unauthorized", errc::unauthorized},
-    {"busy", errc::busy}};
-  auto i = codes.find(e.code());
-  return i == codes.end() ? errc::hardware_failure : i->second;
-}
 
 /// A backend in this process: blocking calls within its deadline.
 class backend_link : public robot_link {
@@ -224,8 +213,8 @@ service_factory robot_io_service() {
     bundle->robot = cell.robot().name;
     bundle->limits = io::limits_of(cell.robot().chain);
     if (ctx->robot_controller != "world") {
-      auto [host, port] = io::parse_endpoint(ctx->robot_controller);
-      bundle->controller = host + ":" + std::to_string(port);
+      std::tie(bundle->host, bundle->port) =
+        io::parse_endpoint(ctx->robot_controller);
       const auto path = ctx->robot_token_file.empty() ? io::default_token_path()
                                                       : ctx->robot_token_file;
       try {
@@ -241,21 +230,14 @@ service_factory robot_io_service() {
     std::shared_ptr<const robot_bundle> shared = bundle;
     auto behavior = [shared, ctx](robot_io_impl* self) {
       self->state.bundle = shared;
-      if (shared->controller.empty()) {
+      if (shared->host.empty())
         self->state.link = std::make_unique<world_link>(ctx);
-      } else {
-        auto [host, port] = io::parse_endpoint(shared->controller);
-        // Half the request timeout: the client's deadline expires before
-        // the caller's, so the caller hears connection_lost, not timeout.
+      else
         self->state.link = std::make_unique<backend_link>(
-          io::open_controller_robot(
-            host, port,
-            std::chrono::duration_cast<std::chrono::milliseconds>(
-              ctx->request_timeout)
-              / 2,
-            shared->token, shared->robot),
+          io::open_controller_robot(shared->host, shared->port,
+                                    backend_deadline(ctx->request_timeout),
+                                    shared->token, shared->robot),
           shared->robot);
-      }
       return robot_io_behavior(self);
     };
     return make_service<robot_io_actor, robot_io_state>("robot_io",

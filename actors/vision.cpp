@@ -48,14 +48,6 @@ std::vector<object_pose> poses_of(const io::rgbd_frame& f,
   return out;
 }
 
-errc errc_of(const io::frame_error& e) {
-  if (e.code() == "connection_lost")
-    return errc::connection_lost;
-  if (e.code() == "not_found")
-    return errc::not_found;
-  return errc::hardware_failure;
-}
-
 vision_actor::behavior_type vision_behavior(vision_impl* self,
                                             node_context_ptr ctx) {
   return {
@@ -98,13 +90,9 @@ service_factory vision_service() {
     // Where the table is: a property of the cell, which its scene file
     // describes (also for a real cell).
     bundle->detect.table_z = io::load_table(ctx->world_scene).z_m;
-    // A TCP grab's deadline is half the request timeout: the caller hears
-    // connection_lost, not its own timeout.
     bundle->source = io::open_frame_source(
       io::parse_frame_source(ctx->vision_source), bundle->cam,
-      std::chrono::duration_cast<std::chrono::milliseconds>(
-        ctx->request_timeout)
-        / 2);
+      backend_deadline(ctx->request_timeout));
     std::shared_ptr<const vision_bundle> shared = bundle;
     auto behavior = [shared, ctx](vision_impl* self) {
       self->state.bundle = shared;

@@ -58,7 +58,7 @@ world_actor::behavior_type world_behavior(world_impl* self) {
         s.max_tracking_error_rad = track;
         return s;
       } catch (const io::controller_error& e) {
-        return make_error(errc::hardware_failure, e.what());
+        return make_error(errc_of(e), e.what());
       }
     },
     [self](state_atom) {

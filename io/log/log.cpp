@@ -33,17 +33,21 @@ spdlog::level::level_enum to_spdlog(level l) {
   return spdlog::level::off;
 }
 
+std::shared_ptr<spdlog::logger> make_logger(std::vector<spdlog::sink_ptr> sinks,
+                                            level threshold) {
+  auto l =
+    std::make_shared<spdlog::logger>("darwin", sinks.begin(), sinks.end());
+  l->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-7l%$ %v");
+  l->set_level(to_spdlog(threshold));
+  l->flush_on(spdlog::level::warn);
+  return l;
+}
+
 /// The one logger; created on first use with the defaults, so that a
 /// record written before setup() (or in a test) still reaches stderr.
 std::shared_ptr<spdlog::logger>& logger() {
-  static std::shared_ptr<spdlog::logger> l = [] {
-    auto out = std::make_shared<spdlog::logger>(
-      "darwin", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
-    out->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-7l%$ %v");
-    out->set_level(spdlog::level::info);
-    out->flush_on(spdlog::level::err);
-    return out;
-  }();
+  static std::shared_ptr<spdlog::logger> l = make_logger(
+    {std::make_shared<spdlog::sinks::stderr_color_sink_mt>()}, level::info);
   return l;
 }
 
@@ -108,12 +112,7 @@ void setup(const options& o) {
                                + "': " + e.what());
     }
   }
-  auto l =
-    std::make_shared<spdlog::logger>("darwin", sinks.begin(), sinks.end());
-  l->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-7l%$ %v");
-  l->set_level(to_spdlog(o.threshold));
-  l->flush_on(spdlog::level::warn);
-  std::atomic_store(&logger(), l);
+  std::atomic_store(&logger(), make_logger(std::move(sinks), o.threshold));
 }
 
 bool enabled(level l) {
