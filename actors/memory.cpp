@@ -25,6 +25,7 @@ struct memory_state {
   int version = 0;
   uint64_t recalls = 0;
   mm::planner_params params;
+  mm::plan_workspace workspace; // the plans' recall buffers, kept
 };
 
 using memory_impl = traced_actor<memory_state, memory_actor::base>;
@@ -76,7 +77,7 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
       q.body = ints(req.body);
       for (auto& e : req.already_sent)
         q.already_sent.push_back(ints(e.active));
-      auto r = mm::make_plan(st.mem, q, st.params);
+      auto r = mm::make_plan(st.mem, q, st.params, st.workspace);
       st.recalls += static_cast<uint64_t>(r.cues);
       plan out;
       out.found = r.found;

@@ -9,6 +9,8 @@ add_library(darwin_neural STATIC
   mlp/mlp.cpp
   mlp/train.cpp
   memory/episodic_memory.cpp
+  memory/recall.cpp
+  memory/recall_kernels.cpp
   memory/sheet.cpp
   memory/synthetic.cpp
   memory/planner.cpp
@@ -22,6 +24,6 @@ if(OpenMP_CXX_FOUND)
 endif()
 # Training and the PMP loop are hot even in RelWithDebInfo builds.
 set_source_files_properties(mlp/train.cpp mlp/mlp.cpp pmp/pmp.cpp
-  memory/episodic_memory.cpp memory/planner.cpp PROPERTIES
+  memory/episodic_memory.cpp memory/recall.cpp memory/planner.cpp PROPERTIES
   COMPILE_OPTIONS "-O3")
 darwin_forbid_caf(darwin_neural)

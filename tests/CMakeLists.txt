@@ -18,14 +18,15 @@ endfunction()
 
 darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
             neural/pmp_test.cpp neural/memory_test.cpp
-            neural/planner_test.cpp)
+            neural/planner_test.cpp neural/due_queue_test.cpp)
 target_link_libraries(test_neural PRIVATE darwin_neural)
 darwin_forbid_caf(test_neural)
 
 # The recall has AVX2 paths and portable ones (the same sums in the same
 # order): this target builds the memory and its tests without -march, so the
 # portable paths are run too.
-set(DARWIN_MEMORY_SOURCES episodic_memory sheet synthetic schemas)
+set(DARWIN_MEMORY_SOURCES episodic_memory recall recall_kernels sheet synthetic
+  schemas)
 list(TRANSFORM DARWIN_MEMORY_SOURCES
   REPLACE "(.+)" "${PROJECT_SOURCE_DIR}/neural/memory/\\1.cpp")
 add_executable(test_memory_portable neural/memory_test.cpp

@@ -8,7 +8,9 @@
 ///   u += dt (-lambda u + T V - I_inh),  V = max(u, 0)
 /// computed event by event: only the active units are stepped.
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -97,6 +99,31 @@ struct recall_result {
   long activity = 0;
 };
 
+/// What recalls write (Pinocchio's model/data split): the memory is only
+/// read by a recall, so many threads may recall from one memory at once,
+/// each through its own workspace. A workspace keeps its buffers from one
+/// recall to the next (T between the active units grows to a few MB in a
+/// recall of a 1-row cue; allocating and first touching it anew cost about
+/// 5 % of a recall), and may serve memories of any size in turn. It holds
+/// nothing that changes a result: a recall through a used workspace equals
+/// one through a fresh one, to the bit. Not for two recalls at once.
+class recall_workspace {
+public:
+  recall_workspace();
+  ~recall_workspace();
+  recall_workspace(recall_workspace&&) noexcept;
+  recall_workspace& operator=(recall_workspace&&) noexcept;
+
+  /// Bytes its buffers hold now.
+  std::size_t bytes() const noexcept;
+
+  struct buffers; ///< defined in recall.cpp
+  buffers& data() noexcept { return *b_; }
+
+private:
+  std::unique_ptr<buffers> b_;
+};
+
 class episodic_memory {
 public:
   explicit episodic_memory(storage_params s = {});
@@ -115,7 +142,12 @@ public:
   /// Connections of T that no stored episode explains, i < j.
   std::vector<std::pair<int, int>> unexplained() const;
 
-  /// Recalls from a cue (neurons set to 1 at the start).
+  /// Recalls from a cue (neurons set to 1 at the start) through the
+  /// relaxation dynamics, writing only `ws`. Throws sheet_error for a cue
+  /// neuron off the sheet.
+  recall_result recall(const std::vector<int>& cue, recall_workspace& ws,
+                       const recall_params& p = {}) const;
+  /// The same through a workspace of its own (hold one to recall often).
   recall_result recall(const std::vector<int>& cue,
                        const recall_params& p = {}) const;
 
@@ -138,6 +170,13 @@ public:
   }
   /// Number of units: the sheet's, then the context units.
   int units() const noexcept { return units_; }
+  /// 64-bit words per column of T: units() rounded up to 64, over 64.
+  std::size_t words_per_column() const noexcept { return words_; }
+  /// Column j of T (T is symmetric: also row j) as words_per_column()
+  /// words: bit k of word w set when T(64 w + k, j) = 1; the padding is 0.
+  const uint64_t* column_bits(int j) const noexcept {
+    return bits_.data() + static_cast<std::size_t>(j) * words_;
+  }
   /// The sheet's block of T as 0/1 floats (1000 x 1000, the original's
   /// connectivity), column j = the units that j excites. Built on demand.
   Eigen::MatrixXf connectivity() const { return dense(neurons); }

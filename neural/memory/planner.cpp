@@ -138,9 +138,9 @@ std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
   return out;
 }
 
-plan_result make_plan(const episodic_memory& mem, const plan_query& q,
-                      const planner_params& p) {
-  plan_result res;
+namespace {
+
+void check_query(const plan_query& q) {
   if (q.goal_action < 0 || q.goal_action >= actions)
     throw sheet_error("goal action " + std::to_string(q.goal_action)
                       + " is not an action slot 0-11");
@@ -149,15 +149,23 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
       if (j < 0 || j >= payload_cols)
         throw sheet_error("hub neuron " + std::to_string(j)
                           + " is not a payload column 0-41");
-  const bool replan = !q.body.empty();
+}
+
+// The object-hub neurons of the goal's object and the scene's, once each.
+std::vector<int> objects_of(const plan_query& q) {
   std::vector<int> objects = q.goal_object;
   for (const auto& s : q.scene)
     objects.insert(objects.end(), s.begin(), s.end());
   std::sort(objects.begin(), objects.end());
   objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+  return objects;
+}
 
-  // 1. RememberPast: the goal cues first, then the failure context, then
-  // the objects; every distinct cue runs once.
+// 1. RememberPast's cues: the goal cues first, then the failure context,
+// then the objects; every distinct cue once.
+std::vector<std::vector<int>> remember_cues(const episodic_memory& mem,
+                                            const plan_query& q,
+                                            const std::vector<int>& objects) {
   std::vector<std::vector<int>> cues;
   std::set<std::vector<int>> seen_cue;
   auto add = [&](std::vector<int> c) {
@@ -174,19 +182,61 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
         own.push_back(&e);
   for (const auto* e : own)
     add(goal_cue(*e, q));
-  if (replan)
+  if (!q.body.empty())
     for (const auto* e : own)
       add(hub_cue(*e, q.body, tag_body));
   if (!objects.empty())
     for (const auto* e : own)
       add(hub_cue(*e, objects, tag_object));
+  return cues;
+}
 
+// A recalled sheet read as a memory: its rows, root goal and reward; false
+// for a blend with no reading, or one whose single-column rows hold none or
+// several columns.
+bool read_memory(std::vector<int> sheet, recalled_memory& m) {
+  m.sheet = std::move(sheet);
+  try {
+    m.rows = decode(m.sheet);
+  } catch (const sheet_error&) {
+    return false;
+  }
+  for (const auto& row : m.rows)
+    if (row.kind != row_kind::body_state && row.kind != row_kind::goal_object
+        && row.kind != row_kind::object_arg && row.kind != row_kind::root_goal
+        && row.payload.size() != 1)
+      return false;
+  for (const auto& row : m.rows) {
+    if (row.kind == row_kind::root_goal && !row.payload.empty())
+      m.goal_action = row.payload[0];
+    if ((row.kind == row_kind::reward || row.kind == row_kind::user_reward)
+        && m.reward < 0 && !row.payload.empty()) {
+      m.reward = row.payload[0];
+      // The reward row's place on the sheet, not in the decoded list.
+      for (int n : m.sheet)
+        if (n % cols == (row.kind == row_kind::reward ? 44 : 45)) {
+          m.reward_row = n / cols;
+          break;
+        }
+    }
+  }
+  return true;
+}
+
+// 1. RememberPast: every cue through the recall dynamics, the distinct
+// readable memories kept (at most p.max_memories) in res.memories.
+void remember_past(const episodic_memory& mem,
+                   const std::vector<std::vector<int>>& cues,
+                   const planner_params& p, plan_workspace& ws,
+                   plan_result& res) {
   // The recalls are independent: a few at a time run in parallel (the
-  // memory is only read), then are taken in the cues' order, so the outcome
-  // is the sequential one; at most chunk - 1 recalls past the last memory
-  // needed are wasted.
+  // memory is only read, each recall writes its own workspace), then are
+  // taken in the cues' order, so the outcome is the sequential one; at most
+  // chunk - 1 recalls past the last memory needed are wasted.
   std::set<std::vector<int>> seen_memory;
   constexpr std::size_t chunk = 4;
+  if (ws.recalls.size() < chunk)
+    ws.recalls.resize(chunk);
   std::vector<std::vector<int>> recalled(chunk);
   for (std::size_t first = 0; first < cues.size(); first += chunk) {
     if (static_cast<int>(res.memories.size()) >= p.max_memories)
@@ -194,9 +244,10 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     const auto n = static_cast<long>(std::min(chunk, cues.size() - first));
     // Cues come from stored sheets: recall has nothing to throw for them.
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long i = 0; i < n; ++i)
-      recalled[static_cast<std::size_t>(i)] =
-        mem.recall(cues[first + static_cast<std::size_t>(i)], p.recall).active;
+    for (long i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      recalled[k] = mem.recall(cues[first + k], ws.recalls[k], p.recall).active;
+    }
     for (long i = 0; i < n; ++i) {
       if (static_cast<int>(res.memories.size()) >= p.max_memories)
         break;
@@ -205,92 +256,92 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
       if (got.empty() || !seen_memory.insert(got).second)
         continue;
       recalled_memory m;
-      m.sheet = std::move(got);
-      try {
-        m.rows = decode(m.sheet);
-      } catch (const sheet_error&) {
-        continue; // a blend with no reading is not a memory
-      }
-      // Nor is one whose single-column rows hold none or several columns.
-      bool readable = true;
-      for (const auto& row : m.rows)
-        if (row.kind != row_kind::body_state
-            && row.kind != row_kind::goal_object
-            && row.kind != row_kind::object_arg
-            && row.kind != row_kind::root_goal)
-          readable = readable && row.payload.size() == 1;
-      if (!readable)
+      if (!read_memory(std::move(got), m))
         continue;
-      for (std::size_t r = 0; r < m.rows.size(); ++r) {
-        const auto& row = m.rows[r];
-        if (row.kind == row_kind::root_goal && !row.payload.empty())
-          m.goal_action = row.payload[0];
-        if ((row.kind == row_kind::reward || row.kind == row_kind::user_reward)
-            && m.reward < 0 && !row.payload.empty()) {
-          m.reward = row.payload[0];
-          // The reward row's place on the sheet, not in the decoded list.
-          for (int n : m.sheet)
-            if (n % cols == (row.kind == row_kind::reward ? 44 : 45)) {
-              m.reward_row = n / cols;
-              break;
-            }
-        }
-      }
       ++res.recalls;
       res.memories.push_back(std::move(m));
     }
   }
+}
 
-  // Only memories of this goal's verb with a readable plan can answer it.
-  std::vector<recalled_memory*> cand;
-  for (auto& m : res.memories)
-    if (m.goal_action == q.goal_action && m.reward >= 0
-        && !plan_steps(m.rows).empty())
-      cand.push_back(&m);
-  if (replan) {
-    // 3. TDMemCompBodyHub: the least energy among those not yet sent.
-    std::vector<std::vector<plan_step>> sent;
-    for (const auto& s : q.already_sent) {
-      try {
-        sent.push_back(plan_steps(decode(s)));
-      } catch (const sheet_error&) {
-      }
+// 3. TDMemCompBodyHub: after a failure, the least energy among the
+// candidates whose plan was not sent yet.
+void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
+                       plan_result& res) {
+  std::vector<std::vector<plan_step>> sent;
+  for (const auto& s : q.already_sent) {
+    try {
+      sent.push_back(plan_steps(decode(s)));
+    } catch (const sheet_error&) {
     }
-    cand.erase(std::remove_if(cand.begin(), cand.end(),
-                              [&](recalled_memory* m) {
-                                auto st = plan_steps(m->rows);
-                                for (const auto& s : sent)
-                                  if (same_steps(s, st))
-                                    return true;
-                                return false;
-                              }),
-               cand.end());
-    if (cand.empty()) {
-      res.why = "no memory of this goal covers the failure context beyond "
-                "what was already tried";
-      return res;
-    }
-    auto best = *std::min_element(cand.begin(), cand.end(),
-                                  [](recalled_memory* a, recalled_memory* b) {
-                                    if (a->reward != b->reward)
-                                      return a->reward < b->reward;
-                                    return a->reward_row < b->reward_row;
-                                  });
-    res.found = true;
-    res.steps = plan_steps(best->rows);
-    res.reward = best->reward;
-    res.sources = {best->sheet};
-    res.why = "failure context recalled a memory with reward "
-              + std::to_string(best->reward);
-    return res;
   }
+  cand.erase(std::remove_if(cand.begin(), cand.end(),
+                            [&](recalled_memory* m) {
+                              auto st = plan_steps(m->rows);
+                              for (const auto& s : sent)
+                                if (same_steps(s, st))
+                                  return true;
+                              return false;
+                            }),
+             cand.end());
   if (cand.empty()) {
-    res.why = "no memory of this goal was recalled";
-    return res;
+    res.why = "no memory of this goal covers the failure context beyond "
+              "what was already tried";
+    return;
   }
+  auto best = *std::min_element(cand.begin(), cand.end(),
+                                [](recalled_memory* a, recalled_memory* b) {
+                                  if (a->reward != b->reward)
+                                    return a->reward < b->reward;
+                                  return a->reward_row < b->reward_row;
+                                });
+  res.found = true;
+  res.steps = plan_steps(best->rows);
+  res.reward = best->reward;
+  res.sources = {best->sheet};
+  res.why = "failure context recalled a memory with reward "
+            + std::to_string(best->reward);
+}
 
-  // 2. TDMemCompHub: top-down object-hub activity of each candidate,
-  // weighed by its reward per step, competing for the hub.
+// TDMemCompHub's sweeps over the top-down object-hub activity ht (one row
+// per candidate): each row inhibited by the others where they share a
+// neuron, the activity below p.floor zeroed, the rest scaled to a maximum
+// of 1.
+void compete(std::vector<std::vector<double>>& ht, const planner_params& p) {
+  const std::size_t n = ht.size();
+  for (int sweep = 0; sweep < p.sweeps; ++sweep) {
+    std::vector<double> sums(n);
+    for (std::size_t s = 0; s < n; ++s)
+      for (double x : ht[s])
+        sums[s] += x;
+    auto next = ht;
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t s = 0; s < n; ++s)
+        if (s != r)
+          for (std::size_t j = 0; j < ht[r].size(); ++j)
+            next[r][j] -= p.rate * ht[r][j] * ht[s][j] * sums[s];
+    double mx = 0;
+    for (auto& h : next)
+      for (double& x : h) {
+        if (x < p.floor)
+          x = 0;
+        mx = std::max(mx, x);
+      }
+    if (mx > 0)
+      for (auto& h : next)
+        for (double& x : h)
+          x /= mx;
+    ht = std::move(next);
+  }
+}
+
+// 2. TDMemCompHub: the candidates' top-down object-hub activity, weighed by
+// reward per step, competing for the hub; the winners (indices into cand,
+// best first, at most two), each candidate's value set.
+std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
+                                     const std::vector<int>& objects,
+                                     const planner_params& p,
+                                     plan_result& res) {
   const std::size_t n = cand.size();
   std::vector<std::vector<double>> ht(n, std::vector<double>(payload_cols));
   for (std::size_t r = 0; r < n; ++r) {
@@ -308,30 +359,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
       any = any || x > 0;
   std::vector<std::size_t> winners;
   if (any) {
-    for (int sweep = 0; sweep < p.sweeps; ++sweep) {
-      std::vector<double> sums(n);
-      for (std::size_t s = 0; s < n; ++s)
-        for (double x : ht[s])
-          sums[s] += x;
-      auto next = ht;
-      for (std::size_t r = 0; r < n; ++r)
-        for (std::size_t s = 0; s < n; ++s)
-          if (s != r)
-            for (std::size_t j = 0; j < ht[r].size(); ++j)
-              next[r][j] -= p.rate * ht[r][j] * ht[s][j] * sums[s];
-      double mx = 0;
-      for (auto& h : next)
-        for (double& x : h) {
-          if (x < p.floor)
-            x = 0;
-          mx = std::max(mx, x);
-        }
-      if (mx > 0)
-        for (auto& h : next)
-          for (double& x : h)
-            x /= mx;
-      ht = std::move(next);
-    }
+    compete(ht, p);
     for (std::size_t r = 0; r < n; ++r) {
       double sum = 0;
       for (double x : ht[r])
@@ -374,9 +402,14 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     if (!adds)
       winners.resize(1);
   }
+  return winners;
+}
 
-  // 4. FindOverlap / MemComb: the pairs whose objects are in the scene, the
-  // winning chunks joined, an exploration row per uncovered scene object.
+// 4. FindOverlap / MemComb: the pairs whose objects are in the scene, the
+// winning chunks joined, an exploration row per uncovered scene object.
+void combine(const std::vector<recalled_memory*>& cand,
+             const std::vector<std::size_t>& winners, const plan_query& q,
+             const planner_params& p, plan_result& res) {
   const int terminate = 6;
   std::vector<plan_step> steps;
   for (std::size_t w : winners) {
@@ -413,7 +446,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     }
   if (steps.empty()) {
     res.why = "the recalled plans act on objects not in the scene";
-    return res;
+    return;
   }
   res.found = true;
   res.steps = std::move(steps);
@@ -421,7 +454,38 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
   if (res.why.empty())
     res.why = winners.size() == 1 ? "one memory won the object hub"
                                   : "two memories won and were joined";
+}
+
+} // namespace
+
+plan_result make_plan(const episodic_memory& mem, const plan_query& q,
+                      const planner_params& p, plan_workspace& ws) {
+  check_query(q);
+  const std::vector<int> objects = objects_of(q);
+  plan_result res;
+  remember_past(mem, remember_cues(mem, q, objects), p, ws, res);
+  // Only memories of this goal's verb with a readable plan can answer it.
+  std::vector<recalled_memory*> cand;
+  for (auto& m : res.memories)
+    if (m.goal_action == q.goal_action && m.reward >= 0
+        && !plan_steps(m.rows).empty())
+      cand.push_back(&m);
+  if (!q.body.empty()) { // a failure: replan
+    least_energy_plan(std::move(cand), q, res);
+    return res;
+  }
+  if (cand.empty()) {
+    res.why = "no memory of this goal was recalled";
+    return res;
+  }
+  combine(cand, hub_winners(cand, objects, p, res), q, p, res);
   return res;
+}
+
+plan_result make_plan(const episodic_memory& mem, const plan_query& q,
+                      const planner_params& p) {
+  plan_workspace ws;
+  return make_plan(mem, q, p, ws);
 }
 
 } // namespace darwin::neural::memory

@@ -76,7 +76,19 @@ struct plan_result {
 /// Reads the plan part of a sheet: the steps up to the reward row.
 std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
 
-/// MemControl over the memory's current episodes and connectivity.
+/// What make_plan keeps from one plan to the next: a recall workspace for
+/// each of the recalls it runs at once (see recall_workspace). One per
+/// caller that plans; not for two plans at once.
+struct plan_workspace {
+  std::vector<recall_workspace> recalls;
+};
+
+/// MemControl over the memory's current episodes and connectivity, its
+/// recalls written into `ws`. Throws sheet_error for a goal action off the
+/// action slots or a hub neuron off the payload columns.
+plan_result make_plan(const episodic_memory& mem, const plan_query& q,
+                      const planner_params& p, plan_workspace& ws);
+/// The same through a workspace of its own (hold one to plan often).
 plan_result make_plan(const episodic_memory& mem, const plan_query& q,
                       const planner_params& p = {});
 

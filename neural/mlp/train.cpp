@@ -138,9 +138,10 @@ Eigen::VectorXd errors(const mlp& net,
   return e;
 }
 
-train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
-                   const Eigen::Ref<const Eigen::MatrixXd>& Y,
-                   const train_options& opt) {
+namespace {
+
+void check_samples(const mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                   const Eigen::Ref<const Eigen::MatrixXd>& Y) {
   if (X.cols() != Y.cols())
     throw std::invalid_argument("train: " + std::to_string(X.cols())
                                 + " inputs but " + std::to_string(Y.cols())
@@ -152,112 +153,160 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
       + "->" + std::to_string(net.outputs()) + " network");
   if (X.cols() < 10)
     throw std::invalid_argument("train: need at least 10 samples");
-  const auto start = clock_type::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(clock_type::now() - start).count();
-  };
-  train_report rep;
-  std::mt19937_64 rng{opt.seed};
+}
 
-  // Split: a seeded permutation, the last part held out.
+// The samples split (a seeded permutation, the last part held out) and
+// normalised by the training part's statistics, which the net keeps.
+struct split_samples {
+  Eigen::Index n_train = 0, n_val = 0;
+  matf Xn, Tn;            // training part, normalised
+  matf Xvn, Tvn;          // held-out part, normalised
+  Eigen::MatrixXd Xv, Yv; // held-out part, in the samples' units
+};
+
+void set_stats(const Eigen::MatrixXd& M, Eigen::VectorXd& mean,
+               Eigen::VectorXd& scale) {
+  mean = M.rowwise().mean();
+  scale = ((M.colwise() - mean).array().square().rowwise().mean()).sqrt();
+  for (Eigen::Index r = 0; r < scale.size(); ++r)
+    if (!(scale[r] > 1e-12))
+      scale[r] = 1.0; // a constant input carries no information
+}
+
+matf normalise(const Eigen::MatrixXd& M, const Eigen::VectorXd& mean,
+               const Eigen::VectorXd& scale) {
+  return ((M.colwise() - mean).array().colwise() / scale.array())
+    .matrix()
+    .cast<float>();
+}
+
+split_samples split(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                    const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                    double validation_fraction, std::mt19937_64& rng) {
+  split_samples s;
   std::vector<Eigen::Index> idx(static_cast<std::size_t>(X.cols()));
   std::iota(idx.begin(), idx.end(), 0);
   std::shuffle(idx.begin(), idx.end(), rng);
-  auto n_val = static_cast<Eigen::Index>(
-    std::max(1.0, opt.validation_fraction * static_cast<double>(X.cols())));
-  auto n_train = X.cols() - n_val;
-  rep.train_samples = static_cast<std::size_t>(n_train);
-  rep.validation_samples = static_cast<std::size_t>(n_val);
-
-  // Normalisation from the training part.
-  Eigen::MatrixXd Xt(X.rows(), n_train), Yt(Y.rows(), n_train);
-  for (Eigen::Index i = 0; i < n_train; ++i) {
+  s.n_val = static_cast<Eigen::Index>(
+    std::max(1.0, validation_fraction * static_cast<double>(X.cols())));
+  s.n_train = X.cols() - s.n_val;
+  Eigen::MatrixXd Xt(X.rows(), s.n_train), Yt(Y.rows(), s.n_train);
+  for (Eigen::Index i = 0; i < s.n_train; ++i) {
     Xt.col(i) = X.col(idx[static_cast<std::size_t>(i)]);
     Yt.col(i) = Y.col(idx[static_cast<std::size_t>(i)]);
   }
-  auto stats = [](const Eigen::MatrixXd& M, Eigen::VectorXd& mean,
-                  Eigen::VectorXd& scale) {
-    mean = M.rowwise().mean();
-    scale = ((M.colwise() - mean).array().square().rowwise().mean()).sqrt();
-    for (Eigen::Index r = 0; r < scale.size(); ++r)
-      if (!(scale[r] > 1e-12))
-        scale[r] = 1.0; // a constant input carries no information
-  };
-  stats(Xt, net.in_mean, net.in_scale);
-  stats(Yt, net.out_mean, net.out_scale);
-  auto normalise = [](const Eigen::MatrixXd& M, const Eigen::VectorXd& mean,
-                      const Eigen::VectorXd& scale) -> matf {
-    return ((M.colwise() - mean).array().colwise() / scale.array())
-      .matrix()
-      .cast<float>();
-  };
-  matf Xn = normalise(Xt, net.in_mean, net.in_scale);
-  matf Tn = normalise(Yt, net.out_mean, net.out_scale);
-  Eigen::MatrixXd Xv(X.rows(), n_val), Yv(Y.rows(), n_val);
-  for (Eigen::Index i = 0; i < n_val; ++i) {
-    Xv.col(i) = X.col(idx[static_cast<std::size_t>(n_train + i)]);
-    Yv.col(i) = Y.col(idx[static_cast<std::size_t>(n_train + i)]);
+  set_stats(Xt, net.in_mean, net.in_scale);
+  set_stats(Yt, net.out_mean, net.out_scale);
+  s.Xn = normalise(Xt, net.in_mean, net.in_scale);
+  s.Tn = normalise(Yt, net.out_mean, net.out_scale);
+  s.Xv.resize(X.rows(), s.n_val);
+  s.Yv.resize(Y.rows(), s.n_val);
+  for (Eigen::Index i = 0; i < s.n_val; ++i) {
+    s.Xv.col(i) = X.col(idx[static_cast<std::size_t>(s.n_train + i)]);
+    s.Yv.col(i) = Y.col(idx[static_cast<std::size_t>(s.n_train + i)]);
   }
-  matf Xvn = normalise(Xv, net.in_mean, net.in_scale);
-  matf Tvn = normalise(Yv, net.out_mean, net.out_scale);
-  Xt.resize(0, 0);
-  Yt.resize(0, 0);
+  s.Xvn = normalise(s.Xv, net.in_mean, net.in_scale);
+  s.Tvn = normalise(s.Yv, net.out_mean, net.out_scale);
+  return s;
+}
 
-  layout lay{net.sizes()};
-  evaluator ev{lay};
+// One training run's state: Adam on minibatches, then L-BFGS on the full
+// training set, the best parameters by the held-out error kept.
+class training {
+public:
+  training(mlp& net, const train_options& opt, split_samples& s,
+           std::mt19937_64& rng, train_report& rep,
+           clock_type::time_point start)
+    : net_(net)
+    , opt_(opt)
+    , s_(s)
+    , rng_(rng)
+    , rep_(rep)
+    , start_(start)
+    , lay_(net.sizes())
+    , ev_(lay_)
+    , p_(flatten(net, lay_))
+    , best_(p_) {
+    pf_ = p_.cast<float>();
+    best_val_ = rms_output_units(ev_, pf_, s_.Xvn, s_.Tvn, net_.out_scale);
+  }
+
+  void adam();
+  void lbfgs();
+  void finish();
+
+private:
+  double elapsed() const {
+    return std::chrono::duration<double>(clock_type::now() - start_).count();
+  }
+  bool validate(const char* phase, double progress, double loss);
+  double full_loss(const Eigen::VectorXd& params, Eigen::VectorXd& gr);
+
+  mlp& net_;
+  const train_options& opt_;
+  split_samples& s_;
+  std::mt19937_64& rng_;
+  train_report& rep_;
+  const clock_type::time_point start_; // the budget's
+  layout lay_;
+  evaluator ev_;
   // Master parameters in double: float cannot absorb the small late steps
   // (a weight near 1 ignores updates below 6e-8), which stalled L-BFGS.
-  Eigen::VectorXd p = flatten(net, lay);
-  Eigen::VectorXd best = p;
-  vecf pf = p.cast<float>();
-  double best_val = rms_output_units(ev, pf, Xvn, Tvn, net.out_scale);
-  auto validate = [&](const char* phase, double progress, double loss) {
-    pf = p.cast<float>();
-    double v = rms_output_units(ev, pf, Xvn, Tvn, net.out_scale);
-    bool improved = v < best_val;
-    if (improved) {
-      best_val = v;
-      best = p;
-    }
-    if (opt.progress)
-      opt.progress(phase, progress, loss, v);
-    return improved;
-  };
+  Eigen::VectorXd p_, best_;
+  vecf pf_;
+  double best_val_ = 0;
+};
 
-  // -- Adam on minibatches ----------------------------------------------------
-  const double total_budget = opt.max_seconds;
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(lay.total);
-  Eigen::VectorXd v2 = Eigen::VectorXd::Zero(lay.total);
+// The held-out error of the current parameters, reported; kept as the best
+// when it is.
+bool training::validate(const char* phase, double progress, double loss) {
+  pf_ = p_.cast<float>();
+  double v = rms_output_units(ev_, pf_, s_.Xvn, s_.Tvn, net_.out_scale);
+  bool improved = v < best_val_;
+  if (improved) {
+    best_val_ = v;
+    best_ = p_;
+  }
+  if (opt_.progress)
+    opt_.progress(phase, progress, loss, v);
+  return improved;
+}
+
+void training::adam() {
+  const double total_budget = opt_.max_seconds;
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(lay_.total);
+  Eigen::VectorXd v2 = Eigen::VectorXd::Zero(lay_.total);
   Eigen::VectorXd gd;
   vecf g;
   const double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
   long step = 0;
+  const Eigen::Index n_train = s_.n_train;
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n_train));
   std::iota(order.begin(), order.end(), 0);
   matf Xb, Tb;
-  rep.stop_reason = "done";
-  for (int epoch = 0; epoch < opt.adam_epochs; ++epoch) {
+  rep_.stop_reason = "done";
+  for (int epoch = 0; epoch < opt_.adam_epochs; ++epoch) {
     if (elapsed() > 0.6 * total_budget) {
-      rep.stop_reason = "time budget";
+      rep_.stop_reason = "time budget";
       break;
     }
-    double frac = opt.adam_epochs > 1
-                    ? static_cast<double>(epoch) / (opt.adam_epochs - 1)
+    double frac = opt_.adam_epochs > 1
+                    ? static_cast<double>(epoch) / (opt_.adam_epochs - 1)
                     : 1.0;
-    double lr = opt.learning_rate * std::pow(0.01, frac);
-    std::shuffle(order.begin(), order.end(), rng);
+    double lr = opt_.learning_rate * std::pow(0.01, frac);
+    std::shuffle(order.begin(), order.end(), rng_);
     double loss_sum = 0;
     long batches = 0;
-    for (Eigen::Index s = 0; s < n_train; s += opt.batch) {
-      auto n = std::min<Eigen::Index>(opt.batch, n_train - s);
-      Xb.resize(Xn.rows(), n);
-      Tb.resize(Tn.rows(), n);
+    for (Eigen::Index s = 0; s < n_train; s += opt_.batch) {
+      auto n = std::min<Eigen::Index>(opt_.batch, n_train - s);
+      Xb.resize(s_.Xn.rows(), n);
+      Tb.resize(s_.Tn.rows(), n);
       for (Eigen::Index i = 0; i < n; ++i) {
-        Xb.col(i) = Xn.col(order[static_cast<std::size_t>(s + i)]);
-        Tb.col(i) = Tn.col(order[static_cast<std::size_t>(s + i)]);
+        Xb.col(i) = s_.Xn.col(order[static_cast<std::size_t>(s + i)]);
+        Tb.col(i) = s_.Tn.col(order[static_cast<std::size_t>(s + i)]);
       }
-      pf = p.cast<float>();
-      loss_sum += ev.run(pf, Xb, Tb, 0, n, &g);
+      pf_ = p_.cast<float>();
+      loss_sum += ev_.run(pf_, Xb, Tb, 0, n, &g);
       gd = g.cast<double>();
       ++batches;
       ++step;
@@ -265,124 +314,158 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
       v2 = beta2 * v2 + (1 - beta2) * gd.cwiseProduct(gd);
       double c1 = 1 - std::pow(beta1, static_cast<double>(step));
       double c2 = 1 - std::pow(beta2, static_cast<double>(step));
-      p.array() -= lr * (m.array() / c1) / ((v2.array() / c2).sqrt() + eps);
+      p_.array() -= lr * (m.array() / c1) / ((v2.array() / c2).sqrt() + eps);
     }
-    rep.adam_epochs = epoch + 1;
+    rep_.adam_epochs = epoch + 1;
     validate("adam",
-             static_cast<double>(epoch + 1) / (opt.adam_epochs + 1)
-               * (opt.lbfgs_iterations > 0 ? 0.5 : 1.0),
+             static_cast<double>(epoch + 1) / (opt_.adam_epochs + 1)
+               * (opt_.lbfgs_iterations > 0 ? 0.5 : 1.0),
              loss_sum / static_cast<double>(std::max(1L, batches)));
   }
-  p = best;
+  p_ = best_;
+}
 
-  // -- L-BFGS on the full training set
-  // -------------------------------------------
-  if (opt.lbfgs_iterations > 0 && elapsed() < total_budget) {
-    std::deque<Eigen::VectorXd> S, Yh;
-    std::deque<double> rho;
-    Eigen::VectorXd grad, grad_new, dir, p_new;
-    // Full-batch loss and gradient, in chunks to bound memory; products in
-    // float, sums in double.
-    auto full = [&](const Eigen::VectorXd& params, Eigen::VectorXd& gr) {
-      const Eigen::Index chunk = 16384;
-      gr.setZero(lay.total);
-      vecf part;
-      vecf pfl = params.cast<float>();
-      double loss = 0;
-      for (Eigen::Index i = 0; i < n_train; i += chunk) {
-        auto n = std::min(chunk, n_train - i);
-        loss += ev.run(pfl, Xn, Tn, i, n, &part) * static_cast<double>(n);
-        gr += part.cast<double>() * static_cast<double>(n);
-      }
-      gr /= static_cast<double>(n_train);
-      return loss / static_cast<double>(n_train);
-    };
-    double f = full(p, grad);
-    int since_best = 0;
-    for (int it = 0; it < opt.lbfgs_iterations; ++it) {
-      if (elapsed() > total_budget) {
-        rep.stop_reason = "time budget";
-        break;
-      }
-      // Two-loop recursion.
+// Full-batch loss and gradient, in chunks to bound memory; products in
+// float, sums in double.
+double training::full_loss(const Eigen::VectorXd& params, Eigen::VectorXd& gr) {
+  const Eigen::Index chunk = 16384, n_train = s_.n_train;
+  gr.setZero(lay_.total);
+  vecf part;
+  vecf pfl = params.cast<float>();
+  double loss = 0;
+  for (Eigen::Index i = 0; i < n_train; i += chunk) {
+    auto n = std::min(chunk, n_train - i);
+    loss += ev_.run(pfl, s_.Xn, s_.Tn, i, n, &part) * static_cast<double>(n);
+    gr += part.cast<double>() * static_cast<double>(n);
+  }
+  gr /= static_cast<double>(n_train);
+  return loss / static_cast<double>(n_train);
+}
+
+// The L-BFGS direction from the gradient and the kept pairs (two-loop
+// recursion).
+Eigen::VectorXd lbfgs_direction(const Eigen::VectorXd& grad,
+                                const std::deque<Eigen::VectorXd>& S,
+                                const std::deque<Eigen::VectorXd>& Yh,
+                                const std::deque<double>& rho) {
+  Eigen::VectorXd dir = -grad;
+  std::vector<double> alpha(S.size());
+  for (std::size_t k = S.size(); k-- > 0;) {
+    alpha[k] = rho[k] * S[k].dot(dir);
+    dir -= alpha[k] * Yh[k];
+  }
+  if (!S.empty())
+    dir *= S.back().dot(Yh.back()) / Yh.back().squaredNorm();
+  for (std::size_t k = 0; k < S.size(); ++k) {
+    double beta = rho[k] * Yh[k].dot(dir);
+    dir += (alpha[k] - beta) * S[k];
+  }
+  return dir;
+}
+
+void training::lbfgs() {
+  const double total_budget = opt_.max_seconds;
+  if (opt_.lbfgs_iterations <= 0 || elapsed() >= total_budget)
+    return;
+  std::deque<Eigen::VectorXd> S, Yh;
+  std::deque<double> rho;
+  Eigen::VectorXd grad, grad_new, dir, p_new;
+  double f = full_loss(p_, grad);
+  int since_best = 0;
+  for (int it = 0; it < opt_.lbfgs_iterations; ++it) {
+    if (elapsed() > total_budget) {
+      rep_.stop_reason = "time budget";
+      break;
+    }
+    dir = lbfgs_direction(grad, S, Yh, rho);
+    double slope = grad.dot(dir);
+    if (!(slope < 0)) { // not a descent direction: restart from -grad
+      S.clear();
+      Yh.clear();
+      rho.clear();
       dir = -grad;
-      std::vector<double> alpha(S.size());
-      for (std::size_t k = S.size(); k-- > 0;) {
-        alpha[k] = rho[k] * S[k].dot(dir);
-        dir -= alpha[k] * Yh[k];
-      }
-      if (!S.empty())
-        dir *= S.back().dot(Yh.back()) / Yh.back().squaredNorm();
-      for (std::size_t k = 0; k < S.size(); ++k) {
-        double beta = rho[k] * Yh[k].dot(dir);
-        dir += (alpha[k] - beta) * S[k];
-      }
-      double slope = grad.dot(dir);
-      if (!(slope < 0)) { // not a descent direction: restart from -grad
-        S.clear();
-        Yh.clear();
-        rho.clear();
-        dir = -grad;
-        slope = grad.dot(dir);
-      }
-      // Backtracking line search (Armijo).
-      double t = S.empty() ? std::min(1.0, 1.0 / grad.norm()) : 1.0;
-      double f_new = 0;
-      bool accepted = false;
-      for (int ls = 0; ls < 20; ++ls) {
-        p_new = p + t * dir;
-        f_new = full(p_new, grad_new);
-        if (f_new <= f + 1e-4 * t * slope) {
-          accepted = true;
-          break;
-        }
-        t *= 0.5;
-      }
-      if (!accepted) {
-        rep.stop_reason = "line search failed";
+      slope = grad.dot(dir);
+    }
+    // Backtracking line search (Armijo).
+    double t = S.empty() ? std::min(1.0, 1.0 / grad.norm()) : 1.0;
+    double f_new = 0;
+    bool accepted = false;
+    for (int ls = 0; ls < 20; ++ls) {
+      p_new = p_ + t * dir;
+      f_new = full_loss(p_new, grad_new);
+      if (f_new <= f + 1e-4 * t * slope) {
+        accepted = true;
         break;
       }
-      Eigen::VectorXd s = p_new - p, y = grad_new - grad;
-      double sy = s.dot(y);
-      if (sy > 1e-12 * s.norm() * y.norm()) {
-        S.push_back(s);
-        Yh.push_back(y);
-        rho.push_back(1.0 / sy);
-        if (static_cast<int>(S.size()) > opt.lbfgs_history) {
-          S.pop_front();
-          Yh.pop_front();
-          rho.pop_front();
-        }
+      t *= 0.5;
+    }
+    if (!accepted) {
+      rep_.stop_reason = "line search failed";
+      break;
+    }
+    Eigen::VectorXd s = p_new - p_, y = grad_new - grad;
+    double sy = s.dot(y);
+    if (sy > 1e-12 * s.norm() * y.norm()) {
+      S.push_back(s);
+      Yh.push_back(y);
+      rho.push_back(1.0 / sy);
+      if (static_cast<int>(S.size()) > opt_.lbfgs_history) {
+        S.pop_front();
+        Yh.pop_front();
+        rho.pop_front();
       }
-      p = p_new;
-      grad = grad_new;
-      f = f_new;
-      rep.lbfgs_iterations = it + 1;
-      if ((it + 1) % opt.validate_every == 0) {
-        double time_frac = elapsed() / total_budget;
-        double it_frac = static_cast<double>(it + 1) / opt.lbfgs_iterations;
-        bool improved = validate(
-          "lbfgs", 0.5 + 0.5 * std::min(1.0, std::max(time_frac, it_frac)), f);
-        since_best = improved ? 0 : since_best + opt.validate_every;
-        if (since_best >= opt.patience) {
-          rep.stop_reason = "early stopping";
-          break;
-        }
+    }
+    p_ = p_new;
+    grad = grad_new;
+    f = f_new;
+    rep_.lbfgs_iterations = it + 1;
+    if ((it + 1) % opt_.validate_every == 0) {
+      double time_frac = elapsed() / total_budget;
+      double it_frac = static_cast<double>(it + 1) / opt_.lbfgs_iterations;
+      bool improved = validate(
+        "lbfgs", 0.5 + 0.5 * std::min(1.0, std::max(time_frac, it_frac)), f);
+      since_best = improved ? 0 : since_best + opt_.validate_every;
+      if (since_best >= opt_.patience) {
+        rep_.stop_reason = "early stopping";
+        break;
       }
     }
   }
-  p = best;
-  unflatten(p, lay, net);
-  pf = p.cast<float>();
-  rep.seconds = elapsed();
-  // Final figures in double precision, in output units.
-  Eigen::VectorXd ev_val = errors(net, Xv, Yv);
-  rep.val_rms = std::sqrt(ev_val.squaredNorm() / static_cast<double>(n_val));
-  rep.val_max = ev_val.maxCoeff();
+}
+
+// The best parameters into the net; the final figures in double
+// precision, in output units.
+void training::finish() {
+  p_ = best_;
+  unflatten(p_, lay_, net_);
+  pf_ = p_.cast<float>();
+  rep_.seconds = elapsed();
+  Eigen::VectorXd ev_val = errors(net_, s_.Xv, s_.Yv);
+  rep_.val_rms =
+    std::sqrt(ev_val.squaredNorm() / static_cast<double>(s_.n_val));
+  rep_.val_max = ev_val.maxCoeff();
   std::vector<double> sorted(ev_val.data(), ev_val.data() + ev_val.size());
   std::sort(sorted.begin(), sorted.end());
-  rep.val_p95 = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
-  rep.train_rms = rms_output_units(ev, pf, Xn, Tn, net.out_scale);
+  rep_.val_p95 = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  rep_.train_rms = rms_output_units(ev_, pf_, s_.Xn, s_.Tn, net_.out_scale);
+}
+
+} // namespace
+
+train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                   const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                   const train_options& opt) {
+  check_samples(net, X, Y);
+  const auto start = clock_type::now();
+  train_report rep;
+  std::mt19937_64 rng{opt.seed};
+  split_samples s = split(net, X, Y, opt.validation_fraction, rng);
+  rep.train_samples = static_cast<std::size_t>(s.n_train);
+  rep.validation_samples = static_cast<std::size_t>(s.n_val);
+  training run(net, opt, s, rng, rep, start);
+  run.adam();
+  run.lbfgs();
+  run.finish();
   return rep;
 }
 

@@ -123,231 +123,276 @@ double timed(F&& f) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
+struct options {
   int dense_max = 1 << 30;
   unsigned seed = 7;
   bool chosen = false; // --kernels given
   int passes = 3;
   recall_params params;
   storage_params storage;
+};
+
+// The command line; false (after the usage) for anything else.
+bool parse(int argc, char** argv, options& o) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--dense-max") && i + 1 < argc)
-      dense_max = std::stoi(argv[++i]);
+      o.dense_max = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc)
-      params.steps = std::stoi(argv[++i]);
+      o.params.steps = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--alpha") && i + 1 < argc)
-      params.alpha = std::stod(argv[++i]);
+      o.params.alpha = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--beta") && i + 1 < argc)
-      params.beta = std::stod(argv[++i]);
+      o.params.beta = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--dt") && i + 1 < argc)
-      params.dt = std::stod(argv[++i]);
+      o.params.dt = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--context-units") && i + 1 < argc)
-      storage.context_units = std::stoi(argv[++i]);
+      o.storage.context_units = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--context-per-episode") && i + 1 < argc)
-      storage.context_per_episode = std::stoi(argv[++i]);
+      o.storage.context_per_episode = std::stoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--rest") && i + 1 < argc)
-      params.context_rest = std::stod(argv[++i]);
+      o.params.context_rest = std::stod(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
-      seed = static_cast<unsigned>(std::stoul(argv[++i]));
+      o.seed = static_cast<unsigned>(std::stoul(argv[++i]));
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
-      passes = std::max(1, std::stoi(argv[++i]));
+      o.passes = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
       try {
         use_recall_kernels(recall_kernels_named(argv[++i]));
       } catch (const std::invalid_argument& e) {
         std::fprintf(stderr, "bench_memory: %s\n", e.what());
-        return 2;
+        return false;
       }
-      chosen = true;
+      o.chosen = true;
     } else {
       std::fprintf(stderr,
                    "usage: bench_memory [--dense-max P] [--seed S] "
                    "[--context-units H] [--context-per-episode K] [--steps K] "
                    "[--alpha A] [--beta B] [--dt DT] [--rest U] "
                    "[--kernels portable|avx2|avx512] [--passes N]\n");
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+using cue_list = std::vector<std::pair<std::size_t, std::vector<int>>>;
+
+// Every episode's goal rows (two), and its goal-object row (one) when no
+// other episode has the same one: (episode, cue).
+void cues_of(const episodic_memory& mem, cue_list& two, cue_list& one) {
+  const auto& episodes = mem.episodes();
+  for (std::size_t k = 0; k < episodes.size(); ++k) {
+    const auto& want = episodes[k];
+    two.emplace_back(k, goal_rows(want));
+    auto cue1 = goal_object_row(want);
+    bool shared = false;
+    for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
+      shared = o != k && goal_object_row(episodes[o]) == cue1;
+    if (!shared)
+      one.emplace_back(k, cue1);
+  }
+}
+
+// One method and kind of cue, timed pass by pass.
+struct job {
+  tally* t;
+  const episodic_memory* m;
+  const cue_list* of;
+  recall_kernels with;
+  std::vector<double> took; // per pass
+};
+
+// Each method and kind of cue in a pass of its own, as recalls come in a
+// plan request (one memory, one after the other): interleaved, each
+// memory's recalls would find the other's state in the caches. The passes
+// of every method in turn, `passes` rounds: the fastest and the median of
+// a method's passes come from different moments. Outcomes are compared
+// with the stored episodes of `stored`.
+void run_passes(std::vector<job>& jobs, const episodic_memory& stored,
+                const options& o, recall_kernels kernels) {
+  recall_workspace ws; // one, as a memory service's plans have
+  for (int n = 0; n < o.passes; ++n)
+    for (job& j : jobs) {
+      use_recall_kernels(j.with);
+      double s = 0;
+      for (const auto& [k, cue] : *j.of) {
+        recall_result r;
+        s += timed([&] { r = j.m->recall(cue, ws, o.params); });
+        if (n == 0) { // the outcomes are the same in every pass
+          j.t->add(stored.episodes()[k], r.active, 0);
+          j.t->evaluations += r.evaluations;
+          j.t->most_active += r.most_active;
+        }
+      }
+      j.took.push_back(s);
+    }
+  use_recall_kernels(kernels);
+  for (job& j : jobs) {
+    j.t->event_driven = true;
+    std::sort(j.took.begin(), j.took.end());
+    j.t->seconds = j.took.front();
+    if (o.passes > 1)
+      j.t->median_seconds = j.took[j.took.size() / 2];
+  }
+}
+
+// No recall that reads only T can return an episode exactly when some unit
+// outside it is connected to every unit of it (a stored clique that is not
+// maximal): the share of episodes without such a unit bounds every method
+// from above.
+double ceiling(const episodic_memory& m) {
+  int maximal = 0;
+  for (std::size_t k = 0; k < m.episodes().size(); ++k) {
+    std::vector<int> e = m.episodes()[k];
+    for (int c :
+         m.storage().context_units > 0 ? m.context_of(k) : std::vector<int>{})
+      e.push_back(neurons + c);
+    bool outsider = false;
+    for (int x = 0; x < m.units() && !outsider; ++x) {
+      if (std::find(e.begin(), e.end(), x) != e.end())
+        continue;
+      outsider =
+        std::all_of(e.begin(), e.end(), [&](int j) { return m.linked(x, j); });
+    }
+    maximal += !outsider;
+  }
+  return 100.0 * maximal / static_cast<double>(m.episodes().size());
+}
+
+// The best stored answer for a verb and object: among the episodes of
+// both, the most reward per step (what TDMemCompHub weighs).
+std::vector<plan_step>
+best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes,
+                 const plan_query& q) {
+  double best_nom = -1;
+  std::vector<plan_step> best;
+  for (const auto& e : episodes) {
+    int verb = -1, rew = -1, reward_row = -1;
+    std::vector<int> obj;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (e[i].kind == row_kind::root_goal)
+        verb = e[i].payload[0];
+      if (e[i].kind == row_kind::goal_object)
+        obj = e[i].payload;
+      if (e[i].kind == row_kind::reward) {
+        rew = e[i].payload[0];
+        reward_row = static_cast<int>(i);
+      }
+    }
+    const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
+    if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
+      best_nom = nom;
+      best = plan_steps(e);
+    }
+  }
+  return best;
+}
+
+// Plan requests: the goal of every 5th stored episode, its object in the
+// scene; the plan is right when it is the best stored plan for that verb
+// and object. One workspace for all, as a memory service has.
+void plan_requests(const std::vector<std::vector<sheet_row>>& episodes,
+                   const episodic_memory& mem, int P) {
+  int plans = 0, right = 0, cues = 0;
+  double plan_s = 0, worst = 0;
+  plan_workspace ws;
+  for (std::size_t k = 0; k < episodes.size(); k += 5) {
+    plan_query q;
+    for (const auto& row : episodes[k]) {
+      if (row.kind == row_kind::root_goal)
+        q.goal_action = row.payload[0];
+      if (row.kind == row_kind::goal_object)
+        q.goal_object = row.payload;
+    }
+    q.scene = {q.goal_object};
+    plan_result r;
+    double s = timed([&] { r = make_plan(mem, q, {}, ws); });
+    ++plans;
+    plan_s += s;
+    worst = std::max(worst, s);
+    cues += r.cues;
+    const std::vector<plan_step> best = best_stored_plan(episodes, q);
+    bool same = r.found && r.steps.size() == best.size();
+    for (std::size_t i = 0; same && i < best.size(); ++i)
+      same = r.steps[i].action == best[i].action;
+    right += same;
+  }
+  std::printf("| %3d | plan requests          | %4d | %6.1f %% right | "
+              "%.1f cues | mean %.1f ms, max %.1f ms |\n",
+              P, plans, 100.0 * right / plans,
+              static_cast<double>(cues) / plans, 1e3 * plan_s / plans,
+              1e3 * worst);
+}
+
+// The table's rows for P stored episodes.
+void bench_size(int P, const options& o, recall_kernels kernels, bool both) {
+  synthetic_world world(o.seed);
+  auto episodes = world.episodes(P);
+  episodic_memory mem(o.storage), sheet(storage_params{0, 0});
+  double active = 0;
+  for (auto& e : episodes) {
+    mem.store(encode(e));
+    sheet.store(encode(e));
+    active += static_cast<double>(mem.episodes().back().size());
+  }
+  const Eigen::MatrixXf sheet_T = sheet.connectivity();
+  tally two, one, two_sheet, one_sheet, dense_two, two_avx2, one_avx2;
+  cue_list cues_two, cues_one;
+  cues_of(mem, cues_two, cues_one);
+  std::vector<job> jobs = {{&two, &mem, &cues_two, kernels, {}},
+                           {&two_sheet, &sheet, &cues_two, kernels, {}},
+                           {&one, &mem, &cues_one, kernels, {}},
+                           {&one_sheet, &sheet, &cues_one, kernels, {}}};
+  if (both) {
+    jobs.push_back({&two_avx2, &mem, &cues_two, recall_kernels::avx2, {}});
+    jobs.push_back({&one_avx2, &mem, &cues_one, recall_kernels::avx2, {}});
+  }
+  run_passes(jobs, mem, o, kernels);
+  // The dense loop on the same 2-row cues (its 4 MB product evicts
+  // everything else from the caches).
+  for (const auto& [k, cue] : cues_two) {
+    if (P > o.dense_max)
+      break;
+    std::vector<int> got;
+    dense_two.add(mem.episodes()[k], got,
+                  timed([&] { got = dense_recall(sheet_T, cue, o.params); }));
+  }
+  std::printf("| %3d | %-22s |      | %.1f units active, sheet's T %.1f %% "
+              "ones; ceiling: sheet alone %.1f %%, with context %.1f %% |\n",
+              P, "stored", active / P, 100 * mem.density(), ceiling(sheet),
+              ceiling(mem));
+  two.print("2-row, context", P);
+  if (both)
+    two_avx2.print("2-row, context, avx2", P);
+  two_sheet.print("2-row, sheet alone", P);
+  dense_two.print("2-row, dense original", P);
+  one.print("1-row, context", P);
+  if (both)
+    one_avx2.print("1-row, context, avx2", P);
+  one_sheet.print("1-row, sheet alone", P);
+  plan_requests(episodes, mem, P);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  options o;
+  if (!parse(argc, argv, o))
+    return 2;
   // Without --kernels on a CPU with AVX-512: the AVX2 kernels side by side.
   const recall_kernels kernels = recall_kernels_in_use();
-  const bool both = !chosen && kernels == recall_kernels::avx512;
+  const bool both = !o.chosen && kernels == recall_kernels::avx512;
   std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d; context: %d "
               "units, %d per episode, alpha %g beta %g rest %g; seed %u; "
               "kernels %s%s\n\n",
-              params.alpha, params.beta, params.dt, params.lambda, params.steps,
-              storage.context_units, storage.context_per_episode,
-              params.context_alpha, params.context_beta, params.context_rest,
-              seed, to_string(kernels), both ? " (and avx2)" : "");
+              o.params.alpha, o.params.beta, o.params.dt, o.params.lambda,
+              o.params.steps, o.storage.context_units,
+              o.storage.context_per_episode, o.params.context_alpha,
+              o.params.context_beta, o.params.context_rest, o.seed,
+              to_string(kernels), both ? " (and avx2)" : "");
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall, best pass | median pass | evals | most active |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
-  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
-    synthetic_world world(seed);
-    auto episodes = world.episodes(P);
-    episodic_memory mem(storage), sheet(storage_params{0, 0});
-    double active = 0;
-    for (auto& e : episodes) {
-      mem.store(encode(e));
-      sheet.store(encode(e));
-      active += static_cast<double>(mem.episodes().back().size());
-    }
-    const Eigen::MatrixXf sheet_T = sheet.connectivity();
-    tally two, one, two_sheet, one_sheet, dense_two, two_avx2, one_avx2;
-    // Every episode's goal rows, and its goal-object row when no other
-    // episode has the same one.
-    using cue_list = std::vector<std::pair<std::size_t, std::vector<int>>>;
-    cue_list cues_two, cues_one; // (episode, cue)
-    for (std::size_t k = 0; k < episodes.size(); ++k) {
-      const auto& want = mem.episodes()[k];
-      cues_two.emplace_back(k, goal_rows(want));
-      auto cue1 = goal_object_row(want);
-      bool shared = false;
-      for (std::size_t o = 0; o < episodes.size() && !shared; ++o)
-        shared = o != k && goal_object_row(mem.episodes()[o]) == cue1;
-      if (!shared)
-        cues_one.emplace_back(k, cue1);
-    }
-    // Each method and kind of cue in a pass of its own, as recalls come in
-    // a plan request (one memory, one after the other): interleaved, each
-    // memory's recalls would find the other's state in the caches.
-    // The passes of every method in turn, `passes` rounds: the fastest and
-    // the median of a method's passes come from different moments.
-    struct job {
-      tally* t;
-      const episodic_memory* m;
-      const cue_list* of;
-      recall_kernels with;
-      std::vector<double> took; // per pass
-    };
-    std::vector<job> jobs = {{&two, &mem, &cues_two, kernels, {}},
-                             {&two_sheet, &sheet, &cues_two, kernels, {}},
-                             {&one, &mem, &cues_one, kernels, {}},
-                             {&one_sheet, &sheet, &cues_one, kernels, {}}};
-    if (both) {
-      jobs.push_back({&two_avx2, &mem, &cues_two, recall_kernels::avx2, {}});
-      jobs.push_back({&one_avx2, &mem, &cues_one, recall_kernels::avx2, {}});
-    }
-    for (int n = 0; n < passes; ++n)
-      for (job& j : jobs) {
-        use_recall_kernels(j.with);
-        double s = 0;
-        for (const auto& [k, cue] : *j.of) {
-          recall_result r;
-          s += timed([&] { r = j.m->recall(cue, params); });
-          if (n == 0) { // the outcomes are the same in every pass
-            j.t->add(mem.episodes()[k], r.active, 0);
-            j.t->evaluations += r.evaluations;
-            j.t->most_active += r.most_active;
-          }
-        }
-        j.took.push_back(s);
-      }
-    use_recall_kernels(kernels);
-    for (job& j : jobs) {
-      j.t->event_driven = true;
-      std::sort(j.took.begin(), j.took.end());
-      j.t->seconds = j.took.front();
-      if (passes > 1)
-        j.t->median_seconds = j.took[j.took.size() / 2];
-    }
-    // The dense loop on the same 2-row cues (its 4 MB product evicts
-    // everything else from the caches).
-    for (const auto& [k, cue] : cues_two) {
-      if (P > dense_max)
-        break;
-      std::vector<int> got;
-      dense_two.add(mem.episodes()[k], got,
-                    timed([&] { got = dense_recall(sheet_T, cue, params); }));
-    }
-    // No recall that reads only T can return an episode exactly when some
-    // unit outside it is connected to every unit of it (a stored clique that
-    // is not maximal): the share of episodes without such a unit bounds
-    // every method from above.
-    auto ceiling = [&](const episodic_memory& m) {
-      int maximal = 0;
-      for (std::size_t k = 0; k < m.episodes().size(); ++k) {
-        std::vector<int> e = m.episodes()[k];
-        for (int c : m.storage().context_units > 0 ? m.context_of(k)
-                                                   : std::vector<int>{})
-          e.push_back(neurons + c);
-        bool outsider = false;
-        for (int x = 0; x < m.units() && !outsider; ++x) {
-          if (std::find(e.begin(), e.end(), x) != e.end())
-            continue;
-          outsider = std::all_of(e.begin(), e.end(),
-                                 [&](int j) { return m.linked(x, j); });
-        }
-        maximal += !outsider;
-      }
-      return 100.0 * maximal / static_cast<double>(m.episodes().size());
-    };
-    std::printf("| %3d | %-22s |      | %.1f units active, sheet's T %.1f %% "
-                "ones; ceiling: sheet alone %.1f %%, with context %.1f %% |\n",
-                P, "stored", active / P, 100 * mem.density(), ceiling(sheet),
-                ceiling(mem));
-    // Plan requests: the goal of every 5th stored episode, its object in
-    // the scene; the plan is right when it is the best stored plan for
-    // that verb and object.
-    int plans = 0, right = 0, cues = 0;
-    double plan_s = 0, worst = 0;
-    for (std::size_t k = 0; k < episodes.size(); k += 5) {
-      plan_query q;
-      for (const auto& row : episodes[k]) {
-        if (row.kind == row_kind::root_goal)
-          q.goal_action = row.payload[0];
-        if (row.kind == row_kind::goal_object)
-          q.goal_object = row.payload;
-      }
-      q.scene = {q.goal_object};
-      plan_result r;
-      double s = timed([&] { r = make_plan(mem, q); });
-      ++plans;
-      plan_s += s;
-      worst = std::max(worst, s);
-      cues += r.cues;
-      // The best stored answer: among the episodes of this verb and
-      // object, the most reward per step (what TDMemCompHub weighs).
-      double best_nom = -1;
-      std::vector<plan_step> best;
-      for (const auto& e : episodes) {
-        int verb = -1, rew = -1, reward_row = -1;
-        std::vector<int> obj;
-        for (std::size_t i = 0; i < e.size(); ++i) {
-          if (e[i].kind == row_kind::root_goal)
-            verb = e[i].payload[0];
-          if (e[i].kind == row_kind::goal_object)
-            obj = e[i].payload;
-          if (e[i].kind == row_kind::reward) {
-            rew = e[i].payload[0];
-            reward_row = static_cast<int>(i);
-          }
-        }
-        const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
-        if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
-          best_nom = nom;
-          best = plan_steps(e);
-        }
-      }
-      bool same = r.found && r.steps.size() == best.size();
-      for (std::size_t i = 0; same && i < best.size(); ++i)
-        same = r.steps[i].action == best[i].action;
-      right += same;
-    }
-    two.print("2-row, context", P);
-    if (both)
-      two_avx2.print("2-row, context, avx2", P);
-    two_sheet.print("2-row, sheet alone", P);
-    dense_two.print("2-row, dense original", P);
-    one.print("1-row, context", P);
-    if (both)
-      one_avx2.print("1-row, context, avx2", P);
-    one_sheet.print("1-row, sheet alone", P);
-    std::printf("| %3d | plan requests          | %4d | %6.1f %% right | "
-                "%.1f cues | mean %.1f ms, max %.1f ms |\n",
-                P, plans, 100.0 * right / plans,
-                static_cast<double>(cues) / plans, 1e3 * plan_s / plans,
-                1e3 * worst);
-  }
+  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500})
+    bench_size(P, o, kernels, both);
 }

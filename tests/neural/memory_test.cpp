@@ -198,11 +198,12 @@ TEST_CASE("the event-driven recall matches the plainly stepped dynamics",
   }
 }
 
-TEST_CASE("a thread's recalls do not depend on its earlier recalls",
+TEST_CASE("a recall does not depend on its workspace's earlier recalls",
           "[neural][memory]") {
-  // A thread keeps the recall's per-slot state between recalls: memories
-  // of different sizes in turn (the large one's 1-row cues grow it most),
-  // each recall the same as the memory's first.
+  // A workspace keeps the recall's per-slot buffers between recalls:
+  // memories of different sizes in turn through one workspace (the large
+  // one's 1-row cues grow it most), and a recall that failed, each recall
+  // the same as through a fresh workspace.
   synthetic_world w(3, 12);
   const auto rows = w.episodes(120);
   episodic_memory big, small(storage_params{203, 6}),
@@ -223,15 +224,19 @@ TEST_CASE("a thread's recalls do not depend on its earlier recalls",
   for (int m = 0; m < 3; ++m)
     for (const auto& cue : cues)
       first[static_cast<std::size_t>(m)].push_back(mems[m]->recall(cue));
+  recall_workspace ws;
   for (int round = 0; round < 2; ++round)
     for (std::size_t c = 0; c < cues.size(); ++c)
       for (int m : {2, 0, 1}) {
-        const auto again = mems[m]->recall(cues[c]);
+        if (c == 3)
+          CHECK_THROWS_AS(mems[m]->recall({cues[c][0], 1000}, ws), sheet_error);
+        const auto again = mems[m]->recall(cues[c], ws);
         const auto& was = first[static_cast<std::size_t>(m)][c];
         CHECK(again.active == was.active);
         CHECK(again.activity == was.activity);
         CHECK(again.evaluations == was.evaluations);
       }
+  CHECK(ws.bytes() > 100000); // it kept what the largest recall needed
 }
 
 TEST_CASE("the recall's kernels give the same recall", "[neural][memory]") {
