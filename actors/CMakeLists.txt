@@ -15,7 +15,8 @@ add_library(darwin_actors STATIC
   robot_io.cpp
   grasp.cpp
   align.cpp
-  cli/console.cpp)
+  cli/console.cpp
+  cli/console_text.cpp)
 darwin_public_headers(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)

@@ -1,18 +1,17 @@
 #include "actors/cli/console.hpp"
 
-#include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <caf/actor_system.hpp>
 #include <caf/scoped_actor.hpp>
 
+#include "actors/cli/console_text.hpp"
 #include "io/text/numbers.hpp"
-#include "io/units.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -21,41 +20,6 @@ namespace darwin::cli {
 namespace {
 
 using ping_actor = caf::typed_actor<ping_iface>;
-
-/// printf to std::cout (all of the console's replies go through one
-/// stream, so a caller can redirect them).
-template <class... Ts>
-void say(const char* format, Ts... xs) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf, format, xs...);
-  std::cout << buf;
-}
-
-constexpr const char* console_help = R"(console commands (darwin run):
-console commands (darwin run):
-  status              restarts and health of every service
-  names               every name the directory knows
-  ping NAME           who serves NAME (generation, start time)
-  encode WORD...      the hubs' stimulus code of each word
-  restart NAME        stop and respawn a service
-  fault NAME          make a service fail as if it threw (only with
-                      darwin.debug.faults=true: exercises supervision)
-  reach X Y Z         simulate a PMP reach to (X Y Z) mm
-  plan VERB NOUN [in NOUN...]
-                      ask memory for a plan (hubs turn the words into hub
-                      codes; the nouns after 'in' are the scene)
-  memory              the memory's version, episodes and density
-  scene               what the OPC sees now (from the camera's pixels) and
-                      what appeared, moved or vanished since the last look
-  grasp ID            reach the object where vision sees it, close, check
-                      opening and current, lift (grasp service)
-  insert ID TARGET    align the held object over TARGET's free hole from
-                      vision, descend, release (align service; TARGET/K
-                      picks hole K)
-  release             open the gripper where it is
-  arm                 the robot's joints, as robot_io reads them
-  quit                shut the node down
-)";
 
 } // namespace
 
@@ -80,75 +44,106 @@ public:
       args.push_back(a);
     if (cmd == "quit" || cmd == "exit")
       return false;
-    if (cmd == "help")
-      std::cout << console_help;
-    else if (cmd == "status")
-      status();
-    else if (cmd == "names")
-      names();
-    else if (cmd == "ping" && args.size() == 1)
-      ping(args[0]);
-    else if (cmd == "encode" && !args.empty())
-      for (auto& w : args)
-        encode(w);
-    else if (cmd == "restart" && args.size() == 1)
-      restart(args[0]);
-    else if (cmd == "fault" && args.size() == 1)
-      fault(args[0]);
-    else if (cmd == "reach" && args.size() == 3)
-      reach(args);
-    else if (cmd == "plan" && args.size() >= 2)
-      plan_for(args);
-    else if (cmd == "memory" && args.empty())
-      memory_stats_line();
-    else if (cmd == "scene" && args.empty())
-      show_scene();
-    else if (cmd == "grasp" && args.size() == 1)
-      grasp(args[0]);
-    else if (cmd == "release" && args.empty())
-      release();
-    else if (cmd == "insert" && args.size() == 2)
-      insert(args[0], args[1]);
-    else if (cmd == "arm" && args.empty())
-      arm();
-    else
+    if (!dispatch(cmd, args))
       std::cout << "error: unknown command or wrong arguments: "
                 << io::quoted(line) << " (try 'help')\n";
     return true;
   }
 
   void status() {
-    self_->request(node_.root, ctx_->request_timeout, report_atom::value)
-      .receive(
-        [](node_report& r) {
-          std::cout << "node " << r.node << ":\n";
-          for (auto& c : r.children) {
-            std::cout << "  " << c.name << ": "
-                      << (c.escalated       ? "ESCALATED"
-                          : c.alive         ? "up"
-                          : c.restarts == 0 ? "starting"
-                                            : "restarting")
-                      << ", " << c.restarts << " restart(s)";
-            if (!c.last_failure.empty())
-              std::cout << ", last failure: " << c.last_failure;
-            std::cout << "\n";
-          }
-        },
-        [](caf::error& e) {
-          std::cout << "error: status: " << describe(e) << "\n";
-        });
+    ask<supervisor_actor>(
+      node_.root,
+      "status: ", [](node_report& r) { std::cout << report_text(r); },
+      report_atom::value);
   }
 
-  void names() {
-    self_->request(node_.directory, ctx_->request_timeout, lookup_atom::value)
-      .receive(
+  /// One PMP request through the directory; throws with a clear message.
+  io::pmp_answer run_pmp(const io::pmp_command& c) {
+    auto a = lookup("pmp");
+    if (!a)
+      throw std::runtime_error("no pmp service on this node");
+    io::pmp_answer out;
+    std::string failure;
+    self_
+      ->request(caf::actor_cast<pmp_actor>(a), ctx_->request_timeout,
+                pmp_request_of(c))
+      .receive([&](pmp_reply& r) { out = pmp_answer_of(r); },
+               [&](caf::error& e) { failure = describe(e); });
+    if (!failure.empty())
+      throw std::runtime_error(failure);
+    return out;
+  }
+
+private:
+  // The word's handler, if the word and the number of arguments are known.
+  bool dispatch(const std::string& cmd, const std::vector<std::string>& args) {
+    const std::size_t n = args.size();
+    if (cmd == "help")
+      std::cout << console_help;
+    else if (cmd == "status")
+      status();
+    else if (cmd == "names")
+      ask<directory_actor>(
+        node_.directory, "names: ",
         [](std::vector<std::string>& xs) {
           for (auto& x : xs)
             std::cout << "  " << x << "\n";
         },
-        [](caf::error& e) {
-          std::cout << "error: names: " << describe(e) << "\n";
-        });
+        lookup_atom::value);
+    else if (cmd == "ping" && n == 1)
+      ask<ping_actor>(
+        args[0], "ping " + args[0] + ": ",
+        [](service_info& i) {
+          std::cout << i.name << "@" << i.node << " generation " << i.generation
+                    << "\n";
+        },
+        ping_atom::value);
+    else if (cmd == "encode" && n > 0)
+      for (auto& w : args)
+        ask<hubs_actor>(
+          "hubs", "", [](word_code& c) { std::cout << code_text(c); },
+          encode_atom::value, w);
+    else if (cmd == "restart" && n == 1)
+      ask<supervisor_actor>(
+        node_.root, "restart: ",
+        [&](bool) { std::cout << "restarting " << args[0] << "\n"; },
+        restart_atom::value, args[0]);
+    else if (cmd == "fault" && n == 1)
+      ask<supervisor_actor>(
+        node_.root, "fault: ",
+        [&](bool) { std::cout << "fault injected into " << args[0] << "\n"; },
+        fault_atom::value, args[0]);
+    else if (cmd == "reach" && n == 3)
+      reach(args);
+    else if (cmd == "plan" && n >= 2)
+      plan_for(args);
+    else if (cmd == "memory" && n == 0)
+      ask<memory_actor>(
+        "memory", "", [](memory_stats& s) { std::cout << memory_text(s); },
+        stats_atom::value);
+    else if (cmd == "scene" && n == 0)
+      ask<opc_actor>(
+        "opc", "", [](scene& s) { std::cout << scene_text(s); },
+        scene_atom::value);
+    else if (cmd == "grasp" && n == 1)
+      ask<grasp_actor>(
+        "grasp", "", [](gripper_state& g) { std::cout << gripper_text(g); },
+        grasp_atom::value, args[0]);
+    else if (cmd == "release" && n == 0)
+      ask<grasp_actor>(
+        "grasp", "", [](gripper_state& g) { std::cout << gripper_text(g); },
+        release_atom::value);
+    else if (cmd == "insert" && n == 2)
+      ask<align_actor>(
+        "align", "", [](align_report& r) { std::cout << align_text(r); },
+        align_atom::value, args[0], args[1]);
+    else if (cmd == "arm" && n == 0)
+      ask<robot_io_actor>(
+        "robot_io", "", [](joint_state& s) { std::cout << joints_text(s); },
+        state_atom::value);
+    else
+      return false;
+    return true;
   }
 
   caf::actor lookup(const std::string& name) {
@@ -162,55 +157,23 @@ public:
     return result;
   }
 
-  void ping(const std::string& name) {
-    auto a = lookup(name);
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<ping_actor>(a), ctx_->request_timeout,
-                ping_atom::value)
-      .receive(
-        [](service_info& i) {
-          std::cout << i.name << "@" << i.node << " generation " << i.generation
-                    << "\n";
-        },
-        [&](caf::error& e) {
-          std::cout << "error: ping " << name << ": " << describe(e) << "\n";
-        });
-  }
-
-  void encode(const std::string& word) {
-    auto a = lookup("hubs");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<hubs_actor>(a), ctx_->request_timeout,
-                encode_atom::value, word)
-      .receive(
-        [](word_code& c) {
-          std::cout << c.word << " -> " << c.size << "-d code, active units";
-          for (auto u : c.active)
-            std::cout << " " << u;
-          std::cout << "\n";
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  void restart(const std::string& name) {
-    self_->request(node_.root, ctx_->request_timeout, restart_atom::value, name)
-      .receive([&](bool) { std::cout << "restarting " << name << "\n"; },
-               [](caf::error& e) {
-                 std::cout << "error: restart: " << describe(e) << "\n";
-               });
-  }
-
-  void fault(const std::string& name) {
-    self_->request(node_.root, ctx_->request_timeout, fault_atom::value, name)
-      .receive(
-        [&](bool) { std::cout << "fault injected into " << name << "\n"; },
-        [](caf::error& e) {
-          std::cout << "error: fault: " << describe(e) << "\n";
-        });
+  /// Asks `to` (an actor, or a service named in the directory) with xs and
+  /// waits: the reply goes to on_reply, an error is printed after `what`.
+  template <class Handle, class To, class F, class... Ts>
+  void ask(const To& to, const std::string& what, F on_reply, Ts&&... xs) {
+    Handle h;
+    if constexpr (std::is_convertible_v<const To&, std::string>) {
+      auto a = lookup(to);
+      if (!a)
+        return;
+      h = caf::actor_cast<Handle>(a);
+    } else {
+      h = to;
+    }
+    self_->request(h, ctx_->request_timeout, std::forward<Ts>(xs)...)
+      .receive(std::move(on_reply), [&](caf::error& e) {
+        std::cout << "error: " << what << describe(e) << "\n";
+      });
   }
 
   void reach(const std::vector<std::string>& xyz) {
@@ -221,12 +184,7 @@ public:
       for (int i = 0; i < 3; ++i)
         c.target_mm[i] =
           io::parse_double(xyz[static_cast<std::size_t>(i)], axis[i]);
-    } catch (const std::exception& e) {
-      std::cout << "error: " << e.what() << "\n";
-      return;
-    }
-    c.has_target = true;
-    try {
+      c.has_target = true;
       std::cout << io::format_answer(run_pmp(c)) << "\n";
     } catch (const std::exception& e) {
       std::cout << "error: " << e.what() << "\n";
@@ -236,28 +194,13 @@ public:
   /// A word through the hubs; prints the error and returns nothing when
   /// the hubs do not know it.
   caf::optional<hub_code> hub(bool verb, const std::string& word) {
-    auto a = lookup("hubs");
-    if (!a)
-      return caf::none;
     caf::optional<hub_code> out;
-    auto h = caf::actor_cast<hubs_actor>(a);
     auto ok = [&](hub_code& c) { out = std::move(c); };
-    auto bad = [](caf::error& e) {
-      std::cout << "error: " << describe(e) << "\n";
-    };
     if (verb)
-      self_->request(h, ctx_->request_timeout, verb_atom::value, word)
-        .receive(ok, bad);
+      ask<hubs_actor>("hubs", "", ok, verb_atom::value, word);
     else
-      self_->request(h, ctx_->request_timeout, noun_atom::value, word)
-        .receive(ok, bad);
+      ask<hubs_actor>("hubs", "", ok, noun_atom::value, word);
     return out;
-  }
-
-  static std::string action_name(int a) {
-    static const char* names[] = {"rea", "grsp", "fin", "push", "pnp", "help",
-                                  "int", "stac", "8",   "asm",  "obs", "ali"};
-    return a >= 0 && a < 12 ? names[a] : std::to_string(a);
   }
 
   void plan_for(const std::vector<std::string>& args) {
@@ -281,184 +224,10 @@ public:
       names[o->units] = o->word;
       req.scene.push_back(o->units);
     }
-    auto a = lookup("memory");
-    if (!a)
-      return;
-    self_->request(caf::actor_cast<memory_actor>(a), ctx_->request_timeout, req)
-      .receive(
-        [&](plan& p) {
-          if (!p.found) {
-            std::cout << "no relevant memory (" << p.why << "; " << p.cues
-                      << " cues)\n";
-            return;
-          }
-          std::cout << "plan, reward " << p.reward << " (" << p.why << "; "
-                    << p.cues << " cues, " << p.recalls << " recalled):";
-          for (auto& st : p.steps) {
-            std::cout << (st.exploration ? " [" : " ")
-                      << action_name(st.action);
-            for (auto& o : st.objects) {
-              auto n = names.find(o);
-              std::cout << " " << (n == names.end() ? "?" : n->second);
-            }
-            std::cout << (st.exploration ? "]" : "") << ",";
-          }
-          std::cout << "\n";
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
+    ask<memory_actor>(
+      "memory", "", [&](plan& p) { std::cout << plan_text(p, names); }, req);
   }
 
-  void show_scene() {
-    auto a = lookup("opc");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<opc_actor>(a), ctx_->request_timeout,
-                scene_atom::value)
-      .receive(
-        [](scene& s) {
-          for (const auto& o : s.objects) {
-            const auto& p = o.X_world_object;
-            const double yaw = 2 * std::atan2(p.qz, p.qw) * 180 / M_PI;
-            say("  %-8s at (%.1f %.1f %.1f) mm, yaw %.1f deg, "
-                "confidence %.2f\n",
-                o.object_id.c_str(), p.p.x * 1e3, p.p.y * 1e3, p.p.z * 1e3, yaw,
-                o.confidence);
-          }
-          for (const auto& e : s.events)
-            std::cout << "  event: " << e << "\n";
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  static void print_gripper(const gripper_state& g) {
-    say("  gripper %.1f mm, %.2f A, %s\n", g.width_m * 1e3, g.current_a,
-        g.holding ? "holding" : "empty");
-    const auto& r = g.released;
-    if (!r.outcome.empty())
-      say("  released %s: %s %s hole %d (simulator: %.2f mm "
-          "sideways, %.1f mm high, %.1f deg)\n",
-          r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
-          r.sim_sideways_error_m / io::mm, r.sim_height_m / io::mm,
-          r.sim_angle_rad / io::deg);
-  }
-
-  void grasp(const std::string& id) {
-    auto a = lookup("grasp");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<grasp_actor>(a), ctx_->request_timeout,
-                grasp_atom::value, id)
-      .receive(
-        [](gripper_state& g) { print_gripper(g); },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  void release() {
-    auto a = lookup("grasp");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<grasp_actor>(a), ctx_->request_timeout,
-                release_atom::value)
-      .receive(
-        [](gripper_state& g) { print_gripper(g); },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  void insert(const std::string& object, const std::string& target) {
-    auto a = lookup("align");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<align_actor>(a), ctx_->request_timeout,
-                align_atom::value, object, target)
-      .receive(
-        [](align_report& r) {
-          say("  %s (hole %d; before correcting: %.2f mm sideways; "
-              "robot time %.1f s)\n",
-              r.why.c_str(), r.hole, r.first_sideways_m / io::mm, r.motion_s);
-          if (!r.released.outcome.empty())
-            say("  simulator: %.2f mm sideways at release\n",
-                r.released.sim_sideways_error_m * 1e3);
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  void arm() {
-    auto a = lookup("robot_io");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<robot_io_actor>(a), ctx_->request_timeout,
-                state_atom::value)
-      .receive(
-        [](joint_state& s) {
-          std::cout << "  " << s.chain << " joints (deg):";
-          for (double q : s.q)
-            say(" %.1f", q * 180 / M_PI);
-          std::cout << "\n";
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  void memory_stats_line() {
-    auto a = lookup("memory");
-    if (!a)
-      return;
-    self_
-      ->request(caf::actor_cast<memory_actor>(a), ctx_->request_timeout,
-                stats_atom::value)
-      .receive(
-        [](memory_stats& s) {
-          std::cout << "memory " << s.dir << ": version " << s.version << ", "
-                    << s.episodes << " episodes, T "
-                    << 100 * s.connectivity_density << " % ones, " << s.recalls
-                    << " recalls (" << s.recall_kernels << " kernels)\n";
-        },
-        [](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-  }
-
-  /// One PMP request through the directory; throws with a clear message.
-  io::pmp_answer run_pmp(const io::pmp_command& c) {
-    auto a = lookup("pmp");
-    if (!a)
-      throw std::runtime_error("no pmp service on this node");
-    pmp_request req;
-    req.goal = c.goal_code == 19   ? pmp_goal::initialise
-               : c.goal_code == 21 ? pmp_goal::reach_curve
-                                   : pmp_goal::reach;
-    req.execute = c.execute;
-    req.body_chain = static_cast<uint8_t>(c.body_chain);
-    req.use_wrist = c.has_wrist;
-    // The text RPC's millimetres and degrees become SI here.
-    req.wrist_rad = c.wrist_deg * io::deg;
-    req.trajectory_type = c.trajectory_type;
-    req.target_m = {c.target_mm[0] * io::mm, c.target_mm[1] * io::mm,
-                    c.target_mm[2] * io::mm};
-    req.has_via = c.has_via;
-    req.via_m = {c.via_mm[0] * io::mm, c.via_mm[1] * io::mm,
-                 c.via_mm[2] * io::mm};
-    io::pmp_answer out;
-    std::string failure;
-    self_->request(caf::actor_cast<pmp_actor>(a), ctx_->request_timeout, req)
-      .receive(
-        [&](pmp_reply& r) {
-          out.success = r.success;
-          out.position_mm[0] = r.predicted_m.x / io::mm;
-          out.position_mm[1] = r.predicted_m.y / io::mm;
-          out.position_mm[2] = r.predicted_m.z / io::mm;
-          for (double q : r.joints_rad)
-            out.joints_deg.push_back(q / io::deg);
-        },
-        [&](caf::error& e) { failure = describe(e); });
-    if (!failure.empty())
-      throw std::runtime_error(failure);
-    return out;
-  }
-
-private:
   caf::scoped_actor self_;
   node_handles node_;
   node_context_ptr ctx_;

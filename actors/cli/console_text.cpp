@@ -1,0 +1,186 @@
+#include "actors/cli/console_text.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "io/units.hpp"
+
+namespace darwin::cli {
+
+namespace {
+
+/// printf into a string (the console's fixed-point figures).
+template <class... Ts>
+std::string format(const char* f, Ts... xs) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, f, xs...);
+  return buf;
+}
+
+} // namespace
+
+const char* const console_help = R"(console commands (darwin run):
+  status              restarts and health of every service
+  names               every name the directory knows
+  ping NAME           who serves NAME (generation, start time)
+  encode WORD...      the hubs' stimulus code of each word
+  restart NAME        stop and respawn a service
+  fault NAME          make a service fail as if it threw (only with
+                      darwin.debug.faults=true: exercises supervision)
+  reach X Y Z         simulate a PMP reach to (X Y Z) mm
+  plan VERB NOUN [in NOUN...]
+                      ask memory for a plan (hubs turn the words into hub
+                      codes; the nouns after 'in' are the scene)
+  memory              the memory's version, episodes and density
+  scene               what the OPC sees now (from the camera's pixels) and
+                      what appeared, moved or vanished since the last look
+  grasp ID            reach the object where vision sees it, close, check
+                      opening and current, lift (grasp service)
+  insert ID TARGET    align the held object over TARGET's free hole from
+                      vision, descend, release (align service; TARGET/K
+                      picks hole K)
+  release             open the gripper where it is
+  arm                 the robot's joints, as robot_io reads them
+  quit                shut the node down
+)";
+
+std::string report_text(const node_report& r) {
+  std::ostringstream out;
+  out << "node " << r.node << ":\n";
+  for (auto& c : r.children) {
+    out << "  " << c.name << ": "
+        << (c.escalated       ? "ESCALATED"
+            : c.alive         ? "up"
+            : c.restarts == 0 ? "starting"
+                              : "restarting")
+        << ", " << c.restarts << " restart(s)";
+    if (!c.last_failure.empty())
+      out << ", last failure: " << c.last_failure;
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string code_text(const word_code& c) {
+  std::ostringstream out;
+  out << c.word << " -> " << c.size << "-d code, active units";
+  for (auto u : c.active)
+    out << " " << u;
+  out << "\n";
+  return out.str();
+}
+
+std::string action_name(int a) {
+  static const char* names[] = {"rea", "grsp", "fin", "push", "pnp", "help",
+                                "int", "stac", "8",   "asm",  "obs", "ali"};
+  return a >= 0 && a < 12 ? names[a] : std::to_string(a);
+}
+
+std::string
+plan_text(const plan& p,
+          const std::map<std::vector<uint16_t>, std::string>& names) {
+  std::ostringstream out;
+  if (!p.found) {
+    out << "no relevant memory (" << p.why << "; " << p.cues << " cues)\n";
+    return out.str();
+  }
+  out << "plan, reward " << p.reward << " (" << p.why << "; " << p.cues
+      << " cues, " << p.recalls << " recalled):";
+  for (auto& st : p.steps) {
+    out << (st.exploration ? " [" : " ") << action_name(st.action);
+    for (auto& o : st.objects) {
+      auto n = names.find(o);
+      out << " " << (n == names.end() ? "?" : n->second);
+    }
+    out << (st.exploration ? "]" : "") << ",";
+  }
+  out << "\n";
+  return out.str();
+}
+
+std::string scene_text(const scene& s) {
+  std::string out;
+  for (const auto& o : s.objects) {
+    const auto& p = o.X_world_object;
+    const double yaw = 2 * std::atan2(p.qz, p.qw) / io::deg;
+    out += format("  %-8s at (%.1f %.1f %.1f) mm, yaw %.1f deg, "
+                  "confidence %.2f\n",
+                  o.object_id.c_str(), p.p.x / io::mm, p.p.y / io::mm,
+                  p.p.z / io::mm, yaw, o.confidence);
+  }
+  for (const auto& e : s.events)
+    out += "  event: " + e + "\n";
+  return out;
+}
+
+std::string gripper_text(const gripper_state& g) {
+  std::string out =
+    format("  gripper %.1f mm, %.2f A, %s\n", g.width_m / io::mm, g.current_a,
+           g.holding ? "holding" : "empty");
+  const auto& r = g.released;
+  if (!r.outcome.empty())
+    out += format("  released %s: %s %s hole %d (simulator: %.2f mm "
+                  "sideways, %.1f mm high, %.1f deg)\n",
+                  r.object.c_str(), r.outcome.c_str(), r.holder.c_str(), r.hole,
+                  r.sim_sideways_error_m / io::mm, r.sim_height_m / io::mm,
+                  r.sim_angle_rad / io::deg);
+  return out;
+}
+
+std::string align_text(const align_report& r) {
+  std::string out =
+    format("  %s (hole %d; before correcting: %.2f mm "
+           "sideways; robot time %.1f s)\n",
+           r.why.c_str(), r.hole, r.first_sideways_m / io::mm, r.motion_s);
+  if (!r.released.outcome.empty())
+    out += format("  simulator: %.2f mm sideways at release\n",
+                  r.released.sim_sideways_error_m / io::mm);
+  return out;
+}
+
+std::string joints_text(const joint_state& s) {
+  std::string out = "  " + s.chain + " joints (deg):";
+  for (double q : s.q)
+    out += format(" %.1f", q / io::deg);
+  return out + "\n";
+}
+
+std::string memory_text(const memory_stats& s) {
+  std::ostringstream out;
+  out << "memory " << s.dir << ": version " << s.version << ", " << s.episodes
+      << " episodes, T " << 100 * s.connectivity_density << " % ones, "
+      << s.recalls << " recalls (" << s.recall_kernels << " kernels)\n";
+  return out.str();
+}
+
+pmp_request pmp_request_of(const io::pmp_command& c) {
+  pmp_request req;
+  req.goal = c.goal_code == 19   ? pmp_goal::initialise
+             : c.goal_code == 21 ? pmp_goal::reach_curve
+                                 : pmp_goal::reach;
+  req.execute = c.execute;
+  req.body_chain = static_cast<uint8_t>(c.body_chain);
+  req.use_wrist = c.has_wrist;
+  req.wrist_rad = c.wrist_deg * io::deg;
+  req.trajectory_type = c.trajectory_type;
+  req.target_m = {c.target_mm[0] * io::mm, c.target_mm[1] * io::mm,
+                  c.target_mm[2] * io::mm};
+  req.has_via = c.has_via;
+  req.via_m = {c.via_mm[0] * io::mm, c.via_mm[1] * io::mm,
+               c.via_mm[2] * io::mm};
+  return req;
+}
+
+io::pmp_answer pmp_answer_of(const pmp_reply& r) {
+  io::pmp_answer out;
+  out.success = r.success;
+  out.position_mm[0] = r.predicted_m.x / io::mm;
+  out.position_mm[1] = r.predicted_m.y / io::mm;
+  out.position_mm[2] = r.predicted_m.z / io::mm;
+  for (double q : r.joints_rad)
+    out.joints_deg.push_back(q / io::deg);
+  return out;
+}
+
+} // namespace darwin::cli
