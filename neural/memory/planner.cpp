@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <set>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace darwin::neural::memory {
 
 namespace {
@@ -230,13 +234,18 @@ void remember_past(const episodic_memory& mem,
                    const planner_params& p, plan_workspace& ws,
                    plan_result& res) {
   // The recalls are independent: a few at a time run in parallel (the
-  // memory is only read, each recall writes its own workspace), then are
+  // memory is only read, each thread writes its own workspace), then are
   // taken in the cues' order, so the outcome is the sequential one; at most
   // chunk - 1 recalls past the last memory needed are wasted.
   std::set<std::vector<int>> seen_memory;
   constexpr std::size_t chunk = 4;
-  if (ws.recalls.size() < chunk)
-    ws.recalls.resize(chunk);
+#ifdef _OPENMP
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+#else
+  const std::size_t threads = 1;
+#endif
+  if (ws.recalls.size() < threads)
+    ws.recalls.resize(threads);
   std::vector<std::vector<int>> recalled(chunk);
   for (std::size_t first = 0; first < cues.size(); first += chunk) {
     if (static_cast<int>(res.memories.size()) >= p.max_memories)
@@ -245,8 +254,13 @@ void remember_past(const episodic_memory& mem,
     // Cues come from stored sheets: recall has nothing to throw for them.
 #pragma omp parallel for schedule(dynamic, 1)
     for (long i = 0; i < n; ++i) {
+#ifdef _OPENMP
+      auto& mine = ws.recalls[static_cast<std::size_t>(omp_get_thread_num())];
+#else
+      auto& mine = ws.recalls[0];
+#endif
       const auto k = static_cast<std::size_t>(i);
-      recalled[k] = mem.recall(cues[first + k], ws.recalls[k], p.recall).active;
+      recalled[k] = mem.recall(cues[first + k], mine, p.recall).active;
     }
     for (long i = 0; i < n; ++i) {
       if (static_cast<int>(res.memories.size()) >= p.max_memories)

@@ -77,7 +77,7 @@ struct plan_result {
 std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
 
 /// What make_plan keeps from one plan to the next: a recall workspace for
-/// each of the recalls it runs at once (see recall_workspace). One per
+/// each thread its parallel recalls run on (see recall_workspace). One per
 /// caller that plans; not for two plans at once.
 struct plan_workspace {
   std::vector<recall_workspace> recalls;

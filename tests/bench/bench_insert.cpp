@@ -35,6 +35,7 @@
 #include <caf/scoped_actor.hpp>
 
 #include "actors/node.hpp"
+#include "io/files/token.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/controller.hpp"
 #include "io/robot/robot_config.hpp"
@@ -70,6 +71,9 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / v.size();
 }
 
+// The motion token the controller-sim of the tcp mode was given.
+std::string token_file;
+
 outcome insert_once(caf::actor_system& sys, unsigned seed,
                     const std::string& model, const std::string& controller) {
   auto ctx = std::make_shared<node_context>();
@@ -83,8 +87,10 @@ outcome insert_once(caf::actor_system& sys, unsigned seed,
                                        "robot_io", "grasp", "align"};
   if (controller.empty())
     services.push_back("world");
-  else
+  else {
     ctx->robot_controller = ctx->vision_source = "tcp://" + controller;
+    ctx->robot_token_file = token_file;
+  }
   auto node = start_node(sys, ctx, services);
   caf::scoped_actor self{sys};
   outcome out;
@@ -142,7 +148,7 @@ struct controller_process {
       dup2(fd[1], 1);
       close(fd[0]);
       execl(darwin.c_str(), darwin.c_str(), "controller-sim", "--port", "0",
-            static_cast<char*>(nullptr));
+            "--token-file", token_file.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
     close(fd[1]);
@@ -235,9 +241,8 @@ void report(const char* mode, const mode_stats& m) {
   (void)answered;
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
+// The benchmark; throws on a setup that failed.
+int run(int argc, char** argv) {
   int scenes = 100;
   std::string darwin_exe = DARWIN_EXE;
   for (int i = 1; i < argc; ++i)
@@ -250,19 +255,41 @@ int main(int argc, char** argv) {
   cfg.set("logger.verbosity", caf::atom("quiet"));
   caf::actor_system sys{cfg};
   const auto bad = degraded_model();
+  // A token of this run's own, so the bench moves the arm with its own
+  // credentials and leaves the user's alone.
+  char dir[] = "/tmp/bench_insert.XXXXXX";
+  if (mkdtemp(dir) == nullptr)
+    throw std::runtime_error("cannot make a temporary directory");
+  token_file = std::string(dir) + "/controller.token";
+  const std::string token = io::ensure_token(token_file);
   controller_process ctl{darwin_exe};
-  io::controller_client client{
-    ctl.address.substr(0, ctl.address.rfind(':')),
-    static_cast<uint16_t>(
-      std::stoi(ctl.address.substr(ctl.address.rfind(':') + 1))),
-    std::chrono::milliseconds(5000)};
+  const std::string host = ctl.address.substr(0, ctl.address.rfind(':'));
+  const auto port = static_cast<uint16_t>(
+    std::stoi(ctl.address.substr(ctl.address.rfind(':') + 1)));
+  // The scene loads on a connection of its own, closed at once: motion
+  // control is one client's at a time (docs/protocols.md), and the last
+  // scene's node may still be letting go of it.
+  auto load_scene = [&](unsigned seed) {
+    for (int attempt = 0;; ++attempt) {
+      try {
+        io::controller_client client{host, port,
+                                     std::chrono::milliseconds(5000), token};
+        client.load("fuse_box", seed);
+        return;
+      } catch (const io::controller_error& e) {
+        if (e.code() != "busy" || attempt == 200)
+          throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      }
+    }
+  };
   mode_stats shipped, degraded, tcp;
   int same = 0;
   for (int s = 1; s <= scenes; ++s) {
     const auto seed = static_cast<unsigned>(s);
     shipped.runs.push_back(insert_once(sys, seed, "", ""));
     degraded.runs.push_back(insert_once(sys, seed, bad, ""));
-    client.load("fuse_box", seed);
+    load_scene(seed);
     tcp.runs.push_back(insert_once(sys, seed, "", ctl.address));
     const auto &a = shipped.runs.back(), &b = tcp.runs.back();
     same += a.ok && b.ok && a.r.inserted == b.r.inserted
@@ -272,6 +299,8 @@ int main(int argc, char** argv) {
                  < 1e-6;
   }
   std::remove(bad.c_str());
+  std::remove(token_file.c_str());
+  rmdir(dir);
   std::printf("insertion benchmark: %d seeded fuse_box scenes, grasp fuse#1 + "
               "align into stan#1 (hole clearance 2 mm)\n\n",
               scenes);
@@ -286,4 +315,15 @@ int main(int argc, char** argv) {
               "sideways error within 1e-6 m) in %d of %d scenes\n",
               same, scenes);
   return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_insert: %s\n", e.what());
+    return 1;
+  }
 }
