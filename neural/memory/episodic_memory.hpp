@@ -58,8 +58,11 @@ struct recall_params {
 /// The instruction sets of the recall's inner loops. A build with AVX2
 /// (DARWIN_ARCH x86-64-v3, the default) has the AVX2 kernels and AVX-512
 /// ones, used where the CPU has AVX-512 (F, BW, VL, DQ); a build without
-/// -march has portable loops only. All give the same recall, to the bit:
-/// the choice is speed only.
+/// -march has portable loops only. In one build the kernels give the same
+/// recall to the bit (the choice is speed only). Across builds the recalled
+/// units are the same (every recall of bench_memory's cues), but the portable
+/// build's product (Eigen's) sums in another order, so the timing of a join
+/// may differ by a step (5 of 6.9 million evaluations in 2740 recalls).
 enum class recall_kernels { portable, avx2, avx512 };
 /// The fastest kernels of this build on this CPU.
 recall_kernels best_recall_kernels();

@@ -4,9 +4,10 @@
 /// neural/memory/recall.cpp through kernel_set.hpp only: the kernels have
 /// internal linkage, so they inline there as in one file).
 ///
-/// All kernels give the same results on every instruction set: the float
-/// sums are laid out the same way (lanes are units or slots, summed in the
-/// same order), so a recall does not depend on the machine.
+/// The AVX2 and AVX-512 kernels give the same results: the float sums are
+/// laid out the same way (lanes are units or slots, summed in the same
+/// order), so a recall does not depend on the CPU. The portable build's
+/// product is Eigen's, whose order differs (see recall_kernels).
 
 #include <cstdint>
 #include <cstring>
