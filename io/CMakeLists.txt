@@ -17,6 +17,7 @@ add_library(darwin_io STATIC
   memory/memory_plot.cpp
   hubs/vocabulary_file.cpp
   hubs/hub_maps.cpp
+  observer/goal.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

@@ -1,5 +1,6 @@
 #include "io/hubs/vocabulary_file.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,11 @@ neural::vocabulary load_vocabulary(const std::string& path) {
     for (const auto& x : doc.value("explore", json::array()))
       v.explore.push_back({x.at("body").get<std::vector<int>>(),
                            x.at("actions").get<std::vector<int>>()});
+    for (const auto& x : doc.value("body", json::array())) {
+      auto units = x.at("units").get<std::vector<int>>();
+      std::sort(units.begin(), units.end());
+      v.body.push_back({x.at("state").get<std::string>(), std::move(units)});
+    }
     neural::validate(v);
   } catch (const json::exception& e) {
     throw std::runtime_error("vocabulary '" + path + "': " + e.what());

@@ -1,6 +1,7 @@
 #include "neural/hubs/hubs.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -54,6 +55,24 @@ void validate(const vocabulary& v) {
       if (a < 0 || a >= hubs::action_neurons)
         throw std::invalid_argument("exploration: action " + std::to_string(a)
                                     + " is not 0-11");
+  }
+  std::set<std::string> states;
+  std::map<int, std::string> body_used;
+  for (const auto& b : v.body) {
+    if (!states.insert(b.name).second)
+      throw std::invalid_argument("body state '" + b.name + "' appears twice");
+    if (b.units.empty())
+      throw std::invalid_argument("body state '" + b.name + "' has no units");
+    for (int j : b.units) {
+      if (j < 0 || j >= hubs::body_neurons)
+        throw std::invalid_argument("body state '" + b.name + "': neuron "
+                                    + std::to_string(j) + " is not 0-41");
+      auto [at, fresh] = body_used.emplace(j, b.name);
+      if (!fresh)
+        throw std::invalid_argument("body state '" + b.name + "': neuron "
+                                    + std::to_string(j) + " already codes '"
+                                    + at->second + "'");
+    }
   }
 }
 

@@ -33,13 +33,21 @@ struct vocabulary {
     std::vector<int> body;
     std::vector<int> actions;
   };
+  /// A named body-hub state: how a primitive ended ("reach_ok",
+  /// "grasp_fail", ...), the units the observer writes after its action.
+  struct body_state {
+    std::string name;
+    std::vector<int> units; ///< body-hub neurons (0-41), ascending
+  };
   std::vector<verb> verbs;
   std::vector<noun> nouns;
   std::vector<exploration> explore;
+  std::vector<body_state> body; ///< disjoint; not part of the hub maps
 };
 
 /// Throws std::invalid_argument naming the problem (duplicate words, slots
-/// out of range, overlapping hub codes, unencodable words).
+/// out of range, overlapping hub codes, unencodable words, body states
+/// named twice, off the body hub or sharing a unit).
 void validate(const vocabulary& v);
 
 /// An object the hubs settled on, with how strongly.

@@ -1,0 +1,564 @@
+#include "io/observer/goal.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+#include <stdexcept>
+
+#include "neural/memory/schemas.hpp"
+
+namespace darwin::io::observer {
+
+namespace act = neural::memory::act;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The primitive whose body states an action writes ("" for none).
+const char* primitive_of(int action) {
+  switch (action) {
+  case act::search:
+    return "search";
+  case act::reach:
+    return "reach";
+  case act::grasp:
+    return "grasp";
+  case act::push:
+    return "push";
+  case act::pick_place:
+    return "pick_place";
+  case act::align_insert:
+    return "align";
+  case act::observe:
+    return "observe";
+  case act::seek_help:
+    return "help";
+  default:
+    return "";
+  }
+}
+
+constexpr const char* primitives[] = {"search",     "reach", "grasp",   "push",
+                                      "pick_place", "align", "observe", "help"};
+
+} // namespace
+
+const char* to_string(command::kind k) {
+  switch (k) {
+  case command::kind::look:
+    return "look";
+  case command::kind::ask_plan:
+    return "ask_plan";
+  case command::kind::reach:
+    return "reach";
+  case command::kind::grasp:
+    return "grasp";
+  case command::kind::release:
+    return "release";
+  case command::kind::push:
+    return "push";
+  case command::kind::align:
+    return "align";
+  case command::kind::ask_user:
+    return "ask_user";
+  }
+  return "?";
+}
+
+const char* to_string(report::kind k) {
+  switch (k) {
+  case report::kind::accepted:
+    return "accepted";
+  case report::kind::plan_received:
+    return "plan_received";
+  case report::kind::step_started:
+    return "step_started";
+  case report::kind::step_done:
+    return "step_done";
+  case report::kind::replanned:
+    return "replanned";
+  case report::kind::resumed:
+    return "resumed";
+  case report::kind::prompt:
+    return "prompt";
+  case report::kind::done:
+    return "done";
+  case report::kind::failed:
+    return "failed";
+  }
+  return "?";
+}
+
+const char* to_string(state s) {
+  switch (s) {
+  case state::idle:
+    return "idle";
+  case state::looking:
+    return "looking";
+  case state::planning:
+    return "planning";
+  case state::running:
+    return "running";
+  case state::replanning:
+    return "replanning";
+  case state::done:
+    return "done";
+  case state::failed:
+    return "failed";
+  }
+  return "?";
+}
+
+goal::goal(neural::vocabulary v, goal_options o)
+  : v_(std::move(v))
+  , o_(std::move(o)) {
+  for (const char* p : primitives)
+    for (const char* end : {"_ok", "_fail"})
+      body_state(std::string(p) + end); // throws naming a missing one
+}
+
+const std::vector<int>& goal::body_state(const std::string& name) const {
+  for (const auto& b : v_.body)
+    if (b.name == name)
+      return b.units;
+  throw std::invalid_argument("the vocabulary has no body state '" + name
+                              + "' (config/hubs/vocabulary.json, \"body\")");
+}
+
+command goal::start(const std::string& verb,
+                    const std::vector<std::string>& nouns) {
+  if (state_ != state::idle)
+    throw std::invalid_argument(std::string("a goal is already ")
+                                + to_string(state_));
+  const auto v =
+    std::find_if(v_.verbs.begin(), v_.verbs.end(),
+                 [&](const auto& x) { return lower(x.word) == lower(verb); });
+  if (v == v_.verbs.end()) {
+    std::string known;
+    for (const auto& x : v_.verbs)
+      known += (known.empty() ? "" : ", ") + x.word;
+    throw std::invalid_argument("unknown verb '" + verb + "' (" + known + ")");
+  }
+  if (nouns.size() != 1)
+    throw std::invalid_argument("a goal is a verb and one noun ('" + v->word
+                                + " comf'), not " + std::to_string(nouns.size())
+                                + " nouns");
+  const auto n =
+    std::find_if(v_.nouns.begin(), v_.nouns.end(), [&](const auto& x) {
+      return lower(x.word) == lower(nouns[0]);
+    });
+  if (n == v_.nouns.end()) {
+    std::string known;
+    for (const auto& x : v_.nouns)
+      known += (known.empty() ? "" : ", ") + x.word;
+    throw std::invalid_argument("unknown noun '" + nouns[0] + "' (" + known
+                                + ")");
+  }
+  frame f;
+  f.action = v->action;
+  f.object = n->hub;
+  f.noun = n->word;
+  frames_ = {f};
+  state_ = state::looking;
+  say(report::kind::accepted, v->word + " " + n->word);
+  waiting_ = command::kind::look;
+  last_ = look_command();
+  return last_;
+}
+
+command goal::look_command() {
+  command c;
+  c.what = command::kind::look;
+  c.text = "refresh the PlaceMap";
+  return c;
+}
+
+void goal::expect(bool ok, const char* what) const {
+  if (!ok)
+    throw std::logic_error(std::string("observer: ") + what + " while "
+                           + to_string(state_) + ", waiting for "
+                           + to_string(waiting_));
+}
+
+std::optional<command> goal::on_scene(std::vector<seen_object> objects) {
+  expect(!finished() && waiting_ == command::kind::look, "a scene");
+  seen_ = std::move(objects);
+  if (state_ == state::looking) {
+    if (resuming_) { // the step runs again from its start
+      resuming_ = false;
+      state_ = state::running;
+      return begin_step();
+    }
+    state_ = state::planning;
+    return ask_plan({});
+  }
+  // A step's look: fin finds its object, obs always sees.
+  if (bound_noun_.empty() || bound(bound_noun_) != nullptr)
+    return finish_step(outcome::success());
+  return finish_step(
+    outcome::failure("not_found", bound_noun_ + " is not in the scene"));
+}
+
+command goal::ask_plan(const std::vector<int>& body) {
+  const frame& f = frames_.back();
+  command c;
+  c.what = command::kind::ask_plan;
+  c.query.goal_action = f.action;
+  c.query.goal_object = f.object;
+  std::set<std::string> kinds;
+  for (const auto& s : seen_)
+    if (kinds.insert(lower(s.kind)).second)
+      for (const auto& n : v_.nouns)
+        if (lower(n.word) == lower(s.kind))
+          c.query.scene.push_back(n.hub);
+  c.query.body = body;
+  c.query.already_sent = f.sent;
+  c.text = body.empty() ? "a plan" : "a plan after the failure";
+  waiting_ = command::kind::ask_plan;
+  last_ = c;
+  return c;
+}
+
+std::optional<command> goal::on_plan(const plan_answer& p) {
+  expect(!finished() && waiting_ == command::kind::ask_plan, "a plan");
+  frame& f = frames_.back();
+  const bool after_failure = state_ == state::replanning;
+  if (!p.found)
+    return explore(after_failure
+                     ? "no relevant memory after the failure (" + p.why + ")"
+                     : "no relevant memory for '" + verb_word(f.action) + " "
+                         + f.noun + "' (" + p.why + ")");
+  f.plan = p;
+  f.step = 0;
+  f.sent.insert(f.sent.end(), p.sources.begin(), p.sources.end());
+  std::string steps;
+  for (const auto& s : p.steps)
+    steps += (steps.empty() ? "" : ", ") + step_text(s);
+  say(after_failure ? report::kind::replanned : report::kind::plan_received,
+      steps + " (reward " + std::to_string(p.reward) + "; " + p.why + ")");
+  state_ = state::running;
+  return begin_step();
+}
+
+std::optional<command> goal::begin_step() {
+  frame& f = frames_.back();
+  if (f.step >= f.plan.steps.size())
+    return frame_done();
+  const plan_step& s = f.plan.steps[f.step];
+  say(report::kind::step_started, step_text(s));
+  if (s.action == act::terminate && !s.sub_goal) {
+    trace_.push_back({s.action, {}, {}, true});
+    return frame_done();
+  }
+  if (s.sub_goal) {
+    if (static_cast<int>(frames_.size()) > o_.max_depth)
+      return finish_step(
+        outcome::failure("not_supported", "sub-goals nested deeper than "
+                                            + std::to_string(o_.max_depth)));
+    frame sub;
+    sub.action = s.action;
+    sub.object = s.objects.empty() ? f.object : s.objects[0];
+    sub.noun = s.objects.empty() ? f.noun : noun_of(s.objects[0]);
+    frames_.push_back(sub);
+    state_ = state::planning;
+    return ask_plan({});
+  }
+  if (auto failed = build_primitives(s))
+    return finish_step(*failed);
+  prim_ = 0;
+  return issue();
+}
+
+command goal::issue() {
+  const command& c = prims_[prim_];
+  waiting_ = c.what;
+  if (c.what == command::kind::ask_user)
+    say(report::kind::prompt, c.text);
+  last_ = c;
+  return c;
+}
+
+std::optional<outcome> goal::build_primitives(const plan_step& s) {
+  const frame& f = frames_.back();
+  prims_.clear();
+  check_scene_ = false;
+  bound_noun_.clear();
+  std::vector<std::string> nouns;
+  for (const auto& o : s.objects)
+    nouns.push_back(noun_of(o));
+  if (nouns.empty())
+    nouns.push_back(f.noun); // the basic schemas act on the goal's object
+  auto need = [&](std::size_t k) -> const seen_object* {
+    return k < nouns.size() ? bound(nouns[k]) : nullptr;
+  };
+  auto missing = [&](std::size_t k) {
+    const std::string what = k < nouns.size() && !nouns[k].empty()
+                               ? nouns[k]
+                               : std::string("an object");
+    return outcome::failure(
+      "not_found", what + " is not in the PlaceMap (what the OPC saw)");
+  };
+  using k = command::kind;
+  switch (s.action) {
+  case act::search:
+  case act::observe:
+    check_scene_ = true;
+    bound_noun_ = s.action == act::search ? nouns[0] : std::string();
+    prims_.push_back(command{k::look, {}, {}, {}, {}, {}, "look"});
+    return std::nullopt;
+  case act::reach: {
+    const seen_object* o = need(0);
+    if (!o)
+      return missing(0);
+    command c{k::reach, o->id, {}, {}, {}, {}, "over " + o->id};
+    c.to_m = o->at_m + Eigen::Vector3d(0, 0, o_.approach_m);
+    prims_.push_back(c);
+    return std::nullopt;
+  }
+  case act::grasp: {
+    const seen_object* o = need(0);
+    if (!o)
+      return missing(0);
+    prims_.push_back(
+      command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
+    return std::nullopt;
+  }
+  case act::push: {
+    const seen_object* o = need(0);
+    if (!o)
+      return missing(0);
+    Eigen::Vector3d d = o_.push_direction;
+    d.z() = 0;
+    if (d.norm() < 1e-9)
+      return outcome::failure("invalid_argument", "the push direction is zero");
+    d.normalize();
+    command c{k::push, o->id, {}, {}, {}, {}, "push " + o->id};
+    c.from_m = o->at_m - o_.push_behind_m * d;
+    c.to_m = c.from_m + o_.push_m * d;
+    prims_.push_back(c);
+    return std::nullopt;
+  }
+  case act::pick_place: {
+    const seen_object* o = need(0);
+    if (!o)
+      return missing(0);
+    const seen_object* t = need(1);
+    if (!t)
+      return nouns.size() < 2 ? outcome::failure(
+               "invalid_argument", "pnp needs an object and a target")
+                              : missing(1);
+    const Eigen::Vector3d place = t->at_m + o_.place_offset_m;
+    prims_.push_back(
+      command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
+    command carry{
+      k::reach, o->id, t->id, {}, {}, {}, "carry " + o->id + " by " + t->id};
+    carry.to_m = place + Eigen::Vector3d(0, 0, o_.carry_m);
+    prims_.push_back(carry);
+    prims_.push_back(
+      command{k::release, o->id, t->id, {}, {}, {}, "put " + o->id + " down"});
+    return std::nullopt;
+  }
+  case act::align_insert: {
+    const seen_object* o = need(0);
+    if (!o)
+      return missing(0);
+    const seen_object* t = need(1);
+    if (!t)
+      return nouns.size() < 2 ? outcome::failure(
+               "invalid_argument", "ali needs an object and a target")
+                              : missing(1);
+    if (!holding_)
+      prims_.push_back(
+        command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
+    prims_.push_back(command{k::align,
+                             o->id,
+                             t->id,
+                             {},
+                             {},
+                             {},
+                             "insert " + o->id + " into " + t->id});
+    return std::nullopt;
+  }
+  case act::seek_help:
+    prims_.push_back(command{k::ask_user,
+                             {},
+                             {},
+                             {},
+                             {},
+                             {},
+                             "I cannot go on with '" + verb_word(f.action) + " "
+                               + f.noun
+                               + "'. Fix the scene and type 1, or 0 to give "
+                                 "up."});
+    return std::nullopt;
+  default:
+    return outcome::failure("not_supported",
+                            "no executor for '" + verb_word(s.action) + "'");
+  }
+}
+
+std::optional<command> goal::on_primitive(const outcome& o) {
+  expect(!finished() && state_ == state::running
+           && waiting_ != command::kind::look
+           && waiting_ != command::kind::ask_plan,
+         "a primitive's outcome");
+  if (!o.ok)
+    return finish_step(o);
+  const command::kind k = prims_[prim_].what;
+  if (k == command::kind::grasp)
+    holding_ = true;
+  if (k == command::kind::release || k == command::kind::align)
+    holding_ = false;
+  if (++prim_ < prims_.size())
+    return issue();
+  return finish_step(outcome::success());
+}
+
+std::optional<command> goal::finish_step(const outcome& o) {
+  frame& f = frames_.back();
+  const plan_step& s = f.plan.steps[f.step];
+  check_scene_ = false;
+  const std::string p = primitive_of(s.action);
+  std::vector<int> body;
+  if (!p.empty())
+    body = body_state(p + (o.ok ? "_ok" : "_fail"));
+  trace_.push_back(
+    {s.action,
+     s.objects.empty() ? std::vector<std::vector<int>>{f.object} : s.objects,
+     body, o.ok});
+  say(report::kind::step_done,
+      step_text(s)
+        + (o.ok ? ": ok" : ": failed (" + o.code + ": " + o.why + ")"),
+      o.ok, body);
+  if (o.ok) {
+    ++f.step;
+    return begin_step();
+  }
+  if (s.action == act::seek_help)
+    return fail("the user gave up (" + o.why + ")");
+  if (f.replans >= o_.max_replans)
+    return fail(step_text(s) + " failed after " + std::to_string(f.replans)
+                + " new plans (" + o.why + ")");
+  ++f.replans;
+  state_ = state::replanning;
+  return ask_plan(body);
+}
+
+std::optional<command> goal::frame_done() {
+  if (frames_.size() == 1) {
+    state_ = state::done;
+    say(report::kind::done,
+        verb_word(frames_[0].action) + " " + frames_[0].noun + " done");
+    return std::nullopt;
+  }
+  frames_.pop_back();
+  frame& parent = frames_.back();
+  say(report::kind::step_done,
+      step_text(parent.plan.steps[parent.step]) + ": ok");
+  ++parent.step;
+  return begin_step();
+}
+
+std::optional<command> goal::explore(const std::string& why) {
+  // The exploration hook: the next issue (cumulative learning) explores or
+  // asks for help here; until then the goal stops, saying why.
+  return fail(why);
+}
+
+std::optional<command> goal::fail(const std::string& why) {
+  state_ = state::failed;
+  reason_ = why;
+  say(report::kind::failed, why, false);
+  return std::nullopt;
+}
+
+std::optional<command> goal::on_lost(const std::string& why) {
+  if (finished() || state_ == state::idle)
+    return std::nullopt;
+  if (resumes_ >= o_.max_resumes)
+    return fail("lost a service " + std::to_string(resumes_ + 1) + " times ("
+                + why + ")");
+  ++resumes_;
+  say(report::kind::resumed, why, false);
+  if (state_ == state::running) { // look again, then the step from its start
+    resuming_ = true;
+    state_ = state::looking;
+    last_ = look_command();
+  }
+  waiting_ = last_.what; // else the same request again
+  return last_;
+}
+
+void goal::on_deadline() {
+  if (!finished() && state_ != state::idle)
+    fail("the goal's deadline passed");
+}
+
+std::vector<report> goal::take_reports() {
+  std::vector<report> out;
+  out.swap(reports_);
+  return out;
+}
+
+std::vector<neural::memory::sheet_row> goal::present_rows() const {
+  using neural::memory::row_kind;
+  std::vector<neural::memory::sheet_row> rows;
+  for (const auto& e : trace_) {
+    rows.push_back({row_kind::action, {e.action}});
+    for (const auto& o : e.objects)
+      if (e.action != act::terminate)
+        rows.push_back({row_kind::object_arg, o});
+    if (!e.body.empty())
+      rows.push_back({row_kind::body_state, e.body});
+  }
+  return rows;
+}
+
+std::string goal::noun_of(const std::vector<int>& code) const {
+  for (const auto& n : v_.nouns) {
+    std::size_t shared = 0;
+    for (int j : code)
+      shared += std::count(n.hub.begin(), n.hub.end(), j) > 0;
+    if (2 * shared > code.size())
+      return n.word;
+  }
+  return {};
+}
+
+const seen_object* goal::bound(const std::string& noun) const {
+  if (noun.empty())
+    return nullptr;
+  for (const auto& s : seen_)
+    if (lower(s.kind) == lower(noun))
+      return &s;
+  return nullptr;
+}
+
+std::string goal::verb_word(int action) const {
+  for (const auto& x : v_.verbs)
+    if (x.action == action)
+      return x.word;
+  return std::to_string(action);
+}
+
+std::string goal::step_text(const plan_step& s) const {
+  std::string t = verb_word(s.action);
+  for (const auto& o : s.objects) {
+    const std::string n = noun_of(o);
+    t += " " + (n.empty() ? std::string("?") : n);
+  }
+  return s.exploration ? "[" + t + "]" : t;
+}
+
+void goal::say(report::kind k, std::string text, bool ok,
+               std::vector<int> body) {
+  reports_.push_back({k, static_cast<int>(frames_.size()) - 1, ok,
+                      std::move(text), std::move(body)});
+}
+
+} // namespace darwin::io::observer

@@ -1,0 +1,250 @@
+#pragma once
+/// @file
+/// The observer's core (the manual's central executive, sections 5.1, 5.2,
+/// 7.3; docs/observer.md): one user goal from words to its end, without CAF.
+/// It asks for one thing at a time (a `command`: look at the scene, ask the
+/// memory, run a primitive) and is told how it went (on_scene, on_plan,
+/// on_primitive, on_lost); the observer actor only carries these to the
+/// services and back, so every story is tested here with plain values.
+///
+/// A goal's states:
+/// ```
+///  start --> looking --scene--> planning --plan--> running step i
+///               ^                   |                 |  |  |
+///               |      no plan: explore hook ------+  |  |  +-- sub-goal:
+///               |      (report, failed)            |  |  |      push a frame,
+///               |                                  v  |  |      planning
+///               +-- service lost, resumes left -- failed  |
+///                   (look again, resume step i)           |
+///   running --step ok--> step i+1 ... last step or `int` --> frame done
+///   (the parent's sub-goal step ok; the root's: done)
+///   running --step failed--> replanning (body state, plans sent)
+///   replanning --plan--> running step 0 of the new plan
+///   replanning --no plan--> explore hook (report, failed)
+///   any --deadline--> failed
+/// ```
+/// Working memory: the PlaceMap (the last scene), the goal stack (one frame
+/// per goal and encapsulated sub-goal) and the present trace (every
+/// executed action and the body state after it, in the sheet's grammar).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "neural/hubs/hubs.hpp"
+#include "neural/memory/sheet.hpp"
+
+namespace darwin::io::observer {
+
+/// An object as the OPC sees it (world frame, SI).
+struct seen_object {
+  std::string id;   ///< "fuse#1"
+  std::string kind; ///< its noun, "fuse"
+  Eigen::Vector3d at_m = Eigen::Vector3d::Zero();
+  double yaw_rad = 0;
+};
+
+/// One step of a memory's plan: an action slot and its objects' hub codes.
+struct plan_step {
+  int action = 0;
+  std::vector<std::vector<int>> objects;
+  bool sub_goal = false;    ///< an encapsulated goal: plan it and run it
+  bool exploration = false; ///< added by memory for an uncovered object
+};
+
+/// The memory's answer to a plan request.
+struct plan_answer {
+  bool found = false;
+  std::vector<plan_step> steps;
+  int reward = -1;
+  std::vector<std::vector<int>> sources; ///< the winning memories' sheets
+  std::string why;
+};
+
+/// A plan request: the goal, the scene's objects and, after a failure, the
+/// body state and the plans already sent (all hub codes).
+struct plan_query {
+  int goal_action = 0;
+  std::vector<int> goal_object;
+  std::vector<std::vector<int>> scene;
+  std::vector<int> body;
+  std::vector<std::vector<int>> already_sent;
+};
+
+/// What the observer needs done next; exactly one is outstanding at a time.
+struct command {
+  enum class kind {
+    look,     ///< refresh the PlaceMap from the OPC -> on_scene
+    ask_plan, ///< send `query` to memory -> on_plan
+    reach,    ///< an executed reach of the tool point to to_m -> on_primitive
+    grasp,    ///< grasp `object` (an OPC id) -> on_primitive
+    release,  ///< open the gripper where it is -> on_primitive
+    push,     ///< a push stroke from from_m to to_m -> on_primitive
+    align, ///< align the held `object` into `target`, release -> on_primitive
+    ask_user, ///< seek help: print `text`, wait for the answer -> on_primitive
+  };
+  kind what = kind::look;
+  std::string object, target; ///< OPC ids
+  Eigen::Vector3d from_m = Eigen::Vector3d::Zero(),
+                  to_m = Eigen::Vector3d::Zero();
+  plan_query query;
+  std::string text; ///< what it is for, for people ("over stan#1")
+};
+
+const char* to_string(command::kind k);
+
+/// How a primitive ended: ok, or an error code's name ("grasp_failed",
+/// "unreachable_target", ...) and why.
+struct outcome {
+  bool ok = true;
+  std::string code;
+  std::string why;
+  static outcome success() { return {}; }
+  static outcome failure(std::string code, std::string why) {
+    return {false, std::move(code), std::move(why)};
+  }
+};
+
+/// Progress, in the order it happened.
+struct report {
+  enum class kind {
+    accepted,      ///< the goal's words were understood
+    plan_received, ///< a plan for a goal or sub-goal
+    step_started,
+    step_done, ///< with the body state after it (ok or not)
+    replanned, ///< a new plan after a failed step
+    resumed,   ///< a service was lost; the step runs again
+    prompt,    ///< the user is asked for help
+    done,
+    failed, ///< with the reason
+  };
+  kind what = kind::accepted;
+  int depth = 0; ///< 0: the user's goal, 1..: sub-goals
+  bool ok = true;
+  std::string text;
+  std::vector<int> body; ///< step_done: the body state written
+};
+
+const char* to_string(report::kind k);
+
+/// One executed action of the present (MaintainTrace).
+struct trace_entry {
+  int action = 0;
+  std::vector<std::vector<int>> objects; ///< its objects' hub codes
+  std::vector<int> body;                 ///< the body state after it
+  bool ok = true;
+};
+
+enum class state { idle, looking, planning, running, replanning, done, failed };
+
+const char* to_string(state s);
+
+struct goal_options {
+  int max_depth = 3;        ///< nested sub-goals below the user's goal
+  int max_replans = 3;      ///< new plans per goal or sub-goal after failures
+  int max_resumes = 2;      ///< steps run again after a lost service, per goal
+  double approach_m = 0.10; ///< `rea`: the tool this far above the object
+  double carry_m = 0.12;    ///< `pnp`: carried this far above the place
+  /// `pnp`: where the object is put down, from the target object.
+  Eigen::Vector3d place_offset_m{0.0, 0.10, 0.0};
+  /// `push`: the stroke's direction (world, horizontal) and length.
+  Eigen::Vector3d push_direction{-1.0, 0.0, 0.0};
+  double push_m = 0.08;
+  double push_behind_m = 0.04; ///< the stroke starts this far behind it
+};
+
+/// A goal, from its words to done or failed.
+class goal {
+public:
+  /// `v` needs the verbs, nouns and the body states named
+  /// <primitive>_ok / _fail (search, reach, grasp, push, pick_place, align,
+  /// observe, help); throws std::invalid_argument naming a missing one.
+  explicit goal(neural::vocabulary v, goal_options o = {});
+
+  /// Starts a goal ("asm", {"comf"}); words are matched without case.
+  /// Throws std::invalid_argument naming an unknown verb or noun, a wrong
+  /// number of nouns, or a goal already running.
+  command start(const std::string& verb, const std::vector<std::string>& nouns);
+
+  /// The answers to the outstanding command. Each returns the next command,
+  /// or nothing when the goal ended (done() or failed()). Calling one that
+  /// does not answer the outstanding command throws std::logic_error.
+  std::optional<command> on_scene(std::vector<seen_object> objects);
+  std::optional<command> on_plan(const plan_answer& p);
+  std::optional<command> on_primitive(const outcome& o);
+  /// The outstanding command's service crashed, restarted or timed out:
+  /// the PlaceMap is refreshed and the current step runs again from its
+  /// start (at most max_resumes times per goal), else the goal fails.
+  std::optional<command> on_lost(const std::string& why);
+  /// The goal's deadline passed: it fails with that reason.
+  void on_deadline();
+
+  state now() const noexcept { return state_; }
+  bool finished() const noexcept {
+    return state_ == state::done || state_ == state::failed;
+  }
+  /// Why it failed (empty while running or done).
+  const std::string& reason() const noexcept { return reason_; }
+  /// The reports since the last call.
+  std::vector<report> take_reports();
+  /// The present trace, and as rows of the sheet's grammar (an action row,
+  /// its object rows, its body-state row, per executed action).
+  const std::vector<trace_entry>& present() const noexcept { return trace_; }
+  std::vector<neural::memory::sheet_row> present_rows() const;
+  /// The PlaceMap: what the last look saw.
+  const std::vector<seen_object>& place_map() const noexcept { return seen_; }
+  /// The body state named `name` ("reach_fail"); throws for another name.
+  const std::vector<int>& body_state(const std::string& name) const;
+
+private:
+  struct frame {
+    int action = 0;
+    std::vector<int> object; ///< the goal's noun's hub code
+    std::string noun;
+    plan_answer plan;
+    std::size_t step = 0;
+    std::vector<std::vector<int>> sent;
+    int replans = 0;
+  };
+
+  static command look_command();
+  command ask_plan(const std::vector<int>& body);
+  std::optional<command> begin_step();
+  command issue(); // the current step's current primitive
+  std::optional<command> finish_step(const outcome& o);
+  std::optional<command> frame_done();
+  std::optional<command> fail(const std::string& why);
+  std::optional<command> explore(const std::string& why);
+  // The step's primitives into prims_, or why it cannot run.
+  std::optional<outcome> build_primitives(const plan_step& s);
+  std::string noun_of(const std::vector<int>& code) const;
+  const seen_object* bound(const std::string& noun) const;
+  std::string verb_word(int action) const;
+  std::string step_text(const plan_step& s) const;
+  void say(report::kind k, std::string text, bool ok = true,
+           std::vector<int> body = {});
+  void expect(bool ok, const char* what) const;
+
+  neural::vocabulary v_;
+  goal_options o_;
+  state state_ = state::idle;
+  std::string reason_;
+  std::vector<frame> frames_;
+  std::vector<seen_object> seen_;
+  std::vector<report> reports_;
+  std::vector<trace_entry> trace_;
+  // The current step: its primitives and the one outstanding.
+  std::vector<command> prims_;
+  std::size_t prim_ = 0;
+  bool check_scene_ = false; ///< the step's look decides it (fin, obs)
+  std::string bound_noun_;   ///< fin: the object searched for
+  int resumes_ = 0;
+  bool resuming_ = false; ///< the look before a step runs again
+  bool holding_ = false;
+  command::kind waiting_ = command::kind::look;
+  command last_; ///< the outstanding command, sent again after a loss
+};
+
+} // namespace darwin::io::observer

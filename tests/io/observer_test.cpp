@@ -1,0 +1,359 @@
+// The observer's core (io/observer/goal.hpp) on its own: goals from words,
+// planned by the real planner over the shipped schemas, primitives answered
+// by a scripted cell.
+#include <functional>
+#include <optional>
+
+#include <catch2/catch.hpp>
+
+#include "io/hubs/vocabulary_file.hpp"
+#include "io/observer/goal.hpp"
+#include "neural/memory/episodic_memory.hpp"
+#include "neural/memory/planner.hpp"
+#include "neural/memory/schemas.hpp"
+
+using namespace darwin;
+using namespace darwin::io::observer;
+namespace mm = darwin::neural::memory;
+using kind = command::kind;
+
+namespace {
+
+const neural::vocabulary& vocab() {
+  static const auto v = io::load_vocabulary(io::default_vocabulary_path());
+  return v;
+}
+
+// A goal, a memory that plans for it, a scene, and a cell that answers the
+// primitives (all succeed unless `act` says otherwise).
+struct cell {
+  goal g{vocab()};
+  mm::episodic_memory mem;
+  std::vector<seen_object> scene = {
+    {"fuse#1", "fuse", {0.55, -0.05, 0.02}, 0.3},
+    {"stan#1", "stan", {0.60, 0.15, 0.0}, 0.0}};
+  std::function<outcome(const command&)> act = [](const command&) {
+    return outcome::success();
+  };
+  std::vector<command> done;       // every command, in order
+  std::vector<plan_query> queries; // what memory was asked
+
+  explicit cell(std::vector<std::vector<mm::sheet_row>> episodes) {
+    for (const auto& e : episodes)
+      mem.store(mm::encode(e));
+  }
+
+  plan_answer answer(const plan_query& q) {
+    mm::plan_query m;
+    m.goal_action = q.goal_action;
+    m.goal_object = q.goal_object;
+    m.scene = q.scene;
+    m.body = q.body;
+    m.already_sent = q.already_sent;
+    const mm::plan_result r = mm::make_plan(mem, m);
+    plan_answer a;
+    a.found = r.found;
+    a.reward = r.reward;
+    a.sources = r.sources;
+    a.why = r.why;
+    for (const auto& s : r.steps)
+      a.steps.push_back({s.action, s.objects, s.sub_goal, s.exploration});
+    return a;
+  }
+
+  // Answers commands until the goal ends (at most `limit` of them).
+  void run(std::optional<command> c, int limit = 100) {
+    for (int i = 0; c && i < limit; ++i) {
+      done.push_back(*c);
+      if (c->what == kind::look)
+        c = g.on_scene(scene);
+      else if (c->what == kind::ask_plan) {
+        queries.push_back(c->query);
+        c = g.on_plan(answer(c->query));
+      } else
+        c = g.on_primitive(act(*c));
+    }
+  }
+
+  std::vector<kind> kinds() const {
+    std::vector<kind> out;
+    for (const auto& c : done)
+      out.push_back(c.what);
+    return out;
+  }
+};
+
+std::vector<report::kind> kinds_of(const std::vector<report>& rs) {
+  std::vector<report::kind> out;
+  for (const auto& r : rs)
+    out.push_back(r.what);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("observer: asm comf runs pnp, ali and int from the fuse-box memory",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
+  c.run(c.g.start("asm", {"comf"}));
+  REQUIRE(c.g.now() == state::done);
+  CHECK(c.kinds()
+        == std::vector<kind>{kind::look, kind::ask_plan, kind::grasp,
+                             kind::reach, kind::release, kind::grasp,
+                             kind::align});
+  // pnp: the fuse carried over the place beside the stand, put down; ali:
+  // grasped again and inserted into the stand.
+  CHECK(c.done[2].object == "fuse#1");
+  const Eigen::Vector3d place = c.scene[1].at_m + goal_options{}.place_offset_m
+                                + Eigen::Vector3d(0, 0, goal_options{}.carry_m);
+  CHECK((c.done[3].to_m - place).norm() < 1e-12);
+  CHECK(c.done[6].object == "fuse#1");
+  CHECK(c.done[6].target == "stan#1");
+  // The plan request carried the goal and the scene's objects.
+  REQUIRE(c.queries.size() == 1);
+  CHECK(c.queries[0].goal_action == mm::act::assemble);
+  CHECK(c.queries[0].goal_object == mm::object_code("comf"));
+  CHECK(c.queries[0].scene.size() == 2);
+  CHECK(c.queries[0].body.empty());
+  // The present: pnp ok, ali ok, int, with their objects and body states.
+  const auto& t = c.g.present();
+  REQUIRE(t.size() == 3);
+  CHECK(t[0].action == mm::act::pick_place);
+  CHECK(t[0].body == c.g.body_state("pick_place_ok"));
+  CHECK(t[1].action == mm::act::align_insert);
+  CHECK(t[1].body == c.g.body_state("align_ok"));
+  CHECK(t[1].objects
+        == std::vector<std::vector<int>>{mm::object_code("fuse"),
+                                         mm::object_code("stan")});
+  CHECK(t[2].action == mm::act::terminate);
+  // ... which the sheet can hold and read back.
+  const auto rows = c.g.present_rows();
+  CHECK(mm::decode(mm::encode(rows)).size() == rows.size());
+  const auto r = kinds_of(c.g.take_reports());
+  CHECK(r.front() == report::kind::accepted);
+  CHECK(r[1] == report::kind::plan_received);
+  CHECK(r.back() == report::kind::done);
+  CHECK(std::count(r.begin(), r.end(), report::kind::step_done) == 2);
+}
+
+TEST_CASE("observer: rea fuse runs the basic reach (fin, rea, int), words "
+          "in any case",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse")});
+  c.run(c.g.start("Rea", {"FUSE"}));
+  REQUIRE(c.g.now() == state::done);
+  CHECK(
+    c.kinds()
+    == std::vector<kind>{kind::look, kind::ask_plan, kind::look, kind::reach});
+  // The object-less schema acts on the goal's noun, the tool above it.
+  CHECK(c.done[3].object == "fuse#1");
+  CHECK(c.done[3].to_m.z()
+        == Approx(c.scene[0].at_m.z() + goal_options{}.approach_m));
+  const auto& t = c.g.present();
+  REQUIRE(t.size() == 3);
+  CHECK(t[0].body == c.g.body_state("search_ok"));
+  CHECK(t[1].body == c.g.body_state("reach_ok"));
+}
+
+TEST_CASE("observer: a missing object fails the search with its body state; "
+          "the reach-only memory then has no plan",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse")});
+  c.scene.erase(c.scene.begin()); // no fuse on the table
+  c.run(c.g.start("rea", {"fuse"}));
+  REQUIRE(c.g.now() == state::failed);
+  CHECK_THAT(c.g.reason(), Catch::Contains("no relevant memory"));
+  // The memory was asked again with the search's failure and the plan it
+  // had sent.
+  REQUIRE(c.queries.size() == 2);
+  CHECK(c.queries[1].body == c.g.body_state("search_fail"));
+  CHECK(c.queries[1].already_sent.size() == 1);
+  REQUIRE(c.g.present().size() == 1);
+  CHECK_FALSE(c.g.present()[0].ok);
+  CHECK(c.g.present()[0].body == c.g.body_state("search_fail"));
+}
+
+TEST_CASE("observer: a failed grasp replans with the grasp's body state",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
+  int grasps = 0;
+  c.act = [&](const command& x) {
+    if (x.what == kind::grasp && grasps++ == 0)
+      return outcome::failure("grasp_failed", "the fingers closed on nothing");
+    return outcome::success();
+  };
+  c.run(c.g.start("asm", {"comf"}));
+  REQUIRE(c.queries.size() == 2);
+  CHECK(c.queries[1].body == c.g.body_state("pick_place_fail"));
+  CHECK(c.queries[1].already_sent.size() == 1); // the plan that failed
+  // No other memory answers that failure: the goal stops and says why.
+  CHECK(c.g.now() == state::failed);
+  CHECK_THAT(c.g.reason(), Catch::Contains("after the failure"));
+}
+
+TEST_CASE("observer: unknown words and wrong goals are refused with what is "
+          "expected",
+          "[observer]") {
+  goal g(vocab());
+  CHECK_THROWS_WITH(g.start("foo", {"comf"}),
+                    Catch::Contains("unknown verb 'foo'")
+                      && Catch::Contains("asm"));
+  CHECK_THROWS_WITH(g.start("asm", {"cmof"}),
+                    Catch::Contains("unknown noun 'cmof'")
+                      && Catch::Contains("comf"));
+  CHECK_THROWS_WITH(g.start("asm", {}), Catch::Contains("one noun"));
+  CHECK_THROWS_WITH(g.start("pnp", {"fuse", "stan"}),
+                    Catch::Contains("not 2 nouns"));
+  CHECK(g.now() == state::idle);
+  g.start("asm", {"comf"});
+  CHECK_THROWS_WITH(g.start("rea", {"fuse"}), Catch::Contains("already"));
+  // Answers that do not answer the outstanding command.
+  CHECK_THROWS_AS(g.on_plan({}), std::logic_error);
+  CHECK_THROWS_AS(g.on_primitive(outcome::success()), std::logic_error);
+  neural::vocabulary v = vocab();
+  v.body.pop_back();
+  CHECK_THROWS_WITH(goal(v), Catch::Contains("no body state 'help_fail'"));
+}
+
+namespace {
+
+// A plan by hand: steps of (action, nouns).
+plan_answer plan_of(std::vector<std::pair<int, std::vector<std::string>>> steps,
+                    bool sub_goal_first = false) {
+  plan_answer p;
+  p.found = true;
+  p.reward = 2;
+  p.why = "by hand";
+  for (auto& [a, nouns] : steps) {
+    plan_step s;
+    s.action = a;
+    for (const auto& n : nouns)
+      s.objects.push_back(mm::object_code(n));
+    p.steps.push_back(s);
+  }
+  if (sub_goal_first)
+    p.steps[0].sub_goal = true;
+  p.sources = {{1, 2, 3}};
+  return p;
+}
+
+} // namespace
+
+TEST_CASE("observer: a verb without an executor fails its step, not the "
+          "goal's machinery",
+          "[observer]") {
+  goal g(vocab());
+  std::optional<command> c = g.start("asm", {"comf"});
+  c = g.on_scene({{"fuse#1", "fuse", {0.5, 0, 0.02}, 0}});
+  REQUIRE(c->what == kind::ask_plan);
+  c =
+    g.on_plan(plan_of({{mm::act::stack, {"fuse"}}, {mm::act::terminate, {}}}));
+  // stac has no executor: the step failed, memory is asked again.
+  REQUIRE(c);
+  CHECK(c->what == kind::ask_plan);
+  CHECK(g.now() == state::replanning);
+  const auto r = g.take_reports();
+  bool said = false;
+  for (const auto& x : r)
+    said = said
+           || (x.what == report::kind::step_done && !x.ok
+               && x.text.find("no executor for 'stac'") != std::string::npos);
+  CHECK(said);
+  c =
+    g.on_plan(plan_of({{mm::act::grasp, {"fuse"}}, {mm::act::terminate, {}}}));
+  REQUIRE(c->what == kind::grasp);
+  CHECK_FALSE(g.on_primitive(outcome::success()));
+  CHECK(g.now() == state::done);
+}
+
+TEST_CASE("observer: a sub-goal is planned and run inside its parent, "
+          "depth-limited",
+          "[observer]") {
+  goal_options o;
+  o.max_depth = 1;
+  goal g(vocab(), o);
+  std::optional<command> c = g.start("asm", {"comf"});
+  c = g.on_scene({{"fuse#1", "fuse", {0.5, 0, 0.02}, 0}});
+  // Step 1 is the sub-goal "rea fuse", step 2 terminate.
+  c = g.on_plan(
+    plan_of({{mm::act::reach, {"fuse"}}, {mm::act::terminate, {}}}, true));
+  REQUIRE(c->what == kind::ask_plan);
+  CHECK(c->query.goal_action == mm::act::reach);
+  CHECK(c->query.goal_object == mm::object_code("fuse"));
+  // Its plan: a sub-goal again, deeper than allowed: that step fails.
+  c = g.on_plan(plan_of({{mm::act::search, {"fuse"}}}, true));
+  REQUIRE(c->what == kind::ask_plan); // replanning the sub-goal
+  c =
+    g.on_plan(plan_of({{mm::act::reach, {"fuse"}}, {mm::act::terminate, {}}}));
+  REQUIRE(c->what == kind::reach);
+  c = g.on_primitive(outcome::success());
+  // The sub-goal ended with its terminate; the parent's terminate ends all.
+  CHECK_FALSE(c);
+  CHECK(g.now() == state::done);
+  int depth1 = 0;
+  for (const auto& r : g.take_reports())
+    depth1 += r.depth == 1;
+  CHECK(depth1 > 0);
+}
+
+TEST_CASE("observer: a lost service: the PlaceMap is refreshed and the step "
+          "runs again; too many losses fail the goal with the reason",
+          "[observer]") {
+  goal g(vocab());
+  std::optional<command> c = g.start("asm", {"comf"});
+  const std::vector<seen_object> scene = {{"fuse#1", "fuse", {0.5, 0, 0.02}, 0},
+                                          {"stan#1", "stan", {0.6, 0.1, 0}, 0}};
+  c = g.on_scene(scene);
+  c = g.on_plan(plan_of({{mm::act::align_insert, {"fuse", "stan"}}}));
+  REQUIRE(c->what == kind::grasp); // not held yet
+  c = g.on_primitive(outcome::success());
+  REQUIRE(c->what == kind::align);
+  // The align service crashes mid-insertion.
+  c = g.on_lost("align restarted");
+  REQUIRE(c->what == kind::look);
+  CHECK(g.now() == state::looking);
+  c = g.on_scene(scene);
+  REQUIRE(c->what == kind::align); // still held: align again
+  c = g.on_lost("align timed out");
+  c = g.on_scene(scene);
+  REQUIRE(c->what == kind::align);
+  // A third loss is one too many.
+  CHECK_FALSE(g.on_lost("align restarted again"));
+  CHECK(g.now() == state::failed);
+  CHECK_THAT(g.reason(), Catch::Contains("lost a service 3 times")
+                           && Catch::Contains("align restarted again"));
+}
+
+TEST_CASE("observer: a lost memory service gets the same request again; a "
+          "deadline ends the goal",
+          "[observer]") {
+  goal g(vocab());
+  g.start("rea", {"fuse"});
+  auto c = g.on_scene({{"fuse#1", "fuse", {0.5, 0, 0.02}, 0}});
+  REQUIRE(c->what == kind::ask_plan);
+  const auto again = g.on_lost("memory restarted");
+  REQUIRE(again);
+  CHECK(again->what == kind::ask_plan);
+  CHECK(again->query.goal_object == c->query.goal_object);
+  g.on_deadline();
+  CHECK(g.now() == state::failed);
+  CHECK_THAT(g.reason(), Catch::Contains("deadline"));
+  CHECK_FALSE(g.on_lost("late"));
+  CHECK_THROWS_AS(g.on_plan({}), std::logic_error);
+}
+
+TEST_CASE("observer: the body states are disjoint and keep the original's "
+          "search, reach and grasp codes",
+          "[observer]") {
+  const goal g(vocab());
+  CHECK(g.body_state("search_ok") == mm::body::search_ok);
+  CHECK(g.body_state("search_fail") == mm::body::search_fail);
+  CHECK(g.body_state("reach_ok") == mm::body::reach_ok);
+  CHECK(g.body_state("reach_fail") == mm::body::reach_fail);
+  CHECK(g.body_state("grasp_ok") == mm::body::grasp_ok);
+  CHECK(g.body_state("grasp_fail") == mm::body::grasp_fail);
+  neural::vocabulary v = vocab();
+  v.body[1].units.push_back(18); // search_fail takes one of search_ok's
+  CHECK_THROWS_WITH(neural::validate(v),
+                    Catch::Contains("already codes 'search_ok'"));
+}
