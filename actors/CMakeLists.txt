@@ -15,6 +15,7 @@ add_library(darwin_actors STATIC
   robot_io.cpp
   grasp.cpp
   align.cpp
+  observer.cpp
   cli/console.cpp
   cli/console_text.cpp)
 darwin_public_headers(darwin_actors)

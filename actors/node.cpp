@@ -26,7 +26,7 @@ const service_table& builtin_services() {
     {"memory", memory_service()},     {"world", world_service()},
     {"vision", vision_service()},     {"opc", opc_service()},
     {"robot_io", robot_io_service()}, {"grasp", grasp_service()},
-    {"align", align_service()},
+    {"align", align_service()},       {"observer", observer_service()},
   };
   return table;
 }

@@ -109,6 +109,10 @@ void each_option(node_context& c, F&& f) {
   f(c.robot_token_file, "robot.token-file",
     "the controller's token for motion control (default: "
     "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
+  f(c.observer_goal_timeout, "observer.goal-timeout",
+    "how long one user goal may take before it fails");
+  f(c.observer_max_resumes, "observer.max-resumes",
+    "steps run again after a lost service, per goal", range{0, 100});
   f(c.debug_faults, "debug.faults",
     "accept the console's 'fault NAME' (a service fails as if it threw): "
     "for exercising restarts and escalation, off in production");

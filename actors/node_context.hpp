@@ -68,6 +68,12 @@ struct node_context {
   std::string robot_controller = "world";
   /// The controller's token (motion control); empty: io::default_token_path.
   std::string robot_token_file;
+  // Group darwin.observer.
+  /// How long one user goal may take, from its words to done or failed.
+  caf::timespan observer_goal_timeout = std::chrono::seconds(300);
+  /// Steps run again after a lost (crashed, restarted, timed-out) service,
+  /// per goal.
+  uint32_t observer_max_resumes = 2;
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
   bool debug_faults = false;
 };

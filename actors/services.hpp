@@ -39,4 +39,8 @@ service_factory robot_io_service();
 service_factory grasp_service();
 service_factory align_service();
 
+/// The observer (actors/observer.cpp, docs/observer.md): one user goal at a
+/// time, planned from memory and run through the cell's services.
+service_factory observer_service();
+
 } // namespace darwin

@@ -101,6 +101,18 @@ using world_actor = caf::typed_actor<
   // Loads scene NAME with perturbation seed S; replies the object count.
   caf::replies_to<load_atom, std::string, uint32_t>::with<uint32_t>>;
 
+/// The observer (docs/observer.md): takes one user goal at a time, answers
+/// at once with goal_accepted (or errc::busy while a goal runs, errc::
+/// unknown_word for words it does not know), then sends goal_progress to
+/// the given actor (the console; a request's sender may be a supervisor's
+/// front) until done or failed. A user_answer answers its prompt.
+using observer_actor =
+  caf::typed_actor<ping_iface,
+                   caf::replies_to<user_goal, caf::actor>::with<goal_accepted>,
+                   caf::reacts_to<user_answer>,
+                   // Its own timer: goal N's deadline passed.
+                   caf::reacts_to<deadline_atom, uint32_t>>;
+
 /// Object property collector: what and where.
 using opc_actor =
   caf::typed_actor<ping_iface, caf::replies_to<scene_atom>::with<scene>>;

@@ -61,6 +61,47 @@ typename Inspector::result_type inspect(Inspector& f, user_goal& x) {
   return f(caf::meta::type_name("user_goal"), x.verb, x.nouns);
 }
 
+/// The observer took a goal: its number, and the goal as understood.
+struct goal_accepted {
+  uint32_t goal = 0;
+  std::string text; ///< "asm comf"
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, goal_accepted& x) {
+  return f(caf::meta::type_name("goal_accepted"), x.goal, x.text);
+}
+
+/// A goal's progress, sent by the observer to whoever gave the goal, in
+/// order; the last one's kind is "done" or "failed" (docs/observer.md).
+struct goal_progress {
+  uint32_t goal = 0;
+  /// accepted, plan_received, step_started, step_done, replanned, resumed,
+  /// prompt, done, failed
+  std::string kind;
+  int32_t depth = 0; ///< 0: the user's goal, 1..: sub-goals
+  bool ok = true;
+  std::string text;
+  std::vector<uint16_t> body; ///< step_done: the body state written
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, goal_progress& x) {
+  return f(caf::meta::type_name("goal_progress"), x.goal, x.kind, x.depth, x.ok,
+           x.text, x.body);
+}
+
+/// The user's answer to the observer's prompt for help.
+struct user_answer {
+  uint32_t goal = 0;
+  std::string text; ///< "1": the scene is fixed, go on; "0": give up
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, user_answer& x) {
+  return f(caf::meta::type_name("user_answer"), x.goal, x.text);
+}
+
 /// A word encoded as a binary stimulus (docs/memory_and_hubs.md, Hubs): the
 /// indices of the active units of the position-by-letter vector.
 struct word_code {

@@ -416,7 +416,7 @@ std::optional<command> goal::on_primitive(const outcome& o) {
     holding_ = false;
   if (++prim_ < prims_.size())
     return issue();
-  return finish_step(outcome::success());
+  return finish_step(o); // the last primitive's account is the step's
 }
 
 std::optional<command> goal::finish_step(const outcome& o) {
@@ -433,7 +433,8 @@ std::optional<command> goal::finish_step(const outcome& o) {
      body, o.ok});
   say(report::kind::step_done,
       step_text(s)
-        + (o.ok ? ": ok" : ": failed (" + o.code + ": " + o.why + ")"),
+        + (o.ok ? ": ok" + (o.why.empty() ? "" : " (" + o.why + ")")
+                : ": failed (" + o.code + ": " + o.why + ")"),
       o.ok, body);
   if (o.ok) {
     ++f.step;

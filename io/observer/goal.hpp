@@ -101,7 +101,10 @@ struct outcome {
   bool ok = true;
   std::string code;
   std::string why;
-  static outcome success() { return {}; }
+  /// `why`: what it did, for people (shown after the step's "ok").
+  static outcome success(std::string why = {}) {
+    return {true, {}, std::move(why)};
+  }
   static outcome failure(std::string code, std::string why) {
     return {false, std::move(code), std::move(why)};
   }
