@@ -5,13 +5,16 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <caf/actor_system.hpp>
 #include <caf/scoped_actor.hpp>
 
 #include "actors/cli/console_text.hpp"
+#include "io/hubs/vocabulary_file.hpp"
 #include "io/text/numbers.hpp"
+#include "io/text/words.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -31,6 +34,13 @@ public:
     , ctx_(std::move(ctx)) {
     if (ctx_->sink)
       ctx_->sink->name_actor(self_->id(), "console");
+    try {
+      vocab_ = io::load_vocabulary(ctx_->hubs_vocabulary.empty()
+                                     ? io::default_vocabulary_path()
+                                     : ctx_->hubs_vocabulary);
+    } catch (const std::exception& e) {
+      vocab_error_ = e.what(); // said when a goal is typed
+    }
   }
 
   /// Handles one line; returns false on quit.
@@ -44,6 +54,22 @@ public:
       args.push_back(a);
     if (cmd == "quit" || cmd == "exit")
       return false;
+    if (!pending_verb_.empty()) { // the manual's two-line form: verb, noun
+      const std::string verb = std::exchange(pending_verb_, {});
+      if (args.empty() && !is_verb(cmd)) {
+        run_goal(verb, {cmd});
+        return true;
+      }
+    }
+    if (cmd != "help" && is_verb(cmd)) { // `help` alone is the console's
+      if (args.empty()) {
+        pending_verb_ = cmd;
+        std::cout << "which object? (a noun, e.g. comf)\n";
+      } else {
+        run_goal(cmd, args);
+      }
+      return true;
+    }
     if (!dispatch(cmd, args))
       std::cout << "error: unknown command or wrong arguments: "
                 << io::quoted(line) << " (try 'help')\n";
@@ -113,6 +139,8 @@ private:
         node_.root, "fault: ",
         [&](bool) { std::cout << "fault injected into " << args[0] << "\n"; },
         fault_atom::value, args[0]);
+    else if (cmd == "answer" && n == 1)
+      answer(args[0]);
     else if (cmd == "reach" && n == 3)
       reach(args);
     else if (cmd == "plan" && n >= 2)
@@ -228,9 +256,72 @@ private:
       "memory", "", [&](plan& p) { std::cout << plan_text(p, names); }, req);
   }
 
+  bool is_verb(const std::string& w) const {
+    for (const auto& v : vocab_.verbs)
+      if (io::same_word(v.word, w))
+        return true;
+    return false;
+  }
+
+  /// A user goal to the observer, then its story until it ends or asks.
+  void run_goal(const std::string& verb,
+                const std::vector<std::string>& nouns) {
+    if (!vocab_error_.empty()) {
+      std::cout << "error: " << vocab_error_ << "\n";
+      return;
+    }
+    ask<observer_actor>(
+      "observer", "",
+      [&](goal_accepted& a) {
+        goal_ = a.goal;
+        follow_goal();
+      },
+      user_goal{verb, nouns}, caf::actor_cast<caf::actor>(self_));
+  }
+
+  /// Prints the goal's progress until it is done, failed or asks the user
+  /// (then `answer 1` or `answer 0` goes on).
+  void follow_goal() {
+    bool more = true;
+    while (more) {
+      self_->receive(
+        [&](goal_progress& p) {
+          if (p.goal != goal_)
+            return;
+          std::cout << progress_text(p);
+          more = p.kind != "done" && p.kind != "failed" && p.kind != "prompt";
+          if (p.kind != "prompt" && !more)
+            goal_ = 0;
+        },
+        caf::after(ctx_->observer_goal_timeout + ctx_->request_timeout) >>
+          [&] {
+            std::cout << "error: the observer said nothing for longer than a "
+                         "goal may take\n";
+            more = false;
+          });
+    }
+  }
+
+  void answer(const std::string& text) {
+    if (goal_ == 0) {
+      std::cout << "error: no goal is waiting for an answer\n";
+      return;
+    }
+    auto a = lookup("observer");
+    if (!a)
+      return;
+    caf::anon_send(caf::actor_cast<observer_actor>(a),
+                   user_answer{goal_, text});
+    follow_goal();
+  }
+
   caf::scoped_actor self_;
   node_handles node_;
   node_context_ptr ctx_;
+  neural::vocabulary vocab_;
+  std::string vocab_error_;
+  std::string pending_verb_; // a verb typed alone, waiting for its noun
+  uint32_t goal_ = 0;        // the goal being followed (0: none)
 };
 
 console::console(caf::actor_system& sys, node_handles node,

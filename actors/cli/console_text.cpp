@@ -1,5 +1,6 @@
 #include "actors/cli/console_text.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -21,6 +22,10 @@ std::string format(const char* f, Ts... xs) {
 } // namespace
 
 const char* const console_help = R"(console commands (darwin run):
+  VERB NOUN           a goal for the observer, e.g. asm comf or Rea FBox
+                      (also the verb alone, then the noun on the next line):
+                      the plan from memory and every step as it runs
+  answer 1|0          answer the observer's question (1: go on, 0: give up)
   status              restarts and health of every service
   names               every name the directory knows
   ping NAME           who serves NAME (generation, start time)
@@ -152,6 +157,36 @@ std::string memory_text(const memory_stats& s) {
       << " episodes, T " << 100 * s.connectivity_density << " % ones, "
       << s.recalls << " recalls (" << s.recall_kernels << " kernels)\n";
   return out.str();
+}
+
+std::string progress_text(const goal_progress& p) {
+  const std::string indent(2 * static_cast<std::size_t>(std::max(0, p.depth)),
+                           ' ');
+  std::string body;
+  for (auto u : p.body)
+    body += (body.empty() ? " [body " : " ") + std::to_string(u);
+  if (!body.empty())
+    body += "]";
+  if (p.kind == "accepted")
+    return "observer: goal " + std::to_string(p.goal) + ": " + p.text + "\n";
+  if (p.kind == "plan_received")
+    return "memory:   " + indent + "plan " + p.text + "\n";
+  if (p.kind == "replanned")
+    return "memory:   " + indent + "new plan " + p.text + "\n";
+  if (p.kind == "step_started")
+    return "observer: " + indent + p.text + "\n";
+  if (p.kind == "step_done")
+    return "          " + indent + p.text + body + "\n";
+  if (p.kind == "resumed")
+    return "observer: " + indent + "a service was lost (" + p.text
+           + "); looking again, the step runs again\n";
+  if (p.kind == "prompt")
+    return "observer asks: " + p.text + " (answer 1 or answer 0)\n";
+  if (p.kind == "done")
+    return "observer: " + p.text + "\n";
+  if (p.kind == "failed")
+    return "observer: goal failed: " + p.text + "\n";
+  return "observer: " + p.kind + ": " + p.text + "\n";
 }
 
 pmp_request pmp_request_of(const io::pmp_command& c) {

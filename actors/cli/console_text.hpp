@@ -39,6 +39,10 @@ std::string joints_text(const joint_state& s);
 /// The memory's version, episodes, density and recalls.
 std::string memory_text(const memory_stats& s);
 
+/// A goal's progress as the console tells its story: the observer's and
+/// the memory's lines, steps indented by sub-goal depth.
+std::string progress_text(const goal_progress& p);
+
 /// The text RPC's command as a typed request (mm and deg become SI).
 pmp_request pmp_request_of(const io::pmp_command& c);
 /// The typed reply as the text RPC's answer (SI becomes mm and deg).

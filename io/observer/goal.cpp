@@ -1,23 +1,18 @@
 #include "io/observer/goal.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <set>
 #include <stdexcept>
 
+#include "io/text/words.hpp"
 #include "neural/memory/schemas.hpp"
 
 namespace darwin::io::observer {
 
 namespace act = neural::memory::act;
+using io::lower;
 
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // The primitive whose body states an action writes ("" for none).
 const char* primitive_of(int action) {

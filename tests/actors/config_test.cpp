@@ -40,7 +40,8 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
   CHECK(cfg.values.request_timeout == std::chrono::seconds(5));
   CHECK(cfg.values.actors
         == std::vector<std::string>{"hubs", "memory", "pmp", "world", "vision",
-                                    "opc", "robot_io", "grasp", "align"});
+                                    "opc", "robot_io", "grasp", "align",
+                                    "observer"});
   CHECK(cfg.values.pmp_robot == "tx90l");
   CHECK(cfg.values.robot_controller == "world");
   CHECK(cfg.values.memory_initial == "fuse_box");
