@@ -225,7 +225,8 @@ std::optional<command> goal::on_plan(const plan_answer& p) {
   const bool after_failure = state_ == state::replanning;
   if (!p.found)
     return explore(after_failure
-                     ? "no relevant memory after the failure (" + p.why + ")"
+                     ? "no relevant memory after " + last_failure_ + " ("
+                         + p.why + ")"
                      : "no relevant memory for '" + verb_word(f.action) + " "
                          + f.noun + "' (" + p.why + ")");
   f.plan = p;
@@ -437,6 +438,7 @@ std::optional<command> goal::finish_step(const outcome& o) {
   }
   if (s.action == act::seek_help)
     return fail("the user gave up (" + o.why + ")");
+  last_failure_ = step_text(s) + " failed (" + o.code + ": " + o.why + ")";
   if (f.replans >= o_.max_replans)
     return fail(step_text(s) + " failed after " + std::to_string(f.replans)
                 + " new plans (" + o.why + ")");

@@ -248,6 +248,7 @@ private:
   bool holding_ = false;
   command::kind waiting_ = command::kind::look;
   command last_; ///< the outstanding command, sent again after a loss
+  std::string last_failure_; ///< the last failed step and why, for reasons
 };
 
 } // namespace darwin::io::observer

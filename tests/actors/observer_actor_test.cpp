@@ -1,6 +1,10 @@
 // The observer service in a node of the fuse-box cell (docs/observer.md):
 // the manual's stories through every service, on CAF's test scheduler.
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <random>
 #include <string>
 #include <unistd.h>
 
@@ -142,4 +146,167 @@ SCENARIO("observer: one goal at a time, and words it does not know",
       }
     }
   }
+}
+
+namespace {
+
+// Runs the node one job at a time, collecting the goal's progress, until it
+// ended, `after(jobs)` asks to stop, or nothing is left to run (then the
+// timeouts fire: a request's, the goal's deadline). Returns the jobs run.
+std::size_t run_goal(node_fixture& n, std::vector<goal_progress>& ps,
+                     const std::function<bool(std::size_t)>& after = {}) {
+  std::size_t jobs = 0;
+  auto ended = [&] {
+    return !ps.empty()
+           && (ps.back().kind == "done" || ps.back().kind == "failed");
+  };
+  for (int idle = 0; !ended() && idle < 50;) {
+    if (n.sched.try_run_once()) {
+      ++jobs;
+      idle = 0;
+    } else {
+      n.sched.trigger_timeouts();
+      ++idle;
+    }
+    while (!n.self->mailbox().empty())
+      n.self->receive([&](goal_progress& p) { ps.push_back(std::move(p)); },
+                      [](caf::message&) {}, // the acceptance, the fault's reply
+                      caf::after(std::chrono::seconds(0)) >> [] {});
+    if (after && after(jobs))
+      break;
+  }
+  return jobs;
+}
+
+bool ended_with_reason(const std::vector<goal_progress>& ps) {
+  return !ps.empty()
+         && (ps.back().kind == "done"
+             || (ps.back().kind == "failed" && !ps.back().text.empty()));
+}
+
+std::function<void(node_context&)> faulty_cell(const std::string& dir) {
+  return [dir](node_context& c) {
+    cell("fuse_box", dir)(c);
+    c.debug_faults = true;
+  };
+}
+
+} // namespace
+
+SCENARIO("observer: the align service crashes mid-insertion and the goal "
+         "still ends",
+         "[observer][story]") {
+  // Crashed at several moments of the ali step: each goal ends. A crash
+  // while align works restarts it, and its front sends the interrupted
+  // request to the next generation, so the insertion starts again there.
+  int restarted = 0, done = 0;
+  for (std::size_t k : {100, 300, 900, 2700}) {
+    temp_dir dir;
+    node_fixture n(builtin_services(), observer_cell, 3, false,
+                   faulty_cell(dir.path));
+    auto observer = n.lookup<observer_actor>("observer");
+    n.self->send(observer, user_goal{"asm", {"comf"}}, me(n));
+    std::vector<goal_progress> ps;
+    std::size_t at = 0;
+    run_goal(n, ps, [&](std::size_t jobs) {
+      if (at == 0 && !ps.empty() && ps.back().kind == "step_started"
+          && ps.back().text == "ali fuse stan")
+        at = jobs;
+      return at > 0 && jobs >= at + k;
+    });
+    REQUIRE(at > 0);
+    n.self->send(n.node.root, fault_atom::value, std::string{"align"});
+    run_goal(n, ps);
+    INFO("align crashed " << k << " jobs into the ali step");
+    for (const auto& p : ps)
+      UNSCOPED_INFO(p.kind << " " << p.text);
+    CHECK(ended_with_reason(ps));
+    done += !ps.empty() && ps.back().kind == "done";
+    auto report = n.ask<node_report>(n.node.root, report_atom::value);
+    REQUIRE(report);
+    for (const auto& c : report->children)
+      if (c.name == "align" && c.restarts > 0
+          && c.last_failure.find("debug fault") != std::string::npos)
+        ++restarted;
+  }
+  CHECK(restarted > 0);
+  CHECK(done > 0);
+}
+
+SCENARIO("observer: a service the node does not host: the step fails "
+         "naming it and the goal ends saying why",
+         "[observer][story]") {
+  GIVEN("a cell without the align service") {
+    temp_dir dir;
+    std::vector<std::string> services = observer_cell;
+    services.erase(std::find(services.begin(), services.end(), "align"));
+    node_fixture n(builtin_services(), services, 3, false,
+                   cell("fuse_box", dir.path));
+    auto observer = n.lookup<observer_actor>("observer");
+    WHEN("the user types asm comf") {
+      n.self->send(observer, user_goal{"asm", {"comf"}}, me(n));
+      std::vector<goal_progress> ps;
+      run_goal(n, ps);
+      THEN("pnp runs, ali fails naming align, memory has no other plan") {
+        for (const auto& p : ps)
+          UNSCOPED_INFO(p.kind << " " << p.text);
+        CHECK(has_step(ps, "pnp fuse stan", true));
+        CHECK(has_step(ps, "ali fuse stan", false));
+        REQUIRE(ps.back().kind == "failed");
+        CHECK_THAT(ps.back().text,
+                   Catch::Contains("no relevant memory after ali fuse stan "
+                                   "failed")
+                     && Catch::Contains("align"));
+      }
+    }
+  }
+}
+
+TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
+          "end, done or failed with a reason",
+          "[observer]") {
+  const std::vector<std::string> victims = {
+    "opc", "memory", "pmp", "grasp", "align", "robot_io", "vision", "world"};
+  // How many jobs a goal takes when nothing fails.
+  std::size_t clean = 0;
+  {
+    temp_dir dir;
+    node_fixture n(builtin_services(), observer_cell, 3, false,
+                   faulty_cell(dir.path));
+    n.self->send(n.lookup<observer_actor>("observer"),
+                 user_goal{"asm", {"comf"}}, me(n));
+    std::vector<goal_progress> ps;
+    clean = run_goal(n, ps);
+    REQUIRE(ps.back().kind == "done");
+  }
+  int done = 0, failed = 0, lost = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 rng(seed);
+    const auto& victim = victims[rng() % victims.size()];
+    const std::size_t at = 1 + rng() % clean;
+    temp_dir dir;
+    node_fixture n(builtin_services(), observer_cell, 3, false,
+                   faulty_cell(dir.path));
+    n.self->send(n.lookup<observer_actor>("observer"),
+                 user_goal{"asm", {"comf"}}, me(n));
+    std::vector<goal_progress> ps;
+    run_goal(n, ps, [&](std::size_t jobs) { return jobs >= at; });
+    n.self->send(n.node.root, fault_atom::value, victim);
+    run_goal(n, ps);
+    INFO("seed " << seed << ": " << victim << " crashed at job " << at << " of "
+                 << clean << "; last: "
+                 << (ps.empty() ? std::string("nothing")
+                                : ps.back().kind + " " + ps.back().text));
+    CHECK(ended_with_reason(ps));
+    if (!ps.empty() && ps.back().kind == "done")
+      ++done;
+    else
+      ++failed;
+    for (const auto& p : ps)
+      lost += p.kind == "resumed";
+  }
+  std::printf("observer under crashes: 20 goals, %d done, %d failed with a "
+              "reason, %d resumes (a clean goal: %zu jobs)\n",
+              done, failed, lost, clean);
+  CHECK(done + failed == 20);
 }

@@ -188,7 +188,8 @@ TEST_CASE("observer: a failed grasp replans with the grasp's body state",
   CHECK(c.queries[1].already_sent.size() == 1); // the plan that failed
   // No other memory answers that failure: the goal stops and says why.
   CHECK(c.g.now() == state::failed);
-  CHECK_THAT(c.g.reason(), Catch::Contains("after the failure"));
+  CHECK_THAT(c.g.reason(), Catch::Contains("no relevant memory after pnp fuse "
+                                           "stan failed (grasp_failed"));
 }
 
 TEST_CASE("observer: unknown words and wrong goals are refused with what is "
