@@ -34,18 +34,22 @@ using grasp_impl = traced_actor<grasp_state, grasp_actor::base>;
 using steps_ptr = std::shared_ptr<const std::vector<io::grasp_step>>;
 
 // Runs step i of a grasp, then the next; delivers the gripper's last state
-// after the last, or the first failure.
+// (with the robot time of the grasp's motions) after the last, or the first
+// failure.
 void run_step(grasp_impl* self, const node_context_ptr& ctx,
               caf::typed_response_promise<gripper_state> rp,
               std::shared_ptr<const cell_bundle> b, steps_ptr steps,
-              std::size_t i, std::string id, gripper_state last) {
+              std::size_t i, std::string id, gripper_state last,
+              double motion_s) {
   if (i == steps->size()) {
+    last.motion_s = motion_s;
     rp.deliver(last);
     return;
   }
   const auto& step = (*steps)[i];
-  auto next = [=](gripper_state g) {
-    run_step(self, ctx, rp, b, steps, i + 1, id, std::move(g));
+  auto next = [=](gripper_state g, double more_s = 0) {
+    run_step(self, ctx, rp, b, steps, i + 1, id, std::move(g),
+             motion_s + more_s);
   };
   using k = io::grasp_step::kind;
   switch (step.what) {
@@ -55,7 +59,7 @@ void run_step(grasp_impl* self, const node_context_ptr& ctx,
     return;
   case k::move:
     move_tcp(self, ctx, rp, *b, step.tcp_m, id, step.text,
-             [next, last](pmp_reply&) { next(last); });
+             [next, last](pmp_reply& r) { next(last, r.motion_s); });
     return;
   case k::close:
   case k::check: {
@@ -109,7 +113,7 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
           }
           auto steps = std::make_shared<const std::vector<io::grasp_step>>(
             io::plan_grasp(id, from_pose(o->X_world_object) * m->second.grasp));
-          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{});
+          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0);
         },
         scene_atom::value);
       return rp;

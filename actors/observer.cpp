@@ -4,6 +4,7 @@
 /// the services (OPC, memory, PMP, grasp, align) and their answers back,
 /// sends the goal's progress to whoever gave it, and keeps its deadline.
 
+#include <chrono>
 #include <cstdio>
 
 #include <caf/typed_event_based_actor.hpp>
@@ -31,7 +32,9 @@ struct observer_state {
   std::unique_ptr<ob::goal> goal;
   uint32_t next_id = 1;
   uint32_t current = 0;
-  caf::actor client; ///< who gave the goal: its progress goes there
+  caf::actor client;  ///< who gave the goal: its progress goes there
+  double robot_s = 0; ///< the goal's motions, robot time
+  std::chrono::steady_clock::time_point started;
 };
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
@@ -82,6 +85,16 @@ void flush(observer_impl* self) {
     p.ok = r.ok;
     p.text = std::move(r.text);
     p.body = units(r.body);
+    if (p.kind == "done" || p.kind == "failed") {
+      const double wall = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - st.started)
+                            .count();
+      char buf[120];
+      std::snprintf(buf, sizeof buf,
+                    " (robot time %.1f s, wall time %.1f s: %.1fx real time)",
+                    st.robot_s, wall, wall > 0 ? st.robot_s / wall : 0.0);
+      p.text += buf;
+    }
     if (st.client)
       caf::anon_send(st.client, std::move(p));
   }
@@ -204,7 +217,8 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     const std::string what = c->text;
     ask<pmp_actor>(self, ctx, "pmp", true,
                    for_goal<pmp_reply>(self, ctx, id,
-                                       [what](ob::goal& g, pmp_reply& r) {
+                                       [self, what](ob::goal& g, pmp_reply& r) {
+                                         self->state.robot_s += r.motion_s;
                                          return g.on_primitive(
                                            pmp_outcome(r, what));
                                        }),
@@ -222,7 +236,8 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     const std::string what = c->text;
     ask<pmp_actor>(self, ctx, "pmp", true,
                    for_goal<pmp_reply>(self, ctx, id,
-                                       [what](ob::goal& g, pmp_reply& r) {
+                                       [self, what](ob::goal& g, pmp_reply& r) {
+                                         self->state.robot_s += r.motion_s;
                                          return g.on_primitive(
                                            pmp_outcome(r, what));
                                        }),
@@ -230,29 +245,32 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     return;
   }
   case k::grasp:
-    ask<grasp_actor>(self, ctx, "grasp", true,
-                     for_goal<gripper_state>(self, ctx, id,
-                                             [](ob::goal& g, gripper_state&) {
-                                               return g.on_primitive(
-                                                 ob::outcome::success());
-                                             }),
-                     grasp_atom::value, c->object);
+    ask<grasp_actor>(
+      self, ctx, "grasp", true,
+      for_goal<gripper_state>(self, ctx, id,
+                              [self](ob::goal& g, gripper_state& s) {
+                                self->state.robot_s += s.motion_s;
+                                return g.on_primitive(ob::outcome::success());
+                              }),
+      grasp_atom::value, c->object);
     return;
   case k::release:
-    ask<grasp_actor>(self, ctx, "grasp", true,
-                     for_goal<gripper_state>(self, ctx, id,
-                                             [](ob::goal& g, gripper_state&) {
-                                               return g.on_primitive(
-                                                 ob::outcome::success());
-                                             }),
-                     release_atom::value);
+    ask<grasp_actor>(
+      self, ctx, "grasp", true,
+      for_goal<gripper_state>(self, ctx, id,
+                              [self](ob::goal& g, gripper_state& s) {
+                                self->state.robot_s += s.motion_s;
+                                return g.on_primitive(ob::outcome::success());
+                              }),
+      release_atom::value);
     return;
   case k::align:
     ask<align_actor>(
       self, ctx, "align", true,
       for_goal<align_report>(
         self, ctx, id,
-        [](ob::goal& g, align_report& r) {
+        [self](ob::goal& g, align_report& r) {
+          self->state.robot_s += r.motion_s;
           if (!r.inserted)
             return g.on_primitive(ob::outcome::failure("not_converged", r.why));
           // The simulator's truth rides along for people to check.
@@ -295,6 +313,8 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.goal = std::move(fresh);
       st.current = st.next_id++;
       st.client = std::move(progress_to);
+      st.robot_s = 0;
+      st.started = std::chrono::steady_clock::now();
       goal_accepted a{st.current, g.verb};
       for (const auto& n : g.nouns)
         a.text += " " + n;

@@ -370,12 +370,13 @@ struct gripper_state {
   /// The finger joints of a hand that has them (the iCub's); empty for the
   /// two-finger gripper and over the darwin-controller protocol.
   std::vector<double> hand_joints_rad;
+  double motion_s = 0; ///< a grasp's reply: the robot time of its motions
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, gripper_state& x) {
   return f(caf::meta::type_name("gripper_state"), x.width_m, x.current_a,
-           x.moving, x.holding, x.released, x.hand_joints_rad);
+           x.moving, x.holding, x.released, x.hand_joints_rad, x.motion_s);
 }
 
 /// How an align-and-insert ended (manual 7.3.2).
