@@ -348,7 +348,12 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
       return nouns.size() < 2 ? outcome::failure(
                "invalid_argument", "pnp needs an object and a target")
                               : missing(1);
-    const Eigen::Vector3d place = t->at_m + o_.place_offset_m;
+    Eigen::Vector3d towards = o->at_m - t->at_m;
+    towards.z() = 0;
+    if (towards.norm() < 1e-9)
+      towards = Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d place =
+      t->at_m + o_.place_from_target_m * towards.normalized();
     prims_.push_back(
       command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
     command carry{

@@ -149,9 +149,11 @@ struct goal_options {
   int max_replans = 3;      ///< new plans per goal or sub-goal after failures
   int max_resumes = 2;      ///< steps run again after a lost service, per goal
   double approach_m = 0.10; ///< `rea`: the tool this far above the object
-  double carry_m = 0.12;    ///< `pnp`: carried this far above the place
-  /// `pnp`: where the object is put down, from the target object.
-  Eigen::Vector3d place_offset_m{0.0, 0.10, 0.0};
+  double carry_m = 0.08;    ///< `pnp`: carried this far above the place
+  /// `pnp`: the object is put down this far from the target, on the table
+  /// towards where the object was (so the place lies between two places
+  /// the robot reached).
+  double place_from_target_m = 0.08;
   /// `push`: the stroke's direction (world, horizontal) and length.
   Eigen::Vector3d push_direction{-1.0, 0.0, 0.0};
   double push_m = 0.08;

@@ -104,8 +104,11 @@ TEST_CASE("observer: asm comf runs pnp, ali and int from the fuse-box memory",
   // pnp: the fuse carried over the place beside the stand, put down; ali:
   // grasped again and inserted into the stand.
   CHECK(c.done[2].object == "fuse#1");
-  const Eigen::Vector3d place = c.scene[1].at_m + goal_options{}.place_offset_m
-                                + Eigen::Vector3d(0, 0, goal_options{}.carry_m);
+  // 8 cm from the stand towards where the fuse was, carried 8 cm above.
+  Eigen::Vector3d towards = c.scene[0].at_m - c.scene[1].at_m;
+  towards.z() = 0;
+  const Eigen::Vector3d place =
+    c.scene[1].at_m + 0.08 * towards.normalized() + Eigen::Vector3d(0, 0, 0.08);
   CHECK((c.done[3].to_m - place).norm() < 1e-12);
   CHECK(c.done[6].object == "fuse#1");
   CHECK(c.done[6].target == "stan#1");
