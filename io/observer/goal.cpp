@@ -223,6 +223,17 @@ std::optional<command> goal::on_plan(const plan_answer& p) {
   expect(!finished() && waiting_ == command::kind::ask_plan, "a plan");
   frame& f = frames_.back();
   const bool after_failure = state_ == state::replanning;
+  if (!p.found && !after_failure && o_.primitive_goals
+      && is_primitive(f.action)) {
+    // No memory of this goal, but its verb is one primitive: run it on the
+    // goal's object (the manual's single known verbs, section 5.2).
+    plan_answer own;
+    own.found = true;
+    own.why = "no memory of this goal; its verb's own primitive";
+    own.steps = {{f.action, {f.object}, false, false},
+                 {act::terminate, {}, false, false}};
+    return on_plan(own);
+  }
   if (!p.found)
     return explore(after_failure
                      ? "no relevant memory after " + last_failure_ + " ("
@@ -520,6 +531,19 @@ std::vector<neural::memory::sheet_row> goal::present_rows() const {
       rows.push_back({row_kind::body_state, e.body});
   }
   return rows;
+}
+
+bool goal::is_primitive(int action) {
+  switch (action) {
+  case act::reach:
+  case act::grasp:
+  case act::push:
+  case act::search:
+  case act::observe:
+    return true;
+  default:
+    return false;
+  }
 }
 
 std::string goal::noun_of(const std::vector<int>& code) const {

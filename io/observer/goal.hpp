@@ -158,6 +158,10 @@ struct goal_options {
   Eigen::Vector3d push_direction{-1.0, 0.0, 0.0};
   double push_m = 0.08;
   double push_behind_m = 0.04; ///< the stroke starts this far behind it
+  /// A goal whose verb is one primitive (rea, grsp, push, fin, obs) and of
+  /// which memory has no plan runs that primitive on the goal's object (on
+  /// the first request only: after a failure, no plan means no plan).
+  bool primitive_goals = true;
 };
 
 /// A goal, from its words to done or failed.
@@ -224,6 +228,7 @@ private:
   std::optional<command> explore(const std::string& why);
   // The step's primitives into prims_, or why it cannot run.
   std::optional<outcome> build_primitives(const plan_step& s);
+  static bool is_primitive(int action);
   std::string noun_of(const std::vector<int>& code) const;
   const seen_object* bound(const std::string& noun) const;
   std::string verb_word(int action) const;

@@ -361,3 +361,40 @@ TEST_CASE("observer: the body states are disjoint and keep the original's "
   CHECK_THROWS_WITH(neural::validate(v),
                     Catch::Contains("already codes 'search_ok'"));
 }
+
+TEST_CASE("observer: manual 5.2, a single known verb runs its primitive when "
+          "memory has no plan for it",
+          "[observer]") {
+  // The reach-only memory knows no grasp and no push.
+  cell grasp({mm::basic_reach("fuse")});
+  grasp.run(grasp.g.start("grsp", {"fuse"}));
+  CHECK(grasp.g.now() == state::done);
+  CHECK(grasp.kinds()
+        == std::vector<kind>{kind::look, kind::ask_plan, kind::grasp});
+  CHECK(grasp.done[2].object == "fuse#1");
+  cell push({mm::basic_reach("fuse")});
+  push.run(push.g.start("push", {"stan"}));
+  CHECK(push.g.now() == state::done);
+  REQUIRE(push.done.size() == 3);
+  CHECK(push.done[2].what == kind::push);
+  // The stroke: from 4 cm behind the stand, 8 cm towards the robot (-x).
+  CHECK(push.done[2].from_m.x() == Approx(0.60 + 0.04));
+  CHECK(push.done[2].to_m.x() == Approx(0.60 + 0.04 - 0.08));
+  CHECK(push.g.present()[0].body == push.g.body_state("push_ok"));
+  // A verb that is no single primitive (asm) still needs a memory.
+  cell assemble({mm::basic_reach("fuse")});
+  assemble.run(assemble.g.start("asm", {"comf"}));
+  CHECK(assemble.g.now() == state::failed);
+  CHECK_THAT(assemble.g.reason(), Catch::Contains("no relevant memory for "
+                                                  "'asm comf'"));
+  // And after a failure no plan means no plan: a grasp that slips fails.
+  cell slips({mm::basic_reach("fuse")});
+  slips.act = [](const command& x) {
+    return x.what == kind::grasp
+             ? outcome::failure("grasp_failed", "it slipped")
+             : outcome::success();
+  };
+  slips.run(slips.g.start("grsp", {"fuse"}));
+  CHECK(slips.g.now() == state::failed);
+  CHECK_THAT(slips.g.reason(), Catch::Contains("after grsp fuse failed"));
+}
