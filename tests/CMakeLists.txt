@@ -13,7 +13,10 @@ function(darwin_test name)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 darwin_arch)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}
                              ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${name} PROPERTIES TIMEOUT 120)
+  # --warn NoTests: an entry whose name matches no test case fails instead
+  # of passing with nothing run (a ';' in a name splits it in two).
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests
+                       PROPERTIES TIMEOUT 120)
 endfunction()
 
 darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
@@ -37,6 +40,7 @@ target_include_directories(test_memory_portable PRIVATE ${PROJECT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR})
 darwin_forbid_caf(test_memory_portable)
 catch_discover_tests(test_memory_portable TEST_PREFIX "portable: "
+                     EXTRA_ARGS --warn NoTests
                      PROPERTIES TIMEOUT 120)
 
 darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp

@@ -81,7 +81,7 @@ TEST_CASE("darwin.vision.source names one of four frame sources",
     Catch::Contains("no rgb/ in it"));
 }
 
-TEST_CASE("recorded frames play in a loop; the simulated camera counts its "
+TEST_CASE("recorded frames play in a loop, the simulated camera counts its "
           "frames",
           "[io][vision][backend]") {
   auto w = io::load_scene("fuse_box");

@@ -125,7 +125,7 @@ TEST_CASE("a smooth trajectory within the limits is run", "[io][controller]") {
   CHECK(cell->cell.joints()[0] == Approx(goal[0]).margin(1e-6));
 }
 
-TEST_CASE("motion needs the token; without it a connection only reads",
+TEST_CASE("motion needs the token, without it a connection only reads",
           "[io][controller]") {
   auto cell = make_cell();
   io::controller_session anon{cell};
@@ -178,7 +178,7 @@ TEST_CASE("an idle holder loses motion control after the lease timeout",
   CHECK_THAT(first.handle("stop"), StartsWith("err busy"));
 }
 
-TEST_CASE("move checks its values; load takes scene names only",
+TEST_CASE("move checks its values, load takes scene names only",
           "[io][controller]") {
   auto cell = make_cell();
   io::controller_session s{cell};

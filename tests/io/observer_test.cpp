@@ -158,7 +158,7 @@ TEST_CASE("observer: rea fuse runs the basic reach (fin, rea, int), words "
   CHECK(t[1].body == c.g.body_state("reach_ok"));
 }
 
-TEST_CASE("observer: a missing object fails the search with its body state; "
+TEST_CASE("observer: a missing object fails the search with its body state, "
           "the reach-only memory then has no plan",
           "[observer]") {
   cell c({mm::basic_reach("fuse")});
@@ -301,7 +301,7 @@ TEST_CASE("observer: a sub-goal is planned and run inside its parent, "
 }
 
 TEST_CASE("observer: a lost service: the PlaceMap is refreshed and the step "
-          "runs again; too many losses fail the goal with the reason",
+          "runs again, too many losses fail the goal with the reason",
           "[observer]") {
   goal g(vocab());
   std::optional<command> c = g.start("asm", {"comf"});
@@ -328,7 +328,7 @@ TEST_CASE("observer: a lost service: the PlaceMap is refreshed and the step "
                            && Catch::Contains("align restarted again"));
 }
 
-TEST_CASE("observer: a lost memory service gets the same request again; a "
+TEST_CASE("observer: a lost memory service gets the same request again, a "
           "deadline ends the goal",
           "[observer]") {
   goal g(vocab());

@@ -137,7 +137,7 @@ TEST_CASE("the comfort field works in the null space only", "[neural][pmp]") {
                   std::invalid_argument);
 }
 
-TEST_CASE("a push is four reaches through its stroke, joined; it stops at "
+TEST_CASE("a push is four reaches through its stroke, joined, it stops at "
           "the first that fails",
           "[neural][pmp]") {
   const Eigen::Vector3d start{0.1, 0.2, 0.3}, end{0.4, 0.2, 0.3};
