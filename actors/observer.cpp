@@ -5,12 +5,12 @@
 /// sends the goal's progress to whoever gave it, and keeps its deadline.
 
 #include <chrono>
-#include <cstdio>
 
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/acting_common.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/observer_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/hubs/vocabulary_file.hpp"
@@ -23,6 +23,7 @@ namespace {
 
 namespace ob = io::observer;
 using namespace acting;
+using namespace observer_messages;
 
 struct observer_state {
   service_info info;
@@ -39,36 +40,6 @@ struct observer_state {
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
 
-std::vector<int> ints(const std::vector<uint16_t>& v) {
-  return {v.begin(), v.end()};
-}
-
-std::vector<uint16_t> units(const std::vector<int>& v) {
-  return {v.begin(), v.end()};
-}
-
-// Errors that mean the service was lost (crashed, restarting, gone, too
-// slow), not that the primitive failed.
-bool is_loss(const caf::error& e) {
-  if (e.category() != errc_category)
-    return true; // CAF's own: request_timeout, request_receiver_down, ...
-  switch (static_cast<errc>(e.code())) {
-  case errc::unavailable:
-  case errc::timeout:
-  case errc::escalated:
-  case errc::connection_lost:
-  case errc::internal:
-    return true;
-  default:
-    return false;
-  }
-}
-
-std::string code_name(const caf::error& e) {
-  return e.category() == errc_category ? to_string(static_cast<errc>(e.code()))
-                                       : "internal";
-}
-
 void perform(observer_impl* self, const node_context_ptr& ctx,
              std::optional<ob::command> c);
 
@@ -77,27 +48,13 @@ void flush(observer_impl* self) {
   auto& st = self->state;
   if (!st.goal)
     return;
-  for (auto& r : st.goal->take_reports()) {
-    goal_progress p;
-    p.goal = st.current;
-    p.kind = ob::to_string(r.what);
-    p.depth = r.depth;
-    p.ok = r.ok;
-    p.text = std::move(r.text);
-    p.body = units(r.body);
-    if (p.kind == "done" || p.kind == "failed") {
-      const double wall = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now() - st.started)
-                            .count();
-      char buf[120];
-      std::snprintf(buf, sizeof buf,
-                    " (robot time %.1f s, wall time %.1f s: %.1fx real time)",
-                    st.robot_s, wall, wall > 0 ? st.robot_s / wall : 0.0);
-      p.text += buf;
-    }
+  const double wall =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - st.started)
+      .count();
+  for (auto& r : st.goal->take_reports())
     if (st.client)
-      caf::anon_send(st.client, std::move(p));
-  }
+      caf::anon_send(st.client,
+                     progress_of(st.current, std::move(r), st.robot_s, wall));
 }
 
 // A reply handler for goal `id`: hands the reply (a T) to the core with f
@@ -150,141 +107,64 @@ void ask(observer_impl* self, const node_context_ptr& ctx,
       on_error);
 }
 
-ob::outcome pmp_outcome(const pmp_reply& r, const std::string& what) {
-  if (r.success && r.executed)
-    return ob::outcome::success();
-  return ob::outcome::failure("not_converged",
-                              "the PMP did not converge " + what);
-}
-
 void perform(observer_impl* self, const node_context_ptr& ctx,
              std::optional<ob::command> c) {
   if (!c)
     return;
   const uint32_t id = self->state.current;
-  const auto& b = *self->state.bundle;
+  double& robot_s = self->state.robot_s;
+  // A PMP reply (a reach, a push) or a gripper's: its robot time counts.
+  auto pmp_done = for_goal<pmp_reply>(
+    self, ctx, id, [&robot_s, what = c->text](ob::goal& g, pmp_reply& r) {
+      robot_s += r.motion_s;
+      return g.on_primitive(pmp_outcome(r, what));
+    });
+  auto gripper_done = for_goal<gripper_state>(
+    self, ctx, id, [&robot_s](ob::goal& g, gripper_state& s) {
+      robot_s += s.motion_s;
+      return g.on_primitive(ob::outcome::success());
+    });
   using k = ob::command::kind;
   switch (c->what) {
   case k::look:
-    ask<opc_actor>(
-      self, ctx, "opc", false,
-      for_goal<scene>(
-        self, ctx, id,
-        [](ob::goal& g, scene& s) {
-          std::vector<ob::seen_object> seen;
-          for (const auto& o : s.objects)
-            seen.push_back(
-              {o.object_id, o.object_class,
-               from_pose(o.X_world_object).translation(),
-               2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)});
-          return g.on_scene(std::move(seen));
-        }),
-      scene_atom::value);
+    ask<opc_actor>(self, ctx, "opc", false,
+                   for_goal<scene>(self, ctx, id,
+                                   [](ob::goal& g, scene& s) {
+                                     return g.on_scene(seen_of(s));
+                                   }),
+                   scene_atom::value);
     return;
-  case k::ask_plan: {
-    plan_request req;
-    req.goal_action = static_cast<uint8_t>(c->query.goal_action);
-    req.goal_object = units(c->query.goal_object);
-    for (const auto& s : c->query.scene)
-      req.scene.push_back(units(s));
-    req.body = units(c->query.body);
-    for (const auto& s : c->query.already_sent)
-      req.already_sent.push_back({0, units(s), {}});
+  case k::ask_plan:
     ask<memory_actor>(self, ctx, "memory", false,
                       for_goal<plan>(self, ctx, id,
                                      [](ob::goal& g, plan& p) {
-                                       ob::plan_answer a;
-                                       a.found = p.found;
-                                       a.reward = p.reward;
-                                       a.why = p.why;
-                                       for (const auto& s : p.sources)
-                                         a.sources.push_back(ints(s.active));
-                                       for (const auto& s : p.steps) {
-                                         ob::plan_step x;
-                                         x.action = s.action;
-                                         for (const auto& o : s.objects)
-                                           x.objects.push_back(ints(o));
-                                         x.sub_goal = s.sub_goal;
-                                         x.exploration = s.exploration;
-                                         a.steps.push_back(std::move(x));
-                                       }
-                                       return g.on_plan(a);
+                                       return g.on_plan(answer_of(p));
                                      }),
-                      req);
+                      request_of(c->query));
     return;
-  }
-  case k::reach: {
-    const std::string what = c->text;
-    ask<pmp_actor>(self, ctx, "pmp", true,
-                   for_goal<pmp_reply>(self, ctx, id,
-                                       [self, what](ob::goal& g, pmp_reply& r) {
-                                         self->state.robot_s += r.motion_s;
-                                         return g.on_primitive(
-                                           pmp_outcome(r, what));
-                                       }),
-                   reach_tcp(b, c->to_m, c->object));
+  case k::reach:
+    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done,
+                   reach_tcp(*self->state.bundle, c->to_m, c->object));
     return;
-  }
-  case k::push: {
-    pmp_request r;
-    r.goal = pmp_goal::push;
-    r.execute = true;
-    r.object_id = c->object;
-    r.target_m = vec_of(c->to_m);
-    r.has_via = true;
-    r.via_m = vec_of(c->from_m);
-    const std::string what = c->text;
-    ask<pmp_actor>(self, ctx, "pmp", true,
-                   for_goal<pmp_reply>(self, ctx, id,
-                                       [self, what](ob::goal& g, pmp_reply& r) {
-                                         self->state.robot_s += r.motion_s;
-                                         return g.on_primitive(
-                                           pmp_outcome(r, what));
-                                       }),
-                   r);
+  case k::push:
+    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done, push_of(*c));
     return;
-  }
   case k::grasp:
-    ask<grasp_actor>(
-      self, ctx, "grasp", true,
-      for_goal<gripper_state>(self, ctx, id,
-                              [self](ob::goal& g, gripper_state& s) {
-                                self->state.robot_s += s.motion_s;
-                                return g.on_primitive(ob::outcome::success());
-                              }),
-      grasp_atom::value, c->object);
+    ask<grasp_actor>(self, ctx, "grasp", true, gripper_done, grasp_atom::value,
+                     c->object);
     return;
   case k::release:
-    ask<grasp_actor>(
-      self, ctx, "grasp", true,
-      for_goal<gripper_state>(self, ctx, id,
-                              [self](ob::goal& g, gripper_state& s) {
-                                self->state.robot_s += s.motion_s;
-                                return g.on_primitive(ob::outcome::success());
-                              }),
-      release_atom::value);
+    ask<grasp_actor>(self, ctx, "grasp", true, gripper_done,
+                     release_atom::value);
     return;
   case k::align:
     ask<align_actor>(
       self, ctx, "align", true,
-      for_goal<align_report>(
-        self, ctx, id,
-        [self](ob::goal& g, align_report& r) {
-          self->state.robot_s += r.motion_s;
-          if (!r.inserted)
-            return g.on_primitive(ob::outcome::failure("not_converged", r.why));
-          // The simulator's truth rides along for people to check.
-          std::string why = r.why;
-          if (!r.released.outcome.empty()) {
-            char buf[160];
-            std::snprintf(
-              buf, sizeof buf, "; simulator: %s %s hole %d, %.2f mm sideways",
-              r.released.outcome.c_str(), r.released.holder.c_str(),
-              r.released.hole, r.released.sim_sideways_error_m * 1e3);
-            why += buf;
-          }
-          return g.on_primitive(ob::outcome::success(why));
-        }),
+      for_goal<align_report>(self, ctx, id,
+                             [&robot_s](ob::goal& g, align_report& r) {
+                               robot_s += r.motion_s;
+                               return g.on_primitive(align_outcome(r));
+                             }),
       align_atom::value, c->object, c->target);
     return;
   case k::ask_user:

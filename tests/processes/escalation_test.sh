@@ -22,9 +22,11 @@ need() {
     exit 1
   fi
 }
-# Each `encode` (and `memory`) waits for the service's answer (or its escalated error),
-# so the status after it sees the escalation.
-printf 'fault hubs\nencode asm\nfault hubs\nfault hubs\nencode asm\nmemory\nstatus\nquit\n' |
+# Each `encode` (and `memory`) waits for the service's answer (or its
+# escalated error): the next fault finds the restarted generation up (two
+# faults in a row could find it still restarting, and the second then had
+# no child to fail), and the status after the last sees the escalation.
+printf 'fault hubs\nencode asm\nfault hubs\nencode asm\nfault hubs\nencode asm\nmemory\nstatus\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.debug.faults=true \
     --darwin.max-restarts=2 --darwin.restart-window=60s \

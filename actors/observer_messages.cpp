@@ -1,0 +1,140 @@
+#include "actors/observer_messages.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <caf/error.hpp>
+
+#include "actors/acting_common.hpp"
+#include "actors/cell_messages.hpp"
+#include "messages/errc.hpp"
+
+namespace darwin::observer_messages {
+
+namespace ob = io::observer;
+
+namespace {
+
+std::vector<int> ints(const std::vector<uint16_t>& v) {
+  return {v.begin(), v.end()};
+}
+
+std::vector<uint16_t> units(const std::vector<int>& v) {
+  return {v.begin(), v.end()};
+}
+
+} // namespace
+
+bool is_loss(const caf::error& e) {
+  if (e.category() != errc_category)
+    return true; // CAF's own: request_timeout, request_receiver_down, ...
+  switch (static_cast<errc>(e.code())) {
+  case errc::unavailable:
+  case errc::timeout:
+  case errc::escalated:
+  case errc::connection_lost:
+  case errc::internal:
+    return true;
+  default:
+    return false;
+  }
+}
+
+std::string code_name(const caf::error& e) {
+  return e.category() == errc_category ? to_string(static_cast<errc>(e.code()))
+                                       : "internal";
+}
+
+std::vector<ob::seen_object> seen_of(const scene& s) {
+  std::vector<ob::seen_object> seen;
+  for (const auto& o : s.objects)
+    seen.push_back({o.object_id, o.object_class,
+                    from_pose(o.X_world_object).translation(),
+                    2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)});
+  return seen;
+}
+
+plan_request request_of(const ob::plan_query& q) {
+  plan_request req;
+  req.goal_action = static_cast<uint8_t>(q.goal_action);
+  req.goal_object = units(q.goal_object);
+  for (const auto& s : q.scene)
+    req.scene.push_back(units(s));
+  req.body = units(q.body);
+  for (const auto& s : q.already_sent)
+    req.already_sent.push_back({0, units(s), {}});
+  return req;
+}
+
+ob::plan_answer answer_of(const plan& p) {
+  ob::plan_answer a;
+  a.found = p.found;
+  a.reward = p.reward;
+  a.why = p.why;
+  for (const auto& s : p.sources)
+    a.sources.push_back(ints(s.active));
+  for (const auto& s : p.steps) {
+    ob::plan_step x;
+    x.action = s.action;
+    for (const auto& o : s.objects)
+      x.objects.push_back(ints(o));
+    x.sub_goal = s.sub_goal;
+    x.exploration = s.exploration;
+    a.steps.push_back(std::move(x));
+  }
+  return a;
+}
+
+pmp_request push_of(const ob::command& c) {
+  pmp_request r;
+  r.goal = pmp_goal::push;
+  r.execute = true;
+  r.object_id = c.object;
+  r.target_m = acting::vec_of(c.to_m);
+  r.has_via = true;
+  r.via_m = acting::vec_of(c.from_m);
+  return r;
+}
+
+ob::outcome pmp_outcome(const pmp_reply& r, const std::string& what) {
+  if (r.success && r.executed)
+    return ob::outcome::success();
+  return ob::outcome::failure("not_converged",
+                              "the PMP did not converge " + what);
+}
+
+ob::outcome align_outcome(const align_report& r) {
+  if (!r.inserted)
+    return ob::outcome::failure("not_converged", r.why);
+  std::string why = r.why;
+  if (!r.released.outcome.empty()) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "; simulator: %s %s hole %d, %.2f mm sideways",
+                  r.released.outcome.c_str(), r.released.holder.c_str(),
+                  r.released.hole, r.released.sim_sideways_error_m * 1e3);
+    why += buf;
+  }
+  return ob::outcome::success(why);
+}
+
+goal_progress progress_of(uint32_t goal, ob::report r, double robot_s,
+                          double wall_s) {
+  goal_progress p;
+  p.goal = goal;
+  p.kind = ob::to_string(r.what);
+  p.depth = r.depth;
+  p.ok = r.ok;
+  p.text = std::move(r.text);
+  p.body = units(r.body);
+  if (p.kind == "done" || p.kind == "failed") {
+    char buf[120];
+    std::snprintf(buf, sizeof buf,
+                  " (robot time %.1f s, wall time %.1f s: %.1fx real time)",
+                  robot_s, wall_s, wall_s > 0 ? robot_s / wall_s : 0.0);
+    p.text += buf;
+  }
+  return p;
+}
+
+} // namespace darwin::observer_messages

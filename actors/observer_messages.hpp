@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// The observer's translations between its core (io/observer/goal.hpp,
+/// plain values) and the typed messages of the services it drives (the
+/// OPC's scene, memory's plans, the PMP's, grasp's and align's replies),
+/// and how it reads an error. Pure functions; internal to the actors layer.
+
+#include <string>
+#include <vector>
+
+#include "io/observer/goal.hpp"
+#include "messages/messages.hpp"
+
+namespace caf {
+class error;
+} // namespace caf
+
+namespace darwin::observer_messages {
+
+/// Whether an error means the service was lost (crashed, restarting, gone,
+/// too slow: CAF's own errors, unavailable, timeout, escalated,
+/// connection_lost, internal), not that the primitive failed.
+bool is_loss(const caf::error& e);
+/// The error's errc name ("grasp_failed"), "internal" for CAF's own.
+std::string code_name(const caf::error& e);
+
+std::vector<io::observer::seen_object> seen_of(const scene& s);
+plan_request request_of(const io::observer::plan_query& q);
+io::observer::plan_answer answer_of(const plan& p);
+/// An executed push stroke from c.from_m to c.to_m.
+pmp_request push_of(const io::observer::command& c);
+
+io::observer::outcome pmp_outcome(const pmp_reply& r, const std::string& what);
+/// Inserted: ok, with the align's account and the simulator's truth (for
+/// people to check); else failed with the align's reason.
+io::observer::outcome align_outcome(const align_report& r);
+
+/// A core report as the message to the goal's client; done and failed get
+/// the goal's robot time and wall time.
+goal_progress progress_of(uint32_t goal, io::observer::report r, double robot_s,
+                          double wall_s);
+
+} // namespace darwin::observer_messages
