@@ -247,7 +247,10 @@ std::optional<command> goal::on_plan(const plan_answer& p) {
   for (const auto& s : p.steps)
     steps += (steps.empty() ? "" : ", ") + step_text(s);
   say(after_failure ? report::kind::replanned : report::kind::plan_received,
-      steps + " (reward " + std::to_string(p.reward) + "; " + p.why + ")");
+      steps + " ("
+        + (p.reward >= 0 ? "reward " + std::to_string(p.reward) + "; "
+                         : std::string())
+        + p.why + ")");
   state_ = state::running;
   return begin_step();
 }
