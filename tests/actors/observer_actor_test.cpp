@@ -178,6 +178,14 @@ std::size_t run_goal(node_fixture& n, std::vector<goal_progress>& ps,
   return jobs;
 }
 
+// Fires what is still scheduled (the goal's deadline, requests' timeouts)
+// while the node is up: a crash can leave timers that would otherwise keep
+// their messages, and the actors those name, past the node's end.
+void settle(node_fixture& n) {
+  n.sched.trigger_timeouts();
+  n.run();
+}
+
 bool ended_with_reason(const std::vector<goal_progress>& ps) {
   return !ps.empty()
          && (ps.back().kind == "done"
@@ -217,6 +225,7 @@ SCENARIO("observer: the align service crashes mid-insertion and the goal "
     REQUIRE(at > 0);
     n.self->send(n.node.root, fault_atom::value, std::string{"align"});
     run_goal(n, ps);
+    settle(n);
     INFO("align crashed " << k << " jobs into the ali step");
     for (const auto& p : ps)
       UNSCOPED_INFO(p.kind << " " << p.text);
@@ -293,6 +302,7 @@ TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
     run_goal(n, ps, [&](std::size_t jobs) { return jobs >= at; });
     n.self->send(n.node.root, fault_atom::value, victim);
     run_goal(n, ps);
+    settle(n);
     INFO("seed " << seed << ": " << victim << " crashed at job " << at << " of "
                  << clean << "; last: "
                  << (ps.empty() ? std::string("nothing")
