@@ -289,7 +289,11 @@ TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
     REQUIRE(ps.back().kind == "done");
   }
   int done = 0, failed = 0, lost = 0;
-  for (unsigned seed = 1; seed <= 20; ++seed) {
+  // DARWIN_CRASH_SEED=N runs seed N alone (to look at one under a tool).
+  const char* one = std::getenv("DARWIN_CRASH_SEED");
+  const unsigned first = one ? static_cast<unsigned>(std::atoi(one)) : 1;
+  const unsigned last = one ? first : 20;
+  for (unsigned seed = first; seed <= last; ++seed) {
     std::mt19937 rng(seed);
     const auto& victim = victims[rng() % victims.size()];
     const std::size_t at = 1 + rng() % clean;
@@ -318,5 +322,5 @@ TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
   std::printf("observer under crashes: 20 goals, %d done, %d failed with a "
               "reason, %d resumes (a clean goal: %zu jobs)\n",
               done, failed, lost, clean);
-  CHECK(done + failed == 20);
+  CHECK(done + failed == static_cast<int>(last - first + 1));
 }
