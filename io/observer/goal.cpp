@@ -303,16 +303,25 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     nouns.push_back(noun_of(o));
   if (nouns.empty())
     nouns.push_back(f.noun); // the basic schemas act on the goal's object
-  auto need = [&](std::size_t k) -> const seen_object* {
-    return k < nouns.size() ? bound(nouns[k]) : nullptr;
-  };
-  auto missing = [&](std::size_t k) {
-    const std::string what = k < nouns.size() && !nouns[k].empty()
-                               ? nouns[k]
-                               : std::string("an object");
-    return outcome::failure(
-      "not_found", what + " is not in the PlaceMap (what the OPC saw)");
-  };
+  // The objects the verb acts on, bound to the PlaceMap: the first (the
+  // object) and, for pnp and ali, the second (the target).
+  const std::size_t wanted =
+    s.action == act::reach || s.action == act::grasp || s.action == act::push
+      ? 1
+    : s.action == act::pick_place || s.action == act::align_insert ? 2
+                                                                   : 0;
+  if (nouns.size() < wanted)
+    return outcome::failure("invalid_argument", verb_word(s.action)
+                                                  + " needs an object and a "
+                                                    "target");
+  const seen_object* bound_to[2] = {nullptr, nullptr};
+  for (std::size_t i = 0; i < wanted; ++i)
+    if (!(bound_to[i] = bound(nouns[i])))
+      return outcome::failure(
+        "not_found", (nouns[i].empty() ? std::string("an object") : nouns[i])
+                       + " is not in the PlaceMap (what the OPC saw)");
+  const seen_object* o = bound_to[0];
+  const seen_object* t = bound_to[1];
   using k = command::kind;
   switch (s.action) {
   case act::search:
@@ -322,26 +331,17 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     prims_.push_back(command{k::look, {}, {}, {}, {}, {}, "look"});
     return std::nullopt;
   case act::reach: {
-    const seen_object* o = need(0);
-    if (!o)
-      return missing(0);
     command c{k::reach, o->id, {}, {}, {}, {}, "over " + o->id};
     c.to_m = o->at_m + Eigen::Vector3d(0, 0, o_.approach_m);
     prims_.push_back(c);
     return std::nullopt;
   }
   case act::grasp: {
-    const seen_object* o = need(0);
-    if (!o)
-      return missing(0);
     prims_.push_back(
       command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
     return std::nullopt;
   }
   case act::push: {
-    const seen_object* o = need(0);
-    if (!o)
-      return missing(0);
     Eigen::Vector3d d = o_.push_direction;
     d.z() = 0;
     if (d.norm() < 1e-9)
@@ -354,14 +354,6 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     return std::nullopt;
   }
   case act::pick_place: {
-    const seen_object* o = need(0);
-    if (!o)
-      return missing(0);
-    const seen_object* t = need(1);
-    if (!t)
-      return nouns.size() < 2 ? outcome::failure(
-               "invalid_argument", "pnp needs an object and a target")
-                              : missing(1);
     Eigen::Vector3d towards = o->at_m - t->at_m;
     towards.z() = 0;
     if (towards.norm() < 1e-9)
@@ -379,14 +371,6 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     return std::nullopt;
   }
   case act::align_insert: {
-    const seen_object* o = need(0);
-    if (!o)
-      return missing(0);
-    const seen_object* t = need(1);
-    if (!t)
-      return nouns.size() < 2 ? outcome::failure(
-               "invalid_argument", "ali needs an object and a target")
-                              : missing(1);
     if (!holding_)
       prims_.push_back(
         command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
