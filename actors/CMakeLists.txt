@@ -18,7 +18,9 @@ add_library(darwin_actors STATIC
   observer.cpp
   observer_messages.cpp
   cli/console.cpp
-  cli/console_text.cpp)
+  cli/console_commands.cpp
+  cli/console_text.cpp
+  cli/remote_console.cpp)
 darwin_public_headers(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io)
@@ -34,6 +36,8 @@ add_executable(darwin
   cli/main.cpp
   cli/run.cpp
   cli/rpc.cpp
+  cli/console_client.cpp
+  cli/line_input.cpp
   cli/trace.cpp
   cli/body_schema.cpp
   cli/memory.cpp
@@ -42,4 +46,11 @@ add_executable(darwin
   cli/controller_sim.cpp)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(darwin PRIVATE darwin_actors)
+# Line editing and history at the console's prompt (libedit-dev).
+find_path(EDITLINE_INCLUDE_DIR editline/readline.h)
+find_library(EDITLINE_LIBRARY edit)
+if(NOT EDITLINE_INCLUDE_DIR OR NOT EDITLINE_LIBRARY)
+  message(FATAL_ERROR "libedit not found: install libedit-dev (bash .ci/setup does)")
+endif()
+target_include_directories(darwin SYSTEM PRIVATE ${EDITLINE_INCLUDE_DIR})
+target_link_libraries(darwin PRIVATE darwin_actors ${EDITLINE_LIBRARY})

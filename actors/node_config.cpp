@@ -79,6 +79,13 @@ void each_option(node_context& c, F&& f) {
     "token file (mode 600) a client must match with AUTH before the RPC "
     "executes on the robot (empty: the RPC only simulates; needed for an "
     "rpc-host other than loopback)");
+  f(c.console_host, "console.host", "address of the remote console");
+  f(c.console_port, "console.port",
+    "port of the remote console, 'darwin console --connect' (0: off)",
+    range{0, 65535});
+  f(c.console_token_file, "console.token-file",
+    "token file (mode 600) a remote console must send with AUTH first "
+    "(needed for a console.host other than loopback)");
   f(c.hubs_vocabulary, "hubs.vocabulary",
     "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
   f(c.memory_dir, "memory.dir",

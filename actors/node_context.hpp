@@ -43,6 +43,12 @@ struct node_context {
   /// The token the RPC asks before it executes on the robot (AUTH); empty:
   /// the RPC only simulates.
   std::string pmp_rpc_token_file;
+  // Group darwin.console: the remote console (`darwin console --connect`).
+  std::string console_host = "127.0.0.1";
+  uint16_t console_port = 0; ///< 0: no remote console
+  /// The token a remote console sends first (AUTH); needed for a host
+  /// other than loopback.
+  std::string console_token_file;
   // Group darwin.hubs.
   std::string hubs_vocabulary; ///< "": config/hubs/vocabulary.json
   // Group darwin.memory.

@@ -33,8 +33,9 @@ struct observer_state {
   std::unique_ptr<ob::goal> goal;
   uint32_t next_id = 1;
   uint32_t current = 0;
-  caf::actor client;  ///< who gave the goal: its progress goes there
-  double robot_s = 0; ///< the goal's motions, robot time
+  caf::actor client;   ///< who gave the goal: its progress goes there
+  bool asking = false; ///< the user was asked: user_answer answers
+  double robot_s = 0;  ///< the goal's motions, robot time
   std::chrono::steady_clock::time_point started;
 };
 
@@ -168,7 +169,8 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
       align_atom::value, c->object, c->target);
     return;
   case k::ask_user:
-    return; // the prompt went out with the reports; user_answer answers
+    self->state.asking = true; // the prompt went out with the reports
+    return;
   }
 }
 
@@ -194,6 +196,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.current = st.next_id++;
       st.client = std::move(progress_to);
       st.robot_s = 0;
+      st.asking = false;
       st.started = std::chrono::steady_clock::now();
       goal_accepted a{st.current, g.verb};
       for (const auto& n : g.nouns)
@@ -208,9 +211,13 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
     },
     [self, ctx](const user_answer& a) {
       auto& st = self->state;
-      if (!st.goal || st.goal->finished() || a.goal != st.current)
+      // Only while the user is asked: an answer never stands in for
+      // another primitive's outcome.
+      if (!st.goal || st.goal->finished() || a.goal != st.current || !st.asking)
         return;
       std::optional<ob::command> next;
+      if (a.text == "1" || a.text == "0")
+        st.asking = false;
       if (a.text == "1")
         next = st.goal->on_primitive(ob::outcome::success());
       else if (a.text == "0")

@@ -26,4 +26,4 @@ printf 'push stan\nquit\n' | run reach_only
 echo "== 5.1: asm comf, typed in the manual's two lines"
 printf 'asm\ncomf\nscene\nquit\n' | run fuse_box
 echo "== rea comf: no fuse box in this cell, the search fails and memory has no other plan"
-printf 'rea comf\nquit\n' | run reach_only
+printf '! rea comf\nquit\n' | run reach_only

@@ -13,6 +13,7 @@ add_library(darwin_io STATIC
   files/token.cpp
   log/log.cpp
   text/numbers.cpp
+  text/words.cpp
   memory/memory_store.cpp
   memory/memory_plot.cpp
   hubs/vocabulary_file.cpp
@@ -30,6 +31,7 @@ add_library(darwin_io STATIC
   robot/robot_config.cpp
   rpc/line_server.cpp
   rpc/line_client.cpp
+  rpc/stream_server.cpp
   world/world.cpp
   vision/camera.cpp
   vision/render.cpp

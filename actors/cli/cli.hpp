@@ -30,6 +30,7 @@ struct usage_error : std::invalid_argument {
 
 void add_run(CLI::App& app, action& act);
 void add_rpc(CLI::App& app, action& act);
+void add_console(CLI::App& app, action& act);
 void add_trace(CLI::App& app, action& act);
 void add_body_schema(CLI::App& app, action& act);
 void add_memory(CLI::App& app, action& act);

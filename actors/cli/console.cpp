@@ -2,16 +2,18 @@
 
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include <caf/actor_system.hpp>
+#include <caf/event_based_actor.hpp>
 #include <caf/scoped_actor.hpp>
+#include <caf/send.hpp>
 
+#include "actors/cli/console_commands.hpp"
 #include "actors/cli/console_text.hpp"
+#include "actors/traced.hpp"
 #include "io/hubs/vocabulary_file.hpp"
 #include "io/text/numbers.hpp"
 #include "io/text/words.hpp"
@@ -22,324 +24,614 @@ namespace darwin::cli {
 
 namespace {
 
+using line_atom = caf::atom_constant<caf::atom("line")>;
+using follow_atom = caf::atom_constant<caf::atom("follow")>;
 using ping_actor = caf::typed_actor<ping_iface>;
+
+/// The end of one line's command: fires `done` exactly once, inverted for
+/// a line expected to fail; a line whose command was dropped without an
+/// end (the console stopped) ends as failed.
+class line_done {
+public:
+  line_done() = default;
+  line_done(std::shared_ptr<console_output> out, bool expect_failure)
+    : s_(std::make_shared<shared>()) {
+    s_->out = std::move(out);
+    s_->expect_failure = expect_failure;
+  }
+
+  void write(const std::string& text) const {
+    if (s_ && s_->out->write)
+      s_->out->write(text);
+  }
+  void fail(const std::string& why) const {
+    write("error: " + why + "\n");
+    finish(false);
+  }
+  void finish(bool ok, bool quit = false) const {
+    if (s_)
+      s_->finish(ok, quit);
+  }
+  explicit operator bool() const { return s_ != nullptr; }
+
+private:
+  struct shared {
+    std::shared_ptr<console_output> out;
+    bool expect_failure = false;
+    bool fired = false;
+    void finish(bool ok, bool quit) {
+      if (fired)
+        return;
+      fired = true;
+      if (expect_failure) {
+        if (ok && out->write)
+          out->write("error: this line was expected to fail (it starts "
+                     "with '!') but did not\n");
+        ok = !ok;
+      }
+      if (out->done)
+        out->done({ok, quit});
+    }
+    ~shared() {
+      if (!fired && out->write)
+        out->write("error: the console stopped before this command ended\n");
+      finish(false, false);
+    }
+  };
+  std::shared_ptr<shared> s_;
+};
+
+struct console_state {
+  node_handles node;
+  node_context_ptr ctx;
+  std::shared_ptr<console_output> out;
+  std::vector<std::string> verbs;
+  std::string vocab_error;
+  std::string pending_verb; ///< a verb typed alone, waiting for its noun
+  // The goal being followed (0: none): its line ends when it is done,
+  // failed or asks the user.
+  uint32_t goal = 0;
+  bool asking = false;
+  uint32_t epoch = 0; ///< the follow timer's; bumped when it is re-armed
+  uint32_t observer_generation = 0;
+  line_done goal_line;
+};
+
+using console_impl = traced_actor<console_state, caf::event_based_actor>;
+
+/// Asks `to` (typed handle) and writes text(reply); errors after `what`.
+template <class T, class Handle, class Text, class... Ts>
+void ask_actor(console_impl* self, const Handle& to, line_done d,
+               std::string what, Text text, Ts... xs) {
+  self->request(to, self->state.ctx->request_timeout, xs...)
+    .then(
+      [d, text](T& x) mutable {
+        d.write(text(x));
+        d.finish(true);
+      },
+      [d, what](caf::error& e) { d.fail(what + describe(e)); });
+}
+
+/// Finds service `name`, then hands it to f; a lookup error ends the line.
+template <class F>
+void with_service(console_impl* self, const std::string& name, line_done d,
+                  F f) {
+  self
+    ->request(self->state.node.directory, self->state.ctx->request_timeout,
+              lookup_atom::value, name)
+    .then([f](caf::actor& a) mutable { f(std::move(a)); },
+          [d](caf::error& e) { d.fail(describe(e)); });
+}
+
+/// Asks service `name` and writes text(reply).
+template <class Handle, class T, class Text, class... Ts>
+void ask(console_impl* self, const std::string& name, line_done d, Text text,
+         Ts... xs) {
+  with_service(self, name, d, [=](caf::actor a) {
+    ask_actor<T>(self, caf::actor_cast<Handle>(a), d, "", text, xs...);
+  });
+}
+
+bool is_verb(const console_state& st, const std::string& w) {
+  for (const auto& v : st.verbs)
+    if (io::same_word(v, w))
+      return true;
+  return false;
+}
+
+// ---- the goal and its story ----
+
+void arm_follow(console_impl* self) {
+  auto& st = self->state;
+  ++st.epoch;
+  self->delayed_send(self, st.ctx->request_timeout, follow_atom::value, st.goal,
+                     st.epoch);
+}
+
+void end_goal(console_impl* self, bool ok) {
+  auto& st = self->state;
+  st.goal = 0;
+  st.asking = false;
+  ++st.epoch;
+  std::exchange(st.goal_line, {}).finish(ok);
+}
+
+void run_goal(console_impl* self, const std::string& verb,
+              std::vector<std::string> nouns, line_done d) {
+  auto& st = self->state;
+  if (!st.vocab_error.empty())
+    return d.fail(st.vocab_error);
+  if (st.goal != 0)
+    return d.fail("goal " + std::to_string(st.goal)
+                  + " is still running here; wait for it to end");
+  with_service(self, "observer", d, [self, d, verb, nouns](caf::actor a) {
+    auto obs = caf::actor_cast<observer_actor>(a);
+    self
+      ->request(obs, self->state.ctx->request_timeout, user_goal{verb, nouns},
+                caf::actor_cast<caf::actor>(self))
+      .then(
+        [self, d, obs](goal_accepted& g) {
+          auto& st = self->state;
+          st.goal = g.goal;
+          st.asking = false;
+          st.goal_line = d;
+          // Who runs the goal: a later ping with another generation means
+          // the observer restarted and the goal is lost.
+          self->request(obs, st.ctx->request_timeout, ping_atom::value)
+            .then(
+              [self](service_info& i) {
+                self->state.observer_generation = i.generation;
+              },
+              [](caf::error&) {}); // the follow timer's ping says it
+
+          arm_follow(self);
+        },
+        [d](caf::error& e) { d.fail(describe(e)); });
+  });
+}
+
+void on_progress(console_impl* self, goal_progress& p) {
+  auto& st = self->state;
+  if (p.goal != st.goal || st.goal == 0)
+    return; // a goal this console does not follow
+  st.goal_line.write(progress_text(p));
+  if (p.kind == "done" || p.kind == "failed") {
+    end_goal(self, p.kind == "done");
+  } else if (p.kind == "prompt") {
+    st.asking = true; // the line ends; the answer is the next one
+    std::exchange(st.goal_line, {}).finish(true);
+  }
+}
+
+// The follow timer: the observer that runs the goal is still the one that
+// took it; else the goal is lost and the line ends with that reason.
+void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
+  auto& st = self->state;
+  if (goal != st.goal || epoch != st.epoch || st.asking)
+    return;
+  with_service(self, "observer", st.goal_line, [self, goal](caf::actor a) {
+    self
+      ->request(caf::actor_cast<observer_actor>(a),
+                self->state.ctx->request_timeout, ping_atom::value)
+      .then(
+        [self, goal](service_info& i) {
+          auto& st = self->state;
+          if (goal != st.goal)
+            return;
+          if (i.generation != st.observer_generation) {
+            st.goal_line.write("error: the observer restarted while goal "
+                               + std::to_string(goal) + " ran (now generation "
+                               + std::to_string(i.generation)
+                               + "): the goal is lost\n");
+            end_goal(self, false);
+            return;
+          }
+          arm_follow(self);
+        },
+        [self, goal](caf::error& e) {
+          auto& st = self->state;
+          if (goal != st.goal)
+            return;
+          st.goal_line.write("error: the observer does not answer while goal "
+                             + std::to_string(goal) + " runs: " + describe(e)
+                             + "\n");
+          end_goal(self, false);
+        });
+  });
+}
+
+void answer(console_impl* self, const std::string& text, line_done d) {
+  auto& st = self->state;
+  if (st.goal == 0 || !st.asking)
+    return d.fail("no goal is waiting for an answer");
+  const uint32_t goal = st.goal;
+  with_service(self, "observer", d, [self, goal, text, d](caf::actor a) {
+    auto& st = self->state;
+    if (st.goal != goal || !st.asking)
+      return d.fail("no goal is waiting for an answer");
+    st.asking = false;
+    st.goal_line = d;
+    caf::anon_send(caf::actor_cast<observer_actor>(a), user_answer{goal, text});
+    arm_follow(self);
+  });
+}
+
+// ---- the commands ----
+
+using handler = void (*)(console_impl*, const std::vector<std::string>&,
+                         line_done);
+
+void reach(console_impl* self, const std::vector<std::string>& xyz,
+           line_done d) {
+  static const char* axis[] = {"reach X (mm)", "reach Y (mm)", "reach Z (mm)"};
+  io::pmp_command c;
+  try {
+    for (int i = 0; i < 3; ++i)
+      c.target_mm[i] =
+        io::parse_double(xyz[static_cast<std::size_t>(i)], axis[i]);
+  } catch (const std::exception& e) {
+    return d.fail(e.what());
+  }
+  c.has_target = true;
+  ask<pmp_actor, pmp_reply>(
+    self, "pmp", d,
+    [](pmp_reply& r) { return io::format_answer(pmp_answer_of(r)) + "\n"; },
+    pmp_request_of(c));
+}
+
+// `plan VERB NOUN [in NOUN...]`: every word through the hubs, then memory.
+void plan_for(console_impl* self, const std::vector<std::string>& args,
+              line_done d) {
+  if (args.size() > 2 && !io::same_word(args[2], "in"))
+    return d.fail("plan VERB NOUN [in NOUN...]: the third word must be 'in', "
+                  "not "
+                  + io::quoted(args[2]));
+  if (args.size() == 3)
+    return d.fail("plan VERB NOUN in NOUN...: name the scene's nouns after "
+                  "'in'");
+  struct acc {
+    plan_request req;
+    std::map<std::vector<uint16_t>, std::string> names;
+    std::size_t left = 0;
+    bool failed = false;
+  };
+  auto a = std::make_shared<acc>();
+  a->left = args.size() == 2 ? 2 : args.size() - 1;
+  with_service(self, "hubs", d, [self, args, a, d](caf::actor h) {
+    auto hubs = caf::actor_cast<hubs_actor>(h);
+    auto next = [self, a, d] {
+      if (--a->left > 0 || a->failed)
+        return;
+      auto names = a->names;
+      ask<memory_actor, plan>(
+        self, "memory", d, [names](plan& p) { return plan_text(p, names); },
+        a->req);
+    };
+    auto fail = [a, d](caf::error& e) {
+      if (!std::exchange(a->failed, true))
+        d.fail(describe(e));
+    };
+    self
+      ->request(hubs, self->state.ctx->request_timeout, verb_atom::value,
+                args[0])
+      .then(
+        [a, next](hub_code& c) {
+          a->req.goal_action = static_cast<uint8_t>(c.units.at(0));
+          next();
+        },
+        fail);
+    self
+      ->request(hubs, self->state.ctx->request_timeout, noun_atom::value,
+                args[1])
+      .then(
+        [a, next](hub_code& c) {
+          a->req.goal_object = c.units;
+          a->names[c.units] = c.word;
+          next();
+        },
+        fail);
+    for (std::size_t i = 3; i < args.size(); ++i)
+      self
+        ->request(hubs, self->state.ctx->request_timeout, noun_atom::value,
+                  args[i])
+        .then(
+          [a, next](hub_code& c) {
+            a->names[c.units] = c.word;
+            a->req.scene.push_back(c.units);
+            next();
+          },
+          fail);
+  });
+}
+
+const std::map<std::string, handler>& handlers() {
+  using args_t = const std::vector<std::string>&;
+  static const std::map<std::string, handler> table = {
+    {"help",
+     [](console_impl* self, args_t a, line_done d) {
+       if (a.empty()) {
+         d.write(help_text(self->state.verbs));
+         return d.finish(true);
+       }
+       if (auto h = help_text(a[0])) {
+         d.write(*h);
+         return d.finish(true);
+       }
+       if (is_verb(self->state, a[0])) {
+         d.write(a[0]
+                 + " NOUN...: a goal for the observer (docs/observer.md)\n");
+         return d.finish(true);
+       }
+       d.fail(unknown_word(a[0], self->state.verbs));
+     }},
+    {"answer",
+     [](console_impl* self, args_t a, line_done d) { answer(self, a[0], d); }},
+    {"status",
+     [](console_impl* self, args_t, line_done d) {
+       ask_actor<node_report>(
+         self, self->state.node.root, d,
+         "status: ", [](node_report& r) { return report_text(r); },
+         report_atom::value);
+     }},
+    {"names",
+     [](console_impl* self, args_t, line_done d) {
+       ask_actor<std::vector<std::string>>(
+         self, self->state.node.directory, d, "names: ",
+         [](std::vector<std::string>& xs) {
+           std::string out;
+           for (auto& x : xs)
+             out += "  " + x + "\n";
+           return out;
+         },
+         lookup_atom::value);
+     }},
+    {"ping",
+     [](console_impl* self, args_t a, line_done d) {
+       const auto name = a[0];
+       with_service(self, name, d, [self, name, d](caf::actor x) {
+         ask_actor<service_info>(
+           self, caf::actor_cast<ping_actor>(x), d, "ping " + name + ": ",
+           [](service_info& i) {
+             return i.name + "@" + i.node + " generation "
+                    + std::to_string(i.generation) + "\n";
+           },
+           ping_atom::value);
+       });
+     }},
+    {"encode",
+     [](console_impl* self, args_t a, line_done d) {
+       // One line per word, in order; the line fails if any word does.
+       struct acc {
+         std::vector<std::string> text;
+         std::size_t left = 0;
+         bool ok = true;
+       };
+       auto s = std::make_shared<acc>();
+       s->text.resize(a.size());
+       s->left = a.size();
+       with_service(self, "hubs", d, [self, a, s, d](caf::actor h) {
+         for (std::size_t i = 0; i < a.size(); ++i) {
+           auto done = [s, d] {
+             if (--s->left > 0)
+               return;
+             for (auto& t : s->text)
+               d.write(t);
+             d.finish(s->ok);
+           };
+           self
+             ->request(caf::actor_cast<hubs_actor>(h),
+                       self->state.ctx->request_timeout, encode_atom::value,
+                       a[i])
+             .then(
+               [s, i, done](word_code& c) {
+                 s->text[i] = code_text(c);
+                 done();
+               },
+               [s, i, done](caf::error& e) {
+                 s->text[i] = "error: " + describe(e) + "\n";
+                 s->ok = false;
+                 done();
+               });
+         }
+       });
+     }},
+    {"restart",
+     [](console_impl* self, args_t a, line_done d) {
+       const auto name = a[0];
+       ask_actor<bool>(
+         self, self->state.node.root, d,
+         "restart: ", [name](bool) { return "restarting " + name + "\n"; },
+         restart_atom::value, name);
+     }},
+    {"fault",
+     [](console_impl* self, args_t a, line_done d) {
+       const auto name = a[0];
+       ask_actor<bool>(
+         self, self->state.node.root, d, "fault: ",
+         [name](bool) { return "fault injected into " + name + "\n"; },
+         fault_atom::value, name);
+     }},
+    {"reach", reach},
+    {"plan", plan_for},
+    {"memory",
+     [](console_impl* self, args_t, line_done d) {
+       ask<memory_actor, memory_stats>(self, "memory", d, memory_text,
+                                       stats_atom::value);
+     }},
+    {"scene",
+     [](console_impl* self, args_t, line_done d) {
+       ask<opc_actor, scene>(self, "opc", d, scene_text, scene_atom::value);
+     }},
+    {"grasp",
+     [](console_impl* self, args_t a, line_done d) {
+       ask<grasp_actor, gripper_state>(self, "grasp", d, gripper_text,
+                                       grasp_atom::value, a[0]);
+     }},
+    {"insert",
+     [](console_impl* self, args_t a, line_done d) {
+       ask<align_actor, align_report>(self, "align", d, align_text,
+                                      align_atom::value, a[0], a[1]);
+     }},
+    {"release",
+     [](console_impl* self, args_t, line_done d) {
+       ask<grasp_actor, gripper_state>(self, "grasp", d, gripper_text,
+                                       release_atom::value);
+     }},
+    {"arm",
+     [](console_impl* self, args_t, line_done d) {
+       ask<robot_io_actor, joint_state>(self, "robot_io", d, joints_text,
+                                        state_atom::value);
+     }},
+    {"quit", [](console_impl*, args_t, line_done d) { d.finish(true, true); }},
+  };
+  return table;
+}
+
+void on_line(console_impl* self, const std::string& text) {
+  auto& st = self->state;
+  const auto line = split_line(text);
+  line_done d{st.out, line.expect_failure};
+  if (line.comment)
+    return d.finish(true);
+  const auto& w = line.words;
+  if (w.empty()) {
+    if (!st.pending_verb.empty())
+      return d.fail("empty line: type the object of '" + st.pending_verb
+                    + "' (a noun, e.g. comf)");
+    return d.fail("empty line: type a command ('help' lists them) or a goal "
+                  "VERB NOUN");
+  }
+  const std::vector<std::string> args(w.begin() + 1, w.end());
+  const auto* cmd = find_command(w[0]);
+  const bool verb =
+    is_verb(st, w[0]) && (cmd == nullptr || cmd->word != "help");
+  // The manual's two-line form: the verb, then its noun on the next line.
+  if (!st.pending_verb.empty()) {
+    const std::string pending = std::exchange(st.pending_verb, {});
+    if (cmd == nullptr && !verb)
+      return run_goal(self, pending, w, d);
+  }
+  // While the user is asked, a bare word is the answer.
+  if (st.asking && cmd == nullptr && !verb && w.size() == 1)
+    return answer(self, w[0], d);
+  if (verb) {
+    if (args.empty()) {
+      st.pending_verb = w[0];
+      d.write("which object? (a noun, e.g. comf)\n");
+      return d.finish(true);
+    }
+    return run_goal(self, w[0], args, d);
+  }
+  if (cmd == nullptr)
+    return d.fail(unknown_word(w[0], st.verbs));
+  if (auto why = argument_error(*cmd, args.size()))
+    return d.fail(*why);
+  handlers().at(cmd->word)(self, args, d);
+}
+
+caf::behavior console_behavior(console_impl* self) {
+  self->monitor(self->state.node.root);
+  self->set_down_handler([self](caf::down_msg& m) {
+    if (m.source == self->state.node.root.address())
+      self->quit();
+  });
+  return {
+    [self](line_atom, std::string& text) { on_line(self, text); },
+    [self](goal_progress& p) { on_progress(self, p); },
+    [self](follow_atom, uint32_t goal, uint32_t epoch) {
+      on_follow(self, goal, epoch);
+    },
+    [self](stop_atom) { self->quit(); },
+  };
+}
 
 } // namespace
 
-class console::impl {
-public:
-  impl(caf::actor_system& sys, node_handles node, node_context_ptr ctx)
-    : self_(sys)
-    , node_(std::move(node))
-    , ctx_(std::move(ctx)) {
-    if (ctx_->sink)
-      ctx_->sink->name_actor(self_->id(), "console");
-    try {
-      vocab_ = io::load_vocabulary(ctx_->hubs_vocabulary.empty()
-                                     ? io::default_vocabulary_path()
-                                     : ctx_->hubs_vocabulary);
-    } catch (const std::exception& e) {
-      vocab_error_ = e.what(); // said when a goal is typed
-    }
+caf::actor spawn_console(caf::actor_system& sys, const node_handles& node,
+                         node_context_ptr ctx, console_output out) {
+  std::vector<std::string> verbs;
+  std::string vocab_error;
+  try {
+    auto v = io::load_vocabulary(ctx->hubs_vocabulary.empty()
+                                   ? io::default_vocabulary_path()
+                                   : ctx->hubs_vocabulary);
+    for (const auto& x : v.verbs)
+      verbs.push_back(x.word);
+  } catch (const std::exception& e) {
+    vocab_error = e.what(); // said when a goal is typed
   }
-
-  /// Handles one line; returns false on quit.
-  bool handle(const std::string& line) {
-    std::istringstream in{line};
-    std::string cmd;
-    if (!(in >> cmd) || cmd[0] == '#')
-      return true;
-    std::vector<std::string> args;
-    for (std::string a; in >> a;)
-      args.push_back(a);
-    if (cmd == "quit" || cmd == "exit")
-      return false;
-    if (!pending_verb_.empty()) { // the manual's two-line form: verb, noun
-      const std::string verb = std::exchange(pending_verb_, {});
-      if (args.empty() && !is_verb(cmd)) {
-        run_goal(verb, {cmd});
-        return true;
-      }
-    }
-    if (cmd != "help" && is_verb(cmd)) { // `help` alone is the console's
-      if (args.empty()) {
-        pending_verb_ = cmd;
-        std::cout << "which object? (a noun, e.g. comf)\n";
-      } else {
-        run_goal(cmd, args);
-      }
-      return true;
-    }
-    if (!dispatch(cmd, args))
-      std::cout << "error: unknown command or wrong arguments: "
-                << io::quoted(line) << " (try 'help')\n";
-    return true;
-  }
-
-  void status() {
-    ask<supervisor_actor>(
-      node_.root,
-      "status: ", [](node_report& r) { std::cout << report_text(r); },
-      report_atom::value);
-  }
-
-  /// One PMP request through the directory; throws with a clear message.
-  io::pmp_answer run_pmp(const io::pmp_command& c) {
-    auto a = lookup("pmp");
-    if (!a)
-      throw std::runtime_error("no pmp service on this node");
-    io::pmp_answer out;
-    std::string failure;
-    self_
-      ->request(caf::actor_cast<pmp_actor>(a), ctx_->request_timeout,
-                pmp_request_of(c))
-      .receive([&](pmp_reply& r) { out = pmp_answer_of(r); },
-               [&](caf::error& e) { failure = describe(e); });
-    if (!failure.empty())
-      throw std::runtime_error(failure);
-    return out;
-  }
-
-private:
-  // The word's handler, if the word and the number of arguments are known.
-  bool dispatch(const std::string& cmd, const std::vector<std::string>& args) {
-    const std::size_t n = args.size();
-    if (cmd == "help")
-      std::cout << console_help;
-    else if (cmd == "status")
-      status();
-    else if (cmd == "names")
-      ask<directory_actor>(
-        node_.directory, "names: ",
-        [](std::vector<std::string>& xs) {
-          for (auto& x : xs)
-            std::cout << "  " << x << "\n";
-        },
-        lookup_atom::value);
-    else if (cmd == "ping" && n == 1)
-      ask<ping_actor>(
-        args[0], "ping " + args[0] + ": ",
-        [](service_info& i) {
-          std::cout << i.name << "@" << i.node << " generation " << i.generation
-                    << "\n";
-        },
-        ping_atom::value);
-    else if (cmd == "encode" && n > 0)
-      for (auto& w : args)
-        ask<hubs_actor>(
-          "hubs", "", [](word_code& c) { std::cout << code_text(c); },
-          encode_atom::value, w);
-    else if (cmd == "restart" && n == 1)
-      ask<supervisor_actor>(
-        node_.root, "restart: ",
-        [&](bool) { std::cout << "restarting " << args[0] << "\n"; },
-        restart_atom::value, args[0]);
-    else if (cmd == "fault" && n == 1)
-      ask<supervisor_actor>(
-        node_.root, "fault: ",
-        [&](bool) { std::cout << "fault injected into " << args[0] << "\n"; },
-        fault_atom::value, args[0]);
-    else if (cmd == "answer" && n == 1)
-      answer(args[0]);
-    else if (cmd == "reach" && n == 3)
-      reach(args);
-    else if (cmd == "plan" && n >= 2)
-      plan_for(args);
-    else if (cmd == "memory" && n == 0)
-      ask<memory_actor>(
-        "memory", "", [](memory_stats& s) { std::cout << memory_text(s); },
-        stats_atom::value);
-    else if (cmd == "scene" && n == 0)
-      ask<opc_actor>(
-        "opc", "", [](scene& s) { std::cout << scene_text(s); },
-        scene_atom::value);
-    else if (cmd == "grasp" && n == 1)
-      ask<grasp_actor>(
-        "grasp", "", [](gripper_state& g) { std::cout << gripper_text(g); },
-        grasp_atom::value, args[0]);
-    else if (cmd == "release" && n == 0)
-      ask<grasp_actor>(
-        "grasp", "", [](gripper_state& g) { std::cout << gripper_text(g); },
-        release_atom::value);
-    else if (cmd == "insert" && n == 2)
-      ask<align_actor>(
-        "align", "", [](align_report& r) { std::cout << align_text(r); },
-        align_atom::value, args[0], args[1]);
-    else if (cmd == "arm" && n == 0)
-      ask<robot_io_actor>(
-        "robot_io", "", [](joint_state& s) { std::cout << joints_text(s); },
-        state_atom::value);
-    else
-      return false;
-    return true;
-  }
-
-  caf::actor lookup(const std::string& name) {
-    caf::actor result;
-    self_
-      ->request(node_.directory, ctx_->request_timeout, lookup_atom::value,
-                name)
-      .receive(
-        [&](caf::actor& a) { result = std::move(a); },
-        [&](caf::error& e) { std::cout << "error: " << describe(e) << "\n"; });
-    return result;
-  }
-
-  /// Asks `to` (an actor, or a service named in the directory) with xs and
-  /// waits: the reply goes to on_reply, an error is printed after `what`.
-  template <class Handle, class To, class F, class... Ts>
-  void ask(const To& to, const std::string& what, F on_reply, Ts&&... xs) {
-    Handle h;
-    if constexpr (std::is_convertible_v<const To&, std::string>) {
-      auto a = lookup(to);
-      if (!a)
-        return;
-      h = caf::actor_cast<Handle>(a);
-    } else {
-      h = to;
-    }
-    self_->request(h, ctx_->request_timeout, std::forward<Ts>(xs)...)
-      .receive(std::move(on_reply), [&](caf::error& e) {
-        std::cout << "error: " << what << describe(e) << "\n";
-      });
-  }
-
-  void reach(const std::vector<std::string>& xyz) {
-    io::pmp_command c;
-    static const char* axis[] = {"reach X (mm)", "reach Y (mm)",
-                                 "reach Z (mm)"};
-    try {
-      for (int i = 0; i < 3; ++i)
-        c.target_mm[i] =
-          io::parse_double(xyz[static_cast<std::size_t>(i)], axis[i]);
-      c.has_target = true;
-      std::cout << io::format_answer(run_pmp(c)) << "\n";
-    } catch (const std::exception& e) {
-      std::cout << "error: " << e.what() << "\n";
-    }
-  }
-
-  /// A word through the hubs; prints the error and returns nothing when
-  /// the hubs do not know it.
-  caf::optional<hub_code> hub(bool verb, const std::string& word) {
-    caf::optional<hub_code> out;
-    auto ok = [&](hub_code& c) { out = std::move(c); };
-    if (verb)
-      ask<hubs_actor>("hubs", "", ok, verb_atom::value, word);
-    else
-      ask<hubs_actor>("hubs", "", ok, noun_atom::value, word);
-    return out;
-  }
-
-  void plan_for(const std::vector<std::string>& args) {
-    auto verb = hub(true, args[0]);
-    auto noun = verb ? hub(false, args[1]) : caf::none;
-    if (!verb || !noun)
-      return;
-    plan_request req;
-    req.goal_action = static_cast<uint8_t>(verb->units.at(0));
-    req.goal_object = noun->units;
-    std::map<std::vector<uint16_t>, std::string> names{
-      {noun->units, noun->word}};
-    if (args.size() > 2 && args[2] != "in") {
-      std::cout << "error: plan VERB NOUN [in NOUN...]\n";
-      return;
-    }
-    for (std::size_t i = 3; i < args.size(); ++i) {
-      auto o = hub(false, args[i]);
-      if (!o)
-        return;
-      names[o->units] = o->word;
-      req.scene.push_back(o->units);
-    }
-    ask<memory_actor>(
-      "memory", "", [&](plan& p) { std::cout << plan_text(p, names); }, req);
-  }
-
-  bool is_verb(const std::string& w) const {
-    for (const auto& v : vocab_.verbs)
-      if (io::same_word(v.word, w))
-        return true;
-    return false;
-  }
-
-  /// A user goal to the observer, then its story until it ends or asks.
-  void run_goal(const std::string& verb,
-                const std::vector<std::string>& nouns) {
-    if (!vocab_error_.empty()) {
-      std::cout << "error: " << vocab_error_ << "\n";
-      return;
-    }
-    ask<observer_actor>(
-      "observer", "",
-      [&](goal_accepted& a) {
-        goal_ = a.goal;
-        follow_goal();
-      },
-      user_goal{verb, nouns}, caf::actor_cast<caf::actor>(self_));
-  }
-
-  /// Prints the goal's progress until it is done, failed or asks the user
-  /// (then `answer 1` or `answer 0` goes on).
-  void follow_goal() {
-    bool more = true;
-    while (more) {
-      self_->receive(
-        [&](goal_progress& p) {
-          if (p.goal != goal_)
-            return;
-          std::cout << progress_text(p);
-          more = p.kind != "done" && p.kind != "failed" && p.kind != "prompt";
-          if (p.kind != "prompt" && !more)
-            goal_ = 0;
-        },
-        caf::after(ctx_->observer_goal_timeout + ctx_->request_timeout) >>
-          [&] {
-            std::cout << "error: the observer said nothing for longer than a "
-                         "goal may take\n";
-            more = false;
-          });
-    }
-  }
-
-  void answer(const std::string& text) {
-    if (goal_ == 0) {
-      std::cout << "error: no goal is waiting for an answer\n";
-      return;
-    }
-    auto a = lookup("observer");
-    if (!a)
-      return;
-    caf::anon_send(caf::actor_cast<observer_actor>(a),
-                   user_answer{goal_, text});
-    follow_goal();
-  }
-
-  caf::scoped_actor self_;
-  node_handles node_;
-  node_context_ptr ctx_;
-  neural::vocabulary vocab_;
-  std::string vocab_error_;
-  std::string pending_verb_; // a verb typed alone, waiting for its noun
-  uint32_t goal_ = 0;        // the goal being followed (0: none)
-};
-
-console::console(caf::actor_system& sys, node_handles node,
-                 node_context_ptr ctx)
-  : impl_(std::make_unique<impl>(sys, std::move(node), std::move(ctx))) {}
-
-console::~console() = default;
-
-bool console::handle(const std::string& line) {
-  return impl_->handle(line);
+  auto shared_out = std::make_shared<console_output>(std::move(out));
+  console_impl::init_fn init = [=](console_impl* self) {
+    auto& st = self->state;
+    st.node = node;
+    st.ctx = ctx;
+    st.out = shared_out;
+    st.verbs = verbs;
+    st.vocab_error = vocab_error;
+    return console_behavior(self);
+  };
+  return sys.spawn<console_impl>(ctx, std::string{"console"}, std::move(init));
 }
 
-void console::status() {
-  impl_->status();
+void send_line(const caf::actor& console, std::string line) {
+  caf::anon_send(console, line_atom::value, std::move(line));
 }
 
-io::pmp_answer console::run_pmp(const io::pmp_command& c) {
-  return impl_->run_pmp(c);
+console_session::console_session(caf::actor_system& sys,
+                                 const node_handles& node, node_context_ptr ctx,
+                                 std::ostream& out)
+  : wait_(std::make_shared<waiting>()) {
+  auto w = wait_;
+  auto lock = std::make_shared<std::mutex>();
+  console_output o;
+  o.write = [&out, lock](const std::string& text) {
+    std::lock_guard<std::mutex> g{*lock};
+    out << text << std::flush;
+  };
+  o.done = [w](line_result r) {
+    std::lock_guard<std::mutex> g{w->m};
+    w->results.push_back(r);
+    w->cv.notify_all();
+  };
+  actor_ = spawn_console(sys, node, std::move(ctx), std::move(o));
+}
+
+console_session::~console_session() {
+  caf::anon_send(actor_, stop_atom::value);
+}
+
+line_result console_session::run(const std::string& line) {
+  send_line(actor_, line);
+  std::unique_lock<std::mutex> g{wait_->m};
+  wait_->cv.wait(g, [&] { return !wait_->results.empty(); });
+  auto r = wait_->results.front();
+  wait_->results.pop_front();
+  return r;
+}
+
+io::pmp_answer blocking_pmp(caf::actor_system& sys, const node_handles& node,
+                            const node_context_ptr& ctx,
+                            const io::pmp_command& c) {
+  caf::scoped_actor self{sys};
+  caf::actor pmp;
+  std::string failure;
+  self
+    ->request(node.directory, ctx->request_timeout, lookup_atom::value,
+              std::string{"pmp"})
+    .receive([&](caf::actor& a) { pmp = std::move(a); },
+             [&](caf::error& e) { failure = describe(e); });
+  if (!pmp)
+    throw std::runtime_error(failure.empty() ? "no pmp service on this node"
+                                             : failure);
+  io::pmp_answer out;
+  self
+    ->request(caf::actor_cast<pmp_actor>(pmp), ctx->request_timeout,
+              pmp_request_of(c))
+    .receive([&](pmp_reply& r) { out = pmp_answer_of(r); },
+             [&](caf::error& e) { failure = describe(e); });
+  if (!failure.empty())
+    throw std::runtime_error(failure);
+  return out;
 }
 
 } // namespace darwin::cli

@@ -21,35 +21,6 @@ std::string format(const char* f, Ts... xs) {
 
 } // namespace
 
-const char* const console_help = R"(console commands (darwin run):
-  VERB NOUN           a goal for the observer, e.g. asm comf or Rea FBox
-                      (also the verb alone, then the noun on the next line):
-                      the plan from memory and every step as it runs
-  answer 1|0          answer the observer's question (1: go on, 0: give up)
-  status              restarts and health of every service
-  names               every name the directory knows
-  ping NAME           who serves NAME (generation, start time)
-  encode WORD...      the hubs' stimulus code of each word
-  restart NAME        stop and respawn a service
-  fault NAME          make a service fail as if it threw (only with
-                      darwin.debug.faults=true: exercises supervision)
-  reach X Y Z         simulate a PMP reach to (X Y Z) mm
-  plan VERB NOUN [in NOUN...]
-                      ask memory for a plan (hubs turn the words into hub
-                      codes; the nouns after 'in' are the scene)
-  memory              the memory's version, episodes and density
-  scene               what the OPC sees now (from the camera's pixels) and
-                      what appeared, moved or vanished since the last look
-  grasp ID            reach the object where vision sees it, close, check
-                      opening and current, lift (grasp service)
-  insert ID TARGET    align the held object over TARGET's free hole from
-                      vision, descend, release (align service; TARGET/K
-                      picks hole K)
-  release             open the gripper where it is
-  arm                 the robot's joints, as robot_io reads them
-  quit                shut the node down
-)";
-
 std::string report_text(const node_report& r) {
   std::ostringstream out;
   out << "node " << r.node << ":\n";

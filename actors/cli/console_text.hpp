@@ -13,9 +13,6 @@
 
 namespace darwin::cli {
 
-/// The help of the console's words.
-extern const char* const console_help;
-
 /// Every service's health, one line each after the node's.
 std::string report_text(const node_report& r);
 /// A word's stimulus code.

@@ -13,38 +13,11 @@
 #include "actors/cli/cli.hpp"
 #include "io/log/log.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/text/words.hpp"
 
 namespace darwin::cli {
 
 namespace {
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j)
-    row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min(
-        {row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-/// Edit distance counting a swap of two neighbours as one edit.
-std::size_t typo_distance(const std::string& a, const std::string& b) {
-  std::size_t d = edit_distance(a, b);
-  for (std::size_t i = 0; i + 1 < a.size(); ++i) {
-    std::string s = a;
-    std::swap(s[i], s[i + 1]);
-    d = std::min(d, 1 + edit_distance(s, b));
-  }
-  return d;
-}
 
 /// The full name of a parsed (sub)command: "darwin memory list".
 std::string path_of(const CLI::App* a) {
@@ -78,7 +51,7 @@ std::string unknown_option(const CLI::App& a, const std::string& arg) {
   std::string all;
   for (const auto* o : a.get_options()) {
     for (const auto& l : o->get_lnames()) {
-      const auto d = typo_distance(name, "--" + l);
+      const auto d = io::typo_distance(name, "--" + l);
       if (d < best_d) {
         best_d = d;
         best = "--" + l;
@@ -106,6 +79,7 @@ int dispatch(int argc, char** argv) {
   action act;
   add_run(app, act);
   add_rpc(app, act);
+  add_console(app, act);
   add_trace(app, act);
   add_body_schema(app, act);
   add_memory(app, act);

@@ -17,6 +17,9 @@
 
 #include "actors/cli/cli.hpp"
 #include "actors/cli/console.hpp"
+#include "actors/cli/console_commands.hpp"
+#include "actors/cli/line_input.hpp"
+#include "actors/cli/remote_console.hpp"
 #include "actors/node.hpp"
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
@@ -35,6 +38,41 @@ struct run_options {
   bool wait = false;
   bool long_help = false;
 };
+
+// The PMP text RPC if configured: each connection is one session of the
+// original PMP protocol; a REA becomes a pmp_request through the directory.
+std::unique_ptr<io::line_server> start_pmp_rpc(caf::actor_system& sys,
+                                               const node_handles& node,
+                                               const node_context_ptr& ctx) {
+  if (ctx->pmp_rpc_port == 0)
+    return nullptr;
+  std::string token;
+  if (!ctx->pmp_rpc_token_file.empty())
+    token = io::read_token(ctx->pmp_rpc_token_file);
+  if (!io::is_loopback(ctx->pmp_rpc_host)) {
+    if (token.empty())
+      throw std::runtime_error(
+        "darwin.pmp.rpc-host " + ctx->pmp_rpc_host
+        + " is not a loopback address: the PMP RPC listens there only with "
+          "darwin.pmp.rpc-token-file set");
+    log::warn("the PMP text RPC listens on " + ctx->pmp_rpc_host
+              + ", not a loopback address: anyone who reaches it can "
+                "simulate reaches; execution needs AUTH");
+  }
+  auto rpc = std::make_unique<io::line_server>(
+    ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, node, ctx, token] {
+      auto session = std::make_shared<io::pmp_text_session>(
+        [&sys, node, ctx](const io::pmp_command& cmd) {
+          return blocking_pmp(sys, node, ctx, cmd);
+        },
+        token);
+      return
+        [session](const std::string& line) { return session->handle(line); };
+    });
+  std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":" << rpc->port()
+            << " ('darwin rpc pmp --port " << rpc->port() << "')" << std::endl;
+  return rpc;
+}
 
 int run_node(const run_options& o, const CLI::App& cmd,
              std::vector<std::string> caf_args) {
@@ -73,54 +111,32 @@ int run_node(const run_options& o, const CLI::App& cmd,
   sigaddset(&stop_signals, SIGTERM);
   if (o.wait)
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::vector<std::size_t> failed; // the input's line numbers
   {
     caf::actor_system sys{cfg};
     node_handles node = start_node(sys, ctx, cfg.values.actors);
     log::info("darwin node '" + ctx->node + "' up with "
               + std::to_string(cfg.values.actors.size()) + " service(s)");
-    {
-      console con{sys, node, ctx};
-      std::unique_ptr<io::line_server> rpc;
-      if (ctx->pmp_rpc_port != 0) {
-        // Each connection is one session of the original PMP protocol; a
-        // REA becomes a pmp_request through the directory.
-        try {
-          std::string token;
-          if (!ctx->pmp_rpc_token_file.empty())
-            token = io::read_token(ctx->pmp_rpc_token_file);
-          if (!io::is_loopback(ctx->pmp_rpc_host)) {
-            if (token.empty())
-              throw std::runtime_error(
-                "darwin.pmp.rpc-host " + ctx->pmp_rpc_host
-                + " is not a loopback address: the PMP RPC listens there "
-                  "only with darwin.pmp.rpc-token-file set");
-            log::warn("the PMP text RPC listens on " + ctx->pmp_rpc_host
-                      + ", not a loopback address: anyone who reaches it "
-                        "can simulate reaches; execution needs AUTH");
-          }
-          rpc = std::make_unique<io::line_server>(
-            ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, &node, ctx, token] {
-              auto c = std::make_shared<console>(sys, node, ctx);
-              auto session = std::make_shared<io::pmp_text_session>(
-                [c](const io::pmp_command& cmd) { return c->run_pmp(cmd); },
-                token);
-              return [session](const std::string& line) {
-                return session->handle(line);
-              };
-            });
-        } catch (const std::exception&) {
-          caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
-          throw;
+    try {
+      auto rpc = start_pmp_rpc(sys, node, ctx);
+      auto remote = start_remote_console(sys, node, ctx);
+      console_session con{sys, node, ctx, std::cout};
+      con.run("status");
+      line_input input{in, o.script.empty() && stdin_is_terminal(), "darwin> "};
+      std::size_t number = 0;
+      for (std::string line; input.next(line);) {
+        ++number;
+        if (!input.terminal()) {
+          const auto l = split_line(line);
+          if (l.comment || l.words.empty())
+            continue; // a script's blank lines and comments
+          if (!o.script.empty())
+            std::cout << "> " << line << "\n";
         }
-        std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":"
-                  << rpc->port() << " ('darwin rpc pmp --port " << rpc->port()
-                  << "')" << std::endl;
-      }
-      con.status();
-      for (std::string line; std::getline(in, line);) {
-        if (!o.script.empty())
-          std::cout << "> " << line << "\n";
-        if (!con.handle(line))
+        const auto r = con.run(line);
+        if (!r.ok)
+          failed.push_back(number);
+        if (r.quit)
           break;
       }
       if (o.wait) {
@@ -129,6 +145,9 @@ int run_node(const run_options& o, const CLI::App& cmd,
         sigwait(&stop_signals, &sig);
         log::info("stopping on signal " + std::to_string(sig));
       }
+    } catch (const std::exception&) {
+      caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+      throw;
     }
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
   }
@@ -139,6 +158,16 @@ int run_node(const run_options& o, const CLI::App& cmd,
     if (ctx->sink->dropped() > 0)
       what += " (" + std::to_string(ctx->sink->dropped()) + " dropped)";
     log::info(what);
+  }
+  if (!failed.empty() && !(o.script.empty() && stdin_is_terminal())) {
+    std::string lines;
+    for (auto n : failed)
+      lines += (lines.empty() ? "" : ", ") + std::to_string(n);
+    std::cerr << "darwin run: " << failed.size() << " command(s) of "
+              << (o.script.empty() ? std::string{"stdin"} : o.script)
+              << " failed (line " << lines
+              << "); a line expected to fail starts with '!'\n";
+    return 1;
   }
   return 0;
 }
@@ -157,7 +186,9 @@ void add_run(CLI::App& app, action& act) {
                   "record every message as JSON lines in FILE "
                   "(same as --darwin.trace=FILE)");
   run->add_option("--script", o->script,
-                  "read console commands from FILE instead of stdin");
+                  "read console commands from FILE instead of stdin; exits 1 "
+                  "when one failed (a line expected to fail starts with "
+                  "'!')");
   run->add_flag("--wait", o->wait,
                 "after the console's input ends, stay up until SIGINT or "
                 "SIGTERM");

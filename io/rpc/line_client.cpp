@@ -81,29 +81,43 @@ void line_client::connect() {
 }
 
 std::string line_client::exchange(const std::string& line) {
+  send(line);
+  return read_line();
+}
+
+void line_client::send(const std::string& line) {
   auto& p = *p_;
   if (!p.socket)
     throw line_error("is not connected");
   const std::string out = line + "\n";
-  boost::system::error_code wec, rec;
-  bool wrote = false, read = false;
-  std::size_t n = 0;
+  boost::system::error_code ec;
+  bool wrote = false;
   asio::async_write(*p.socket, asio::buffer(out),
                     [&](boost::system::error_code e, std::size_t) {
-                      wec = e;
+                      ec = e;
                       wrote = true;
                     });
+  p.run_until(wrote);
+  if (ec)
+    p.lost("went away: " + ec.message());
+}
+
+std::string line_client::read_line() {
+  auto& p = *p_;
+  if (!p.socket)
+    throw line_error("is not connected");
+  boost::system::error_code ec;
+  bool read = false;
+  std::size_t n = 0;
   asio::async_read_until(*p.socket, p.buf, '\n',
                          [&](boost::system::error_code e, std::size_t k) {
-                           rec = e;
+                           ec = e;
                            n = k;
                            read = true;
                          });
   p.run_until(read);
-  if (wrote && wec)
-    p.lost("went away: " + wec.message());
-  if (rec)
-    p.lost("went away: " + rec.message());
+  if (ec)
+    p.lost("went away: " + ec.message());
   std::string reply{asio::buffers_begin(p.buf.data()),
                     asio::buffers_begin(p.buf.data())
                       + static_cast<std::ptrdiff_t>(n - 1)};

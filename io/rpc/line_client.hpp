@@ -36,6 +36,10 @@ public:
   /// Sends `line` (a newline is added) and returns the reply without its
   /// newline.
   std::string exchange(const std::string& line);
+  /// Sends `line` (a newline is added) without waiting for a reply.
+  void send(const std::string& line);
+  /// The next line the peer sent, without its newline.
+  std::string read_line();
   void close();
   /// "host:port"
   const std::string& address() const { return address_; }

@@ -1,5 +1,5 @@
 // The node's console fuzzed on a real node (threads, not the test
-// scheduler: the console blocks on its requests as `darwin run` does):
+// scheduler: lines come from a thread outside CAF as in `darwin run`):
 // hostile lines, known words with wrong, huge, negative, NaN arguments.
 // Nothing crashes or hangs, and no reply is a dropped request's timeout.
 #include <iostream>
@@ -37,7 +37,7 @@ TEST_CASE("fuzz: the console answers every line and never times out",
                            {"hubs", "memory", "pmp", "world", "vision", "opc",
                             "robot_io", "grasp", "align"});
     {
-      cli::console con{sys, node, ctx};
+      cli::console_session con{sys, node, ctx, out};
       // No 'scene' (a frame through vision is slow under the sanitizers:
       // the acting tests cover it) and no 'quit'.
       fuzz::lines gen{5, {"status",        "names",          "ping",
@@ -47,20 +47,16 @@ TEST_CASE("fuzz: the console answers every line and never times out",
                           "help",          "ping directory", "plan asm comf in",
                           "insert fuse#1", "grasp fuse#",    "restart hubs",
                           "encode asm",    "reach 650 50"}};
-      auto* old = std::cout.rdbuf(out.rdbuf());
       for (int i = 0; i < 1200; ++i) {
         auto line = gen.next();
-        if (line.rfind("quit", 0) == 0 || line.rfind("exit", 0) == 0)
-          continue;
-        con.handle(line);
+        con.run(line);
         ++lines_done;
       }
-      std::cout.rdbuf(old);
     }
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
   }
   const auto text = out.str();
-  CHECK(lines_done > 1000);
+  CHECK(lines_done == 1200);
   CHECK(text.find("request_timeout") == std::string::npos);
   CHECK(text.find("unexpected_message") == std::string::npos);
   std::size_t errors = 0;

@@ -1,8 +1,11 @@
 // The console's replies as text, and the PMP command's units at this edge.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include <catch2/catch.hpp>
 
+#include "actors/cli/console_commands.hpp"
 #include "actors/cli/console_text.hpp"
 #include "io/units.hpp"
 
@@ -86,4 +89,53 @@ TEST_CASE("a PMP command's millimetres and degrees become SI and back",
   REQUIRE(a.joints_deg.size() == 2);
   CHECK(a.joints_deg[0] == Approx(180));
   CHECK(a.joints_deg[1] == Approx(-30));
+}
+
+TEST_CASE("the console's commands come from one table: usage, argument "
+          "counts and one-line messages",
+          "[console]") {
+  const auto* reach = cli::find_command("REACH");
+  REQUIRE(reach != nullptr);
+  CHECK(reach->word == "reach");
+  CHECK(cli::find_command("exit")->word == "quit");
+  CHECK(cli::find_command("rea") == nullptr); // a verb, not a command
+  CHECK_FALSE(cli::argument_error(*reach, 3));
+  CHECK(*cli::argument_error(*reach, 2)
+        == "'reach' takes 3 arguments, got 2: reach X Y Z");
+  CHECK(*cli::argument_error(*cli::find_command("status"), 1)
+        == "'status' takes no arguments, got 1: status");
+  CHECK(*cli::argument_error(*cli::find_command("encode"), 0)
+        == "'encode' takes at least 1 argument, got 0: encode WORD...");
+  CHECK(*cli::argument_error(*cli::find_command("help"), 2)
+        == "'help' takes 0 to 1 arguments, got 2: help [WORD]");
+  const std::vector<std::string> verbs{"rea", "grsp", "asm"};
+  CHECK(cli::unknown_word("raech", verbs)
+        == "unknown word 'raech': did you mean 'reach'? type a command "
+           "('help' lists them) or a goal VERB NOUN (verbs: rea, grsp, asm)");
+  CHECK(cli::unknown_word("zzz", verbs).find("did you mean")
+        == std::string::npos);
+  auto l = cli::split_line("  ! grasp  fuse#9 ");
+  CHECK(l.expect_failure);
+  CHECK(l.words == std::vector<std::string>{"grasp", "fuse#9"});
+  CHECK(cli::split_line("# a comment").comment);
+  CHECK(cli::split_line("   ").words.empty());
+  // `help` lists every command and the verbs; each has a one-line help.
+  const auto help = cli::help_text(verbs);
+  for (const auto& c : cli::console_commands()) {
+    INFO(c.word);
+    CHECK(help.find("  " + c.usage) != std::string::npos);
+    CHECK(cli::help_text(c.word));
+  }
+  CHECK(help.find("verbs: rea, grsp, asm") != std::string::npos);
+  CHECK_FALSE(cli::help_text("bogus"));
+}
+
+TEST_CASE("docs/console.md documents every console command", "[console]") {
+  std::ifstream in{std::string{DARWIN_SOURCE_DIR} + "/docs/console.md"};
+  REQUIRE(in);
+  const std::string doc{std::istreambuf_iterator<char>(in), {}};
+  for (const auto& c : cli::console_commands()) {
+    INFO(c.word);
+    CHECK(doc.find("| `" + c.word) != std::string::npos);
+  }
 }

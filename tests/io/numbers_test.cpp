@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/text/numbers.hpp"
+#include "io/text/words.hpp"
 
 using namespace darwin;
 
@@ -25,4 +26,19 @@ TEST_CASE("numbers are whole tokens, finite and in range", "[io][text]") {
   CHECK(io::quoted(std::string(100, 'x')).size() == 42);
   CHECK(io::format_mm(0.65, 0.05, 0.2) == "(650.0 50.0 200.0) mm");
   CHECK(io::format_mm(1e305, 0, -1e305) == "(1e+308 0.0 -1e+308) mm");
+}
+
+TEST_CASE("the closest word to a typo, and none for a word far from all",
+          "[io][text]") {
+  const std::vector<std::string> words = {"reach",  "release", "scene",
+                                          "status", "rea",     "grsp"};
+  CHECK(io::closest_word("raech", words) == "reach"); // a swap is one edit
+  CHECK(io::closest_word("STATSU", words) == "status");
+  CHECK(io::closest_word("grp", words) == "grsp");
+  CHECK(io::closest_word("xyzzy", words).empty());
+  CHECK(io::closest_word("", words).empty());
+  // A huge token is far from every word and costs nothing to compare.
+  CHECK(io::closest_word(std::string(70000, ')'), words).empty());
+  CHECK(io::typo_distance("ab", "ba") == 1);
+  CHECK(io::edit_distance("kitten", "sitting") == 3);
 }

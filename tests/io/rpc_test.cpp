@@ -1,3 +1,4 @@
+#include <atomic>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -6,8 +7,10 @@
 #include <catch2/catch.hpp>
 #include <sys/resource.h>
 
+#include "io/rpc/line_client.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
+#include "io/rpc/stream_server.hpp"
 #include "loopback_client.hpp"
 
 using namespace darwin::io;
@@ -127,4 +130,49 @@ TEST_CASE("a line over 64 KiB is refused and the connection stays",
   CHECK(c.line() == "fail line too long (over 65536 bytes); ignored");
   REQUIRE(c.send("short\n"));
   CHECK(c.line() == "echo short");
+}
+
+TEST_CASE("the stream server writes from any thread, in order, and drops "
+          "writes after it stopped",
+          "[io][rpc]") {
+  std::vector<std::thread> workers;
+  std::shared_ptr<stream_writer> kept;
+  std::atomic<int> closed{0};
+  {
+    stream_server server{"127.0.0.1", 0, [&](std::shared_ptr<stream_writer> w) {
+                           kept = w;
+                           stream_session s;
+                           // Each line is answered from another thread, in
+                           // three writes.
+                           s.on_line = [&workers, w](const std::string& l) {
+                             workers.emplace_back([w, l] {
+                               w->write("got ");
+                               w->write(l);
+                               w->write("\n");
+                               if (l == "bye")
+                                 w->close();
+                             });
+                           };
+                           s.on_error = [w](const std::string& why) {
+                             w->write(why + "\n");
+                           };
+                           s.on_close = [&closed] { ++closed; };
+                           return s;
+                         }};
+    line_client c{"127.0.0.1", server.port(), std::chrono::seconds(10)};
+    c.connect();
+    c.send("one");
+    CHECK(c.read_line() == "got one");
+    c.send(std::string(100 * 1024, 'x'));
+    CHECK(c.read_line() == "line too long (over 65536 bytes); ignored");
+    c.send("two\r"); // a terminal's CR LF is one line end
+    CHECK(c.read_line() == "got two");
+    c.send("bye");
+    CHECK(c.read_line() == "got bye");
+    CHECK_THROWS_AS(c.read_line(), line_error); // closed after its writes
+    for (auto& t : workers)
+      t.join();
+  }
+  CHECK(closed == 1);
+  kept->write("after the server stopped"); // dropped, no crash
 }

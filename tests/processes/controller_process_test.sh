@@ -32,7 +32,7 @@ grep -q "holding" "$tmp/node.log"
 grep -q "inserted after" "$tmp/node.log"
 kill -TERM $ctl
 wait $ctl 2>/dev/null || true
-printf 'arm\nquit\n' | run_node >"$tmp/gone.log" 2>&1
+printf '! arm\nquit\n' | run_node >"$tmp/gone.log" 2>&1
 cat "$tmp/gone.log"
 grep -q "connection_lost: controller $address" "$tmp/gone.log"
 echo "ok: a node acted through a controller-sim process and saw it go"

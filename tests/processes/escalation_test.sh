@@ -26,7 +26,7 @@ need() {
 # escalated error): the next fault finds the restarted generation up (two
 # faults in a row could find it still restarting, and the second then had
 # no child to fail), and the status after the last sees the escalation.
-printf 'fault hubs\nencode asm\nfault hubs\nencode asm\nfault hubs\nencode asm\nmemory\nstatus\nquit\n' |
+printf 'fault hubs\nencode asm\nfault hubs\nencode asm\nfault hubs\n! encode asm\nmemory\nstatus\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.debug.faults=true \
     --darwin.max-restarts=2 --darwin.restart-window=60s \
@@ -44,7 +44,7 @@ if grep -q "up with" "$tmp/node.log"; then
   exit 1
 fi
 passed=$((passed + 1))
-printf 'fault hubs\nquit\n' |
+printf '! fault hubs\nquit\n' |
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" >"$tmp/off.log" 2>&1
 need "fault injection is off" "$tmp/off.log"

@@ -1,0 +1,88 @@
+#include "actors/cli/remote_console.hpp"
+
+#include <stdexcept>
+
+#include <caf/actor_system.hpp>
+#include <caf/send.hpp>
+
+#include "actors/cli/console.hpp"
+#include "io/files/token.hpp"
+#include "io/log/log.hpp"
+#include "io/rpc/line_server.hpp"
+#include "messages/atoms.hpp"
+
+namespace darwin::cli {
+
+namespace {
+
+std::string marker(bool ok) {
+  return std::string(1, end_of_reply) + (ok ? " ok\n" : " fail\n");
+}
+
+} // namespace
+
+std::unique_ptr<io::stream_server>
+serve_console(caf::actor_system& sys, const node_handles& node,
+              const node_context_ptr& ctx, const std::string& host,
+              uint16_t port, const std::string& token) {
+  auto factory = [&sys, node, ctx,
+                  token](std::shared_ptr<io::stream_writer> w) {
+    console_output o;
+    o.write = [w](const std::string& text) { w->write(text); };
+    o.done = [w](line_result r) {
+      w->write(marker(r.ok));
+      if (r.quit)
+        w->close(); // a remote quit ends the session, not the node
+    };
+    auto con = spawn_console(sys, node, ctx, std::move(o));
+    auto authenticated = std::make_shared<bool>(token.empty());
+    w->write("darwin console of node '" + ctx->node + "'"
+             + (token.empty() ? "" : ": send AUTH TOKEN first")
+             + "; 'help' lists the commands\n" + marker(true));
+    io::stream_session s;
+    s.on_line = [con, w, token, authenticated](const std::string& line) {
+      if (!*authenticated) {
+        if (line.rfind("AUTH ", 0) == 0
+            && io::same_token(line.substr(5), token)) {
+          *authenticated = true;
+          w->write("authenticated\n" + marker(true));
+        } else {
+          w->write("error: this console needs AUTH TOKEN first (the token "
+                   "in the node's darwin.console.token-file)\n"
+                   + marker(false));
+        }
+        return;
+      }
+      send_line(con, line);
+    };
+    s.on_error = [w](const std::string& why) {
+      w->write("error: " + why + "\n" + marker(false));
+    };
+    s.on_close = [con] { caf::anon_send(con, stop_atom::value); };
+    return s;
+  };
+  return std::make_unique<io::stream_server>(host, port, std::move(factory));
+}
+
+std::unique_ptr<io::stream_server>
+start_remote_console(caf::actor_system& sys, const node_handles& node,
+                     const node_context_ptr& ctx) {
+  if (ctx->console_port == 0)
+    return nullptr;
+  std::string token;
+  if (!ctx->console_token_file.empty())
+    token = io::read_token(ctx->console_token_file);
+  if (!io::is_loopback(ctx->console_host) && token.empty())
+    throw std::runtime_error(
+      "darwin.console.host " + ctx->console_host
+      + " is not a loopback address: the remote console listens there only "
+        "with darwin.console.token-file set");
+  auto server =
+    serve_console(sys, node, ctx, ctx->console_host, ctx->console_port, token);
+  log::info("remote console on " + ctx->console_host + ":"
+            + std::to_string(server->port()) + " ('darwin console --connect "
+            + ctx->console_host + ":" + std::to_string(server->port()) + "')");
+  return server;
+}
+
+} // namespace darwin::cli

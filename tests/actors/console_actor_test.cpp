@@ -1,0 +1,259 @@
+// The console as an actor (docs/console.md): lines in, the goal's story
+// and the observer's prompts out as they come; on CAF's test scheduler,
+// where a line may arrive while a goal runs. Then 10 000 seeded hostile
+// lines with goals and answers among them, and the remote console over a
+// real socket.
+#include <random>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include <caf/actor_system.hpp>
+#include <caf/send.hpp>
+
+#include "actors/cli/console.hpp"
+#include "actors/cli/remote_console.hpp"
+#include "actors/fixture.hpp"
+#include "actors/observer_helpers.hpp"
+#include "actors/services.hpp"
+#include "fuzz_lines.hpp"
+#include "io/rpc/line_client.hpp"
+
+using namespace darwin;
+using darwin::test::node_fixture;
+using namespace darwin::test::observer;
+
+namespace {
+
+// A console on a test node: what it wrote, and how each line ended.
+struct console_probe {
+  std::string text;
+  std::vector<cli::line_result> results;
+  caf::actor actor;
+
+  explicit console_probe(node_fixture& n) {
+    cli::console_output o;
+    o.write = [this](const std::string& t) { text += t; };
+    o.done = [this](cli::line_result r) { results.push_back(r); };
+    actor = cli::spawn_console(n.sys, n.node, n.ctx, std::move(o));
+  }
+  ~console_probe() { caf::anon_send(actor, stop_atom::value); }
+
+  // Types a line and runs the node until nothing is left (timeouts fire
+  // only when `fire`); returns what the line wrote.
+  std::string type(node_fixture& n, const std::string& line,
+                   bool fire = false) {
+    const auto from = text.size();
+    cli::send_line(actor, line);
+    n.run(fire);
+    return text.substr(from);
+  }
+};
+
+} // namespace
+
+SCENARIO("console: a goal in the manual's words and forms, and one-line "
+         "messages for malformed lines",
+         "[console][observer]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("fuse_box", dir.path));
+  console_probe con{n};
+  WHEN("the goal is typed in two lines, in any case") {
+    CHECK(con.type(n, "ASM") == "which object? (a noun, e.g. comf)\n");
+    const auto story = con.type(n, "Comf");
+    THEN("the observer runs memory's plan and the story is printed") {
+      CHECK_THAT(story, Catch::StartsWith("memory:   plan pnp fuse stan, ali "
+                                          "fuse stan, int"));
+      CHECK_THAT(story, Catch::Contains("simulator: inserted stan#1"));
+      CHECK_THAT(story, Catch::Contains("observer: asm comf done"));
+      REQUIRE(con.results.size() == 2);
+      CHECK(con.results[0].ok);
+      CHECK(con.results[1].ok);
+    }
+  }
+  WHEN("lines are malformed") {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "error: empty line: type a command ('help' lists them) or a goal "
+           "VERB NOUN\n"},
+      {"raech 1 2 3", "error: unknown word 'raech': did you mean 'reach'?"},
+      {"reach 500abc 0 0",
+       "error: reach X (mm) must be a number, not '500abc'\n"},
+      {"reach 1 2", "error: 'reach' takes 3 arguments, got 2: reach X Y Z\n"},
+      {"status now", "error: 'status' takes no arguments, got 1: status\n"},
+      {"answer 1", "error: no goal is waiting for an answer\n"},
+      {"asm cmof", "error: darwin::unknown_word: unknown noun 'cmof'"},
+      {"plan asm comf on fuse",
+       "error: plan VERB NOUN [in NOUN...]: the third word must be 'in'"},
+    };
+    THEN("each gets one line saying what is expected, and fails") {
+      for (const auto& [line, said] : cases) {
+        INFO(line);
+        const auto out = con.type(n, line);
+        CHECK_THAT(out, Catch::StartsWith(said));
+        CHECK(std::count(out.begin(), out.end(), '\n') == 1);
+        REQUIRE_FALSE(con.results.empty());
+        CHECK_FALSE(con.results.back().ok);
+      }
+    }
+  }
+  WHEN("a line is expected to fail") {
+    con.type(n, "! grasp fuse#9");
+    con.type(n, "! status");
+    THEN("its outcome is inverted, and a success is said") {
+      REQUIRE(con.results.size() == 2);
+      CHECK(con.results[0].ok);
+      CHECK_FALSE(con.results[1].ok);
+      CHECK_THAT(con.text, Catch::Contains("expected to fail"));
+    }
+  }
+  WHEN("the user quits") {
+    con.type(n, "quit");
+    THEN("the line says so") {
+      REQUIRE(con.results.size() == 1);
+      CHECK(con.results[0].quit);
+    }
+  }
+}
+
+TEST_CASE("fuzz: 10 000 console lines with goals and answers among them: "
+          "every line ends, the node answers status, memory unchanged",
+          "[console][fuzz]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("fuse_box", dir.path));
+  auto memory = n.lookup<memory_actor>("memory");
+  auto before = n.ask<memory_stats>(memory, stats_atom::value);
+  REQUIRE(before);
+  console_probe con{n};
+  // Known words with junk arguments (no restart: the crash tests do that;
+  // no scene: a frame is slow under the sanitizers), verbs and nouns.
+  fuzz::lines gen{7,
+                  {"status",
+                   "names",
+                   "ping",
+                   "encode",
+                   "reach",
+                   "plan",
+                   "memory",
+                   "grasp",
+                   "insert",
+                   "release",
+                   "arm",
+                   "help",
+                   "answer",
+                   "quit",
+                   "exit",
+                   "rea",
+                   "grsp",
+                   "push",
+                   "asm",
+                   "pnp",
+                   "ali",
+                   "fin",
+                   "stac",
+                   "fuse",
+                   "stan",
+                   "comf",
+                   "fbox",
+                   "1",
+                   "0",
+                   "!",
+                   "#",
+                   "help rea",
+                   "plan asm comf in",
+                   "ping observer"}};
+  std::mt19937 rng{11};
+  const char* goals[] = {"asm comf",  "rea stan", "grsp fuse",
+                         "push stan", "rea comf", "stac fuse"};
+  const char* answers[] = {"1", "0", "answer 1", "answer 0", "2", "yes"};
+  int sent = 0, goals_sent = 0;
+  while (sent < 10000) {
+    // A burst of lines arrives before the node runs: lines and answers
+    // meet a goal that runs.
+    const int burst = 1 + static_cast<int>(rng() % 12);
+    for (int k = 0; k < burst && sent < 10000; ++k, ++sent) {
+      const auto dice = rng() % 500;
+      if (dice == 0) {
+        cli::send_line(con.actor, goals[rng() % 6]);
+        ++goals_sent;
+      } else if (dice < 20) {
+        cli::send_line(con.actor, answers[rng() % 6]);
+      } else {
+        cli::send_line(con.actor, gen.next());
+      }
+    }
+    n.run(rng() % 50 == 0); // now and then the timers fire
+  }
+  n.run(true);
+  n.run(true);
+  CHECK(goals_sent > 10);
+  CHECK(con.results.size() == 10000);
+  const auto tail = con.type(n, "status");
+  CHECK_THAT(tail, Catch::Contains("observer: up, 0 restart(s)"));
+  CHECK(con.results.back().ok);
+  auto after = n.ask<memory_stats>(memory, stats_atom::value);
+  REQUIRE(after);
+  CHECK(after->version == before->version);
+  CHECK(after->episodes == before->episodes);
+  CHECK(con.text.find("request_timeout") == std::string::npos);
+  CHECK(con.text.find("unexpected_message") == std::string::npos);
+}
+
+TEST_CASE("the remote console: the same commands over TCP, AUTH first, a "
+          "marker after each reply, quit ends only the session",
+          "[console][rpc]") {
+  node_config cfg;
+  cfg.set("scheduler.max-threads", 2);
+  cfg.set("logger.verbosity", caf::atom("quiet"));
+  auto ctx = std::make_shared<node_context>();
+  ctx->node = "remote";
+  {
+    caf::actor_system sys{cfg};
+    auto node = start_node(sys, ctx, {"hubs"});
+    {
+      auto server = cli::serve_console(sys, node, ctx, "127.0.0.1", 0, "t0k3n");
+      io::line_client c{"127.0.0.1", server->port(), std::chrono::seconds(20)};
+      c.connect();
+      // The reply to one line: its text lines, then whether it succeeded.
+      auto reply = [&c](std::vector<std::string>& lines) {
+        lines.clear();
+        for (;;) {
+          auto l = c.read_line();
+          if (!l.empty() && l[0] == cli::end_of_reply)
+            return l == "\x1e ok";
+          lines.push_back(l);
+        }
+      };
+      std::vector<std::string> lines;
+      CHECK(reply(lines)); // the greeting
+      CHECK_THAT(lines.at(0), Catch::Contains("send AUTH TOKEN first"));
+      c.send("ping hubs");
+      CHECK_FALSE(reply(lines));
+      CHECK_THAT(lines.at(0), Catch::StartsWith("error: this console needs "
+                                                "AUTH TOKEN first"));
+      c.send("AUTH wrong");
+      CHECK_FALSE(reply(lines));
+      c.send("AUTH t0k3n");
+      CHECK(reply(lines));
+      c.send("ping hubs");
+      CHECK(reply(lines));
+      CHECK(lines == std::vector<std::string>{"hubs@remote generation 0"});
+      c.send("pnig hubs");
+      CHECK_FALSE(reply(lines));
+      CHECK_THAT(lines.at(0), Catch::Contains("did you mean 'ping'?"));
+      c.send("quit");
+      CHECK(reply(lines));
+      CHECK_THROWS_AS(c.read_line(), io::line_error); // the session ended
+      // ... and the node did not: a new session answers.
+      io::line_client d{"127.0.0.1", server->port(), std::chrono::seconds(20)};
+      d.connect();
+      d.read_line(); // greeting
+      d.read_line(); // its marker
+      d.send("AUTH t0k3n");
+      CHECK(d.read_line() == "authenticated");
+    }
+    caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
+  }
+}
