@@ -7,7 +7,8 @@
 #   bash examples/01_spine.sh [BUILD_DIR]      (default: build)
 #
 # It writes build/demo/spine.jsonl (the raw trace), spine.json (open it in
-# https://ui.perfetto.dev) and spine.md (a Mermaid sequence diagram).
+# https://ui.perfetto.dev) and spine.md (a Mermaid sequence diagram), and
+# the same for the goal alone (spine_goal.json, spine_goal.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -20,6 +21,9 @@ mkdir -p "$out"
   --script examples/01_spine.txt
 "$build/actors/darwin" trace "$out/spine.jsonl" --to perfetto "$out/spine.json"
 "$build/actors/darwin" trace "$out/spine.jsonl" --to mermaid "$out/spine.md"
+# The goal alone (asm comf, goal 1), as a picture of the observer at work.
+"$build/actors/darwin" trace "$out/spine.jsonl" --goal 1 --to perfetto "$out/spine_goal.json"
+"$build/actors/darwin" trace "$out/spine.jsonl" --goal 1 --to mermaid "$out/spine_goal.md"
 echo
 echo "The restart and the reach as the trace saw them (from $out/spine.md):"
 grep -E "Note over|pmp_request|pmp_reply|generation 1" "$out/spine.md" | head -n 12

@@ -1,29 +1,41 @@
 #!/usr/bin/env bash
 # 05 - goals for the observer (docs/observer.md): the manual's stories of
 # sections 5.1 and 5.2 typed at the console of a single-node cell, each on
-# a fresh scene and memory: a reach, a grasp and a push from the reach-only
-# memory (the single known verbs), the assembly from the fuse-box memory,
-# and what happens when the object is not there.
+# a fresh scene and memory, as the scenarios of tests/actors/stories_test.cpp
+# and observer_actor_test.cpp run them: reaches, a grasp and pushes in the
+# whole fuse-box world from the reach-only memory (the single known verbs),
+# the assembly from the fuse-box memory, and an object that is not there.
 #
 #   bash examples/05_goals.sh [BUILD_DIR]      (default: build)
+#
+# Each story's script is the printf line: replay one by hand with
+#   darwin run --deployment config/deployments/single_node.ini \
+#     --darwin.world.scene=assembly --darwin.memory.initial=reach_only
+# and type its lines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 darwin="$build/actors/darwin"
 out="$build/demo/goals05"
-run() { # memory, then the console lines on stdin
+run() { # scene, memory, then the console lines on stdin
   rm -rf "$out"
   "$darwin" run --deployment config/deployments/single_node.ini \
-    --darwin.memory.dir="$out" --darwin.memory.initial="$1" \
-    --script /dev/stdin
+    --darwin.world.scene="$1" --darwin.memory.dir="$out" \
+    --darwin.memory.initial="$2" --script /dev/stdin |
+    grep -v '^  [a-z_]*: up, 0 restart(s)$' # the boot's status
 }
-echo "== 5.2: rea stan, from the basic reach schema"
-printf 'rea stan\nquit\n' | run reach_only
-echo "== 5.2: grsp fuse, a single known verb"
-printf 'grsp fuse\nquit\n' | run reach_only
-echo "== 5.2: push stan, a single known verb"
-printf 'push stan\nquit\n' | run reach_only
+for noun in fuse stan comf; do
+  echo "== 5.2: rea $noun, from the basic reach schema"
+  printf 'rea %s\narm\nquit\n' "$noun" | run assembly reach_only
+done
+echo "== 5.2: grsp fuse, a single known verb: the fuse is lifted"
+printf 'grsp fuse\nscene\nquit\n' | run assembly reach_only
+for noun in stan comf; do
+  echo "== 5.2: push $noun, a single known verb: it moves on the table"
+  printf 'scene\npush %s\nscene\nquit\n' "$noun" | run assembly reach_only
+done
 echo "== 5.1: asm comf, typed in the manual's two lines"
-printf 'asm\ncomf\nscene\nquit\n' | run fuse_box
-echo "== rea comf: no fuse box in this cell, the search fails and memory has no other plan"
-printf '! rea comf\nquit\n' | run reach_only
+printf 'asm\ncomf\nscene\nquit\n' | run fuse_box fuse_box
+echo "== rea comf where there is no fuse box: the search fails, memory is asked"
+echo "   again with the failed search's body state and has no other plan"
+printf '! rea comf\nquit\n' | run fuse_box reach_only

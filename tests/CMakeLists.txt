@@ -106,3 +106,9 @@ add_test(NAME memory_kill_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/memory_kill_test.sh
                  $<TARGET_FILE:memory_writer> $<TARGET_FILE:darwin>)
 set_tests_properties(memory_kill_process PROPERTIES TIMEOUT 300)
+
+# The remote console between real processes (darwin console --connect).
+add_test(NAME console_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/console_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(console_process PROPERTIES TIMEOUT 300)

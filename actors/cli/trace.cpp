@@ -18,6 +18,7 @@ namespace darwin::cli {
 void add_trace(CLI::App& app, action& act) {
   struct options {
     std::string in, format, out;
+    uint32_t goal = 0;
   };
   auto o = std::make_shared<options>();
   auto* t = app.add_subcommand(
@@ -29,9 +30,14 @@ void add_trace(CLI::App& app, action& act) {
     ->required()
     ->check(CLI::IsMember({"perfetto", "mermaid"}));
   t->add_option("OUT", o->out, "the file to write (atomically)")->required();
+  t->add_option("--goal", o->goal,
+                "only user goal N: from the user_goal request to its end, "
+                "without the directory's lookups");
   t->callback([o, &act] {
     act = [o] {
       auto records = io::read_trace(o->in);
+      if (o->goal != 0)
+        records = io::goal_records(records, o->goal);
       io::write_file_atomically(o->out, o->format == "perfetto"
                                           ? io::to_perfetto(records)
                                           : io::to_mermaid(records));

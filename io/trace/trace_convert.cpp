@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -202,6 +204,66 @@ std::string to_mermaid(const std::vector<trace_record>& records,
        << (records.size() - drawn) << " more messages not drawn\n";
   os << "```\n";
   return os.str();
+}
+
+} // namespace darwin::io
+
+namespace darwin::io {
+
+std::vector<trace_record> goal_records(const std::vector<trace_record>& records,
+                                       uint32_t goal) {
+  const std::string id = "goal_progress(" + std::to_string(goal) + ", ";
+  auto is_progress = [&](const trace_record& r, const char* kind) {
+    return r.type == "darwin::goal_progress"
+           && r.content.rfind(id + "\"" + kind + "\"", 0) == 0;
+  };
+  // The goal's acceptance, the user_goal request before it, its end.
+  std::size_t accepted = records.size(), end = records.size();
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (accepted == records.size() && is_progress(records[i], "accepted"))
+      accepted = i;
+    if (accepted < records.size()
+        && (is_progress(records[i], "done")
+            || is_progress(records[i], "failed"))) {
+      end = i;
+      break;
+    }
+  }
+  if (accepted == records.size()) {
+    std::string goals;
+    for (const auto& r : records)
+      if (r.type == "darwin::goal_progress"
+          && r.content.find("\"accepted\"") != std::string::npos)
+        goals += (goals.empty() ? "" : ", ")
+                 + r.content.substr(14, r.content.find(',') - 14);
+    throw std::invalid_argument(
+      "the trace holds no goal " + std::to_string(goal)
+      + (goals.empty() ? " (it holds no goal)"
+                       : " (it holds goal " + goals + ")"));
+  }
+  std::size_t begin = accepted;
+  while (begin > 0
+         && !(records[begin].type == "darwin::user_goal"
+              && records[begin].kind == "request"))
+    --begin;
+  // A console's request comes first; the front's forward follows it.
+  while (begin > 0 && records[begin - 1].type == "darwin::user_goal")
+    --begin;
+  if (end == records.size())
+    end = records.size() - 1; // the trace ends while the goal runs
+  std::unordered_set<std::string> lookups;
+  std::vector<trace_record> out;
+  for (std::size_t i = begin; i <= end; ++i) {
+    const auto& r = records[i];
+    if (r.type == "'lookup'") {
+      lookups.insert(r.request_id);
+      continue;
+    }
+    if (r.kind == "response" && lookups.count(r.request_id) > 0)
+      continue;
+    out.push_back(r);
+  }
+  return out;
 }
 
 } // namespace darwin::io

@@ -3,6 +3,7 @@
 /// Turns a recorded trace into views people and tools read.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,14 @@ std::string to_perfetto(const std::vector<trace_record>& records);
 /// `max_messages` records are drawn; the rest are counted in a final note.
 std::string to_mermaid(const std::vector<trace_record>& records,
                        std::size_t max_messages = 300);
+
+/// The records of user goal `goal` alone: from the user_goal request the
+/// observer answered with that goal's acceptance to the goal's done or
+/// failed progress, without the directory's lookups and their replies.
+/// Throws std::invalid_argument when the trace holds no such goal (naming
+/// the goals it holds).
+std::vector<trace_record> goal_records(const std::vector<trace_record>& records,
+                                       uint32_t goal);
 
 /// The actor's display name: "pmp#12@cell" -> "pmp@cell".
 std::string display_name(const std::string& actor);

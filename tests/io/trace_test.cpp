@@ -123,3 +123,42 @@ TEST_CASE("mermaid output draws requests, responses and events",
   CHECK(md.find("a;b") == std::string::npos); // ';' ends a Mermaid line
   CHECK(io::display_name("pmp~1#12@cell") == "pmp~1@cell");
 }
+
+TEST_CASE("one goal's records: from its user goal to its end, without the "
+          "lookups",
+          "[io][trace]") {
+  auto rec = [](std::string type, std::string kind, std::string id,
+                std::string content) {
+    return trace_record{0,
+                        "n",
+                        "a#1@n",
+                        "b#2@n",
+                        std::move(type),
+                        std::move(kind),
+                        std::move(id),
+                        std::move(content)};
+  };
+  const std::vector<trace_record> all = {
+    rec("'ping'", "request", "n/1/1", "'ping'"), // before the goal
+    rec("'lookup'", "request", "n/1/2", "'lookup', \"observer\""),
+    rec("@actor", "response", "n/1/2", "16@n"),
+    rec("darwin::user_goal", "request", "n/1/3", "user_goal(\"asm\", ...)"),
+    rec("darwin::user_goal", "request", "n/16/1", "user_goal(\"asm\", ...)"),
+    rec("darwin::goal_progress", "async", "",
+        "goal_progress(2, \"accepted\", 0, true, \"asm comf\", [])"),
+    rec("'lookup'", "request", "n/17/1", "'lookup', \"opc\""),
+    rec("@actor", "response", "n/17/1", "21@n"),
+    rec("'scene'", "request", "n/17/2", "'scene'"),
+    rec("darwin::scene", "response", "n/17/2", "scene(...)"),
+    rec("darwin::goal_progress", "async", "",
+        "goal_progress(2, \"done\", 0, true, \"asm comf done\", [])"),
+    rec("'ping'", "request", "n/1/4", "'ping'"), // after it
+  };
+  const auto g = io::goal_records(all, 2);
+  REQUIRE(g.size() == 6);
+  CHECK(g.front().content == "user_goal(\"asm\", ...)");
+  CHECK(g[3].type == "'scene'");
+  CHECK_THAT(g.back().content, Catch::Contains("\"done\""));
+  CHECK_THROWS_WITH(io::goal_records(all, 1),
+                    "the trace holds no goal 1 (it holds goal 2)");
+}
