@@ -3,6 +3,7 @@
 /// the types a deployment file must give them, the range checks) and the
 /// node context built from them. See docs/running.md for the table.
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -16,6 +17,9 @@
 #include <caf/settings.hpp>
 
 #include "actors/node.hpp"
+#include "io/log/log.hpp"
+#include "io/robot/robot_config.hpp"
+#include "io/world/world.hpp"
 #include "messages/registry.hpp"
 #include "neural/memory/episodic_memory.hpp"
 
@@ -278,6 +282,49 @@ std::string describe_parse_error(const caf::error& err) {
 
 } // namespace
 
+namespace {
+
+// A node whose cell services would drive another robot than its PMP's
+// uses the PMP robot's own cell (robot.json "cell"): `--darwin.pmp.robot=
+// icub` alone runs the iCub at its table. Returns why it cannot.
+std::string choose_cell(node_context& v) {
+  static const char* cell_services[] = {"world", "vision", "robot_io",
+                                        "grasp", "align",  "observer"};
+  bool cell = false;
+  for (auto* s : cell_services)
+    cell =
+      cell || std::find(v.actors.begin(), v.actors.end(), s) != v.actors.end();
+  if (!cell
+      || std::find(v.actors.begin(), v.actors.end(), "pmp") == v.actors.end())
+    return {};
+  try {
+    const auto robot = io::load_robot(v.pmp_robot);
+    const auto scene_robot = io::scene_robot(v.world_scene);
+    if (scene_robot == robot.name)
+      return {};
+    if (robot.cell_scene.empty())
+      return "the scene " + v.world_scene + " has the " + scene_robot
+             + " but the PMP drives the " + robot.name + ", whose robot.json "
+             + "names no cell: choose a scene for it (--darwin.world.scene)";
+    if (io::scene_robot(robot.cell_scene) != robot.name)
+      return robot.name + "'s robot.json names the cell " + robot.cell_scene
+             + ", whose robot is not the " + robot.name;
+    log::info(
+      "the PMP drives the " + robot.name + ": the cell is its own, "
+      + robot.cell_scene
+      + (robot.cell_camera.empty() ? "" : " (camera " + robot.cell_camera + ")")
+      + ", not " + v.world_scene);
+    v.world_scene = robot.cell_scene;
+    if (!robot.cell_camera.empty())
+      v.vision_camera = robot.cell_camera;
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+} // namespace
+
 std::string load_config(node_config& cfg, std::vector<std::string> args,
                         const std::string& deployment) {
   if (!deployment.empty()) {
@@ -397,7 +444,7 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
       return "darwin.actors names unknown service '" + name
              + "' (this build offers: " + known + ")";
     }
-  return {};
+  return choose_cell(v);
 }
 
 std::vector<std::string> node_option_keys() {

@@ -226,6 +226,14 @@ robot_config load_robot(const std::string& name_or_path) {
   rc.weights_path =
     (path.parent_path() / net.value("weights", std::string{"body_schema.json"}))
       .string();
+  if (j.contains("cell")) {
+    auto& c = j["cell"];
+    if (!c.is_object() || !c.contains("scene") || !c["scene"].is_string()
+        || (c.contains("camera") && !c["camera"].is_string()))
+      rd.fail("cell", "must be {\"scene\": NAME, \"camera\": NAME}");
+    rc.cell_scene = c["scene"].get<std::string>();
+    rc.cell_camera = c.value("camera", std::string{});
+  }
   if (j.contains("pmp")) {
     auto& p = j["pmp"];
     auto& pp = rc.pmp;

@@ -24,7 +24,11 @@ struct robot_config {
   Eigen::VectorXd sample_lower, sample_upper; ///< joint ranges, rad
   Eigen::VectorXd rest;                       ///< rest posture, rad
   std::vector<int> hidden;                    ///< hidden layer sizes
-  std::string weights_path;                   ///< shipped model
+  /// The robot's own cell, if robot.json names one ("cell": {"scene",
+  /// "camera"}): what a node uses when its scene has another robot.
+  std::string cell_scene;
+  std::string cell_camera;
+  std::string weights_path; ///< shipped model
   neural::pmp_params pmp;
 
   /// The sampled box: the task box grown by the margin.

@@ -419,4 +419,12 @@ table_model load_table(const std::string& name_or_path) {
   }
 }
 
+std::string scene_robot(const std::string& name_or_path) {
+  const auto path = scene_path(name_or_path);
+  const json doc = read_scene(path);
+  if (!doc.contains("robot") || !doc["robot"].is_string())
+    throw std::runtime_error("scene '" + path + "': needs \"robot\": NAME");
+  return doc["robot"].get<std::string>();
+}
+
 } // namespace darwin::io

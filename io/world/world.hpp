@@ -194,6 +194,10 @@ world load_scene(const std::string& path, unsigned seed = 0);
 /// without loading its robot. Throws std::runtime_error like load_scene.
 table_model load_table(const std::string& name_or_path);
 
+/// The name of a scene file's robot ("tx90l"), without loading it. Throws
+/// std::runtime_error like load_scene.
+std::string scene_robot(const std::string& name_or_path);
+
 /// config/scenes/NAME.json, or a path.
 std::string scene_path(const std::string& name_or_path);
 

@@ -196,3 +196,23 @@ TEST_CASE("every node option is documented in docs/running.md",
            || doc.find("`." + last + "`") != std::string::npos));
   }
 }
+
+TEST_CASE("a PMP robot other than the scene's brings its own cell, or the "
+          "node refuses to boot",
+          "[actors][config]") {
+  const std::string single =
+    std::string{DARWIN_SOURCE_DIR} + "/config/deployments/single_node.ini";
+  node_config icub;
+  CHECK(load_config(icub, {"--darwin.pmp.robot=icub"}, single).empty());
+  CHECK(icub.values.world_scene == "icub_table");
+  CHECK(icub.values.vision_camera == "icub_table");
+  node_config tx;
+  CHECK(load_config(tx, {}, single).empty());
+  CHECK(tx.values.world_scene == "fuse_box");
+  CHECK(tx.values.vision_camera == "carmine");
+  node_config rx;
+  CHECK(load_config(rx, {"--darwin.pmp.robot=rx130b"}, single)
+        == "the scene fuse_box has the tx90l but the PMP drives the rx130b, "
+           "whose robot.json names no cell: choose a scene for it "
+           "(--darwin.world.scene)");
+}
