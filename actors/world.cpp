@@ -89,6 +89,22 @@ world_actor::behavior_type world_behavior(world_impl* self) {
         return make_error(errc::not_found, e.what());
       }
     },
+    [self](remove_atom, const std::string& id) -> caf::result<std::string> {
+      try {
+        self->state.cell->remove_object(id);
+        return id;
+      } catch (const io::world_error& e) {
+        return make_error(errc::invalid_argument, e.what());
+      }
+    },
+    [self](put_atom, const std::string& kind, double x, double y,
+           double yaw) -> caf::result<std::string> {
+      try {
+        return self->state.cell->put_object(kind, x, y, yaw);
+      } catch (const io::world_error& e) {
+        return make_error(errc::invalid_argument, e.what());
+      }
+    },
   };
 }
 

@@ -30,6 +30,8 @@ using noun_atom = caf::atom_constant<caf::atom("noun")>;
 using explore_atom = caf::atom_constant<caf::atom("explore")>;
 using grab_atom = caf::atom_constant<caf::atom("grab")>;
 using load_atom = caf::atom_constant<caf::atom("load")>;
+using remove_atom = caf::atom_constant<caf::atom("remove")>;
+using put_atom = caf::atom_constant<caf::atom("put")>;
 /// The observer's own timer: a goal's deadline passed.
 using deadline_atom = caf::atom_constant<caf::atom("deadline")>;
 

@@ -99,7 +99,13 @@ using world_actor = caf::typed_actor<
   caf::replies_to<state_atom>::with<joint_state>,
   caf::replies_to<gripper_command>::with<gripper_state>,
   // Loads scene NAME with perturbation seed S; replies the object count.
-  caf::replies_to<load_atom, std::string, uint32_t>::with<uint32_t>>;
+  caf::replies_to<load_atom, std::string, uint32_t>::with<uint32_t>,
+  // Faults for the stories (`world remove`, `world put` at the console):
+  // takes object ID out of the cell; puts a new object of KIND on the
+  // table at (x, y) m, turned by yaw rad, and replies its id.
+  caf::replies_to<remove_atom, std::string>::with<std::string>,
+  caf::replies_to<put_atom, std::string, double, double, double>::with<
+    std::string>>;
 
 /// The observer (docs/observer.md): takes one user goal at a time, answers
 /// at once with goal_accepted (or errc::busy while a goal runs, errc::

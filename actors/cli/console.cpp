@@ -17,6 +17,7 @@
 #include "io/hubs/vocabulary_file.hpp"
 #include "io/text/numbers.hpp"
 #include "io/text/words.hpp"
+#include "io/units.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -344,6 +345,32 @@ void plan_for(console_impl* self, const std::vector<std::string>& args,
   });
 }
 
+// `world remove ID`, `world put KIND X Y YAW` (mm, deg).
+void world_fault(console_impl* self, const std::vector<std::string>& a,
+                 line_done d) {
+  const std::string usage = "world remove ID | world put KIND X Y YAW";
+  if (io::same_word(a[0], "remove") && a.size() == 2) {
+    return ask<world_actor, std::string>(
+      self, "world", d,
+      [](std::string& id) { return "removed " + id + " from the cell\n"; },
+      remove_atom::value, a[1]);
+  }
+  if (!io::same_word(a[0], "put") || a.size() != 5)
+    return d.fail("'world' takes remove ID or put KIND X Y YAW: " + usage);
+  double x = 0, y = 0, yaw = 0;
+  try {
+    x = io::parse_double(a[2], "world put X (mm)") * 1e-3;
+    y = io::parse_double(a[3], "world put Y (mm)") * 1e-3;
+    yaw = io::parse_double(a[4], "world put YAW (deg)") * io::deg;
+  } catch (const std::exception& e) {
+    return d.fail(e.what());
+  }
+  ask<world_actor, std::string>(
+    self, "world", d,
+    [](std::string& id) { return "put " + id + " on the table\n"; },
+    put_atom::value, a[1], x, y, yaw);
+}
+
 const std::map<std::string, handler>& handlers() {
   using args_t = const std::vector<std::string>&;
   static const std::map<std::string, handler> table = {
@@ -482,6 +509,7 @@ const std::map<std::string, handler>& handlers() {
        ask<robot_io_actor, joint_state>(self, "robot_io", d, joints_text,
                                         state_atom::value);
      }},
+    {"world", world_fault},
     {"quit", [](console_impl*, args_t, line_done d) { d.finish(true, true); }},
   };
   return table;

@@ -72,6 +72,10 @@ const std::vector<command_spec>& console_commands() {
      "release (TARGET/K picks hole K)"},
     {"release", 0, 0, "release", "open the gripper where it is"},
     {"arm", 0, 0, "arm", "the robot's joints, as robot_io reads them"},
+    {"world", 2, 5, "world remove ID | world put KIND X Y YAW",
+     "take an object out of the simulated cell, or put a new one on its "
+     "table at (X Y) mm turned by YAW deg: faults for the stories, also "
+     "while a goal waits for an answer"},
     {"quit", 0, 0, "quit",
      "end the console (a local console shuts the node down; a remote one "
      "only disconnects)"},

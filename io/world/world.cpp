@@ -156,6 +156,54 @@ void world::add_object(const std::string& id, const std::string& kind,
   objects_.push_back({id, kind, pose, "", -1});
 }
 
+void world::remove_object(const std::string& id) {
+  const auto& o = object(id);
+  if (o.held_by == "gripper")
+    throw world_error("'" + id + "' is in the gripper: release it first");
+  for (const auto& x : objects_)
+    if (x.held_by == id)
+      throw world_error("'" + id + "' holds '" + x.id + "': remove it first");
+  objects_.erase(
+    std::find_if(objects_.begin(), objects_.end(),
+                 [&](const world_object& x) { return x.id == id; }));
+}
+
+std::string world::put_object(const std::string& kind, double x, double y,
+                              double yaw) {
+  const auto& m = model(kind);
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
+    throw world_error("put " + kind + ": the place must be finite numbers");
+  if (x < table_.min_xy.x() || x > table_.max_xy.x() || y < table_.min_xy.y()
+      || y > table_.max_xy.y())
+    throw world_error(
+      "put " + kind + ": (" + std::to_string(x * 1e3).substr(0, 7) + ", "
+      + std::to_string(y * 1e3).substr(0, 7) + ") mm is off the table");
+  // Footprints as circles around their frames: a conservative overlap test.
+  const double r = 0.5 * m.size.head<2>().norm();
+  for (const auto& o : objects_) {
+    const double ro = 0.5 * model(o.kind).size.head<2>().norm();
+    const Eigen::Vector2d d =
+      o.pose.translation().head<2>() - Eigen::Vector2d{x, y};
+    if (o.held_by.empty() && d.norm() < r + ro)
+      throw world_error("put " + kind + ": the place meets '" + o.id + "' ("
+                        + std::to_string(d.norm() * 1e3).substr(0, 5)
+                        + " mm between their centres)");
+  }
+  std::string id;
+  for (int n = 1;; ++n) {
+    id = kind + "#" + std::to_string(n);
+    if (std::none_of(objects_.begin(), objects_.end(),
+                     [&](const world_object& o) { return o.id == id; }))
+      break;
+  }
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d{x, y, table_.z_m};
+  pose.linear() =
+    Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  add_object(id, kind, pose);
+  return id;
+}
+
 const world_object& world::object(const std::string& id) const {
   for (const auto& o : objects_)
     if (o.id == id)

@@ -140,6 +140,17 @@ public:
   /// or an unknown kind.
   void add_object(const std::string& id, const std::string& kind,
                   const Eigen::Isometry3d& pose);
+  /// Takes an object out of the cell (a fault the stories and benchmarks
+  /// meet: "the fuse is gone"). Throws world_error for an unknown id, the
+  /// object in the gripper (release it first) or one holding others
+  /// (remove those first).
+  void remove_object(const std::string& id);
+  /// Puts a new object of `kind` on the table at (x, y) with `yaw` (base
+  /// frame) and returns its id, KIND#N with the first free N. Throws
+  /// world_error for an unknown kind, a place off the table or one whose
+  /// footprint meets another object's.
+  std::string put_object(const std::string& kind, double x, double y,
+                         double yaw);
   const world_object& object(const std::string& id) const;
   const std::vector<world_object>& objects() const { return objects_; }
   const object_model& model(const std::string& kind) const;

@@ -108,6 +108,32 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
       CHECK_THAT(con.text, Catch::Contains("expected to fail"));
     }
   }
+  WHEN("the fuse is taken out of the cell, then put back") {
+    CHECK(con.type(n, "world remove fuse#1")
+          == "removed fuse#1 from the cell\n");
+    const auto missing = con.type(n, "grsp fuse");
+    CHECK_FALSE(con.results.back().ok);
+    CHECK(con.type(n, "world put fuse 620 130 15")
+          == "put fuse#1 on the table\n");
+    const auto back = con.type(n, "grsp fuse");
+    THEN("the goal without it fails, the one after succeeds") {
+      CHECK_THAT(missing, Catch::Contains("grsp fuse: failed (not_found: fuse "
+                                          "is not in the PlaceMap"));
+      CHECK_THAT(back, Catch::Contains("observer: grsp fuse done"));
+      CHECK(con.results.back().ok);
+    }
+    AND_THEN("bad places and ids are refused in one line") {
+      CHECK_THAT(con.type(n, "world put fuse 5000 0 0"),
+                 Catch::Contains("is off the table"));
+      CHECK_THAT(con.type(n, "world put fuse 1x 0 0"),
+                 Catch::Contains("world put X (mm) must be a number"));
+      CHECK_THAT(con.type(n, "world remove bogus#3"),
+                 Catch::Contains("no object 'bogus#3' in the cell"));
+      CHECK_THAT(
+        con.type(n, "world move fuse#1"),
+        Catch::Contains("'world' takes remove ID or put KIND X Y YAW"));
+    }
+  }
   WHEN("the user quits") {
     con.type(n, "quit");
     THEN("the line says so") {

@@ -234,3 +234,28 @@ TEST_CASE("a scene's hand and table are checked", "[io][world]") {
                               R"({"min_xy_m": [0, 0], "max_xy_m": [-1, 1]})")),
     Catch::Contains("max_xy_m must exceed"));
 }
+
+TEST_CASE("objects leave the cell and new ones are put on the table",
+          "[io][world]") {
+  auto w = io::load_scene("fuse_box");
+  w.remove_object("fuse#1");
+  CHECK_THROWS_WITH(w.object("fuse#1"), "no object 'fuse#1' in the cell");
+  CHECK_THROWS_WITH(w.remove_object("fuse#1"),
+                    "no object 'fuse#1' in the cell");
+  // Put back: the first free id, on the table, turned as asked.
+  const auto id = w.put_object("fuse", 0.60, 0.15, 30 * io::deg);
+  CHECK(id == "fuse#1");
+  const auto& f = w.object(id);
+  CHECK(f.pose.translation().isApprox(Eigen::Vector3d{0.60, 0.15, 0.0}));
+  CHECK(std::atan2(f.pose.linear()(1, 0), f.pose.linear()(0, 0))
+        == Approx(30 * io::deg));
+  CHECK(w.put_object("fuse", 0.60, 0.30, 0) == "fuse#2");
+  CHECK_THROWS_WITH(w.put_object("fuse", 0.602, 0.15, 0),
+                    Catch::StartsWith("put fuse: the place meets 'fuse#1'"));
+  CHECK_THROWS_WITH(w.put_object("fuse", 3.0, 0.0, 0),
+                    Catch::Contains("is off the table"));
+  CHECK_THROWS_WITH(w.put_object("bolt", 0.6, 0.0, 0),
+                    "no object model 'bolt'");
+  CHECK_THROWS_WITH(w.put_object("fuse", std::nan(""), 0.0, 0),
+                    Catch::Contains("finite"));
+}
