@@ -104,8 +104,8 @@ using world_actor = caf::typed_actor<
   // takes object ID out of the cell; puts a new object of KIND on the
   // table at (x, y) m, turned by yaw rad, and replies its id.
   caf::replies_to<remove_atom, std::string>::with<std::string>,
-  caf::replies_to<put_atom, std::string, double, double, double>::with<
-    std::string>>;
+  caf::replies_to<put_atom, std::string, double, double,
+                  double>::with<std::string>>;
 
 /// The observer (docs/observer.md): takes one user goal at a time, answers
 /// at once with goal_accepted (or errc::busy while a goal runs, errc::
