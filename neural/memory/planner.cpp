@@ -208,7 +208,8 @@ bool read_memory(std::vector<int> sheet, recalled_memory& m) {
   for (const auto& row : m.rows)
     if (row.kind != row_kind::body_state && row.kind != row_kind::goal_object
         && row.kind != row_kind::object_arg && row.kind != row_kind::root_goal
-        && row.payload.size() != 1)
+        && row.kind != row_kind::sub_goal_state
+        && row.kind != row_kind::goal_sub_goal_state && row.payload.size() != 1)
       return false;
   for (const auto& row : m.rows) {
     if (row.kind == row_kind::root_goal && !row.payload.empty())

@@ -13,10 +13,16 @@ struct tag_set {
 
 const std::vector<tag_set>& grammar() {
   static const std::vector<tag_set> g = {
-    {row_kind::root_goal, {48, 49}}, {row_kind::goal_object, {47, 49}},
-    {row_kind::action, {43}},        {row_kind::body_state, {46}},
-    {row_kind::sub_goal, {48}},      {row_kind::object_arg, {47}},
-    {row_kind::reward, {44}},        {row_kind::user_reward, {45}},
+    {row_kind::root_goal, {48, 49}},
+    {row_kind::goal_object, {47, 49}},
+    {row_kind::action, {43}},
+    {row_kind::body_state, {46}},
+    {row_kind::sub_goal, {48}},
+    {row_kind::object_arg, {47}},
+    {row_kind::reward, {44}},
+    {row_kind::user_reward, {45}},
+    {row_kind::sub_goal_state, {46, 48}},
+    {row_kind::goal_sub_goal_state, {46, 48, 49}},
   };
   return g;
 }
@@ -53,6 +59,10 @@ const char* to_string(row_kind k) {
     return "reward";
   case row_kind::user_reward:
     return "user reward";
+  case row_kind::sub_goal_state:
+    return "sub-goal's body state";
+  case row_kind::goal_sub_goal_state:
+    return "sub-goal's body state (goal-tagged)";
   }
   return "?";
 }

@@ -4,6 +4,7 @@
 /// (docs/memory_and_hubs.md, The sheet): columns 0-41 carry hub activity,
 /// columns 42-49 tag what a row means. Neuron index = row * 50 + column.
 
+#include <algorithm>
 #include <cstdint>
 #include <initializer_list>
 #include <stdexcept>
@@ -28,6 +29,12 @@ enum class row_kind : uint8_t {
   object_arg,  ///< tag 47: an object argument of a taught plan
   reward,      ///< tag 44: self-reward, the index of its single column
   user_reward, ///< tag 45: reward typed by the user while teaching
+  /// Tags 46+48: the body-hub state reached inside an encapsulated
+  /// sub-goal (the original's memories write it after a sub-goal's row).
+  sub_goal_state,
+  /// Tags 46+48+49: the same written with the goal tag too (once among the
+  /// original's 92 tagged rows); not part of the goal's cue.
+  goal_sub_goal_state,
 };
 
 const char* to_string(row_kind k);
@@ -66,9 +73,14 @@ std::vector<int> units_of_rows(const std::vector<int>& active,
                                std::initializer_list<int> tags,
                                bool exact = false);
 
-/// An episode's goal cue: its root-goal and goal-object rows (tag 49).
+/// An episode's goal cue: its root-goal and goal-object rows (tags 48+49
+/// and 47+49 exactly: a body state tagged 49 too is not the goal).
 inline std::vector<int> goal_rows(const std::vector<int>& active) {
-  return units_of_rows(active, {49});
+  auto out = units_of_rows(active, {48, 49}, true);
+  const auto object = units_of_rows(active, {47, 49}, true);
+  out.insert(out.end(), object.begin(), object.end());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 /// Its goal-object row alone (tags 47 and 49).

@@ -151,3 +151,61 @@ TEST_CASE("plan requests name bad hub neurons", "[neural][memory][planner]") {
   CHECK_THROWS_AS(make_plan(mem, {12, fuse, {}, {}, {}}), sheet_error);
   CHECK_THROWS_AS(make_plan(mem, {rea, {42}, {}, {}, {}}), sheet_error);
 }
+
+namespace {
+
+// Like the original's own memories: the body state reached inside an
+// encapsulated sub-goal (tags 46+48) after the sub-goal's row, and once
+// written with the goal tag too (46+48+49).
+std::vector<sheet_row> assembly_with_sub_goals() {
+  return {
+    {row_kind::sub_goal, {rea}},   {row_kind::sub_goal_state, reach_ok},
+    {row_kind::action, {pnp}},     {row_kind::object_arg, fuse},
+    {row_kind::object_arg, stan},  {row_kind::body_state, done},
+    {row_kind::sub_goal, {align}}, {row_kind::goal_sub_goal_state, search_ok},
+    {row_kind::action, {term}},    {row_kind::reward, {3}},
+    {row_kind::root_goal, {asm_}}, {row_kind::goal_object, comf}};
+}
+
+} // namespace
+
+SCENARIO("the original's rows with a sub-goal's body state are read, "
+         "stored and planned",
+         "[neural][memory][planner]") {
+  const auto rows = assembly_with_sub_goals();
+  const auto sheet = encode(rows);
+  GIVEN("an episode with tags 46+48 and 46+48+49 rows") {
+    THEN("it decodes to the same rows") {
+      const auto back = decode(sheet);
+      REQUIRE(back.size() == rows.size());
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        CHECK(back[k].kind == rows[k].kind);
+        if (rows[k].kind != row_kind::root_goal)
+          CHECK(back[k].payload == rows[k].payload);
+      }
+      CHECK(std::string{to_string(row_kind::sub_goal_state)}
+            == "sub-goal's body state");
+    }
+    THEN("its goal cue is the root goal and the goal object alone") {
+      const auto cue = goal_rows(sheet);
+      for (int n : cue)
+        CHECK((n / cols == 10 || n / cols == 11));
+      CHECK(cue.size() == 3 + 2 + comf.size() + 2);
+    }
+    WHEN("it is stored and asm comf is asked") {
+      episodic_memory mem;
+      mem.store(encode(basic_reach()));
+      mem.store(sheet);
+      auto r = make_plan(mem, {asm_, comf, {fuse, stan}, {}, {}});
+      THEN("the plan is its steps, the state rows left out") {
+        REQUIRE(r.found);
+        CHECK(actions_of(r) == std::vector<int>{rea, pnp, align, term});
+        REQUIRE(r.steps.size() == 4);
+        CHECK(r.steps[0].sub_goal);
+        CHECK(r.steps[2].sub_goal);
+        CHECK(r.steps[1].objects == std::vector<std::vector<int>>{fuse, stan});
+        CHECK(r.reward == 3);
+      }
+    }
+  }
+}
