@@ -124,6 +124,11 @@ void each_option(node_context& c, F&& f) {
     "how long one user goal may take before it fails");
   f(c.observer_max_resumes, "observer.max-resumes",
     "steps run again after a lost service, per goal", range{0, 100});
+  f(c.observer_explore, "observer.explore",
+    "when memory has no plan after a failed step: \"help\" (ask the user: "
+    "1 the scene is fixed, 0 give up) or \"quit\" (fail the goal)");
+  f(c.observer_answer_timeout, "observer.answer-timeout",
+    "how long the observer waits for the user's answer before it gives up");
   f(c.debug_faults, "debug.faults",
     "accept the console's 'fault NAME' (a service fails as if it threw): "
     "for exercising restarts and escalation, off in production");
@@ -425,6 +430,9 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
       return std::string("darwin.memory.recall-kernels: ") + e.what();
     }
   }
+  if (v.observer_explore != "help" && v.observer_explore != "quit")
+    return "darwin.observer.explore must be \"help\" or \"quit\", not \""
+           + v.observer_explore + "\"";
   if (v.on_escalation != "report" && v.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
            + v.on_escalation + "\"";

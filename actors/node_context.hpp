@@ -80,6 +80,10 @@ struct node_context {
   /// Steps run again after a lost (crashed, restarted, timed-out) service,
   /// per goal.
   uint32_t observer_max_resumes = 2;
+  /// "help" (ask the user when memory has no plan after a failure) or
+  /// "quit".
+  std::string observer_explore = "help";
+  caf::timespan observer_answer_timeout = std::chrono::seconds(120);
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
   bool debug_faults = false;
 };

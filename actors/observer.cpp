@@ -33,9 +33,10 @@ struct observer_state {
   std::unique_ptr<ob::goal> goal;
   uint32_t next_id = 1;
   uint32_t current = 0;
-  caf::actor client;   ///< who gave the goal: its progress goes there
-  bool asking = false; ///< the user was asked: user_answer answers
-  double robot_s = 0;  ///< the goal's motions, robot time
+  caf::actor client;    ///< who gave the goal: its progress goes there
+  bool asking = false;  ///< the user was asked: user_answer answers
+  uint32_t prompts = 0; ///< prompts of this goal: the answer timer's id
+  double robot_s = 0;   ///< the goal's motions, robot time
   std::chrono::steady_clock::time_point started;
 };
 
@@ -169,7 +170,10 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
       align_atom::value, c->object, c->target);
     return;
   case k::ask_user:
-    self->state.asking = true; // the prompt went out with the reports
+    // The prompt went out with the reports; no answer in time gives up.
+    self->state.asking = true;
+    self->delayed_send(self, ctx->observer_answer_timeout, deadline_atom::value,
+                       id, ++self->state.prompts);
     return;
   }
 }
@@ -237,6 +241,20 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       flush(self);
       perform(self, ctx, std::move(next));
     },
+    [self, ctx](deadline_atom, uint32_t id, uint32_t prompt) {
+      auto& st = self->state;
+      if (!st.goal || st.current != id || st.goal->finished() || !st.asking
+          || prompt != st.prompts)
+        return;
+      st.asking = false;
+      const auto s = std::chrono::duration_cast<std::chrono::seconds>(
+                       ctx->observer_answer_timeout)
+                       .count();
+      auto next = st.goal->on_primitive(ob::outcome::failure(
+        "timeout", "no answer within " + std::to_string(s) + " s"));
+      flush(self);
+      perform(self, ctx, std::move(next));
+    },
     [self](deadline_atom, uint32_t id) {
       auto& st = self->state;
       if (!st.goal || st.current != id || st.goal->finished())
@@ -259,6 +277,7 @@ service_factory observer_service() {
       std::make_shared<const neural::vocabulary>(io::load_vocabulary(path));
     ob::goal_options options;
     options.max_resumes = static_cast<int>(ctx->observer_max_resumes);
+    options.explore = ctx->observer_explore;
     ob::goal probe(*vocab, options); // the body states are all there
     auto init = [shared, vocab, options, ctx](observer_impl* self) {
       self->state.bundle = shared;

@@ -4,7 +4,8 @@
 # a fresh scene and memory, as the scenarios of tests/actors/stories_test.cpp
 # and observer_actor_test.cpp run them: reaches, a grasp and pushes in the
 # whole fuse-box world from the reach-only memory (the single known verbs),
-# the assembly from the fuse-box memory, and an object that is not there.
+# the assembly from the fuse-box memory, an object that is not there, and
+# (7.4) asking the user for help when memory has no plan after a failure.
 #
 #   bash examples/05_goals.sh [BUILD_DIR]      (default: build)
 #
@@ -37,5 +38,10 @@ done
 echo "== 5.1: asm comf, typed in the manual's two lines"
 printf 'asm\ncomf\nscene\nquit\n' | run fuse_box fuse_box
 echo "== rea comf where there is no fuse box: the search fails, memory is asked"
-echo "   again with the failed search's body state and has no other plan"
-printf '! rea comf\nquit\n' | run fuse_box reach_only
+echo "   again with the failed search's body state and has no other plan; the"
+echo "   observer asks for help, the user gives up (0)"
+printf 'rea comf\n! 0\nquit\n' | run fuse_box reach_only
+echo "== 7.4: the fuse is gone; the observer asks for help, the user puts it"
+echo "   back and types 1: the search runs again and the reach succeeds"
+printf 'world remove fuse#1\nrea fuse\nworld put fuse 620 130 0\n1\nquit\n' |
+  run fuse_box reach_only

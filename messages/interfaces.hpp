@@ -116,8 +116,10 @@ using observer_actor =
   caf::typed_actor<ping_iface,
                    caf::replies_to<user_goal, caf::actor>::with<goal_accepted>,
                    caf::reacts_to<user_answer>,
-                   // Its own timer: goal N's deadline passed.
-                   caf::reacts_to<deadline_atom, uint32_t>>;
+                   // Its own timers: goal N's deadline passed; the user
+                   // did not answer goal N's prompt K in time.
+                   caf::reacts_to<deadline_atom, uint32_t>,
+                   caf::reacts_to<deadline_atom, uint32_t, uint32_t>>;
 
 /// Object property collector: what and where.
 using opc_actor =

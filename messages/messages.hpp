@@ -76,7 +76,8 @@ typename Inspector::result_type inspect(Inspector& f, goal_accepted& x) {
 /// order; the last one's kind is "done" or "failed" (docs/observer.md).
 struct goal_progress {
   uint32_t goal = 0;
-  /// accepted, plan_received, step_started, step_done, replanned, resumed,
+  /// accepted, plan_received, step_started, step_done, replanned, explored,
+  /// resumed,
   /// prompt, done, failed
   std::string kind;
   int32_t depth = 0; ///< 0: the user's goal, 1..: sub-goals

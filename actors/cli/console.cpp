@@ -195,7 +195,10 @@ void on_progress(console_impl* self, goal_progress& p) {
   auto& st = self->state;
   if (p.goal != st.goal || st.goal == 0)
     return; // a goal this console does not follow
-  st.goal_line.write(progress_text(p));
+  // Through the console's output: after a prompt no line is open, and the
+  // goal may still end (no answer in time, its deadline).
+  if (st.out->write)
+    st.out->write(progress_text(p));
   if (p.kind == "done" || p.kind == "failed") {
     end_goal(self, p.kind == "done");
   } else if (p.kind == "prompt") {

@@ -144,6 +144,8 @@ std::string progress_text(const goal_progress& p) {
     return "memory:   " + indent + "plan " + p.text + "\n";
   if (p.kind == "replanned")
     return "memory:   " + indent + "new plan " + p.text + "\n";
+  if (p.kind == "explored")
+    return "observer: " + indent + p.text + "\n";
   if (p.kind == "step_started")
     return "observer: " + indent + p.text + "\n";
   if (p.kind == "step_done")

@@ -77,6 +77,8 @@ const char* to_string(report::kind k) {
     return "step_done";
   case report::kind::replanned:
     return "replanned";
+  case report::kind::explored:
+    return "explored";
   case report::kind::resumed:
     return "resumed";
   case report::kind::prompt:
@@ -384,16 +386,18 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     return std::nullopt;
   }
   case act::seek_help:
-    prims_.push_back(command{k::ask_user,
-                             {},
-                             {},
-                             {},
-                             {},
-                             {},
-                             "I cannot go on with '" + verb_word(f.action) + " "
-                               + f.noun
-                               + "'. Fix the scene and type 1, or 0 to give "
-                                 "up."});
+    prims_.push_back(command{
+      k::ask_user,
+      {},
+      {},
+      {},
+      {},
+      {},
+      "I cannot go on with '" + verb_word(f.action) + " " + f.noun + "'"
+        + (s.exploration && !last_failure_.empty() ? ": " + last_failure_
+                                                   : std::string{})
+        + ". Fix the scene and type 1, or 0 to give "
+          "up."});
     return std::nullopt;
   default:
     return outcome::failure("not_supported",
@@ -437,6 +441,15 @@ std::optional<command> goal::finish_step(const outcome& o) {
       o.ok, body);
   if (o.ok) {
     ++f.step;
+    if (s.action == act::seek_help) {
+      // The user fixed the scene: look again before the next step (the
+      // failed one, again) binds its objects.
+      state_ = state::looking;
+      resuming_ = true;
+      last_ = look_command();
+      waiting_ = last_.what;
+      return last_;
+    }
     return begin_step();
   }
   if (s.action == act::seek_help)
@@ -466,9 +479,21 @@ std::optional<command> goal::frame_done() {
 }
 
 std::optional<command> goal::explore(const std::string& why) {
-  // The exploration hook: the next issue (cumulative learning) explores or
-  // asks for help here; until then the goal stops, saying why.
-  return fail(why);
+  // Only after a failed step (a goal memory knows nothing of is taught,
+  // not explored), within the goal's budget.
+  if (o_.explore != "help" || state_ != state::replanning
+      || explorations_ >= o_.max_explorations)
+    return fail(why);
+  ++explorations_;
+  // Seek help before the failed step, which then runs again.
+  frame& f = frames_.back();
+  f.plan.steps.insert(f.plan.steps.begin() + static_cast<long>(f.step),
+                      plan_step{act::seek_help, {}, false, true});
+  say(report::kind::explored, "asking for help, then "
+                                + step_text(f.plan.steps[f.step + 1])
+                                + " again (" + why + ")");
+  state_ = state::running;
+  return begin_step();
 }
 
 std::optional<command> goal::fail(const std::string& why) {

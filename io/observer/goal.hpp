@@ -118,6 +118,7 @@ struct report {
     step_started,
     step_done, ///< with the body state after it (ok or not)
     replanned, ///< a new plan after a failed step
+    explored,  ///< no plan after a failed step: exploring (asking for help)
     resumed,   ///< a service was lost; the step runs again
     prompt,    ///< the user is asked for help
     done,
@@ -145,8 +146,14 @@ enum class state { idle, looking, planning, running, replanning, done, failed };
 const char* to_string(state s);
 
 struct goal_options {
-  int max_depth = 3;        ///< nested sub-goals below the user's goal
-  int max_replans = 3;      ///< new plans per goal or sub-goal after failures
+  int max_depth = 3;   ///< nested sub-goals below the user's goal
+  int max_replans = 3; ///< new plans per goal or sub-goal after failures
+  /// What the goal does when memory has no plan after a failed step (the
+  /// exploration): "help" asks the user (the manual's seek help: 1, the
+  /// scene is fixed, and the failed step runs again; 0, give up), "quit"
+  /// fails the goal with the reason.
+  std::string explore = "help";
+  int max_explorations = 2; ///< per goal; then the goal fails
   int max_resumes = 2;      ///< steps run again after a lost service, per goal
   double approach_m = 0.10; ///< `rea`: the tool this far above the object
   double carry_m = 0.08;    ///< `pnp`: carried this far above the place
@@ -251,6 +258,7 @@ private:
   bool check_scene_ = false; ///< the step's look decides it (fin, obs)
   std::string bound_noun_;   ///< fin: the object searched for
   int resumes_ = 0;
+  int explorations_ = 0;
   bool resuming_ = false; ///< the look before a step runs again
   bool holding_ = false;
   command::kind waiting_ = command::kind::look;

@@ -112,13 +112,14 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
     CHECK(con.type(n, "world remove fuse#1")
           == "removed fuse#1 from the cell\n");
     const auto missing = con.type(n, "grsp fuse");
-    CHECK_FALSE(con.results.back().ok);
+    CHECK(con.results.back().ok); // it ends at the observer's question
     CHECK(con.type(n, "world put fuse 620 130 15")
           == "put fuse#1 on the table\n");
-    const auto back = con.type(n, "grsp fuse");
-    THEN("the goal without it fails, the one after succeeds") {
+    const auto back = con.type(n, "1");
+    THEN("the grasp fails, the observer asks, and after 1 it succeeds") {
       CHECK_THAT(missing, Catch::Contains("grsp fuse: failed (not_found: fuse "
                                           "is not in the PlaceMap"));
+      CHECK_THAT(missing, Catch::Contains("observer asks: "));
       CHECK_THAT(back, Catch::Contains("observer: grsp fuse done"));
       CHECK(con.results.back().ok);
     }
@@ -139,6 +140,60 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
     THEN("the line says so") {
       REQUIRE(con.results.size() == 1);
       CHECK(con.results[0].quit);
+    }
+  }
+}
+
+SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
+         "user puts the fuse back and types 1, the reach succeeds",
+         "[console][observer][story]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("reach_only", dir.path));
+  console_probe con{n};
+  GIVEN("the fuse is not in the cell") {
+    con.type(n, "world remove fuse#1");
+    WHEN("the user types rea fuse") {
+      const auto asked = con.type(n, "rea fuse");
+      THEN("the search fails, memory has no plan, the observer asks") {
+        CHECK_THAT(asked, Catch::Contains("fin: failed (not_found"));
+        CHECK_THAT(asked, Catch::Contains("observer: asking for help, then "
+                                          "fin again (no relevant memory "
+                                          "after fin failed"));
+        CHECK_THAT(asked, Catch::Contains("observer asks: I cannot go on with "
+                                          "'rea fuse': fin failed"));
+        CHECK(con.results.back().ok); // the line ends at the prompt
+        AND_WHEN("the user puts the fuse back and types 1") {
+          con.type(n, "world put fuse 620 130 0");
+          const auto after = con.type(n, "1");
+          THEN("the search runs again and the reach succeeds") {
+            CHECK_THAT(after, Catch::Contains("[help]: ok [body 2 5]"));
+            CHECK_THAT(after, Catch::Contains("fin: ok [body 18 19 23]"));
+            CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
+            CHECK(con.results.back().ok);
+          }
+        }
+        AND_WHEN("the user types something else, then 0") {
+          const auto junk = con.type(n, "yes");
+          const auto gave_up = con.type(n, "0");
+          THEN("the observer asks again, then the goal fails with the "
+               "reason") {
+            CHECK_THAT(junk, Catch::Contains("type 1 (the scene is fixed) or 0 "
+                                             "(give up), not 'yes'"));
+            CHECK_THAT(gave_up, Catch::Contains("goal failed: the user gave up "
+                                                "(the user typed 0)"));
+            CHECK_FALSE(con.results.back().ok);
+          }
+        }
+        AND_WHEN("nobody answers") {
+          n.run(true); // the timers fire: the answer's time is up
+          THEN("the goal gives up with that reason") {
+            CHECK_THAT(con.text, Catch::Contains("goal failed: the user gave "
+                                                 "up (no answer within 120 "
+                                                 "s)"));
+          }
+        }
+      }
     }
   }
 }

@@ -171,7 +171,10 @@ SCENARIO("observer: a service the node does not host: the step fails "
     std::vector<std::string> services = observer_cell;
     services.erase(std::find(services.begin(), services.end(), "align"));
     node_fixture n(builtin_services(), services, 3, false,
-                   cell("fuse_box", dir.path));
+                   [&](node_context& c) {
+                     cell("fuse_box", dir.path)(c);
+                     c.observer_explore = "quit"; // no asking for help
+                   });
     auto observer = n.lookup<observer_actor>("observer");
     WHEN("the user types asm comf") {
       n.self->send(observer, user_goal{"asm", {"comf"}}, me(n));

@@ -30,9 +30,11 @@ struct story {
   temp_dir dir;
   node_fixture n;
   explicit story(const std::string& memory, const std::string& scene = world,
-                 bool trace = false)
-    : n(builtin_services(), observer_cell, 3, trace,
-        cell(memory, dir.path, scene)) {}
+                 bool trace = false, std::string explore = "help")
+    : n(builtin_services(), observer_cell, 3, trace, [=](node_context& c) {
+      cell(memory, dir.path, scene)(c);
+      c.observer_explore = explore;
+    }) {}
 
   // The goal, run to its end; its progress in order.
   std::vector<goal_progress> run(const std::string& verb,
@@ -140,7 +142,7 @@ SCENARIO("manual 5.2: an object missing from the scene fails the search "
          "[observer][story]") {
   GIVEN("the fuse-box cell, which has no fuse box, and the reach-only "
         "memory") {
-    story s{"reach_only", "fuse_box", true};
+    story s{"reach_only", "fuse_box", true, "quit"}; // no asking for help
     WHEN("the user types rea comf") {
       const auto ps = s.run("rea", "comf");
       THEN("the search fails with the search_fail state, memory is asked "

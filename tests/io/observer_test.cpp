@@ -27,7 +27,7 @@ const neural::vocabulary& vocab() {
 // A goal, a memory that plans for it, a scene, and a cell that answers the
 // primitives (all succeed unless `act` says otherwise).
 struct cell {
-  goal g{vocab()};
+  goal g;
   mm::episodic_memory mem;
   std::vector<seen_object> scene = {
     {"fuse#1", "fuse", {0.55, -0.05, 0.02}, 0.3},
@@ -38,7 +38,9 @@ struct cell {
   std::vector<command> done;       // every command, in order
   std::vector<plan_query> queries; // what memory was asked
 
-  explicit cell(std::vector<std::vector<mm::sheet_row>> episodes) {
+  explicit cell(std::vector<std::vector<mm::sheet_row>> episodes,
+                goal_options o = {})
+    : g(vocab(), o) {
     for (const auto& e : episodes)
       mem.store(mm::encode(e));
   }
@@ -158,10 +160,16 @@ TEST_CASE("observer: rea fuse runs the basic reach (fin, rea, int), words "
   CHECK(t[1].body == c.g.body_state("reach_ok"));
 }
 
+goal_options quitting() {
+  goal_options o;
+  o.explore = "quit";
+  return o;
+}
+
 TEST_CASE("observer: a missing object fails the search with its body state, "
           "the reach-only memory then has no plan",
           "[observer]") {
-  cell c({mm::basic_reach("fuse")});
+  cell c({mm::basic_reach("fuse")}, quitting());
   c.scene.erase(c.scene.begin()); // no fuse on the table
   c.run(c.g.start("rea", {"fuse"}));
   REQUIRE(c.g.now() == state::failed);
@@ -178,7 +186,7 @@ TEST_CASE("observer: a missing object fails the search with its body state, "
 
 TEST_CASE("observer: a failed grasp replans with the grasp's body state",
           "[observer]") {
-  cell c({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
+  cell c({mm::basic_reach("fuse"), mm::fuse_box_assembly()}, quitting());
   int grasps = 0;
   c.act = [&](const command& x) {
     if (x.what == kind::grasp && grasps++ == 0)
@@ -193,6 +201,71 @@ TEST_CASE("observer: a failed grasp replans with the grasp's body state",
   CHECK(c.g.now() == state::failed);
   CHECK_THAT(c.g.reason(), Catch::Contains("no relevant memory after pnp fuse "
                                            "stan failed (grasp_failed"));
+}
+
+TEST_CASE("observer: with no plan after a failure it seeks help, and the "
+          "failed step runs again once the user fixed the scene",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse")}); // explore "help", the default
+  const seen_object fuse = c.scene.front();
+  c.scene.erase(c.scene.begin());
+  std::string prompt;
+  c.act = [&](const command& x) {
+    if (x.what == kind::ask_user) { // the user puts the fuse back, types 1
+      prompt = x.text;
+      c.scene.insert(c.scene.begin(), fuse);
+    }
+    return outcome::success();
+  };
+  c.run(c.g.start("rea", {"fuse"}));
+  REQUIRE(c.g.now() == state::done);
+  CHECK_THAT(prompt, Catch::StartsWith("I cannot go on with 'rea fuse': fin "
+                                       "failed (not_found")
+                       && Catch::EndsWith("Fix the scene and type 1, or 0 to "
+                                          "give up."));
+  // The present: the failed search, the help, the search again, the reach.
+  const auto& t = c.g.present();
+  REQUIRE(t.size() == 5);
+  CHECK(t[0].body == c.g.body_state("search_fail"));
+  CHECK(t[1].action == mm::act::seek_help);
+  CHECK(t[1].body == c.g.body_state("help_ok"));
+  CHECK(t[2].body == c.g.body_state("search_ok"));
+  CHECK(t[3].body == c.g.body_state("reach_ok"));
+  CHECK(t[4].action == mm::act::terminate);
+  CHECK(mm::decode(mm::encode(c.g.present_rows())).size()
+        == c.g.present_rows().size());
+  const auto r = kinds_of(c.g.take_reports());
+  CHECK(std::count(r.begin(), r.end(), report::kind::prompt) == 1);
+}
+
+TEST_CASE("observer: the user gives up, or never fixes the scene: the goal "
+          "fails with the reason",
+          "[observer]") {
+  SECTION("0 at the prompt") {
+    cell c({mm::basic_reach("fuse")});
+    c.scene.erase(c.scene.begin());
+    c.act = [](const command& x) {
+      return x.what == kind::ask_user
+               ? outcome::failure("cancelled", "the user typed 0")
+               : outcome::success();
+    };
+    c.run(c.g.start("rea", {"fuse"}));
+    REQUIRE(c.g.now() == state::failed);
+    CHECK(c.g.reason() == "the user gave up (the user typed 0)");
+  }
+  SECTION("1 at every prompt, the fuse still missing") {
+    cell c({mm::basic_reach("fuse")});
+    c.scene.erase(c.scene.begin());
+    c.run(c.g.start("rea", {"fuse"}));
+    REQUIRE(c.g.now() == state::failed);
+    // Two explorations, then the reason memory gave.
+    int prompts = 0;
+    for (const auto& x : c.done)
+      prompts += x.what == kind::ask_user;
+    CHECK(prompts == goal_options{}.max_explorations);
+    CHECK_THAT(c.g.reason(), Catch::StartsWith("no relevant memory after fin "
+                                               "failed"));
+  }
 }
 
 TEST_CASE("observer: unknown words and wrong goals are refused with what is "
