@@ -59,20 +59,8 @@ public:
   ~node_fixture() {
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
     run();
-    drain();
     if (!trace_path.empty())
       std::remove(trace_path.c_str());
-  }
-
-  /// Drops what is left in the test's mailbox. A timeout fired for a
-  /// request already answered, or a reply that came after its timeout,
-  /// waits there for a receive; it names the test's actor (and a reply may
-  /// carry a service's handle), so left there it keeps them alive past the
-  /// node's end (LeakSanitizer reports it).
-  void drain() {
-    for (int k = 0; k < 1000 && !self->mailbox().empty(); ++k)
-      self->receive([](caf::message&) {},
-                    caf::after(std::chrono::seconds(0)) >> [] {});
   }
 
   /// Runs every pending job; fires timeouts only if `fire_timeouts`.

@@ -170,6 +170,11 @@ SCENARIO("manual 5.2: an object missing from the scene fails the search "
         for (const auto& c : asked)
           with_body += c.find("20, 21, 22") != std::string::npos;
         CHECK(with_body == 1);
+        // A last request: the test's actor takes the late timeouts the
+        // idle runs fired for its earlier requests, which would otherwise
+        // stay in its mailbox past the node (LeakSanitizer).
+        CHECK(s.n.ask<service_info>(s.n.lookup<observer_actor>("observer"),
+                                    ping_atom::value));
       }
     }
   }
