@@ -101,12 +101,7 @@ int run_client(const console_options& o) {
     return 1;
   }
   if (!failed.empty() && !(o.script.empty() && stdin_is_terminal())) {
-    std::string lines;
-    for (auto n : failed)
-      lines += (lines.empty() ? "" : ", ") + std::to_string(n);
-    std::cerr << "darwin console: " << failed.size() << " command(s) failed "
-              << "(line " << lines
-              << "); a line expected to fail starts with '!'\n";
+    std::cerr << "darwin console: " << failed_lines_text(failed) << "\n";
     return 1;
   }
   return 0;

@@ -112,6 +112,16 @@ console_line split_line(const std::string& line) {
   return out;
 }
 
+std::string failed_lines_text(const std::vector<std::size_t>& lines,
+                              const std::string& source) {
+  std::string numbers;
+  for (auto n : lines)
+    numbers += (numbers.empty() ? "" : ", ") + std::to_string(n);
+  return std::to_string(lines.size()) + " command(s) "
+         + (source.empty() ? "" : "of " + source + " ") + "failed (line "
+         + numbers + "); a line expected to fail starts with '!'";
+}
+
 std::optional<std::string> argument_error(const command_spec& c,
                                           std::size_t n) {
   if (n >= c.min_args && n <= c.max_args)

@@ -36,6 +36,11 @@ struct console_line {
 };
 console_line split_line(const std::string& line);
 
+/// What a script says when some of its lines failed: "N command(s) [of
+/// SOURCE] failed (line a, b); a line expected to fail starts with '!'".
+std::string failed_lines_text(const std::vector<std::size_t>& lines,
+                              const std::string& source = {});
+
 /// Why `n` arguments do not fit `c` ("'reach' takes 3 arguments, got 2:
 /// reach X Y Z"), or nothing when they fit.
 std::optional<std::string> argument_error(const command_spec& c, std::size_t n);

@@ -160,13 +160,10 @@ int run_node(const run_options& o, const CLI::App& cmd,
     log::info(what);
   }
   if (!failed.empty() && !(o.script.empty() && stdin_is_terminal())) {
-    std::string lines;
-    for (auto n : failed)
-      lines += (lines.empty() ? "" : ", ") + std::to_string(n);
-    std::cerr << "darwin run: " << failed.size() << " command(s) of "
-              << (o.script.empty() ? std::string{"stdin"} : o.script)
-              << " failed (line " << lines
-              << "); a line expected to fail starts with '!'\n";
+    std::cerr << "darwin run: "
+              << failed_lines_text(failed,
+                                   o.script.empty() ? "stdin" : o.script)
+              << "\n";
     return 1;
   }
   return 0;

@@ -127,6 +127,9 @@ TEST_CASE("the console's commands come from one table: usage, argument "
     CHECK(cli::help_text(c.word));
   }
   CHECK(help.find("verbs: rea, grsp, asm") != std::string::npos);
+  CHECK(cli::failed_lines_text({4, 9}, "run.txt")
+        == "2 command(s) of run.txt failed (line 4, 9); a line expected to "
+           "fail starts with '!'");
   CHECK_FALSE(cli::help_text("bogus"));
 }
 
