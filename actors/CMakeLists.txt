@@ -40,6 +40,7 @@ add_executable(darwin
   cli/line_input.cpp
   cli/trace.cpp
   cli/body_schema.cpp
+  cli/synergy.cpp
   cli/memory.cpp
   cli/world.cpp
   cli/calibrate.cpp

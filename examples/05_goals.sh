@@ -4,7 +4,7 @@
 # a fresh scene and memory, as the scenarios of tests/actors/stories_test.cpp
 # and observer_actor_test.cpp run them: reaches, a grasp and pushes in the
 # whole fuse-box world from the reach-only memory (the single known verbs),
-# the assembly from the fuse-box memory, an object that is not there, and
+# the assembly from the fuse-box memory (on the TX90L and on the iCub), an object that is not there, and
 # (7.4) asking the user for help when memory has no plan after a failure.
 #
 #   bash examples/05_goals.sh [BUILD_DIR]      (default: build)
@@ -18,11 +18,11 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 darwin="$build/actors/darwin"
 out="$build/demo/goals05"
-run() { # scene, memory, then the console lines on stdin
+run() { # scene, memory, [more options], then the console lines on stdin
   rm -rf "$out"
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.world.scene="$1" --darwin.memory.dir="$out" \
-    --darwin.memory.initial="$2" --script /dev/stdin |
+    --darwin.memory.initial="$2" "${@:3}" --script /dev/stdin |
     grep -v '^  [a-z_]*: up, 0 restart(s)$' # the boot's status
 }
 for noun in fuse stan comf; do
@@ -37,6 +37,9 @@ for noun in stan comf; do
 done
 echo "== 5.1: asm comf, typed in the manual's two lines"
 printf 'asm\ncomf\nscene\nquit\n' | run fuse_box fuse_box
+echo "== 5.1 on the iCub: asm comf at the iCub's table, with the iCub hand"
+printf 'asm comf\nscene\nquit\n' |
+  run icub_table fuse_box --darwin.pmp.robot=icub --darwin.vision.camera=icub_table
 echo "== rea comf where there is no fuse box: the search fails, memory is asked"
 echo "   again with the failed search's body state and has no other plan; the"
 echo "   observer asks for help, the user gives up (0)"

@@ -29,6 +29,7 @@ add_library(darwin_io STATIC
   robot/grasp_plan.cpp
   robot/posture.cpp
   robot/robot_config.cpp
+  robot/synergy.cpp
   rpc/line_server.cpp
   rpc/line_client.cpp
   rpc/stream_server.cpp

@@ -405,6 +405,7 @@ void add_body_schema(CLI::App& app, action& act) {
   add_import(bs, act);
   add_export(bs, act);
   add_regenerate(bs, act);
+  add_synergy(bs, act);
 }
 
 } // namespace darwin::cli

@@ -33,6 +33,9 @@ void add_rpc(CLI::App& app, action& act);
 void add_console(CLI::App& app, action& act);
 void add_trace(CLI::App& app, action& act);
 void add_body_schema(CLI::App& app, action& act);
+/// `darwin body-schema synergy` (actors/cli/synergy.cpp), on the
+/// body-schema subcommand.
+void add_synergy(CLI::App* body_schema, action& act);
 void add_memory(CLI::App& app, action& act);
 void add_world(CLI::App& app, action& act);
 void add_calibrate(CLI::App& app, action& act);

@@ -18,41 +18,58 @@ using namespace darwin;
 using darwin::test::node_fixture;
 using namespace darwin::test::observer;
 
-SCENARIO("manual 5.1: asm comf inserts the fuse", "[observer][story]") {
-  GIVEN("the fuse-box cell and the fuse-box memory") {
-    temp_dir dir;
-    node_fixture n(builtin_services(), observer_cell, 3, false,
-                   cell("fuse_box", dir.path));
-    auto observer = n.lookup<observer_actor>("observer");
-    WHEN("the user types asm comf") {
-      auto accepted =
-        n.ask<goal_accepted>(observer, user_goal{"asm", {"comf"}}, me(n));
-      REQUIRE(accepted);
-      CHECK(accepted->text == "asm comf");
-      n.run();
-      const auto ps = progress_of(n);
-      REQUIRE_FALSE(ps.empty());
-      THEN("memory's plan runs pnp, ali and int, and the fuse is inserted") {
-        for (const auto& p : ps)
-          UNSCOPED_INFO(p.kind << " " << p.text);
-        CHECK(ps.front().kind == "accepted");
-        CHECK(ps[1].kind == "plan_received");
-        CHECK_THAT(ps[1].text, Catch::StartsWith("pnp fuse stan, ali fuse "
-                                                 "stan, int"));
-        CHECK(has_step(ps, "pnp fuse stan", true));
-        CHECK(has_step(ps, "ali fuse stan", true));
-        CHECK(ps.back().kind == "done");
-        // The simulator's truth, only as a check: the release put the fuse
-        // into the stand.
-        bool inserted = false;
-        for (const auto& p : ps)
-          inserted = inserted
-                     || (p.kind == "step_done" && p.ok
-                         && p.text.find("simulator: inserted stan#1")
-                              != std::string::npos);
-        CHECK(inserted);
-      }
+namespace {
+
+// asm comf in `scene` with `robot`: memory's plan runs pnp, ali and int and
+// the simulator's truth, only as a check, has the fuse in the stand.
+void asm_comf_inserts(const std::string& scene, const std::string& robot) {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("fuse_box", dir.path, scene, robot));
+  auto observer = n.lookup<observer_actor>("observer");
+  WHEN("the user types asm comf") {
+    auto accepted =
+      n.ask<goal_accepted>(observer, user_goal{"asm", {"comf"}}, me(n));
+    REQUIRE(accepted);
+    CHECK(accepted->text == "asm comf");
+    n.run();
+    const auto ps = progress_of(n);
+    REQUIRE_FALSE(ps.empty());
+    THEN("memory's plan runs pnp, ali and int, and the fuse is inserted") {
+      for (const auto& p : ps)
+        UNSCOPED_INFO(p.kind << " " << p.text);
+      CHECK(ps.front().kind == "accepted");
+      CHECK(ps[1].kind == "plan_received");
+      CHECK_THAT(ps[1].text, Catch::StartsWith("pnp fuse stan, ali fuse "
+                                               "stan, int"));
+      CHECK(has_step(ps, "pnp fuse stan", true));
+      CHECK(has_step(ps, "ali fuse stan", true));
+      CHECK(ps.back().kind == "done");
+      bool inserted = false;
+      for (const auto& p : ps)
+        inserted = inserted
+                   || (p.kind == "step_done" && p.ok
+                       && p.text.find("simulator: inserted stan#1")
+                            != std::string::npos);
+      CHECK(inserted);
     }
+  }
+}
+
+} // namespace
+
+SCENARIO("manual 5.1: asm comf inserts the fuse", "[observer][story]") {
+  GIVEN("the fuse-box cell with the TX90L and the fuse-box memory") {
+    asm_comf_inserts("fuse_box", "tx90l");
+  }
+}
+
+SCENARIO("manual 5.1 on the iCub: asm comf inserts the fuse with the iCub "
+         "hand",
+         "[observer][story]") {
+  GIVEN("the iCub's table, its wrist on the tool-down synergy, and the "
+        "fuse-box memory") {
+    asm_comf_inserts("icub_table", "icub");
   }
 }
 

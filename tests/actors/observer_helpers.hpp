@@ -19,13 +19,16 @@ inline const std::vector<std::string> observer_cell = {
   "world", "vision", "opc",    "pmp",     "robot_io",
   "grasp", "align",  "memory", "observer"};
 
-// The fuse-box cell (or `scene`) with the TX90L and a fresh memory seeded
-// from `memory`.
+// The fuse-box cell (or `scene`) with the TX90L (or `robot`) and a fresh
+// memory seeded from `memory`.
 inline std::function<void(node_context&)>
 cell(const std::string& memory, const std::string& dir,
-     const std::string& scene = "fuse_box") {
-  return [memory, dir, scene](node_context& c) {
-    c.pmp_robot = "tx90l";
+     const std::string& scene = "fuse_box",
+     const std::string& robot = "tx90l") {
+  return [memory, dir, scene, robot](node_context& c) {
+    c.pmp_robot = robot;
+    if (robot == "icub")
+      c.vision_camera = "icub_table";
     c.world_scene = scene;
     c.world_seed = 3;
     c.request_timeout = std::chrono::seconds(20);

@@ -23,6 +23,7 @@
 
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/robot/synergy.hpp"
 #include "neural/pmp/pmp.hpp"
 
 using namespace darwin;
@@ -30,23 +31,6 @@ using namespace darwin;
 namespace {
 
 using clock_type = std::chrono::steady_clock;
-
-// The exact kinematics as a PMP body model.
-class urdf_body_model : public neural::body_model {
-public:
-  explicit urdf_body_model(const io::serial_chain& c)
-    : chain_(c) {}
-  int dof() const override { return static_cast<int>(chain_.dof()); }
-  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
-                Eigen::Ref<Eigen::Vector3d> x,
-                Eigen::Ref<Eigen::MatrixXd> J) override {
-    x = chain_.position(q);
-    J = chain_.jacobian(q).topRows<3>();
-  }
-
-private:
-  const io::serial_chain& chain_;
-};
 
 struct outcome {
   bool model_success = false; ///< within 1 mm in the solver's own frame
@@ -184,7 +168,7 @@ int main(int argc, char** argv) {
     }
     std::vector<summary> rows;
     neural::mlp_body_model neural_model{net};
-    urdf_body_model exact{robot.chain};
+    io::urdf_body_model exact{robot.chain};
     auto pmp_with = [&](neural::body_model& m) {
       return [&](const Eigen::Vector3d& x, Eigen::VectorXd& qout) {
         neural::pmp_goal_spec g;
