@@ -22,6 +22,7 @@ struct memory_state {
   std::unique_ptr<io::memory_store> store;
   mm::episodic_memory mem;
   std::vector<std::string> notes;
+  std::vector<std::string> keys; ///< each episode's idempotency key
   int version = 0;
   uint64_t recalls = 0;
   mm::planner_params params;
@@ -100,6 +101,11 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
     },
     [self](store_atom, const episode& e) -> caf::result<uint32_t> {
       auto& st = self->state;
+      // A retried store: the episode is already there.
+      if (!e.key.empty())
+        for (std::size_t k = 0; k < st.keys.size(); ++k)
+          if (st.keys[k] == e.key)
+            return static_cast<uint32_t>(k);
       auto active = ints(e.active);
       std::sort(active.begin(), active.end());
       active.erase(std::unique(active.begin(), active.end()), active.end());
@@ -115,8 +121,8 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
                           std::string("cannot store the episode: ")
                             + err.what());
       }
-      auto snap = io::snapshot_of(st.mem, st.notes);
-      snap.episodes.push_back({active, e.note});
+      auto snap = io::snapshot_of(st.mem, st.notes, st.keys);
+      snap.episodes.push_back({active, e.note, e.key});
       const auto id = static_cast<uint32_t>(snap.episodes.size() - 1);
       int v = 0;
       try {
@@ -128,6 +134,7 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
       }
       st.mem.store(std::move(active));
       st.notes.push_back(e.note);
+      st.keys.push_back(e.key);
       st.version = v;
       return id;
     },
@@ -168,8 +175,10 @@ service_factory memory_service() {
       st.mem = io::memory_of(
         snap, {static_cast<int>(ctx->memory_context_units),
                static_cast<int>(ctx->memory_context_per_episode)});
-      for (auto& e : snap.episodes)
+      for (auto& e : snap.episodes) {
         st.notes.push_back(e.note);
+        st.keys.push_back(e.key);
+      }
       st.params.recall.steps = static_cast<int>(ctx->memory_recall_steps);
       return memory_behavior(self);
     };

@@ -129,6 +129,10 @@ void each_option(node_context& c, F&& f) {
     "1 the scene is fixed, 0 give up) or \"quit\" (fail the goal)");
   f(c.observer_answer_timeout, "observer.answer-timeout",
     "how long the observer waits for the user's answer before it gives up");
+  f(c.observer_learn, "observer.learn",
+    "a goal done after exploring is stored in memory as a new episode");
+  f(c.observer_store_failures, "observer.store-failures",
+    "a failed goal's trace is stored too (with the highest energy)");
   f(c.debug_faults, "debug.faults",
     "accept the console's 'fault NAME' (a service fails as if it threw): "
     "for exercising restarts and escalation, off in production");

@@ -84,6 +84,10 @@ struct node_context {
   /// "quit".
   std::string observer_explore = "help";
   caf::timespan observer_answer_timeout = std::chrono::seconds(120);
+  /// A goal done after exploring becomes an episode (Mergence).
+  bool observer_learn = true;
+  /// A failed goal's trace becomes one too.
+  bool observer_store_failures = false;
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
   bool debug_faults = false;
 };

@@ -38,6 +38,11 @@ struct observer_state {
   uint32_t prompts = 0; ///< prompts of this goal: the answer timer's id
   double robot_s = 0;   ///< the goal's motions, robot time
   std::chrono::steady_clock::time_point started;
+  /// This generation's start (ns since the epoch): with the node and the
+  /// goal's number, the idempotency key of what a goal learnt.
+  int64_t incarnation = 0;
+  bool learning = false; ///< the goal's experience was taken
+  bool storing = false;  ///< and memory has not answered yet: busy
 };
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
@@ -45,18 +50,116 @@ using observer_impl = traced_actor<observer_state, observer_actor::base>;
 void perform(observer_impl* self, const node_context_ptr& ctx,
              std::optional<ob::command> c);
 
-// Sends the core's new reports to the goal's client.
-void flush(observer_impl* self) {
+void store_experience(observer_impl* self, const node_context_ptr& ctx,
+                      episode e, const std::string& what, goal_progress end,
+                      int attempt);
+
+// Sends the core's new reports to the goal's client. When the goal has
+// ended with something learnt, its last report (done or failed) waits
+// until memory acknowledged the new episode (or refused it).
+void flush(observer_impl* self, const node_context_ptr& ctx) {
   auto& st = self->state;
   if (!st.goal)
     return;
   const double wall =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - st.started)
       .count();
-  for (auto& r : st.goal->take_reports())
+  auto reports = st.goal->take_reports();
+  std::optional<ob::experience> learnt;
+  if (st.goal->finished() && !st.learning && !reports.empty())
+    learnt = st.goal->learnt();
+  std::optional<goal_progress> end;
+  if (learnt) {
+    st.learning = true;
+    st.storing = true;
+    end = progress_of(st.current, std::move(reports.back()), st.robot_s, wall);
+    reports.pop_back();
+  }
+  for (auto& r : reports)
     if (st.client)
       caf::anon_send(st.client,
                      progress_of(st.current, std::move(r), st.robot_s, wall));
+  if (!learnt)
+    return;
+  episode e;
+  e.note = learnt->note;
+  e.key = ctx->node + "/observer@" + std::to_string(st.incarnation) + "/goal "
+          + std::to_string(st.current);
+  std::string what = std::to_string(learnt->rows.size()) + " rows, "
+                     + std::to_string(learnt->action_events)
+                     + " actions, reward " + std::to_string(learnt->reward)
+                     + (learnt->summary.empty() ? "" : "; " + learnt->summary);
+  try {
+    for (int n : neural::memory::encode(learnt->rows))
+      e.active.push_back(static_cast<uint16_t>(n));
+  } catch (const std::exception& err) {
+    goal_progress p{st.current,
+                    "learnt",
+                    0,
+                    false,
+                    std::string("the experience does not fit the sheet: ")
+                      + err.what(),
+                    {}};
+    st.storing = false;
+    if (st.client) {
+      caf::anon_send(st.client, p);
+      caf::anon_send(st.client, *end);
+    }
+    return;
+  }
+  store_experience(self, ctx, std::move(e), what, std::move(*end), 0);
+}
+
+// Stores what the goal learnt through the memory service, then tells the
+// client and sends the goal's end. A lost store (memory crashed or timed
+// out) is tried once more with the same key: memory stores it once.
+void store_experience(observer_impl* self, const node_context_ptr& ctx,
+                      episode e, const std::string& what, goal_progress end,
+                      int attempt) {
+  auto client = self->state.client;
+  const uint32_t goal = end.goal;
+  auto tell = [self, client, end](goal_progress p) {
+    self->state.storing = false;
+    if (client) {
+      caf::anon_send(client, std::move(p));
+      caf::anon_send(client, end);
+    }
+  };
+  auto on_error = [self, ctx, e, what, end, attempt, tell,
+                   goal](caf::error& err) {
+    if (attempt == 0 && is_loss(err)) {
+      store_experience(self, ctx, e, what, end, 1);
+      return;
+    }
+    tell(
+      {goal,
+       "learnt",
+       0,
+       false,
+       "memory did not store the experience (" + what + "): " + describe(err),
+       {}});
+  };
+  self
+    ->request(caf::actor_cast<caf::actor>(*ctx->directory),
+              ctx->request_timeout, lookup_atom::value, std::string{"memory"})
+    .then(
+      [self, ctx, e, what, tell, goal, on_error](caf::actor a) mutable {
+        self
+          ->request(caf::actor_cast<memory_actor>(a), ctx->request_timeout,
+                    store_atom::value, e)
+          .then(
+            [tell, what, goal](uint32_t id) {
+              tell({goal,
+                    "learnt",
+                    0,
+                    true,
+                    "stored the experience as episode " + std::to_string(id)
+                      + " (" + what + ")",
+                    {}});
+            },
+            on_error);
+      },
+      on_error);
 }
 
 // A reply handler for goal `id`: hands the reply (a T) to the core with f
@@ -75,7 +178,7 @@ auto for_goal(observer_impl* self, const node_context_ptr& ctx, uint32_t id,
     } catch (const std::exception& e) {
       next = st.goal->on_lost(std::string("observer: ") + e.what());
     }
-    flush(self);
+    flush(self, ctx);
     perform(self, ctx, std::move(next));
   };
 }
@@ -185,10 +288,12 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
     [self, ctx](const user_goal& g,
                 caf::actor progress_to) -> caf::result<goal_accepted> {
       auto& st = self->state;
-      if (st.goal && !st.goal->finished())
-        return make_error(errc::busy, "the observer is busy with goal "
-                                        + std::to_string(st.current)
-                                        + "; one goal at a time");
+      if (st.goal && (!st.goal->finished() || st.storing))
+        return make_error(errc::busy,
+                          "the observer is busy with goal "
+                            + std::to_string(st.current)
+                            + (st.storing ? " (storing what it learnt)" : "")
+                            + "; one goal at a time");
       auto fresh = std::make_unique<ob::goal>(*st.vocab, st.options);
       ob::command first;
       try {
@@ -201,6 +306,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.client = std::move(progress_to);
       st.robot_s = 0;
       st.asking = false;
+      st.learning = false;
       st.started = std::chrono::steady_clock::now();
       goal_accepted a{st.current, g.verb};
       for (const auto& n : g.nouns)
@@ -209,7 +315,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       rp.deliver(a); // before any progress
       self->delayed_send(self, ctx->observer_goal_timeout, deadline_atom::value,
                          st.current);
-      flush(self);
+      flush(self, ctx);
       perform(self, ctx, first);
       return rp;
     },
@@ -238,7 +344,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
         caf::anon_send(st.client, p);
         return;
       }
-      flush(self);
+      flush(self, ctx);
       perform(self, ctx, std::move(next));
     },
     [self, ctx](deadline_atom, uint32_t id, uint32_t prompt) {
@@ -252,15 +358,15 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
                        .count();
       auto next = st.goal->on_primitive(ob::outcome::failure(
         "timeout", "no answer within " + std::to_string(s) + " s"));
-      flush(self);
+      flush(self, ctx);
       perform(self, ctx, std::move(next));
     },
-    [self](deadline_atom, uint32_t id) {
+    [self, ctx](deadline_atom, uint32_t id) {
       auto& st = self->state;
       if (!st.goal || st.current != id || st.goal->finished())
         return;
       st.goal->on_deadline();
-      flush(self);
+      flush(self, ctx);
     },
   };
 }
@@ -278,11 +384,17 @@ service_factory observer_service() {
     ob::goal_options options;
     options.max_resumes = static_cast<int>(ctx->observer_max_resumes);
     options.explore = ctx->observer_explore;
+    options.learn = ctx->observer_learn;
+    options.store_failures = ctx->observer_store_failures;
     ob::goal probe(*vocab, options); // the body states are all there
     auto init = [shared, vocab, options, ctx](observer_impl* self) {
       self->state.bundle = shared;
       self->state.vocab = vocab;
       self->state.options = options;
+      self->state.incarnation =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count();
       return observer_behavior(self, ctx);
     };
     return make_service<observer_actor, observer_state>("observer", init)(ctx);

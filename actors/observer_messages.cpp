@@ -62,7 +62,7 @@ plan_request request_of(const ob::plan_query& q) {
     req.scene.push_back(units(s));
   req.body = units(q.body);
   for (const auto& s : q.already_sent)
-    req.already_sent.push_back({0, units(s), {}});
+    req.already_sent.push_back({0, units(s), {}, {}});
   return req;
 }
 

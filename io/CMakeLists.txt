@@ -19,6 +19,7 @@ add_library(darwin_io STATIC
   hubs/vocabulary_file.cpp
   hubs/hub_maps.cpp
   observer/goal.cpp
+  observer/experience.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

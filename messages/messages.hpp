@@ -77,8 +77,8 @@ typename Inspector::result_type inspect(Inspector& f, goal_accepted& x) {
 struct goal_progress {
   uint32_t goal = 0;
   /// accepted, plan_received, step_started, step_done, replanned, explored,
-  /// resumed,
-  /// prompt, done, failed
+  /// resumed, prompt, learnt (what the goal learnt was stored, or why not;
+  /// just before done or failed), done, failed
   std::string kind;
   int32_t depth = 0; ///< 0: the user's goal, 1..: sub-goals
   bool ok = true;
@@ -153,11 +153,15 @@ struct episode {
   uint32_t id = 0;              ///< assigned by memory when stored
   std::vector<uint16_t> active; ///< ascending, each < 1000
   std::string note;             ///< how it was learnt, for people
+  /// Idempotency key: a store whose key an episode of the memory already
+  /// has is acknowledged with that episode's id and stores nothing (a
+  /// retried store after a lost reply). Empty: no key.
+  std::string key;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, episode& x) {
-  return f(caf::meta::type_name("episode"), x.id, x.active, x.note);
+  return f(caf::meta::type_name("episode"), x.id, x.active, x.note, x.key);
 }
 
 /// One step of a plan: an action (or an encapsulated sub-goal) on the

@@ -155,6 +155,9 @@ std::string progress_text(const goal_progress& p) {
            + "); looking again, the step runs again\n";
   if (p.kind == "prompt")
     return "observer asks: " + p.text + " (answer 1 or answer 0)\n";
+  if (p.kind == "learnt")
+    return std::string(p.ok ? "memory:   " : "memory:   not learnt: ") + p.text
+           + "\n";
   if (p.kind == "done")
     return "observer: " + p.text + "\n";
   if (p.kind == "failed")

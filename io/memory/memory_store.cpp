@@ -187,6 +187,7 @@ memory_snapshot memory_store::load(int v) const {
       memory_episode ep;
       ep.active = e.at("active").get<std::vector<int>>();
       ep.note = e.value("note", "");
+      ep.key = e.value("key", "");
       check_sheet(ep.active,
                   path + ": episode " + std::to_string(s.episodes.size()));
       s.episodes.push_back(std::move(ep));
@@ -231,8 +232,10 @@ int memory_store::save(const memory_snapshot& s, const std::string& note) {
   json eps = json::array();
   for (std::size_t k = 0; k < s.episodes.size(); ++k) {
     check_sheet(s.episodes[k].active, "episode " + std::to_string(k));
-    eps.push_back(
-      {{"active", s.episodes[k].active}, {"note", s.episodes[k].note}});
+    json one = {{"active", s.episodes[k].active}, {"note", s.episodes[k].note}};
+    if (!s.episodes[k].key.empty())
+      one["key"] = s.episodes[k].key;
+    eps.push_back(std::move(one));
   }
   doc["episodes"] = std::move(eps);
   doc["unexplained"] = s.unexplained;
@@ -266,11 +269,13 @@ bool seed_memory(const std::string& dir, const std::string& initial) {
 }
 
 memory_snapshot snapshot_of(const mm::episodic_memory& mem,
-                            const std::vector<std::string>& notes) {
+                            const std::vector<std::string>& notes,
+                            const std::vector<std::string>& keys) {
   memory_snapshot s;
   const auto& eps = mem.episodes();
   for (std::size_t k = 0; k < eps.size(); ++k)
-    s.episodes.push_back({eps[k], k < notes.size() ? notes[k] : ""});
+    s.episodes.push_back({eps[k], k < notes.size() ? notes[k] : "",
+                          k < keys.size() ? keys[k] : ""});
   s.unexplained = mem.unexplained();
   return s;
 }
@@ -378,10 +383,10 @@ memory_snapshot import_original(const std::string& connectivity,
   if (!episodes.empty())
     for (auto& ones : read_bits(episodes, mm::neurons, 100000))
       if (!ones.empty())
-        s.episodes.push_back({std::move(ones), "imported: " + episodes});
+        s.episodes.push_back({std::move(ones), "imported: " + episodes, {}});
   if (!present.empty()) {
     auto rows = read_bits(present, mm::cols, mm::rows);
-    memory_episode e{{}, "imported: " + present};
+    memory_episode e{{}, "imported: " + present, {}};
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (int c : rows[r])
         e.active.push_back(static_cast<int>(r) * mm::cols + c);

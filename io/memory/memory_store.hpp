@@ -27,6 +27,7 @@ namespace darwin::io {
 struct memory_episode {
   std::vector<int> active; ///< ascending neuron indices
   std::string note;        ///< how it was learnt ("taught: asm comf", ...)
+  std::string key;         ///< its store's idempotency key ("" none)
 };
 
 /// One version's content.
@@ -85,8 +86,10 @@ private:
 /// memory_store::current).
 bool seed_memory(const std::string& dir, const std::string& initial);
 
+/// The snapshot of `mem`, with each episode's note and key (by index).
 memory_snapshot snapshot_of(const neural::memory::episodic_memory& mem,
-                            const std::vector<std::string>& notes = {});
+                            const std::vector<std::string>& notes = {},
+                            const std::vector<std::string>& keys = {});
 /// The memory of a snapshot: its episodes stored in order (so every episode
 /// gets the context code of its index) and the unexplained connections.
 neural::memory::episodic_memory

@@ -433,7 +433,7 @@ std::optional<command> goal::finish_step(const outcome& o) {
   trace_.push_back(
     {s.action,
      s.objects.empty() ? std::vector<std::vector<int>>{f.object} : s.objects,
-     body, o.ok});
+     body, o.ok, s.objects.empty()});
   say(report::kind::step_done,
       step_text(s)
         + (o.ok ? ": ok" + (o.why.empty() ? "" : " (" + o.why + ")")
@@ -529,6 +529,29 @@ std::vector<report> goal::take_reports() {
   std::vector<report> out;
   out.swap(reports_);
   return out;
+}
+
+std::optional<experience> goal::learnt(std::string* why_not) const {
+  auto none = [&](const char* why) -> std::optional<experience> {
+    if (why_not)
+      *why_not = why;
+    return std::nullopt;
+  };
+  if (!finished() || frames_.empty())
+    return none("the goal has not ended");
+  if (!o_.learn)
+    return none("learning is off");
+  const bool failed = state_ == state::failed;
+  if (failed && !o_.store_failures)
+    return none("the goal failed, and failures are not stored");
+  if (!failed && explorations_ == 0)
+    return none("done without exploring: memory knew every step");
+  auto x = form_experience(trace_, frames_[0].action, frames_[0].object, failed,
+                           why_not);
+  if (x)
+    x->note = (failed ? "failed: " : "explored: seek help; ")
+              + verb_word(frames_[0].action) + " " + frames_[0].noun;
+  return x;
 }
 
 std::vector<neural::memory::sheet_row> goal::present_rows() const {

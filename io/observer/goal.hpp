@@ -33,8 +33,8 @@
 
 #include <Eigen/Core>
 
+#include "io/observer/experience.hpp"
 #include "neural/hubs/hubs.hpp"
-#include "neural/memory/sheet.hpp"
 
 namespace darwin::io::observer {
 
@@ -133,14 +133,6 @@ struct report {
 
 const char* to_string(report::kind k);
 
-/// One executed action of the present (MaintainTrace).
-struct trace_entry {
-  int action = 0;
-  std::vector<std::vector<int>> objects; ///< its objects' hub codes
-  std::vector<int> body;                 ///< the body state after it
-  bool ok = true;
-};
-
 enum class state { idle, looking, planning, running, replanning, done, failed };
 
 const char* to_string(state s);
@@ -169,6 +161,10 @@ struct goal_options {
   /// which memory has no plan runs that primitive on the goal's object (on
   /// the first request only: after a failure, no plan means no plan).
   bool primitive_goals = true;
+  /// A goal done after exploring becomes an experience (experience()).
+  bool learn = true;
+  /// A failed goal's trace becomes one too (with failure_reward).
+  bool store_failures = false;
 };
 
 /// A goal, from its words to done or failed.
@@ -209,6 +205,18 @@ public:
   /// its object rows, its body-state row, per executed action).
   const std::vector<trace_entry>& present() const noexcept { return trace_; }
   std::vector<neural::memory::sheet_row> present_rows() const;
+  /// What this goal learnt, once it ended: nothing (and why, in
+  /// `why_not`) while it runs, when it was done without exploring (memory
+  /// already knew all it did), when it failed (unless store_failures), or
+  /// when its trace does not fit the sheet even summarised. The rule that
+  /// summarises a trace longer than the sheet's 20 rows: first the body
+  /// states of the steps that went well are left out (not of the help
+  /// answers), from the first on; then the steps that went well before the
+  /// first failure (memory had them), from the first on; a trace that
+  /// still needs more rows is not stored, with the count in `why_not`.
+  std::optional<experience> learnt(std::string* why_not = nullptr) const;
+  /// Explorations so far (help asked after memory had no plan).
+  int explorations() const noexcept { return explorations_; }
   /// The PlaceMap: what the last look saw.
   const std::vector<seen_object>& place_map() const noexcept { return seen_; }
   /// The body state named `name` ("reach_fail"); throws for another name.

@@ -142,6 +142,28 @@ std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
   return out;
 }
 
+std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
+                                        const std::vector<int>& body) {
+  if (body.empty())
+    return {};
+  // A row matches when more than half of each side's units are shared.
+  auto matches = [&](const std::vector<int>& p) {
+    std::size_t shared = 0;
+    for (int j : p)
+      shared += std::count(body.begin(), body.end(), j) > 0;
+    return 2 * shared > p.size() && 2 * shared > body.size();
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].kind == row_kind::reward
+        || rows[i].kind == row_kind::user_reward)
+      break;
+    if (rows[i].kind == row_kind::body_state && matches(rows[i].payload))
+      return plan_steps(std::vector<sheet_row>(
+        rows.begin() + static_cast<long>(i) + 1, rows.end()));
+  }
+  return {};
+}
+
 namespace {
 
 void check_query(const plan_query& q) {
@@ -311,11 +333,17 @@ void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
                                   return a->reward_row < b->reward_row;
                                 });
   res.found = true;
-  res.steps = plan_steps(best->rows);
   res.reward = best->reward;
   res.sources = {best->sheet};
   res.why = "failure context recalled a memory with reward "
             + std::to_string(best->reward);
+  // The robot is where the memory was when it reached the failure's body
+  // state: the plan goes on from there (manual 7.5: what it did next).
+  res.steps = plan_steps_after(best->rows, q.body);
+  if (res.steps.empty())
+    res.steps = plan_steps(best->rows);
+  else if (res.steps.size() < plan_steps(best->rows).size())
+    res.why += ", going on after the body state it reached there";
 }
 
 // TDMemCompHub's sweeps over the top-down object-hub activity ht (one row

@@ -76,6 +76,13 @@ struct plan_result {
 /// Reads the plan part of a sheet: the steps up to the reward row.
 std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
 
+/// The steps after the first body-state row that matches `body` (more than
+/// half of each side's units shared), up to the reward row: what a memory
+/// did once it had reached the state a failure left the robot in. Empty
+/// when no row matches (or nothing follows it).
+std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
+                                        const std::vector<int>& body);
+
 /// What make_plan keeps from one plan to the next: a recall workspace for
 /// each thread its parallel recalls run on (see recall_workspace). One per
 /// caller that plans; not for two plans at once.

@@ -1,5 +1,6 @@
 #include "neural/memory/schemas.hpp"
 
+#include <algorithm>
 #include <map>
 
 namespace darwin::neural::memory {
@@ -23,6 +24,10 @@ const std::vector<int>& object_code(const std::string& noun) {
                       + "' is not an object of the fuse-box world (fuse, "
                         "stan, comf, fbox)");
   return i->second;
+}
+
+int self_reward(int action_events) {
+  return std::clamp(std::max(0, action_events) / 2 + 2, 0, payload_cols - 1);
 }
 
 std::vector<sheet_row> basic_reach(const std::string& object) {

@@ -172,6 +172,17 @@ SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
             CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
             CHECK(con.results.back().ok);
           }
+          THEN("the experience is stored before the goal is done") {
+            CHECK_THAT(after, Catch::Contains(
+                                "memory:   stored the experience as episode 1 "
+                                "(12 rows, 4 actions, reward 4)\nobserver: "
+                                "rea fuse done"));
+            auto m = n.ask<memory_stats>(n.lookup<memory_actor>("memory"),
+                                         stats_atom::value);
+            REQUIRE(m);
+            CHECK(m->episodes == 2);
+            CHECK(m->version == 2);
+          }
         }
         AND_WHEN("the user types something else, then 0") {
           const auto junk = con.type(n, "yes");
@@ -198,12 +209,56 @@ SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
   }
 }
 
+SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
+         "comf with no fuse box recovers from memory without exploring",
+         "[console][observer][story][learning]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("reach_only", dir.path));
+  console_probe con{n};
+  GIVEN("the 7.4 story has run: its experience is episode 1") {
+    con.type(n, "world remove fuse#1");
+    con.type(n, "rea fuse");
+    con.type(n, "world put fuse 620 130 0");
+    REQUIRE_THAT(con.type(n, "1"), Catch::Contains("stored the experience"));
+    WHEN("the user types rea comf, and the fuse-box cell has no fuse box") {
+      const auto asked = con.type(n, "rea comf");
+      THEN("the search fails and memory's new plan goes on with help") {
+        CHECK_THAT(asked, Catch::Contains("fin: failed (not_found: comf"));
+        CHECK_THAT(asked, Catch::Contains("memory:   new plan help, fin, rea, "
+                                          "int (reward 4; failure context "
+                                          "recalled a memory"));
+        CHECK_THAT(asked, !Catch::Contains("asking for help, then"));
+        CHECK_THAT(asked, Catch::Contains("observer asks: I cannot go on with "
+                                          "'rea comf'."));
+        AND_WHEN("the user puts a fuse box down and types 1") {
+          con.type(n, "world put comf 520 -250 0");
+          const auto after = con.type(n, "1");
+          THEN("the reach succeeds, and nothing new is stored") {
+            CHECK_THAT(after, Catch::Contains("observer: rea comf done"));
+            CHECK_THAT(after, !Catch::Contains("stored the experience"));
+            auto m = n.ask<memory_stats>(n.lookup<memory_actor>("memory"),
+                                         stats_atom::value);
+            REQUIRE(m);
+            CHECK(m->episodes == 2);
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("fuzz: 10 000 console lines with goals and answers among them: "
           "every line ends, the node answers status, memory unchanged",
           "[console][fuzz]") {
   temp_dir dir;
+  // Learning off: a random goal that explores and gets a random 1 would
+  // rightly store what it learnt (tested in learning_test.cpp).
   node_fixture n(builtin_services(), observer_cell, 3, false,
-                 cell("fuse_box", dir.path));
+                 [&](node_context& c) {
+                   cell("fuse_box", dir.path)(c);
+                   c.observer_learn = false;
+                 });
   auto memory = n.lookup<memory_actor>("memory");
   auto before = n.ask<memory_stats>(memory, stats_atom::value);
   REQUIRE(before);

@@ -119,10 +119,36 @@ SCENARIO("the memory actor plans, learns online, persists and survives a "
           auto p = f.ask<plan>(mem, again);
           REQUIRE(p);
           REQUIRE(p->found);
+          // It goes on after the failed search it remembers.
           CHECK(actions(*p)
-                == std::vector<int>{mm::act::search, mm::act::seek_help,
-                                    mm::act::search, mm::act::reach,
-                                    mm::act::terminate});
+                == std::vector<int>{mm::act::seek_help, mm::act::search,
+                                    mm::act::reach, mm::act::terminate});
+        }
+        AND_THEN("a retried store with the same key stores nothing") {
+          auto e = recovery();
+          e.key = "test/goal 7";
+          auto first = f.ask<uint32_t>(mem, store_atom::value, e);
+          auto retried = f.ask<uint32_t>(mem, store_atom::value, e);
+          REQUIRE(first);
+          REQUIRE(retried);
+          CHECK(*first == 2);
+          CHECK(*retried == 2);
+          io::memory_store disk(tmp.dir);
+          CHECK(disk.load(disk.current()).episodes.size() == 3);
+          CHECK(disk.load(disk.current()).episodes[2].key == "test/goal 7");
+          AND_WHEN("the memory restarts") {
+            auto ok = f.ask<bool>(f.node.root, restart_atom::value,
+                                  std::string{"memory"});
+            REQUIRE(ok);
+            f.run();
+            auto third = f.ask<uint32_t>(mem, store_atom::value, e);
+            THEN("the key is still known") {
+              REQUIRE(third);
+              CHECK(*third == 2);
+              io::memory_store after(tmp.dir);
+              CHECK(after.load(after.current()).episodes.size() == 3);
+            }
+          }
         }
         AND_THEN("a restarted memory still knows it") {
           auto ok = f.ask<bool>(f.node.root, restart_atom::value,

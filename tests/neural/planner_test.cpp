@@ -101,10 +101,12 @@ SCENARIO("a learnt recovery is recalled in a new context",
       auto first = make_plan(mem, {rea, fbox, {}, {}, {}});
       REQUIRE(first.found);
       auto r = make_plan(mem, {rea, fbox, {}, search_fail, first.sources});
-      THEN("the failure context recalls the recovery: no exploration") {
+      THEN("the failure context recalls the recovery: no exploration; "
+           "it goes on after the failed search it remembers") {
         REQUIRE(r.found);
-        CHECK(actions_of(r) == std::vector<int>{fin, help, fin, rea, term});
+        CHECK(actions_of(r) == std::vector<int>{help, fin, rea, term});
         CHECK(r.reward == 4);
+        CHECK_THAT(r.why, Catch::Contains("going on after"));
       }
     }
     WHEN("the first request is made") {
@@ -143,6 +145,27 @@ SCENARIO("a taught assembly is planned on the objects in the scene",
       }
     }
   }
+}
+
+TEST_CASE("a plan goes on after the body state that matches the failure",
+          "[neural][memory][planner]") {
+  const auto rows = reach_with_help();
+  auto acts = [](const std::vector<plan_step>& st) {
+    std::vector<int> a;
+    for (const auto& s : st)
+      a.push_back(s.action);
+    return a;
+  };
+  CHECK(acts(plan_steps_after(rows, search_fail))
+        == std::vector<int>{help, fin, rea, term});
+  CHECK(acts(plan_steps_after(rows, search_ok)) == std::vector<int>{rea, term});
+  // More than half of each side: 2 of search_fail's 3 units match; one
+  // does not.
+  CHECK(acts(plan_steps_after(rows, {search_fail[0], search_fail[1]}))
+        == std::vector<int>{help, fin, rea, term});
+  CHECK(plan_steps_after(rows, {search_fail[0]}).empty());
+  CHECK(plan_steps_after(rows, {}).empty());
+  CHECK(plan_steps_after(rows, {41}).empty());
 }
 
 TEST_CASE("plan requests name bad hub neurons", "[neural][memory][planner]") {

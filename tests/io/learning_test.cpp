@@ -1,0 +1,246 @@
+// What a goal learns (io/observer/experience.hpp, docs/observer.md,
+// Learning): the trace of a goal that explored, as one episode, and how a
+// trace longer than the sheet is summarised.
+#include <catch2/catch.hpp>
+
+#include "io/observer_cell.hpp"
+
+using namespace darwin;
+using namespace darwin::test::observer_core;
+using mm::row_kind;
+
+namespace {
+
+// The manual's 7.4 story on the core: the fuse is gone, the basic reach's
+// search fails, memory has no plan, the user puts it back and types 1.
+cell& story_74(cell& c) {
+  const seen_object fuse = c.scene.front();
+  c.scene.erase(c.scene.begin());
+  c.act = [&c, fuse](const command& x) {
+    if (x.what == kind::ask_user)
+      c.scene.insert(c.scene.begin(), fuse);
+    return outcome::success();
+  };
+  c.run(c.g.start("rea", {"fuse"}));
+  return c;
+}
+
+std::vector<row_kind> kinds_of_rows(const std::vector<mm::sheet_row>& rows) {
+  std::vector<row_kind> out;
+  for (const auto& r : rows)
+    out.push_back(r.kind);
+  return out;
+}
+
+trace_entry step(int action, bool ok, std::vector<int> body,
+                 std::vector<std::vector<int>> objects = {}) {
+  trace_entry t;
+  t.action = action;
+  t.ok = ok;
+  t.body = std::move(body);
+  t.objects = std::move(objects);
+  t.goal_object = t.objects.empty();
+  return t;
+}
+
+} // namespace
+
+TEST_CASE("learning: the 7.4 story becomes one episode: the failed search, "
+          "the help, the search and the reach, then the goal",
+          "[observer][learning]") {
+  cell c({mm::basic_reach("fuse")});
+  story_74(c);
+  REQUIRE(c.g.now() == state::done);
+  CHECK(c.g.explorations() == 1);
+  std::string why;
+  const auto x = c.g.learnt(&why);
+  REQUIRE(x);
+  CHECK(why.empty());
+  CHECK(kinds_of_rows(x->rows)
+        == std::vector<row_kind>{
+          row_kind::action, row_kind::body_state, row_kind::action,
+          row_kind::body_state, row_kind::action, row_kind::body_state,
+          row_kind::action, row_kind::body_state, row_kind::action,
+          row_kind::reward, row_kind::root_goal, row_kind::goal_object});
+  CHECK(x->rows[0].payload == std::vector<int>{mm::act::search});
+  CHECK(x->rows[1].payload == c.g.body_state("search_fail"));
+  CHECK(x->rows[2].payload == std::vector<int>{mm::act::seek_help});
+  CHECK(x->rows[3].payload == c.g.body_state("help_ok"));
+  CHECK(x->rows[6].payload == std::vector<int>{mm::act::reach});
+  CHECK(x->rows[11].payload == mm::object_code("fuse"));
+  CHECK(x->action_events == 4);
+  CHECK(x->reward == mm::self_reward(4));
+  CHECK(x->reward == 4);
+  CHECK(x->summary.empty());
+  CHECK(x->note == "explored: seek help; rea fuse");
+  // It is a valid sheet, and memory plans from it: the same failure now
+  // goes on with the help.
+  mm::episodic_memory mem;
+  mem.store(mm::encode(mm::basic_reach("fuse")));
+  mem.store(mm::encode(x->rows));
+  const auto first =
+    mm::make_plan(mem, {mm::act::reach, mm::object_code("comf"), {}, {}, {}});
+  REQUIRE(first.found);
+  const auto again = mm::make_plan(mem, {mm::act::reach,
+                                         mm::object_code("comf"),
+                                         {},
+                                         c.g.body_state("search_fail"),
+                                         first.sources});
+  REQUIRE(again.found);
+  std::vector<int> acts;
+  for (const auto& s : again.steps)
+    acts.push_back(s.action);
+  CHECK(acts
+        == std::vector<int>{mm::act::seek_help, mm::act::search, mm::act::reach,
+                            mm::act::terminate});
+}
+
+TEST_CASE("learning: a goal done from memory alone, a failed goal, or "
+          "learning off teach nothing",
+          "[observer][learning]") {
+  std::string why;
+  SECTION("done without exploring") {
+    cell c({mm::basic_reach("fuse")});
+    c.run(c.g.start("rea", {"fuse"}));
+    REQUIRE(c.g.now() == state::done);
+    CHECK_FALSE(c.g.learnt(&why));
+    CHECK_THAT(why, Catch::Contains("without exploring"));
+  }
+  SECTION("failed: the user gave up") {
+    cell c({mm::basic_reach("fuse")});
+    c.scene.erase(c.scene.begin());
+    c.act = [](const command& x) {
+      return x.what == kind::ask_user
+               ? outcome::failure("cancelled", "the user typed 0")
+               : outcome::success();
+    };
+    c.run(c.g.start("rea", {"fuse"}));
+    REQUIRE(c.g.now() == state::failed);
+    CHECK_FALSE(c.g.learnt(&why));
+    CHECK_THAT(why, Catch::Contains("failures are not stored"));
+  }
+  SECTION("failed, with store_failures") {
+    goal_options o;
+    o.store_failures = true;
+    cell c({mm::basic_reach("fuse")}, o);
+    c.scene.erase(c.scene.begin());
+    c.act = [](const command& x) {
+      return x.what == kind::ask_user
+               ? outcome::failure("cancelled", "the user typed 0")
+               : outcome::success();
+    };
+    c.run(c.g.start("rea", {"fuse"}));
+    const auto x = c.g.learnt();
+    REQUIRE(x);
+    CHECK(x->failed);
+    CHECK(x->reward == mm::failure_reward);
+    CHECK_THAT(x->note, Catch::StartsWith("failed: rea fuse"));
+  }
+  SECTION("learning off") {
+    goal_options o;
+    o.learn = false;
+    cell c({mm::basic_reach("fuse")}, o);
+    story_74(c);
+    REQUIRE(c.g.now() == state::done);
+    CHECK_FALSE(c.g.learnt(&why));
+    CHECK(why == "learning is off");
+  }
+  SECTION("still running") {
+    cell c({mm::basic_reach("fuse")});
+    c.g.start("rea", {"fuse"});
+    CHECK_FALSE(c.g.learnt(&why));
+    CHECK(why == "the goal has not ended");
+  }
+}
+
+TEST_CASE("learning: the self-reward is one rule, fewer actions a lower "
+          "energy",
+          "[observer][learning]") {
+  CHECK(mm::self_reward(1) == 2);
+  CHECK(mm::self_reward(2) == 3);
+  CHECK(mm::self_reward(4) == 4);
+  CHECK(mm::self_reward(9) == 6);
+  CHECK(mm::self_reward(200) == 41);
+  CHECK(mm::self_reward(-3) == 2);
+}
+
+TEST_CASE("learning: a trace longer than the sheet is summarised by the "
+          "documented rule, never cut",
+          "[observer][learning]") {
+  const auto fuse = mm::object_code("fuse");
+  const auto stan = mm::object_code("stan");
+  const std::vector<int> ok_body{0, 1, 24}, fail_body{20, 21, 22},
+    help_body{2, 5};
+  SECTION("short enough: every row kept") {
+    const std::vector<trace_entry> t = {
+      step(mm::act::search, false, fail_body),
+      step(mm::act::seek_help, true, help_body),
+      step(mm::act::search, true, ok_body), step(mm::act::terminate, true, {})};
+    const auto x = form_experience(t, mm::act::reach, fuse, false);
+    REQUIRE(x);
+    CHECK(x->rows.size() == 10);
+    CHECK(x->action_events == 3);
+    CHECK(x->summary.empty());
+  }
+  SECTION("the body states of steps that went well go first") {
+    // 2 pnp with two objects and a body (4 rows each), a failed ali (4),
+    // help (2), ali again (4): 22 rows + 4 = 26.
+    std::vector<trace_entry> t = {
+      step(mm::act::pick_place, true, ok_body, {fuse, stan}),
+      step(mm::act::pick_place, true, ok_body, {fuse, stan}),
+      step(mm::act::align_insert, false, fail_body, {fuse, stan}),
+      step(mm::act::seek_help, true, help_body),
+      step(mm::act::align_insert, true, ok_body, {fuse, stan}),
+      step(mm::act::terminate, true, {})};
+    std::string why;
+    const auto x = form_experience(t, mm::act::assemble,
+                                   mm::object_code("comf"), false, &why);
+    REQUIRE(x);
+    CHECK(x->rows.size() <= 20);
+    CHECK_THAT(x->summary, Catch::Contains("left out"));
+    // The failure's body state and the help's answer stay.
+    int fail_rows = 0, help_rows = 0;
+    for (const auto& r : x->rows) {
+      fail_rows += r.kind == row_kind::body_state && r.payload == fail_body;
+      help_rows += r.kind == row_kind::body_state && r.payload == help_body;
+    }
+    CHECK(fail_rows == 1);
+    CHECK(help_rows == 1);
+    CHECK(x->action_events == 5);
+    CHECK_NOTHROW(mm::encode(x->rows));
+  }
+  SECTION("then the steps before the first failure") {
+    std::vector<trace_entry> t;
+    for (int i = 0; i < 5; ++i)
+      t.push_back(step(mm::act::pick_place, true, ok_body, {fuse, stan}));
+    t.push_back(step(mm::act::align_insert, false, fail_body, {fuse, stan}));
+    t.push_back(step(mm::act::seek_help, true, help_body));
+    t.push_back(step(mm::act::align_insert, true, ok_body, {fuse, stan}));
+    const auto x =
+      form_experience(t, mm::act::assemble, mm::object_code("comf"), false);
+    REQUIRE(x);
+    CHECK(x->rows.size() <= 20);
+    CHECK_THAT(x->summary, Catch::Contains("step(s) before the first failure"));
+    CHECK(x->rows.front().payload == std::vector<int>{mm::act::pick_place});
+    // Every action was counted for the reward, the ones left out too.
+    CHECK(x->action_events == 8);
+  }
+  SECTION("too long even then: not stored, with the count") {
+    std::vector<trace_entry> t;
+    for (int i = 0; i < 6; ++i) {
+      t.push_back(step(mm::act::align_insert, false, fail_body, {fuse, stan}));
+      t.push_back(step(mm::act::seek_help, true, help_body));
+    }
+    std::string why;
+    CHECK_FALSE(form_experience(t, mm::act::assemble, mm::object_code("comf"),
+                                false, &why));
+    CHECK_THAT(why, Catch::Contains("rows even summarised")
+                      && Catch::Contains("holds 20"));
+  }
+  SECTION("no action") {
+    std::string why;
+    CHECK_FALSE(form_experience({step(mm::act::terminate, true, {})},
+                                mm::act::reach, fuse, false, &why));
+    CHECK(why == "the trace holds no action");
+  }
+}
