@@ -18,6 +18,8 @@ add_library(darwin_actors STATIC
   observer.cpp
   observer_messages.cpp
   cli/console.cpp
+  cli/console_goal.cpp
+  cli/console_teach.cpp
   cli/console_commands.cpp
   cli/console_text.cpp
   cli/remote_console.cpp)

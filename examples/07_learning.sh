@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# 07 - cumulative learning (manual 7.4-7.5, docs/observer.md, Learning):
+# 07 - cumulative learning and teaching (manual 7.4-7.6, docs/observer.md, Learning):
 # from the reach-only memory, `rea fuse` with the fuse gone fails its
 # search, memory has no plan, the observer asks for help; the user puts
 # the fuse back and types 1, the reach succeeds, and the experience is
 # stored as episode 1. Then `rea comf` in a scene without a fuse box fails
 # its search too, and memory now recalls that episode from the failure's
 # body state: the observer asks from memory (no exploration), the user puts
-# a fuse box down, the reach succeeds. The script is
-# examples/07_learning.txt; `memory show` prints the episode learnt.
+# a fuse box down, the reach succeeds. Last, NewAsm teaches `asm comf`,
+# which this memory did not know, and the taught goal inserts the fuse.
+# The script is examples/07_learning.txt; `memory show` prints the
+# episodes learnt and taught.
 #
 #   bash examples/07_learning.sh [BUILD_DIR]      (default: build)
 set -euo pipefail
@@ -20,5 +22,5 @@ rm -rf "$out"
   --darwin.memory.initial=reach_only --darwin.memory.dir="$out" \
   --script examples/07_learning.txt |
   grep -v '^  [a-z_]*: up, 0 restart(s)$'
-echo "== the episode learnt"
+echo "== the episodes learnt and taught"
 "$darwin" memory show --dir "$out" | sed -n '/^episode 1/,$p'

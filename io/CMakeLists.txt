@@ -20,6 +20,7 @@ add_library(darwin_io STATIC
   hubs/hub_maps.cpp
   observer/goal.cpp
   observer/experience.cpp
+  observer/teaching.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
   robot/kinematics.cpp

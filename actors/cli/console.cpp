@@ -12,6 +12,7 @@
 #include <caf/send.hpp>
 
 #include "actors/cli/console_commands.hpp"
+#include "actors/cli/console_internal.hpp"
 #include "actors/cli/console_text.hpp"
 #include "actors/traced.hpp"
 #include "io/hubs/vocabulary_file.hpp"
@@ -25,240 +26,7 @@ namespace darwin::cli {
 
 namespace {
 
-using line_atom = caf::atom_constant<caf::atom("line")>;
-using follow_atom = caf::atom_constant<caf::atom("follow")>;
-using ping_actor = caf::typed_actor<ping_iface>;
-
-/// The end of one line's command: fires `done` exactly once, inverted for
-/// a line expected to fail; a line whose command was dropped without an
-/// end (the console stopped) ends as failed.
-class line_done {
-public:
-  line_done() = default;
-  line_done(std::shared_ptr<console_output> out, bool expect_failure)
-    : s_(std::make_shared<shared>()) {
-    s_->out = std::move(out);
-    s_->expect_failure = expect_failure;
-  }
-
-  void write(const std::string& text) const {
-    if (s_ && s_->out->write)
-      s_->out->write(text);
-  }
-  void fail(const std::string& why) const {
-    write("error: " + why + "\n");
-    finish(false);
-  }
-  void finish(bool ok, bool quit = false) const {
-    if (s_)
-      s_->finish(ok, quit);
-  }
-  explicit operator bool() const { return s_ != nullptr; }
-
-private:
-  struct shared {
-    std::shared_ptr<console_output> out;
-    bool expect_failure = false;
-    bool fired = false;
-    void finish(bool ok, bool quit) {
-      if (fired)
-        return;
-      fired = true;
-      if (expect_failure) {
-        if (ok && out->write)
-          out->write("error: this line was expected to fail (it starts "
-                     "with '!') but did not\n");
-        ok = !ok;
-      }
-      if (out->done)
-        out->done({ok, quit});
-    }
-    ~shared() {
-      if (!fired && out->write)
-        out->write("error: the console stopped before this command ended\n");
-      finish(false, false);
-    }
-  };
-  std::shared_ptr<shared> s_;
-};
-
-struct console_state {
-  node_handles node;
-  node_context_ptr ctx;
-  std::shared_ptr<console_output> out;
-  std::vector<std::string> verbs;
-  std::string vocab_error;
-  std::string pending_verb; ///< a verb typed alone, waiting for its noun
-  // The goal being followed (0: none): its line ends when it is done,
-  // failed or asks the user.
-  uint32_t goal = 0;
-  bool asking = false;
-  uint32_t epoch = 0; ///< the follow timer's; bumped when it is re-armed
-  uint32_t observer_generation = 0;
-  line_done goal_line;
-};
-
-using console_impl = traced_actor<console_state, caf::event_based_actor>;
-
-/// Asks `to` (typed handle) and writes text(reply); errors after `what`.
-template <class T, class Handle, class Text, class... Ts>
-void ask_actor(console_impl* self, const Handle& to, line_done d,
-               std::string what, Text text, Ts... xs) {
-  self->request(to, self->state.ctx->request_timeout, xs...)
-    .then(
-      [d, text](T& x) mutable {
-        d.write(text(x));
-        d.finish(true);
-      },
-      [d, what](caf::error& e) { d.fail(what + describe(e)); });
-}
-
-/// Finds service `name`, then hands it to f; a lookup error ends the line.
-template <class F>
-void with_service(console_impl* self, const std::string& name, line_done d,
-                  F f) {
-  self
-    ->request(self->state.node.directory, self->state.ctx->request_timeout,
-              lookup_atom::value, name)
-    .then([f](caf::actor& a) mutable { f(std::move(a)); },
-          [d](caf::error& e) { d.fail(describe(e)); });
-}
-
-/// Asks service `name` and writes text(reply).
-template <class Handle, class T, class Text, class... Ts>
-void ask(console_impl* self, const std::string& name, line_done d, Text text,
-         Ts... xs) {
-  with_service(self, name, d, [=](caf::actor a) {
-    ask_actor<T>(self, caf::actor_cast<Handle>(a), d, "", text, xs...);
-  });
-}
-
-bool is_verb(const console_state& st, const std::string& w) {
-  for (const auto& v : st.verbs)
-    if (io::same_word(v, w))
-      return true;
-  return false;
-}
-
-// ---- the goal and its story ----
-
-void arm_follow(console_impl* self) {
-  auto& st = self->state;
-  ++st.epoch;
-  self->delayed_send(self, st.ctx->request_timeout, follow_atom::value, st.goal,
-                     st.epoch);
-}
-
-void end_goal(console_impl* self, bool ok) {
-  auto& st = self->state;
-  st.goal = 0;
-  st.asking = false;
-  ++st.epoch;
-  std::exchange(st.goal_line, {}).finish(ok);
-}
-
-void run_goal(console_impl* self, const std::string& verb,
-              std::vector<std::string> nouns, line_done d) {
-  auto& st = self->state;
-  if (!st.vocab_error.empty())
-    return d.fail(st.vocab_error);
-  if (st.goal != 0)
-    return d.fail("goal " + std::to_string(st.goal)
-                  + " is still running here; wait for it to end");
-  with_service(self, "observer", d, [self, d, verb, nouns](caf::actor a) {
-    auto obs = caf::actor_cast<observer_actor>(a);
-    self
-      ->request(obs, self->state.ctx->request_timeout, user_goal{verb, nouns},
-                caf::actor_cast<caf::actor>(self))
-      .then(
-        [self, d, obs](goal_accepted& g) {
-          auto& st = self->state;
-          st.goal = g.goal;
-          st.asking = false;
-          st.goal_line = d;
-          // Who runs the goal: a later ping with another generation means
-          // the observer restarted and the goal is lost.
-          self->request(obs, st.ctx->request_timeout, ping_atom::value)
-            .then(
-              [self](service_info& i) {
-                self->state.observer_generation = i.generation;
-              },
-              [](caf::error&) {}); // the follow timer's ping says it
-
-          arm_follow(self);
-        },
-        [d](caf::error& e) { d.fail(describe(e)); });
-  });
-}
-
-void on_progress(console_impl* self, goal_progress& p) {
-  auto& st = self->state;
-  if (p.goal != st.goal || st.goal == 0)
-    return; // a goal this console does not follow
-  // Through the console's output: after a prompt no line is open, and the
-  // goal may still end (no answer in time, its deadline).
-  if (st.out->write)
-    st.out->write(progress_text(p));
-  if (p.kind == "done" || p.kind == "failed") {
-    end_goal(self, p.kind == "done");
-  } else if (p.kind == "prompt") {
-    st.asking = true; // the line ends; the answer is the next one
-    std::exchange(st.goal_line, {}).finish(true);
-  }
-}
-
-// The follow timer: the observer that runs the goal is still the one that
-// took it; else the goal is lost and the line ends with that reason.
-void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
-  auto& st = self->state;
-  if (goal != st.goal || epoch != st.epoch || st.asking)
-    return;
-  with_service(self, "observer", st.goal_line, [self, goal](caf::actor a) {
-    self
-      ->request(caf::actor_cast<observer_actor>(a),
-                self->state.ctx->request_timeout, ping_atom::value)
-      .then(
-        [self, goal](service_info& i) {
-          auto& st = self->state;
-          if (goal != st.goal)
-            return;
-          if (i.generation != st.observer_generation) {
-            st.goal_line.write("error: the observer restarted while goal "
-                               + std::to_string(goal) + " ran (now generation "
-                               + std::to_string(i.generation)
-                               + "): the goal is lost\n");
-            end_goal(self, false);
-            return;
-          }
-          arm_follow(self);
-        },
-        [self, goal](caf::error& e) {
-          auto& st = self->state;
-          if (goal != st.goal)
-            return;
-          st.goal_line.write("error: the observer does not answer while goal "
-                             + std::to_string(goal) + " runs: " + describe(e)
-                             + "\n");
-          end_goal(self, false);
-        });
-  });
-}
-
-void answer(console_impl* self, const std::string& text, line_done d) {
-  auto& st = self->state;
-  if (st.goal == 0 || !st.asking)
-    return d.fail("no goal is waiting for an answer");
-  const uint32_t goal = st.goal;
-  with_service(self, "observer", d, [self, goal, text, d](caf::actor a) {
-    auto& st = self->state;
-    if (st.goal != goal || !st.asking)
-      return d.fail("no goal is waiting for an answer");
-    st.asking = false;
-    st.goal_line = d;
-    caf::anon_send(caf::actor_cast<observer_actor>(a), user_answer{goal, text});
-    arm_follow(self);
-  });
-}
+using namespace console_detail;
 
 // ---- the commands ----
 
@@ -513,6 +281,8 @@ const std::map<std::string, handler>& handlers() {
                                         state_atom::value);
      }},
     {"world", world_fault},
+    {"newasm",
+     [](console_impl* self, args_t, line_done d) { start_teaching(self, d); }},
     {"quit", [](console_impl*, args_t, line_done d) { d.finish(true, true); }},
   };
   return table;
@@ -524,6 +294,12 @@ void on_line(console_impl* self, const std::string& text) {
   line_done d{st.out, line.expect_failure};
   if (line.comment)
     return d.finish(true);
+  if (st.teaching) { // NewAsm: every line is the dialog's
+    std::string words;
+    for (const auto& w : line.words)
+      words += (words.empty() ? "" : " ") + w;
+    return teach_line(self, words, d);
+  }
   const auto& w = line.words;
   if (w.empty()) {
     if (!st.pending_verb.empty())
@@ -599,6 +375,9 @@ caf::actor spawn_console(caf::actor_system& sys, const node_handles& node,
     st.out = shared_out;
     st.verbs = verbs;
     st.vocab_error = vocab_error;
+    st.incarnation = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();
     return console_behavior(self);
   };
   return sys.spawn<console_impl>(ctx, std::string{"console"}, std::move(init));

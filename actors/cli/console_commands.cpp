@@ -76,6 +76,10 @@ const std::vector<command_spec>& console_commands() {
      "take an object out of the simulated cell, or put a new one on its "
      "table at (X Y) mm turned by YAW deg: faults for the stories, also "
      "while a goal waits for an answer"},
+    {"newasm", 0, 0, "newasm",
+     "teach a plan (manual 7.6): the goal, one instruction per line (a "
+     "verb and its nouns, e.g. pnp fuse stan), end, the reward; stored in "
+     "memory, then the goal runs; cancel stops"},
     {"quit", 0, 0, "quit",
      "end the console (a local console shuts the node down; a remote one "
      "only disconnects)"},

@@ -248,6 +248,65 @@ SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
   }
 }
 
+SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
+         "the reach, memory stores it and the goal then inserts the fuse",
+         "[console][observer][story][teaching]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("reach_only", dir.path));
+  console_probe con{n};
+  auto memory = n.lookup<memory_actor>("memory");
+  GIVEN("asm comf is unknown") {
+    CHECK_THAT(con.type(n, "asm comf"),
+               Catch::Contains("goal failed: no relevant memory for 'asm "
+                               "comf'"));
+    WHEN("the user types NewAsm and the manual's dialog") {
+      CHECK_THAT(con.type(n, "NewAsm"),
+                 Catch::StartsWith("NewAsm: the goal to teach"));
+      CHECK_THAT(con.type(n, "asm comf"), Catch::StartsWith("instruction 1"));
+      // A wrong line keeps the prompt; the line fails.
+      CHECK_THAT(con.type(n, "pnp fuse"),
+                 Catch::StartsWith("error: 'pnp' takes 2 nouns, not 1\n"
+                                   "instruction 1"));
+      CHECK_FALSE(con.results.back().ok);
+      CHECK_THAT(con.type(n, "pnp fuse stan"),
+                 Catch::StartsWith("instruction 2"));
+      con.type(n, "ali fuse stan");
+      CHECK_THAT(con.type(n, "end"), Catch::StartsWith("the reward"));
+      // While the dialog runs, a command word is an instruction too.
+      CHECK_THAT(con.type(n, "status"),
+                 Catch::Contains("the reward must be a whole number"));
+      const auto story = con.type(n, "3");
+      THEN("memory stores the plan and the goal runs from it") {
+        CHECK_THAT(story, Catch::StartsWith("taught: asm comf: pnp fuse stan, "
+                                            "ali fuse stan; reward 3\n"
+                                            "memory:   stored the taught plan "
+                                            "as episode 1 (10 rows); now asm "
+                                            "comf\n"));
+        CHECK_THAT(story, Catch::Contains("simulator: inserted stan#1"));
+        CHECK_THAT(story, Catch::Contains("observer: asm comf done"));
+        CHECK(con.results.back().ok);
+        auto m = n.ask<memory_stats>(memory, stats_atom::value);
+        REQUIRE(m);
+        CHECK(m->episodes == 2);
+        AND_THEN("the console is back to commands") {
+          CHECK_THAT(con.type(n, "status"), Catch::Contains("memory: up"));
+        }
+      }
+    }
+    WHEN("the user cancels") {
+      con.type(n, "newasm");
+      con.type(n, "asm comf");
+      CHECK(con.type(n, "cancel") == "teaching cancelled: nothing taught\n");
+      THEN("nothing is stored") {
+        auto m = n.ask<memory_stats>(memory, stats_atom::value);
+        REQUIRE(m);
+        CHECK(m->episodes == 1);
+      }
+    }
+  }
+}
+
 TEST_CASE("fuzz: 10 000 console lines with goals and answers among them: "
           "every line ends, the node answers status, memory unchanged",
           "[console][fuzz]") {

@@ -1,0 +1,133 @@
+#include <utility>
+
+#include <caf/send.hpp>
+
+#include "actors/cli/console_internal.hpp"
+#include "actors/cli/console_text.hpp"
+
+namespace darwin::cli::console_detail {
+
+namespace {
+
+// The follow timer: armed while a goal runs, re-armed at each answer.
+void arm_follow(console_impl* self) {
+  auto& st = self->state;
+  ++st.epoch;
+  self->delayed_send(self, st.ctx->request_timeout, follow_atom::value, st.goal,
+                     st.epoch);
+}
+
+void end_goal(console_impl* self, bool ok) {
+  auto& st = self->state;
+  st.goal = 0;
+  st.asking = false;
+  ++st.epoch;
+  std::exchange(st.goal_line, {}).finish(ok);
+}
+
+} // namespace
+
+void run_goal(console_impl* self, const std::string& verb,
+              std::vector<std::string> nouns, line_done d) {
+  auto& st = self->state;
+  if (!st.vocab_error.empty())
+    return d.fail(st.vocab_error);
+  if (st.goal != 0)
+    return d.fail("goal " + std::to_string(st.goal)
+                  + " is still running here; wait for it to end");
+  with_service(self, "observer", d, [self, d, verb, nouns](caf::actor a) {
+    auto obs = caf::actor_cast<observer_actor>(a);
+    self
+      ->request(obs, self->state.ctx->request_timeout, user_goal{verb, nouns},
+                caf::actor_cast<caf::actor>(self))
+      .then(
+        [self, d, obs](goal_accepted& g) {
+          auto& st = self->state;
+          st.goal = g.goal;
+          st.asking = false;
+          st.goal_line = d;
+          // Who runs the goal: a later ping with another generation means
+          // the observer restarted and the goal is lost.
+          self->request(obs, st.ctx->request_timeout, ping_atom::value)
+            .then(
+              [self](service_info& i) {
+                self->state.observer_generation = i.generation;
+              },
+              [](caf::error&) {}); // the follow timer's ping says it
+
+          arm_follow(self);
+        },
+        [d](caf::error& e) { d.fail(describe(e)); });
+  });
+}
+
+void on_progress(console_impl* self, goal_progress& p) {
+  auto& st = self->state;
+  if (p.goal != st.goal || st.goal == 0)
+    return; // a goal this console does not follow
+  // Through the console's output: after a prompt no line is open, and the
+  // goal may still end (no answer in time, its deadline).
+  if (st.out->write)
+    st.out->write(progress_text(p));
+  if (p.kind == "done" || p.kind == "failed") {
+    end_goal(self, p.kind == "done");
+  } else if (p.kind == "prompt") {
+    st.asking = true; // the line ends; the answer is the next one
+    std::exchange(st.goal_line, {}).finish(true);
+  }
+}
+
+// The follow timer: the observer that runs the goal is still the one that
+// took it; else the goal is lost and the line ends with that reason.
+void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
+  auto& st = self->state;
+  if (goal != st.goal || epoch != st.epoch || st.asking)
+    return;
+  with_service(self, "observer", st.goal_line, [self, goal](caf::actor a) {
+    self
+      ->request(caf::actor_cast<observer_actor>(a),
+                self->state.ctx->request_timeout, ping_atom::value)
+      .then(
+        [self, goal](service_info& i) {
+          auto& st = self->state;
+          if (goal != st.goal)
+            return;
+          if (i.generation != st.observer_generation) {
+            st.goal_line.write("error: the observer restarted while goal "
+                               + std::to_string(goal) + " ran (now generation "
+                               + std::to_string(i.generation)
+                               + "): the goal is lost\n");
+            end_goal(self, false);
+            return;
+          }
+          arm_follow(self);
+        },
+        [self, goal](caf::error& e) {
+          auto& st = self->state;
+          if (goal != st.goal)
+            return;
+          st.goal_line.write("error: the observer does not answer while goal "
+                             + std::to_string(goal) + " runs: " + describe(e)
+                             + "\n");
+          end_goal(self, false);
+        });
+  });
+}
+
+void answer(console_impl* self, const std::string& text, line_done d) {
+  auto& st = self->state;
+  if (st.goal == 0 || !st.asking)
+    return d.fail("no goal is waiting for an answer");
+  const uint32_t goal = st.goal;
+  with_service(self, "observer", d, [self, goal, text, d](caf::actor a) {
+    auto& st = self->state;
+    if (st.goal != goal || !st.asking)
+      return d.fail("no goal is waiting for an answer");
+    st.asking = false;
+    st.goal_line = d;
+    caf::anon_send(caf::actor_cast<observer_actor>(a), user_answer{goal, text});
+    arm_follow(self);
+  });
+}
+
+} // namespace darwin::cli::console_detail
