@@ -126,7 +126,11 @@ void each_option(node_context& c, F&& f) {
     "steps run again after a lost service, per goal", range{0, 100});
   f(c.observer_explore, "observer.explore",
     "when memory has no plan after a failed step: \"help\" (ask the user: "
-    "1 the scene is fixed, 0 give up) or \"quit\" (fail the goal)");
+    "1 the scene is fixed, 0 give up), \"quit\" (fail the goal), "
+    "\"propose\" (try the body->action map's actions, then help) or "
+    "\"random\" (a seeded choice among quit, help and the proposals)");
+  f(c.observer_explore_seed, "observer.explore-seed",
+    "the seed of the \"random\" exploration's choices");
   f(c.observer_answer_timeout, "observer.answer-timeout",
     "how long the observer waits for the user's answer before it gives up");
   f(c.observer_learn, "observer.learn",
@@ -434,8 +438,10 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
       return std::string("darwin.memory.recall-kernels: ") + e.what();
     }
   }
-  if (v.observer_explore != "help" && v.observer_explore != "quit")
-    return "darwin.observer.explore must be \"help\" or \"quit\", not \""
+  if (v.observer_explore != "help" && v.observer_explore != "quit"
+      && v.observer_explore != "propose" && v.observer_explore != "random")
+    return "darwin.observer.explore must be \"help\", \"quit\", "
+           "\"propose\" or \"random\", not \""
            + v.observer_explore + "\"";
   if (v.on_escalation != "report" && v.on_escalation != "shutdown")
     return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""

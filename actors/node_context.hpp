@@ -80,9 +80,12 @@ struct node_context {
   /// Steps run again after a lost (crashed, restarted, timed-out) service,
   /// per goal.
   uint32_t observer_max_resumes = 2;
-  /// "help" (ask the user when memory has no plan after a failure) or
-  /// "quit".
+  /// "help" (ask the user when memory has no plan after a failure),
+  /// "quit", "propose" (the body->action map's actions, then help) or
+  /// "random" (a seeded choice among quit, help and the proposals).
   std::string observer_explore = "help";
+  /// "random" exploration: the seed of its choices.
+  uint32_t observer_explore_seed = 1;
   caf::timespan observer_answer_timeout = std::chrono::seconds(120);
   /// A goal done after exploring becomes an episode (Mergence).
   bool observer_learn = true;

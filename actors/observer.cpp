@@ -272,6 +272,19 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
                              }),
       align_atom::value, c->object, c->target);
     return;
+  case k::propose: {
+    hub_code body{hub_kind::body, "", {}, 0};
+    for (int u : c->query.body)
+      body.units.push_back(static_cast<uint16_t>(u));
+    ask<hubs_actor>(self, ctx, "hubs", false,
+                    for_goal<hub_code>(
+                      self, ctx, id,
+                      [](ob::goal& g, hub_code& h) {
+                        return g.on_proposals({h.units.begin(), h.units.end()});
+                      }),
+                    explore_atom::value, body);
+    return;
+  }
   case k::ask_user:
     // The prompt went out with the reports; no answer in time gives up.
     self->state.asking = true;
@@ -384,6 +397,7 @@ service_factory observer_service() {
     ob::goal_options options;
     options.max_resumes = static_cast<int>(ctx->observer_max_resumes);
     options.explore = ctx->observer_explore;
+    options.explore_seed = ctx->observer_explore_seed;
     options.learn = ctx->observer_learn;
     options.store_failures = ctx->observer_store_failures;
     ob::goal probe(*vocab, options); // the body states are all there

@@ -61,6 +61,8 @@ const char* to_string(command::kind k) {
     return "align";
   case command::kind::ask_user:
     return "ask_user";
+  case command::kind::propose:
+    return "propose";
   }
   return "?";
 }
@@ -441,9 +443,9 @@ std::optional<command> goal::finish_step(const outcome& o) {
       o.ok, body);
   if (o.ok) {
     ++f.step;
-    if (s.action == act::seek_help) {
-      // The user fixed the scene: look again before the next step (the
-      // failed one, again) binds its objects.
+    if (s.action == act::seek_help || s.exploration) {
+      // The user fixed the scene, or an exploration changed it: look again
+      // before the next step (the failed one, again) binds its objects.
       state_ = state::looking;
       resuming_ = true;
       last_ = look_command();
@@ -455,6 +457,7 @@ std::optional<command> goal::finish_step(const outcome& o) {
   if (s.action == act::seek_help)
     return fail("the user gave up (" + o.why + ")");
   last_failure_ = step_text(s) + " failed (" + o.code + ": " + o.why + ")";
+  failed_body_ = body;
   if (f.replans >= o_.max_replans)
     return fail(step_text(s) + " failed after " + std::to_string(f.replans)
                 + " new plans (" + o.why + ")");
@@ -481,15 +484,74 @@ std::optional<command> goal::frame_done() {
 std::optional<command> goal::explore(const std::string& why) {
   // Only after a failed step (a goal memory knows nothing of is taught,
   // not explored), within the goal's budget.
-  if (o_.explore != "help" || state_ != state::replanning
+  if (o_.explore == "quit" || state_ != state::replanning
       || explorations_ >= o_.max_explorations)
     return fail(why);
   ++explorations_;
-  // Seek help before the failed step, which then runs again.
+  if (o_.explore == "help")
+    return explore_with(act::seek_help, why);
+  // Ask the body->action map what is worth trying from the failed state.
+  explore_why_ = why;
+  command c;
+  c.what = command::kind::propose;
+  c.query.body = failed_body_;
+  c.text = "explorative actions";
+  waiting_ = c.what;
+  last_ = c;
+  return c;
+}
+
+std::optional<command> goal::on_proposals(const std::vector<int>& actions) {
+  expect(!finished() && waiting_ == command::kind::propose,
+         "the body->action map's proposals");
+  // What can run here: help, and the verbs with an executor (not int).
+  std::vector<int> options;
+  for (int a : actions)
+    if (a == act::seek_help
+        || (a != act::terminate && (is_primitive(a) || a == act::observe)))
+      if (std::find(options.begin(), options.end(), a) == options.end())
+        options.push_back(a);
+  const std::string why = explore_why_;
+  if (o_.explore == "random") {
+    // Quitting is one of the choices; help always another.
+    if (std::find(options.begin(), options.end(), act::seek_help)
+        == options.end())
+      options.push_back(act::seek_help);
+    const auto n = static_cast<uint32_t>(options.size() + 1);
+    // A hash of (seed, draw): the same seed, the same choices.
+    uint32_t x = o_.explore_seed * 2654435761u + 40503u * ++explore_draws_;
+    x ^= x >> 15;
+    x *= 2246822519u;
+    x ^= x >> 13;
+    const uint32_t pick = x % n;
+    if (pick == n - 1)
+      return fail(why + "; the exploration chose to quit (random, seed "
+                  + std::to_string(o_.explore_seed) + ")");
+    return explore_with(options[pick], why);
+  }
+  // "propose": the first not tried yet, help last.
+  for (int a : options)
+    if (a != act::seek_help
+        && std::find(tried_.begin(), tried_.end(), a) == tried_.end()) {
+      tried_.push_back(a);
+      return explore_with(a, why);
+    }
+  return explore_with(act::seek_help, why);
+}
+
+std::optional<command> goal::explore_with(int action, const std::string& why) {
+  // The explorative step goes in before the failed one, which then runs
+  // again; on the failed step's objects (a push or a grasp acts on them).
   frame& f = frames_.back();
-  f.plan.steps.insert(f.plan.steps.begin() + static_cast<long>(f.step),
-                      plan_step{act::seek_help, {}, false, true});
-  say(report::kind::explored, "asking for help, then "
+  const plan_step& failed = f.plan.steps[f.step];
+  plan_step x{action, {}, false, true};
+  if (action != act::seek_help && action != act::observe)
+    x.objects = failed.objects;
+  f.plan.steps.insert(f.plan.steps.begin() + static_cast<long>(f.step), x);
+  const std::string what = action == act::seek_help
+                             ? std::string("asking for help")
+                             : "trying " + step_text(f.plan.steps[f.step]);
+  say(report::kind::explored, what + ", then "
                                 + step_text(f.plan.steps[f.step + 1])
                                 + " again (" + why + ")");
   state_ = state::running;

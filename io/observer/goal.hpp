@@ -84,6 +84,9 @@ struct command {
     push,     ///< a push stroke from from_m to to_m -> on_primitive
     align, ///< align the held `object` into `target`, release -> on_primitive
     ask_user, ///< seek help: print `text`, wait for the answer -> on_primitive
+    /// the body->action map's explorative actions for the failed body
+    /// state `query.body` (the hubs) -> on_proposals
+    propose,
   };
   kind what = kind::look;
   std::string object, target; ///< OPC ids
@@ -143,12 +146,18 @@ struct goal_options {
   /// What the goal does when memory has no plan after a failed step (the
   /// exploration): "help" asks the user (the manual's seek help: 1, the
   /// scene is fixed, and the failed step runs again; 0, give up), "quit"
-  /// fails the goal with the reason.
+  /// fails the goal with the reason; "propose" asks the body->action map
+  /// for the failed state and tries its proposals in turn (each once per
+  /// goal, help last); "random" chooses among quitting, help and the
+  /// proposals with a generator seeded by explore_seed (the manual chose
+  /// at random). An exploration that went well is followed by a look and
+  /// the failed step again.
   std::string explore = "help";
-  int max_explorations = 2; ///< per goal; then the goal fails
-  int max_resumes = 2;      ///< steps run again after a lost service, per goal
-  double approach_m = 0.10; ///< `rea`: the tool this far above the object
-  double carry_m = 0.08;    ///< `pnp`: carried this far above the place
+  uint32_t explore_seed = 1; ///< "random": the choices' seed
+  int max_explorations = 2;  ///< per goal; then the goal fails
+  int max_resumes = 2;       ///< steps run again after a lost service, per goal
+  double approach_m = 0.10;  ///< `rea`: the tool this far above the object
+  double carry_m = 0.08;     ///< `pnp`: carried this far above the place
   /// `pnp`: the object is put down this far from the target, on the table
   /// towards where the object was (so the place lies between two places
   /// the robot reached).
@@ -185,6 +194,8 @@ public:
   /// does not answer the outstanding command throws std::logic_error.
   std::optional<command> on_scene(std::vector<seen_object> objects);
   std::optional<command> on_plan(const plan_answer& p);
+  /// The body->action map's actions (slots) for the failed state.
+  std::optional<command> on_proposals(const std::vector<int>& actions);
   std::optional<command> on_primitive(const outcome& o);
   /// The outstanding command's service crashed, restarted or timed out:
   /// the PlaceMap is refreshed and the current step runs again from its
@@ -241,6 +252,7 @@ private:
   std::optional<command> frame_done();
   std::optional<command> fail(const std::string& why);
   std::optional<command> explore(const std::string& why);
+  std::optional<command> explore_with(int action, const std::string& why);
   // The step's primitives into prims_, or why it cannot run.
   std::optional<outcome> build_primitives(const plan_step& s);
   static bool is_primitive(int action);
@@ -271,7 +283,11 @@ private:
   bool holding_ = false;
   command::kind waiting_ = command::kind::look;
   command last_; ///< the outstanding command, sent again after a loss
-  std::string last_failure_; ///< the last failed step and why, for reasons
+  std::string last_failure_;     ///< the last failed step and why, for reasons
+  std::vector<int> failed_body_; ///< the body state the failure left
+  std::string explore_why_;      ///< why the goal explores now
+  std::vector<int> tried_;       ///< explorative actions tried (propose)
+  uint32_t explore_draws_ = 0;   ///< "random": choices made so far
 };
 
 } // namespace darwin::io::observer

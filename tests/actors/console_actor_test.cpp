@@ -248,6 +248,43 @@ SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
   }
 }
 
+SCENARIO("exploration through the hubs' body->action map: the search "
+         "fails, the observer looks again before it asks, and the goal learns "
+         "both",
+         "[console][observer][learning][explore]") {
+  temp_dir dir;
+  auto services = observer_cell;
+  services.push_back("hubs");
+  node_fixture n(builtin_services(), services, 3, false, [&](node_context& c) {
+    cell("reach_only", dir.path)(c);
+    c.observer_explore = "propose";
+  });
+  console_probe con{n};
+  GIVEN("the fuse is not in the cell") {
+    con.type(n, "world remove fuse#1");
+    WHEN("the user types rea fuse") {
+      const auto asked = con.type(n, "rea fuse");
+      THEN("the map's obs runs first, then the observer asks") {
+        CHECK_THAT(asked, Catch::Contains("observer: trying [obs], then fin "
+                                          "again"));
+        CHECK_THAT(asked, Catch::Contains("[obs]: ok [body 25 26]"));
+        CHECK_THAT(asked, Catch::Contains("observer: asking for help, then "
+                                          "fin again"));
+        AND_WHEN("the user puts the fuse back and types 1") {
+          con.type(n, "world put fuse 620 130 0");
+          const auto after = con.type(n, "1");
+          THEN("the goal is done and stores the whole exploration") {
+            CHECK_THAT(after, Catch::Contains("stored the experience as "
+                                              "episode 1 (16 rows, 6 actions, "
+                                              "reward 5)"));
+            CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
+          }
+        }
+      }
+    }
+  }
+}
+
 SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
          "the reach, memory stores it and the goal then inserts the fuse",
          "[console][observer][story][teaching]") {

@@ -1,6 +1,8 @@
 // What a goal learns (io/observer/experience.hpp, docs/observer.md,
 // Learning): the trace of a goal that explored, as one episode, and how a
 // trace longer than the sheet is summarised.
+#include <set>
+
 #include <catch2/catch.hpp>
 
 #include "io/observer_cell.hpp"
@@ -243,4 +245,73 @@ TEST_CASE("learning: a trace longer than the sheet is summarised by the "
                                 mm::act::reach, fuse, false, &why));
     CHECK(why == "the trace holds no action");
   }
+}
+
+TEST_CASE("exploration: propose tries the body->action map's actions for the "
+          "failed state, each once, then help",
+          "[observer][learning][explore]") {
+  goal_options o;
+  o.explore = "propose";
+  cell c({mm::basic_reach("fuse")}, o);
+  const seen_object fuse = c.scene.front();
+  c.scene.erase(c.scene.begin());
+  std::vector<std::vector<int>> asked;
+  c.propose = [&](const std::vector<int>& body) {
+    asked.push_back(body);
+    return std::vector<int>{mm::act::seek_help, mm::act::observe};
+  };
+  c.act = [&c, fuse](const command& x) {
+    if (x.what == kind::ask_user)
+      c.scene.insert(c.scene.begin(), fuse);
+    return outcome::success();
+  };
+  c.run(c.g.start("rea", {"fuse"}));
+  REQUIRE(c.g.now() == state::done);
+  // The map was asked with the search's failed state, twice: obs first,
+  // then (obs tried) help.
+  REQUIRE(asked.size() == 2);
+  CHECK(asked[0] == c.g.body_state("search_fail"));
+  std::vector<int> acts;
+  for (const auto& t : c.g.present())
+    acts.push_back(t.action);
+  CHECK(acts
+        == std::vector<int>{mm::act::search, mm::act::observe, mm::act::search,
+                            mm::act::seek_help, mm::act::search, mm::act::reach,
+                            mm::act::terminate});
+  const auto x = c.g.learnt();
+  REQUIRE(x);
+  CHECK(x->action_events == 6);
+  CHECK(x->reward == mm::self_reward(6));
+}
+
+TEST_CASE("exploration: random chooses among quitting, help and the map's "
+          "actions, the same way for the same seed",
+          "[observer][learning][explore]") {
+  auto outcome_of = [](uint32_t seed) {
+    goal_options o;
+    o.explore = "random";
+    o.explore_seed = seed;
+    cell c({mm::basic_reach("fuse")}, o);
+    c.scene.erase(c.scene.begin()); // never put back: the goal fails
+    c.act = [](const command&) { return outcome::success(); };
+    c.run(c.g.start("rea", {"fuse"}));
+    std::string path;
+    for (const auto& t : c.g.present())
+      path += std::to_string(t.action) + " ";
+    return path + "| " + c.g.reason();
+  };
+  std::set<std::string> seen;
+  bool quit = false, helped = false, observed = false;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    const auto a = outcome_of(seed);
+    CHECK(a == outcome_of(seed)); // reproducible
+    seen.insert(a);
+    quit = quit || a.find("chose to quit") != std::string::npos;
+    helped = helped || a.find(" 5 ") != std::string::npos;
+    observed = observed || a.find(" 10 ") != std::string::npos;
+  }
+  CHECK(seen.size() >= 3);
+  CHECK(quit);
+  CHECK(helped);
+  CHECK(observed);
 }

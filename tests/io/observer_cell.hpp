@@ -36,6 +36,15 @@ struct cell {
   std::function<outcome(const command&)> act = [](const command&) {
     return outcome::success();
   };
+  // The body->action map, as the vocabulary pairs it (the hubs' neural
+  // map is tested with the hubs).
+  std::function<std::vector<int>(const std::vector<int>&)> propose =
+    [](const std::vector<int>& body) {
+      for (const auto& e : vocab().explore)
+        if (e.body == body)
+          return e.actions;
+      return std::vector<int>{};
+    };
   std::vector<command> done;       // every command, in order
   std::vector<plan_query> queries; // what memory was asked
 
@@ -73,7 +82,9 @@ struct cell {
       else if (c->what == kind::ask_plan) {
         queries.push_back(c->query);
         c = g.on_plan(answer(c->query));
-      } else
+      } else if (c->what == kind::propose)
+        c = g.on_proposals(propose(c->query.body));
+      else
         c = g.on_primitive(act(*c));
     }
   }
