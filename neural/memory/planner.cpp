@@ -94,6 +94,16 @@ bool same_steps(const std::vector<plan_step>& a,
   return true;
 }
 
+// |a and b| / |a or b| of two hub codes (units once each).
+double jaccard(const std::vector<int>& a, const std::vector<int>& b) {
+  std::size_t shared = 0;
+  for (int j : a)
+    shared += std::count(b.begin(), b.end(), j) > 0;
+  const std::size_t all = a.size() + b.size() - shared;
+  return all == 0 ? 0.0
+                  : static_cast<double>(shared) / static_cast<double>(all);
+}
+
 bool in_scene(const std::vector<int>& object,
               const std::vector<std::vector<int>>& scene) {
   for (const auto& s : scene) {
@@ -383,6 +393,7 @@ void compete(std::vector<std::vector<double>>& ht, const planner_params& p) {
 // best first, at most two), each candidate's value set.
 std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
                                      const std::vector<int>& objects,
+                                     const std::vector<int>& goal_object,
                                      const planner_params& p,
                                      plan_result& res) {
   const std::size_t n = cand.size();
@@ -412,7 +423,38 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
         winners.push_back(r);
     }
   }
-  if (winners.empty()) {
+  // The goal's own memories: those whose goal-object row is the goal's
+  // object (the closest match, Jaccard >= 0.5: object codes share units, so
+  // more than half is not enough). The one with the most reward per step
+  // leads, whatever the rivals that share its objects in the hub (more of
+  // them are recalled as memory fills). The others may still join as a
+  // second chunk. See docs/memory_and_hubs.md, Plans at scale.
+  std::size_t own = n;
+  double own_match = 0.5, own_nom = -1;
+  for (std::size_t r = 0; r < n; ++r) {
+    double match = 0;
+    for (const auto& row : cand[r]->rows)
+      if (row.kind == row_kind::goal_object)
+        match = std::max(match, jaccard(row.payload, goal_object));
+    const auto& m = *cand[r];
+    const double nom = (m.reward + 1) / (0.5 * std::max(1, m.reward_row));
+    if (match > own_match + 1e-9
+        || (match >= own_match - 1e-9 && own < n && nom > own_nom)
+        || (match >= own_match - 1e-9 && own == n)) {
+      own = r;
+      own_match = match;
+      own_nom = nom;
+    }
+  }
+  if (own < n && !goal_object.empty()) {
+    winners.erase(std::remove(winners.begin(), winners.end(), own),
+                  winners.end());
+    std::sort(winners.begin(), winners.end(),
+              [&](std::size_t a, std::size_t b) {
+                return cand[a]->value > cand[b]->value;
+              });
+    winners.insert(winners.begin(), own);
+  } else if (winners.empty()) {
     // No memory speaks of these objects: the verb's own schema, the most
     // reward per step, is the plan (the basic reach serves any object).
     std::size_t best = 0;
@@ -421,10 +463,11 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
         best = r;
     winners = {best};
     res.why = "no memory of these objects; the goal's best schema";
-  }
-  std::sort(winners.begin(), winners.end(), [&](std::size_t a, std::size_t b) {
-    return cand[a]->value > cand[b]->value;
-  });
+  } else
+    std::sort(winners.begin(), winners.end(),
+              [&](std::size_t a, std::size_t b) {
+                return cand[a]->value > cand[b]->value;
+              });
   if (winners.size() > 2)
     winners.resize(2);
   // A second winner is a chunk to join only when it brings objects the
@@ -521,7 +564,7 @@ plan_result make_plan(const episodic_memory& mem, const plan_query& q,
     res.why = "no memory of this goal was recalled";
     return res;
   }
-  combine(cand, hub_winners(cand, objects, p, res), q, p, res);
+  combine(cand, hub_winners(cand, objects, q.goal_object, p, res), q, p, res);
   return res;
 }
 

@@ -25,7 +25,7 @@
 ///   build-bench/tests/bench/bench_memory [--dense-max P] [--seed S]
 ///       [--context-units H] [--context-per-episode K] [--steps K]
 ///       [--alpha A] [--beta B] [--dt DT] [--rest U]
-///       [--kernels portable|avx2|avx512] [--passes N]
+///       [--kernels portable|avx2|avx512] [--passes N] [--plans-only]
 
 #include <algorithm>
 #include <chrono>
@@ -128,6 +128,7 @@ struct options {
   unsigned seed = 7;
   bool chosen = false; // --kernels given
   int passes = 3;
+  bool plans_only = false; // --plans-only: the plan requests alone
   recall_params params;
   storage_params storage;
 };
@@ -155,6 +156,8 @@ bool parse(int argc, char** argv, options& o) {
       o.seed = static_cast<unsigned>(std::stoul(argv[++i]));
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
       o.passes = std::max(1, std::stoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--plans-only"))
+      o.plans_only = true;
     else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
       try {
         use_recall_kernels(recall_kernels_named(argv[++i]));
@@ -164,11 +167,12 @@ bool parse(int argc, char** argv, options& o) {
       }
       o.chosen = true;
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_memory [--dense-max P] [--seed S] "
-                   "[--context-units H] [--context-per-episode K] [--steps K] "
-                   "[--alpha A] [--beta B] [--dt DT] [--rest U] "
-                   "[--kernels portable|avx2|avx512] [--passes N]\n");
+      std::fprintf(
+        stderr,
+        "usage: bench_memory [--dense-max P] [--seed S] "
+        "[--context-units H] [--context-per-episode K] [--steps K] "
+        "[--alpha A] [--beta B] [--dt DT] [--rest U] "
+        "[--kernels portable|avx2|avx512] [--passes N] [--plans-only]\n");
       return false;
     }
   }
@@ -393,6 +397,16 @@ int main(int argc, char** argv) {
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall, best pass | median pass | evals | most active |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
-  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500})
+  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
+    if (o.plans_only) { // the same worlds, the plan requests alone
+      synthetic_world world(o.seed);
+      const auto episodes = world.episodes(P);
+      episodic_memory mem(o.storage);
+      for (const auto& e : episodes)
+        mem.store(encode(e));
+      plan_requests(episodes, mem, P);
+      continue;
+    }
     bench_size(P, o, kernels, both);
+  }
 }

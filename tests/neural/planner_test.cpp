@@ -1,6 +1,9 @@
+#include <algorithm>
+
 #include <catch2/catch.hpp>
 
 #include "neural/memory/planner.hpp"
+#include "neural/memory/synthetic.hpp"
 
 using namespace darwin::neural::memory;
 
@@ -231,4 +234,59 @@ SCENARIO("the original's rows with a sub-goal's body state are read, "
       }
     }
   }
+}
+
+TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
+          "stored plan with the most reward per step for its verb and object",
+          "[neural][memory][planner][scale]") {
+  // The benchmark's plan requests (tests/bench/bench_memory.cpp), on its
+  // worst seed before the goal's own memories led the competition (28 of 47
+  // right then).
+  synthetic_world world(2);
+  const auto episodes = world.episodes(235);
+  episodic_memory mem;
+  for (const auto& e : episodes)
+    mem.store(encode(e));
+  int plans = 0, right = 0;
+  plan_workspace ws;
+  for (std::size_t k = 0; k < episodes.size(); k += 5) {
+    plan_query q;
+    for (const auto& row : episodes[k]) {
+      if (row.kind == row_kind::root_goal)
+        q.goal_action = row.payload[0];
+      if (row.kind == row_kind::goal_object)
+        q.goal_object = row.payload;
+    }
+    q.scene = {q.goal_object};
+    // The best stored answer: the most reward per step of that goal.
+    double best_nom = -1;
+    std::vector<plan_step> best;
+    for (const auto& e : episodes) {
+      int verb = -1, rew = -1, at = -1;
+      std::vector<int> obj;
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        if (e[i].kind == row_kind::root_goal)
+          verb = e[i].payload[0];
+        if (e[i].kind == row_kind::goal_object)
+          obj = e[i].payload;
+        if (e[i].kind == row_kind::reward) {
+          rew = e[i].payload[0];
+          at = static_cast<int>(i);
+        }
+      }
+      const double nom = (rew + 1) / (0.5 * std::max(1, at));
+      if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
+        best_nom = nom;
+        best = plan_steps(e);
+      }
+    }
+    const auto r = make_plan(mem, q, {}, ws);
+    bool same = r.found && r.steps.size() == best.size();
+    for (std::size_t i = 0; same && i < best.size(); ++i)
+      same = r.steps[i].action == best[i].action;
+    ++plans;
+    right += same;
+  }
+  CHECK(plans == 47);
+  CHECK(right == plans);
 }
