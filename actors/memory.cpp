@@ -96,7 +96,7 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
         out.steps.push_back(std::move(ps));
       }
       for (auto& src : r.sources)
-        out.sources.push_back({0, u16(src), "recalled"});
+        out.sources.push_back({0, u16(src), "recalled", {}});
       return out;
     },
     [self](store_atom, const episode& e) -> caf::result<uint32_t> {

@@ -109,6 +109,13 @@ void each_option(node_context& c, F&& f) {
   f(c.world_scene, "world.scene", "the simulated cell's scene (config/scenes)");
   f(c.world_seed, "world.seed", "perturbation seed of the scene (0: none)",
     range{0, std::numeric_limits<uint32_t>::max()});
+  f(c.world_missing, "world.missing",
+    "objects of the scene taken out when the cell opens (a fault)");
+  f(c.world_grasp_slip_percent, "world.grasp-slip-percent",
+    "the share of grasps that slip out of the fingers (a fault), seeded",
+    range{0, 100});
+  f(c.world_fault_seed, "world.fault-seed", "the seed of the cell's faults",
+    range{0, std::numeric_limits<uint32_t>::max()});
   f(c.vision_camera, "vision.camera", "the camera file (config/cameras)");
   f(c.vision_source, "vision.source",
     "\"world\", a directory of recorded frames, tcp://HOST:PORT (a darwin "

@@ -64,8 +64,13 @@ struct node_context {
   /// "avx512", "avx2", "portable" (checked at start-up).
   std::string memory_recall_kernels = "auto";
   // Groups darwin.world and darwin.vision.
-  std::string world_scene = "fuse_box";  ///< config/scenes/NAME or a path
-  uint32_t world_seed = 0;               ///< perturbation seed (0: none)
+  std::string world_scene = "fuse_box"; ///< config/scenes/NAME or a path
+  uint32_t world_seed = 0;              ///< perturbation seed (0: none)
+  /// Faults of the simulated cell (io::world::faults): objects taken out
+  /// when the cell opens, the share of grasps that slip, their seed.
+  std::vector<std::string> world_missing;
+  uint32_t world_grasp_slip_percent = 0;
+  uint32_t world_fault_seed = 1;
   std::string vision_camera = "carmine"; ///< config/cameras/NAME or a path
   /// "world" (frames from the world service) or a directory of recorded
   /// frames (BOP-like), read in turn.

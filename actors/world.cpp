@@ -40,6 +40,14 @@ struct world_state {
 
 using world_impl = traced_actor<world_state, world_actor::base>;
 
+io::world::faults faults_of(const node_context& c) {
+  io::world::faults f;
+  f.missing = c.world_missing;
+  f.grasp_slip = c.world_grasp_slip_percent / 100.0;
+  f.seed = c.world_fault_seed;
+  return f;
+}
+
 world_actor::behavior_type world_behavior(world_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
@@ -115,11 +123,15 @@ service_factory world_service() {
     auto bundle = std::make_shared<world_bundle>();
     bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
     bundle->camera_name = ctx->vision_camera;
-    io::load_scene(ctx->world_scene, ctx->world_seed); // fails early
+    // Fails early: the scene, and the faults on it.
+    io::load_scene(ctx->world_scene, ctx->world_seed)
+      .set_faults(faults_of(*ctx));
     std::shared_ptr<const world_bundle> shared = bundle;
     auto behavior = [shared, ctx](world_impl* self) {
       self->state.bundle = shared;
       self->state.open(io::load_scene(ctx->world_scene, ctx->world_seed));
+      // A restarted cell meets the same faults again, from the same seed.
+      self->state.cell->set_faults(faults_of(*ctx));
       return world_behavior(self);
     };
     return make_service<world_actor, world_state>("world", behavior)(ctx);

@@ -260,6 +260,12 @@ gripper_reading world::close_gripper() {
         best = &o;
       }
     }
+    if (best != nullptr && grasp_slip_ > 0
+        && std::uniform_real_distribution<double>(0, 1)(fault_rng_)
+             < grasp_slip_) {
+      ++slips_; // it slips out of the fingers: they close on nothing
+      best = nullptr;
+    }
     if (best != nullptr) {
       held_ = best->id;
       auto& o = mutable_object(held_);
@@ -273,6 +279,17 @@ gripper_reading world::close_gripper() {
   if (held_.empty())
     opening_ = 0;
   return gripper();
+}
+
+void world::set_faults(const faults& f) {
+  if (!(f.grasp_slip >= 0 && f.grasp_slip <= 1))
+    throw world_error("the grasp slip must be a probability from 0 to 1, not "
+                      + std::to_string(f.grasp_slip));
+  for (const auto& id : f.missing)
+    remove_object(id);
+  grasp_slip_ = f.grasp_slip;
+  fault_rng_.seed(f.seed);
+  slips_ = 0;
 }
 
 release_outcome world::open_gripper() {

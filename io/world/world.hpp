@@ -157,8 +157,22 @@ public:
   const std::map<std::string, object_model>& models() const { return models_; }
 
   /// Closes the fingers: an object whose grasp point is within
-  /// grasp_radius_m of the tool point and that fits the fingers is held.
+  /// grasp_radius_m of the tool point and that fits the fingers is held,
+  /// unless the injected grasp slip draws against it (set_faults): then it
+  /// stays where it was and the fingers close on nothing.
   gripper_reading close_gripper();
+
+  /// Faults for stories and benchmarks, seeded: the objects taken out at
+  /// once (world_error for an unknown id), and the probability that a
+  /// grasp which would hold slips instead.
+  struct faults {
+    std::vector<std::string> missing;
+    double grasp_slip = 0; ///< 0-1
+    uint32_t seed = 1;
+  };
+  void set_faults(const faults& f);
+  /// Grasps that slipped since set_faults.
+  int slips() const noexcept { return slips_; }
   /// Opens the fingers: a held fuse goes into a hole when inside the
   /// tolerance, else it drops onto the table below it.
   release_outcome open_gripper();
@@ -186,6 +200,9 @@ private:
   std::vector<world_object> objects_;
   std::string held_;
   Eigen::Isometry3d tool_to_held_ = Eigen::Isometry3d::Identity();
+  double grasp_slip_ = 0;
+  std::mt19937 fault_rng_{1};
+  int slips_ = 0;
   double opening_ = max_opening_m;
   hand_model hand_;
   table_model table_;

@@ -152,6 +152,45 @@ std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
   return out;
 }
 
+std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows) {
+  // Each step with the body state written after it ({} when none).
+  struct one {
+    plan_step s;
+    std::vector<int> body;
+  };
+  std::vector<one> steps;
+  for (const auto& row : rows) {
+    if (row.kind == row_kind::reward || row.kind == row_kind::user_reward)
+      break;
+    if ((row.kind == row_kind::action || row.kind == row_kind::sub_goal)
+        && !row.payload.empty()) {
+      one o;
+      o.s.action = row.payload.at(0);
+      o.s.sub_goal = row.kind == row_kind::sub_goal;
+      steps.push_back(std::move(o));
+    } else if (row.kind == row_kind::object_arg && !steps.empty()) {
+      steps.back().s.objects.push_back(row.payload);
+    } else if (row.kind == row_kind::body_state && !steps.empty()) {
+      steps.back().body = row.payload;
+    }
+  }
+  std::vector<plan_step> out;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    // The last later run of the same step that ended otherwise: this one
+    // failed, and what lies between is how it was recovered.
+    std::size_t again = i;
+    for (std::size_t j = i + 1; j < steps.size(); ++j)
+      if (steps[j].s.action == steps[i].s.action
+          && steps[j].s.objects == steps[i].s.objects
+          && steps[j].s.sub_goal == steps[i].s.sub_goal
+          && !steps[i].body.empty() && steps[j].body != steps[i].body)
+        again = j;
+    i = again;
+    out.push_back(steps[i].s);
+  }
+  return out;
+}
+
 std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
                                         const std::vector<int>& body) {
   if (body.empty())
@@ -322,15 +361,20 @@ void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
     } catch (const sheet_error&) {
     }
   }
-  cand.erase(std::remove_if(cand.begin(), cand.end(),
-                            [&](recalled_memory* m) {
-                              auto st = plan_steps(m->rows);
-                              for (const auto& s : sent)
-                                if (same_steps(s, st))
-                                  return true;
-                              return false;
-                            }),
-             cand.end());
+  // A memory already sent is tried again once when it knows the failure's
+  // body state: its straight path was sent, its recovery was not.
+  cand.erase(
+    std::remove_if(cand.begin(), cand.end(),
+                   [&](recalled_memory* m) {
+                     auto st = plan_steps(m->rows);
+                     int times = 0;
+                     for (const auto& s : sent)
+                       times += same_steps(s, st);
+                     return times > 1
+                            || (times == 1
+                                && plan_steps_after(m->rows, q.body).empty());
+                   }),
+    cand.end());
   if (cand.empty()) {
     res.why = "no memory of this goal covers the failure context beyond "
               "what was already tried";
@@ -499,7 +543,7 @@ void combine(const std::vector<recalled_memory*>& cand,
   const int terminate = 6;
   std::vector<plan_step> steps;
   for (std::size_t w : winners) {
-    auto st = plan_steps(cand[w]->rows);
+    auto st = straight_path(cand[w]->rows);
     if (!q.scene.empty())
       st.erase(std::remove_if(st.begin(), st.end(),
                               [&](const plan_step& s) {

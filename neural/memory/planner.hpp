@@ -76,6 +76,14 @@ struct plan_result {
 /// Reads the plan part of a sheet: the steps up to the reward row.
 std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
 
+/// A memory's plan for a first request: its steps (as plan_steps) without
+/// the failures it recovered from. A step run again later in the memory
+/// with another body state after it failed the first time: it and what lies
+/// between (the exploration) are left out, so a learnt recovery replays as
+/// its straight path (fin fail, help, fin, rea: fin, rea) until that step
+/// fails again, when plan_steps_after gives the recovery.
+std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows);
+
 /// The steps after the first body-state row that matches `body` (more than
 /// half of each side's units shared), up to the reward row: what a memory
 /// did once it had reached the state a failure left the robot in. Empty

@@ -68,7 +68,7 @@ episode recovery() {
     {row_kind::reward, {4}},
     {row_kind::root_goal, {act::reach}},
     {row_kind::goal_object, mm::object_code("fuse")}};
-  return {0, u16(mm::encode(rows)), "explored: seek help"};
+  return {0, u16(mm::encode(rows)), "explored: seek help", {}};
 }
 
 } // namespace
@@ -165,7 +165,7 @@ SCENARIO("the memory actor plans, learns online, persists and survives a "
       }
     }
     WHEN("an episode that does not read as a sheet is stored") {
-      episode bad{0, {43, 44, 45, 46}, "nonsense"};
+      episode bad{0, {43, 44, 45, 46}, "nonsense", {}};
       auto r = f.ask<uint32_t>(mem, store_atom::value, bad);
       THEN("it is refused by name and nothing changes") {
         REQUIRE_FALSE(r);
@@ -199,7 +199,7 @@ TEST_CASE("a node refuses to start on a damaged memory", "[actors][memory]") {
   temp_memory tmp;
   {
     io::memory_store st(tmp.dir, true);
-    st.save({{{mm::encode(mm::basic_reach()), "x"}}, {}}, "one");
+    st.save({{{mm::encode(mm::basic_reach()), "x", {}}}, {}}, "one");
   }
   std::ofstream(tmp.dir + "/v000001.json") << "{ broken";
   auto ctx = std::make_shared<node_context>();

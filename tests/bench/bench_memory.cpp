@@ -286,7 +286,7 @@ best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes,
     const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
     if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
       best_nom = nom;
-      best = plan_steps(e);
+      best = straight_path(e);
     }
   }
   return best;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -258,4 +259,45 @@ TEST_CASE("objects leave the cell and new ones are put on the table",
                     "no object model 'bolt'");
   CHECK_THROWS_WITH(w.put_object("fuse", std::nan(""), 0.0, 0),
                     Catch::Contains("finite"));
+}
+
+TEST_CASE("faults: objects missing from the start, and grasps that slip "
+          "with a seeded probability",
+          "[io][world][faults]") {
+  SECTION("missing objects are taken out, an unknown one is refused") {
+    auto w = io::load_scene("fuse_box");
+    w.set_faults({{"fuse#1"}, 0, 1});
+    CHECK_THROWS_WITH(w.object("fuse#1"), "no object 'fuse#1' in the cell");
+    CHECK_THROWS_WITH(w.set_faults({{"bolt#1"}, 0, 1}),
+                      "no object 'bolt#1' in the cell");
+    CHECK_THROWS_WITH(w.set_faults({{}, 1.5, 1}),
+                      Catch::Contains("probability from 0 to 1"));
+  }
+  SECTION("half of the grasps slip, the same ones for the same seed") {
+    auto grasps = [](uint32_t seed) {
+      auto w = cell();
+      w.set_faults({{}, 0.5, seed});
+      std::string held;
+      for (int i = 0; i < 40; ++i) {
+        fuse_at_tool(w, "fuse#2");
+        const auto g = w.close_gripper();
+        held += g.holding ? 'H' : '.';
+        w.open_gripper(); // a held one drops under the tool
+        w.remove_object("fuse#2");
+      }
+      return std::make_pair(held, w.slips());
+    };
+    const auto [a, slips] = grasps(3);
+    CHECK(a == grasps(3).first);
+    CHECK(a != grasps(4).first);
+    CHECK(slips == std::count(a.begin(), a.end(), '.'));
+    CHECK(slips >= 10);
+    CHECK(slips <= 30);
+  }
+  SECTION("no slip by default") {
+    auto w = cell();
+    fuse_at_tool(w, "fuse#2");
+    CHECK(w.close_gripper().holding);
+    CHECK(w.slips() == 0);
+  }
 }

@@ -171,6 +171,41 @@ TEST_CASE("a plan goes on after the body state that matches the failure",
   CHECK(plan_steps_after(rows, {41}).empty());
 }
 
+TEST_CASE("a learnt recovery replays as its straight path on a first "
+          "request, and its recovery once the step fails again",
+          "[neural][memory][planner]") {
+  auto acts = [](const std::vector<plan_step>& st) {
+    std::vector<int> a;
+    for (const auto& s : st)
+      a.push_back(s.action);
+    return a;
+  };
+  CHECK(acts(straight_path(reach_with_help()))
+        == std::vector<int>{fin, rea, term});
+  CHECK(acts(straight_path(basic_reach())) == std::vector<int>{fin, rea, term});
+  // The same step twice with the same body state is no failure.
+  std::vector<sheet_row> twice = {
+    {row_kind::action, {rea}},    {row_kind::body_state, reach_ok},
+    {row_kind::action, {rea}},    {row_kind::body_state, reach_ok},
+    {row_kind::action, {term}},   {row_kind::reward, {3}},
+    {row_kind::root_goal, {rea}}, {row_kind::goal_object, fuse}};
+  CHECK(acts(straight_path(twice)) == std::vector<int>{rea, rea, term});
+  // Only the recovery in memory: the first plan is its straight path; when
+  // the search fails, the same memory (sent once) gives its recovery; sent
+  // twice, nothing more.
+  episodic_memory mem;
+  mem.store(encode(reach_with_help()));
+  auto first = make_plan(mem, {rea, fuse, {fuse}, {}, {}});
+  REQUIRE(first.found);
+  CHECK(acts(first.steps) == std::vector<int>{fin, rea, term});
+  auto again = make_plan(mem, {rea, fuse, {fuse}, search_fail, first.sources});
+  REQUIRE(again.found);
+  CHECK(acts(again.steps) == std::vector<int>{help, fin, rea, term});
+  auto sent = first.sources;
+  sent.insert(sent.end(), again.sources.begin(), again.sources.end());
+  CHECK_FALSE(make_plan(mem, {rea, fuse, {fuse}, search_fail, sent}).found);
+}
+
 TEST_CASE("plan requests name bad hub neurons", "[neural][memory][planner]") {
   episodic_memory mem;
   mem.store(encode(basic_reach()));
@@ -277,7 +312,7 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
       const double nom = (rew + 1) / (0.5 * std::max(1, at));
       if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
         best_nom = nom;
-        best = plan_steps(e);
+        best = straight_path(e);
       }
     }
     const auto r = make_plan(mem, q, {}, ws);
