@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "actors/cli/cli.hpp"
+#include "io/hubs/vocabulary_file.hpp"
 #include "io/memory/memory_plot.hpp"
 #include "io/memory/memory_store.hpp"
 #include "io/robot/robot_config.hpp"
@@ -42,12 +43,34 @@ int version_or_current(const io::memory_store& st, std::optional<int> v) {
   return cur;
 }
 
-std::string describe_row(const mm::sheet_row& r) {
+// A row as people read it: its units, then the word they stand for in the
+// vocabulary when there is one ("action: 2 (fin)", "body state: 20 21 22
+// (search_fail)").
+std::string describe_row(const mm::sheet_row& r,
+                         const neural::vocabulary* v = nullptr) {
   std::string s = mm::to_string(r.kind);
   s += ":";
   for (int c : r.payload)
     s += " " + std::to_string(c);
-  return s;
+  if (v == nullptr || r.payload.empty())
+    return s;
+  std::string word;
+  using k = mm::row_kind;
+  if (r.kind == k::action || r.kind == k::sub_goal || r.kind == k::root_goal) {
+    for (const auto& x : v->verbs)
+      if (x.action == r.payload[0])
+        word = x.word;
+  } else if (r.kind == k::goal_object || r.kind == k::object_arg) {
+    for (const auto& x : v->nouns)
+      if (x.hub == r.payload)
+        word = x.word;
+  } else if (r.kind == k::body_state || r.kind == k::sub_goal_state
+             || r.kind == k::goal_sub_goal_state) {
+    for (const auto& x : v->body)
+      if (x.units == r.payload)
+        word = x.name;
+  }
+  return word.empty() ? s : s + " (" + word + ")";
 }
 
 void make_shipped(const fs::path& base) {
@@ -67,7 +90,7 @@ void make_shipped(const fs::path& base) {
     io::memory_store st(dir.string(), true);
     io::memory_snapshot snap;
     for (const auto& [rows, note] : s.eps)
-      snap.episodes.push_back({mm::encode(rows), note});
+      snap.episodes.push_back({mm::encode(rows), note, {}});
     st.save(snap, std::string("shipped: ") + s.name);
     std::cout << dir.string() << ": " << snap.episodes.size() << " episodes\n";
   }
@@ -124,6 +147,12 @@ int show(const memory_flags& o) {
   const int v = version_or_current(st, o.version);
   auto snap = st.load(v);
   auto mem = io::memory_of(snap);
+  // The words the units stand for, when the vocabulary loads.
+  std::optional<neural::vocabulary> vocab;
+  try {
+    vocab = io::load_vocabulary(io::default_vocabulary_path());
+  } catch (const std::exception&) {
+  }
   std::printf("version %d: %zu episodes, T %.2f %% ones\n", v,
               snap.episodes.size(), 100 * mem.density());
   for (std::size_t k = 0; k < snap.episodes.size(); ++k) {
@@ -132,7 +161,8 @@ int show(const memory_flags& o) {
                 e.note.c_str());
     try {
       for (const auto& r : mm::decode(e.active))
-        std::printf("    %s\n", describe_row(r).c_str());
+        std::printf("    %s\n",
+                    describe_row(r, vocab ? &*vocab : nullptr).c_str());
     } catch (const mm::sheet_error& err) {
       std::printf("    (no reading: %s)\n", err.what());
     }
