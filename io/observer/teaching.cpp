@@ -49,6 +49,18 @@ arity arity_of(int action) {
   }
 }
 
+// "unknown verb 'pnq' (did you mean 'pnp'?); the verbs are rea, ..."
+std::string unknown_word(const std::string& what, const std::string& w,
+                         const std::vector<std::string>& all) {
+  std::string list;
+  for (const auto& x : all)
+    list += (list.empty() ? "" : ", ") + x;
+  const auto near = closest_word(w, all);
+  return "unknown " + what + " '" + w + "'"
+         + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; the "
+         + what + "s are " + list;
+}
+
 std::string nouns_wanted(const arity& a) {
   if (a.max == 0)
     return "no noun";
@@ -108,28 +120,16 @@ teaching_dialog::find_noun(const std::string& w) const {
 
 std::string teaching_dialog::unknown_verb(const std::string& w) const {
   std::vector<std::string> all;
-  std::string list;
-  for (const auto& x : v_.verbs) {
+  for (const auto& x : v_.verbs)
     all.push_back(x.word);
-    list += (list.empty() ? "" : ", ") + x.word;
-  }
-  const auto near = closest_word(w, all);
-  return "unknown verb '" + w + "'"
-         + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; the "
-         + "verbs are " + list;
+  return unknown_word("verb", w, all);
 }
 
 std::string teaching_dialog::unknown_noun(const std::string& w) const {
   std::vector<std::string> all;
-  std::string list;
-  for (const auto& x : v_.nouns) {
+  for (const auto& x : v_.nouns)
     all.push_back(x.word);
-    list += (list.empty() ? "" : ", ") + x.word;
-  }
-  const auto near = closest_word(w, all);
-  return "unknown noun '" + w + "'"
-         + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; the "
-         + "nouns are " + list;
+  return unknown_word("noun", w, all);
 }
 
 int teaching_dialog::rows_used() const {

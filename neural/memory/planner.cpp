@@ -134,37 +134,24 @@ std::vector<plan_step> join(std::vector<plan_step> a,
 
 } // namespace
 
-std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
-  std::vector<plan_step> out;
-  for (const auto& row : rows) {
-    if (row.kind == row_kind::reward || row.kind == row_kind::user_reward)
-      break;
-    if ((row.kind == row_kind::action || row.kind == row_kind::sub_goal)
-        && !row.payload.empty()) {
-      plan_step s;
-      s.action = row.payload.at(0);
-      s.sub_goal = row.kind == row_kind::sub_goal;
-      out.push_back(std::move(s));
-    } else if (row.kind == row_kind::object_arg && !out.empty()) {
-      out.back().objects.push_back(row.payload);
-    }
-  }
-  return out;
-}
+namespace {
 
-std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows) {
-  // Each step with the body state written after it ({} when none).
-  struct one {
-    plan_step s;
-    std::vector<int> body;
-  };
-  std::vector<one> steps;
+// The plan part of a sheet read once: each step with the body state written
+// after it ({} when none), up to the reward row.
+struct step_and_body {
+  plan_step s;
+  std::vector<int> body;
+};
+
+std::vector<step_and_body>
+steps_and_bodies(const std::vector<sheet_row>& rows) {
+  std::vector<step_and_body> steps;
   for (const auto& row : rows) {
     if (row.kind == row_kind::reward || row.kind == row_kind::user_reward)
       break;
     if ((row.kind == row_kind::action || row.kind == row_kind::sub_goal)
         && !row.payload.empty()) {
-      one o;
+      step_and_body o;
       o.s.action = row.payload.at(0);
       o.s.sub_goal = row.kind == row_kind::sub_goal;
       steps.push_back(std::move(o));
@@ -174,6 +161,20 @@ std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows) {
       steps.back().body = row.payload;
     }
   }
+  return steps;
+}
+
+} // namespace
+
+std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows) {
+  std::vector<plan_step> out;
+  for (auto& x : steps_and_bodies(rows))
+    out.push_back(std::move(x.s));
+  return out;
+}
+
+std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows) {
+  const auto steps = steps_and_bodies(rows);
   std::vector<plan_step> out;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     // The last later run of the same step that ended otherwise: this one
@@ -202,14 +203,14 @@ std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
       shared += std::count(body.begin(), body.end(), j) > 0;
     return 2 * shared > p.size() && 2 * shared > body.size();
   };
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].kind == row_kind::reward
-        || rows[i].kind == row_kind::user_reward)
-      break;
-    if (rows[i].kind == row_kind::body_state && matches(rows[i].payload))
-      return plan_steps(std::vector<sheet_row>(
-        rows.begin() + static_cast<long>(i) + 1, rows.end()));
-  }
+  const auto steps = steps_and_bodies(rows);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    if (!steps[i].body.empty() && matches(steps[i].body)) {
+      std::vector<plan_step> out;
+      for (std::size_t j = i + 1; j < steps.size(); ++j)
+        out.push_back(steps[j].s);
+      return out;
+    }
   return {};
 }
 

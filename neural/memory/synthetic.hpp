@@ -7,10 +7,12 @@
 /// (docs/memory_and_hubs.md, The sheet). Every episode has its own (verb,
 /// object, length), so its 2-row goal cue is its own.
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include "neural/memory/planner.hpp"
 #include "neural/memory/sheet.hpp"
 
 namespace darwin::neural::memory {
@@ -31,5 +33,36 @@ private:
   std::vector<std::vector<int>> objects_;
   std::vector<std::vector<int>> ok_, fail_; // body codes per action
 };
+
+/// The right answer to a first plan request for goal (verb, object) among
+/// stored `episodes`: the straight path of the one of that goal with the
+/// most reward per step (TDMemCompHub's weight); empty when none. What the
+/// benchmark and the tests judge plans by.
+inline std::vector<plan_step>
+best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes, int verb,
+                 const std::vector<int>& object) {
+  double best_nom = -1;
+  std::vector<plan_step> best;
+  for (const auto& e : episodes) {
+    int v = -1, rew = -1, reward_row = -1;
+    std::vector<int> obj;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (e[i].kind == row_kind::root_goal)
+        v = e[i].payload[0];
+      if (e[i].kind == row_kind::goal_object)
+        obj = e[i].payload;
+      if (e[i].kind == row_kind::reward) {
+        rew = e[i].payload[0];
+        reward_row = static_cast<int>(i);
+      }
+    }
+    const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
+    if (v == verb && obj == object && nom > best_nom) {
+      best_nom = nom;
+      best = straight_path(e);
+    }
+  }
+  return best;
+}
 
 } // namespace darwin::neural::memory

@@ -263,35 +263,6 @@ double ceiling(const episodic_memory& m) {
   return 100.0 * maximal / static_cast<double>(m.episodes().size());
 }
 
-// The best stored answer for a verb and object: among the episodes of
-// both, the most reward per step (what TDMemCompHub weighs).
-std::vector<plan_step>
-best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes,
-                 const plan_query& q) {
-  double best_nom = -1;
-  std::vector<plan_step> best;
-  for (const auto& e : episodes) {
-    int verb = -1, rew = -1, reward_row = -1;
-    std::vector<int> obj;
-    for (std::size_t i = 0; i < e.size(); ++i) {
-      if (e[i].kind == row_kind::root_goal)
-        verb = e[i].payload[0];
-      if (e[i].kind == row_kind::goal_object)
-        obj = e[i].payload;
-      if (e[i].kind == row_kind::reward) {
-        rew = e[i].payload[0];
-        reward_row = static_cast<int>(i);
-      }
-    }
-    const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
-    if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
-      best_nom = nom;
-      best = straight_path(e);
-    }
-  }
-  return best;
-}
-
 // Plan requests: the goal of every 5th stored episode, its object in the
 // scene; the plan is right when it is the best stored plan for that verb
 // and object. One workspace for all, as a memory service has.
@@ -315,7 +286,8 @@ void plan_requests(const std::vector<std::vector<sheet_row>>& episodes,
     plan_s += s;
     worst = std::max(worst, s);
     cues += r.cues;
-    const std::vector<plan_step> best = best_stored_plan(episodes, q);
+    const std::vector<plan_step> best =
+      best_stored_plan(episodes, q.goal_action, q.goal_object);
     bool same = r.found && r.steps.size() == best.size();
     for (std::size_t i = 0; same && i < best.size(); ++i)
       same = r.steps[i].action == best[i].action;

@@ -27,6 +27,17 @@ cell& story_74(cell& c) {
   return c;
 }
 
+// The fuse is gone and the user types 0 at the prompt: the goal fails.
+void gives_up(cell& c) {
+  c.scene.erase(c.scene.begin());
+  c.act = [](const command& x) {
+    return x.what == kind::ask_user
+             ? outcome::failure("cancelled", "the user typed 0")
+             : outcome::success();
+  };
+  c.run(c.g.start("rea", {"fuse"}));
+}
+
 std::vector<row_kind> kinds_of_rows(const std::vector<mm::sheet_row>& rows) {
   std::vector<row_kind> out;
   for (const auto& r : rows)
@@ -110,13 +121,7 @@ TEST_CASE("learning: a goal done from memory alone, a failed goal, or "
   }
   SECTION("failed: the user gave up") {
     cell c({mm::basic_reach("fuse")});
-    c.scene.erase(c.scene.begin());
-    c.act = [](const command& x) {
-      return x.what == kind::ask_user
-               ? outcome::failure("cancelled", "the user typed 0")
-               : outcome::success();
-    };
-    c.run(c.g.start("rea", {"fuse"}));
+    gives_up(c);
     REQUIRE(c.g.now() == state::failed);
     CHECK_FALSE(c.g.learnt(&why));
     CHECK_THAT(why, Catch::Contains("failures are not stored"));
@@ -125,13 +130,7 @@ TEST_CASE("learning: a goal done from memory alone, a failed goal, or "
     goal_options o;
     o.store_failures = true;
     cell c({mm::basic_reach("fuse")}, o);
-    c.scene.erase(c.scene.begin());
-    c.act = [](const command& x) {
-      return x.what == kind::ask_user
-               ? outcome::failure("cancelled", "the user typed 0")
-               : outcome::success();
-    };
-    c.run(c.g.start("rea", {"fuse"}));
+    gives_up(c);
     const auto x = c.g.learnt();
     REQUIRE(x);
     CHECK(x->failed);

@@ -43,7 +43,7 @@ io::memory_snapshot first(const std::vector<std::vector<int>>& all,
                           std::size_t n) {
   io::memory_snapshot s;
   for (std::size_t k = 0; k < n; ++k)
-    s.episodes.push_back({all[k], "episode " + std::to_string(k)});
+    s.episodes.push_back({all[k], "episode " + std::to_string(k), {}});
   return s;
 }
 

@@ -293,28 +293,7 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
         q.goal_object = row.payload;
     }
     q.scene = {q.goal_object};
-    // The best stored answer: the most reward per step of that goal.
-    double best_nom = -1;
-    std::vector<plan_step> best;
-    for (const auto& e : episodes) {
-      int verb = -1, rew = -1, at = -1;
-      std::vector<int> obj;
-      for (std::size_t i = 0; i < e.size(); ++i) {
-        if (e[i].kind == row_kind::root_goal)
-          verb = e[i].payload[0];
-        if (e[i].kind == row_kind::goal_object)
-          obj = e[i].payload;
-        if (e[i].kind == row_kind::reward) {
-          rew = e[i].payload[0];
-          at = static_cast<int>(i);
-        }
-      }
-      const double nom = (rew + 1) / (0.5 * std::max(1, at));
-      if (verb == q.goal_action && obj == q.goal_object && nom > best_nom) {
-        best_nom = nom;
-        best = straight_path(e);
-      }
-    }
+    const auto best = best_stored_plan(episodes, q.goal_action, q.goal_object);
     const auto r = make_plan(mem, q, {}, ws);
     bool same = r.found && r.steps.size() == best.size();
     for (std::size_t i = 0; same && i < best.size(); ++i)
