@@ -29,6 +29,12 @@ struct cell_bundle {
   /// grasp point is the flange itself and reaches leave the wrist to the
   /// PMP's comfort.
   bool tool_down = false;
+  /// The robot's task workspace (base frame): grasps are made only of
+  /// objects whose grasp point lies over it (the body schema is trusted a
+  /// margin beyond it, which pushes may use).
+  std::string robot;
+  Eigen::Vector3d workspace_min = Eigen::Vector3d::Zero(),
+                  workspace_max = Eigen::Vector3d::Zero();
 };
 
 inline std::shared_ptr<const cell_bundle>
@@ -38,6 +44,9 @@ load_cell(const node_context_ptr& ctx) {
   b->models = cell.models();
   b->finger_length_m = cell.finger_length();
   b->tool_down = !cell.robot().pmp.tool_down.empty();
+  b->robot = cell.robot().name;
+  b->workspace_min = cell.robot().workspace_min;
+  b->workspace_max = cell.robot().workspace_max;
   if (!b->tool_down && b->finger_length_m > 0)
     throw std::runtime_error(
       "scene '" + ctx->world_scene + "': the hand's tool point is "

@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include <caf/typed_event_based_actor.hpp>
 
@@ -30,6 +32,26 @@ struct grasp_state {
 };
 
 using grasp_impl = traced_actor<grasp_state, grasp_actor::base>;
+
+// Why object `id` with its grasp point at `at` (world) is out of the
+// grasp's reach: not over the task workspace.
+std::optional<std::string> out_of_reach(const cell_bundle& b,
+                                        const std::string& id,
+                                        const Eigen::Vector3d& at) {
+  for (int i = 0; i < 2; ++i)
+    if (at[i] < b.workspace_min[i] || at[i] > b.workspace_max[i]) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "%s is out of reach: its grasp point (%.0f, %.0f) mm lies "
+                    "outside %s's task workspace (x %.0f..%.0f, y %.0f..%.0f "
+                    "mm), where grasps are made; push it closer or move it",
+                    id.c_str(), at.x() * 1e3, at.y() * 1e3, b.robot.c_str(),
+                    b.workspace_min.x() * 1e3, b.workspace_max.x() * 1e3,
+                    b.workspace_min.y() * 1e3, b.workspace_max.y() * 1e3);
+      return std::string(buf);
+    }
+  return std::nullopt;
+}
 
 using steps_ptr = std::shared_ptr<const std::vector<io::grasp_step>>;
 
@@ -111,8 +133,14 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                                   "no model of '" + o->object_class + "'"));
             return;
           }
+          const Eigen::Vector3d at =
+            from_pose(o->X_world_object) * m->second.grasp;
+          if (auto why = out_of_reach(*b, id, at)) {
+            rp.deliver(make_error(errc::unreachable_target, *why));
+            return;
+          }
           auto steps = std::make_shared<const std::vector<io::grasp_step>>(
-            io::plan_grasp(id, from_pose(o->X_world_object) * m->second.grasp));
+            io::plan_grasp(id, at));
           run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0);
         },
         scene_atom::value);

@@ -234,8 +234,9 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
   case k::look:
     ask<opc_actor>(self, ctx, "opc", false,
                    for_goal<scene>(self, ctx, id,
-                                   [](ob::goal& g, scene& s) {
-                                     return g.on_scene(seen_of(s));
+                                   [self](ob::goal& g, scene& s) {
+                                     return g.on_scene(
+                                       seen_of(s, self->state.bundle->models));
                                    }),
                    scene_atom::value);
     return;
@@ -252,7 +253,8 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
                    reach_tcp(*self->state.bundle, c->to_m, c->object));
     return;
   case k::push:
-    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done, push_of(*c));
+    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done,
+                   push_of(*c, *self->state.bundle));
     return;
   case k::grasp:
     ask<grasp_actor>(self, ctx, "grasp", true, gripper_done, grasp_atom::value,

@@ -45,12 +45,17 @@ std::string code_name(const caf::error& e) {
                                        : "internal";
 }
 
-std::vector<ob::seen_object> seen_of(const scene& s) {
+std::vector<ob::seen_object>
+seen_of(const scene& s, const std::map<std::string, io::object_model>& models) {
   std::vector<ob::seen_object> seen;
-  for (const auto& o : s.objects)
-    seen.push_back({o.object_id, o.object_class,
-                    from_pose(o.X_world_object).translation(),
-                    2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)});
+  for (const auto& o : s.objects) {
+    ob::seen_object x{o.object_id, o.object_class,
+                      from_pose(o.X_world_object).translation(),
+                      2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)};
+    if (auto m = models.find(o.object_class); m != models.end())
+      x.size_m = m->second.size;
+    seen.push_back(std::move(x));
+  }
   return seen;
 }
 
@@ -85,14 +90,18 @@ ob::plan_answer answer_of(const plan& p) {
   return a;
 }
 
-pmp_request push_of(const ob::command& c) {
+pmp_request push_of(const ob::command& c, const acting::cell_bundle& b) {
   pmp_request r;
   r.goal = pmp_goal::push;
   r.execute = true;
   r.object_id = c.object;
-  r.target_m = acting::vec_of(c.to_m);
+  // Tool down (the industrial arms): the fingertips come down behind the
+  // object and run along the stroke; the flange is the finger length above.
+  r.tool_down = b.tool_down;
+  const Eigen::Vector3d up{0, 0, b.finger_length_m};
+  r.target_m = acting::vec_of(c.to_m + up);
   r.has_via = true;
-  r.via_m = acting::vec_of(c.from_m);
+  r.via_m = acting::vec_of(c.from_m + up);
   return r;
 }
 

@@ -5,10 +5,13 @@
 /// OPC's scene, memory's plans, the PMP's, grasp's and align's replies),
 /// and how it reads an error. Pure functions; internal to the actors layer.
 
+#include <map>
 #include <string>
 #include <vector>
 
+#include "actors/acting_common.hpp"
 #include "io/observer/goal.hpp"
+#include "io/world/world.hpp"
 #include "messages/messages.hpp"
 
 namespace caf {
@@ -24,11 +27,16 @@ bool is_loss(const caf::error& e);
 /// The error's errc name ("grasp_failed"), "internal" for CAF's own.
 std::string code_name(const caf::error& e);
 
-std::vector<io::observer::seen_object> seen_of(const scene& s);
+/// What the OPC saw, for the goal, with each object's size from its
+/// model (when `models` knows its kind).
+std::vector<io::observer::seen_object>
+seen_of(const scene& s, const std::map<std::string, io::object_model>& models);
 plan_request request_of(const io::observer::plan_query& q);
 io::observer::plan_answer answer_of(const plan& p);
-/// An executed push stroke from c.from_m to c.to_m.
-pmp_request push_of(const io::observer::command& c);
+/// An executed push stroke of the fingertips from c.from_m to c.to_m
+/// (tool down where the cell's robot has the couplings).
+pmp_request push_of(const io::observer::command& c,
+                    const acting::cell_bundle& b);
 
 io::observer::outcome pmp_outcome(const pmp_reply& r, const std::string& what);
 /// Inserted: ok, with the align's account and the simulator's truth (for

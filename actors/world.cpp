@@ -22,24 +22,6 @@ struct world_bundle {
   std::string camera_name;
 };
 
-struct world_state {
-  service_info info;
-  std::shared_ptr<const world_bundle> bundle;
-  std::unique_ptr<io::world> cell;
-  std::unique_ptr<io::robot_backend> arm;
-  std::unique_ptr<io::sim_camera> camera;
-
-  void open(io::world w) {
-    cell = std::make_unique<io::world>(std::move(w));
-    arm = io::open_sim_robot(*cell);
-    // Frame numbers (and noise seeds) go on counting across scenes.
-    camera = std::make_unique<io::sim_camera>(*cell, bundle->cam,
-                                              camera ? camera->frames() : 0);
-  }
-};
-
-using world_impl = traced_actor<world_state, world_actor::base>;
-
 io::world::faults faults_of(const node_context& c) {
   io::world::faults f;
   f.missing = c.world_missing;
@@ -47,6 +29,44 @@ io::world::faults faults_of(const node_context& c) {
   f.seed = c.world_fault_seed;
   return f;
 }
+
+// The fault seed for scene seed `scene` (0 keeps the node's own).
+uint32_t mix(uint32_t fault_seed, uint32_t scene) {
+  if (scene == 0)
+    return fault_seed;
+  uint32_t x = fault_seed * 2654435761u ^ (scene + 0x9e3779b9u);
+  x ^= x >> 16;
+  x *= 2246822519u;
+  x ^= x >> 13;
+  return x;
+}
+
+struct world_state {
+  service_info info;
+  std::shared_ptr<const world_bundle> bundle;
+  std::unique_ptr<io::world> cell;
+  std::unique_ptr<io::robot_backend> arm;
+  std::unique_ptr<io::sim_camera> camera;
+  node_context_ptr ctx;
+
+  // A cell opened from scene seed `seed`, with the node's faults on it:
+  // its frames count from 0 (their noise seeds), as the controller-sim's
+  // do after a load, and its slips are drawn from the fault seed mixed
+  // with the scene's, so a scene loaded again, also after a restart, meets
+  // the same noise and the same slips.
+  void open(io::world w, const node_context& ctx, uint32_t seed, bool missing) {
+    auto f = faults_of(ctx);
+    f.seed = mix(f.seed, seed);
+    if (!missing)
+      f.missing.clear();
+    w.set_faults(f);
+    cell = std::make_unique<io::world>(std::move(w));
+    arm = io::open_sim_robot(*cell);
+    camera = std::make_unique<io::sim_camera>(*cell, bundle->cam, 0);
+  }
+};
+
+using world_impl = traced_actor<world_state, world_actor::base>;
 
 world_actor::behavior_type world_behavior(world_impl* self) {
   return {
@@ -91,7 +111,10 @@ world_actor::behavior_type world_behavior(world_impl* self) {
     [self](load_atom, const std::string& scene,
            uint32_t seed) -> caf::result<uint32_t> {
       try {
-        self->state.open(io::load_scene(scene, seed));
+        // Loaded by a benchmark or a story: the node's slip faults apply,
+        // its missing objects (named for the first scene) do not.
+        self->state.open(io::load_scene(scene, seed), *self->state.ctx, seed,
+                         false);
         return static_cast<uint32_t>(self->state.cell->objects().size());
       } catch (const std::exception& e) {
         return make_error(errc::not_found, e.what());
@@ -129,9 +152,10 @@ service_factory world_service() {
     std::shared_ptr<const world_bundle> shared = bundle;
     auto behavior = [shared, ctx](world_impl* self) {
       self->state.bundle = shared;
-      self->state.open(io::load_scene(ctx->world_scene, ctx->world_seed));
+      self->state.ctx = ctx;
       // A restarted cell meets the same faults again, from the same seed.
-      self->state.cell->set_faults(faults_of(*ctx));
+      self->state.open(io::load_scene(ctx->world_scene, ctx->world_seed), *ctx,
+                       ctx->world_seed, true);
       return world_behavior(self);
     };
     return make_service<world_actor, world_state>("world", behavior)(ctx);

@@ -1,6 +1,7 @@
 #include "io/observer/goal.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -352,7 +353,19 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
       return outcome::failure("invalid_argument", "the push direction is zero");
     d.normalize();
     command c{k::push, o->id, {}, {}, {}, {}, "push " + o->id};
-    c.from_m = o->at_m - o_.push_behind_m * d;
+    double behind = o_.push_behind_m, height = o_.push_height_m;
+    if ((o->size_m.array() > 0).all()) {
+      // Half the footprint's extent along d, and the clearance.
+      const double cy = std::cos(o->yaw_rad), sy = std::sin(o->yaw_rad);
+      const double along_x = cy * d.x() + sy * d.y(),
+                   along_y = -sy * d.x() + cy * d.y();
+      behind = 0.5
+                 * (o->size_m.x() * std::abs(along_x)
+                    + o->size_m.y() * std::abs(along_y))
+               + o_.push_clearance_m;
+      height = std::max(o_.push_height_m, o->size_m.z() - o_.push_below_top_m);
+    }
+    c.from_m = o->at_m - behind * d + Eigen::Vector3d(0, 0, height);
     c.to_m = c.from_m + o_.push_m * d;
     prims_.push_back(c);
     return std::nullopt;
@@ -431,7 +444,13 @@ std::optional<command> goal::finish_step(const outcome& o) {
   const std::string p = primitive_of(s.action);
   std::vector<int> body;
   if (!p.empty())
-    body = body_state(p + (o.ok ? "_ok" : "_fail"));
+    body = body_state(
+      // A step whose arm could not reach its object (a grasp of an object
+      // beyond the task workspace, a pick-and-place's) leaves the body
+      // state of a failed reach, whatever the step: the body->action map
+      // proposes a push from there, which a failed grasp would not.
+      !o.ok && o.code == "unreachable_target" ? std::string("reach_fail")
+                                              : p + (o.ok ? "_ok" : "_fail"));
   trace_.push_back(
     {s.action,
      s.objects.empty() ? std::vector<std::vector<int>>{f.object} : s.objects,
@@ -551,6 +570,15 @@ std::optional<command> goal::explore_with(int action, const std::string& why) {
   const std::string what = action == act::seek_help
                              ? std::string("asking for help")
                              : "trying " + step_text(f.plan.steps[f.step]);
+  std::string note =
+    action == act::seek_help ? std::string("seek help") : verb_word(action);
+  if (action != act::seek_help && action != act::observe) {
+    if (x.objects.empty())
+      note += " " + f.noun;
+    for (const auto& o : x.objects)
+      note += " " + noun_of(o);
+  }
+  explored_.push_back(note);
   say(report::kind::explored, what + ", then "
                                 + step_text(f.plan.steps[f.step + 1])
                                 + " again (" + why + ")");
@@ -610,9 +638,14 @@ std::optional<experience> goal::learnt(std::string* why_not) const {
     return none("done without exploring: memory knew every step");
   auto x = form_experience(trace_, frames_[0].action, frames_[0].object, failed,
                            why_not);
-  if (x)
-    x->note = (failed ? "failed: " : "explored: seek help; ")
+  if (x) {
+    // What it tried, in order ("explored: fin fuse, seek help; rea fuse").
+    std::string tried;
+    for (const auto& e : explored_)
+      tried += (tried.empty() ? "" : ", ") + e;
+    x->note = (failed ? "failed: " : "explored: " + tried + "; ")
               + verb_word(frames_[0].action) + " " + frames_[0].noun;
+  }
   return x;
 }
 

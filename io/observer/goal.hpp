@@ -44,6 +44,8 @@ struct seen_object {
   std::string kind; ///< its noun, "fuse"
   Eigen::Vector3d at_m = Eigen::Vector3d::Zero();
   double yaw_rad = 0;
+  /// Its size along its own x, y and z (zero: not known).
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 
 /// One step of a memory's plan: an action slot and its objects' hub codes.
@@ -164,8 +166,23 @@ struct goal_options {
   double place_from_target_m = 0.08;
   /// `push`: the stroke's direction (world, horizontal) and length.
   Eigen::Vector3d push_direction{-1.0, 0.0, 0.0};
-  double push_m = 0.08;
-  double push_behind_m = 0.04; ///< the stroke starts this far behind it
+  double push_m = 0.06;
+  /// The stroke starts this far behind the centre of an object whose
+  /// footprint is not known (a fuse's half-length and the finger's radius,
+  /// 16 mm, and a little room): an object a little beyond the grasp's
+  /// reach, over the margin where the body schema is still trusted, can
+  /// still be pushed closer.
+  double push_behind_m = 0.025;
+  /// With the object's size known, the stroke starts this far behind
+  /// its back face instead (the finger's radius, 6 mm, and room).
+  double push_clearance_m = 0.01;
+  /// The fingertips run this far over the base of an object whose size is
+  /// not known (below a fuse's top face, 18 mm, clear of the table with
+  /// the finger's radius, 6 mm); known, this far below its top face (a
+  /// higher stroke keeps the tool pointing down closer to the robot's
+  /// base), but no lower than push_height_m.
+  double push_height_m = 0.009;
+  double push_below_top_m = 0.012;
   /// A goal whose verb is one primitive (rea, grsp, push, fin, obs) and of
   /// which memory has no plan runs that primitive on the goal's object (on
   /// the first request only: after a failure, no plan means no plan).
@@ -287,7 +304,8 @@ private:
   std::vector<int> failed_body_; ///< the body state the failure left
   std::string explore_why_;      ///< why the goal explores now
   std::vector<int> tried_;       ///< explorative actions tried (propose)
-  uint32_t explore_draws_ = 0;   ///< "random": choices made so far
+  std::vector<std::string> explored_; ///< each exploration, for the note
+  uint32_t explore_draws_ = 0;        ///< "random": choices made so far
 };
 
 } // namespace darwin::io::observer

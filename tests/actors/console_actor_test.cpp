@@ -285,6 +285,51 @@ SCENARIO("exploration through the hubs' body->action map: the search "
   }
 }
 
+SCENARIO("a fuse just beyond the grasp's reach: the body->action map's push "
+         "brings it back, and the next time memory pushes first",
+         "[console][observer][learning][explore]") {
+  temp_dir dir;
+  auto services = observer_cell;
+  services.push_back("hubs");
+  node_fixture n(builtin_services(), services, 3, false, [&](node_context& c) {
+    cell("reach_only", dir.path)(c);
+    c.observer_explore = "propose";
+  });
+  console_probe con{n};
+  GIVEN("the fuse lies 18 mm beyond the TX90L's task workspace") {
+    con.type(n, "world remove fuse#1");
+    con.type(n, "world put fuse 968 100 0");
+    WHEN("the user types grsp fuse") {
+      const auto first = con.type(n, "grsp fuse");
+      THEN("the grasp is out of reach, the map's push runs, the grasp holds "
+           "and the goal stores what it did") {
+        CHECK_THAT(first, Catch::Contains("fuse#1 is out of reach"));
+        CHECK_THAT(first, Catch::Contains("[body 3 4]")); // reach_fail
+        CHECK_THAT(first, Catch::Contains("observer: trying [push fuse], then "
+                                          "grsp fuse again"));
+        CHECK_THAT(first, Catch::Contains("grsp fuse: ok"));
+        CHECK_THAT(first, Catch::Contains("stored the experience as episode "
+                                          "1"));
+        CHECK_THAT(first, Catch::Contains("observer: grsp fuse done"));
+      }
+      AND_WHEN("the fuse is put down there again and the user types grsp "
+               "fuse") {
+        con.type(n, "release");
+        con.type(n, "world remove fuse#1");
+        con.type(n, "world put fuse 970 -60 0");
+        const auto second = con.type(n, "grsp fuse");
+        THEN("memory's new plan after the failed reach pushes, without "
+             "exploring") {
+          CHECK_THAT(second, Catch::Contains("memory:   new plan push fuse, "
+                                             "grsp fuse, int"));
+          CHECK_THAT(second, !Catch::Contains("observer: trying"));
+          CHECK_THAT(second, Catch::Contains("observer: grsp fuse done"));
+        }
+      }
+    }
+  }
+}
+
 SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
          "the reach, memory stores it and the goal then inserts the fuse",
          "[console][observer][story][teaching]") {

@@ -81,6 +81,25 @@ SCENARIO("the OPC knows what is where, from the camera's pixels",
         }
       }
     }
+    WHEN("a scene is loaded, looked at twice, and loaded again") {
+      auto world = f.lookup<world_actor>("world");
+      auto grab_after_load = [&](bool load) {
+        if (load)
+          REQUIRE(f.ask<uint32_t>(world, load_atom::value,
+                                  std::string{"fuse_box"}, uint32_t{8}));
+        auto img = f.ask<rgbd_image>(world, grab_atom::value);
+        REQUIRE(img);
+        return img->depth;
+      };
+      const auto first = grab_after_load(true);
+      const auto second = grab_after_load(false);
+      const auto again = grab_after_load(true);
+      THEN("each frame has its own noise, and a loaded scene's frames "
+           "count from 0 again: the same noise") {
+        CHECK(first != second);
+        CHECK(first == again);
+      }
+    }
     WHEN("a scene that does not exist is loaded") {
       auto world = f.lookup<world_actor>("world");
       auto r = f.ask<uint32_t>(world, load_atom::value,

@@ -283,6 +283,47 @@ TEST_CASE("exploration: propose tries the body->action map's actions for the "
   CHECK(x->reward == mm::self_reward(6));
 }
 
+TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
+          "reach's body state, the map's push brings it closer, the grasp "
+          "then holds",
+          "[observer][learning][explore]") {
+  goal_options o;
+  o.explore = "propose";
+  cell c({mm::basic_reach("fuse")}, o);
+  c.scene[0].at_m.x() = 0.97; // beyond the TX90L's task box (950 mm)
+  c.scene[0].size_m = {0.019, 0.005, 0.018};
+  c.scene[0].yaw_rad = 0;
+  std::vector<command> pushes;
+  c.act = [&](const command& x) {
+    if (x.what == kind::push) {
+      pushes.push_back(x);
+      c.scene[0].at_m.x() -= 0.06; // what the stroke did in the cell
+    }
+    if (x.what == kind::grasp && c.scene[0].at_m.x() > 0.95)
+      return outcome::failure("unreachable_target", "fuse#1 is out of reach");
+    return outcome::success();
+  };
+  c.run(c.g.start("grsp", {"fuse"}));
+  REQUIRE(c.g.now() == state::done);
+  REQUIRE(c.queries.size() == 2);
+  CHECK(c.queries[1].body == c.g.body_state("reach_fail"));
+  // The stroke starts 1 cm behind the fuse's back face, towards the robot.
+  REQUIRE(pushes.size() == 1);
+  CHECK(pushes[0].from_m.x() == Approx(0.97 + 0.0095 + 0.01));
+  CHECK(pushes[0].to_m.x() == Approx(0.97 + 0.0195 - 0.06));
+  std::vector<int> acts;
+  for (const auto& t : c.g.present())
+    acts.push_back(t.action);
+  CHECK(acts
+        == std::vector<int>{mm::act::grasp, mm::act::push, mm::act::grasp,
+                            mm::act::terminate});
+  const auto x = c.g.learnt();
+  REQUIRE(x);
+  CHECK(x->rows[0].payload == std::vector<int>{mm::act::grasp});
+  CHECK(x->rows[2].payload == c.g.body_state("reach_fail"));
+  CHECK(x->note == "explored: push fuse; grsp fuse");
+}
+
 TEST_CASE("exploration: random chooses among quitting, help and the map's "
           "actions, the same way for the same seed",
           "[observer][learning][explore]") {
