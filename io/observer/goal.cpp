@@ -437,6 +437,24 @@ std::optional<command> goal::on_primitive(const outcome& o) {
   return finish_step(o); // the last primitive's account is the step's
 }
 
+std::string goal::body_state_after(int action, const outcome& o) {
+  const std::string p = primitive_of(action);
+  if (o.ok || action == act::seek_help)
+    return p + (o.ok ? "_ok" : "_fail");
+  // A step that failed in one of its parts leaves that part's body state,
+  // whatever the verb: its object was not where the PlaceMap is (a grasp,
+  // a push, a pick-and-place of an object not seen) - a failed search;
+  // the arm could not reach it (a grasp of an object beyond the task
+  // workspace) - a failed reach, from which the body->action map proposes
+  // a push. So what memory learns after one verb's failure serves the
+  // others that meet it.
+  if (o.code == "not_found")
+    return "search_fail";
+  if (o.code == "unreachable_target")
+    return "reach_fail";
+  return p + "_fail";
+}
+
 std::optional<command> goal::finish_step(const outcome& o) {
   frame& f = frames_.back();
   const plan_step& s = f.plan.steps[f.step];
@@ -444,13 +462,7 @@ std::optional<command> goal::finish_step(const outcome& o) {
   const std::string p = primitive_of(s.action);
   std::vector<int> body;
   if (!p.empty())
-    body = body_state(
-      // A step whose arm could not reach its object (a grasp of an object
-      // beyond the task workspace, a pick-and-place's) leaves the body
-      // state of a failed reach, whatever the step: the body->action map
-      // proposes a push from there, which a failed grasp would not.
-      !o.ok && o.code == "unreachable_target" ? std::string("reach_fail")
-                                              : p + (o.ok ? "_ok" : "_fail"));
+    body = body_state(body_state_after(s.action, o));
   trace_.push_back(
     {s.action,
      s.objects.empty() ? std::vector<std::vector<int>>{f.object} : s.objects,

@@ -266,6 +266,8 @@ private:
   std::optional<command> begin_step();
   command issue(); // the current step's current primitive
   std::optional<command> finish_step(const outcome& o);
+  // The body state's name a step of `action` that ended with `o` writes.
+  static std::string body_state_after(int action, const outcome& o);
   std::optional<command> frame_done();
   std::optional<command> fail(const std::string& why);
   std::optional<command> explore(const std::string& why);

@@ -120,6 +120,28 @@ TEST_CASE("observer: a failed grasp replans with the grasp's body state",
                                            "stan failed (grasp_failed"));
 }
 
+TEST_CASE("observer: a step that failed in one of its parts writes that "
+          "part's body state: not found a failed search, out of reach a "
+          "failed reach",
+          "[observer]") {
+  for (const auto& [code, state] :
+       std::vector<std::pair<std::string, std::string>>{
+         {"not_found", "search_fail"},
+         {"unreachable_target", "reach_fail"},
+         {"grasp_failed", "grasp_fail"}}) {
+    INFO(code);
+    cell c({mm::basic_reach("fuse")}, quitting());
+    c.act = [code = code](const command& x) {
+      return x.what == kind::grasp ? outcome::failure(code, "it went wrong")
+                                   : outcome::success();
+    };
+    c.run(c.g.start("grsp", {"fuse"}));
+    REQUIRE(c.queries.size() == 2);
+    CHECK(c.queries[1].body == c.g.body_state(state));
+    CHECK(c.g.present()[0].body == c.g.body_state(state));
+  }
+}
+
 TEST_CASE("observer: with no plan after a failure it seeks help, and the "
           "failed step runs again once the user fixed the scene",
           "[observer]") {
