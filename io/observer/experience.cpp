@@ -42,7 +42,20 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
     return refuse("the trace holds no action");
   const auto limit = static_cast<std::size_t>(mm::rows);
   experience x;
-  int bodies_left_out = 0, steps_left_out = 0;
+  int bodies_left_out = 0, steps_left_out = 0, futile = 0;
+  // 0. An exploration that changed nothing - the step after it is the one
+  // that failed, failing again with the same body state - is left out
+  // with that repeated failure: memory keeps what worked.
+  for (std::size_t k = 0; k + 2 < evs.size();) {
+    const auto &failed = evs[k].e, &tried = evs[k + 1].e, &again = evs[k + 2].e;
+    if (!failed.ok && tried.ok && !again.ok && again.action == failed.action
+        && again.objects == failed.objects && again.body == failed.body) {
+      evs.erase(evs.begin() + static_cast<long>(k) + 1,
+                evs.begin() + static_cast<long>(k) + 3);
+      ++futile;
+    } else
+      ++k;
+  }
   // 1. The body states of the steps that went well (not the help answers),
   // from the first on.
   for (auto& v : evs) {
@@ -65,11 +78,15 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
     return refuse("the experience needs " + std::to_string(rows_of(evs))
                   + " rows even summarised; the sheet holds "
                   + std::to_string(mm::rows));
+  if (futile > 0)
+    x.summary = "left out " + std::to_string(futile)
+                + " exploration(s) that changed nothing";
   if (bodies_left_out + steps_left_out > 0)
-    x.summary = "left out " + std::to_string(bodies_left_out)
-                + " body state(s) of steps that went well and "
-                + std::to_string(steps_left_out)
-                + " step(s) before the first failure";
+    x.summary += (x.summary.empty() ? "left out " : "; and ")
+                 + std::to_string(bodies_left_out)
+                 + " body state(s) of steps that went well and "
+                 + std::to_string(steps_left_out)
+                 + " step(s) before the first failure";
   for (const auto& v : evs) {
     x.rows.push_back({mm::row_kind::action, {v.e.action}});
     if (!v.e.goal_object)
@@ -78,7 +95,8 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
     if (v.keep_body && !v.e.body.empty())
       x.rows.push_back({mm::row_kind::body_state, v.e.body});
   }
-  x.action_events = static_cast<int>(evs.size()) + steps_left_out;
+  // Every action done counts for the reward, the ones left out too.
+  x.action_events = static_cast<int>(evs.size()) + steps_left_out + 2 * futile;
   x.failed = failed;
   x.reward = failed ? mm::failure_reward : mm::self_reward(x.action_events);
   x.rows.push_back({mm::row_kind::action, {mm::act::terminate}});

@@ -42,7 +42,10 @@ struct experience {
 /// episode: each executed action (its explicit objects, its body state),
 /// terminate, the reward and the goal rows; `failed` writes
 /// neural::memory::failure_reward. Terminate entries of the trace (sub-goals
-/// end with one) are left out; one closes the episode. Longer than the
+/// end with one) are left out; one closes the episode. An exploration that
+/// changed nothing (a failed entry, an entry that went well, then the
+/// failed one again with the same objects and body state) is left out with
+/// the repeated failure. Longer than the
 /// sheet's 20 rows, it is summarised (goal::learnt says how); nothing when
 /// even that does not fit or the trace holds no action, with the reason in
 /// `why_not`.

@@ -473,6 +473,12 @@ std::optional<command> goal::finish_step(const outcome& o) {
                 : ": failed (" + o.code + ": " + o.why + ")"),
       o.ok, body);
   if (o.ok) {
+    // An exploration that was the failed step itself (grasp again) did
+    // what that step was for: it does not run a third time.
+    if (s.exploration && f.step + 1 < f.plan.steps.size()
+        && f.plan.steps[f.step + 1].action == s.action
+        && f.plan.steps[f.step + 1].objects == s.objects)
+      ++f.step;
     ++f.step;
     if (s.action == act::seek_help || s.exploration) {
       // The user fixed the scene, or an exploration changed it: look again

@@ -236,7 +236,9 @@ public:
   /// What this goal learnt, once it ended: nothing (and why, in
   /// `why_not`) while it runs, when it was done without exploring (memory
   /// already knew all it did), when it failed (unless store_failures), or
-  /// when its trace does not fit the sheet even summarised. The rule that
+  /// when its trace does not fit the sheet even summarised. An exploration
+  /// that changed nothing (the failed step failed again after it, with the
+  /// same body state) is left out with that repeated failure. The rule that
   /// summarises a trace longer than the sheet's 20 rows: first the body
   /// states of the steps that went well are left out (not of the help
   /// answers), from the first on; then the steps that went well before the

@@ -543,17 +543,30 @@ void combine(const std::vector<recalled_memory*>& cand,
              const planner_params& p, plan_result& res) {
   const int terminate = 6;
   std::vector<plan_step> steps;
+  auto acts = [&](const std::vector<plan_step>& st) {
+    for (const auto& s : st)
+      if (s.action != terminate)
+        return true;
+    return false;
+  };
   for (std::size_t w : winners) {
     auto st = straight_path(cand[w]->rows);
+    auto kept = st;
     if (!q.scene.empty())
-      st.erase(std::remove_if(st.begin(), st.end(),
-                              [&](const plan_step& s) {
-                                for (const auto& o : s.objects)
-                                  if (!in_scene(o, q.scene))
-                                    return true;
-                                return false;
-                              }),
-               st.end());
+      kept.erase(std::remove_if(kept.begin(), kept.end(),
+                                [&](const plan_step& s) {
+                                  for (const auto& o : s.objects)
+                                    if (!in_scene(o, q.scene))
+                                      return true;
+                                  return false;
+                                }),
+                 kept.end());
+    // The scene never empties a memory's plan: when none of its steps acts
+    // on what is there, they are all kept, and the first one's missing
+    // object fails its binding on the robot (a failed search), from which
+    // the goal recovers or explores, rather than being "done" at once.
+    if (acts(kept) || !acts(st))
+      st = std::move(kept);
     steps = steps.empty() ? st : join(steps, st, terminate);
     res.sources.push_back(cand[w]->sheet);
   }

@@ -250,7 +250,7 @@ SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
 
 SCENARIO("exploration through the hubs' body->action map: the search "
          "fails, the observer looks again before it asks, and the goal learns "
-         "both",
+         "what worked",
          "[console][observer][learning][explore]") {
   temp_dir dir;
   auto services = observer_cell;
@@ -273,10 +273,12 @@ SCENARIO("exploration through the hubs' body->action map: the search "
         AND_WHEN("the user puts the fuse back and types 1") {
           con.type(n, "world put fuse 620 130 0");
           const auto after = con.type(n, "1");
-          THEN("the goal is done and stores the whole exploration") {
-            CHECK_THAT(after, Catch::Contains("stored the experience as "
-                                              "episode 1 (16 rows, 6 actions, "
-                                              "reward 5)"));
+          THEN("the goal is done and stores what worked, without the look "
+               "that changed nothing") {
+            CHECK_THAT(after, Catch::Contains(
+                                "stored the experience as episode 1 (12 rows, "
+                                "6 actions, reward 5; left out 1 "
+                                "exploration(s) that changed nothing)"));
             CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
           }
         }

@@ -40,3 +40,7 @@ add_dependencies(bench_insert darwin)
 add_executable(bench_fuzz bench_fuzz.cpp)
 target_include_directories(bench_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_fuzz PRIVATE darwin_io)
+
+add_executable(bench_learning bench_learning.cpp)
+target_link_libraries(bench_learning PRIVATE darwin_actors opencv_imgproc
+                      opencv_imgcodecs)

@@ -228,8 +228,12 @@ TEST_CASE("learning: a trace longer than the sheet is summarised by the "
   }
   SECTION("too long even then: not stored, with the count") {
     std::vector<trace_entry> t;
+    // Each failure leaves another body state than the last (else the help
+    // between would have changed nothing, and be left out).
+    const std::vector<int> other_fail{34, 35};
     for (int i = 0; i < 6; ++i) {
-      t.push_back(step(mm::act::align_insert, false, fail_body, {fuse, stan}));
+      t.push_back(step(mm::act::align_insert, false,
+                       i % 2 ? other_fail : fail_body, {fuse, stan}));
       t.push_back(step(mm::act::seek_help, true, help_body));
     }
     std::string why;
@@ -277,8 +281,19 @@ TEST_CASE("exploration: propose tries the body->action map's actions for the "
         == std::vector<int>{mm::act::search, mm::act::observe, mm::act::search,
                             mm::act::seek_help, mm::act::search, mm::act::reach,
                             mm::act::terminate});
+  // What it stores: the obs that changed nothing is left out with the
+  // search that failed again after it; its actions still count.
   const auto x = c.g.learnt();
   REQUIRE(x);
+  std::vector<int> stored;
+  for (const auto& r : x->rows)
+    if (r.kind == row_kind::action)
+      stored.push_back(r.payload[0]);
+  CHECK(stored
+        == std::vector<int>{mm::act::search, mm::act::seek_help,
+                            mm::act::search, mm::act::reach,
+                            mm::act::terminate});
+  CHECK(x->summary == "left out 1 exploration(s) that changed nothing");
   CHECK(x->action_events == 6);
   CHECK(x->reward == mm::self_reward(6));
 }
@@ -322,6 +337,31 @@ TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
   CHECK(x->rows[0].payload == std::vector<int>{mm::act::grasp});
   CHECK(x->rows[2].payload == c.g.body_state("reach_fail"));
   CHECK(x->note == "explored: push fuse; grsp fuse");
+}
+
+TEST_CASE("exploration: a grasp that slipped, tried again by the map, holds: "
+          "the failed step does not run a third time",
+          "[observer][learning][explore]") {
+  goal_options o;
+  o.explore = "propose";
+  cell c({mm::basic_reach("fuse")}, o);
+  int grasps = 0;
+  c.act = [&](const command& x) {
+    if (x.what == kind::grasp && grasps++ == 0)
+      return outcome::failure("grasp_failed", "the fingers closed on nothing");
+    return outcome::success();
+  };
+  c.run(c.g.start("grsp", {"fuse"}));
+  REQUIRE(c.g.now() == state::done);
+  CHECK(grasps == 2);
+  std::vector<int> acts;
+  for (const auto& t : c.g.present())
+    acts.push_back(t.action);
+  CHECK(acts
+        == std::vector<int>{mm::act::grasp, mm::act::grasp, mm::act::terminate});
+  const auto x = c.g.learnt();
+  REQUIRE(x);
+  CHECK(x->note == "explored: grsp fuse; grsp fuse");
 }
 
 TEST_CASE("exploration: random chooses among quitting, help and the map's "

@@ -206,6 +206,25 @@ TEST_CASE("a learnt recovery replays as its straight path on a first "
   CHECK_FALSE(make_plan(mem, {rea, fuse, {fuse}, search_fail, sent}).found);
 }
 
+TEST_CASE("the scene drops a memory's steps on absent objects, but never "
+          "empties its plan",
+          "[neural][memory][planner]") {
+  episodic_memory mem;
+  mem.store(encode(basic_reach()));
+  mem.store(encode(taught_assembly()));
+  SECTION("the stand is there, the fuse is not: pnp and ali are kept, and "
+          "the robot's search for the fuse fails") {
+    const auto r = make_plan(mem, {asm_, comf, {stan}, {}, {}});
+    REQUIRE(r.found);
+    CHECK(actions_of(r) == std::vector<int>{pnp, align, term});
+  }
+  SECTION("both there: the same plan") {
+    const auto r = make_plan(mem, {asm_, comf, {fuse, stan}, {}, {}});
+    REQUIRE(r.found);
+    CHECK(actions_of(r) == std::vector<int>{pnp, align, term});
+  }
+}
+
 TEST_CASE("plan requests name bad hub neurons", "[neural][memory][planner]") {
   episodic_memory mem;
   mem.store(encode(basic_reach()));
