@@ -43,15 +43,14 @@
 #include <unistd.h>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sys/wait.h>
 
 #include <caf/actor_system.hpp>
 #include <caf/scoped_actor.hpp>
 #include <caf/send.hpp>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "actors/node.hpp"
 #include "io/hubs/vocabulary_file.hpp"
@@ -84,9 +83,11 @@ std::string faulty_id(const goal_spec& g) {
 std::vector<goal_spec> curriculum(int n, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
-  const std::pair<const char*, const char*> goals[] = {
-    {"rea", "fuse"}, {"rea", "stan"}, {"grsp", "fuse"},
-    {"push", "fuse"}, {"asm", "comf"}};
+  const std::pair<const char*, const char*> goals[] = {{"rea", "fuse"},
+                                                       {"rea", "stan"},
+                                                       {"grsp", "fuse"},
+                                                       {"push", "fuse"},
+                                                       {"asm", "comf"}};
   const double share[] = {0.2, 0.15, 0.25, 0.15, 0.25};
   std::vector<goal_spec> out;
   for (int i = 0; i < n; ++i) {
@@ -133,11 +134,11 @@ struct node_run {
   int teach_count = 0;
 
   node_run(caf::actor_system& s, const node_context_ptr& ctx)
-    : sys(s),
-      node(start_node(s, ctx,
+    : sys(s)
+    , node(start_node(s, ctx,
                       {"world", "vision", "opc", "pmp", "robot_io", "grasp",
-                       "align", "memory", "hubs", "observer"})),
-      self(s) {
+                       "align", "memory", "hubs", "observer"}))
+    , self(s) {
     const auto v = io::load_vocabulary(io::default_vocabulary_path());
     for (const auto& b : v.body)
       body_names[{b.units.begin(), b.units.end()}] = b.name;
@@ -330,7 +331,8 @@ struct node_run {
   }
 };
 
-// -- a part of a run, in its own process ---------------------------------------
+// -- a part of a run, in its own process
+// ---------------------------------------
 
 struct part_args {
   int from = 0, to = 0, block = 20;
@@ -373,7 +375,8 @@ int run_part(const part_args& a) {
     out << '\n';
     if (a.verbose) {
       const auto& g = goals[static_cast<std::size_t>(i)];
-      std::fprintf(stderr, "%3d %s %s scene %u fault %d: %s%s expl %d help %d "
+      std::fprintf(stderr,
+                   "%3d %s %s scene %u fault %d: %s%s expl %d help %d "
                    "stored %d%s",
                    i, g.verb.c_str(), g.noun.c_str(), g.scene,
                    static_cast<int>(g.f), r.completed ? "completed" : "NOT",
@@ -459,8 +462,8 @@ run_result read_run(const std::string& name, const std::string& file) {
     }
     int i = 0;
     goal_result g;
-    s >> i >> g.completed >> g.explorations >> g.prompts >> g.stored >>
-      g.taught;
+    s >> i >> g.completed >> g.explorations >> g.prompts >> g.stored
+      >> g.taught;
     std::string f;
     while (s >> f) {
       const auto c = f.rfind(':');
@@ -535,7 +538,8 @@ void plot(const std::string& file, const std::vector<run_result>& runs,
   max_y = (max_y + 4) / 5 * 5;
   auto px = [&](double i) {
     return left
-           + static_cast<int>(i * (w - left - right) / std::max<double>(1, n - 1));
+           + static_cast<int>(i * (w - left - right)
+                              / std::max<double>(1, n - 1));
   };
   auto py = [&](double v) {
     return h - bottom - static_cast<int>(v * (h - top - bottom) / max_y);
@@ -547,13 +551,15 @@ void plot(const std::string& file, const std::vector<run_result>& runs,
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   }
   for (std::size_t i = 0; i < n; ++i)
-    cv::putText(img, std::to_string((i + 1) * block), {px(i) - 12, h - bottom + 20},
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+    cv::putText(img, std::to_string((i + 1) * block),
+                {px(i) - 12, h - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                black, 1, cv::LINE_AA);
   cv::putText(img, "goals", {w / 2 - 20, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
               black, 1, cv::LINE_AA);
   cv::putText(img,
               "exploration calls (solid) and help requests (dashed) per block "
-              "of " + std::to_string(block) + " goals",
+              "of "
+                + std::to_string(block) + " goals",
               {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   const cv::Scalar colours[] = {{200, 80, 20}, {30, 30, 200}, {40, 160, 40}};
   for (std::size_t r = 0; r < bs.size(); ++r) {
@@ -568,7 +574,8 @@ void plot(const std::string& file, const std::vector<run_result>& runs,
         cv::line(img, a + (b - a) * k / 10, a + (b - a) * (k + 1) / 10, c, 1,
                  cv::LINE_AA);
     }
-    cv::putText(img, runs[r].name, {w - right - 130, top + 20 + 20 * static_cast<int>(r)},
+    cv::putText(img, runs[r].name,
+                {w - right - 130, top + 20 + 20 * static_cast<int>(r)},
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, c, 1, cv::LINE_AA);
   }
   if (!cv::imwrite(file, img))
@@ -628,9 +635,9 @@ int run(int argc, char** argv) {
     bool learn;
     bool restart;
   };
-  const arm arms[] = {
-    {"learning", true, false}, {"baseline", false, false},
-    {"restarted", true, true}};
+  const arm arms[] = {{"learning", true, false},
+                      {"baseline", false, false},
+                      {"restarted", true, true}};
   std::vector<run_result> runs;
   for (const auto& m : arms) {
     part_args p = a;
@@ -651,11 +658,10 @@ int run(int argc, char** argv) {
       spawn_part(p);
     }
     runs.push_back(read_run(m.name, p.out));
-    std::fprintf(stderr, "%s: %zu goals in %.0f s\n", m.name,
-                 runs.back().goals.size(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                               - t0)
-                   .count());
+    std::fprintf(
+      stderr, "%s: %zu goals in %.0f s\n", m.name, runs.back().goals.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+        .count());
   }
   // The table.
   std::printf("learning benchmark: %d goals (seed %u), blocks of %d, fuse_box "
@@ -695,9 +701,8 @@ int run(int argc, char** argv) {
     for (const auto& [kind, k] : kinds_of(r))
       std::printf("| %s | %s | %d | %d | %d | %d (%.0f %%) | %d | %d |\n",
                   r.name.c_str(), kind.c_str(), k.total, k.first_resolved + 1,
-                  k.later, k.memory,
-                  k.later ? 100.0 * k.memory / k.later : 0.0, k.explore,
-                  k.end);
+                  k.later, k.memory, k.later ? 100.0 * k.memory / k.later : 0.0,
+                  k.explore, k.end);
   // The bars' figures.
   const auto first = [&](std::size_t r) { return bs[r].front().explorations; };
   const auto last = [&](std::size_t r) { return bs[r].back().explorations; };
@@ -711,9 +716,10 @@ int run(int argc, char** argv) {
     same += x.completed == y.completed && x.explorations == y.explorations
             && x.prompts == y.prompts && x.stored == y.stored;
   }
-  std::printf("restarted vs learning: the same counts (completed, explorations, "
-              "help, stored) in %d of %zu goals\n",
-              same, runs[0].goals.size());
+  std::printf(
+    "restarted vs learning: the same counts (completed, explorations, "
+    "help, stored) in %d of %zu goals\n",
+    same, runs[0].goals.size());
   if (!png.empty()) {
     plot(png, runs, a.block);
     std::printf("learning curve: %s\n", png.c_str());

@@ -357,8 +357,9 @@ TEST_CASE("exploration: a grasp that slipped, tried again by the map, holds: "
   std::vector<int> acts;
   for (const auto& t : c.g.present())
     acts.push_back(t.action);
-  CHECK(acts
-        == std::vector<int>{mm::act::grasp, mm::act::grasp, mm::act::terminate});
+  CHECK(
+    acts
+    == std::vector<int>{mm::act::grasp, mm::act::grasp, mm::act::terminate});
   const auto x = c.g.learnt();
   REQUIRE(x);
   CHECK(x->note == "explored: grsp fuse; grsp fuse");
