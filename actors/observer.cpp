@@ -402,6 +402,8 @@ service_factory observer_service() {
     options.explore_seed = ctx->observer_explore_seed;
     options.learn = ctx->observer_learn;
     options.store_failures = ctx->observer_store_failures;
+    options.reach_min_m = shared->workspace_min.head<2>();
+    options.reach_max_m = shared->workspace_max.head<2>();
     ob::goal probe(*vocab, options); // the body states are all there
     auto init = [shared, vocab, options, ctx](observer_impl* self) {
       self->state.bundle = shared;

@@ -348,6 +348,14 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
   }
   case act::push: {
     Eigen::Vector3d d = o_.push_direction;
+    const Eigen::Vector2d at = o->at_m.head<2>();
+    if (o_.reach_min_m != o_.reach_max_m
+        && ((at.array() < o_.reach_min_m.array()).any()
+            || (at.array() > o_.reach_max_m.array()).any())) {
+      const Eigen::Vector2d to_centre =
+        0.5 * (o_.reach_min_m + o_.reach_max_m) - at;
+      d = Eigen::Vector3d(to_centre.x(), to_centre.y(), 0);
+    }
     d.z() = 0;
     if (d.norm() < 1e-9)
       return outcome::failure("invalid_argument", "the push direction is zero");

@@ -164,9 +164,17 @@ struct goal_options {
   /// towards where the object was (so the place lies between two places
   /// the robot reached).
   double place_from_target_m = 0.08;
-  /// `push`: the stroke's direction (world, horizontal) and length.
-  Eigen::Vector3d push_direction{-1.0, 0.0, 0.0};
+  /// `push`: the stroke's direction (world, horizontal) and length. The
+  /// default runs sideways (+y): a stroke towards the robot ends where an
+  /// industrial arm can no longer point its tool down so low (the TX90L
+  /// within ~0.56 m of its base).
+  Eigen::Vector3d push_direction{0.0, 1.0, 0.0};
   double push_m = 0.06;
+  /// The footprint (x, y) of the task workspace, where grasps are made
+  /// (both zero: not known). An object outside it is pushed towards its
+  /// centre instead: back into reach.
+  Eigen::Vector2d reach_min_m = Eigen::Vector2d::Zero(),
+                  reach_max_m = Eigen::Vector2d::Zero();
   /// The stroke starts this far behind the centre of an object whose
   /// footprint is not known (a fuse's half-length and the finger's radius,
   /// 16 mm, and a little room): an object a little beyond the grasp's

@@ -304,8 +304,10 @@ TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
           "[observer][learning][explore]") {
   goal_options o;
   o.explore = "propose";
+  o.reach_min_m = {0.45, -0.35}; // the TX90L's task box
+  o.reach_max_m = {0.95, 0.35};
   cell c({mm::basic_reach("fuse")}, o);
-  c.scene[0].at_m.x() = 0.97; // beyond the TX90L's task box (950 mm)
+  c.scene[0].at_m.x() = 0.97; // beyond it
   c.scene[0].size_m = {0.019, 0.005, 0.018};
   c.scene[0].yaw_rad = 0;
   std::vector<command> pushes;
@@ -322,10 +324,13 @@ TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
   REQUIRE(c.g.now() == state::done);
   REQUIRE(c.queries.size() == 2);
   CHECK(c.queries[1].body == c.g.body_state("reach_fail"));
-  // The stroke starts 1 cm behind the fuse's back face, towards the robot.
+  // The stroke starts 1 cm behind the fuse's back face and runs towards
+  // the box's centre (0.70, 0): from (0.97, -0.05), nearly along -x.
   REQUIRE(pushes.size() == 1);
-  CHECK(pushes[0].from_m.x() == Approx(0.97 + 0.0095 + 0.01));
-  CHECK(pushes[0].to_m.x() == Approx(0.97 + 0.0195 - 0.06));
+  const Eigen::Vector3d d = (pushes[0].to_m - pushes[0].from_m) / 0.06;
+  CHECK(d.norm() == Approx(1));
+  CHECK(d.x() == Approx(-0.27 / std::hypot(0.27, 0.05)));
+  CHECK(pushes[0].from_m.x() == Approx(0.97 + 0.0198 * -d.x()).margin(1e-4));
   std::vector<int> acts;
   for (const auto& t : c.g.present())
     acts.push_back(t.action);
