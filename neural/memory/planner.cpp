@@ -543,9 +543,10 @@ void combine(const std::vector<recalled_memory*>& cand,
              const planner_params& p, plan_result& res) {
   const int terminate = 6;
   std::vector<plan_step> steps;
+  // A plan acts when it holds a step other than terminate and looking.
   auto acts = [&](const std::vector<plan_step>& st) {
     for (const auto& s : st)
-      if (s.action != terminate)
+      if (s.action != terminate && s.action != p.explore_action)
         return true;
     return false;
   };
@@ -561,8 +562,9 @@ void combine(const std::vector<recalled_memory*>& cand,
                                   return false;
                                 }),
                  kept.end());
-    // The scene never empties a memory's plan: when none of its steps acts
-    // on what is there, they are all kept, and the first one's missing
+    // The scene never empties a memory's plan: when none of its steps but
+    // looks acts on what is there, they are all kept, and the first one's
+    // missing
     // object fails its binding on the robot (a failed search), from which
     // the goal recovers or explores, rather than being "done" at once.
     if (acts(kept) || !acts(st))

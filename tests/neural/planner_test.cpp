@@ -218,6 +218,22 @@ TEST_CASE("the scene drops a memory's steps on absent objects, but never "
     REQUIRE(r.found);
     CHECK(actions_of(r) == std::vector<int>{pnp, align, term});
   }
+  SECTION("a memory whose only other step is a look at the stand: its "
+          "grasp of the fuse is kept too") {
+    episodic_memory m2;
+    const int grsp = 1, obs = 10;
+    m2.store(encode({{row_kind::action, {grsp}},
+                     {row_kind::object_arg, fuse},
+                     {row_kind::action, {obs}},
+                     {row_kind::object_arg, stan},
+                     {row_kind::action, {term}},
+                     {row_kind::reward, {3}},
+                     {row_kind::root_goal, {grsp}},
+                     {row_kind::goal_object, fuse}}));
+    const auto r = make_plan(m2, {grsp, fuse, {stan}, {}, {}});
+    REQUIRE(r.found);
+    CHECK(actions_of(r) == std::vector<int>{grsp, obs, term});
+  }
   SECTION("both there: the same plan") {
     const auto r = make_plan(mem, {asm_, comf, {fuse, stan}, {}, {}});
     REQUIRE(r.found);
