@@ -44,15 +44,22 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
   experience x;
   int bodies_left_out = 0, steps_left_out = 0, futile = 0;
   // 0. An exploration that changed nothing - the step after it is the one
-  // that failed, failing again with the same body state - is left out
-  // with that repeated failure: memory keeps what worked.
-  for (std::size_t k = 0; k + 2 < evs.size();) {
-    const auto &failed = evs[k].e, &tried = evs[k + 1].e, &again = evs[k + 2].e;
-    if (!failed.ok && tried.ok && !again.ok && again.action == failed.action
-        && again.objects == failed.objects && again.body == failed.body) {
+  // that failed, failing again with the same objects and body state - is
+  // left out with that repeated failure, and so is a failed step run again
+  // at once that failed the same way: memory keeps what worked.
+  auto same_failure = [](const trace_entry& a, const trace_entry& b) {
+    return !a.ok && !b.ok && a.action == b.action && a.objects == b.objects
+           && a.body == b.body;
+  };
+  for (std::size_t k = 0; k + 1 < evs.size();) {
+    if (same_failure(evs[k].e, evs[k + 1].e)) {
+      evs.erase(evs.begin() + static_cast<long>(k) + 1);
+      ++futile;
+    } else if (k + 2 < evs.size() && evs[k + 1].e.ok
+               && same_failure(evs[k].e, evs[k + 2].e)) {
       evs.erase(evs.begin() + static_cast<long>(k) + 1,
                 evs.begin() + static_cast<long>(k) + 3);
-      ++futile;
+      futile += 2;
     } else
       ++k;
   }
@@ -79,8 +86,8 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
                   + " rows even summarised; the sheet holds "
                   + std::to_string(mm::rows));
   if (futile > 0)
-    x.summary = "left out " + std::to_string(futile)
-                + " exploration(s) that changed nothing";
+    x.summary =
+      "left out " + std::to_string(futile) + " step(s) that changed nothing";
   if (bodies_left_out + steps_left_out > 0)
     x.summary += (x.summary.empty() ? "left out " : "; and ")
                  + std::to_string(bodies_left_out)
@@ -96,7 +103,7 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
       x.rows.push_back({mm::row_kind::body_state, v.e.body});
   }
   // Every action done counts for the reward, the ones left out too.
-  x.action_events = static_cast<int>(evs.size()) + steps_left_out + 2 * futile;
+  x.action_events = static_cast<int>(evs.size()) + steps_left_out + futile;
   x.failed = failed;
   x.reward = failed ? mm::failure_reward : mm::self_reward(x.action_events);
   x.rows.push_back({mm::row_kind::action, {mm::act::terminate}});

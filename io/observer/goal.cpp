@@ -342,6 +342,10 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     return std::nullopt;
   }
   case act::grasp: {
+    // A plan that grasps what the hand holds already (memory's plans may
+    // repeat a grasp that once slipped): done, without letting go of it.
+    if (holding_ && held_ == o->id)
+      return outcome::success(o->id + " is in the gripper already");
     prims_.push_back(
       command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
     return std::nullopt;
@@ -436,10 +440,14 @@ std::optional<command> goal::on_primitive(const outcome& o) {
   if (!o.ok)
     return finish_step(o);
   const command::kind k = prims_[prim_].what;
-  if (k == command::kind::grasp)
+  if (k == command::kind::grasp) {
     holding_ = true;
-  if (k == command::kind::release || k == command::kind::align)
+    held_ = prims_[prim_].object;
+  }
+  if (k == command::kind::release || k == command::kind::align) {
     holding_ = false;
+    held_.clear();
+  }
   if (++prim_ < prims_.size())
     return issue();
   return finish_step(o); // the last primitive's account is the step's

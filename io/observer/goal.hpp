@@ -246,7 +246,8 @@ public:
   /// already knew all it did), when it failed (unless store_failures), or
   /// when its trace does not fit the sheet even summarised. An exploration
   /// that changed nothing (the failed step failed again after it, with the
-  /// same body state) is left out with that repeated failure. The rule that
+  /// same body state) is left out with that repeated failure, and so is a
+  /// failed step that failed the same way again at once. The rule that
   /// summarises a trace longer than the sheet's 20 rows: first the body
   /// states of the steps that went well are left out (not of the help
   /// answers), from the first on; then the steps that went well before the
@@ -310,6 +311,7 @@ private:
   int explorations_ = 0;
   bool resuming_ = false; ///< the look before a step runs again
   bool holding_ = false;
+  std::string held_; ///< the OPC id of what the hand holds
   command::kind waiting_ = command::kind::look;
   command last_; ///< the outstanding command, sent again after a loss
   std::string last_failure_;     ///< the last failed step and why, for reasons

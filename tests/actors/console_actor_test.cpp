@@ -277,8 +277,8 @@ SCENARIO("exploration through the hubs' body->action map: the search "
                "that changed nothing") {
             CHECK_THAT(after, Catch::Contains(
                                 "stored the experience as episode 1 (12 rows, "
-                                "6 actions, reward 5; left out 1 "
-                                "exploration(s) that changed nothing)"));
+                                "6 actions, reward 5; left out 2 step(s) "
+                                "that changed nothing)"));
             CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
           }
         }

@@ -183,6 +183,20 @@ TEST_CASE("learning: a trace longer than the sheet is summarised by the "
     CHECK(x->action_events == 3);
     CHECK(x->summary.empty());
   }
+  SECTION("a step that failed the same way again at once is kept once, its "
+          "actions counted") {
+    const std::vector<int> grasp_fail{8, 9, 10};
+    const std::vector<trace_entry> t = {
+      step(mm::act::grasp, false, grasp_fail, {fuse}),
+      step(mm::act::grasp, false, grasp_fail, {fuse}),
+      step(mm::act::grasp, false, grasp_fail, {fuse}),
+      step(mm::act::grasp, true, ok_body, {fuse})};
+    const auto x = form_experience(t, mm::act::grasp, fuse, false);
+    REQUIRE(x);
+    CHECK(x->rows.size() == 6 + 4);
+    CHECK(x->action_events == 4);
+    CHECK(x->summary == "left out 2 step(s) that changed nothing");
+  }
   SECTION("the body states of steps that went well go first") {
     // 2 pnp with two objects and a body (4 rows each), a failed ali (4),
     // help (2), ali again (4): 22 rows + 4 = 26.
@@ -293,7 +307,7 @@ TEST_CASE("exploration: propose tries the body->action map's actions for the "
         == std::vector<int>{mm::act::search, mm::act::seek_help,
                             mm::act::search, mm::act::reach,
                             mm::act::terminate});
-  CHECK(x->summary == "left out 1 exploration(s) that changed nothing");
+  CHECK(x->summary == "left out 2 step(s) that changed nothing");
   CHECK(x->action_events == 6);
   CHECK(x->reward == mm::self_reward(6));
 }
