@@ -66,8 +66,15 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
       .count();
   auto reports = st.goal->take_reports();
   std::optional<ob::experience> learnt;
-  if (st.goal->finished() && !st.learning && !reports.empty())
-    learnt = st.goal->learnt();
+  std::string why_not;
+  bool say_why_not = false;
+  if (st.goal->finished() && !st.learning && !reports.empty()) {
+    learnt = st.goal->learnt(&why_not);
+    // A goal that explored and learnt nothing says why, before its end.
+    say_why_not =
+      !learnt && st.goal->explorations() > 0 && st.options.learn
+      && (st.goal->now() == ob::state::done || st.options.store_failures);
+  }
   std::optional<goal_progress> end;
   if (learnt) {
     st.learning = true;
@@ -75,10 +82,15 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
     end = progress_of(st.current, std::move(reports.back()), st.robot_s, wall);
     reports.pop_back();
   }
-  for (auto& r : reports)
-    if (st.client)
-      caf::anon_send(st.client,
-                     progress_of(st.current, std::move(r), st.robot_s, wall));
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    if (!st.client)
+      break;
+    if (say_why_not && i + 1 == reports.size())
+      caf::anon_send(
+        st.client, goal_progress{st.current, "learnt", 0, false, why_not, {}});
+    caf::anon_send(st.client, progress_of(st.current, std::move(reports[i]),
+                                          st.robot_s, wall));
+  }
   if (!learnt)
     return;
   episode e;

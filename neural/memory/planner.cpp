@@ -394,9 +394,11 @@ void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
             + std::to_string(best->reward);
   // The robot is where the memory was when it reached the failure's body
   // state: the plan goes on from there (manual 7.5: what it did next).
+  // A memory that never met this failure gives its straight path: not the
+  // failures it recovered from elsewhere.
   res.steps = plan_steps_after(best->rows, q.body);
   if (res.steps.empty())
-    res.steps = plan_steps(best->rows);
+    res.steps = straight_path(best->rows);
   else if (res.steps.size() < plan_steps(best->rows).size())
     res.why += ", going on after the body state it reached there";
 }
