@@ -74,7 +74,28 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
       ++bodies_left_out;
     }
   }
-  // 2. The steps that went well before the first failure, from the first.
+  // 2. A failure memory's plan recovered from (no exploration between it
+  // and the same step's success) with that recovery, from the first on:
+  // memory knows it; the step's success stays.
+  int recovered_left_out = 0;
+  for (std::size_t k = 0; rows_of(evs) > limit && k < evs.size(); ++k) {
+    if (evs[k].e.ok || evs[k].e.exploration)
+      continue;
+    std::size_t m = k + 1;
+    bool explored = false;
+    for (; m < evs.size(); ++m) {
+      explored = explored || evs[m].e.exploration;
+      if (evs[m].e.ok && evs[m].e.action == evs[k].e.action
+          && evs[m].e.objects == evs[k].e.objects)
+        break;
+    }
+    if (m == evs.size() || explored)
+      continue;
+    recovered_left_out += static_cast<int>(m - k);
+    evs.erase(evs.begin() + static_cast<long>(k),
+              evs.begin() + static_cast<long>(m));
+  }
+  // 3. The steps that went well before the first failure, from the first.
   while (rows_of(evs) > limit && !evs.empty() && evs.front().e.ok
          && std::any_of(evs.begin(), evs.end(),
                         [](const event& v) { return !v.e.ok; })) {
@@ -88,6 +109,10 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
   if (futile > 0)
     x.summary =
       "left out " + std::to_string(futile) + " step(s) that changed nothing";
+  if (recovered_left_out > 0)
+    x.summary += (x.summary.empty() ? "left out " : "; and ")
+                 + std::to_string(recovered_left_out)
+                 + " step(s) of a recovery memory knew";
   if (bodies_left_out + steps_left_out > 0)
     x.summary += (x.summary.empty() ? "left out " : "; and ")
                  + std::to_string(bodies_left_out)
@@ -103,7 +128,8 @@ std::optional<experience> form_experience(const std::vector<trace_entry>& trace,
       x.rows.push_back({mm::row_kind::body_state, v.e.body});
   }
   // Every action done counts for the reward, the ones left out too.
-  x.action_events = static_cast<int>(evs.size()) + steps_left_out + futile;
+  x.action_events =
+    static_cast<int>(evs.size()) + steps_left_out + futile + recovered_left_out;
   x.failed = failed;
   x.reward = failed ? mm::failure_reward : mm::self_reward(x.action_events);
   x.rows.push_back({mm::row_kind::action, {mm::act::terminate}});

@@ -23,6 +23,8 @@ struct trace_entry {
   /// The plan's step named no object: it acted on the goal's (the basic
   /// schemas); an experience then writes no object rows for it.
   bool goal_object = false;
+  /// An explorative step (the goal's, not memory's plan).
+  bool exploration = false;
 };
 
 /// What a goal learnt (Mergence, manual 7.4): its present trace as one

@@ -482,7 +482,7 @@ std::optional<command> goal::finish_step(const outcome& o) {
   trace_.push_back(
     {s.action,
      s.objects.empty() ? std::vector<std::vector<int>>{f.object} : s.objects,
-     body, o.ok, s.objects.empty()});
+     body, o.ok, s.objects.empty(), s.exploration});
   say(report::kind::step_done,
       step_text(s)
         + (o.ok ? ": ok" + (o.why.empty() ? "" : " (" + o.why + ")")

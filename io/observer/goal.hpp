@@ -250,9 +250,11 @@ public:
   /// failed step that failed the same way again at once. The rule that
   /// summarises a trace longer than the sheet's 20 rows: first the body
   /// states of the steps that went well are left out (not of the help
-  /// answers), from the first on; then the steps that went well before the
-  /// first failure (memory had them), from the first on; a trace that
-  /// still needs more rows is not stored, with the count in `why_not`.
+  /// answers), from the first on; then a failure memory's plan recovered
+  /// from (no exploration before the step's success) with that recovery,
+  /// from the first on (memory knows it); then the steps that went well
+  /// before the first failure (memory had them), from the first on; a trace
+  /// that still needs more rows is not stored, with the count in `why_not`.
   std::optional<experience> learnt(std::string* why_not = nullptr) const;
   /// Explorations so far (help asked after memory had no plan).
   int explorations() const noexcept { return explorations_; }

@@ -224,6 +224,33 @@ TEST_CASE("learning: a trace longer than the sheet is summarised by the "
     CHECK(x->action_events == 5);
     CHECK_NOTHROW(mm::encode(x->rows));
   }
+  SECTION("then a failure memory's plan recovered from, with its recovery") {
+    // pnp failed and memory's plan helped (no exploration): known; ali
+    // failed and the goal explored: new. 24 rows, 22 without the bodies.
+    std::vector<trace_entry> t = {
+      step(mm::act::pick_place, false, fail_body, {fuse, stan}),
+      step(mm::act::seek_help, true, help_body),
+      step(mm::act::pick_place, true, ok_body, {fuse, stan}),
+      step(mm::act::align_insert, false, fail_body, {fuse, stan}),
+      step(mm::act::seek_help, true, help_body),
+      step(mm::act::align_insert, true, ok_body, {fuse, stan})};
+    t[4].exploration = true;
+    const auto x =
+      form_experience(t, mm::act::assemble, mm::object_code("comf"), false);
+    REQUIRE(x);
+    CHECK(x->rows.size() <= 20);
+    CHECK_THAT(x->summary, Catch::Contains("2 step(s) of a recovery memory "
+                                           "knew"));
+    std::vector<int> acts;
+    for (const auto& r : x->rows)
+      if (r.kind == row_kind::action)
+        acts.push_back(r.payload[0]);
+    CHECK(acts
+          == std::vector<int>{mm::act::pick_place, mm::act::align_insert,
+                              mm::act::seek_help, mm::act::align_insert,
+                              mm::act::terminate});
+    CHECK(x->action_events == 6);
+  }
   SECTION("then the steps before the first failure") {
     std::vector<trace_entry> t;
     for (int i = 0; i < 5; ++i)
@@ -231,6 +258,7 @@ TEST_CASE("learning: a trace longer than the sheet is summarised by the "
     t.push_back(step(mm::act::align_insert, false, fail_body, {fuse, stan}));
     t.push_back(step(mm::act::seek_help, true, help_body));
     t.push_back(step(mm::act::align_insert, true, ok_body, {fuse, stan}));
+    t[6].exploration = true; // the help: the goal's, memory had no plan
     const auto x =
       form_experience(t, mm::act::assemble, mm::object_code("comf"), false);
     REQUIRE(x);
