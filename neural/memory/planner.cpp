@@ -351,8 +351,9 @@ void remember_past(const episodic_memory& mem,
   }
 }
 
-// 3. TDMemCompBodyHub: after a failure, the least energy among the
-// candidates whose plan was not sent yet.
+// 3. TDMemCompBodyHub: after a failure, among the candidates whose plan was
+// not sent yet, those that met the failure's body state, then the least
+// energy.
 void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
                        plan_result& res) {
   std::vector<std::vector<plan_step>> sent;
@@ -381,12 +382,20 @@ void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
               "what was already tried";
     return;
   }
-  auto best = *std::min_element(cand.begin(), cand.end(),
-                                [](recalled_memory* a, recalled_memory* b) {
-                                  if (a->reward != b->reward)
-                                    return a->reward < b->reward;
-                                  return a->reward_row < b->reward_row;
-                                });
+  // The memories that met the failure's body state first (the body hub's
+  // winners: they know what to do from there), then the least energy.
+  std::vector<char> knows(cand.size());
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    knows[i] = !plan_steps_after(cand[i]->rows, q.body).empty();
+  std::size_t bi = 0;
+  for (std::size_t i = 1; i < cand.size(); ++i) {
+    const auto *a = cand[i], *b = cand[bi];
+    if (knows[i] != knows[bi]    ? knows[i] > knows[bi]
+        : a->reward != b->reward ? a->reward < b->reward
+                                 : a->reward_row < b->reward_row)
+      bi = i;
+  }
+  auto best = cand[bi];
   res.found = true;
   res.reward = best->reward;
   res.sources = {best->sheet};

@@ -21,7 +21,8 @@
 /// comf on the block's memory, through the memory actor). Then, per
 /// failure kind (the body state a failed step wrote), how later failures of
 /// that kind were answered once one had been resolved: by memory's plan or
-/// by exploring.
+/// by exploring. A kind is the goal's verb and that body state (memory
+/// answers a goal from the memories of its own verb).
 ///
 ///   build-bench/tests/bench/bench_learning [--goals N] [--block B]
 ///     [--seed S] [--slip PERCENT] [--explore propose|help]
@@ -270,8 +271,10 @@ struct node_run {
           else if (p.kind == "explored")
             ++out.explorations;
           else if (p.kind == "step_done" && !p.ok) {
+            // The kind: the goal's verb and the body state (memory answers
+            // a goal from memories of its own verb).
             auto n = body_names.find(p.body);
-            pending = n == body_names.end() ? "?" : n->second;
+            pending = g.verb + "/" + (n == body_names.end() ? "?" : n->second);
           } else if (p.kind == "step_done"
                      && p.text.find("simulator: inserted") != std::string::npos)
             inserted = true;
@@ -564,6 +567,16 @@ void plot(const std::string& file, const std::vector<run_result>& runs,
   const cv::Scalar colours[] = {{200, 80, 20}, {30, 30, 200}, {40, 160, 40}};
   for (std::size_t r = 0; r < bs.size(); ++r) {
     const auto c = colours[r % 3];
+    if (runs[r].name == "restarted") {
+      // Circles on the learning run's line: the same counts show as one.
+      for (std::size_t i = 0; i < bs[r].size(); ++i)
+        cv::circle(img, {px(i), py(bs[r][i].explorations)}, 6, c, 2,
+                   cv::LINE_AA);
+      cv::putText(img, "restarted (circles)",
+                  {w - right - 180, top + 20 + 20 * static_cast<int>(r)},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.5, c, 1, cv::LINE_AA);
+      continue;
+    }
     for (std::size_t i = 0; i + 1 < bs[r].size(); ++i) {
       cv::line(img, {px(i), py(bs[r][i].explorations)},
                {px(i + 1), py(bs[r][i + 1].explorations)}, c, 2, cv::LINE_AA);
@@ -693,8 +706,9 @@ int run(int argc, char** argv) {
                 << x.explorations << ',' << x.prompts << ',' << x.stored << ','
                 << ms << '\n';
     }
-  std::printf("\nper failure kind (the body state a failed step wrote), "
-              "after the first one resolved:\n\n| run | kind | failures | "
+  std::printf("\nper failure kind (the goal's verb and the body state a "
+              "failed step wrote), after the first one resolved:\n\n| run | "
+              "kind | failures | "
               "first resolved at goal | later | by memory | by exploring | "
               "goal ended |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : runs)

@@ -171,6 +171,31 @@ TEST_CASE("a plan goes on after the body state that matches the failure",
   CHECK(plan_steps_after(rows, {41}).empty());
 }
 
+TEST_CASE("after a failure, a memory that met its body state is preferred to "
+          "one of less energy that did not",
+          "[neural][memory][planner]") {
+  episodic_memory mem;
+  mem.store(encode(basic_reach()));
+  mem.store(encode(reach_with_help())); // reward 4, met search_fail
+  const int obs = 10;
+  mem.store(encode({{row_kind::action, {fin}},         // reward 3,
+                    {row_kind::body_state, search_ok}, // never
+                    {row_kind::action, {obs}},         // failed
+                    {row_kind::action, {rea}},
+                    {row_kind::body_state, reach_ok},
+                    {row_kind::action, {term}},
+                    {row_kind::reward, {3}},
+                    {row_kind::root_goal, {rea}},
+                    {row_kind::goal_object, fuse}}));
+  const auto first = make_plan(mem, {rea, fuse, {}, {}, {}});
+  REQUIRE(first.found);
+  const auto again =
+    make_plan(mem, {rea, fuse, {}, search_fail, first.sources});
+  REQUIRE(again.found);
+  CHECK(again.reward == 4);
+  CHECK(actions_of(again) == std::vector<int>{help, fin, rea, term});
+}
+
 TEST_CASE("a learnt recovery replays as its straight path on a first "
           "request, and its recovery once the step fails again",
           "[neural][memory][planner]") {
