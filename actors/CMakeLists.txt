@@ -16,6 +16,7 @@ add_library(darwin_actors STATIC
   grasp.cpp
   align.cpp
   observer.cpp
+  observer_learning.cpp
   observer_messages.cpp
   cli/console.cpp
   cli/console_goal.cpp

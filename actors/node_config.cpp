@@ -144,6 +144,9 @@ void each_option(node_context& c, F&& f) {
     "a goal done after exploring is stored in memory as a new episode");
   f(c.observer_store_failures, "observer.store-failures",
     "a failed goal's trace is stored too (with the highest energy)");
+  f(c.observer_ask_reward, "observer.ask-reward",
+    "before storing what a goal learnt, ask the user for its reward (0-41, "
+    "- keeps the self-reward)");
   f(c.debug_faults, "debug.faults",
     "accept the console's 'fault NAME' (a service fails as if it threw): "
     "for exercising restarts and escalation, off in production");

@@ -96,6 +96,8 @@ struct node_context {
   bool observer_learn = true;
   /// A failed goal's trace becomes one too.
   bool observer_store_failures = false;
+  /// Before storing what a goal learnt, the user is asked for its reward.
+  bool observer_ask_reward = false;
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
   bool debug_faults = false;
 };

@@ -10,6 +10,7 @@
 
 #include "actors/acting_common.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/observer_internal.hpp"
 #include "actors/observer_messages.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
@@ -21,158 +22,12 @@ namespace darwin {
 
 namespace {
 
-namespace ob = io::observer;
 using namespace acting;
 using namespace observer_messages;
-
-struct observer_state {
-  service_info info;
-  std::shared_ptr<const cell_bundle> bundle;
-  std::shared_ptr<const neural::vocabulary> vocab;
-  ob::goal_options options;
-  std::unique_ptr<ob::goal> goal;
-  uint32_t next_id = 1;
-  uint32_t current = 0;
-  caf::actor client;    ///< who gave the goal: its progress goes there
-  bool asking = false;  ///< the user was asked: user_answer answers
-  uint32_t prompts = 0; ///< prompts of this goal: the answer timer's id
-  double robot_s = 0;   ///< the goal's motions, robot time
-  std::chrono::steady_clock::time_point started;
-  /// This generation's start (ns since the epoch): with the node and the
-  /// goal's number, the idempotency key of what a goal learnt.
-  int64_t incarnation = 0;
-  bool learning = false; ///< the goal's experience was taken
-  bool storing = false;  ///< and memory has not answered yet: busy
-};
-
-using observer_impl = traced_actor<observer_state, observer_actor::base>;
+using namespace observer_detail;
 
 void perform(observer_impl* self, const node_context_ptr& ctx,
              std::optional<ob::command> c);
-
-void store_experience(observer_impl* self, const node_context_ptr& ctx,
-                      episode e, const std::string& what, goal_progress end,
-                      int attempt);
-
-// Sends the core's new reports to the goal's client. When the goal has
-// ended with something learnt, its last report (done or failed) waits
-// until memory acknowledged the new episode (or refused it).
-void flush(observer_impl* self, const node_context_ptr& ctx) {
-  auto& st = self->state;
-  if (!st.goal)
-    return;
-  const double wall =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - st.started)
-      .count();
-  auto reports = st.goal->take_reports();
-  std::optional<ob::experience> learnt;
-  std::string why_not;
-  bool say_why_not = false;
-  if (st.goal->finished() && !st.learning && !reports.empty()) {
-    learnt = st.goal->learnt(&why_not);
-    // A goal that explored and learnt nothing says why, before its end.
-    say_why_not =
-      !learnt && st.goal->explorations() > 0 && st.options.learn
-      && (st.goal->now() == ob::state::done || st.options.store_failures);
-  }
-  std::optional<goal_progress> end;
-  if (learnt) {
-    st.learning = true;
-    st.storing = true;
-    end = progress_of(st.current, std::move(reports.back()), st.robot_s, wall);
-    reports.pop_back();
-  }
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    if (!st.client)
-      break;
-    if (say_why_not && i + 1 == reports.size())
-      caf::anon_send(
-        st.client, goal_progress{st.current, "learnt", 0, false, why_not, {}});
-    caf::anon_send(st.client, progress_of(st.current, std::move(reports[i]),
-                                          st.robot_s, wall));
-  }
-  if (!learnt)
-    return;
-  episode e;
-  e.note = learnt->note;
-  e.key = ctx->node + "/observer@" + std::to_string(st.incarnation) + "/goal "
-          + std::to_string(st.current);
-  std::string what = std::to_string(learnt->rows.size()) + " rows, "
-                     + std::to_string(learnt->action_events)
-                     + " actions, reward " + std::to_string(learnt->reward)
-                     + (learnt->summary.empty() ? "" : "; " + learnt->summary);
-  try {
-    for (int n : neural::memory::encode(learnt->rows))
-      e.active.push_back(static_cast<uint16_t>(n));
-  } catch (const std::exception& err) {
-    goal_progress p{st.current,
-                    "learnt",
-                    0,
-                    false,
-                    std::string("the experience does not fit the sheet: ")
-                      + err.what(),
-                    {}};
-    st.storing = false;
-    if (st.client) {
-      caf::anon_send(st.client, p);
-      caf::anon_send(st.client, *end);
-    }
-    return;
-  }
-  store_experience(self, ctx, std::move(e), what, std::move(*end), 0);
-}
-
-// Stores what the goal learnt through the memory service, then tells the
-// client and sends the goal's end. A lost store (memory crashed or timed
-// out) is tried once more with the same key: memory stores it once.
-void store_experience(observer_impl* self, const node_context_ptr& ctx,
-                      episode e, const std::string& what, goal_progress end,
-                      int attempt) {
-  auto client = self->state.client;
-  const uint32_t goal = end.goal;
-  auto tell = [self, client, end](goal_progress p) {
-    self->state.storing = false;
-    if (client) {
-      caf::anon_send(client, std::move(p));
-      caf::anon_send(client, end);
-    }
-  };
-  auto on_error = [self, ctx, e, what, end, attempt, tell,
-                   goal](caf::error& err) {
-    if (attempt == 0 && is_loss(err)) {
-      store_experience(self, ctx, e, what, end, 1);
-      return;
-    }
-    tell(
-      {goal,
-       "learnt",
-       0,
-       false,
-       "memory did not store the experience (" + what + "): " + describe(err),
-       {}});
-  };
-  self
-    ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-              ctx->request_timeout, lookup_atom::value, std::string{"memory"})
-    .then(
-      [self, ctx, e, what, tell, goal, on_error](caf::actor a) mutable {
-        self
-          ->request(caf::actor_cast<memory_actor>(a), ctx->request_timeout,
-                    store_atom::value, e)
-          .then(
-            [tell, what, goal](uint32_t id) {
-              tell({goal,
-                    "learnt",
-                    0,
-                    true,
-                    "stored the experience as episode " + std::to_string(id)
-                      + " (" + what + ")",
-                    {}});
-            },
-            on_error);
-      },
-      on_error);
-}
 
 // A reply handler for goal `id`: hands the reply (a T) to the core with f
 // and performs the command it returns; a late reply, for a goal that
@@ -338,6 +193,9 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       goal_accepted a{st.current, g.verb};
       for (const auto& n : g.nouns)
         a.text += " " + n;
+      st.text = a.text;
+      st.pending.reset();
+      st.asking_reward = false;
       auto rp = self->make_response_promise<goal_accepted>();
       rp.deliver(a); // before any progress
       self->delayed_send(self, ctx->observer_goal_timeout, deadline_atom::value,
@@ -347,6 +205,8 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       return rp;
     },
     [self, ctx](const user_answer& a) {
+      if (on_reward_answer(self, ctx, a))
+        return;
       auto& st = self->state;
       // Only while the user is asked: an answer never stands in for
       // another primitive's outcome.
@@ -375,6 +235,8 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       perform(self, ctx, std::move(next));
     },
     [self, ctx](deadline_atom, uint32_t id, uint32_t prompt) {
+      if (on_reward_timeout(self, ctx, id, prompt))
+        return;
       auto& st = self->state;
       if (!st.goal || st.current != id || st.goal->finished() || !st.asking
           || prompt != st.prompts)

@@ -153,8 +153,14 @@ std::string progress_text(const goal_progress& p) {
   if (p.kind == "resumed")
     return "observer: " + indent + "a service was lost (" + p.text
            + "); looking again, the step runs again\n";
-  if (p.kind == "prompt")
-    return "observer asks: " + p.text + " (answer 1 or answer 0)\n";
+  if (p.kind == "prompt") {
+    // How to answer, at the console: the help prompt's 1 or 0, the
+    // reward's number or -.
+    const bool reward = p.text.find("for the self-reward") != std::string::npos;
+    return "observer asks: " + p.text
+           + (reward ? " (answer N or answer -)\n"
+                     : " (answer 1 or answer 0)\n");
+  }
   if (p.kind == "learnt")
     return std::string(p.ok ? "memory:   " : "memory:   not learnt: ") + p.text
            + "\n";

@@ -209,6 +209,65 @@ SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
   }
 }
 
+SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
+         "the goal learnt, and memory stores it with that reward",
+         "[console][observer][learning]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 [&](node_context& c) {
+                   cell("reach_only", dir.path)(c);
+                   c.observer_ask_reward = true;
+                 });
+  console_probe con{n};
+  GIVEN("the 7.4 story up to the user's 1") {
+    con.type(n, "world remove fuse#1");
+    con.type(n, "rea fuse");
+    con.type(n, "world put fuse 620 130 0");
+    const auto asked = con.type(n, "1");
+    THEN("the observer asks for the reward before it stores") {
+      CHECK_THAT(asked, Catch::Contains(
+                          "observer asks: the reward for what 'rea fuse' "
+                          "learnt (4 actions): a whole number from 0 to 41, "
+                          "lower is better, or - for the self-reward 4 "
+                          "(answer N or answer -)"));
+      CHECK_THAT(asked, !Catch::Contains("stored the experience"));
+    }
+    WHEN("the user types a word, then 2") {
+      const auto junk = con.type(n, "good");
+      const auto stored = con.type(n, "2");
+      THEN("the word gets the prompt again, and 2 is stored as the user's "
+           "reward") {
+        CHECK_THAT(junk, Catch::Contains("type a whole number from 0 to 41, "
+                                         "or - for the self-reward 4, not "
+                                         "'good'"));
+        CHECK_THAT(stored, Catch::Contains("memory:   stored the experience as "
+                                           "episode 1 (12 rows, 4 actions, "
+                                           "reward 2 typed)"));
+        CHECK_THAT(stored, Catch::Contains("observer: rea fuse done"));
+        auto m = n.ask<memory_stats>(n.lookup<memory_actor>("memory"),
+                                     stats_atom::value);
+        REQUIRE(m);
+        CHECK(m->episodes == 2);
+      }
+    }
+    WHEN("the user types -") {
+      const auto stored = con.type(n, "-");
+      THEN("the self-reward is stored") {
+        CHECK_THAT(stored, Catch::Contains("episode 1 (12 rows, 4 actions, "
+                                           "reward 4)"));
+      }
+    }
+    WHEN("nobody answers") {
+      n.run(true);
+      THEN("the self-reward is stored, saying so") {
+        CHECK_THAT(con.text, Catch::Contains("reward 4 (no answer in time: "
+                                             "the self-reward)"));
+        CHECK_THAT(con.text, Catch::Contains("observer: rea fuse done"));
+      }
+    }
+  }
+}
+
 SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
          "comf with no fuse box recovers from memory without exploring",
          "[console][observer][story][learning]") {

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// What the observer's two files share (actors/observer.cpp: goals and
+/// their commands; actors/observer_learning.cpp: the progress sent to the
+/// client, and what a goal learnt - asked a reward for, stored).
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "actors/acting_common.hpp"
+#include "actors/supervisor.hpp"
+#include "io/observer/goal.hpp"
+#include "messages/interfaces.hpp"
+
+namespace darwin::observer_detail {
+
+namespace ob = io::observer;
+
+struct observer_state {
+  service_info info;
+  std::shared_ptr<const acting::cell_bundle> bundle;
+  std::shared_ptr<const neural::vocabulary> vocab;
+  ob::goal_options options;
+  std::unique_ptr<ob::goal> goal;
+  uint32_t next_id = 1;
+  uint32_t current = 0;
+  std::string text;     ///< the goal as understood ("rea fuse")
+  caf::actor client;    ///< who gave the goal: its progress goes there
+  bool asking = false;  ///< the user was asked: user_answer answers
+  uint32_t prompts = 0; ///< prompts of this goal: the answer timer's id
+  double robot_s = 0;   ///< the goal's motions, robot time
+  std::chrono::steady_clock::time_point started;
+  /// This generation's start (ns since the epoch): with the node and the
+  /// goal's number, the idempotency key of what a goal learnt.
+  int64_t incarnation = 0;
+  bool learning = false; ///< the goal's experience was taken
+  bool storing = false;  ///< and memory has not answered yet: busy
+  /// What the goal learnt while the user is asked for its reward
+  /// (darwin.observer.ask-reward), and the goal's last report, held back.
+  std::optional<ob::experience> pending;
+  goal_progress pending_end;
+  bool asking_reward = false;
+};
+
+using observer_impl = traced_actor<observer_state, observer_actor::base>;
+
+/// Sends the core's new reports to the goal's client. When the goal has
+/// ended with something learnt, its last report (done or failed) waits
+/// until memory acknowledged the new episode (or refused it), and, with
+/// ask-reward, until the user typed its reward.
+void flush(observer_impl* self, const node_context_ptr& ctx);
+
+/// The user's answer while asked for a reward: true when it was one (taken,
+/// or refused with the prompt again).
+bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
+                      const user_answer& a);
+
+/// The reward prompt's time ran out: the self-reward stays. True when that
+/// prompt was the reward's.
+bool on_reward_timeout(observer_impl* self, const node_context_ptr& ctx,
+                       uint32_t goal, uint32_t prompt);
+
+} // namespace darwin::observer_detail
