@@ -717,12 +717,32 @@ int run(int argc, char** argv) {
                   r.name.c_str(), kind.c_str(), k.total, k.first_resolved + 1,
                   k.later, k.memory, k.later ? 100.0 * k.memory / k.later : 0.0,
                   k.explore, k.end);
+  // All kinds together: later failures answered by memory.
+  for (const auto& r : runs) {
+    int later = 0, memory = 0;
+    for (const auto& [kind, k] : kinds_of(r)) {
+      later += k.later;
+      memory += k.memory;
+    }
+    std::printf("%s: %d of %d later failures (%.1f %%) answered by memory's "
+                "plan, without an exploration call\n",
+                r.name.c_str(), memory, later,
+                later ? 100.0 * memory / later : 0.0);
+  }
   // The bars' figures.
   const auto first = [&](std::size_t r) { return bs[r].front().explorations; };
   const auto last = [&](std::size_t r) { return bs[r].back().explorations; };
   std::printf("\nexploration calls, last block / first block: learning %d / %d,"
               " baseline %d / %d, restarted %d / %d\n",
               last(0), first(0), last(1), first(1), last(2), first(2));
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    int a = 0, b = 0;
+    for (std::size_t i = 0; i < bs[r].size(); ++i)
+      (2 * i < bs[r].size() ? a : b) += bs[r][i].explorations;
+    std::printf("%s: exploration calls in the first half %d, in the second "
+                "half %d\n",
+                runs[r].name.c_str(), a, b);
+  }
   int same = 0;
   for (std::size_t i = 0; i < runs[0].goals.size() && i < runs[2].goals.size();
        ++i) {
