@@ -113,3 +113,9 @@ add_test(NAME console_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/console_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(console_process PROPERTIES TIMEOUT 300)
+
+# Manual 7.5 after the node's process restarted (what 7.4 stored, on disk).
+add_test(NAME learning_restart_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/learning_restart_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(learning_restart_process PROPERTIES TIMEOUT 300)

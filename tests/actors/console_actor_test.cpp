@@ -3,6 +3,7 @@
 // where a line may arrive while a goal runs. Then 10 000 seeded hostile
 // lines with goals and answers among them, and the remote console over a
 // real socket.
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -264,6 +265,45 @@ SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
                                              "the self-reward)"));
         CHECK_THAT(con.text, Catch::Contains("observer: rea fuse done"));
       }
+    }
+  }
+}
+
+SCENARIO("manual 7.4, a store that fails: the memory directory cannot take "
+         "the new version, the goal says so and memory is as it was",
+         "[console][observer][learning]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("reach_only", dir.path));
+  console_probe con{n};
+  GIVEN("the 7.4 story, with the memory directory read-only") {
+    // Read-only for anyone but root; for root too, the next version's
+    // temporary file is a directory already, which no open() can write.
+    const std::string blocker =
+      dir.path + "/v000002.json.tmp." + std::to_string(::getpid());
+    REQUIRE(std::system(("mkdir -p '" + blocker + "' && touch '" + blocker
+                         + "/x' && chmod 0555 '" + dir.path + "'")
+                          .c_str())
+            == 0);
+    con.type(n, "world remove fuse#1");
+    con.type(n, "rea fuse");
+    con.type(n, "world put fuse 620 130 0");
+    const auto after = con.type(n, "1");
+    std::system(("chmod 0755 '" + dir.path + "'").c_str());
+    THEN("the goal reports the failed store, and ends done") {
+      CHECK_THAT(after, Catch::Contains("memory:   not learnt: memory did not "
+                                        "store the experience (12 rows, 4 "
+                                        "actions, reward 4)"));
+      CHECK_THAT(after, Catch::Contains("persist_failed"));
+      CHECK_THAT(after, Catch::Contains("memory unchanged"));
+      CHECK_THAT(after, Catch::Contains("observer: rea fuse done"));
+    }
+    THEN("memory holds its one episode, in version 1") {
+      auto m = n.ask<memory_stats>(n.lookup<memory_actor>("memory"),
+                                   stats_atom::value);
+      REQUIRE(m);
+      CHECK(m->episodes == 1);
+      CHECK(m->version == 1);
     }
   }
 }
