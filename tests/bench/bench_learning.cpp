@@ -494,10 +494,13 @@ std::vector<block_row> blocks_of(const run_result& r, int block) {
   return out;
 }
 
-// Per failure kind, after the first one answered whose goal was completed:
-// later ones answered by memory / by exploring / ending the goal.
+// Per failure kind, after the first one learnt (answered by exploring in a
+// goal that was completed and stored its experience): later ones answered
+// by memory / by exploring / ending the goal. (A failure answered by
+// memory before any was learnt - another memory's plan tried again - is
+// not counted: nothing was learnt from it.)
 struct kind_row {
-  int first_resolved = -1;
+  int first_learnt = -1;
   int later = 0, memory = 0, explore = 0, end = 0, total = 0;
 };
 
@@ -505,22 +508,23 @@ std::map<std::string, kind_row> kinds_of(const run_result& r) {
   std::map<std::string, kind_row> out;
   for (std::size_t i = 0; i < r.goals.size(); ++i) {
     const auto& g = r.goals[i];
-    std::set<std::string> seen_here;
+    std::set<std::string> explored_here;
     for (const auto& f : g.failures) {
       auto& k = out[f.kind];
       ++k.total;
-      if (k.first_resolved >= 0 && static_cast<int>(i) > k.first_resolved) {
+      if (k.first_learnt >= 0 && static_cast<int>(i) > k.first_learnt) {
         ++k.later;
         k.memory += f.answer == "memory";
         k.explore += f.answer == "explore";
         k.end += f.answer == "end";
       }
-      seen_here.insert(f.kind);
+      if (f.answer == "explore")
+        explored_here.insert(f.kind);
     }
-    if (g.completed)
-      for (const auto& s : seen_here)
-        if (out[s].first_resolved < 0)
-          out[s].first_resolved = static_cast<int>(i);
+    if (g.completed && g.stored > 0)
+      for (const auto& s : explored_here)
+        if (out[s].first_learnt < 0)
+          out[s].first_learnt = static_cast<int>(i);
   }
   return out;
 }
@@ -707,14 +711,14 @@ int run(int argc, char** argv) {
                 << ms << '\n';
     }
   std::printf("\nper failure kind (the goal's verb and the body state a "
-              "failed step wrote), after the first one resolved:\n\n| run | "
-              "kind | failures | "
-              "first resolved at goal | later | by memory | by exploring | "
+              "failed step wrote), after the first one learnt (explored, the "
+              "goal completed and stored):\n\n| run | kind | failures | "
+              "first learnt at goal | later | by memory | by exploring | "
               "goal ended |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : runs)
     for (const auto& [kind, k] : kinds_of(r))
       std::printf("| %s | %s | %d | %d | %d | %d (%.0f %%) | %d | %d |\n",
-                  r.name.c_str(), kind.c_str(), k.total, k.first_resolved + 1,
+                  r.name.c_str(), kind.c_str(), k.total, k.first_learnt + 1,
                   k.later, k.memory, k.later ? 100.0 * k.memory / k.later : 0.0,
                   k.explore, k.end);
   // All kinds together: later failures answered by memory.
@@ -724,10 +728,12 @@ int run(int argc, char** argv) {
       later += k.later;
       memory += k.memory;
     }
-    std::printf("%s: %d of %d later failures (%.1f %%) answered by memory's "
-                "plan, without an exploration call\n",
-                r.name.c_str(), memory, later,
-                later ? 100.0 * memory / later : 0.0);
+    if (later == 0)
+      std::printf("%s: no failure kind was learnt\n", r.name.c_str());
+    else
+      std::printf("%s: %d of %d later failures (%.1f %%) answered by "
+                  "memory's plan, without an exploration call\n",
+                  r.name.c_str(), memory, later, 100.0 * memory / later);
   }
   // The bars' figures.
   const auto first = [&](std::size_t r) { return bs[r].front().explorations; };
