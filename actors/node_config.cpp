@@ -111,6 +111,9 @@ void each_option(node_context& c, F&& f) {
     range{0, std::numeric_limits<uint32_t>::max()});
   f(c.world_missing, "world.missing",
     "objects of the scene taken out when the cell opens (a fault)");
+  f(c.world_out_of_reach, "world.out-of-reach",
+    "objects of the scene moved just beyond the task workspace when the "
+    "cell opens (a fault a push mends), seeded");
   f(c.world_grasp_slip_percent, "world.grasp-slip-percent",
     "the share of grasps that slip out of the fingers (a fault), seeded",
     range{0, 100});

@@ -69,6 +69,7 @@ struct node_context {
   /// Faults of the simulated cell (io::world::faults): objects taken out
   /// when the cell opens, the share of grasps that slip, their seed.
   std::vector<std::string> world_missing;
+  std::vector<std::string> world_out_of_reach;
   uint32_t world_grasp_slip_percent = 0;
   uint32_t world_fault_seed = 1;
   std::string vision_camera = "carmine"; ///< config/cameras/NAME or a path

@@ -27,6 +27,7 @@ io::world::faults faults_of(const node_context& c) {
   f.missing = c.world_missing;
   f.grasp_slip = c.world_grasp_slip_percent / 100.0;
   f.seed = c.world_fault_seed;
+  f.out_of_reach = c.world_out_of_reach;
   return f;
 }
 
@@ -57,8 +58,10 @@ struct world_state {
   void open(io::world w, const node_context& ctx, uint32_t seed, bool missing) {
     auto f = faults_of(ctx);
     f.seed = mix(f.seed, seed);
-    if (!missing)
+    if (!missing) {
       f.missing.clear();
+      f.out_of_reach.clear();
+    }
     w.set_faults(f);
     cell = std::make_unique<io::world>(std::move(w));
     arm = io::open_sim_robot(*cell);
@@ -112,7 +115,8 @@ world_actor::behavior_type world_behavior(world_impl* self) {
            uint32_t seed) -> caf::result<uint32_t> {
       try {
         // Loaded by a benchmark or a story: the node's slip faults apply,
-        // its missing objects (named for the first scene) do not.
+        // its missing and out-of-reach objects (named for the first scene)
+        // do not.
         self->state.open(io::load_scene(scene, seed), *self->state.ctx, seed,
                          false);
         return static_cast<uint32_t>(self->state.cell->objects().size());

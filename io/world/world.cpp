@@ -290,6 +290,24 @@ void world::set_faults(const faults& f) {
   grasp_slip_ = f.grasp_slip;
   fault_rng_.seed(f.seed);
   slips_ = 0;
+  for (const auto& id : f.out_of_reach) {
+    const world_object o = object(id);
+    if (!o.held_by.empty() || o.hole >= 0)
+      throw world_error("'" + id + "' cannot be moved out of reach: it is "
+                        + (o.hole >= 0 ? "inserted" : "held"));
+    // The far edge: the task box's face farther from the base along x.
+    const double lo = robot_.workspace_min.x(), hi = robot_.workspace_max.x();
+    const double past =
+      0.005 + 0.02 * std::uniform_real_distribution<double>(0, 1)(fault_rng_);
+    const double x = std::abs(hi) >= std::abs(lo) ? hi + past : lo - past;
+    const Eigen::Matrix3d r = o.pose.linear();
+    const double yaw = std::atan2(r(1, 0), r(0, 0));
+    remove_object(id);
+    const auto again = put_object(o.kind, x, o.pose.translation().y(), yaw);
+    if (again != id)
+      throw world_error("'" + id + "' moved out of reach came back as '" + again
+                        + "'");
+  }
 }
 
 release_outcome world::open_gripper() {

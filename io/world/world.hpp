@@ -163,12 +163,16 @@ public:
   gripper_reading close_gripper();
 
   /// Faults for stories and benchmarks, seeded: the objects taken out at
-  /// once (world_error for an unknown id), and the probability that a
-  /// grasp which would hold slips instead.
+  /// once (world_error for an unknown id), the probability that a grasp
+  /// which would hold slips instead, and the objects moved just beyond the
+  /// robot's task workspace - 5 to 25 mm past its far edge along x (drawn
+  /// from the seed), the same y and yaw - where no grasp is made but a
+  /// push, over the margin the body schema is trusted in, brings them back.
   struct faults {
     std::vector<std::string> missing;
     double grasp_slip = 0; ///< 0-1
     uint32_t seed = 1;
+    std::vector<std::string> out_of_reach;
   };
   void set_faults(const faults& f);
   /// Grasps that slipped since set_faults.

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "io/robot/robot_config.hpp"
 #include "io/world/world.hpp"
 
 using namespace darwin;
@@ -272,6 +273,25 @@ TEST_CASE("faults: objects missing from the start, and grasps that slip "
                       "no object 'bolt#1' in the cell");
     CHECK_THROWS_WITH(w.set_faults({{}, 1.5, 1}),
                       Catch::Contains("probability from 0 to 1"));
+  }
+  SECTION("an object moved just beyond the task workspace, by the seed") {
+    auto where = [](uint32_t seed) {
+      auto w = io::load_scene("fuse_box");
+      const Eigen::Vector3d before = w.object("fuse#1").pose.translation();
+      w.set_faults({{}, 0, seed, {"fuse#1"}});
+      const Eigen::Vector3d after = w.object("fuse#1").pose.translation();
+      CHECK(after.y() == Approx(before.y()));
+      return after.x();
+    };
+    const double x = where(1);
+    const double edge = io::load_robot("tx90l").workspace_max.x();
+    CHECK(x > edge + 0.005);
+    CHECK(x < edge + 0.025);
+    CHECK(where(1) == x);
+    CHECK(where(2) != x);
+    auto w = io::load_scene("fuse_box");
+    CHECK_THROWS_WITH(w.set_faults({{}, 0, 1, {"bolt#1"}}),
+                      "no object 'bolt#1' in the cell");
   }
   SECTION("half of the grasps slip, the same ones for the same seed") {
     auto grasps = [](uint32_t seed) {
