@@ -14,9 +14,12 @@ function(darwin_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}
                              ${CMAKE_CURRENT_SOURCE_DIR})
   # --warn NoTests: an entry whose name matches no test case fails instead
-  # of passing with nothing run (a ';' in a name splits it in two).
+  # of passing with nothing run (a ';' in a name splits it in two). The
+  # timeout only guards against a hang: every test is bounded by
+  # iterations; the console fuzz's 10 000 lines (about 10 s) take over
+  # 120 s under AddressSanitizer.
   catch_discover_tests(${name} EXTRA_ARGS --warn NoTests
-                       PROPERTIES TIMEOUT 120)
+                       PROPERTIES TIMEOUT 300)
 endfunction()
 
 darwin_test(test_neural neural/word_encoding_test.cpp neural/mlp_test.cpp
