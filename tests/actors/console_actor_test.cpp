@@ -41,6 +41,15 @@ struct console_probe {
   }
   ~console_probe() { caf::anon_send(actor, stop_atom::value); }
 
+  // The manual's 7.4 up to the user's 1: the fuse taken out, rea fuse, the
+  // fuse put back; returns what the 1 wrote.
+  std::string story_74(node_fixture& n) {
+    type(n, "world remove fuse#1");
+    type(n, "rea fuse");
+    type(n, "world put fuse 620 130 0");
+    return type(n, "1");
+  }
+
   // Types a line and runs the node until nothing is left (timeouts fire
   // only when `fire`); returns what the line wrote.
   std::string type(node_fixture& n, const std::string& line,
@@ -221,10 +230,7 @@ SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
                  });
   console_probe con{n};
   GIVEN("the 7.4 story up to the user's 1") {
-    con.type(n, "world remove fuse#1");
-    con.type(n, "rea fuse");
-    con.type(n, "world put fuse 620 130 0");
-    const auto asked = con.type(n, "1");
+    const auto asked = con.story_74(n);
     THEN("the observer asks for the reward before it stores") {
       CHECK_THAT(asked, Catch::Contains(
                           "observer asks: the reward for what 'rea fuse' "
@@ -285,10 +291,7 @@ SCENARIO("manual 7.4, a store that fails: the memory directory cannot take "
                          + "/x' && chmod 0555 '" + dir.path + "'")
                           .c_str())
             == 0);
-    con.type(n, "world remove fuse#1");
-    con.type(n, "rea fuse");
-    con.type(n, "world put fuse 620 130 0");
-    const auto after = con.type(n, "1");
+    const auto after = con.story_74(n);
     std::system(("chmod 0755 '" + dir.path + "'").c_str());
     THEN("the goal reports the failed store, and ends done") {
       CHECK_THAT(after, Catch::Contains("memory:   not learnt: memory did not "
@@ -316,10 +319,7 @@ SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
                  cell("reach_only", dir.path));
   console_probe con{n};
   GIVEN("the 7.4 story has run: its experience is episode 1") {
-    con.type(n, "world remove fuse#1");
-    con.type(n, "rea fuse");
-    con.type(n, "world put fuse 620 130 0");
-    REQUIRE_THAT(con.type(n, "1"), Catch::Contains("stored the experience"));
+    REQUIRE_THAT(con.story_74(n), Catch::Contains("stored the experience"));
     WHEN("the user types rea comf, and the fuse-box cell has no fuse box") {
       const auto asked = con.type(n, "rea comf");
       THEN("the search fails and memory's new plan goes on with help") {
