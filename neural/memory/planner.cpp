@@ -192,26 +192,44 @@ std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows) {
   return out;
 }
 
-std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
-                                        const std::vector<int>& body) {
-  if (body.empty())
-    return {};
-  // A row matches when more than half of each side's units are shared.
+namespace {
+
+// The index of the first step whose body state matches `body` (more than
+// half of each side's units shared), or steps.size().
+template <class Steps>
+std::size_t step_reaching(const Steps& steps, const std::vector<int>& body) {
   auto matches = [&](const std::vector<int>& p) {
     std::size_t shared = 0;
     for (int j : p)
       shared += std::count(body.begin(), body.end(), j) > 0;
     return 2 * shared > p.size() && 2 * shared > body.size();
   };
-  const auto steps = steps_and_bodies(rows);
   for (std::size_t i = 0; i < steps.size(); ++i)
-    if (!steps[i].body.empty() && matches(steps[i].body)) {
-      std::vector<plan_step> out;
-      for (std::size_t j = i + 1; j < steps.size(); ++j)
-        out.push_back(steps[j].s);
-      return out;
-    }
-  return {};
+    if (!body.empty() && !steps[i].body.empty() && matches(steps[i].body))
+      return i;
+  return steps.size();
+}
+
+} // namespace
+
+std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
+                                        const std::vector<int>& body) {
+  const auto steps = steps_and_bodies(rows);
+  std::vector<plan_step> out;
+  for (std::size_t j = step_reaching(steps, body) + 1; j < steps.size(); ++j)
+    out.push_back(steps[j].s);
+  return out;
+}
+
+bool recovery_retries(const std::vector<sheet_row>& rows,
+                      const std::vector<int>& body) {
+  const auto steps = steps_and_bodies(rows);
+  const std::size_t i = step_reaching(steps, body);
+  if (i + 1 >= steps.size())
+    return false;
+  const auto &failed = steps[i].s, &next = steps[i + 1].s;
+  return failed.action == next.action && failed.sub_goal == next.sub_goal
+         && failed.objects == next.objects;
 }
 
 namespace {
@@ -364,19 +382,23 @@ void least_energy_plan(std::vector<recalled_memory*> cand, const plan_query& q,
     }
   }
   // A memory already sent is tried again once when it knows the failure's
-  // body state: its straight path was sent, its recovery was not.
-  cand.erase(
-    std::remove_if(cand.begin(), cand.end(),
-                   [&](recalled_memory* m) {
-                     auto st = plan_steps(m->rows);
-                     int times = 0;
-                     for (const auto& s : sent)
-                       times += same_steps(s, st);
-                     return times > 1
-                            || (times == 1
-                                && plan_steps_after(m->rows, q.body).empty());
-                   }),
-    cand.end());
+  // body state: its straight path was sent, its recovery was not; one
+  // whose recovery is a retry of the failed step, each time the failure
+  // recurs (the goal's budget of new plans bounds it).
+  cand.erase(std::remove_if(cand.begin(), cand.end(),
+                            [&](recalled_memory* m) {
+                              auto st = plan_steps(m->rows);
+                              int times = 0;
+                              for (const auto& s : sent)
+                                times += same_steps(s, st);
+                              if (times == 0)
+                                return false;
+                              if (plan_steps_after(m->rows, q.body).empty())
+                                return true;
+                              return times > 1
+                                     && !recovery_retries(m->rows, q.body);
+                            }),
+             cand.end());
   if (cand.empty()) {
     res.why = "no memory of this goal covers the failure context beyond "
               "what was already tried";

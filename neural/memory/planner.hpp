@@ -91,6 +91,14 @@ std::vector<plan_step> straight_path(const std::vector<sheet_row>& rows);
 std::vector<plan_step> plan_steps_after(const std::vector<sheet_row>& rows,
                                         const std::vector<int>& body);
 
+/// Whether the memory's recovery from `body` (plan_steps_after) begins by
+/// running the failed step again, as it was: the memory met a failure that
+/// chance made (a slip) and a retry mended it. Such a memory is sent again
+/// each time that failure recurs, within the goal's budget of new plans;
+/// any other is sent at most twice (its straight path, then its recovery).
+bool recovery_retries(const std::vector<sheet_row>& rows,
+                      const std::vector<int>& body);
+
 /// What make_plan keeps from one plan to the next: a recall workspace for
 /// each thread its parallel recalls run on (see recall_workspace). One per
 /// caller that plans; not for two plans at once.

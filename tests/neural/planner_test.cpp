@@ -231,6 +231,58 @@ TEST_CASE("a learnt recovery replays as its straight path on a first "
   CHECK_FALSE(make_plan(mem, {rea, fuse, {fuse}, search_fail, sent}).found);
 }
 
+TEST_CASE("a memory whose recovery retries the failed step is sent each "
+          "time that failure recurs, one that does something else twice",
+          "[neural][memory][planner]") {
+  const int grsp = 3, obs = 10;
+  const std::vector<int> grasp_fail{6, 7, 8}, grasp_ok{3, 4, 5};
+  // grsp fuse slipped, grsp fuse again held (a retry).
+  const std::vector<sheet_row> retry = {
+    {row_kind::action, {grsp}},         {row_kind::object_arg, fuse},
+    {row_kind::body_state, grasp_fail}, {row_kind::action, {grsp}},
+    {row_kind::object_arg, fuse},       {row_kind::body_state, grasp_ok},
+    {row_kind::action, {term}},         {row_kind::reward, {3}},
+    {row_kind::root_goal, {grsp}},      {row_kind::goal_object, fuse}};
+  CHECK(recovery_retries(retry, grasp_fail));
+  CHECK_FALSE(recovery_retries(retry, grasp_ok)); // term follows
+  CHECK_FALSE(recovery_retries(retry, {41}));     // no such state
+  CHECK_FALSE(recovery_retries(reach_with_help(), search_fail)); // help
+  // The same with the grasp's object changed is no retry.
+  auto other = retry;
+  other[4] = {row_kind::object_arg, stan};
+  CHECK_FALSE(recovery_retries(other, grasp_fail));
+  // A failed fin recovered by obs: another action.
+  const std::vector<sheet_row> look = {
+    {row_kind::action, {fin}},         {row_kind::body_state, search_fail},
+    {row_kind::action, {obs}},         {row_kind::action, {fin}},
+    {row_kind::body_state, search_ok}, {row_kind::action, {term}},
+    {row_kind::reward, {3}},           {row_kind::root_goal, {fin}},
+    {row_kind::goal_object, fuse}};
+  CHECK_FALSE(recovery_retries(look, search_fail));
+
+  // Planned: the retry memory is sent a third and fourth time after the
+  // grasp slips again; the look memory not a third time.
+  for (const bool retries : {true, false}) {
+    episodic_memory mem;
+    const auto& rows = retries ? retry : look;
+    mem.store(encode(rows));
+    const int goal = retries ? grsp : fin;
+    const auto& failed = retries ? grasp_fail : search_fail;
+    auto first = make_plan(mem, {goal, fuse, {fuse}, {}, {}});
+    REQUIRE(first.found);
+    auto sent = first.sources;
+    for (int again = 1; again <= 3; ++again) {
+      auto next = make_plan(mem, {goal, fuse, {fuse}, failed, sent});
+      INFO((retries ? "retry" : "look") << " memory, new plan " << again);
+      REQUIRE(next.found == (retries || again == 1));
+      if (!next.found)
+        break;
+      CHECK(next.steps.front().action == (retries ? grsp : obs));
+      sent.insert(sent.end(), next.sources.begin(), next.sources.end());
+    }
+  }
+}
+
 TEST_CASE("the scene drops a memory's steps on absent objects, but never "
           "empties its plan",
           "[neural][memory][planner]") {
