@@ -23,31 +23,56 @@ namespace darwin::cli {
 
 namespace {
 
-// A progress bar on a terminal, a line per 10 % otherwise.
-class progress_bar {
+// The training's progress: a bar redrawn in place on a terminal; in a log
+// (not a terminal), a plain line every 10 % of a phase or every 30 s. The
+// time left is estimated from the time per epoch and per iteration so far
+// (an L-BFGS iteration is taken as one epoch until one has run); early
+// stopping can end L-BFGS sooner, so the estimate is an upper bound.
+class train_progress {
 public:
-  explicit progress_bar(std::string title)
+  explicit train_progress(std::string title, const neural::train_options& o)
     : title_(std::move(title))
     , tty_(::isatty(2) != 0)
-    , start_(std::chrono::steady_clock::now()) {}
+    , adam_(o.adam_epochs)
+    , lbfgs_(o.lbfgs_iterations)
+    , start_(clock::now()) {}
 
-  void update(double frac, const std::string& detail) {
-    frac = std::clamp(frac, 0.0, 1.0);
-    double el =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
-        .count();
-    double left = frac > 0.01 ? el * (1 - frac) / frac : 0;
+  void update(const char* phase, int done, int planned, double loss,
+              double val_m) {
+    const double now = seconds();
+    const bool adam = std::string(phase) == "adam";
+    if (adam) {
+      adam_done_ = done;
+      adam_s_ = now;
+    } else {
+      lbfgs_done_ = done;
+    }
+    const double per_epoch = adam_done_ > 0 ? adam_s_ / adam_done_ : 0;
+    const double per_iter =
+      lbfgs_done_ > 0 ? (now - adam_s_) / lbfgs_done_ : per_epoch;
+    const double left =
+      (adam_ - adam_done_) * per_epoch + (lbfgs_ - lbfgs_done_) * per_iter;
+    const double total = adam_ + lbfgs_;
+    const double frac = total > 0 ? (adam_done_ + lbfgs_done_) / total : 1;
     char line[256];
-    int filled = static_cast<int>(frac * 30);
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.resize(30, '.');
     std::snprintf(line, sizeof line,
-                  "%s [%s] %3.0f%% %s, %4.0f s, ~%4.0f s left", title_.c_str(),
-                  bar.c_str(), frac * 100, detail.c_str(), el, left);
+                  "%s: %s %d/%d, loss %.2e, validation %.3f mm, %.0f s, "
+                  "at most ~%.0f s left",
+                  title_.c_str(), adam ? "Adam epoch" : "L-BFGS iteration",
+                  done, planned, loss, val_m * 1e3, now, left);
     if (tty_) {
-      std::fprintf(stderr, "\r%s", line);
-    } else if (static_cast<int>(frac * 10) > last_decile_) {
-      last_decile_ = static_cast<int>(frac * 10);
+      const int filled = static_cast<int>(frac * 30);
+      std::string bar(static_cast<std::size_t>(std::max(0, filled)), '#');
+      bar.resize(30, '.');
+      std::fprintf(stderr, "\r[%s] %s\033[K", bar.c_str(), line);
+      return;
+    }
+    const int decile = planned > 0 ? 10 * done / planned : 10;
+    if (decile > last_decile_ || adam != last_adam_
+        || now - last_line_s_ >= 30) {
+      last_decile_ = adam != last_adam_ ? 0 : decile;
+      last_adam_ = adam;
+      last_line_s_ = now;
       std::fprintf(stderr, "%s\n", line);
     }
   }
@@ -57,25 +82,42 @@ public:
   }
 
 private:
+  using clock = std::chrono::steady_clock;
+  double seconds() const {
+    return std::chrono::duration<double>(clock::now() - start_).count();
+  }
   std::string title_;
   bool tty_;
-  std::chrono::steady_clock::time_point start_;
+  int adam_, lbfgs_;
+  clock::time_point start_;
+  int adam_done_ = 0, lbfgs_done_ = 0;
+  double adam_s_ = 0;
   int last_decile_ = -1;
+  bool last_adam_ = true;
+  double last_line_s_ = 0;
 };
 
 struct train_flags {
   std::vector<int> hidden; ///< empty: the robot's own
-  double max_time_s = 280;
+  double max_time_s = 0;   ///< 0: no cap
   uint64_t seed = 1;
   int adam_epochs = neural::train_options{}.adam_epochs;
   int batch = neural::train_options{}.batch;
   double lr = neural::train_options{}.learning_rate;
+  int lbfgs = neural::train_options{}.lbfgs_iterations;
 };
 
 void add_train_flags(CLI::App* c, train_flags& t) {
   c->add_option("--max-time", t.max_time_s,
-                "wall-clock budget of the training in seconds")
-    ->check(CLI::PositiveNumber)
+                "an optional wall-clock cap in seconds (0: none); a cap "
+                "that cuts the training makes weights that depend on the "
+                "machine's speed, and says so")
+    ->check(CLI::NonNegativeNumber)
+    ->capture_default_str();
+  c->add_option("--lbfgs-iterations", t.lbfgs,
+                "full-batch L-BFGS iterations after Adam (at most: early "
+                "stopping ends sooner)")
+    ->check(CLI::NonNegativeNumber)
     ->capture_default_str();
   c->add_option("--adam-epochs", t.adam_epochs,
                 "minibatch epochs before L-BFGS")
@@ -104,16 +146,16 @@ neural::train_report train_robot(const io::robot_config& robot,
   net.init_random(t.seed);
   neural::train_options opt;
   opt.seed = t.seed;
-  opt.max_seconds = t.max_time_s;
+  if (t.max_time_s > 0)
+    opt.max_seconds = t.max_time_s;
   opt.adam_epochs = t.adam_epochs;
   opt.batch = t.batch;
   opt.learning_rate = t.lr;
-  progress_bar bar{"train " + robot.name};
-  opt.progress = [&](const char* phase, double frac, double loss, double val) {
-    char d[96];
-    std::snprintf(d, sizeof d, "%-5s loss %.2e val %.3f mm", phase, loss,
-                  val * 1e3);
-    bar.update(frac, d);
+  opt.lbfgs_iterations = t.lbfgs;
+  train_progress bar{"train " + robot.name, opt};
+  opt.progress = [&](const char* phase, int done, int planned, double loss,
+                     double val) {
+    bar.update(phase, done, planned, loss, val);
   };
   auto rep = neural::train(net, data.q, data.x, opt);
   bar.done();
@@ -127,6 +169,8 @@ void print_report(const neural::train_report& r) {
               r.seconds, r.adam_epochs, r.lbfgs_iterations,
               r.stop_reason.c_str(), r.val_rms * 1e3, r.val_p95 * 1e3,
               r.val_max * 1e3, r.validation_samples);
+  if (auto w = neural::cut_warning(r); !w.empty())
+    std::printf("WARNING: %s\n", w.c_str());
 }
 
 nlohmann::json errors_json(const io::model_errors& e) {

@@ -267,9 +267,16 @@ void save_model(const neural::mlp& net, const std::string& robot,
       {"validation_max_mm", r.val_max * 1e3},
       {"adam_epochs", r.adam_epochs},
       {"lbfgs_iterations", r.lbfgs_iterations},
+      {"planned_adam_epochs", r.planned_adam_epochs},
+      {"planned_lbfgs_iterations", r.planned_lbfgs_iterations},
       {"seconds", r.seconds},
-      {"stop_reason", r.stop_reason}}},
+      {"stop_reason", r.stop_reason},
+      {"cut_by_time", r.cut_by_time}}},
   };
+  if (r.cut_by_time) {
+    doc["training"]["max_seconds"] = r.max_seconds;
+    doc["training"]["warning"] = neural::cut_warning(r);
+  }
   auto sum = fnv1a64_hex(doc.dump());
   doc["checksum"] = "fnv1a64:" + sum;
   write_file_atomically(path, doc.dump(1) + "\n");

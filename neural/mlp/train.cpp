@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <numeric>
 #include <random>
@@ -239,7 +240,7 @@ private:
   double elapsed() const {
     return std::chrono::duration<double>(clock_type::now() - start_).count();
   }
-  bool validate(const char* phase, double progress, double loss);
+  bool validate(const char* phase, int done, int planned, double loss);
   double full_loss(const Eigen::VectorXd& params, Eigen::VectorXd& gr);
 
   mlp& net_;
@@ -259,7 +260,7 @@ private:
 
 // The held-out error of the current parameters, reported; kept as the best
 // when it is.
-bool training::validate(const char* phase, double progress, double loss) {
+bool training::validate(const char* phase, int done, int planned, double loss) {
   pf_ = p_.cast<float>();
   double v = rms_output_units(ev_, pf_, s_.Xvn, s_.Tvn, net_.out_scale);
   bool improved = v < best_val_;
@@ -268,7 +269,7 @@ bool training::validate(const char* phase, double progress, double loss) {
     best_ = p_;
   }
   if (opt_.progress)
-    opt_.progress(phase, progress, loss, v);
+    opt_.progress(phase, done, planned, loss, v);
   return improved;
 }
 
@@ -287,7 +288,8 @@ void training::adam() {
   rep_.stop_reason = "done";
   for (int epoch = 0; epoch < opt_.adam_epochs; ++epoch) {
     if (elapsed() > 0.6 * total_budget) {
-      rep_.stop_reason = "time budget";
+      rep_.stop_reason = "time cap";
+      rep_.cut_by_time = true;
       break;
     }
     double frac = opt_.adam_epochs > 1
@@ -317,9 +319,7 @@ void training::adam() {
       p_.array() -= lr * (m.array() / c1) / ((v2.array() / c2).sqrt() + eps);
     }
     rep_.adam_epochs = epoch + 1;
-    validate("adam",
-             static_cast<double>(epoch + 1) / (opt_.adam_epochs + 1)
-               * (opt_.lbfgs_iterations > 0 ? 0.5 : 1.0),
+    validate("adam", epoch + 1, opt_.adam_epochs,
              loss_sum / static_cast<double>(std::max(1L, batches)));
   }
   p_ = best_;
@@ -365,8 +365,13 @@ Eigen::VectorXd lbfgs_direction(const Eigen::VectorXd& grad,
 
 void training::lbfgs() {
   const double total_budget = opt_.max_seconds;
-  if (opt_.lbfgs_iterations <= 0 || elapsed() >= total_budget)
+  if (opt_.lbfgs_iterations <= 0)
     return;
+  if (elapsed() >= total_budget) {
+    rep_.stop_reason = "time cap";
+    rep_.cut_by_time = true;
+    return;
+  }
   std::deque<Eigen::VectorXd> S, Yh;
   std::deque<double> rho;
   Eigen::VectorXd grad, grad_new, dir, p_new;
@@ -374,7 +379,8 @@ void training::lbfgs() {
   int since_best = 0;
   for (int it = 0; it < opt_.lbfgs_iterations; ++it) {
     if (elapsed() > total_budget) {
-      rep_.stop_reason = "time budget";
+      rep_.stop_reason = "time cap";
+      rep_.cut_by_time = true;
       break;
     }
     dir = lbfgs_direction(grad, S, Yh, rho);
@@ -420,10 +426,7 @@ void training::lbfgs() {
     f = f_new;
     rep_.lbfgs_iterations = it + 1;
     if ((it + 1) % opt_.validate_every == 0) {
-      double time_frac = elapsed() / total_budget;
-      double it_frac = static_cast<double>(it + 1) / opt_.lbfgs_iterations;
-      bool improved = validate(
-        "lbfgs", 0.5 + 0.5 * std::min(1.0, std::max(time_frac, it_frac)), f);
+      bool improved = validate("lbfgs", it + 1, opt_.lbfgs_iterations, f);
       since_best = improved ? 0 : since_best + opt_.validate_every;
       if (since_best >= opt_.patience) {
         rep_.stop_reason = "early stopping";
@@ -458,6 +461,9 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   check_samples(net, X, Y);
   const auto start = clock_type::now();
   train_report rep;
+  rep.planned_adam_epochs = opt.adam_epochs;
+  rep.planned_lbfgs_iterations = opt.lbfgs_iterations;
+  rep.max_seconds = opt.max_seconds;
   std::mt19937_64 rng{opt.seed};
   split_samples s = split(net, X, Y, opt.validation_fraction, rng);
   rep.train_samples = static_cast<std::size_t>(s.n_train);
@@ -467,6 +473,26 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   run.lbfgs();
   run.finish();
   return rep;
+}
+
+std::string cut_warning(const train_report& r) {
+  if (!r.cut_by_time)
+    return {};
+  char cap[32];
+  std::snprintf(cap, sizeof cap, "%.0f", r.max_seconds);
+  std::string w = std::string("the ") + cap + " s time cap cut the training: ";
+  if (r.adam_epochs < r.planned_adam_epochs)
+    w += "Adam ran " + std::to_string(r.adam_epochs) + " of "
+         + std::to_string(r.planned_adam_epochs) + " epochs and L-BFGS "
+         + (r.lbfgs_iterations > 0 ? std::to_string(r.lbfgs_iterations)
+                                   : std::string("none"))
+         + " of " + std::to_string(r.planned_lbfgs_iterations) + " iterations";
+  else
+    w += "L-BFGS ran " + std::to_string(r.lbfgs_iterations) + " of "
+         + std::to_string(r.planned_lbfgs_iterations) + " iterations";
+  return w
+         + "; these weights depend on the machine's speed (train without "
+           "--max-time for reproducible weights)";
 }
 
 } // namespace darwin::neural
