@@ -44,6 +44,8 @@ add_executable(darwin
   cli/trace.cpp
   cli/body_schema.cpp
   cli/synergy.cpp
+  cli/pmp_evaluate.cpp
+  cli/robot_init.cpp
   cli/memory.cpp
   cli/world.cpp
   cli/calibrate.cpp

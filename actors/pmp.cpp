@@ -251,16 +251,7 @@ service_factory pmp_service() {
     bundle->robot = io::load_robot(ctx->pmp_robot);
     auto model_path =
       ctx->pmp_model.empty() ? bundle->robot.weights_path : ctx->pmp_model;
-    std::string model_robot;
-    bundle->net = io::load_model(model_path, &model_robot);
-    if (model_robot != bundle->robot.name)
-      throw std::runtime_error("model '" + model_path + "' is for robot '"
-                               + model_robot + "', not '" + bundle->robot.name
-                               + "'");
-    if (bundle->net.inputs() != static_cast<int>(bundle->robot.chain.dof())
-        || bundle->net.outputs() != 3)
-      throw std::runtime_error("model '" + model_path + "' does not fit robot "
-                               + bundle->robot.name);
+    bundle->net = io::load_model_for(bundle->robot, model_path);
     for (const auto& [kind, m] : io::load_object_models(
            io::config_directory() + "/scenes/objects.json"))
       bundle->speeds[kind] = m.speed;

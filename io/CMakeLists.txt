@@ -23,6 +23,8 @@ add_library(darwin_io STATIC
   observer/teaching.cpp
   robot/body_schema.cpp
   robot/error_plot.cpp
+  robot/reach_evaluation.cpp
+  robot/robot_init.cpp
   robot/kinematics.cpp
   robot/controller.cpp
   robot/sim_robot.cpp

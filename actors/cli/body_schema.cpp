@@ -105,6 +105,7 @@ struct train_flags {
   int batch = neural::train_options{}.batch;
   double lr = neural::train_options{}.learning_rate;
   int lbfgs = neural::train_options{}.lbfgs_iterations;
+  int threads = 1;
 };
 
 void add_train_flags(CLI::App* c, train_flags& t) {
@@ -113,6 +114,12 @@ void add_train_flags(CLI::App* c, train_flags& t) {
                 "that cuts the training makes weights that depend on the "
                 "machine's speed, and says so")
     ->check(CLI::NonNegativeNumber)
+    ->capture_default_str();
+  c->add_option("--threads", t.threads,
+                "threads of the matrix products (the same data, seed and "
+                "thread count give the same weights; more threads help only "
+                "on an idle machine: on a busy one they wait for each other)")
+    ->check(CLI::PositiveNumber)
     ->capture_default_str();
   c->add_option("--lbfgs-iterations", t.lbfgs,
                 "full-batch L-BFGS iterations after Adam (at most: early "
@@ -152,6 +159,7 @@ neural::train_report train_robot(const io::robot_config& robot,
   opt.batch = t.batch;
   opt.learning_rate = t.lr;
   opt.lbfgs_iterations = t.lbfgs;
+  opt.threads = t.threads;
   train_progress bar{"train " + robot.name, opt};
   opt.progress = [&](const char* phase, int done, int planned, double loss,
                      double val) {
@@ -190,11 +198,7 @@ struct evaluate_flags {
 
 int evaluate(const io::robot_config& robot, const std::string& model_path,
              const evaluate_flags& o) {
-  std::string model_robot;
-  auto net = io::load_model(model_path, &model_robot);
-  if (!model_robot.empty() && model_robot != robot.name)
-    throw std::invalid_argument("model '" + model_path + "' is for robot '"
-                                + model_robot + "', not '" + robot.name + "'");
+  auto net = io::load_model_for(robot, model_path);
   io::body_samples s =
     !o.data.empty()
       ? io::load_samples(o.data)
@@ -285,7 +289,9 @@ void add_train(CLI::App* bs, action& act) {
                 "the model file to write (default: the robot's shipped "
                 "model)");
   c->add_option("--hidden", o->t.hidden,
-                "hidden layer sizes, e.g. 32,41 (default: the robot's)")
+                "hidden layer sizes, e.g. 32,41 (default: robot.json's "
+                "network.hidden; a model of other sizes is used only once "
+                "network.hidden says the same)")
     ->delimiter(',')
     ->check(CLI::PositiveNumber);
   c->add_option("--seed", o->t.seed, "random seed")->capture_default_str();
@@ -300,7 +306,7 @@ void add_train(CLI::App* bs, action& act) {
                              o->t, net);
       print_report(rep);
       auto out = o->out.empty() ? robot.weights_path : o->out;
-      io::save_model(net, robot.name, rep, out);
+      io::save_model(net, robot, rep, out);
       std::cout << "wrote " << out << "\n";
       return 0;
     };
@@ -427,7 +433,7 @@ void add_regenerate(CLI::App* bs, action& act) {
           std::filesystem::create_directories(dir);
           out = (dir / "body_schema.json").string();
         }
-        io::save_model(net, robot.name, rep, out);
+        io::save_model(net, robot, rep, out);
         std::cout << "wrote " << out << "\n";
         evaluate(robot, out, evaluate_flags{});
       }

@@ -40,6 +40,10 @@ void add_memory(CLI::App& app, action& act);
 void add_world(CLI::App& app, action& act);
 void add_calibrate(CLI::App& app, action& act);
 void add_controller_sim(CLI::App& app, action& act);
+/// `darwin pmp evaluate` (actors/cli/pmp_evaluate.cpp).
+void add_pmp(CLI::App& app, action& act);
+/// `darwin robot init` (actors/cli/robot_init.cpp).
+void add_robot(CLI::App& app, action& act);
 
 /// "unknown option '--bogus' (did you mean '--seed'?)": the closest of
 /// command `a`'s options, or all of them when none is close.

@@ -86,6 +86,8 @@ int dispatch(int argc, char** argv) {
   add_world(app, act);
   add_calibrate(app, act);
   add_controller_sim(app, act);
+  add_pmp(app, act);
+  add_robot(app, act);
   // Every command takes the log's options (io/log/log.hpp).
   log::options log_opts;
   std::string log_level = "info";

@@ -68,8 +68,8 @@ void add_synergy(CLI::App* bs, action& act) {
       if (o->urdf) {
         model = std::make_unique<io::urdf_body_model>(robot.chain);
       } else {
-        net = std::make_unique<neural::mlp>(
-          io::load_model(o->model.empty() ? robot.weights_path : o->model));
+        net = std::make_unique<neural::mlp>(io::load_model_for(
+          robot, o->model.empty() ? robot.weights_path : o->model));
         model = std::make_unique<neural::mlp_body_model>(*net);
       }
       const auto fit = io::fit_tool_synergy(robot, *model, o->opt);

@@ -1,6 +1,7 @@
 #include "io/robot/body_schema.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/files/atomic_file.hpp"
+#include "io/units.hpp"
 
 namespace darwin::io {
 
@@ -236,8 +238,85 @@ Eigen::VectorXd vector_field(const json& j, const char* field, Eigen::Index n,
 
 } // namespace
 
-void save_model(const neural::mlp& net, const std::string& robot,
+std::string chain_digest(const serial_chain& chain) {
+  std::ostringstream t;
+  t.precision(9);
+  t << chain.base_link() << " " << chain.tip_link() << "\n";
+  auto frame = [&](const Eigen::Isometry3d& X) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c)
+        t << " " << (std::abs(X(r, c)) < 1e-12 ? 0.0 : X(r, c));
+  };
+  for (const auto& j : chain.joints()) {
+    t << j.name << " " << (j.kind == chain_joint::revolute ? "R" : "P");
+    frame(j.X_prev_joint);
+    t << " " << j.axis.x() << " " << j.axis.y() << " " << j.axis.z() << " "
+      << j.lower << " " << j.upper << "\n";
+  }
+  frame(chain.tip_offset());
+  return "fnv1a64:" + fnv1a64_hex(t.str());
+}
+
+namespace {
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+// What a model is trained for, as the model file records it.
+json binding_of(const robot_config& r) {
+  json joints = json::array();
+  for (const auto& j : r.chain.joints())
+    joints.push_back(j.name);
+  json ranges = json::array();
+  for (Eigen::Index i = 0; i < r.sample_lower.size(); ++i)
+    ranges.push_back({r.sample_lower[i] / deg, r.sample_upper[i] / deg});
+  return {{"chain",
+           {{"digest", chain_digest(r.chain)},
+            {"base_link", r.chain.base_link()},
+            {"tip_link", r.chain.tip_link()},
+            {"joints", joints}}},
+          {"task_workspace_m",
+           {{"min", to_vector(r.workspace_min)},
+            {"max", to_vector(r.workspace_max)}}},
+          {"sample_margin_m", r.sample_margin_m},
+          {"sample_ranges_deg", ranges}};
+}
+
+// Equal within a part in a million (the file's decimal round trip).
+bool close(const json& a, const json& b) {
+  if (a.is_number() && b.is_number())
+    return std::abs(a.get<double>() - b.get<double>())
+           <= 1e-6 * std::max(1.0, std::abs(b.get<double>()));
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size())
+      return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!close(a[i], b[i]))
+        return false;
+    return true;
+  }
+  if (a.is_object() && b.is_object()) {
+    if (a.size() != b.size())
+      return false;
+    for (const auto& [k, v] : a.items())
+      if (!b.contains(k) || !close(v, b[k]))
+        return false;
+    return true;
+  }
+  return a == b;
+}
+
+std::string compact(const json& j) {
+  std::string s = j.dump();
+  return s.size() > 120 ? s.substr(0, 117) + "..." : s;
+}
+
+} // namespace
+
+void save_model(const neural::mlp& net, const robot_config& robot_cfg,
                 const neural::train_report& r, const std::string& path) {
+  const std::string& robot = robot_cfg.name;
   json layers = json::array();
   for (std::size_t l = 0; l < net.layers(); ++l) {
     json W = json::array();
@@ -258,6 +337,7 @@ void save_model(const neural::mlp& net, const std::string& robot,
     {"out_mean", to_json(net.out_mean)},
     {"out_scale", to_json(net.out_scale)},
     {"layers", layers},
+    {"trained_for", binding_of(robot_cfg)},
     {"training",
      {{"train_samples", r.train_samples},
       {"validation_samples", r.validation_samples},
@@ -271,7 +351,8 @@ void save_model(const neural::mlp& net, const std::string& robot,
       {"planned_lbfgs_iterations", r.planned_lbfgs_iterations},
       {"seconds", r.seconds},
       {"stop_reason", r.stop_reason},
-      {"cut_by_time", r.cut_by_time}}},
+      {"cut_by_time", r.cut_by_time},
+      {"threads", r.threads}}},
   };
   if (r.cut_by_time) {
     doc["training"]["max_seconds"] = r.max_seconds;
@@ -334,6 +415,65 @@ neural::mlp load_model(const std::string& path, std::string* robot) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error("model '" + path + "' is malformed: " + e.what());
   }
+}
+
+neural::mlp load_model_for(const robot_config& robot, const std::string& path) {
+  std::string model_robot;
+  auto net = load_model(path, &model_robot);
+  const std::string retrain =
+    "retrain it: darwin body-schema regenerate --robot " + robot.name
+    + " (or generate + train --out " + path + ")";
+  auto refuse = [&](const std::string& what) {
+    throw model_mismatch("model '" + path + "' " + what + "; " + retrain);
+  };
+  if (!model_robot.empty() && model_robot != robot.name)
+    refuse("is for robot '" + model_robot + "', not '" + robot.name + "'");
+  // load_model checked the file; read what it was trained for.
+  const json doc = json::parse(read_file(path));
+  if (!doc.contains("trained_for"))
+    refuse("does not record what it was trained for (the chain, the "
+           "workspace, the sample ranges): it predates models bound to their "
+           "robot");
+  const json& had = doc["trained_for"];
+  const json now = binding_of(robot);
+  std::vector<int> sizes{static_cast<int>(robot.chain.dof())};
+  sizes.insert(sizes.end(), robot.hidden.begin(), robot.hidden.end());
+  sizes.push_back(3);
+  if (net.sizes() != sizes)
+    refuse("is a network of sizes " + json(net.sizes()).dump()
+           + " but robot.json's chain and network.hidden make "
+           + json(sizes).dump()
+           + " (train --hidden must match "
+             "network.hidden)");
+  std::vector<std::string> changed;
+  const json &hc = had.value("chain", json::object()), &nc = now["chain"];
+  if (hc.value("joints", json()) != nc["joints"])
+    changed.push_back("the chain's joints (trained for "
+                      + compact(hc.value("joints", json())) + ", now "
+                      + compact(nc["joints"]) + ")");
+  else if (hc.value("base_link", json()) != nc["base_link"]
+           || hc.value("tip_link", json()) != nc["tip_link"])
+    changed.push_back("the chain's links (trained for "
+                      + hc.value("base_link", std::string{}) + " -> "
+                      + hc.value("tip_link", std::string{}) + ", now "
+                      + nc["base_link"].get<std::string>() + " -> "
+                      + nc["tip_link"].get<std::string>() + ")");
+  else if (hc.value("digest", json()) != nc["digest"])
+    changed.push_back("the URDF's kinematics (joint frames, axes or limits "
+                      "of the same joints)");
+  for (const char* k :
+       {"task_workspace_m", "sample_margin_m", "sample_ranges_deg"})
+    if (!had.contains(k) || !close(had[k], now[k]))
+      changed.push_back(std::string(k) + " (trained for "
+                        + compact(had.value(k, json())) + ", now "
+                        + compact(now[k]) + ")");
+  if (!changed.empty()) {
+    std::string list;
+    for (const auto& c : changed)
+      list += (list.empty() ? "" : "; ") + c;
+    refuse("was trained for another " + robot.name + ": " + list);
+  }
+  return net;
 }
 
 model_errors evaluate_model(const neural::mlp& net, const body_samples& s) {

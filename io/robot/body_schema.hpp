@@ -16,6 +16,7 @@
 /// dump of every other field. Written atomically.
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -56,13 +57,34 @@ body_samples import_proximal_distal(const std::string& robot,
                                     const std::string& proximal,
                                     const std::string& distal);
 
-/// Saves a trained network with its training report, atomically.
-void save_model(const neural::mlp& net, const std::string& robot,
+/// Saves a trained network with its training report and what it was
+/// trained for (`trained_for`: a digest of the chain's joints and links
+/// from base to tip with their names, the task workspace, the sample margin
+/// and ranges), atomically.
+void save_model(const neural::mlp& net, const robot_config& robot,
                 const neural::train_report& report, const std::string& path);
 
 /// Loads a network; refuses a wrong format, version, size or checksum with
-/// a clear error (std::runtime_error naming the file).
+/// a clear error (std::runtime_error naming the file). Does not check what
+/// it was trained for (load_model_for does).
 neural::mlp load_model(const std::string& path, std::string* robot = nullptr);
+
+/// A model trained for another chain, workspace or sample ranges than the
+/// robot's, or whose network is not robot.json's network.hidden.
+class model_mismatch : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Loads a network (as load_model) and checks it was trained for `robot`
+/// as robot.json declares it now; throws model_mismatch naming what changed
+/// and the command that retrains.
+neural::mlp load_model_for(const robot_config& robot, const std::string& path);
+
+/// The digest of the chain a model is bound to: the joints' names, kinds,
+/// frames, axes and limits and the tip's offset, base and tip links
+/// ("fnv1a64:<hex>").
+std::string chain_digest(const serial_chain& chain);
 
 /// Held-out error figures of a model against true positions, in mm.
 struct model_errors {

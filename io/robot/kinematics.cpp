@@ -1,5 +1,6 @@
 #include "io/robot/kinematics.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -126,6 +127,57 @@ serial_chain serial_chain::from_urdf_string(const std::string& xml,
                            + "' to '" + tip + "' has no movable joint");
   chain.X_last_tip_ = pending;
   return chain;
+}
+
+urdf_chain_guess guess_chain(const std::string& urdf_path) {
+  std::ifstream in{urdf_path};
+  if (!in)
+    throw kinematics_error("cannot read URDF file '" + urdf_path + "'");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  auto model = urdf::parseURDF(buf.str());
+  if (!model)
+    throw kinematics_error("URDF '" + urdf_path
+                           + "' is malformed: urdfdom could not parse it");
+  auto root = model->getRoot();
+  if (!root)
+    throw kinematics_error("URDF '" + urdf_path + "' has no root link");
+  // Depth-first: each leaf with the movable joints above it.
+  std::vector<std::pair<std::string, int>> leaves;
+  std::vector<std::pair<urdf::LinkConstSharedPtr, int>> todo{{root, 0}};
+  while (!todo.empty()) {
+    auto [link, movable] = todo.back();
+    todo.pop_back();
+    if (link->child_links.empty())
+      leaves.emplace_back(link->name, movable);
+    for (const auto& c : link->child_links) {
+      const auto& j = c->parent_joint;
+      const bool moves = j && j->type != urdf::Joint::FIXED;
+      todo.emplace_back(c, movable + (moves ? 1 : 0));
+    }
+  }
+  int most = 0;
+  for (const auto& [name, n] : leaves)
+    most = std::max(most, n);
+  if (most == 0)
+    throw kinematics_error("URDF '" + urdf_path
+                           + "' has no movable joint below its root link '"
+                           + root->name + "'");
+  std::vector<std::string> best;
+  for (const auto& [name, n] : leaves)
+    if (n == most)
+      best.push_back(name);
+  if (best.size() > 1) {
+    std::string names;
+    for (const auto& b : best)
+      names += (names.empty() ? "" : ", ") + b;
+    throw kinematics_error("URDF '" + urdf_path + "' has "
+                           + std::to_string(best.size()) + " leaf links "
+                           + std::to_string(most)
+                           + " movable joints below its root: " + names
+                           + "; choose the tool point with --tip");
+  }
+  return {model->getName(), root->name, best.front()};
 }
 
 Eigen::VectorXd serial_chain::lower_limits() const {

@@ -32,6 +32,15 @@ struct chain_joint {
   double effort = 0;                               ///< N m or N, 0: none
 };
 
+/// The chain a URDF most likely means, for a draft: its root link as the
+/// base, and as the tip the leaf link with the most movable joints above
+/// it. Throws kinematics_error when two leaves tie (a hand with fingers, two
+/// arms), naming them so --tip can choose.
+struct urdf_chain_guess {
+  std::string robot, base, tip;
+};
+urdf_chain_guess guess_chain(const std::string& urdf_path);
+
 /// The serial chain from `base` to `tip` of a URDF robot.
 class serial_chain {
 public:

@@ -1,8 +1,11 @@
 #include "io/robot/robot_config.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 
 #include <nlohmann/json.hpp>
 
@@ -101,6 +104,59 @@ struct reader {
   }
 };
 
+// Edit distance (insertions, deletions, substitutions) of two keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min(
+        {row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Refuses a key of `obj` (at `where`: "" for the top level, "pmp", ...)
+// that is not in `allowed`, naming the closest valid one.
+void check_keys(const reader& rd, const json& obj, const std::string& where,
+                std::initializer_list<const char*> allowed) {
+  if (!obj.is_object())
+    return;
+  for (const auto& [key, value] : obj.items()) {
+    (void)value;
+    bool known = false;
+    for (const char* a : allowed)
+      known = known || key == a;
+    if (known)
+      continue;
+    std::string best, all;
+    std::size_t best_d = ~std::size_t{0};
+    for (const char* a : allowed) {
+      // A key that begins the other (a unit left out or added) is close.
+      const std::string v = a;
+      auto d = edit_distance(key, v);
+      if (v.rfind(key, 0) == 0 || key.rfind(v, 0) == 0)
+        d = std::min<std::size_t>(d, 1);
+      if (d < best_d) {
+        best_d = d;
+        best = a;
+      }
+      all += (all.empty() ? "" : ", ") + std::string(a);
+    }
+    const std::string field = where.empty() ? key : where + "." + key;
+    rd.fail(field, "is not a key of robot.json"
+                     + std::string(where.empty() ? "" : "'s " + where)
+                     + ": did you mean \"" + best + "\"? (valid: " + all
+                     + "; docs/robot_json.md)");
+  }
+}
+
 int joint_index(const reader& rd, const serial_chain& chain, const json& name,
                 const std::string& field) {
   if (!name.is_string())
@@ -124,6 +180,7 @@ read_couplings(const reader& rd, const json& v, const serial_chain& chain) {
   for (const auto& c : v) {
     if (!c.is_object() || !c.contains("joint"))
       rd.fail("tool_down", "each coupling needs a \"joint\"");
+    check_keys(rd, c, "tool_down", {"joint", "offset_deg", "terms"});
     neural::joint_coupling x;
     x.joint = joint_index(rd, chain, c["joint"], "tool_down.joint");
     const auto off = c.value("offset_deg", json(0.0));
@@ -149,6 +206,14 @@ read_couplings(const reader& rd, const json& v, const serial_chain& chain) {
 }
 
 } // namespace
+
+std::vector<int> default_hidden(std::size_t joints) {
+  if (joints <= 6)
+    return {32, 41};
+  if (joints == 7)
+    return {64, 64};
+  return {96, 96};
+}
 
 robot_config load_robot(const std::string& name_or_path) {
   fs::path path{name_or_path};
@@ -181,6 +246,12 @@ robot_config load_robot(const std::string& name_or_path) {
     }
   }
   reader rd{file, j};
+  if (!j.is_object())
+    rd.fail("(the document)", "must be a JSON object");
+  check_keys(rd, j, "",
+             {"name", "description", "cell", "urdf", "base_link", "tip_link",
+              "task_workspace_m", "sample_margin_m", "sample_ranges_deg",
+              "rest_posture_deg", "network", "pmp", "tool_down"});
   robot_config rc;
   rc.directory = path.parent_path().string();
   rc.name = rd.str("name");
@@ -191,11 +262,16 @@ robot_config load_robot(const std::string& name_or_path) {
   auto& ws = rd.at("task_workspace_m");
   if (!ws.is_object() || !ws.contains("min") || !ws.contains("max"))
     rd.fail("task_workspace_m", "must be {\"min\": [x,y,z], \"max\": [x,y,z]}");
+  check_keys(rd, ws, "task_workspace_m", {"min", "max"});
   rc.workspace_min = rd.vec(ws["min"], "task_workspace_m.min", 3);
   rc.workspace_max = rd.vec(ws["max"], "task_workspace_m.max", 3);
   if ((rc.workspace_min.array() >= rc.workspace_max.array()).any())
     rd.fail("task_workspace_m", "must have min < max on every axis");
-  rc.sample_margin_m = j.value("sample_margin_m", 0.05);
+  if (j.contains("sample_margin_m")) {
+    if (!j["sample_margin_m"].is_number() || j["sample_margin_m"] < 0)
+      rd.fail("sample_margin_m", "must be a length >= 0 in m");
+    rc.sample_margin_m = j["sample_margin_m"].get<double>();
+  }
   rc.sample_lower = rc.chain.lower_limits();
   rc.sample_upper = rc.chain.upper_limits();
   if (j.contains("sample_ranges_deg")) {
@@ -206,11 +282,28 @@ robot_config load_robot(const std::string& name_or_path) {
     for (std::size_t i = 0; i < n; ++i) {
       auto pair = rd.vec(r[i], "sample_ranges_deg", 2);
       auto k = static_cast<Eigen::Index>(i);
-      rc.sample_lower[k] = std::max(rc.sample_lower[k], pair[0] * deg);
-      rc.sample_upper[k] = std::min(rc.sample_upper[k], pair[1] * deg);
-      if (!(rc.sample_lower[k] < rc.sample_upper[k]))
-        rd.fail("sample_ranges_deg", "leaves joint " + rc.chain.joints()[i].name
-                                       + " no range inside its URDF limits");
+      const auto& jn = rc.chain.joints()[i];
+      char what[256];
+      // A part in a million of a degree: the URDF's radians printed in
+      // degrees round-trip.
+      const double tol = 1e-6;
+      if (!(pair[0] < pair[1])) {
+        std::snprintf(what, sizeof what,
+                      "gives joint %s (entry %zu) [%g, %g] deg: low must be "
+                      "below high",
+                      jn.name.c_str(), i + 1, pair[0], pair[1]);
+        rd.fail("sample_ranges_deg", what);
+      }
+      if (pair[0] < jn.lower / deg - tol || pair[1] > jn.upper / deg + tol) {
+        std::snprintf(what, sizeof what,
+                      "gives joint %s (entry %zu) [%g, %g] deg, beyond its "
+                      "URDF limits [%.6g, %.6g] deg",
+                      jn.name.c_str(), i + 1, pair[0], pair[1], jn.lower / deg,
+                      jn.upper / deg);
+        rd.fail("sample_ranges_deg", what);
+      }
+      rc.sample_lower[k] = std::max(jn.lower, pair[0] * deg);
+      rc.sample_upper[k] = std::min(jn.upper, pair[1] * deg);
     }
   }
   rc.rest = rd.vec(rd.at("rest_posture_deg"), "rest_posture_deg", n) * deg;
@@ -218,7 +311,10 @@ robot_config load_robot(const std::string& name_or_path) {
       || (rc.rest.array() > rc.sample_upper.array()).any())
     rd.fail("rest_posture_deg", "must lie inside sample_ranges_deg");
   auto& net = rd.at("network");
-  for (auto& h : net.value("hidden", json::array({32, 41}))) {
+  if (!net.is_object())
+    rd.fail("network", "must be {\"hidden\": [sizes], \"weights\": FILE}");
+  check_keys(rd, net, "network", {"hidden", "weights"});
+  for (auto& h : net.value("hidden", json(default_hidden(n)))) {
     if (!h.is_number_integer() || h.get<int>() <= 0)
       rd.fail("network.hidden", "must hold positive integers");
     rc.hidden.push_back(h.get<int>());
@@ -231,30 +327,65 @@ robot_config load_robot(const std::string& name_or_path) {
     if (!c.is_object() || !c.contains("scene") || !c["scene"].is_string()
         || (c.contains("camera") && !c["camera"].is_string()))
       rd.fail("cell", "must be {\"scene\": NAME, \"camera\": NAME}");
+    check_keys(rd, c, "cell", {"scene", "camera"});
     rc.cell_scene = c["scene"].get<std::string>();
     rc.cell_camera = c.value("camera", std::string{});
   }
   if (j.contains("pmp")) {
     auto& p = j["pmp"];
+    if (!p.is_object())
+      rd.fail("pmp", "must be an object of the PMP's parameters");
+    check_keys(rd, p, "pmp",
+               {"steps", "duration_s", "k_force_per_step", "damping_m2",
+                "k_comfort_per_step", "hold_steps", "hold_tolerance_m",
+                "success_mm", "via_overlap_fraction", "wrist_joint",
+                "jacobian_every_steps", "admittance_ratio"});
     auto& pp = rc.pmp;
-    pp.steps = p.value("steps", pp.steps);
-    pp.duration_s = p.value("duration_s", pp.duration_s);
-    pp.k_force = p.value("k_force", pp.k_force);
-    pp.damping = p.value("damping_m2", pp.damping);
-    pp.k_comfort = p.value("k_comfort", pp.k_comfort);
-    pp.hold_steps = p.value("hold_steps", pp.hold_steps);
-    pp.hold_tolerance_m = p.value("hold_tolerance_m", pp.hold_tolerance_m);
-    pp.success_m = p.value("success_mm", pp.success_m * 1e3) * 1e-3;
-    pp.via_overlap = p.value("via_overlap", pp.via_overlap);
-    pp.wrist_joint = p.value("wrist_joint", pp.wrist_joint);
-    pp.jacobian_every = p.value("jacobian_every", pp.jacobian_every);
-    if (p.contains("admittance"))
-      pp.admittance = rd.vec(p["admittance"], "pmp.admittance", n);
+    auto number = [&](const char* key, double def) {
+      if (!p.contains(key))
+        return def;
+      if (!p[key].is_number())
+        rd.fail(std::string("pmp.") + key, "must be a number");
+      return p[key].get<double>();
+    };
+    auto count = [&](const char* key, int def) {
+      if (!p.contains(key))
+        return def;
+      if (!p[key].is_number_integer())
+        rd.fail(std::string("pmp.") + key, "must be a whole number");
+      return p[key].get<int>();
+    };
+    pp.steps = count("steps", pp.steps);
+    pp.duration_s = number("duration_s", pp.duration_s);
+    pp.k_force = number("k_force_per_step", pp.k_force);
+    pp.damping = number("damping_m2", pp.damping);
+    pp.k_comfort = number("k_comfort_per_step", pp.k_comfort);
+    pp.hold_steps = count("hold_steps", pp.hold_steps);
+    pp.hold_tolerance_m = number("hold_tolerance_m", pp.hold_tolerance_m);
+    pp.success_m = number("success_mm", pp.success_m * 1e3) * 1e-3;
+    pp.via_overlap = number("via_overlap_fraction", pp.via_overlap);
+    pp.jacobian_every = count("jacobian_every_steps", pp.jacobian_every);
+    if (p.contains("wrist_joint")) {
+      if (p["wrist_joint"].is_number()) {
+        std::string names;
+        for (const auto& jn : rc.chain.joints())
+          names += (names.empty() ? "" : ", ") + jn.name;
+        rd.fail("pmp.wrist_joint", "must name a joint of the chain (one of "
+                                     + names + "), not give an index");
+      }
+      pp.wrist_joint =
+        joint_index(rd, rc.chain, p["wrist_joint"], "pmp.wrist_joint");
+    }
+    if (p.contains("admittance_ratio"))
+      pp.admittance = rd.vec(p["admittance_ratio"], "pmp.admittance_ratio", n);
     if (pp.steps < 1 || !(pp.duration_s > 0) || !(pp.k_force > 0)
-        || pp.hold_steps < 0 || !(pp.success_m > 0))
-      rd.fail("pmp", "needs steps, duration_s, k_force, success_mm > 0");
-    if (pp.wrist_joint >= static_cast<int>(n))
-      rd.fail("pmp.wrist_joint", "is not a joint index");
+        || pp.hold_steps < 0 || !(pp.success_m > 0) || pp.jacobian_every < 1)
+      rd.fail("pmp", "needs steps, duration_s, k_force_per_step, success_mm, "
+                     "jacobian_every_steps > 0 and hold_steps >= 0");
+    if (!(pp.k_force <= 1) || pp.k_comfort < 0 || pp.via_overlap < 0
+        || pp.via_overlap >= 1)
+      rd.fail("pmp", "needs k_force_per_step in (0, 1], k_comfort_per_step "
+                     ">= 0 and via_overlap_fraction in [0, 1)");
   }
   if (j.contains("tool_down"))
     rc.pmp.tool_down = read_couplings(rd, j["tool_down"], rc.chain);

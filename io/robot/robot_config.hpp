@@ -57,6 +57,13 @@ bool is_source_config(const std::string& dir);
 /// URDF problems) naming the file and the field.
 robot_config load_robot(const std::string& name_or_path);
 
+/// The body schema's hidden layer sizes for a chain of `joints` joints,
+/// when robot.json's network gives none (and what robot init drafts): up
+/// to 6 joints [32, 41], 7 [64, 64], 8 or more [96, 96]. The width grows
+/// with the joint count because a narrower network stays near 1 mm on 7 and
+/// 10 joints however long it trains (docs/body_schema_and_pmp.md).
+std::vector<int> default_hidden(std::size_t joints);
+
 /// The robots shipped in config/robots, by name.
 std::vector<std::string> shipped_robots();
 

@@ -468,6 +468,14 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   split_samples s = split(net, X, Y, opt.validation_fraction, rng);
   rep.train_samples = static_cast<std::size_t>(s.n_train);
   rep.validation_samples = static_cast<std::size_t>(s.n_val);
+  const int before = Eigen::nbThreads();
+  if (opt.threads > 0)
+    Eigen::setNbThreads(opt.threads);
+  rep.threads = Eigen::nbThreads();
+  struct restore {
+    int n;
+    ~restore() { Eigen::setNbThreads(n); }
+  } restore_threads{before};
   training run(net, opt, s, rng, rep, start);
   run.adam();
   run.lbfgs();

@@ -30,6 +30,9 @@ struct train_options {
   int lbfgs_history = 12;
   int patience = 400;      ///< L-BFGS iterations without improvement
   int validate_every = 10; ///< L-BFGS iterations between validations
+  /// Threads of Eigen's matrix products during the training (0: leave
+  /// Eigen's setting); restored afterwards.
+  int threads = 0;
   /// Called after each validation: phase ("adam"/"lbfgs"), the epochs or
   /// iterations of that phase done and planned, training loss (normalised
   /// MSE), validation RMS in output units.
@@ -52,6 +55,7 @@ struct train_report {
   /// same command gives without the cap).
   std::string stop_reason;
   bool cut_by_time = false;
+  int threads = 0; ///< of the matrix products
   double max_seconds = std::numeric_limits<double>::infinity();
   std::size_t train_samples = 0, validation_samples = 0;
 };

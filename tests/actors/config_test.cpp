@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -215,4 +216,29 @@ TEST_CASE("a PMP robot other than the scene's brings its own cell, or the "
         == "the scene fuse_box has the tx90l but the PMP drives the rx130b, "
            "whose robot.json names no cell: choose a scene for it "
            "(--darwin.world.scene)");
+  // Another arm under the cell robot's name: refused, saying which.
+  const auto dir = std::filesystem::path{"/tmp"}
+                   / ("darwin_cfg_" + std::to_string(::getpid()));
+  for (const char* other : {"icub", "rx130b"}) {
+    const auto from =
+      std::filesystem::path{DARWIN_SOURCE_DIR} / "config" / "robots" / other;
+    std::filesystem::remove_all(dir);
+    std::filesystem::copy(from, dir);
+    std::ifstream in{from / "robot.json"};
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    const std::string name = std::string("\"name\": \"") + other + "\"";
+    text.replace(text.find(name), name.size(), "\"name\": \"tx90l\"");
+    std::ofstream{dir / "robot.json", std::ios::trunc} << text;
+    node_config c;
+    INFO(other);
+    const auto why = load_config(
+      c, {"--darwin.pmp.robot=" + (dir / "robot.json").string()}, single);
+    if (std::string(other) == "icub")
+      CHECK_THAT(why, Catch::Contains("has 10 joints (torso_pitch")
+                        && Catch::Contains("has 6 (joint_1")
+                        && Catch::Contains("plan for the arm it drives"));
+    else
+      CHECK_THAT(why, Catch::Contains("another kinematics"));
+  }
+  std::filesystem::remove_all(dir);
 }

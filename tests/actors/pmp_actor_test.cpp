@@ -18,14 +18,14 @@ const std::string& small_model() {
     auto robot =
       io::load_robot(DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json");
     auto data = io::generate_samples(robot, 3000, 7, io::sample_space::task);
-    neural::mlp net{{6, 16, 16, 3}};
+    neural::mlp net{{6, 32, 41, 3}}; // robot.json's network.hidden
     net.init_random(7);
     neural::train_options opt;
     opt.adam_epochs = 20;
     opt.lbfgs_iterations = 50;
     auto rep = neural::train(net, data.q, data.x, opt);
     auto p = "/tmp/darwin_pmp_model_" + std::to_string(::getpid()) + ".json";
-    io::save_model(net, robot.name, rep, p);
+    io::save_model(net, robot, rep, p);
     return p;
   }();
   return path;

@@ -174,18 +174,17 @@ struct controller_process {
 
 std::string degraded_model() {
   auto robot = io::load_robot("tx90l");
-  std::string name;
-  auto net = io::load_model(robot.weights_path, &name);
+  auto net = io::load_model_for(robot, robot.weights_path);
   const double offset[3] = {0.003, -0.002, 0.002};
   for (int i = 0; i < 3; ++i)
     net.out_mean[i] += offset[i];
   net.out_scale *= 1.02;
   auto path =
     "/tmp/darwin_bench_degraded_" + std::to_string(getpid()) + ".json";
-  io::save_model(net, name, neural::train_report{}, path);
+  io::save_model(net, robot, neural::train_report{}, path);
   // How wrong it is: against the URDF over tool-down postures whose tool
   // lands in the task workspace.
-  auto shipped = io::load_model(robot.weights_path);
+  auto shipped = io::load_model_for(robot, robot.weights_path);
   std::mt19937 rng(1);
   std::vector<double> bad, good;
   for (int k = 0; bad.size() < 2000 && k < 200000; ++k) {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "io/files/atomic_file.hpp"
 #include "io/robot/body_schema.hpp"
@@ -78,7 +79,7 @@ TEST_CASE("model files round-trip and a corrupt one is refused",
   net.in_scale.setConstant(2.0);
   neural::train_report rep;
   auto path = tmp("model.json");
-  io::save_model(net, "tx90l", rep, path);
+  io::save_model(net, tx90l(), rep, path);
   std::string robot;
   auto back = io::load_model(path, &robot);
   CHECK(robot == "tx90l");
@@ -93,6 +94,65 @@ TEST_CASE("model files round-trip and a corrupt one is refused",
   CHECK_THROWS_WITH(io::load_model(path), Catch::Contains("checksum"));
   std::ofstream{path, std::ios::trunc} << "{\"format\": ";
   CHECK_THROWS_WITH(io::load_model(path), Catch::Contains("not valid JSON"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a model is bound to what it learnt: another chain, workspace, "
+          "sample ranges or network is refused naming what changed",
+          "[io][body-schema]") {
+  const auto robot = tx90l();
+  neural::mlp net{{6, 32, 41, 3}};
+  net.init_random(5);
+  auto path = tmp("bound.json");
+  io::save_model(net, robot, neural::train_report{}, path);
+  CHECK(io::load_model_for(robot, path).sizes() == net.sizes());
+  auto refused = [&](const io::robot_config& r) {
+    try {
+      io::load_model_for(r, path);
+    } catch (const io::model_mismatch& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto wide = robot;
+  wide.workspace_max.x() += 0.3; // a box beyond the arm's reach
+  auto why = refused(wide);
+  CHECK_THAT(why, Catch::Contains("was trained for another tx90l")
+                    && Catch::Contains("task_workspace_m (trained for")
+                    && Catch::Contains("regenerate --robot tx90l"));
+  auto ranges = robot;
+  ranges.sample_upper[4] -= 0.1;
+  CHECK_THAT(refused(ranges), Catch::Contains("sample_ranges_deg"));
+  auto margin = robot;
+  margin.sample_margin_m = 0.08;
+  CHECK_THAT(refused(margin), Catch::Contains("sample_margin_m"));
+  auto other =
+    io::load_robot(DARWIN_SOURCE_DIR "/config/robots/rx130b/robot.json");
+  other.name = "tx90l";
+  other.workspace_min = robot.workspace_min;
+  other.workspace_max = robot.workspace_max;
+  other.sample_margin_m = robot.sample_margin_m;
+  other.sample_lower = robot.sample_lower;
+  other.sample_upper = robot.sample_upper;
+  CHECK_THAT(refused(other), Catch::Contains("the URDF's kinematics"));
+  CHECK(io::chain_digest(other.chain) != io::chain_digest(robot.chain));
+  CHECK(io::chain_digest(robot.chain) == io::chain_digest(tx90l().chain));
+  auto bigger = robot;
+  bigger.hidden = {64, 64};
+  CHECK_THAT(refused(bigger), Catch::Contains("[6,64,64,3]")
+                                && Catch::Contains("network.hidden"));
+  auto renamed = robot;
+  renamed.name = "tx90l_b";
+  CHECK_THAT(refused(renamed), Catch::Contains("is for robot 'tx90l'"));
+  // A model that records nothing of what it learnt (an older file).
+  auto doc = nlohmann::json::parse(io::read_file(path));
+  doc.erase("trained_for");
+  doc.erase("checksum");
+  doc["checksum"] = "fnv1a64:" + io::fnv1a64_hex(doc.dump());
+  std::ofstream{path, std::ios::trunc} << doc.dump();
+  CHECK(io::load_model(path).sizes() == net.sizes()); // readable
+  CHECK_THAT(refused(robot), Catch::Contains("does not record what it was "
+                                             "trained for"));
   std::remove(path.c_str());
 }
 

@@ -8,7 +8,9 @@
 #include <catch2/catch.hpp>
 
 #include "io/robot/kinematics.hpp"
+#include "io/robot/reach_evaluation.hpp"
 #include "io/robot/robot_config.hpp"
+#include "io/robot/synergy.hpp"
 
 using namespace darwin::io;
 
@@ -143,6 +145,66 @@ TEST_CASE("every shipped robot configuration loads", "[io][robots]") {
                     Catch::Contains("unknown robot 'no_such_robot'"));
 }
 
+TEST_CASE("robot.json is checked as a schema: unknown keys get the closest "
+          "valid one, ranges beyond the URDF and joint indexes are refused",
+          "[io][robots]") {
+  auto dir = std::string{"/tmp/darwin_schema_"} + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string{robots} + "tx90l/tx90l.urdf",
+                             dir + "/tx90l.urdf",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in{std::string{robots} + "tx90l/robot.json"};
+  const std::string shipped{std::istreambuf_iterator<char>(in), {}};
+  // robot.json with `from` replaced by `to` (once).
+  auto with = [&](const std::string& from, const std::string& to) {
+    auto text = shipped;
+    auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    std::ofstream{dir + "/robot.json", std::ios::trunc} << text;
+    return dir + "/robot.json";
+  };
+  CHECK(load_robot(with("\"name\"", "\"name\"")).name == "tx90l");
+  CHECK(load_robot(with("\"name\"", "\"name\"")).pmp.wrist_joint == 5);
+  CHECK_THROWS_WITH(
+    load_robot(with("\"sample_ranges_deg\"", "\"sample_range_deg\"")),
+    Catch::Contains("sample_range_deg is not a key of robot.json")
+      && Catch::Contains("did you mean \"sample_ranges_deg\"")
+      && Catch::Contains("docs/robot_json.md"));
+  CHECK_THROWS_WITH(load_robot(with("\"k_force_per_step\"", "\"k_force\"")),
+                    Catch::Contains("pmp.k_force is not a key")
+                      && Catch::Contains("\"k_force_per_step\""));
+  CHECK_THROWS_WITH(load_robot(with("\"hidden\"", "\"hiden\"")),
+                    Catch::Contains("network.hiden")
+                      && Catch::Contains("did you mean \"hidden\""));
+  CHECK_THROWS_WITH(load_robot(with("\"min\"", "\"mn\"")),
+                    Catch::Contains("task_workspace_m"));
+  CHECK_THROWS_WITH(load_robot(with("\"offset_deg\": 0", "\"offset\": 0")),
+                    Catch::Contains("tool_down.offset is not a key")
+                      && Catch::Contains("\"offset_deg\""));
+  // The TX90L's joint 5 is limited to [-115, 140] deg in its URDF.
+  CHECK_THROWS_WITH(load_robot(with("[15, 120]", "[15, 150]")),
+                    Catch::Contains("joint_5 (entry 5) [15, 150] deg, beyond "
+                                    "its URDF limits [-115, 140] deg"));
+  CHECK_THROWS_WITH(load_robot(with("[15, 120]", "[120, 15]")),
+                    Catch::Contains("low must be below high"));
+  CHECK_THROWS_WITH(
+    load_robot(with("\"wrist_joint\": \"joint_6\"", "\"wrist_joint\": 5")),
+    Catch::Contains("pmp.wrist_joint must name a joint of the chain (one of "
+                    "joint_1, joint_2")
+      && Catch::Contains("not give an index"));
+  CHECK_THROWS_WITH(
+    load_robot(
+      with("\"wrist_joint\": \"joint_6\"", "\"wrist_joint\": \"joint_7\"")),
+    Catch::Contains("'joint_7', which is not a joint of the chain"));
+  CHECK_THROWS_WITH(load_robot(with("\"steps\": 1000", "\"steps\": 1000.5")),
+                    Catch::Contains("pmp.steps must be a whole number"));
+  CHECK_THROWS_WITH(load_robot(with("\"sample_margin_m\": 0.05",
+                                    "\"sample_margin_m\": \"5 cm\"")),
+                    Catch::Contains("sample_margin_m must be a length"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("tool-down couplings point the TX90 flange at the table and are "
           "checked",
           "[io][robots]") {
@@ -191,4 +253,61 @@ TEST_CASE("tool-down couplings point the TX90 flange at the table and are "
                      "\"terms\": {\"joint_4\": 1}}]")),
     Catch::Contains("coupled itself"));
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// The URDF's kinematics shifted by `offset`: a body model that is wrong by
+// a known amount everywhere.
+class shifted_model : public darwin::neural::body_model {
+public:
+  shifted_model(const serial_chain& c, Eigen::Vector3d offset)
+    : exact_(c)
+    , offset_(std::move(offset)) {}
+  int dof() const override { return exact_.dof(); }
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::Vector3d> x,
+                Eigen::Ref<Eigen::MatrixXd> J) override {
+    exact_.evaluate(q, x, J);
+    x += offset_;
+  }
+
+private:
+  urdf_body_model exact_;
+  Eigen::Vector3d offset_;
+};
+
+} // namespace
+
+TEST_CASE("reaches are judged on the true kinematics, not the model's "
+          "verdict",
+          "[io][robots][pmp]") {
+  const auto robot = load_robot(std::string{robots} + "tx90l/robot.json");
+  const auto targets = reach_targets(robot, 12, 3);
+  REQUIRE(targets.size() == 12);
+  for (const auto& t : targets)
+    CHECK(robot.in_task_workspace(t));
+  CHECK(reach_targets(robot, 12, 3) == targets); // seeded
+  urdf_body_model exact{robot.chain};
+  const auto good = summarise(run_reaches(robot, exact, targets));
+  CHECK(good.reaches == 12);
+  CHECK(good.within_1mm_pct == 100.0);
+  CHECK(good.in_limits_pct == 100.0);
+  CHECK(good.false_successes == 0);
+  CHECK(good.max_mm < 0.1);
+  // A model 3 mm off: the PMP believes it reached every target (its model
+  // says so), the URDF says every reach missed by about 3 mm.
+  shifted_model off{robot.chain, {0.003, 0, 0}};
+  const auto outcomes = run_reaches(robot, off, targets);
+  const auto bad = summarise(outcomes);
+  CHECK(bad.model_success_pct == 100.0);
+  CHECK(bad.within_1mm_pct == 0.0);
+  CHECK(bad.false_successes == 12);
+  CHECK(bad.mean_mm == Approx(3.0).margin(0.1));
+  const auto png =
+    std::string{"/tmp/darwin_reach_"} + std::to_string(::getpid()) + ".png";
+  CHECK(plot_reach_errors(robot, outcomes, png));
+  CHECK(std::filesystem::file_size(png) > 1000);
+  std::filesystem::remove(png);
+  CHECK_FALSE(plot_reach_errors(robot, outcomes, "/no/such/dir/x.png"));
 }

@@ -89,7 +89,7 @@ TEST_CASE("training fits a smooth map and keeps the best weights",
 }
 
 TEST_CASE("training twice with the same data, seed and threads gives the "
-          "same weights; a time cap that cuts says so",
+          "same weights, and a time cap that cuts says so",
           "[neural][mlp]") {
   const int n = 3000;
   Eigen::MatrixXd X(3, n), Y(3, n);
