@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -420,9 +421,16 @@ neural::mlp load_model(const std::string& path, std::string* robot) {
 neural::mlp load_model_for(const robot_config& robot, const std::string& path) {
   std::string model_robot;
   auto net = load_model(path, &model_robot);
-  const std::string retrain =
-    "retrain it: darwin body-schema regenerate --robot " + robot.name
-    + " (or generate + train --out " + path + ")";
+  // A shipped robot goes by its name; any other by its directory.
+  const std::filesystem::path dir{robot.directory};
+  const std::string arg =
+    dir.filename() == robot.name && dir.parent_path().filename() == "robots"
+      ? robot.name
+      : robot.directory;
+  const std::string retrain = "retrain it: darwin body-schema regenerate "
+                              "--robot "
+                              + arg + " (or generate + train --out " + path
+                              + ")";
   auto refuse = [&](const std::string& what) {
     throw model_mismatch("model '" + path + "' " + what + "; " + retrain);
   };

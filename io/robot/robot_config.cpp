@@ -211,7 +211,7 @@ std::vector<int> default_hidden(std::size_t joints) {
   if (joints <= 6)
     return {32, 41};
   if (joints == 7)
-    return {64, 64};
+    return {48, 48};
   return {96, 96};
 }
 

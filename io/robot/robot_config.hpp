@@ -59,9 +59,9 @@ robot_config load_robot(const std::string& name_or_path);
 
 /// The body schema's hidden layer sizes for a chain of `joints` joints,
 /// when robot.json's network gives none (and what robot init drafts): up
-/// to 6 joints [32, 41], 7 [64, 64], 8 or more [96, 96]. The width grows
-/// with the joint count because a narrower network stays near 1 mm on 7 and
-/// 10 joints however long it trains (docs/body_schema_and_pmp.md).
+/// to 6 joints [32, 41], 7 [48, 48], 8 or more [96, 96]. The width grows
+/// with the joint count: at the 6-joint size, the 10-joint iCub stayed
+/// above 1 mm (docs/body_schema_and_pmp.md, Measured).
 std::vector<int> default_hidden(std::size_t joints);
 
 /// The robots shipped in config/robots, by name.
