@@ -33,7 +33,8 @@ for cmd in "" run rpc "rpc pmp" trace body-schema "body-schema generate" \
   "memory show" "memory use" "memory init" "memory export" "memory import" \
   "memory plot" "memory make-shipped" world "world show" "world render" \
   "world snapshot" "world record" calibrate "calibrate render" \
-  "calibrate solve" controller-sim; do
+  "calibrate solve" controller-sim "body-schema synergy" robot \
+  "robot init" pmp "pmp evaluate"; do
   # shellcheck disable=SC2086
   expect 0 "Usage: darwin $cmd" $cmd --help
 done
@@ -73,6 +74,24 @@ expect 1 "darwin.max-restarts = -3 is not a whole number >= 1" \
 expect 1 "'-1' is not a whole number from 0 to 65535" \
   run --deployment config/deployments/single_node.ini \
   --darwin.pmp.rpc-port=-1 --darwin.memory.dir="$tmp/mem"
+
+# A new robot: init drafts a robot.json that loads, refuses to overwrite
+# it, and names a URDF it cannot read; pmp evaluate judges reaches (the
+# URDF's own, without a model here), refuses another robot's model and a
+# robot.json with a misspelt key.
+expect 1 "cannot read URDF file" robot init --urdf "$tmp/none.urdf" --out "$tmp/r"
+expect 0 "7 joints (link0 -> tcp)" robot init --urdf examples/robots/panda7.urdf \
+  --out "$tmp/panda7" --samples 20000
+expect 1 "exists: give --force" robot init --urdf examples/robots/panda7.urdf \
+  --out "$tmp/panda7"
+expect 0 "within 1 mm of the target:     100.0 %" pmp evaluate \
+  --robot "$tmp/panda7" --urdf --targets 5
+expect 1 "is for robot 'rx130b', not 'tx90l'" pmp evaluate --robot tx90l \
+  --model config/robots/rx130b/body_schema.json --targets 5
+expect 2 "--targets" pmp evaluate --robot tx90l --targets 0
+sed 's/"sample_margin_m"/"sample_margin"/' "$tmp/panda7/robot.json" >"$tmp/panda7/typo.json"
+expect 1 'did you mean "sample_margin_m"' pmp evaluate \
+  --robot "$tmp/panda7/typo.json" --urdf --targets 5
 
 # The log: a level by name, a file that must be somewhere real, node
 # events in it while console replies stay on stdout.
