@@ -267,11 +267,11 @@ TEST_CASE("faults: objects missing from the start, and grasps that slip "
           "[io][world][faults]") {
   SECTION("missing objects are taken out, an unknown one is refused") {
     auto w = io::load_scene("fuse_box");
-    w.set_faults({{"fuse#1"}, 0, 1});
+    w.set_faults({{"fuse#1"}, 0, 1, {}});
     CHECK_THROWS_WITH(w.object("fuse#1"), "no object 'fuse#1' in the cell");
-    CHECK_THROWS_WITH(w.set_faults({{"bolt#1"}, 0, 1}),
+    CHECK_THROWS_WITH(w.set_faults({{"bolt#1"}, 0, 1, {}}),
                       "no object 'bolt#1' in the cell");
-    CHECK_THROWS_WITH(w.set_faults({{}, 1.5, 1}),
+    CHECK_THROWS_WITH(w.set_faults({{}, 1.5, 1, {}}),
                       Catch::Contains("probability from 0 to 1"));
   }
   SECTION("an object moved just beyond the task workspace, by the seed") {
@@ -296,7 +296,7 @@ TEST_CASE("faults: objects missing from the start, and grasps that slip "
   SECTION("half of the grasps slip, the same ones for the same seed") {
     auto grasps = [](uint32_t seed) {
       auto w = cell();
-      w.set_faults({{}, 0.5, seed});
+      w.set_faults({{}, 0.5, seed, {}});
       std::string held;
       for (int i = 0; i < 40; ++i) {
         fuse_at_tool(w, "fuse#2");
