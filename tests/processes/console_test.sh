@@ -8,18 +8,9 @@
 set -euo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap '[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null; rm -rf "$tmp"' EXIT
-passed=0
-need() { # PATTERN FILE
-  if grep -q -- "$1" "$2"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: '$1' not in $(basename "$2"):"
-    sed 's/^/     /' "$2"
-    exit 1
-  fi
-}
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
 # A free port: a few tries at random ones (a port taken meanwhile makes the
 # node exit with "cannot listen").
 for _ in 1 2 3 4 5; do

@@ -9,19 +9,8 @@
 set -euo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-# need PATTERN FILE: PATTERN is in FILE, else say which and show the file.
-need() {
-  if grep -q -- "$1" "$2"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: '$1' not in $(basename "$2"):"
-    sed 's/^/     /' "$2"
-    exit 1
-  fi
-}
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
 # Each `encode` (and `memory`) waits for the service's answer (or its
 # escalated error): the next fault finds the restarted generation up (two
 # faults in a row could find it still restarting, and the second then had

@@ -9,26 +9,8 @@
 set -euo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-need() { # PATTERN FILE
-  if grep -qF -- "$1" "$2"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: '$1' not in $(basename "$2"):"
-    sed 's/^/     /' "$2"
-    exit 1
-  fi
-}
-refuse() { # PATTERN FILE
-  if grep -qF -- "$1" "$2"; then
-    echo "FAIL: '$1' in $(basename "$2"):"
-    sed 's/^/     /' "$2"
-    exit 1
-  fi
-  passed=$((passed + 1))
-}
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
 run() { # SCRIPT OUT
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/memory" \
@@ -37,17 +19,17 @@ run() { # SCRIPT OUT
 printf '%s\n' 'world remove fuse#1' 'rea fuse' 'world put fuse 620 130 0' 1 \
   >"$tmp/74.txt"
 run "$tmp/74.txt" "$tmp/74.out"
-need "stored the experience as episode 1 (12 rows, 4 actions, reward 4)" \
+need_text "stored the experience as episode 1 (12 rows, 4 actions, reward 4)" \
   "$tmp/74.out"
-need "observer: rea fuse done" "$tmp/74.out"
+need_text "observer: rea fuse done" "$tmp/74.out"
 # The second process: the same memory directory, read back from disk.
 printf '%s\n' 'rea comf' 'world put comf 520 -250 0' 1 memory >"$tmp/75.txt"
 run "$tmp/75.txt" "$tmp/75.out"
-need "fin: failed (not_found: comf" "$tmp/75.out"
-need "memory:   new plan help, fin, rea, int (reward 4; failure context" \
+need_text "fin: failed (not_found: comf" "$tmp/75.out"
+need_text "memory:   new plan help, fin, rea, int (reward 4; failure context" \
   "$tmp/75.out"
-refuse "asking for help, then" "$tmp/75.out"
-need "observer: rea comf done" "$tmp/75.out"
-refuse "stored the experience" "$tmp/75.out"
-need "2 episodes" "$tmp/75.out"
+refuse_text "asking for help, then" "$tmp/75.out"
+need_text "observer: rea comf done" "$tmp/75.out"
+refuse_text "stored the experience" "$tmp/75.out"
+need_text "2 episodes" "$tmp/75.out"
 echo "learning_restart_test: $passed checks passed"
