@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/text/words.hpp"
 #include "io/units.hpp"
 
 namespace darwin::io {
@@ -103,24 +104,6 @@ struct reader {
     return out;
   }
 };
-
-// Edit distance (insertions, deletions, substitutions) of two keys.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j)
-    row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min(
-        {row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
 
 // Refuses a key of `obj` (at `where`: "" for the top level, "pmp", ...)
 // that is not in `allowed`, naming the closest valid one.

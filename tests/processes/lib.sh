@@ -7,29 +7,22 @@ on_exit=""
 trap 'eval "$on_exit" || true; rm -rf "$tmp"' EXIT
 passed=0
 
-# need PATTERN FILE: the regular expression PATTERN matches a line of
-# FILE, else say which and show the file.
-need() {
-  if grep -q -- "$1" "$2"; then
+# found GREP_FLAGS PATTERN FILE: a check that PATTERN is in FILE (the
+# flags: -q for a regular expression, -qF for fixed text).
+found() {
+  if grep "$1" -- "$2" "$3"; then
     passed=$((passed + 1))
   else
-    echo "FAIL: '$1' not in $(basename "$2"):"
-    sed 's/^/     /' "$2"
+    echo "FAIL: '$2' not in $(basename "$3"):"
+    sed 's/^/     /' "$3"
     exit 1
   fi
 }
-
+# need PATTERN FILE: the regular expression PATTERN matches a line of FILE.
+need() { found -q "$1" "$2"; }
 # need_text TEXT FILE / refuse_text TEXT FILE: the fixed TEXT is (is not)
 # in FILE.
-need_text() {
-  if grep -qF -- "$1" "$2"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: '$1' not in $(basename "$2"):"
-    sed 's/^/     /' "$2"
-    exit 1
-  fi
-}
+need_text() { found -qF "$1" "$2"; }
 refuse_text() {
   if grep -qF -- "$1" "$2"; then
     echo "FAIL: '$1' in $(basename "$2"):"
