@@ -43,6 +43,7 @@ add_executable(darwin
   cli/line_input.cpp
   cli/trace.cpp
   cli/body_schema.cpp
+  cli/train_progress.cpp
   cli/synergy.cpp
   cli/pmp_evaluate.cpp
   cli/robot_init.cpp
