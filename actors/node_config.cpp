@@ -331,26 +331,7 @@ std::string choose_cell(node_context& v) {
       // The same name must be the same arm: robot_io drives the cell's
       // robot with the joints the PMP plans for.
       const auto cell = io::load_robot(scene_robot);
-      auto names = [](const io::robot_config& r) {
-        std::string out;
-        for (const auto& j : r.chain.joints())
-          out += (out.empty() ? "" : ", ") + j.name;
-        return out;
-      };
-      if (names(cell) != names(robot))
-        return "the PMP's robot " + robot.name + " (" + v.pmp_robot + ") has "
-               + std::to_string(robot.chain.dof()) + " joints (" + names(robot)
-               + ") but robot_io's, the cell's " + cell.name + " ("
-               + cell.directory + "), has " + std::to_string(cell.chain.dof())
-               + " (" + names(cell)
-               + "): a node must plan for the arm it drives";
-      if (io::chain_digest(cell.chain) != io::chain_digest(robot.chain))
-        return "the PMP's robot " + robot.name + " (" + v.pmp_robot
-               + ") has the joints of robot_io's, the cell's " + cell.name
-               + " (" + cell.directory
-               + "), but another kinematics (its URDF's frames, axes or "
-                 "limits differ): a node must plan for the arm it drives";
-      return {};
+      return io::arm_difference(robot, v.pmp_robot, cell);
     }
     if (robot.cell_scene.empty())
       return "the scene " + v.world_scene + " has the " + scene_robot

@@ -418,6 +418,30 @@ neural::mlp load_model(const std::string& path, std::string* robot) {
   }
 }
 
+std::string arm_difference(const robot_config& robot,
+                           const std::string& robot_arg,
+                           const robot_config& cell) {
+  auto names = [](const robot_config& r) {
+    std::string out;
+    for (const auto& j : r.chain.joints())
+      out += (out.empty() ? "" : ", ") + j.name;
+    return out;
+  };
+  if (names(cell) != names(robot))
+    return "the PMP's robot " + robot.name + " (" + robot_arg + ") has "
+           + std::to_string(robot.chain.dof()) + " joints (" + names(robot)
+           + ") but robot_io's, the cell's " + cell.name + " (" + cell.directory
+           + "), has " + std::to_string(cell.chain.dof()) + " (" + names(cell)
+           + "): a node must plan for the arm it drives";
+  if (chain_digest(cell.chain) != chain_digest(robot.chain))
+    return "the PMP's robot " + robot.name + " (" + robot_arg
+           + ") has the joints of robot_io's, the cell's " + cell.name + " ("
+           + cell.directory
+           + "), but another kinematics (its URDF's frames, axes or limits "
+             "differ): a node must plan for the arm it drives";
+  return {};
+}
+
 neural::mlp load_model_for(const robot_config& robot, const std::string& path) {
   std::string model_robot;
   auto net = load_model(path, &model_robot);

@@ -86,6 +86,14 @@ neural::mlp load_model_for(const robot_config& robot, const std::string& path);
 /// ("fnv1a64:<hex>").
 std::string chain_digest(const serial_chain& chain);
 
+/// Why a PMP planning for `planned` (given as `planned_arg`) cannot drive
+/// `driven`, the cell's robot of the same name: other joints (count or
+/// names) or another kinematics (chain digest). Empty when they are the
+/// same arm.
+std::string arm_difference(const robot_config& planned,
+                           const std::string& planned_arg,
+                           const robot_config& driven);
+
 /// Held-out error figures of a model against true positions, in mm.
 struct model_errors {
   std::size_t samples = 0;
