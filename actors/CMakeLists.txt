@@ -4,6 +4,8 @@
 add_library(darwin_actors STATIC
   traced.cpp
   node.cpp
+  directory.cpp
+  deployment.cpp
   node_config.cpp
   hubs.cpp
   pmp.cpp

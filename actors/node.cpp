@@ -31,49 +31,7 @@ const service_table& builtin_services() {
   return table;
 }
 
-// -- directory ----------------------------------------------------------------
-
 namespace {
-
-struct directory_state {
-  std::map<std::string, caf::actor> entries;
-  int64_t started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count();
-};
-
-using directory_impl = traced_actor<directory_state, directory_actor::base>;
-
-directory_actor::behavior_type directory_behavior(directory_impl* self) {
-  return {
-    [self](ping_atom) {
-      return service_info{"directory", self->context().node, 0,
-                          self->state.started_ns};
-    },
-    [self](register_atom, std::string& name, caf::actor& who) {
-      self->state.entries[name] = std::move(who);
-      return true;
-    },
-    [self](lookup_atom, const std::string& name) -> caf::result<caf::actor> {
-      auto& entries = self->state.entries;
-      auto i = entries.find(name);
-      if (i != entries.end())
-        return i->second;
-      std::string known;
-      for (auto& kv : entries)
-        known += (known.empty() ? "" : ", ") + kv.first;
-      return make_error(errc::not_found, "no actor named '" + name
-                                           + "' on node " + self->context().node
-                                           + " (known: " + known + ")");
-    },
-    [self](lookup_atom) {
-      std::vector<std::string> names;
-      for (auto& kv : self->state.entries)
-        names.push_back(kv.first);
-      return names;
-    },
-  };
-}
 
 // -- root supervisor
 // ------------------------------------------------------------
@@ -99,11 +57,6 @@ caf::result<bool> to_front(root_impl* self, const std::string& name, Atom a) {
 }
 
 } // namespace
-
-directory_actor spawn_directory(caf::actor_system& sys, node_context_ptr ctx) {
-  return sys.spawn<directory_impl>(std::move(ctx), std::string{"directory"},
-                                   directory_impl::init_fn{directory_behavior});
-}
 
 node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
                         const std::vector<std::string>& services,

@@ -29,10 +29,13 @@ public:
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then
 /// validates what CAF does not: a value of the wrong type in the file
-/// (which CAF silently drops), ranges, and unknown actor names. Returns a
-/// clear message on failure, or an empty string.
+/// (which CAF silently drops), ranges, and unknown actor names. A file of
+/// several nodes ([node.NAME] sections, actors/deployment.hpp) needs
+/// `node_name`: the node's own section and its peers are read from it.
+/// Returns a clear message on failure, or an empty string.
 std::string load_config(node_config& cfg, std::vector<std::string> args,
-                        const std::string& deployment);
+                        const std::string& deployment,
+                        const std::string& node_name = {});
 
 /// Every darwin option's key after "darwin." ("node", "pmp.rpc-port", ...),
 /// in the order of the option table.

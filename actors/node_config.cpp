@@ -16,6 +16,9 @@
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
 
+#include <caf/io/middleman.hpp>
+
+#include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "io/log/log.hpp"
 #include "io/robot/body_schema.hpp"
@@ -73,6 +76,17 @@ void each_option(node_context& c, F&& f) {
   f(c.on_escalation, "on-escalation",
     "\"report\" (keep the node up) or \"shutdown\" (stop the node)");
   f(c.trace, "trace", "record every message into this JSON-lines file");
+  f(c.net_host, "net.host",
+    "address where this node listens for its peers (a deployment's "
+    "[node.NAME] host)");
+  f(c.net_port, "net.port",
+    "port where this node listens for its peers (0: none)", range{0, 65535});
+  f(c.net_heartbeat, "net.heartbeat",
+    "interval of the heartbeats between nodes (the same on every node)");
+  f(c.net_connection_timeout, "net.connection-timeout",
+    "a peer silent this long is lost (a few heartbeats)");
+  f(c.net_peer_wait, "net.peer-wait",
+    "how long 'darwin run' waits for its peers before its console input");
   f(c.pmp_robot, "pmp.robot",
     "robot of the PMP: a name in config/robots or the path of a robot.json");
   f(c.pmp_model, "pmp.model",
@@ -357,14 +371,39 @@ std::string choose_cell(node_context& v) {
 } // namespace
 
 std::string load_config(node_config& cfg, std::vector<std::string> args,
-                        const std::string& deployment) {
+                        const std::string& deployment,
+                        const std::string& node_name) {
+  std::vector<deployment_node> nodes;
   if (!deployment.empty()) {
     std::ifstream probe{deployment};
     if (!probe)
       return "cannot open deployment file '" + deployment + "'";
     if (auto msg = check_file_types(deployment); !msg.empty())
       return msg;
+    try {
+      nodes = read_deployment_nodes(deployment);
+      if (!nodes.empty() && node_name.empty()) {
+        std::string names;
+        for (const auto& n : nodes)
+          names += (names.empty() ? "" : ", ") + n.name;
+        return "deployment file '" + deployment + "' describes "
+               + std::to_string(nodes.size()) + " nodes (" + names
+               + "): run one with --node NAME, or all with 'darwin launch "
+                 "--deployment "
+               + deployment + "'";
+      }
+      if (!nodes.empty())
+        find_node(nodes, node_name, deployment);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
   }
+  if (nodes.empty() && !node_name.empty())
+    return deployment.empty()
+             ? "--node " + node_name + " needs --deployment FILE"
+             : "deployment file '" + deployment
+                 + "' describes one node: --node is for a file with "
+                   "[node.NAME] sections";
   if (!deployment.empty()) {
     // CAF 0.17.6 reads [darwin] from the file but silently skips nested
     // sections such as [darwin.pmp] (measured: the values never arrive).
@@ -383,6 +422,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
                             : caf::to_string(v);
               from_file.push_back("--darwin." + group + "." + key + "=" + text);
             }
+    const auto own = node_arguments(nodes, node_name);
+    from_file.insert(from_file.end(), own.begin(), own.end());
     args.insert(args.begin(), from_file.begin(), from_file.end());
   }
   // CAF takes a boolean option as a bare flag: accept NAME=true/false too.
@@ -437,6 +478,23 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   auto& v = cfg.values;
   if (v.node.empty())
     return "darwin.node must not be empty";
+  if (!nodes.empty()) {
+    if (v.node != node_name)
+      return "--darwin.node=" + v.node + " contradicts --node " + node_name
+             + ": a node of a deployment has its section's name";
+    v.peers = node_peers(nodes, node_name);
+  }
+  if (v.net_connection_timeout <= v.net_heartbeat)
+    return "darwin.net.connection-timeout must be longer than "
+           "darwin.net.heartbeat (a few heartbeats)";
+  if (v.net_port != 0 || !v.peers.empty()) {
+    // Nodes talk through CAF's middleman (BASP over TCP). Heartbeats go
+    // both ways: a peer that stops (SIGSTOP, a hung machine) is lost after
+    // the connection timeout; every node of a deployment gets the same.
+    cfg.load<caf::io::middleman>();
+    cfg.set("middleman.heartbeat-interval", v.net_heartbeat);
+    cfg.set("middleman.connection-timeout", v.net_connection_timeout);
+  }
   if (v.memory_context_per_episode > v.memory_context_units
       || (v.memory_context_units > 0 && v.memory_context_per_episode == 0))
     return "darwin.memory.context-per-episode must be 1 to "

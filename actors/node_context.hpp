@@ -17,6 +17,17 @@
 
 namespace darwin {
 
+/// Another node of this node's deployment (its [node.NAME] section).
+struct peer_spec {
+  std::string name;
+  std::string host;
+  uint16_t port = 0;
+  std::vector<std::string> services;
+  /// This node connects to it (it comes earlier in the deployment file);
+  /// otherwise it connects to this node.
+  bool dial = false;
+};
+
 /// Node-wide settings: every darwin.* option, validated once at start-up.
 /// Each option is a field here with its default, and one line of the
 /// option table in actors/node_config.cpp (its key, help and range).
@@ -35,6 +46,18 @@ struct node_context {
   /// context, so a strong handle here would keep both alive forever.
   std::shared_ptr<caf::actor_addr> directory =
     std::make_shared<caf::actor_addr>();
+  // Group darwin.net: this node among the nodes of a deployment.
+  std::string net_host = "127.0.0.1"; ///< where peers reach this node
+  uint16_t net_port = 0;              ///< 0: peers cannot reach it
+  /// CAF's heartbeats between nodes, and how long a silent peer may stay
+  /// silent before it counts as lost (the same on every node).
+  caf::timespan net_heartbeat = std::chrono::milliseconds(500);
+  caf::timespan net_connection_timeout = std::chrono::seconds(2);
+  /// How long `darwin run` waits for its peers before its console input.
+  caf::timespan net_peer_wait = std::chrono::seconds(15);
+  /// The deployment's other nodes (from the file's [node.NAME] sections;
+  /// not an option of its own).
+  std::vector<peer_spec> peers;
   // Service options (group darwin.pmp).
   std::string pmp_robot = "icub"; ///< name or robot.json path
   std::string pmp_model;          ///< "": the robot's shipped model

@@ -34,5 +34,13 @@ using remove_atom = caf::atom_constant<caf::atom("remove")>;
 using put_atom = caf::atom_constant<caf::atom("put")>;
 /// The observer's own timer: a goal's deadline passed.
 using deadline_atom = caf::atom_constant<caf::atom("deadline")>;
+/// Between the directories of a deployment's nodes: a peer introduces
+/// itself; the table of peers; dial a peer (again); a remote service's
+/// handle is (back) up; a request waiting for its node ran out of time.
+using hello_atom = caf::atom_constant<caf::atom("hello")>;
+using peers_atom = caf::atom_constant<caf::atom("peers")>;
+using dial_atom = caf::atom_constant<caf::atom("dial")>;
+using up_atom = caf::atom_constant<caf::atom("up")>;
+using expire_atom = caf::atom_constant<caf::atom("expire")>;
 
 } // namespace darwin

@@ -27,7 +27,14 @@ using directory_actor = caf::typed_actor<
   // The actor serving `name`, or errc::not_found.
   caf::replies_to<lookup_atom, std::string>::with<caf::actor>,
   // Every name this directory knows.
-  caf::replies_to<lookup_atom>::with<std::vector<std::string>>>;
+  caf::replies_to<lookup_atom>::with<std::vector<std::string>>,
+  // A peer's directory introduces itself; the answer is this one's hello,
+  // or an error saying why the peer is refused.
+  caf::replies_to<hello_atom, peer_hello>::with<peer_hello>,
+  // The deployment's other nodes as this directory sees them.
+  caf::replies_to<peers_atom>::with<std::vector<peer_status>>,
+  // Its own timer: dial peer NAME (again).
+  caf::reacts_to<dial_atom, std::string>>;
 
 /// A node's root supervisor.
 using supervisor_actor = caf::typed_actor<

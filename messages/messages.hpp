@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <caf/actor.hpp>
 #include <caf/meta/type_name.hpp>
 
 #include "messages/errc.hpp"
@@ -523,6 +524,45 @@ struct node_report {
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, node_report& x) {
   return f(caf::meta::type_name("node_report"), x.node, x.children);
+}
+
+/// What a node's directory tells a peer's when they meet: who it is, the
+/// digest of its message set (messages/protocol.hpp: peers with another set
+/// are refused), CAF's id of its node (to name it in traces), its own handle
+/// and the services it hosts with their handles.
+struct peer_hello {
+  std::string node;
+  std::string digest;
+  std::string caf_node;
+  caf::actor directory;
+  std::vector<std::string> services;
+  std::vector<caf::actor> handles; ///< one per service
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, peer_hello& x) {
+  return f(caf::meta::type_name("peer_hello"), x.node, x.digest, x.caf_node,
+           x.directory, x.services, x.handles);
+}
+
+/// One peer as a directory sees it.
+struct peer_status {
+  std::string node;
+  std::string host;
+  uint16_t port = 0;
+  bool dials = false; ///< this node connects to it (else it connects here)
+  /// "waiting" (not met yet), "dialing", "up", "lost", "refused".
+  std::string state;
+  std::vector<std::string> services;
+  uint32_t losses = 0;   ///< times it was lost
+  int64_t since_ns = 0;  ///< when the state began (system clock)
+  std::string reason;    ///< why lost or refused
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, peer_status& x) {
+  return f(caf::meta::type_name("peer_status"), x.node, x.host, x.port,
+           x.dials, x.state, x.services, x.losses, x.since_ns, x.reason);
 }
 
 /// A batch of trace records (for merging traces of several nodes).

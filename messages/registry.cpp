@@ -1,6 +1,13 @@
 #include "messages/registry.hpp"
 
+#include <cstdint>
+#include <cstdio>
+#include <set>
+#include <utility>
+
+#include <caf/actor_system.hpp>
 #include <caf/actor_system_config.hpp>
+#include <caf/deep_to_string.hpp>
 #include <caf/error.hpp>
 #include <caf/sec.hpp>
 
@@ -99,6 +106,58 @@ std::string describe(const caf::error& e) {
     return s;
   }
   return caf::to_string(e);
+}
+
+} // namespace darwin
+
+namespace darwin {
+
+namespace {
+
+// FNV-1a, 64 bits: a stable digest (std::hash may differ between builds).
+void mix(uint64_t& h, const std::string& s) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  h ^= 0xff; // a separator, so that "ab","c" differs from "a","bc"
+  h *= 1099511628211ull;
+}
+
+// Each type of the block by name and by the shape of its default value
+// (deep_to_string shows every field): a field added, removed or retyped
+// changes the digest.
+template <caf::type_id_t... Is>
+void mix_block(uint64_t& h, std::integer_sequence<caf::type_id_t, Is...>) {
+  constexpr auto first = caf::id_block::darwin::begin;
+  (mix(h, std::string{caf::type_name_by_id<first + Is>::value} + "="
+            + caf::deep_to_string(typename caf::type_by_id<first + Is>::type{})),
+   ...);
+}
+
+template <class... Ifaces>
+void mix_interfaces(uint64_t& h, const caf::actor_system& sys) {
+  auto one = [&](const std::set<std::string>& sigs) {
+    for (const auto& s : sigs)
+      mix(h, s);
+    mix(h, "|");
+  };
+  (one(sys.message_types<Ifaces>()), ...);
+}
+
+} // namespace
+
+std::string protocol_digest(const caf::actor_system& sys) {
+  uint64_t h = 14695981039346656037ull;
+  mix_block(h, std::make_integer_sequence<caf::type_id_t,
+                                          caf::id_block::darwin::end
+                                            - caf::id_block::darwin::begin>{});
+  mix_interfaces<directory_actor, supervisor_actor, hubs_actor, memory_actor,
+                 pmp_actor, robot_io_actor, grasp_actor, align_actor,
+                 vision_actor, world_actor, observer_actor, opc_actor>(h, sys);
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 } // namespace darwin

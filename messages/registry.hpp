@@ -16,4 +16,10 @@ void add_message_types(caf::actor_system_config& cfg);
 /// also for CAF's own categories ("system::request_timeout").
 std::string describe(const caf::error& e);
 
+/// A digest (16 hex digits) of darwin's message set: every type of the
+/// type-ID block with the shape of its fields, and every typed interface.
+/// Nodes of one deployment must have the same (actors/directory.cpp
+/// refuses a peer whose digest differs).
+std::string protocol_digest(const caf::actor_system& sys);
+
 } // namespace darwin

@@ -62,5 +62,8 @@ CAF_ADD_TYPE_ID(darwin, (darwin::observer_actor))
 CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::object_pose>))
 CAF_ADD_TYPE_ID(darwin, (darwin::release_report))
 CAF_ADD_TYPE_ID(darwin, (darwin::align_report))
+CAF_ADD_TYPE_ID(darwin, (darwin::peer_hello))
+CAF_ADD_TYPE_ID(darwin, (darwin::peer_status))
+CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::peer_status>))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

@@ -12,7 +12,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <thread>
+
 #include <caf/actor_system.hpp>
+#include <caf/io/middleman.hpp>
+#include <caf/scoped_actor.hpp>
 #include <caf/send.hpp>
 
 #include "actors/cli/cli.hpp"
@@ -33,6 +38,7 @@ namespace {
 
 struct run_options {
   std::string deployment;
+  std::string node;
   std::string trace;
   std::string script;
   bool wait = false;
@@ -74,6 +80,55 @@ std::unique_ptr<io::line_server> start_pmp_rpc(caf::actor_system& sys,
   return rpc;
 }
 
+// A node of a deployment listens for its peers on darwin.net.host:port:
+// its directory is what they connect to.
+void publish_node(caf::actor_system& sys, const node_handles& node,
+                  const node_context_ptr& ctx) {
+  if (ctx->net_port == 0)
+    return;
+  auto port = sys.middleman().publish(node.directory, ctx->net_port,
+                                      ctx->net_host.c_str(), true);
+  if (!port)
+    throw std::runtime_error("node '" + ctx->node + "' cannot listen on "
+                             + ctx->net_host + ":"
+                             + std::to_string(ctx->net_port) + ": "
+                             + caf::to_string(port.error()));
+  log::info("node '" + ctx->node + "' listens for its peers on "
+            + ctx->net_host + ":" + std::to_string(*port));
+}
+
+// Before the console's first line: wait (at most darwin.net.peer-wait) until
+// every peer is up, so that a script's goal does not race the peers.
+void wait_for_peers(caf::actor_system& sys, const node_handles& node,
+                    const node_context_ptr& ctx) {
+  if (ctx->peers.empty())
+    return;
+  caf::scoped_actor self{sys};
+  const auto deadline = std::chrono::steady_clock::now() + ctx->net_peer_wait;
+  std::vector<peer_status> peers;
+  for (;;) {
+    self->request(node.directory, ctx->request_timeout, peers_atom::value)
+      .receive([&](std::vector<peer_status>& xs) { peers = std::move(xs); },
+               [&](caf::error&) { peers.clear(); });
+    std::string away;
+    for (const auto& p : peers)
+      if (p.state != "up")
+        away += (away.empty() ? "" : ", ") + p.node + " (" + p.state
+                + (p.reason.empty() ? "" : ": " + p.reason) + ")";
+    if (away.empty() && !peers.empty()) {
+      log::info("all " + std::to_string(peers.size()) + " peer(s) up");
+      return;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      log::warn("peers not up after darwin.net.peer-wait: " + away
+                + "; going on (their services answer 'unavailable' until "
+                  "they join)");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 int run_node(const run_options& o, const CLI::App& cmd,
              std::vector<std::string> caf_args) {
   if (!o.trace.empty())
@@ -90,7 +145,7 @@ int run_node(const run_options& o, const CLI::App& cmd,
                         + "; node options are --darwin.NAME=VALUE ('darwin "
                           "run --long-help' lists them)");
   node_config cfg;
-  auto msg = load_config(cfg, caf_args, o.deployment);
+  auto msg = load_config(cfg, caf_args, o.deployment, o.node);
   if (msg == "help")
     return 0;
   if (!msg.empty())
@@ -118,6 +173,8 @@ int run_node(const run_options& o, const CLI::App& cmd,
     log::info("darwin node '" + ctx->node + "' up with "
               + std::to_string(cfg.values.actors.size()) + " service(s)");
     try {
+      publish_node(sys, node, ctx);
+      wait_for_peers(sys, node, ctx);
       auto rpc = start_pmp_rpc(sys, node, ctx);
       auto remote = start_remote_console(sys, node, ctx);
       console_session con{sys, node, ctx, std::cout};
@@ -179,6 +236,9 @@ void add_run(CLI::App& app, action& act) {
   run->add_option("-d,--deployment", o->deployment,
                   "the deployment file, e.g. "
                   "config/deployments/single_node.ini");
+  run->add_option("-n,--node", o->node,
+                  "the node to run, for a deployment file of several nodes "
+                  "([node.NAME] sections; docs/distribution.md)");
   run->add_option("--trace", o->trace,
                   "record every message as JSON lines in FILE "
                   "(same as --darwin.trace=FILE)");

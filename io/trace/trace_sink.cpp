@@ -40,6 +40,19 @@ void trace_sink::name_actor(uint64_t id, std::string name) {
   names_[id] = std::move(name);
 }
 
+void trace_sink::name_node(std::string caf_node, std::string name) {
+  std::lock_guard<std::mutex> guard{names_mtx_};
+  nodes_[std::move(caf_node)] = std::move(name);
+}
+
+std::string trace_sink::node_name(const std::string& caf_node) {
+  if (caf_node.empty())
+    return node_;
+  std::lock_guard<std::mutex> guard{names_mtx_};
+  auto i = nodes_.find(caf_node);
+  return i != nodes_.end() ? i->second : caf_node;
+}
+
 void trace_sink::record(raw_trace_record&& r) {
   recorded_.fetch_add(1, std::memory_order_relaxed);
   bool wake = false;
@@ -78,7 +91,7 @@ std::string trace_sink::render_actor(uint64_t id, const std::string& node) {
   s += '#';
   s += std::to_string(id);
   s += '@';
-  s += node.empty() ? node_ : node;
+  s += node_name(node);
   return s;
 }
 
@@ -94,7 +107,7 @@ void trace_sink::write_batch(std::vector<raw_trace_record>& batch) {
     r.kind = x.kind;
     r.request_id.clear();
     if (x.request_number != 0) {
-      r.request_id = x.requester_node.empty() ? node_ : x.requester_node;
+      r.request_id = node_name(x.requester_node);
       r.request_id += '/';
       r.request_id += std::to_string(x.requester_id);
       r.request_id += '/';

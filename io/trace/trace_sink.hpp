@@ -51,6 +51,12 @@ public:
   /// Names an actor id for rendering ("pmp#12").
   void name_actor(uint64_t id, std::string name);
 
+  /// Names a peer node: records whose sender or requester is on CAF node
+  /// `caf_node` (caf::to_string of its node id) are written with `name`,
+  /// the darwin name that node uses for itself, so that both sides of a
+  /// request across nodes carry the same ids.
+  void name_node(std::string caf_node, std::string name);
+
   /// Hot path: appends one record.
   void record(raw_trace_record&& r);
 
@@ -68,6 +74,7 @@ private:
   void run();
   void write_batch(std::vector<raw_trace_record>& batch);
   std::string render_actor(uint64_t id, const std::string& node);
+  std::string node_name(const std::string& caf_node);
 
   std::string path_;
   std::string node_;
@@ -84,6 +91,7 @@ private:
 
   std::mutex names_mtx_;
   std::unordered_map<uint64_t, std::string> names_;
+  std::unordered_map<std::string, std::string> nodes_;
 
   std::atomic<uint64_t> recorded_{0};
   std::atomic<uint64_t> dropped_{0};
