@@ -527,7 +527,7 @@ typename Inspector::result_type inspect(Inspector& f, node_report& x) {
 }
 
 /// What a node's directory tells a peer's when they meet: who it is, the
-/// digest of its message set (messages/protocol.hpp: peers with another set
+/// digest of its message set (protocol_digest, messages/registry.hpp: peers with another set
 /// are refused), CAF's id of its node (to name it in traces), its own handle
 /// and the services it hosts with their handles.
 struct peer_hello {
