@@ -51,8 +51,7 @@ deployment_node read_node(const std::string& path, const std::string& name,
   const auto where = "deployment file '" + path + "': [node." + name + "]";
   if (!caf::holds_alternative<caf::settings>(v))
     throw std::runtime_error("deployment file '" + path + "': node." + name
-                             + " is not a section such as [node." + name
-                             + "]");
+                             + " is not a section such as [node." + name + "]");
   deployment_node n;
   n.name = name;
   bool has_port = false;
@@ -78,19 +77,23 @@ deployment_node read_node(const std::string& path, const std::string& name,
       // CAF's parser also drops the section's earlier keys when a
       // [node.NAME.GROUP] follows: say so rather than lose them.
       throw std::runtime_error(
-        where + "." + key + ": a node's own options go into its options list, "
-        "e.g. options=[\"" + key + ".KEY=VALUE\"], not into a section");
+        where + "." + key
+        + ": a node's own options go into its options list, "
+          "e.g. options=[\""
+        + key + ".KEY=VALUE\"], not into a section");
     } else {
       throw std::runtime_error(where + ": unknown key '" + key
                                + "' (a node has host, port, actors, options)");
     }
   }
   if (!has_port)
-    throw std::runtime_error(where + " has no port: each node listens for "
-                                     "its peers on one");
+    throw std::runtime_error(where
+                             + " has no port: each node listens for "
+                               "its peers on one");
   if (n.actors.empty())
-    throw std::runtime_error(where + " has no actors: the node would run "
-                                     "nothing (e.g. actors=[\"hubs\"])");
+    throw std::runtime_error(where
+                             + " has no actors: the node would run "
+                               "nothing (e.g. actors=[\"hubs\"])");
   const auto keys = node_option_keys();
   for (const auto& o : n.options) {
     const auto eq = o.find('=');
@@ -140,8 +143,8 @@ std::vector<deployment_node> read_deployment_nodes(const std::string& path) {
     for (const auto& s : n.actors) {
       auto [at, fresh] = where_service.emplace(s, n.name);
       if (!fresh)
-        throw std::runtime_error("deployment file '" + path + "': service '"
-                                 + s + "' is placed on node " + at->second
+        throw std::runtime_error("deployment file '" + path + "': service '" + s
+                                 + "' is placed on node " + at->second
                                  + " and on node " + n.name
                                  + ": each service runs on one node");
     }
@@ -164,8 +167,8 @@ const deployment_node& find_node(const std::vector<deployment_node>& nodes,
       return n;
     names.push_back(n.name);
   }
-  throw std::runtime_error("deployment file '" + path + "' has no node '"
-                           + name + "' (its nodes: " + joined(names) + ")");
+  throw std::runtime_error("deployment file '" + path + "' has no node '" + name
+                           + "' (its nodes: " + joined(names) + ")");
 }
 
 std::vector<std::string>

@@ -107,15 +107,13 @@ peer_hello my_hello(directory_impl* self) {
 std::string refusal(directory_impl* self, const peer_link& p,
                     const peer_hello& h) {
   if (h.digest != self->state.digest)
-    return "node '" + h.node + "' runs another message set (digest "
-           + h.digest + ", node '" + self->context().node + "' has "
-           + self->state.digest
+    return "node '" + h.node + "' runs another message set (digest " + h.digest
+           + ", node '" + self->context().node + "' has " + self->state.digest
            + "): run the same darwin build on every node";
   if (h.services.size() != h.handles.size())
     return "node '" + h.node + "' sent a malformed hello";
   for (const auto& s : p.spec.services)
-    if (std::find(h.services.begin(), h.services.end(), s)
-        == h.services.end())
+    if (std::find(h.services.begin(), h.services.end(), s) == h.services.end())
       return "node '" + h.node + "' does not host " + s
              + ", which the deployment places there";
   return {};
@@ -156,17 +154,17 @@ void accept(directory_impl* self, peer_link& p, const peer_hello& h) {
 void redial(directory_impl* self, peer_link& p, const std::string& why) {
   set_state(p, p.losses > 0 ? "lost" : "dialing", why);
   if (p.last_logged != why) {
-    log::info("cannot reach peer '" + p.spec.name + "' at "
-              + address_of(p.spec) + " yet (" + why
-              + "): trying again every "
-              + std::to_string(std::chrono::duration_cast<
-                                 std::chrono::milliseconds>(p.retry)
-                                 .count())
-              + " ms or so");
+    log::info(
+      "cannot reach peer '" + p.spec.name + "' at " + address_of(p.spec)
+      + " yet (" + why + "): trying again every "
+      + std::to_string(
+        std::chrono::duration_cast<std::chrono::milliseconds>(p.retry).count())
+      + " ms or so");
     p.last_logged = why;
   }
   self->delayed_send(self, p.retry, dial_atom::value, p.spec.name);
-  p.retry = std::min<caf::timespan>(p.retry * 2, std::chrono::milliseconds(500));
+  p.retry =
+    std::min<caf::timespan>(p.retry * 2, std::chrono::milliseconds(500));
 }
 
 void dial(directory_impl* self, const std::string& name) {
@@ -187,16 +185,14 @@ void dial(directory_impl* self, const std::string& name) {
         if (!ptr)
           return redial(self, p, "nothing is published there");
         if (ifs != self->system().message_types<directory_actor>())
-          return refuse(self, p,
-                        "what listens at " + address_of(p.spec)
-                          + " is not a darwin directory of this build ("
-                          + std::to_string(ifs.size())
-                          + " message types, not "
-                          + std::to_string(
-                            self->system()
-                              .message_types<directory_actor>()
-                              .size())
-                          + ")");
+          return refuse(
+            self, p,
+            "what listens at " + address_of(p.spec)
+              + " is not a darwin directory of this build ("
+              + std::to_string(ifs.size()) + " message types, not "
+              + std::to_string(
+                self->system().message_types<directory_actor>().size())
+              + ")");
         auto dir = caf::actor_cast<directory_actor>(ptr);
         self
           ->request(dir, self->context().request_timeout, hello_atom::value,
@@ -235,9 +231,8 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
     for (const auto& s : spec.services) {
       auto make = remote_table().find(s);
       if (make != remote_table().end())
-        p.fronts[s] =
-          make->second(self, self->context_ptr(), s, spec.name,
-                       address_of(spec));
+        p.fronts[s] = make->second(self, self->context_ptr(), s, spec.name,
+                                   address_of(spec));
     }
   }
   st.ready = ctx.actors.empty();

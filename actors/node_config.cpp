@@ -13,10 +13,9 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
+#include <caf/io/middleman.hpp>
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
-
-#include <caf/io/middleman.hpp>
 
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"

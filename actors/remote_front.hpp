@@ -39,9 +39,8 @@ namespace darwin {
 
 /// What the directory tells a remote front: the peer's service is (back)
 /// at this handle. And the front's own timer for a waiting request.
-using remote_control =
-  caf::typed_actor<caf::reacts_to<up_atom, caf::actor>,
-                   caf::reacts_to<expire_atom, uint64_t>>;
+using remote_control = caf::typed_actor<caf::reacts_to<up_atom, caf::actor>,
+                                        caf::reacts_to<expire_atom, uint64_t>>;
 
 template <class Iface>
 using remote_front_actor = typename Iface::template extend_with<remote_control>;
@@ -78,9 +77,8 @@ inline std::string away_text(const remote_front_state& st,
     static_cast<double>(io::trace_sink::now_ns() - st.lost_ns) / 1e9;
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.1f", ago);
-  return service + " is on node '" + st.peer + "' (" + st.address
-         + "), lost " + secs + " s ago (" + st.lost_reason
-         + ") and not back";
+  return service + " is on node '" + st.peer + "' (" + st.address + "), lost "
+         + secs + " s ago (" + st.lost_reason + ") and not back";
 }
 
 /// Sends `job` now if the peer serves, else queues it until `up` or its
@@ -93,8 +91,8 @@ void remote_dispatch(remote_impl<Iface>* self, std::function<void()> job,
     return job();
   const auto id = ++st.next_id;
   st.waiting.emplace(id, std::make_pair(std::move(job), std::move(fail)));
-  self->delayed_send(self, self->context().request_timeout,
-                     expire_atom::value, id);
+  self->delayed_send(self, self->context().request_timeout, expire_atom::value,
+                     id);
 }
 
 template <class Iface, class Sig>

@@ -527,9 +527,9 @@ typename Inspector::result_type inspect(Inspector& f, node_report& x) {
 }
 
 /// What a node's directory tells a peer's when they meet: who it is, the
-/// digest of its message set (protocol_digest, messages/registry.hpp: peers with another set
-/// are refused), CAF's id of its node (to name it in traces), its own handle
-/// and the services it hosts with their handles.
+/// digest of its message set (protocol_digest, messages/registry.hpp: peers
+/// with another set are refused), CAF's id of its node (to name it in traces),
+/// its own handle and the services it hosts with their handles.
 struct peer_hello {
   std::string node;
   std::string digest;
@@ -554,15 +554,15 @@ struct peer_status {
   /// "waiting" (not met yet), "dialing", "up", "lost", "refused".
   std::string state;
   std::vector<std::string> services;
-  uint32_t losses = 0;   ///< times it was lost
-  int64_t since_ns = 0;  ///< when the state began (system clock)
-  std::string reason;    ///< why lost or refused
+  uint32_t losses = 0;  ///< times it was lost
+  int64_t since_ns = 0; ///< when the state began (system clock)
+  std::string reason;   ///< why lost or refused
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, peer_status& x) {
-  return f(caf::meta::type_name("peer_status"), x.node, x.host, x.port,
-           x.dials, x.state, x.services, x.losses, x.since_ns, x.reason);
+  return f(caf::meta::type_name("peer_status"), x.node, x.host, x.port, x.dials,
+           x.state, x.services, x.losses, x.since_ns, x.reason);
 }
 
 /// A batch of trace records (for merging traces of several nodes).

@@ -130,8 +130,9 @@ void mix(uint64_t& h, const std::string& s) {
 template <caf::type_id_t... Is>
 void mix_block(uint64_t& h, std::integer_sequence<caf::type_id_t, Is...>) {
   constexpr auto first = caf::id_block::darwin::begin;
-  (mix(h, std::string{caf::type_name_by_id<first + Is>::value} + "="
-            + caf::deep_to_string(typename caf::type_by_id<first + Is>::type{})),
+  (mix(h,
+       std::string{caf::type_name_by_id<first + Is>::value} + "="
+         + caf::deep_to_string(typename caf::type_by_id<first + Is>::type{})),
    ...);
 }
 

@@ -2,18 +2,17 @@
 /// `darwin run`: boot a node from a deployment file, serve its console on
 /// stdin (or a script) and, if configured, the PMP text RPC.
 
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <pthread.h>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
-
-#include <chrono>
-#include <thread>
 
 #include <caf/actor_system.hpp>
 #include <caf/io/middleman.hpp>
@@ -89,12 +88,11 @@ void publish_node(caf::actor_system& sys, const node_handles& node,
   auto port = sys.middleman().publish(node.directory, ctx->net_port,
                                       ctx->net_host.c_str(), true);
   if (!port)
-    throw std::runtime_error("node '" + ctx->node + "' cannot listen on "
-                             + ctx->net_host + ":"
-                             + std::to_string(ctx->net_port) + ": "
-                             + caf::to_string(port.error()));
-  log::info("node '" + ctx->node + "' listens for its peers on "
-            + ctx->net_host + ":" + std::to_string(*port));
+    throw std::runtime_error(
+      "node '" + ctx->node + "' cannot listen on " + ctx->net_host + ":"
+      + std::to_string(ctx->net_port) + ": " + caf::to_string(port.error()));
+  log::info("node '" + ctx->node + "' listens for its peers on " + ctx->net_host
+            + ":" + std::to_string(*port));
 }
 
 // Before the console's first line: wait (at most darwin.net.peer-wait) until
