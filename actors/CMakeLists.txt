@@ -40,6 +40,7 @@ endif()
 add_executable(darwin
   cli/main.cpp
   cli/run.cpp
+  cli/launch.cpp
   cli/rpc.cpp
   cli/console_client.cpp
   cli/line_input.cpp

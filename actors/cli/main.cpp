@@ -78,6 +78,7 @@ int dispatch(int argc, char** argv) {
   app.allow_extras(); // checked below, so that the closest flag is named
   action act;
   add_run(app, act);
+  add_launch(app, act);
   add_rpc(app, act);
   add_console(app, act);
   add_trace(app, act);
@@ -123,8 +124,9 @@ int dispatch(int argc, char** argv) {
   // option is missing: the typo is the likelier cause).
   auto leftovers = [&app]() -> int {
     for (CLI::App* a = chosen(app); a != nullptr; a = a->get_parent()) {
-      if (a->get_name() == "run" && a->get_parent() == &app)
-        continue; // run hands the node options on (checked there)
+      if ((a->get_name() == "run" || a->get_name() == "launch")
+          && a->get_parent() == &app)
+        continue; // they hand the node options on (checked there)
       for (const auto& x : a->remaining())
         return usage(*a, x.rfind("-", 0) == 0 && x.size() > 1
                            ? unknown_option(*a, x)
