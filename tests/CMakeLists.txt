@@ -123,3 +123,12 @@ add_test(NAME learning_restart_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/learning_restart_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(learning_restart_process PROPERTIES TIMEOUT 300)
+
+# The three-node deployment as real processes on loopback (darwin launch):
+# the same outcome as one node, and a fault test per node (docs/distribution.md).
+foreach(mode same action perception cognition stop)
+  add_test(NAME nodes_${mode}_process
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/nodes_test.sh
+                   $<TARGET_FILE:darwin> ${mode})
+  set_tests_properties(nodes_${mode}_process PROPERTIES TIMEOUT 300)
+endforeach()

@@ -183,6 +183,13 @@ const std::map<std::string, handler>& handlers() {
          },
          lookup_atom::value);
      }},
+    {"peers",
+     [](console_impl* self, args_t, line_done d) {
+       ask_actor<std::vector<peer_status>>(
+         self, self->state.node.directory, d, "peers: ",
+         [](std::vector<peer_status>& xs) { return peers_text(xs); },
+         peers_atom::value);
+     }},
     {"ping",
      [](console_impl* self, args_t a, line_done d) {
        const auto name = a[0];

@@ -49,6 +49,9 @@ const std::vector<command_spec>& console_commands() {
      "fixed, go on; 0: give up); the bare 1 or 0 works too"},
     {"status", 0, 0, "status", "restarts and health of every service"},
     {"names", 0, 0, "names", "every name the directory knows"},
+    {"peers", 0, 0, "peers",
+     "the deployment's other nodes: up, lost or refused, and their "
+     "services"},
     {"ping", 1, 1, "ping NAME", "who serves NAME: node and generation"},
     {"encode", 1, many, "encode WORD...",
      "the hubs' stimulus code of each word"},

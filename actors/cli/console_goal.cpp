@@ -52,6 +52,7 @@ void run_goal(console_impl* self, const std::string& verb,
             .then(
               [self](service_info& i) {
                 self->state.observer_generation = i.generation;
+                self->state.observer_started_ns = i.started_ns;
               },
               [](caf::error&) {}); // the follow timer's ping says it
 
@@ -92,11 +93,16 @@ void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
           auto& st = self->state;
           if (goal != st.goal)
             return;
-          if (i.generation != st.observer_generation) {
-            st.goal_line.write("error: the observer restarted while goal "
-                               + std::to_string(goal) + " ran (now generation "
-                               + std::to_string(i.generation)
-                               + "): the goal is lost\n");
+          if (i.generation != st.observer_generation
+              || (st.observer_started_ns != 0
+                  && i.started_ns != st.observer_started_ns)) {
+            st.goal_line.write(
+              "error: the observer restarted while goal " + std::to_string(goal)
+              + " ran (now generation " + std::to_string(i.generation)
+              + (i.node == st.ctx->node ? ""
+                                        : " on node '" + i.node + "', which "
+                                          "restarted too")
+              + "): the goal is lost\n");
             end_goal(self, false);
             return;
           }

@@ -95,6 +95,9 @@ struct console_state {
   bool asking = false;
   uint32_t epoch = 0; ///< the follow timer's; bumped when it is re-armed
   uint32_t observer_generation = 0;
+  /// When that observer started: a restarted node's observer is generation
+  /// 0 again, but started later.
+  int64_t observer_started_ns = 0;
   line_done goal_line;
 };
 

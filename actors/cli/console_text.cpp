@@ -38,6 +38,25 @@ std::string report_text(const node_report& r) {
   return out.str();
 }
 
+std::string peers_text(const std::vector<peer_status>& peers) {
+  if (peers.empty())
+    return "no peers: this node runs alone\n";
+  std::ostringstream out;
+  for (const auto& p : peers) {
+    out << "  " << p.node << " (" << p.host << ":" << p.port << ", "
+        << (p.dials ? "dialed from here" : "dials here") << "): " << p.state;
+    if (p.losses > 0)
+      out << ", lost " << p.losses << " time(s)";
+    out << " -";
+    for (const auto& s : p.services)
+      out << " " << s;
+    if (!p.reason.empty() && p.state != "up")
+      out << "\n    " << p.reason;
+    out << "\n";
+  }
+  return out.str();
+}
+
 std::string code_text(const word_code& c) {
   std::ostringstream out;
   out << c.word << " -> " << c.size << "-d code, active units";

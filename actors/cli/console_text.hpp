@@ -15,6 +15,10 @@ namespace darwin::cli {
 
 /// Every service's health, one line each after the node's.
 std::string report_text(const node_report& r);
+
+/// The `peers` table: one line per peer node ("  action (127.0.0.1:7403):
+/// up - pmp, robot_io", "lost 1 time(s): ..."), or that there are none.
+std::string peers_text(const std::vector<peer_status>& peers);
 /// A word's stimulus code.
 std::string code_text(const word_code& c);
 /// A plan as its verbs and the names of their objects (`names`: hub code ->

@@ -1,0 +1,181 @@
+#!/usr/bin/env bash
+# The three-node deployment (config/deployments/three_nodes.ini) as real
+# processes on loopback, started by `darwin launch`:
+#   same        `asm comf` over three processes has the outcome it has on one
+#   action      a hung action node, then kill -9 of it with a request in
+#   perception  flight (same for perception): the request fails at once
+#               naming the node, the launcher restarts it, it rejoins and
+#               the goal is done
+#   cognition   kill -9 of the observer's node mid-goal (the console on
+#               perception): the goal fails with its reason; the restarted
+#               node has every episode and runs the next goal
+#   stop        a SIGSTOPped node is noticed by its peers, and rejoins
+#               after SIGCONT
+#   nodes_test.sh DARWIN_EXECUTABLE MODE
+set -euo pipefail
+darwin=$1
+mode=$2
+cd "$(dirname "$0")/../.."
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+
+# Ports of its own per mode and run: the suite runs tests side by side.
+case $mode in
+same) slot=0 ;; action) slot=1 ;; perception) slot=2 ;; cognition) slot=3 ;;
+stop) slot=4 ;; *) echo "unknown mode $mode" && exit 2 ;;
+esac
+base=$((20000 + ($$ % 400) * 20 + slot * 4))
+dep=$tmp/three_nodes.ini
+sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
+  -e "s/^port=7403/port=$((base + 2))/" \
+  config/deployments/three_nodes.ini >"$dep"
+memory=(--darwin.memory.dir="$tmp/memory")
+
+# wait_for PATTERN FILE: until the fixed PATTERN is in FILE (at most ~60 s,
+# 600 looks: a bound on tries, not a timing check).
+wait_for() {
+  for _ in $(seq 600); do
+    grep -qF -- "$1" "$2" && return 0
+    sleep 0.1
+  done
+  echo "FAIL: '$1' never came into $(basename "$2"):"
+  sed 's/^/     /' "$2"
+  exit 1
+}
+# wait_count N PATTERN FILE: until the fixed PATTERN is on N lines of FILE.
+wait_count() {
+  for _ in $(seq 600); do
+    [ "$(grep -cF -- "$2" "$3")" -ge "$1" ] && return 0
+    sleep 0.1
+  done
+  echo "FAIL: '$2' never on $1 lines of $(basename "$3"):"
+  sed 's/^/     /' "$3"
+  exit 1
+}
+pid_of() { # NODE: its latest pid, from the launcher's log
+  grep -o "node '$1' started (pid [0-9]*" "$tmp/out" | tail -1 |
+    grep -o '[0-9]*$'
+}
+# The console reads a fifo: the test types its lines when it wants.
+start_launch() { # extra launch options...
+  mkfifo "$tmp/in"
+  "$darwin" launch --deployment "$dep" --script "$tmp/in" "${memory[@]}" \
+    "$@" >"$tmp/out" 2>&1 &
+  launcher=$!
+  on_exit="kill $launcher 2>/dev/null; wait $launcher"
+  exec 3>"$tmp/in"
+  # Every node has met both others (each logs it once).
+  wait_count 3 "all 2 peer(s) up" "$tmp/out"
+}
+end_launch() { # the console's exit code: 0, or 1 when a line failed
+  exec 3>&-
+  local rc=0
+  wait "$launcher" || rc=$?
+  on_exit=""
+  if [ "$rc" != 0 ]; then
+    echo "FAIL: darwin launch exited with $rc:"
+    sed 's/^/     /' "$tmp/out"
+    exit 1
+  fi
+}
+# The console's goal lines without the wall time (it varies).
+outcome() {
+  grep -E '^(memory:|observer:|          )' "$1" |
+    sed -E 's/wall time [^)]*\)/wall time -)/'
+}
+
+case $mode in
+same)
+  printf '%s\n' 'asm comf' >"$tmp/goal.txt"
+  "$darwin" run --deployment config/deployments/single_node.ini \
+    --darwin.memory.initial=fuse_box --darwin.memory.dir="$tmp/one" \
+    --script "$tmp/goal.txt" </dev/null >"$tmp/one.out" 2>&1
+  "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
+    "${memory[@]}" </dev/null >"$tmp/three.out" 2>&1
+  need_text "observer: asm comf done" "$tmp/one.out"
+  need_text "observer: asm comf done" "$tmp/three.out"
+  need_text "peer 'perception' up" "$tmp/three.out"
+  need_text "peer 'action' up" "$tmp/three.out"
+  outcome "$tmp/one.out" >"$tmp/one.goal"
+  outcome "$tmp/three.out" >"$tmp/three.goal"
+  if ! diff "$tmp/one.goal" "$tmp/three.goal"; then
+    echo "FAIL: asm comf over three nodes differs from one node (above)"
+    exit 1
+  fi
+  passed=$((passed + 1))
+  ;;
+action | perception)
+  start_launch
+  victim=$(pid_of "$mode")
+  kill -STOP "$victim"
+  echo 'asm comf' >&3
+  # Whatever the goal asks of the stopped node first (perception: the
+  # look, action: the grasp) stays in flight...
+  wait_for "> asm comf" "$tmp/out"
+  sleep 0.5
+  # ... and fails at once when the node dies, naming it.
+  kill -9 "$victim"
+  wait_for "was lost while it handled this request" "$tmp/out"
+  need_text "node '$mode' (127.0.0.1:" "$tmp/out"
+  wait_for "node '$mode' killed by signal 9 (Killed): restarting it" "$tmp/out"
+  wait_for "observer: asm comf done" "$tmp/out"
+  wait_count 4 "peer '$mode' up" "$tmp/out"
+  echo 'peers' >&3
+  end_launch
+  need "  $mode (127.0.0.1:[0-9]*, .*): up, lost 1 time(s)" "$tmp/out"
+  if [ "$(grep -c "node '$mode' started (pid" "$tmp/out")" != 2 ]; then
+    echo "FAIL: node '$mode' was not started exactly twice"
+    exit 1
+  fi
+  passed=$((passed + 1))
+  ;;
+cognition)
+  start_launch --console perception
+  echo 'memory' >&3
+  wait_for " episodes, " "$tmp/out"
+  victim=$(pid_of cognition)
+  echo '!asm comf' >&3 # expected to fail: its observer is lost
+  wait_for "observer: pnp fuse stan" "$tmp/out"
+  kill -9 "$victim"
+  wait_for "node 'cognition' killed by signal 9 (Killed): restarting it" \
+    "$tmp/out"
+  # The goal ends with its reason: its node was lost.
+  wait_for "the goal is lost" "$tmp/out"
+  need_text "on node 'cognition', which restarted too" "$tmp/out"
+  wait_for "peer 'cognition' up" "$tmp/out"
+  # Memory as it was (every acknowledged episode on disk); the next goal
+  # in a fresh cell (the lost goal's grasp went on without its observer).
+  echo 'memory' >&3
+  echo 'restart world' >&3
+  echo 'asm comf' >&3
+  wait_for "observer: asm comf done" "$tmp/out"
+  end_launch
+  grep -o "memory $tmp/memory: version [0-9]*, [0-9]* episodes" "$tmp/out" \
+    >"$tmp/memory.lines"
+  if [ "$(wc -l <"$tmp/memory.lines")" != 2 ] ||
+    [ "$(sort -u "$tmp/memory.lines" | wc -l)" != 1 ]; then
+    echo "FAIL: memory before and after the restart of its node:"
+    cat "$tmp/memory.lines"
+    exit 1
+  fi
+  passed=$((passed + 1))
+  ;;
+stop)
+  start_launch
+  victim=$(pid_of action)
+  kill -STOP "$victim"
+  # Both peers notice (after darwin.net.connection-timeout without a
+  # heartbeat)...
+  wait_count 2 "peer 'action' (127.0.0.1:$((base + 2))) lost" "$tmp/out"
+  kill -CONT "$victim"
+  # It is dialed again by the nodes that dial it (both: 'action' sorts
+  # first), and serves.
+  wait_count 4 "peer 'action' up" "$tmp/out"
+  passed=$((passed + 1))
+  echo 'asm comf' >&3
+  wait_for "observer: asm comf done" "$tmp/out"
+  end_launch
+  ;;
+esac
+if [ -n "${NODES_TEST_OUT:-}" ] && [ -f "$tmp/out" ]; then cp "$tmp/out" "$NODES_TEST_OUT"; fi
+echo "nodes_test $mode: $passed checks passed"
