@@ -186,8 +186,8 @@ const std::map<std::string, handler>& handlers() {
     {"peers",
      [](console_impl* self, args_t, line_done d) {
        ask_actor<std::vector<peer_status>>(
-         self, self->state.node.directory, d, "peers: ",
-         [](std::vector<peer_status>& xs) { return peers_text(xs); },
+         self, self->state.node.directory, d,
+         "peers: ", [](std::vector<peer_status>& xs) { return peers_text(xs); },
          peers_atom::value);
      }},
     {"ping",

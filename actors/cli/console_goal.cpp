@@ -96,13 +96,14 @@ void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
           if (i.generation != st.observer_generation
               || (st.observer_started_ns != 0
                   && i.started_ns != st.observer_started_ns)) {
-            st.goal_line.write(
-              "error: the observer restarted while goal " + std::to_string(goal)
-              + " ran (now generation " + std::to_string(i.generation)
-              + (i.node == st.ctx->node ? ""
-                                        : " on node '" + i.node + "', which "
-                                          "restarted too")
-              + "): the goal is lost\n");
+            st.goal_line.write("error: the observer restarted while goal "
+                               + std::to_string(goal) + " ran (now generation "
+                               + std::to_string(i.generation)
+                               + (i.node == st.ctx->node ? ""
+                                                         : " on node '" + i.node
+                                                             + "', which "
+                                                               "restarted too")
+                               + "): the goal is lost\n");
             end_goal(self, false);
             return;
           }

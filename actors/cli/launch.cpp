@@ -4,26 +4,25 @@
 /// restart-intensity limit, all stopped on Ctrl-C; or, for several
 /// machines, one systemd unit per node (`--systemd DIR`).
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
 #include <deque>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <poll.h>
+#include <signal.h>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <sys/wait.h>
 
 #include "actors/cli/cli.hpp"
 #include "actors/deployment.hpp"
@@ -79,8 +78,8 @@ std::vector<std::string> node_command(const std::string& exe,
                                       const node_process& n,
                                       const launch_options& o,
                                       const std::vector<std::string>& extra) {
-  std::vector<std::string> args{exe, "run", "--deployment", deployment,
-                                "--node", n.name};
+  std::vector<std::string> args{exe,        "run",    "--deployment",
+                                deployment, "--node", n.name};
   if (n.console) {
     if (!o.script.empty())
       args.insert(args.end(), {"--script", o.script});
@@ -235,9 +234,9 @@ int write_systemd(const launch_options& o,
   const auto cwd = fs::current_path().string();
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const auto& v = configs[k].values;
-    const auto window = std::chrono::duration_cast<std::chrono::seconds>(
-                          v.restart_window)
-                          .count();
+    const auto window =
+      std::chrono::duration_cast<std::chrono::seconds>(v.restart_window)
+        .count();
     const auto path = (fs::path{o.systemd} / unit_name(nodes[k].name)).string();
     std::ofstream out{path};
     if (!out)
@@ -417,9 +416,10 @@ void add_launch(CLI::App& app, action& act) {
     "launch", "Start every node of a deployment file on this machine as "
               "child processes, restart one that dies, stop them all on "
               "Ctrl-C; or write systemd units for several machines.");
-  cmd->add_option("-d,--deployment", o->deployment,
-                  "a deployment file with [node.NAME] sections, e.g. "
-                  "config/deployments/three_nodes.ini")
+  cmd
+    ->add_option("-d,--deployment", o->deployment,
+                 "a deployment file with [node.NAME] sections, e.g. "
+                 "config/deployments/three_nodes.ini")
     ->required();
   cmd->add_option("--console", o->console,
                   "the node whose console reads this terminal (default: the "
