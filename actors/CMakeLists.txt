@@ -28,7 +28,7 @@ add_library(darwin_actors STATIC
   cli/remote_console.cpp)
 darwin_public_headers(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
-                      darwin_io CAF::core CAF::io)
+                      darwin_io CAF::core CAF::io CAF::openssl)
 
 # The command line (actors/cli/): one CLI11 application, a file per
 # subcommand; only run.cpp sees CAF (the console, in darwin_actors, is
@@ -41,6 +41,7 @@ add_executable(darwin
   cli/main.cpp
   cli/run.cpp
   cli/launch.cpp
+  cli/certs.cpp
   cli/rpc.cpp
   cli/console_client.cpp
   cli/line_input.cpp

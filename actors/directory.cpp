@@ -22,6 +22,10 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/io/middleman.hpp>
+#include <caf/after.hpp>
+#include <caf/event_based_actor.hpp>
+#include <caf/openssl/manager.hpp>
+#include <openssl/err.h>
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/node.hpp"
@@ -54,6 +58,23 @@ const std::map<std::string, remote_spawner>& remote_table() {
     {"observer", spawn_remote_front<observer_actor>},
   };
   return table;
+}
+
+// CAF 0.17's TLS sessions leave OpenSSL's (per-thread) error queue as a
+// failed handshake filled it; the next read or write of any other session
+// on the middleman's thread then reads that error as its own and drops a
+// healthy link (measured: a node with a certificate of another CA dialing
+// every 100 ms dropped the link between two good nodes at every heartbeat).
+// So the queue is emptied on that thread often, and after each failure.
+void clear_tls_errors(caf::actor_system& sys) {
+  sys.middleman().backend().post([] { ERR_clear_error(); });
+}
+
+caf::behavior tls_error_sweeper(caf::event_based_actor* self) {
+  return {
+    caf::after(std::chrono::milliseconds(20)) >>
+      [self] { clear_tls_errors(self->system()); },
+  };
 }
 
 struct peer_link {
@@ -163,8 +184,9 @@ void redial(directory_impl* self, peer_link& p, const std::string& why) {
     p.last_logged = why;
   }
   self->delayed_send(self, p.retry, dial_atom::value, p.spec.name);
-  p.retry =
-    std::min<caf::timespan>(p.retry * 2, std::chrono::milliseconds(500));
+  if (p.retry < std::chrono::milliseconds(500)) // a slow retry stays slow
+    p.retry =
+      std::min<caf::timespan>(p.retry * 2, std::chrono::milliseconds(500));
 }
 
 void dial(directory_impl* self, const std::string& name) {
@@ -174,7 +196,11 @@ void dial(directory_impl* self, const std::string& name) {
   if (i->second.state != "lost")
     set_state(i->second, "dialing", i->second.reason);
   const auto& spec = i->second.spec;
-  auto mm = self->system().middleman().actor_handle();
+  // Over TLS the openssl manager's middleman actor connects: both sides
+  // present certificates of the deployment's CA.
+  auto mm = self->context().net_tls
+              ? self->system().openssl_manager().actor_handle()
+              : self->system().middleman().actor_handle();
   self
     ->request(mm, self->context().request_timeout, caf::connect_atom::value,
               spec.host, spec.port)
@@ -217,7 +243,24 @@ void dial(directory_impl* self, const std::string& name) {
             });
       },
       [self, name](caf::error& e) {
-        redial(self, self->state.peers[name], describe(e));
+        if (self->context().net_tls)
+          clear_tls_errors(self->system());
+        auto why = describe(e);
+        // CAF says no more than this when TLS fails: say what it means.
+        auto& p = self->state.peers[name];
+        if (e == caf::sec::disconnect_during_handshake) {
+          // A refused handshake is retried slowly: it needs new files, and
+          // each failure risks the error-queue drop above.
+          if (self->context().net_tls)
+            p.retry = std::chrono::seconds(5);
+          why += self->context().net_tls
+                   ? ": the TLS handshake failed - its certificate and this "
+                     "node's must come from the same CA (darwin.net.tls-dir), "
+                     "and both nodes must use TLS"
+                   : ": it may use TLS (darwin.net.tls-dir) and this node "
+                     "does not";
+        }
+        redial(self, p, why);
       });
 }
 
@@ -236,6 +279,8 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
     }
   }
   st.ready = ctx.actors.empty();
+  if (ctx.net_tls)
+    self->spawn<caf::linked>(tls_error_sweeper);
   self->set_down_handler([self](caf::down_msg& msg) {
     for (auto& [name, p] : self->state.peers) {
       if (msg.source != p.directory)

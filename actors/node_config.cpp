@@ -14,13 +14,16 @@
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
 #include <caf/io/middleman.hpp>
+#include <caf/openssl/manager.hpp>
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
 
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "io/log/log.hpp"
+#include "io/net/tls.hpp"
 #include "io/robot/body_schema.hpp"
+#include "io/rpc/line_server.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/world/world.hpp"
 #include "messages/registry.hpp"
@@ -84,6 +87,13 @@ void each_option(node_context& c, F&& f) {
     "interval of the heartbeats between nodes (the same on every node)");
   f(c.net_connection_timeout, "net.connection-timeout",
     "a peer silent this long is lost (a few heartbeats)");
+  f(c.net_tls_dir, "net.tls-dir",
+    "the deployment's certificates ('darwin certs'): ca.pem and NODE.pem, "
+    "NODE.key of this node; links to peers use TLS, both sides "
+    "authenticated (\"\": plain TCP, loopback only)");
+  f(c.net_allow_plain_remote, "net.allow-plain-remote",
+    "listen or dial beyond loopback without TLS (anyone on the network "
+    "could join)");
   f(c.net_peer_wait, "net.peer-wait",
     "how long 'darwin run' waits for its peers before its console input");
   f(c.pmp_robot, "pmp.robot",
@@ -486,6 +496,28 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   if (v.net_connection_timeout <= v.net_heartbeat)
     return "darwin.net.connection-timeout must be longer than "
            "darwin.net.heartbeat (a few heartbeats)";
+  if (!v.net_allow_plain_remote && v.net_tls_dir.empty()) {
+    if (v.net_port != 0 && !io::is_loopback(v.net_host))
+      return "darwin.net.host " + v.net_host
+             + " is not a loopback address: a node listens beyond loopback "
+               "only over TLS (darwin.net.tls-dir, made by 'darwin certs'), "
+               "or with darwin.net.allow-plain-remote=true";
+    for (const auto& p : v.peers)
+      if (!io::is_loopback(p.host))
+        return "peer '" + p.name + "' is at " + p.host
+               + ", not a loopback address: links beyond loopback use TLS "
+                 "(darwin.net.tls-dir, made by 'darwin certs'), or "
+                 "darwin.net.allow-plain-remote=true";
+  }
+  if (!v.net_tls_dir.empty()) {
+    const auto files = io::tls_files_in(v.net_tls_dir, v.node);
+    if (auto why = io::check_tls_files(files, v.node); !why.empty())
+      return "darwin.net.tls-dir " + v.net_tls_dir + ": " + why;
+    v.net_tls = true;
+    cfg.openssl_cafile = files.ca;
+    cfg.openssl_certificate = files.cert;
+    cfg.openssl_key = files.key;
+  }
   if (v.net_port != 0 || !v.peers.empty()) {
     // Nodes talk through CAF's middleman (BASP over TCP). Heartbeats go
     // both ways: a peer that stops (SIGSTOP, a hung machine) is lost after
@@ -493,6 +525,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     cfg.load<caf::io::middleman>();
     cfg.set("middleman.heartbeat-interval", v.net_heartbeat);
     cfg.set("middleman.connection-timeout", v.net_connection_timeout);
+    if (v.net_tls)
+      cfg.load<caf::openssl::manager>();
   }
   if (v.memory_context_per_episode > v.memory_context_units
       || (v.memory_context_units > 0 && v.memory_context_per_episode == 0))

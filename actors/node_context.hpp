@@ -53,6 +53,12 @@ struct node_context {
   /// silent before it counts as lost (the same on every node).
   caf::timespan net_heartbeat = std::chrono::milliseconds(500);
   caf::timespan net_connection_timeout = std::chrono::seconds(2);
+  /// The deployment's certificates (`darwin certs`): DIR/ca.pem, and
+  /// DIR/NODE.pem and DIR/NODE.key of this node. "": links are plain TCP.
+  std::string net_tls_dir;
+  bool net_tls = false; ///< net_tls_dir is set (not an option of its own)
+  /// Listening or dialing beyond loopback without TLS.
+  bool net_allow_plain_remote = false;
   /// How long `darwin run` waits for its peers before its console input.
   caf::timespan net_peer_wait = std::chrono::seconds(15);
   /// The deployment's other nodes (from the file's [node.NAME] sections;

@@ -2,6 +2,8 @@
 find_package(urdfdom REQUIRED)
 # spdlog: only io/log/log.cpp includes it (io/log/log.hpp is the facade).
 find_package(spdlog REQUIRED)
+# Certificates of the TLS links between nodes (io/net/tls.cpp; libssl-dev).
+find_package(OpenSSL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
@@ -51,13 +53,15 @@ add_library(darwin_io STATIC
   vision/controller_camera.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
-  trace/trace_convert.cpp)
+  trace/trace_convert.cpp
+  net/tls.cpp)
 darwin_public_headers(darwin_io)
 target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
-  PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d
+          OpenSSL::Crypto)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -132,3 +132,9 @@ foreach(mode same action perception cognition stop)
                    $<TARGET_FILE:darwin> ${mode})
   set_tests_properties(nodes_${mode}_process PROPERTIES TIMEOUT 300)
 endforeach()
+
+# TLS between nodes: darwin certs, a goal over TLS, the refusals.
+add_test(NAME tls_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/tls_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(tls_process PROPERTIES TIMEOUT 300)

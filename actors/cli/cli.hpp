@@ -31,6 +31,8 @@ struct usage_error : std::invalid_argument {
 void add_run(CLI::App& app, action& act);
 /// `darwin launch` (actors/cli/launch.cpp).
 void add_launch(CLI::App& app, action& act);
+/// `darwin certs` (actors/cli/certs.cpp).
+void add_certs(CLI::App& app, action& act);
 void add_rpc(CLI::App& app, action& act);
 void add_console(CLI::App& app, action& act);
 void add_trace(CLI::App& app, action& act);

@@ -79,6 +79,7 @@ int dispatch(int argc, char** argv) {
   action act;
   add_run(app, act);
   add_launch(app, act);
+  add_certs(app, act);
   add_rpc(app, act);
   add_console(app, act);
   add_trace(app, act);

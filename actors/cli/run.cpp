@@ -16,6 +16,7 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/io/middleman.hpp>
+#include <caf/openssl/publish.hpp>
 #include <caf/scoped_actor.hpp>
 #include <caf/send.hpp>
 
@@ -85,14 +86,19 @@ void publish_node(caf::actor_system& sys, const node_handles& node,
                   const node_context_ptr& ctx) {
   if (ctx->net_port == 0)
     return;
-  auto port = sys.middleman().publish(node.directory, ctx->net_port,
-                                      ctx->net_host.c_str(), true);
+  auto port = ctx->net_tls
+                ? caf::openssl::publish(node.directory, ctx->net_port,
+                                        ctx->net_host.c_str(), true)
+                : sys.middleman().publish(node.directory, ctx->net_port,
+                                          ctx->net_host.c_str(), true);
   if (!port)
     throw std::runtime_error(
       "node '" + ctx->node + "' cannot listen on " + ctx->net_host + ":"
       + std::to_string(ctx->net_port) + ": " + caf::to_string(port.error()));
   log::info("node '" + ctx->node + "' listens for its peers on " + ctx->net_host
-            + ":" + std::to_string(*port));
+            + ":" + std::to_string(*port)
+            + (ctx->net_tls ? " (TLS, certificates in " + ctx->net_tls_dir + ")"
+                            : " (plain TCP)"));
 }
 
 // Before the console's first line: wait (at most darwin.net.peer-wait) until

@@ -13,8 +13,10 @@ namespace darwin::io {
 /// Writes `content` to `path` atomically: a temporary file in the same
 /// directory, fsync, rename over `path`, fsync of the directory. Readers
 /// see the old file or the new one, never a mix. Throws std::runtime_error
-/// naming the path on failure (the old file is then untouched).
-void write_file_atomically(const std::string& path, std::string_view content);
+/// naming the path on failure (the old file is then untouched). `mode` is
+/// the new file's (0600 for a private key).
+void write_file_atomically(const std::string& path, std::string_view content,
+                           unsigned mode = 0644);
 
 /// Reads a whole file; throws std::runtime_error naming the path.
 std::string read_file(const std::string& path);
