@@ -20,12 +20,13 @@
 #include <set>
 #include <string>
 
+#include <openssl/err.h>
+
 #include <caf/actor_system.hpp>
-#include <caf/io/middleman.hpp>
 #include <caf/after.hpp>
 #include <caf/event_based_actor.hpp>
+#include <caf/io/middleman.hpp>
 #include <caf/openssl/manager.hpp>
-#include <openssl/err.h>
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/node.hpp"

@@ -62,12 +62,14 @@ void add_certs(CLI::App& app, action& act) {
   cmd->add_option("-d,--deployment", o->deployment,
                   "certify every node of this deployment file (names and "
                   "hosts from its [node.NAME] sections)");
-  cmd->add_option("--node", o->nodes,
-                  "certify node NAME (at HOST, default 127.0.0.1); repeatable")
+  cmd
+    ->add_option("--node", o->nodes,
+                 "certify node NAME (at HOST, default 127.0.0.1); repeatable")
     ->type_name("NAME[@HOST]");
-  cmd->add_option("-o,--out", o->out,
-                  "the directory of the files: ca.pem, ca.key (an existing CA "
-                  "is reused), NODE.pem, NODE.key (keys mode 600)")
+  cmd
+    ->add_option("-o,--out", o->out,
+                 "the directory of the files: ca.pem, ca.key (an existing CA "
+                 "is reused), NODE.pem, NODE.key (keys mode 600)")
     ->required();
   cmd->add_option("--days", o->days, "validity of the certificates")
     ->check(CLI::Range(1, 36500))

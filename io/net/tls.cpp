@@ -3,8 +3,6 @@
 
 #include "io/net/tls.hpp"
 
-#include <sys/stat.h>
-
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -16,6 +14,7 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 #include <openssl/x509v3.h>
+#include <sys/stat.h>
 
 #include "io/files/atomic_file.hpp"
 
@@ -97,9 +96,9 @@ x509_ptr new_certificate(const std::string& cn, EVP_PKEY* key, X509* issuer,
   X509_NAME_add_entry_by_txt(name, "O", MBSTRING_ASC,
                              reinterpret_cast<const unsigned char*>("darwin"),
                              -1, -1, 0);
-  X509_NAME_add_entry_by_txt(
-    name, "CN", MBSTRING_ASC,
-    reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0);
+  X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC,
+                             reinterpret_cast<const unsigned char*>(cn.c_str()),
+                             -1, -1, 0);
   X509* signer = issuer != nullptr ? issuer : x.get();
   X509_set_issuer_name(x.get(), X509_get_subject_name(signer));
   add_ext(x.get(), signer, NID_subject_key_identifier, "hash");
