@@ -44,3 +44,6 @@ target_link_libraries(bench_fuzz PRIVATE darwin_io)
 add_executable(bench_learning bench_learning.cpp)
 target_link_libraries(bench_learning PRIVATE darwin_actors opencv_imgproc
                       opencv_imgcodecs)
+
+add_executable(bench_nodes bench_nodes.cpp)
+target_link_libraries(bench_nodes PRIVATE darwin_actors)
