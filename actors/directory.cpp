@@ -73,7 +73,7 @@ void clear_tls_errors(caf::actor_system& sys) {
 
 caf::behavior tls_error_sweeper(caf::event_based_actor* self) {
   return {
-    caf::after(std::chrono::milliseconds(20)) >>
+    caf::after(std::chrono::milliseconds(250)) >>
       [self] { clear_tls_errors(self->system()); },
   };
 }

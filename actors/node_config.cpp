@@ -78,6 +78,9 @@ void each_option(node_context& c, F&& f) {
   f(c.on_escalation, "on-escalation",
     "\"report\" (keep the node up) or \"shutdown\" (stop the node)");
   f(c.trace, "trace", "record every message into this JSON-lines file");
+  f(c.trace_content, "trace-content",
+    "record each message's content (cut to 164 characters) too; false "
+    "records type, ids and times only, the cheaper record");
   f(c.net_host, "net.host",
     "address where this node listens for its peers (a deployment's "
     "[node.NAME] host)");

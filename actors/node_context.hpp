@@ -36,6 +36,8 @@ struct node_context {
   std::vector<std::string> actors;      ///< the services this node hosts
   std::string on_escalation = "report"; ///< or "shutdown"
   std::string trace; ///< JSON-lines file of every message ("": off)
+  /// Each traced message's content too (the costly part of a record).
+  bool trace_content = true;
   caf::timespan request_timeout = std::chrono::seconds(5);
   uint32_t max_restarts = 5; ///< within the window
   caf::timespan restart_window = std::chrono::seconds(10);

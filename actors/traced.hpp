@@ -16,9 +16,10 @@
 
 namespace darwin {
 
-/// Captures one mailbox element for the sink (defined in traced.cpp).
+/// Captures one mailbox element for the sink (defined in traced.cpp);
+/// its content too if `content` (darwin.trace-content).
 void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
-                           const caf::mailbox_element& x);
+                           const caf::mailbox_element& x, bool content);
 
 /// Records a supervisor event (restart, escalation) on `self`'s track.
 void trace_event(const node_context& ctx, const caf::local_actor& self,
@@ -56,7 +57,7 @@ public:
 
   caf::invoke_message_result consume(caf::mailbox_element& x) override {
     if (ctx_->sink)
-      trace_mailbox_element(*ctx_->sink, *this, x);
+      trace_mailbox_element(*ctx_->sink, *this, x, ctx_->trace_content);
     return super::consume(x);
   }
 

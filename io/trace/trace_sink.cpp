@@ -1,7 +1,10 @@
 #include "io/trace/trace_sink.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -13,16 +16,32 @@ int64_t trace_sink::now_ns() {
     .count();
 }
 
+const std::string* trace_interned(std::string_view s) {
+  // Never freed: records on any thread may point here until the process
+  // ends, whichever sink they go to. A process interns a few dozen names.
+  static std::mutex mtx;
+  static auto* table = new std::unordered_set<std::string>;
+  std::lock_guard<std::mutex> guard{mtx};
+  return &*table->emplace(s).first;
+}
+
 trace_sink::trace_sink(const std::string& path, std::string node,
                        std::size_t capacity)
   : path_(path)
-  , node_(std::move(node))
-  , capacity_(capacity) {
+  , node_(std::move(node)) {
   out_.open(path, std::ios::out | std::ios::trunc);
   if (!out_)
     throw std::runtime_error("cannot open trace file '" + path
                              + "' for writing");
-  buf_.reserve(1024);
+  if (capacity > 0) {
+    std::size_t n = 1;
+    while (n < capacity)
+      n <<= 1;
+    ring_.reset(new slot[n]);
+    for (std::size_t i = 0; i < n; ++i)
+      ring_[i].seq.store(i, std::memory_order_relaxed);
+    mask_ = n - 1;
+  }
   worker_ = std::thread{[this] { run(); }};
 }
 
@@ -45,43 +64,88 @@ void trace_sink::name_node(std::string caf_node, std::string name) {
   nodes_[std::move(caf_node)] = std::move(name);
 }
 
-std::string trace_sink::node_name(const std::string& caf_node) {
-  if (caf_node.empty())
+std::string trace_sink::node_name(const std::string* caf_node) {
+  if (caf_node == nullptr || caf_node->empty())
     return node_;
   std::lock_guard<std::mutex> guard{names_mtx_};
-  auto i = nodes_.find(caf_node);
-  return i != nodes_.end() ? i->second : caf_node;
+  auto i = nodes_.find(*caf_node);
+  return i != nodes_.end() ? i->second : *caf_node;
+}
+
+// A bounded many-producer queue (one sequence number per slot): a producer
+// claims a slot by moving head_, fills it and publishes it with the slot's
+// sequence; the writer takes slots in order. A full ring drops.
+void trace_sink::record(const plain_trace_record& r) noexcept {
+  if (!ring_) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  uint64_t pos = head_.load(std::memory_order_relaxed);
+  slot* s = nullptr;
+  for (;;) {
+    s = &ring_[pos & mask_];
+    const uint64_t seq = s->seq.load(std::memory_order_acquire);
+    const auto diff = static_cast<int64_t>(seq) - static_cast<int64_t>(pos);
+    if (diff == 0) {
+      if (head_.compare_exchange_weak(pos, pos + 1, std::memory_order_relaxed))
+        break;
+    } else if (diff < 0) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    } else {
+      pos = head_.load(std::memory_order_relaxed);
+    }
+  }
+  // Only what is used: the content buffer is mostly empty.
+  auto& d = s->r;
+  d.time_ns = r.time_ns;
+  d.sender_id = r.sender_id;
+  d.receiver_id = r.receiver_id;
+  d.requester_id = r.requester_id;
+  d.request_number = r.request_number;
+  d.type = r.type;
+  d.sender_node = r.sender_node;
+  d.requester_node = r.requester_node;
+  d.kind = r.kind;
+  d.content_size = r.content_size;
+  std::memcpy(d.content, r.content, r.content_size);
+  s->seq.store(pos + 1, std::memory_order_release);
 }
 
 void trace_sink::record(raw_trace_record&& r) {
-  recorded_.fetch_add(1, std::memory_order_relaxed);
-  bool wake = false;
-  {
-    std::lock_guard<std::mutex> guard{mtx_};
-    if (buf_.size() >= capacity_) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    buf_.push_back(std::move(r));
-    ++enqueued_;
-    wake = buf_.size() == 4096;
-  }
-  if (wake)
-    cv_.notify_one();
+  plain_trace_record p;
+  p.time_ns = r.time_ns;
+  p.sender_id = r.sender_id;
+  p.receiver_id = r.receiver_id;
+  p.requester_id = r.requester_id;
+  p.request_number = r.request_number;
+  p.type = trace_interned(r.type);
+  p.sender_node =
+    r.sender_node.empty() ? nullptr : trace_interned(r.sender_node);
+  p.requester_node =
+    r.requester_node.empty() ? nullptr : trace_interned(r.requester_node);
+  p.kind = r.kind;
+  p.content_size = static_cast<uint16_t>(
+    std::min(r.content.size(), plain_trace_record::content_capacity));
+  std::memcpy(p.content, r.content.data(), p.content_size);
+  record(p);
 }
 
 void trace_sink::flush() {
+  const uint64_t target = head_.load(std::memory_order_acquire);
   std::unique_lock<std::mutex> guard{mtx_};
-  auto target = enqueued_;
+  flush_wanted_ = true;
   cv_.notify_one();
-  flushed_cv_.wait(guard, [&] { return written_ >= target || stop_; });
+  flushed_cv_.wait(guard, [&] {
+    return tail_.load(std::memory_order_acquire) >= target || stop_;
+  });
 }
 
-std::string trace_sink::render_actor(uint64_t id, const std::string& node) {
+std::string trace_sink::render_actor(uint64_t id, const std::string* node) {
   if (id == 0)
     return "anonymous";
   std::string s;
-  if (node.empty()) {
+  if (node == nullptr) {
     std::lock_guard<std::mutex> guard{names_mtx_};
     auto i = names_.find(id);
     s = i != names_.end() ? i->second : "actor";
@@ -95,49 +159,71 @@ std::string trace_sink::render_actor(uint64_t id, const std::string& node) {
   return s;
 }
 
-void trace_sink::write_batch(std::vector<raw_trace_record>& batch) {
+void trace_sink::render(std::string& text, const plain_trace_record& x) {
   trace_record r;
-  std::string text;
-  for (auto& x : batch) {
-    r.time_ns = x.time_ns;
-    r.node = node_;
-    r.sender = render_actor(x.sender_id, x.sender_node);
-    r.receiver = render_actor(x.receiver_id, std::string{});
-    r.type = std::move(x.type);
-    r.kind = x.kind;
-    r.request_id.clear();
-    if (x.request_number != 0) {
-      r.request_id = node_name(x.requester_node);
-      r.request_id += '/';
-      r.request_id += std::to_string(x.requester_id);
-      r.request_id += '/';
-      r.request_id += std::to_string(x.request_number);
-    }
-    r.content = std::move(x.content);
-    append_json_line(text, r);
-    text += '\n';
+  r.time_ns = x.time_ns;
+  r.node = node_;
+  r.sender = render_actor(x.sender_id, x.sender_node);
+  r.receiver = render_actor(x.receiver_id, nullptr);
+  r.type = x.type != nullptr ? *x.type : "?";
+  r.kind = x.kind;
+  if (x.request_number != 0) {
+    r.request_id = node_name(x.requester_node);
+    r.request_id += '/';
+    r.request_id += std::to_string(x.requester_id);
+    r.request_id += '/';
+    r.request_id += std::to_string(x.request_number);
   }
-  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out_.flush();
+  r.content.assign(x.content, x.content_size);
+  append_json_line(text, r);
+  text += '\n';
+}
+
+// Takes what producers have published, in order; true if it took any.
+bool trace_sink::drain(std::string& text) {
+  if (!ring_)
+    return false;
+  uint64_t pos = tail_.load(std::memory_order_relaxed);
+  bool any = false;
+  for (;;) {
+    slot& s = ring_[pos & mask_];
+    if (s.seq.load(std::memory_order_acquire) != pos + 1)
+      break;
+    render(text, s.r);
+    s.seq.store(pos + mask_ + 1, std::memory_order_release);
+    ++pos;
+    any = true;
+    if (text.size() > (1u << 20))
+      break;
+  }
+  if (any) {
+    out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out_.flush();
+    text.clear();
+    tail_.store(pos, std::memory_order_release);
+  }
+  return any;
 }
 
 void trace_sink::run() {
   using namespace std::chrono_literals;
-  std::vector<raw_trace_record> batch;
-  std::unique_lock<std::mutex> guard{mtx_};
+  std::string text;
   for (;;) {
-    cv_.wait_for(guard, 100ms, [&] { return stop_ || !buf_.empty(); });
-    batch.swap(buf_);
-    auto upto = enqueued_;
-    bool stopping = stop_;
-    guard.unlock();
-    write_batch(batch);
-    batch.clear();
-    guard.lock();
-    written_ = upto;
+    while (drain(text)) {
+    }
+    std::unique_lock<std::mutex> guard{mtx_};
     flushed_cv_.notify_all();
-    if (stopping && buf_.empty())
+    if (stop_) {
+      guard.unlock();
+      while (drain(text)) {
+      }
+      guard.lock();
+      flushed_cv_.notify_all();
       return;
+    }
+    // Producers never signal (that would cost them a lock): poll.
+    cv_.wait_for(guard, 2ms, [&] { return stop_ || flush_wanted_; });
+    flush_wanted_ = false;
   }
 }
 

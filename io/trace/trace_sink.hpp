@@ -9,8 +9,10 @@
 #include <condition_variable>
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -19,7 +21,8 @@
 
 namespace darwin::io {
 
-/// A raw record as captured on the hot path; names are resolved later.
+/// A record as an event (a restart, a peer joining) or a test gives it;
+/// record() copies it into the ring (content cut to the ring's capacity).
 struct raw_trace_record {
   int64_t time_ns = 0;
   uint64_t sender_id = 0;  ///< 0: anonymous sender
@@ -35,14 +38,37 @@ struct raw_trace_record {
   std::string content;
 };
 
-/// Writes trace records to a JSON-lines file.
+/// A string kept for the life of the process: the type names and CAF node
+/// ids a plain record points to (a few dozen per process).
+const std::string* trace_interned(std::string_view s);
+
+/// What the hot path fills: no allocation, strings by interned pointer.
+struct plain_trace_record {
+  static constexpr std::size_t content_capacity = 164;
+  int64_t time_ns = 0;
+  uint64_t sender_id = 0;
+  uint64_t receiver_id = 0;
+  uint64_t requester_id = 0;
+  uint64_t request_number = 0;
+  const std::string* type = nullptr;        ///< trace_interned
+  const std::string* sender_node = nullptr; ///< CAF's node id; null: local
+  const std::string* requester_node = nullptr;
+  const char* kind = "async";
+  uint16_t content_size = 0;
+  char content[content_capacity];
+};
+
+/// Writes trace records to a JSON-lines file. Recording puts a plain record
+/// into a fixed ring (lock-free, many producers); a background thread
+/// drains it, resolves names and writes, so the actors' hot path never
+/// allocates, locks or touches the disk. A full ring drops (counted).
 class trace_sink {
 public:
   /// Opens (truncates) `path`; throws std::runtime_error naming the path if
-  /// it cannot be opened. `capacity` bounds the unflushed buffer: records
-  /// beyond it are counted as dropped rather than growing without bound.
+  /// it cannot be opened. `capacity` (rounded up to a power of two; 0: none)
+  /// bounds the records not yet written: beyond it they are dropped.
   trace_sink(const std::string& path, std::string node,
-             std::size_t capacity = 1 << 20);
+             std::size_t capacity = 1 << 15);
   ~trace_sink();
 
   trace_sink(const trace_sink&) = delete;
@@ -57,44 +83,58 @@ public:
   /// request across nodes carry the same ids.
   void name_node(std::string caf_node, std::string name);
 
-  /// Hot path: appends one record.
+  /// Hot path: copies one record into the ring.
+  void record(const plain_trace_record& r) noexcept;
+
+  /// Appends one record (interns its strings; for events and tests).
   void record(raw_trace_record&& r);
 
   /// Blocks until everything recorded so far is on disk.
   void flush();
 
   const std::string& node() const noexcept { return node_; }
-  uint64_t recorded() const noexcept { return recorded_.load(); }
-  uint64_t dropped() const noexcept { return dropped_.load(); }
+  uint64_t recorded() const noexcept {
+    return head_.load(std::memory_order_relaxed) + dropped();
+  }
+  uint64_t dropped() const noexcept {
+    return dropped_.load(std::memory_order_relaxed);
+  }
 
   /// The current time in ns since the epoch (system clock).
   static int64_t now_ns();
 
 private:
+  struct slot {
+    std::atomic<uint64_t> seq{0};
+    plain_trace_record r;
+  };
+
   void run();
-  void write_batch(std::vector<raw_trace_record>& batch);
-  std::string render_actor(uint64_t id, const std::string& node);
-  std::string node_name(const std::string& caf_node);
+  bool drain(std::string& text);
+  void render(std::string& text, const plain_trace_record& x);
+  std::string render_actor(uint64_t id, const std::string* node);
+  std::string node_name(const std::string* caf_node);
 
   std::string path_;
   std::string node_;
-  std::size_t capacity_;
   std::ofstream out_;
+
+  std::unique_ptr<slot[]> ring_;
+  std::size_t mask_ = 0;
+  std::atomic<uint64_t> head_{0}; ///< next slot to claim (producers)
+  std::atomic<uint64_t> tail_{0}; ///< next slot to write (the writer)
+  std::atomic<uint64_t> dropped_{0};
 
   std::mutex mtx_;
   std::condition_variable cv_;
   std::condition_variable flushed_cv_;
-  std::vector<raw_trace_record> buf_;
-  uint64_t enqueued_ = 0;
-  uint64_t written_ = 0;
   bool stop_ = false;
+  bool flush_wanted_ = false;
 
   std::mutex names_mtx_;
   std::unordered_map<uint64_t, std::string> names_;
   std::unordered_map<std::string, std::string> nodes_;
 
-  std::atomic<uint64_t> recorded_{0};
-  std::atomic<uint64_t> dropped_{0};
   std::thread worker_;
 };
 

@@ -1,7 +1,8 @@
 /// @file
 /// Cost of tracing per message: request/response ping-pong between two
 /// traced actors, with the trace sink off and on, side by side in one run;
-/// and the raw cost of one record() into the sink.
+/// and the raw cost of one record() into the sink. traced:1 records the
+/// content too, traced:2 type, ids and times only (darwin.trace-content).
 ///
 ///   bash .ci/setup bench   (or build-bench/tests/bench/bench_trace)
 
@@ -13,6 +14,8 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/event_based_actor.hpp>
+#include <caf/mailbox_element.hpp>
+#include <caf/scoped_actor.hpp>
 
 #include "actors/node.hpp"
 #include "actors/traced.hpp"
@@ -48,6 +51,7 @@ std::string sink_path() {
 
 // Two messages are processed per round trip: the request and the response.
 void BM_round_trip(benchmark::State& bench) {
+  // 0: off, 1: on, 2: on without content (darwin.trace-content=false).
   const bool traced = bench.range(0) != 0;
   constexpr int round_trips = 20000;
   node_config cfg;
@@ -56,6 +60,7 @@ void BM_round_trip(benchmark::State& bench) {
   auto ctx = std::make_shared<node_context>();
   if (traced)
     ctx->sink = std::make_shared<io::trace_sink>(sink_path(), "bench");
+  ctx->trace_content = bench.range(0) != 2;
   auto echo = sys.spawn<echo_impl>(
     ctx, std::string{"echo"}, echo_impl::init_fn{[](echo_impl*) {
       return caf::behavior{[](int32_t x) { return x; }};
@@ -88,6 +93,7 @@ void BM_round_trip(benchmark::State& bench) {
 BENCHMARK(BM_round_trip)
   ->Arg(0)
   ->Arg(1)
+  ->Arg(2)
   ->ArgName("traced")
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
@@ -110,6 +116,54 @@ void BM_sink_record(benchmark::State& bench) {
   std::remove(sink_path().c_str());
 }
 BENCHMARK(BM_sink_record);
+
+// The hot path's own record: a plain record into the ring.
+void BM_sink_record_plain(benchmark::State& bench) {
+  io::trace_sink sink{sink_path(), "bench"};
+  io::plain_trace_record r;
+  r.sender_id = 1;
+  r.receiver_id = 2;
+  r.type = io::trace_interned("darwin::pmp_request");
+  r.kind = "request";
+  r.requester_id = 1;
+  r.request_number = 42;
+  for (auto _ : bench) {
+    r.time_ns = io::trace_sink::now_ns();
+    sink.record(r);
+  }
+  sink.flush();
+  bench.counters["dropped"] = static_cast<double>(sink.dropped());
+  std::remove(sink_path().c_str());
+}
+BENCHMARK(BM_sink_record_plain);
+
+// What tracing costs the actor that processes a message: the hot path of
+// traced<Base>::consume (trace_mailbox_element: clock, interned type,
+// ids, the content if on, the ring), on a pmp_request (its content
+// renders to ~200 characters). The ring holds every record of the run (no
+// drops), so this is the producer's cost alone; the writer renders later on its
+// own thread.
+void BM_trace_message(benchmark::State& bench) {
+  const bool content = bench.range(0) != 0;
+  node_config cfg;
+  caf::actor_system sys{cfg};
+  caf::scoped_actor self{sys};
+  io::trace_sink sink{sink_path(), "bench", 1 << 20};
+  auto* me = caf::actor_cast<caf::abstract_actor*>(self->ctrl()->get());
+  auto x = caf::make_mailbox_element(self->ctrl(), caf::make_message_id(), {},
+                                     pmp_request{});
+  for (auto _ : bench)
+    trace_mailbox_element(sink, *static_cast<caf::local_actor*>(me), *x,
+                          content);
+  bench.counters["dropped"] = static_cast<double>(sink.dropped());
+  sink.flush();
+  std::remove(sink_path().c_str());
+}
+BENCHMARK(BM_trace_message)
+  ->Arg(1)
+  ->Arg(0)
+  ->ArgName("content")
+  ->Iterations(500000);
 
 } // namespace
 
