@@ -42,7 +42,8 @@ struct launch_options {
   bool no_console = false;
   std::string script;
   std::string systemd;
-  std::string logs; ///< a directory: each node's output to NODE.log
+  std::string logs;   ///< a directory: each node's output to NODE.log
+  std::string traces; ///< a directory: each node's trace to NODE.jsonl
 };
 
 volatile std::sig_atomic_t stop_signal = 0;
@@ -86,6 +87,9 @@ std::vector<std::string> node_command(const std::string& exe,
   } else {
     args.push_back("--wait");
   }
+  if (!o.traces.empty())
+    args.push_back("--darwin.trace="
+                   + (fs::path{o.traces} / (n.name + ".jsonl")).string());
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -300,6 +304,8 @@ int launch(const launch_options& o, std::vector<std::string> extra) {
     return write_systemd(o, nodes, configs);
   if (!o.logs.empty())
     fs::create_directories(o.logs);
+  if (!o.traces.empty())
+    fs::create_directories(o.traces);
 
   // The launcher takes Ctrl-C and SIGTERM; children get them from it.
   struct sigaction sa {};
@@ -436,6 +442,9 @@ void add_launch(CLI::App& app, action& act) {
   cmd->add_option("--logs", o->logs,
                   "append each node's output to DIR/NODE.log instead of "
                   "showing it as 'NODE | line'");
+  cmd->add_option("--traces", o->traces,
+                  "each node records every message into DIR/NODE.jsonl "
+                  "('darwin trace merge' makes one timeline of them)");
   cmd->footer("Node options (--darwin.NAME=VALUE) go to every node. "
               "docs/distribution.md explains deployments of several nodes.");
   cmd->allow_extras();

@@ -15,6 +15,57 @@
 
 namespace darwin::cli {
 
+namespace {
+
+// `darwin trace merge A.jsonl B.jsonl ... --out M`: one timeline.
+void add_trace_merge(CLI::App* trace, action& act) {
+  struct options {
+    std::vector<std::string> in;
+    std::string out;
+  };
+  auto o = std::make_shared<options>();
+  auto* m = trace->add_subcommand(
+    "merge", "Merge the traces of a deployment's nodes into one timeline "
+             "(clocks aligned from the requests between them); then 'darwin "
+             "trace M --to perfetto OUT' shows one process per node.");
+  m->add_option("FILES", o->in, "one trace per node, the reference first")
+    ->required()
+    ->expected(2, -1);
+  m->add_option("-o,--out", o->out, "the merged trace (JSON lines)")
+    ->required();
+  m->callback([o, &act] {
+    act = [o] {
+      std::vector<std::vector<trace_record>> traces;
+      for (const auto& f : o->in)
+        traces.push_back(io::read_trace(f));
+      std::vector<io::node_alignment> how;
+      const auto merged = io::merge_traces(traces, &how);
+      std::string text;
+      for (const auto& r : merged) {
+        io::append_json_line(text, r);
+        text += '\n';
+      }
+      io::write_file_atomically(o->out, text);
+      for (const auto& a : how)
+        std::cout << "  " << a.node << ": "
+                  << (a.reference.empty()
+                        ? (a.pairs == 0 && &a != &how.front()
+                             ? std::string{"no request with the others: "
+                                           "its own clock"}
+                             : std::string{"the reference clock"})
+                        : std::to_string(static_cast<double>(a.offset_ns) / 1e6)
+                            + " ms to " + a.reference + "'s clock, from "
+                            + std::to_string(a.pairs) + " request(s)")
+                  << "\n";
+      std::cout << "wrote " << o->out << " (" << merged.size() << " records of "
+                << traces.size() << " nodes)\n";
+      return 0;
+    };
+  });
+}
+
+} // namespace
+
 void add_trace(CLI::App& app, action& act) {
   struct options {
     std::string in, format, out;
@@ -25,15 +76,19 @@ void add_trace(CLI::App& app, action& act) {
     "trace", "Convert a JSON-lines trace (darwin run --trace FILE) to Chrome "
              "trace JSON (open it in Perfetto) or a Mermaid sequence "
              "diagram (Markdown).");
-  t->add_option("FILE", o->in, "the trace")->required();
+  t->add_option("FILE", o->in, "the trace");
   t->add_option("--to", o->format, "perfetto or mermaid")
-    ->required()
     ->check(CLI::IsMember({"perfetto", "mermaid"}));
-  t->add_option("OUT", o->out, "the file to write (atomically)")->required();
+  t->add_option("OUT", o->out, "the file to write (atomically)");
   t->add_option("--goal", o->goal,
                 "only user goal N: from the user_goal request to its end, "
                 "without the directory's lookups");
-  t->callback([o, &act] {
+  add_trace_merge(t, act);
+  t->callback([o, t, &act] {
+    if (!t->get_subcommands().empty())
+      return; // merge
+    if (o->in.empty() || o->out.empty() || o->format.empty())
+      throw usage_error("give FILE --to perfetto|mermaid OUT, or 'merge'");
     act = [o] {
       auto records = io::read_trace(o->in);
       if (o->goal != 0)

@@ -267,3 +267,153 @@ std::vector<trace_record> goal_records(const std::vector<trace_record>& records,
 }
 
 } // namespace darwin::io
+
+namespace darwin::io {
+
+namespace {
+
+// Receipt times by request id: when the responder got the request, when
+// the requester got the response.
+struct receipts {
+  std::unordered_map<std::string, int64_t> request, response;
+};
+
+receipts receipts_of(const std::vector<trace_record>& t) {
+  receipts r;
+  for (const auto& x : t) {
+    if (x.request_id.empty())
+      continue;
+    if (x.kind == "request")
+      r.request.emplace(x.request_id, x.time_ns);
+    else if (x.kind == "response")
+      r.response.emplace(x.request_id, x.time_ns);
+  }
+  return r;
+}
+
+std::string requester_of(const std::string& request_id) {
+  return request_id.substr(0, request_id.find('/'));
+}
+
+// Bounds on d = offset(b) - offset(a): a request from a answered by b has
+// b's receipt (+ d) before a's receipt of the answer; the other way round
+// bounds d from below.
+struct bounds {
+  bool has_upper = false, has_lower = false;
+  int64_t upper = 0, lower = 0;
+  std::size_t pairs = 0;
+};
+
+bounds bound(const std::string& a, const receipts& ra, const std::string& b,
+             const receipts& rb) {
+  bounds out;
+  for (const auto& [id, t_resp] : ra.response) {
+    if (requester_of(id) != a)
+      continue;
+    auto got = rb.request.find(id);
+    if (got == rb.request.end())
+      continue;
+    const int64_t u = t_resp - got->second;
+    out.upper = out.has_upper ? std::min(out.upper, u) : u;
+    out.has_upper = true;
+    ++out.pairs;
+  }
+  for (const auto& [id, t_resp] : rb.response) {
+    if (requester_of(id) != b)
+      continue;
+    auto got = ra.request.find(id);
+    if (got == ra.request.end())
+      continue;
+    const int64_t l = got->second - t_resp;
+    out.lower = out.has_lower ? std::max(out.lower, l) : l;
+    out.has_lower = true;
+    ++out.pairs;
+  }
+  return out;
+}
+
+int64_t pick(const bounds& b) {
+  if (b.has_upper && b.has_lower)
+    return b.lower <= b.upper ? (b.lower <= 0 && 0 <= b.upper
+                                   ? 0
+                                   : b.lower + (b.upper - b.lower) / 2)
+                              : b.lower + (b.upper - b.lower) / 2;
+  if (b.has_upper)
+    return std::min<int64_t>(0, b.upper);
+  if (b.has_lower)
+    return std::max<int64_t>(0, b.lower);
+  return 0;
+}
+
+} // namespace
+
+std::vector<trace_record>
+merge_traces(const std::vector<std::vector<trace_record>>& traces,
+             std::vector<node_alignment>* alignment) {
+  std::vector<std::string> nodes;
+  std::vector<receipts> rs;
+  for (const auto& t : traces) {
+    if (t.empty())
+      throw std::invalid_argument("a trace to merge holds no record");
+    const auto& node = t.front().node;
+    if (std::find(nodes.begin(), nodes.end(), node) != nodes.end())
+      throw std::invalid_argument("two traces of node '" + node
+                                  + "': merge one trace per node");
+    nodes.push_back(node);
+    rs.push_back(receipts_of(t));
+  }
+  // Align each node to the first already aligned node it exchanged
+  // requests with (the first node is the reference).
+  std::vector<node_alignment> align(traces.size());
+  std::vector<bool> done(traces.size(), false);
+  if (!traces.empty()) {
+    align[0].node = nodes[0];
+    done[0] = true;
+  }
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t b = 0; b < traces.size(); ++b) {
+      if (done[b])
+        continue;
+      for (std::size_t a = 0; a < traces.size(); ++a) {
+        if (!done[a])
+          continue;
+        const auto bd = bound(nodes[a], rs[a], nodes[b], rs[b]);
+        if (bd.pairs == 0)
+          continue;
+        align[b] = {nodes[b], align[a].offset_ns + pick(bd), bd.pairs,
+                    nodes[a]};
+        done[b] = progress = true;
+        break;
+      }
+    }
+  }
+  // A remote sender is "actor#ID@node" in its receiver's trace; its own
+  // node's trace names it (as a receiver): use that name.
+  std::unordered_map<std::string, std::string> names;
+  for (const auto& t : traces)
+    for (const auto& r : t)
+      if (auto hash = r.receiver.find('#'); hash != std::string::npos)
+        names.emplace(r.receiver.substr(hash), r.receiver);
+  std::vector<trace_record> out;
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    if (!done[k])
+      align[k] = {nodes[k], 0, 0, ""}; // no request with the others
+    for (auto r : traces[k]) {
+      r.time_ns += align[k].offset_ns;
+      if (r.sender.rfind("actor#", 0) == 0)
+        if (auto n = names.find(r.sender.substr(5)); n != names.end())
+          r.sender = n->second;
+      out.push_back(std::move(r));
+    }
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const trace_record& x, const trace_record& y) {
+                     return x.time_ns < y.time_ns;
+                   });
+  if (alignment != nullptr)
+    *alignment = std::move(align);
+  return out;
+}
+
+} // namespace darwin::io

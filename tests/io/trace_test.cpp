@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -161,4 +162,60 @@ TEST_CASE("one goal's records: from its user goal to its end, without the "
   CHECK_THAT(g.back().content, Catch::Contains("\"done\""));
   CHECK_THROWS_WITH(io::goal_records(all, 1),
                     "the trace holds no goal 1 (it holds goal 2)");
+}
+
+TEST_CASE("traces of several nodes merge into one timeline, clocks aligned "
+          "from their requests and remote senders named",
+          "[io][trace]") {
+  // cognition asks action (request 7 of actor 3); each side records what it
+  // received.
+  auto rec = [](int64_t t, std::string node, std::string sender,
+                std::string receiver, std::string kind, std::string id) {
+    return trace_record{t,
+                        std::move(node),
+                        std::move(sender),
+                        std::move(receiver),
+                        "pmp_request",
+                        std::move(kind),
+                        std::move(id),
+                        ""};
+  };
+  const int64_t ms = 1000000;
+  std::vector<trace_record> cognition{
+    rec(100 * ms, "cognition", "pmp#9@action", "observer~0#3@cognition",
+        "response", "cognition/3/7"),
+    rec(90 * ms, "cognition", "observer~0#3@cognition", "pmp#9@cognition",
+        "async", "")};
+  std::vector<trace_record> action{
+    rec(99 * ms, "action", "actor#3@cognition", "pmp~0#9@action", "request",
+        "cognition/3/7"),
+    rec(101 * ms, "action", "pmp~0#9@action", "grasp~0#4@action", "request",
+        "cognition/9/1"),
+  };
+  // Requests one way only bound the offset from above: the answer came
+  // 1 ms after the request's receipt, so the clocks need no shift.
+  std::vector<io::node_alignment> how;
+  auto m = io::merge_traces({cognition, action}, &how);
+  REQUIRE(m.size() == 4);
+  CHECK(how[1].node == "action");
+  CHECK(how[1].reference == "cognition");
+  CHECK(how[1].pairs == 1);
+  CHECK(how[1].offset_ns == 0);
+  for (std::size_t k = 1; k < m.size(); ++k)
+    CHECK(m[k - 1].time_ns <= m[k].time_ns);
+  // The remote sender is named from its own node's trace.
+  auto req = std::find_if(m.begin(), m.end(), [](const trace_record& r) {
+    return r.kind == "request" && r.node == "action"
+           && r.request_id == "cognition/3/7";
+  });
+  REQUIRE(req != m.end());
+  CHECK(req->sender == "observer~0#3@cognition");
+  // action's clock ahead: its receipt of the request (105 ms) would come
+  // after cognition's receipt of the answer (100 ms).
+  action[0].time_ns = 105 * ms;
+  auto m2 = io::merge_traces({cognition, action}, &how);
+  CHECK(how[1].offset_ns == -5 * ms); // the least shift that restores order
+  CHECK(m2.size() == 4);
+  CHECK_THROWS_WITH(io::merge_traces({cognition, cognition}),
+                    Catch::Contains("two traces of node 'cognition'"));
 }
