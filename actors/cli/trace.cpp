@@ -87,9 +87,9 @@ void add_trace(CLI::App& app, action& act) {
   t->callback([o, t, &act] {
     if (!t->get_subcommands().empty())
       return; // merge
-    if (o->in.empty() || o->out.empty() || o->format.empty())
-      throw usage_error("give FILE --to perfetto|mermaid OUT, or 'merge'");
     act = [o] {
+      if (o->in.empty() || o->out.empty() || o->format.empty())
+        throw usage_error("give FILE --to perfetto|mermaid OUT, or 'merge'");
       auto records = io::read_trace(o->in);
       if (o->goal != 0)
         records = io::goal_records(records, o->goal);

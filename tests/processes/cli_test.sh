@@ -34,7 +34,7 @@ for cmd in "" run rpc "rpc pmp" trace body-schema "body-schema generate" \
   "memory plot" "memory make-shipped" world "world show" "world render" \
   "world snapshot" "world record" calibrate "calibrate render" \
   "calibrate solve" controller-sim "body-schema synergy" robot \
-  "robot init" pmp "pmp evaluate"; do
+  "robot init" pmp "pmp evaluate" launch certs "trace merge"; do
   # shellcheck disable=SC2086
   expect 0 "Usage: darwin $cmd" $cmd --help
 done
@@ -56,6 +56,33 @@ expect 2 "--to" trace a.jsonl --to png b
 expect 2 "--robot is required" body-schema generate --samples 3 --out x
 expect 2 "nothing to import" memory import --dir "$tmp/m"
 expect 2 "A subcommand is required" memory
+# Deployments of several nodes: the node is asked for, and named.
+expect 1 "describes 3 nodes (action, cognition, perception): run one with --node NAME" \
+  run --deployment config/deployments/three_nodes.ini
+expect 1 "has no node 'brain' (its nodes: action, cognition, perception)" \
+  run --deployment config/deployments/three_nodes.ini --node brain
+expect 1 "describes one node: --node is for a file with [node.NAME] sections" \
+  run --deployment config/deployments/single_node.ini --node cell
+expect 1 "describes one node: run it with 'darwin run --deployment" \
+  launch --deployment config/deployments/single_node.ini
+expect 2 "give FILE --to perfetto|mermaid OUT, or 'merge'" trace
+printf '[darwin]\nrequest-timeout=5s\n[node.a]\nport=7001\nactors=["hubs"]\n[node.b]\nport=7001\nactors=["hubs"]\n' >"$tmp/twice.ini"
+expect 1 "service 'hubs' is placed on node a and on node b" \
+  run --deployment "$tmp/twice.ini" --node a
+printf '[darwin]\nrequest-timeout=5s\n[node.a]\nport=7001\nactors=["hubs"]\noptions=["memory.bogus=1"]\n' >"$tmp/opt.ini"
+expect 1 "[node.a] option 'memory.bogus=1': unknown option darwin.memory.bogus" \
+  run --deployment "$tmp/opt.ini" --node a
+# systemd units, one per node.
+expect 0 "wrote $tmp/units/darwin-action.service" \
+  launch --deployment config/deployments/three_nodes.ini --systemd "$tmp/units"
+if grep -q "^Restart=on-failure" "$tmp/units/darwin-cognition.service" &&
+  grep -q -- "--node cognition --wait" "$tmp/units/darwin-cognition.service"; then
+  passed=$((passed + 1))
+else
+  echo "FAIL: the cognition unit:"
+  cat "$tmp/units/darwin-cognition.service"
+  failed=$((failed + 1))
+fi
 
 expect 1 "does not exist" memory list --dir "$tmp/nonexistent"
 expect 1 "fuse_bux" world show --scene fuse_bux
