@@ -2,6 +2,7 @@
 /// `darwin trace`: a node's JSON-lines message trace as Chrome trace JSON
 /// (Perfetto) or a Mermaid sequence diagram.
 
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -16,6 +17,12 @@
 namespace darwin::cli {
 
 namespace {
+
+std::string shift_text(int64_t ns) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%+.3f ms", static_cast<double>(ns) / 1e6);
+  return buf;
+}
 
 // `darwin trace merge A.jsonl B.jsonl ... --out M`: one timeline.
 void add_trace_merge(CLI::App* trace, action& act) {
@@ -53,9 +60,9 @@ void add_trace_merge(CLI::App* trace, action& act) {
                              ? std::string{"no request with the others: "
                                            "its own clock"}
                              : std::string{"the reference clock"})
-                        : std::to_string(static_cast<double>(a.offset_ns) / 1e6)
-                            + " ms to " + a.reference + "'s clock, from "
-                            + std::to_string(a.pairs) + " request(s)")
+                        : shift_text(a.offset_ns) + " to " + a.reference
+                            + "'s clock, from " + std::to_string(a.pairs)
+                            + " request(s)")
                   << "\n";
       std::cout << "wrote " << o->out << " (" << merged.size() << " records of "
                 << traces.size() << " nodes)\n";
