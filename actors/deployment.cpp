@@ -10,9 +10,13 @@
 
 #include <caf/actor_system_config.hpp>
 #include <caf/config_value.hpp>
+#include <caf/io/middleman.hpp>
+#include <caf/openssl/manager.hpp>
 #include <caf/settings.hpp>
 
 #include "actors/node.hpp"
+#include "io/net/tls.hpp"
+#include "io/rpc/line_server.hpp"
 
 namespace darwin {
 
@@ -206,6 +210,46 @@ std::vector<peer_spec> node_peers(const std::vector<deployment_node>& nodes,
     peers.push_back(std::move(p));
   }
   return peers;
+}
+
+std::string configure_links(node_config& cfg) {
+  auto& v = cfg.values;
+  if (v.net_connection_timeout <= v.net_heartbeat)
+    return "darwin.net.connection-timeout must be longer than "
+           "darwin.net.heartbeat (a few heartbeats)";
+  if (!v.net_allow_plain_remote && v.net_tls_dir.empty()) {
+    if (v.net_port != 0 && !io::is_loopback(v.net_host))
+      return "darwin.net.host " + v.net_host
+             + " is not a loopback address: a node listens beyond loopback "
+               "only over TLS (darwin.net.tls-dir, made by 'darwin certs'), "
+               "or with darwin.net.allow-plain-remote=true";
+    for (const auto& p : v.peers)
+      if (!io::is_loopback(p.host))
+        return "peer '" + p.name + "' is at " + p.host
+               + ", not a loopback address: links beyond loopback use TLS "
+                 "(darwin.net.tls-dir, made by 'darwin certs'), or "
+                 "darwin.net.allow-plain-remote=true";
+  }
+  if (!v.net_tls_dir.empty()) {
+    const auto files = io::tls_files_in(v.net_tls_dir, v.node);
+    if (auto why = io::check_tls_files(files, v.node); !why.empty())
+      return "darwin.net.tls-dir " + v.net_tls_dir + ": " + why;
+    v.net_tls = true;
+    cfg.openssl_cafile = files.ca;
+    cfg.openssl_certificate = files.cert;
+    cfg.openssl_key = files.key;
+  }
+  if (v.net_port != 0 || !v.peers.empty()) {
+    // Nodes talk through CAF's middleman (BASP over TCP). Heartbeats go
+    // both ways: a peer that stops (SIGSTOP, a hung machine) is lost after
+    // the connection timeout; every node of a deployment gets the same.
+    cfg.load<caf::io::middleman>();
+    cfg.set("middleman.heartbeat-interval", v.net_heartbeat);
+    cfg.set("middleman.connection-timeout", v.net_connection_timeout);
+    if (v.net_tls)
+      cfg.load<caf::openssl::manager>();
+  }
+  return {};
 }
 
 } // namespace darwin

@@ -47,4 +47,14 @@ node_arguments(const std::vector<deployment_node>& nodes,
 std::vector<peer_spec> node_peers(const std::vector<deployment_node>& nodes,
                                   const std::string& name);
 
+class node_config;
+
+/// The links of a node to its peers, after its options are parsed: checks
+/// the heartbeat settings, refuses addresses beyond loopback without TLS
+/// (unless darwin.net.allow-plain-remote), checks the node's certificate
+/// files (darwin.net.tls-dir) and loads CAF's middleman (and OpenSSL
+/// module) with the same heartbeats as every node. Returns why the node
+/// cannot start, or "".
+std::string configure_links(node_config& cfg);
+
 } // namespace darwin

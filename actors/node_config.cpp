@@ -13,18 +13,14 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
-#include <caf/io/middleman.hpp>
-#include <caf/openssl/manager.hpp>
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
 
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "io/log/log.hpp"
-#include "io/net/tls.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
-#include "io/rpc/line_server.hpp"
 #include "io/world/world.hpp"
 #include "messages/registry.hpp"
 #include "neural/memory/episodic_memory.hpp"
@@ -496,41 +492,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
              + ": a node of a deployment has its section's name";
     v.peers = node_peers(nodes, node_name);
   }
-  if (v.net_connection_timeout <= v.net_heartbeat)
-    return "darwin.net.connection-timeout must be longer than "
-           "darwin.net.heartbeat (a few heartbeats)";
-  if (!v.net_allow_plain_remote && v.net_tls_dir.empty()) {
-    if (v.net_port != 0 && !io::is_loopback(v.net_host))
-      return "darwin.net.host " + v.net_host
-             + " is not a loopback address: a node listens beyond loopback "
-               "only over TLS (darwin.net.tls-dir, made by 'darwin certs'), "
-               "or with darwin.net.allow-plain-remote=true";
-    for (const auto& p : v.peers)
-      if (!io::is_loopback(p.host))
-        return "peer '" + p.name + "' is at " + p.host
-               + ", not a loopback address: links beyond loopback use TLS "
-                 "(darwin.net.tls-dir, made by 'darwin certs'), or "
-                 "darwin.net.allow-plain-remote=true";
-  }
-  if (!v.net_tls_dir.empty()) {
-    const auto files = io::tls_files_in(v.net_tls_dir, v.node);
-    if (auto why = io::check_tls_files(files, v.node); !why.empty())
-      return "darwin.net.tls-dir " + v.net_tls_dir + ": " + why;
-    v.net_tls = true;
-    cfg.openssl_cafile = files.ca;
-    cfg.openssl_certificate = files.cert;
-    cfg.openssl_key = files.key;
-  }
-  if (v.net_port != 0 || !v.peers.empty()) {
-    // Nodes talk through CAF's middleman (BASP over TCP). Heartbeats go
-    // both ways: a peer that stops (SIGSTOP, a hung machine) is lost after
-    // the connection timeout; every node of a deployment gets the same.
-    cfg.load<caf::io::middleman>();
-    cfg.set("middleman.heartbeat-interval", v.net_heartbeat);
-    cfg.set("middleman.connection-timeout", v.net_connection_timeout);
-    if (v.net_tls)
-      cfg.load<caf::openssl::manager>();
-  }
+  if (auto msg = configure_links(cfg); !msg.empty())
+    return msg;
   if (v.memory_context_per_episode > v.memory_context_units
       || (v.memory_context_units > 0 && v.memory_context_per_episode == 0))
     return "darwin.memory.context-per-episode must be 1 to "
