@@ -65,6 +65,10 @@ template <class F>
 void each_option(node_context& c, F&& f) {
   f(c.node, "node", "name of this node in traces and reports");
   f(c.actors, "actors", "services this node hosts, e.g. [\"hubs\"]");
+  f(c.detached, "detached",
+    "services that run on a thread of their own: their blocking work "
+    "(solves, file syncs, sockets) leaves the shared scheduler threads to "
+    "the others, e.g. [\"pmp\", \"memory\"]");
   f(c.request_timeout, "request-timeout",
     "time limit of every request between actors");
   f(c.max_restarts, "max-restarts",
@@ -529,6 +533,9 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
       if (v.actors[i] == v.actors[k])
         return "darwin.actors names service '" + v.actors[i]
                + "' twice: each service runs once per node";
+  for (auto& name : v.detached)
+    if (builtin_services().count(name) == 0)
+      return "darwin.detached names unknown service '" + name + "'";
   for (auto& name : v.actors)
     if (builtin_services().count(name) == 0) {
       std::string known;

@@ -33,7 +33,10 @@ struct peer_spec {
 /// option table in actors/node_config.cpp (its key, help and range).
 struct node_context {
   std::string node = "local";
-  std::vector<std::string> actors;      ///< the services this node hosts
+  std::vector<std::string> actors; ///< the services this node hosts
+  /// Services that run on a thread of their own (their blocking work then
+  /// leaves the node's shared scheduler threads to the others).
+  std::vector<std::string> detached;
   std::string on_escalation = "report"; ///< or "shutdown"
   std::string trace; ///< JSON-lines file of every message ("": off)
   /// Each traced message's content too (the costly part of a record).

@@ -22,6 +22,7 @@
 ///                  (escalated): every request -> errc::escalated
 /// ```
 
+#include <algorithm>
 #include <deque>
 #include <functional>
 #include <string>
@@ -340,7 +341,15 @@ service_factory make_service(std::string name,
           info.started_ns = io::trace_sink::now_ns();
           return behavior(self);
         };
-        return front->spawn<impl>(c, name + "~" + std::to_string(generation),
+        // Blocking work (solves, file syncs, sockets) on a thread of its
+        // own when the node says so (darwin.detached), so that the other
+        // services keep the shared scheduler threads.
+        auto label = name + "~" + std::to_string(generation);
+        const auto& d = c->detached;
+        if (std::find(d.begin(), d.end(), name) != d.end())
+          return front->spawn<impl, caf::detached>(
+            c, std::move(label), typename impl::init_fn{init});
+        return front->spawn<impl>(c, std::move(label),
                                   typename impl::init_fn{init});
       };
       return caf::actor_cast<caf::actor>(
