@@ -70,7 +70,12 @@ pid_t serve(uint16_t port, const std::string& tls_dir) {
     return pid;
   bench_config cfg{tls_dir, "server"};
   caf::actor_system sys{cfg};
-  auto dir = spawn_directory(sys, context("server"));
+  // The directory of a node with the simulated cell: its world renders the
+  // RGB-D frames the client grabs across the link.
+  auto ctx = std::make_shared<node_context>();
+  ctx->node = "server";
+  ctx->actors = {"world"};
+  auto dir = start_node(sys, ctx, {"world"}).directory;
   auto ok = tls_dir.empty()
               ? sys.middleman().publish(dir, port, "127.0.0.1", true)
               : caf::openssl::publish(dir, port, "127.0.0.1", true);
@@ -173,6 +178,8 @@ int main(int argc, char** argv) {
   const pid_t plain = serve(plain_port, "");
   const pid_t tls = serve(tls_port, tls_dir);
   std::vector<row> rows;
+  std::vector<row> frames;
+  std::size_t frame_bytes = 0;
   double notice_ms = -1;
   {
     bench_config cfg{tls_dir, "client"};
@@ -199,6 +206,56 @@ int main(int argc, char** argv) {
       cross.insert(cross.end(), b.begin(), b.end());
       over_tls.insert(over_tls.end(), c.begin(), c.end());
     }
+    // An RGB-D frame (640x480 colour + depth, rendered by the world) grabbed
+    // from a world in this process and from the server's, across the link.
+    auto wctx = std::make_shared<node_context>();
+    wctx->node = "client-cell";
+    wctx->actors = {"world"};
+    auto cell = start_node(sys, wctx, {"world"});
+    auto world_of = [&](const directory_actor& d) {
+      world_actor w;
+      for (int k = 0; k < 200 && !w; ++k) {
+        caf::scoped_actor s{sys};
+        s->request(d, std::chrono::seconds(10), lookup_atom::value,
+                   std::string{"world"})
+          .receive([&](caf::actor& a) { w = caf::actor_cast<world_actor>(a); },
+                   [](caf::error&) {});
+        if (!w)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      return w;
+    };
+    auto grab_ms = [&](const world_actor& w, int frames, std::size_t& bytes) {
+      caf::scoped_actor s{sys};
+      std::vector<double> ms;
+      for (int k = 0; k < frames; ++k) {
+        const auto t0 = clock_type::now();
+        s->request(w, std::chrono::seconds(30), grab_atom::value)
+          .receive(
+            [&](rgbd_image& img) {
+              bytes = img.colour_bgr.size() + img.depth.size() * 2;
+            },
+            [](caf::error& e) {
+              std::fprintf(stderr, "grab: %s\n", describe(e).c_str());
+            });
+        ms.push_back(
+          std::chrono::duration<double, std::milli>(clock_type::now() - t0)
+            .count());
+      }
+      return ms;
+    };
+    std::size_t bytes = 0;
+    auto local_world = world_of(cell.directory);
+    auto remote_world = world_of(remote);
+    grab_ms(local_world, 3, bytes);
+    grab_ms(remote_world, 3, bytes);
+    auto g_in =
+      summary("RGB-D frame, in-process", grab_ms(local_world, 30, bytes));
+    auto g_cross =
+      summary("RGB-D frame, cross-process", grab_ms(remote_world, 30, bytes));
+    caf::anon_send_exit(cell.root, caf::exit_reason::user_shutdown);
+    frames = {g_in, g_cross};
+    frame_bytes = bytes;
     rows.push_back(summary("in-process", in));
     rows.push_back(summary("cross-process, loopback", cross));
     rows.push_back(summary("cross-process, loopback, TLS", over_tls));
@@ -229,5 +286,13 @@ int main(int argc, char** argv) {
   std::printf("  TLS / plain (median): %.2f\n",
               rows[2].median / rows[1].median);
   std::printf("kill -9 of the peer -> down message here: %.2f ms\n", notice_ms);
+  std::printf("an RGB-D frame (%.2f MB, rendered by the world service), 30 "
+              "grabs each:\n",
+              static_cast<double>(frame_bytes) / 1e6);
+  for (const auto& r : frames)
+    std::printf("  %-30s %8.2f ms median %8.2f ms p95\n", r.what, r.median,
+                r.p95);
+  std::printf("  the link adds %.2f ms per frame (median)\n",
+              frames[1].median - frames[0].median);
   return 0;
 }
