@@ -78,9 +78,12 @@ end_launch() { # the console's exit code: 0, or 1 when a line failed
     exit 1
   fi
 }
-# The console's goal lines without the wall time (it varies).
+# The console's goal lines without the wall time (it varies) and without
+# the "goal N: ..." acceptance line, which the console shows only when the
+# observer's progress comes after its reply (seen under ASan across nodes).
 outcome() {
   grep -E '^(memory:|observer:|          )' "$1" |
+    grep -vE '^observer: goal [0-9]+: ' |
     sed -E 's/wall time [^)]*\)/wall time -)/'
 }
 
