@@ -1,6 +1,7 @@
 #include "neural/memory/planner.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <set>
 
 #ifdef _OPENMP
@@ -320,44 +321,30 @@ bool read_memory(std::vector<int> sheet, recalled_memory& m) {
 
 // 1. RememberPast: every cue through the recall dynamics, the distinct
 // readable memories kept (at most p.max_memories) in res.memories.
+//
+// The recalls are independent (the memory is only read, each thread
+// writes its own workspace): the threads of one parallel region take the
+// next cue from a shared counter, and whoever finishes a recall takes every
+// finished one in the cues' order (under a lock), so the outcome is the
+// sequential one; once max_memories are kept no cue is taken any more (at
+// most threads - 1 recalls are wasted). One region per plan, not one per
+// few cues: where the node's cores are shared, a thread the kernel has set
+// aside delays the plan once, at the region's end, not at every barrier.
 void remember_past(const episodic_memory& mem,
                    const std::vector<std::vector<int>>& cues,
                    const planner_params& p, plan_workspace& ws,
                    plan_result& res) {
-  // The recalls are independent: a few at a time run in parallel (the
-  // memory is only read, each thread writes its own workspace), then are
-  // taken in the cues' order, so the outcome is the sequential one; at most
-  // chunk - 1 recalls past the last memory needed are wasted.
   std::set<std::vector<int>> seen_memory;
-  constexpr std::size_t chunk = 4;
-#ifdef _OPENMP
-  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
-#else
-  const std::size_t threads = 1;
-#endif
-  if (ws.recalls.size() < threads)
-    ws.recalls.resize(threads);
-  std::vector<std::vector<int>> recalled(chunk);
-  for (std::size_t first = 0; first < cues.size(); first += chunk) {
-    if (static_cast<int>(res.memories.size()) >= p.max_memories)
-      break;
-    const auto n = static_cast<long>(std::min(chunk, cues.size() - first));
-    // Cues come from stored sheets: recall has nothing to throw for them.
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long i = 0; i < n; ++i) {
-#ifdef _OPENMP
-      auto& mine = ws.recalls[static_cast<std::size_t>(omp_get_thread_num())];
-#else
-      auto& mine = ws.recalls[0];
-#endif
-      const auto k = static_cast<std::size_t>(i);
-      recalled[k] = mem.recall(cues[first + k], mine, p.recall).active;
-    }
-    for (long i = 0; i < n; ++i) {
-      if (static_cast<int>(res.memories.size()) >= p.max_memories)
-        break;
+  std::vector<std::vector<int>> recalled(cues.size());
+  std::vector<char> done(cues.size(), 0);
+  std::size_t taken = 0;    // cues handed out (under the lock)
+  std::size_t consumed = 0; // cues taken in order (under the lock)
+  bool enough = static_cast<int>(res.memories.size()) >= p.max_memories;
+  // Under the lock: the finished recalls at the front, in order.
+  auto consume = [&] {
+    while (!enough && consumed < cues.size() && done[consumed]) {
       ++res.cues;
-      auto got = std::move(recalled[static_cast<std::size_t>(i)]);
+      auto got = std::move(recalled[consumed++]);
       if (got.empty() || !seen_memory.insert(got).second)
         continue;
       recalled_memory m;
@@ -365,6 +352,40 @@ void remember_past(const episodic_memory& mem,
         continue;
       ++res.recalls;
       res.memories.push_back(std::move(m));
+      enough = static_cast<int>(res.memories.size()) >= p.max_memories;
+    }
+  };
+#ifdef _OPENMP
+  const int threads =
+    std::max(1, std::min(p.threads > 0 ? p.threads : omp_get_max_threads(),
+                         static_cast<int>(cues.size())));
+#else
+  const int threads = 1;
+#endif
+  if (ws.recalls.size() < static_cast<std::size_t>(threads))
+    ws.recalls.resize(static_cast<std::size_t>(threads));
+  std::mutex lock;
+  // Cues come from stored sheets: recall has nothing to throw for them.
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+#ifdef _OPENMP
+    auto& mine = ws.recalls[static_cast<std::size_t>(omp_get_thread_num())];
+#else
+    auto& mine = ws.recalls[0];
+#endif
+    for (;;) {
+      std::size_t k = 0;
+      {
+        std::lock_guard<std::mutex> hold(lock);
+        if (enough || taken == cues.size())
+          break;
+        k = taken++;
+      }
+      auto active = mem.recall(cues[k], mine, p.recall).active;
+      std::lock_guard<std::mutex> hold(lock);
+      recalled[k] = std::move(active);
+      done[k] = 1;
+      consume();
     }
   }
 }

@@ -47,6 +47,8 @@ struct planner_params {
   double floor = 0.25;     ///< top-down activity zeroed below this
   double win = 0.4;        ///< sum of top-down activity to win
   int explore_action = 10; ///< "observe": the exploration row's action
+  /// Threads of a plan request's recalls (0: OpenMP's default, the cores).
+  int threads = 0;
 };
 
 /// A recalled memory and its value.

@@ -26,16 +26,28 @@
 ///       [--context-units H] [--context-per-episode K] [--steps K]
 ///       [--alpha A] [--beta B] [--dt DT] [--rest U]
 ///       [--kernels portable|avx2|avx512] [--passes N] [--plans-only]
+///       [--shared-cores [--rounds N]]
+///
+/// --shared-cores: at 235 episodes only, the plan requests with one
+/// recall thread and with one per core, on an idle machine and with one
+/// or two other threads of this process spinning (services busy on the
+/// node's cores), the six in turn for --rounds rounds (5): mean, median
+/// and max per plan request of each, over every round.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Core>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "neural/memory/episodic_memory.hpp"
 #include "neural/memory/planner.hpp"
@@ -128,7 +140,9 @@ struct options {
   unsigned seed = 7;
   bool chosen = false; // --kernels given
   int passes = 3;
-  bool plans_only = false; // --plans-only: the plan requests alone
+  bool plans_only = false;   // --plans-only: the plan requests alone
+  bool shared_cores = false; // --shared-cores
+  int rounds = 5;            // of --shared-cores
   recall_params params;
   storage_params storage;
 };
@@ -158,6 +172,10 @@ bool parse(int argc, char** argv, options& o) {
       o.passes = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--plans-only"))
       o.plans_only = true;
+    else if (!std::strcmp(argv[i], "--shared-cores"))
+      o.shared_cores = true;
+    else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
+      o.rounds = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--kernels") && i + 1 < argc) {
       try {
         use_recall_kernels(recall_kernels_named(argv[++i]));
@@ -168,11 +186,11 @@ bool parse(int argc, char** argv, options& o) {
       o.chosen = true;
     } else {
       std::fprintf(
-        stderr,
-        "usage: bench_memory [--dense-max P] [--seed S] "
-        "[--context-units H] [--context-per-episode K] [--steps K] "
-        "[--alpha A] [--beta B] [--dt DT] [--rest U] "
-        "[--kernels portable|avx2|avx512] [--passes N] [--plans-only]\n");
+        stderr, "usage: bench_memory [--dense-max P] [--seed S] "
+                "[--context-units H] [--context-per-episode K] [--steps K] "
+                "[--alpha A] [--beta B] [--dt DT] [--rest U] "
+                "[--kernels portable|avx2|avx512] [--passes N] [--plans-only] "
+                "[--shared-cores [--rounds N]]\n");
       return false;
     }
   }
@@ -349,6 +367,76 @@ void bench_size(int P, const options& o, recall_kernels kernels, bool both) {
   plan_requests(episodes, mem, P);
 }
 
+// --shared-cores: the plan requests of plan_requests at P = 235 with 1 and
+// with every core's recall thread, idle and beside 1 or 2 spinning threads,
+// in turn (one round: the six once each), timed per plan request.
+void shared_cores(const options& o) {
+  constexpr int P = 235;
+  synthetic_world world(o.seed);
+  const auto episodes = world.episodes(P);
+  episodic_memory mem(o.storage);
+  for (const auto& e : episodes)
+    mem.store(encode(e));
+#ifdef _OPENMP
+  const int cores = omp_get_max_threads();
+#else
+  const int cores = 1;
+#endif
+  struct variant {
+    int threads;
+    int busy; // spinning threads beside the plans
+    std::vector<double> ms;
+  };
+  std::vector<variant> vs;
+  for (int busy : {0, 1, 2})
+    for (int threads : {1, cores})
+      vs.push_back({threads, busy, {}});
+  plan_workspace ws;
+  for (int round = 0; round < o.rounds; ++round)
+    for (variant& v : vs) {
+      std::atomic<bool> stop{false};
+      std::vector<std::thread> spinners;
+      for (int i = 0; i < v.busy; ++i)
+        spinners.emplace_back([&stop] {
+          volatile unsigned long x = 0;
+          while (!stop.load(std::memory_order_relaxed))
+            x = x + 1;
+        });
+      planner_params p; // threads 0: OpenMP's count, set here
+#ifdef _OPENMP
+      omp_set_num_threads(v.threads);
+#endif
+      for (std::size_t k = 0; k < episodes.size(); k += 5) {
+        plan_query q;
+        for (const auto& row : episodes[k]) {
+          if (row.kind == row_kind::root_goal)
+            q.goal_action = row.payload[0];
+          if (row.kind == row_kind::goal_object)
+            q.goal_object = row.payload;
+        }
+        q.scene = {q.goal_object};
+        v.ms.push_back(1e3 * timed([&] { make_plan(mem, q, p, ws); }));
+      }
+      stop = true;
+      for (auto& t : spinners)
+        t.join();
+    }
+  std::printf(
+    "plan requests at P = %d, %d rounds of %zu each, the variants "
+    "in turn (%d cores)\n\n| recall threads | threads spinning "
+    "beside | mean ms | median ms | max ms |\n|---|---|---|---|---|\n",
+    P, o.rounds, vs[0].ms.size() / static_cast<std::size_t>(o.rounds), cores);
+  for (variant& v : vs) {
+    double sum = 0;
+    for (double m : v.ms)
+      sum += m;
+    std::sort(v.ms.begin(), v.ms.end());
+    std::printf("| %d | %d | %.1f | %.1f | %.1f |\n", v.threads, v.busy,
+                sum / static_cast<double>(v.ms.size()), v.ms[v.ms.size() / 2],
+                v.ms.back());
+  }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -358,6 +446,10 @@ int main(int argc, char** argv) {
   // Without --kernels on a CPU with AVX-512: the AVX2 kernels side by side.
   const recall_kernels kernels = recall_kernels_in_use();
   const bool both = !o.chosen && kernels == recall_kernels::avx512;
+  if (o.shared_cores) {
+    shared_cores(o);
+    return 0;
+  }
   std::printf("recall: alpha %g beta %g dt %g lambda %g steps %d; context: %d "
               "units, %d per episode, alpha %g beta %g rest %g; seed %u; "
               "kernels %s%s\n\n",

@@ -416,3 +416,53 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
   CHECK(plans == 47);
   CHECK(right == plans);
 }
+
+TEST_CASE("a plan request's recalls in parallel give what one thread gives, "
+          "whatever the thread count",
+          "[neural][memory][planner]") {
+  // The recalls run in one parallel region and are taken in the cues'
+  // order as they finish: the memories kept, their order and the plan must
+  // be the sequential ones (3 threads on 2 cores too: the kernel then sets
+  // threads aside mid-recall).
+  synthetic_world world(7);
+  const auto episodes = world.episodes(100);
+  episodic_memory mem;
+  for (const auto& e : episodes)
+    mem.store(encode(e));
+  int compared = 0;
+  for (std::size_t k = 0; k < episodes.size(); k += 9) {
+    plan_query q;
+    for (const auto& row : episodes[k]) {
+      if (row.kind == row_kind::root_goal)
+        q.goal_action = row.payload[0];
+      if (row.kind == row_kind::goal_object)
+        q.goal_object = row.payload;
+    }
+    q.scene = {q.goal_object};
+    // 15 memories at most (the default), and 3: the stop mid-cues.
+    for (int most : {15, 3}) {
+      planner_params one;
+      one.threads = 1;
+      one.max_memories = most;
+      const auto want = make_plan(mem, q, one);
+      REQUIRE(want.cues > 1);
+      for (int threads : {2, 3, 8}) {
+        planner_params p;
+        p.threads = threads;
+        p.max_memories = most;
+        const auto got = make_plan(mem, q, p);
+        CHECK(got.cues == want.cues);
+        CHECK(got.recalls == want.recalls);
+        REQUIRE(got.memories.size() == want.memories.size());
+        for (std::size_t m = 0; m < want.memories.size(); ++m)
+          CHECK(got.memories[m].sheet == want.memories[m].sheet);
+        CHECK(got.sources == want.sources);
+        REQUIRE(got.steps.size() == want.steps.size());
+        for (std::size_t s = 0; s < want.steps.size(); ++s)
+          CHECK(got.steps[s].action == want.steps[s].action);
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared == 72);
+}
