@@ -54,7 +54,8 @@ add_library(darwin_io STATIC
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp
-  net/tls.cpp)
+  net/tls.cpp
+  process/child_process.cpp)
 darwin_public_headers(darwin_io)
 target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io

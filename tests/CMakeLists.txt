@@ -53,7 +53,7 @@ darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/openni_test.cpp io/align_test.cpp io/controller_test.cpp
             io/fuzz_test.cpp io/numbers_test.cpp io/backends_test.cpp
             io/observer_test.cpp io/synergy_test.cpp io/learning_test.cpp
-            io/teaching_test.cpp)
+            io/teaching_test.cpp io/child_process_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io)
@@ -126,8 +126,9 @@ add_test(NAME learning_restart_process
 set_tests_properties(learning_restart_process PROPERTIES TIMEOUT 300)
 
 # The three-node deployment as real processes on loopback (darwin launch):
-# the same outcome as one node, and a fault test per node (docs/distribution.md).
-foreach(mode same action perception cognition stop)
+# the same outcome as one node, a fault test per node, and a store retried
+# after its memory node died (docs/distribution.md).
+foreach(mode same action perception cognition stop store)
   add_test(NAME nodes_${mode}_process
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/nodes_test.sh
                    $<TARGET_FILE:darwin> ${mode})

@@ -4,21 +4,15 @@
 /// restart-intensity limit, all stopped on Ctrl-C; or, for several
 /// machines, one systemd unit per node (`--systemd DIR`).
 
-#include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <deque>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <poll.h>
-#include <signal.h>
 #include <string>
-#include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +22,7 @@
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "io/log/log.hpp"
+#include "io/process/child_process.hpp"
 
 namespace darwin::cli {
 
@@ -54,25 +49,14 @@ extern "C" void on_stop_signal(int sig) {
 
 struct node_process {
   std::string name;
-  pid_t pid = -1;
-  int out = -1; ///< its stdout and stderr (not for the console's node)
-  std::string partial;
+  io::child_process process;
   std::ofstream log;
-  bool console = false; ///< this start has the console
+  bool console = false; ///< this start has the console (shares the terminal)
   bool gave_up = false;
   std::deque<clock_type::time_point> restarts;
   uint32_t max_restarts = 5;
   clock_type::duration window = std::chrono::seconds(10);
 };
-
-std::string self_exe() {
-  std::error_code ec;
-  auto p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec)
-    throw std::runtime_error("cannot find the darwin executable: "
-                             + ec.message());
-  return p.string();
-}
 
 std::vector<std::string> node_command(const std::string& exe,
                                       const std::string& deployment,
@@ -95,45 +79,9 @@ std::vector<std::string> node_command(const std::string& exe,
 }
 
 void start(node_process& n, const std::vector<std::string>& args) {
-  int fds[2] = {-1, -1};
-  if (!n.console && pipe2(fds, O_CLOEXEC) != 0)
-    throw std::runtime_error(std::string{"pipe: "} + std::strerror(errno));
-  const pid_t pid = fork();
-  if (pid < 0)
-    throw std::runtime_error(std::string{"fork: "} + std::strerror(errno));
-  if (pid == 0) {
-    // The child: its own signal mask and dispositions, its output into the
-    // pipe, no console input unless it is the console's node.
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    if (!n.console) {
-      dup2(fds[1], 1);
-      dup2(fds[1], 2);
-      int null_fd = open("/dev/null", O_RDONLY);
-      if (null_fd >= 0)
-        dup2(null_fd, 0);
-      // So that Ctrl-C at the terminal reaches the launcher only, which
-      // stops the nodes in order.
-      setpgid(0, 0);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "darwin launch: cannot run %s: %s\n", argv[0],
-                 std::strerror(errno));
-    _exit(127);
-  }
-  if (!n.console) {
-    close(fds[1]);
-    n.out = fds[0];
-  }
-  n.pid = pid;
-  log::info("node '" + n.name + "' started (pid " + std::to_string(pid)
+  n.process.start(args, n.console);
+  log::info("node '" + n.name + "' started (pid "
+            + std::to_string(n.process.pid())
             + (n.console ? ", the console" : "") + ")");
 }
 
@@ -146,36 +94,7 @@ void emit(node_process& n, const std::string& line) {
 }
 
 void drain(node_process& n) {
-  char buf[4096];
-  for (;;) {
-    const ssize_t got = read(n.out, buf, sizeof buf);
-    if (got <= 0) {
-      if (got == 0 || (errno != EINTR && errno != EAGAIN)) {
-        if (!n.partial.empty())
-          emit(n, std::exchange(n.partial, {}));
-        close(n.out);
-        n.out = -1;
-      }
-      return;
-    }
-    n.partial.append(buf, static_cast<std::size_t>(got));
-    for (auto nl = n.partial.find('\n'); nl != std::string::npos;
-         nl = n.partial.find('\n')) {
-      emit(n, n.partial.substr(0, nl));
-      n.partial.erase(0, nl + 1);
-    }
-    if (got < static_cast<ssize_t>(sizeof buf))
-      return;
-  }
-}
-
-std::string exit_text(int status) {
-  if (WIFEXITED(status))
-    return "exited with " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status))
-    return std::string{"killed by signal "} + std::to_string(WTERMSIG(status))
-           + " (" + strsignal(WTERMSIG(status)) + ")";
-  return "ended";
+  n.process.drain([&n](const std::string& line) { emit(n, line); });
 }
 
 /// The restart-intensity rule of the actors' supervisors, per node: at
@@ -191,38 +110,16 @@ bool may_restart(node_process& n) {
 }
 
 void stop_all(std::vector<node_process>& nodes) {
+  std::vector<io::child_process*> children;
   for (auto& n : nodes)
-    if (n.pid > 0)
-      kill(n.pid, SIGTERM);
-  const auto deadline = clock_type::now() + std::chrono::seconds(10);
-  for (;;) {
-    bool left = false;
-    for (auto& n : nodes) {
-      if (n.pid <= 0)
-        continue;
-      int status = 0;
-      if (waitpid(n.pid, &status, WNOHANG) == n.pid) {
-        if (n.out >= 0)
-          drain(n);
-        n.pid = -1;
-      } else {
-        left = true;
-      }
-    }
-    if (!left)
-      return;
-    if (clock_type::now() > deadline) {
-      for (auto& n : nodes)
-        if (n.pid > 0) {
-          log::warn("node '" + n.name + "' did not stop within 10 s: killed");
-          kill(n.pid, SIGKILL);
-          waitpid(n.pid, nullptr, 0);
-          n.pid = -1;
-        }
-      return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+    children.push_back(&n.process);
+  io::stop_children(
+    children, std::chrono::seconds(10),
+    [&](std::size_t k, const std::string& line) { emit(nodes[k], line); },
+    [&](std::size_t k) {
+      log::warn("node '" + nodes[k].name
+                + "' did not stop within 10 s: killed");
+    });
 }
 
 std::string unit_name(const std::string& node) {
@@ -233,7 +130,7 @@ int write_systemd(const launch_options& o,
                   const std::vector<deployment_node>& nodes,
                   const std::vector<node_config>& configs) {
   fs::create_directories(o.systemd);
-  const auto exe = self_exe();
+  const auto exe = io::self_executable();
   const auto file = fs::absolute(o.deployment).string();
   const auto cwd = fs::current_path().string();
   for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -315,7 +212,7 @@ int launch(const launch_options& o, std::vector<std::string> extra) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  const auto exe = self_exe();
+  const auto exe = io::self_executable();
   std::vector<node_process> procs(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     auto& n = procs[k];
@@ -353,24 +250,19 @@ int launch(const launch_options& o, std::vector<std::string> extra) {
     }
     std::vector<pollfd> fds;
     for (auto& n : procs)
-      if (n.out >= 0)
-        fds.push_back({n.out, POLLIN, 0});
+      if (n.process.output() >= 0)
+        fds.push_back({n.process.output(), POLLIN, 0});
     poll(fds.data(), fds.size(), 100);
     for (auto& n : procs)
-      if (n.out >= 0)
-        for (auto& f : fds)
-          if (f.fd == n.out && (f.revents & (POLLIN | POLLHUP)) != 0)
-            drain(n);
+      for (auto& f : fds)
+        if (f.fd == n.process.output() && (f.revents & (POLLIN | POLLHUP)) != 0)
+          drain(n);
     for (auto& n : procs) {
-      if (n.pid <= 0)
-        continue;
       int status = 0;
-      if (waitpid(n.pid, &status, WNOHANG) != n.pid)
+      if (!n.process.reap(status))
         continue;
-      if (n.out >= 0)
-        drain(n);
-      n.pid = -1;
-      const auto how = exit_text(status);
+      drain(n);
+      const auto how = io::exit_text(status);
       if (n.console && WIFEXITED(status)) {
         // The console's input ended (quit, end of script): the run is over.
         rc = WEXITSTATUS(status);
@@ -403,7 +295,7 @@ int launch(const launch_options& o, std::vector<std::string> extra) {
     }
     bool any = false;
     for (auto& n : procs)
-      any = any || n.pid > 0;
+      any = any || n.process.running();
     if (!any && !done) {
       log::info("every node has ended");
       break;
