@@ -234,7 +234,6 @@ std::string configure_links(node_config& cfg) {
     const auto files = io::tls_files_in(v.net_tls_dir, v.node);
     if (auto why = io::check_tls_files(files, v.node); !why.empty())
       return "darwin.net.tls-dir " + v.net_tls_dir + ": " + why;
-    v.net_tls = true;
     cfg.openssl_cafile = files.ca;
     cfg.openssl_certificate = files.cert;
     cfg.openssl_key = files.key;
@@ -246,7 +245,7 @@ std::string configure_links(node_config& cfg) {
     cfg.load<caf::io::middleman>();
     cfg.set("middleman.heartbeat-interval", v.net_heartbeat);
     cfg.set("middleman.connection-timeout", v.net_connection_timeout);
-    if (v.net_tls)
+    if (v.tls())
       cfg.load<caf::openssl::manager>();
   }
   return {};

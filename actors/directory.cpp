@@ -78,9 +78,28 @@ caf::behavior tls_error_sweeper(caf::event_based_actor* self) {
   };
 }
 
+/// Where a peer stands (peer_status::state names it).
+enum class peer_state { waiting, dialing, up, lost, refused };
+
+const char* name_of(peer_state s) {
+  switch (s) {
+  case peer_state::waiting:
+    return "waiting";
+  case peer_state::dialing:
+    return "dialing";
+  case peer_state::up:
+    return "up";
+  case peer_state::lost:
+    return "lost";
+  case peer_state::refused:
+    return "refused";
+  }
+  return "?";
+}
+
 struct peer_link {
   peer_spec spec;
-  std::string state = "waiting"; ///< see peer_status::state
+  peer_state state = peer_state::waiting;
   int64_t since_ns = io::trace_sink::now_ns();
   std::string reason;
   uint32_t losses = 0;
@@ -104,8 +123,8 @@ std::string address_of(const peer_spec& p) {
   return p.host + ":" + std::to_string(p.port);
 }
 
-void set_state(peer_link& p, std::string state, std::string reason = {}) {
-  p.state = std::move(state);
+void set_state(peer_link& p, peer_state state, std::string reason = {}) {
+  p.state = state;
   p.reason = std::move(reason);
   p.since_ns = io::trace_sink::now_ns();
 }
@@ -142,7 +161,7 @@ std::string refusal(directory_impl* self, const peer_link& p,
 }
 
 void refuse(directory_impl* self, peer_link& p, const std::string& why) {
-  set_state(p, "refused", why);
+  set_state(p, peer_state::refused, why);
   if (p.last_logged != why) {
     log::error("peer refused: " + why);
     p.last_logged = why;
@@ -156,7 +175,7 @@ void accept(directory_impl* self, peer_link& p, const peer_hello& h) {
     self->demonitor(p.directory);
   p.directory = h.directory.address();
   self->monitor(h.directory);
-  set_state(p, "up");
+  set_state(p, peer_state::up);
   p.retry = std::chrono::milliseconds(100);
   p.last_logged.clear();
   for (std::size_t k = 0; k < h.services.size(); ++k)
@@ -174,7 +193,7 @@ void accept(directory_impl* self, peer_link& p, const peer_hello& h) {
 }
 
 void redial(directory_impl* self, peer_link& p, const std::string& why) {
-  set_state(p, p.losses > 0 ? "lost" : "dialing", why);
+  set_state(p, p.losses > 0 ? peer_state::lost : peer_state::dialing, why);
   if (p.last_logged != why) {
     log::info(
       "cannot reach peer '" + p.spec.name + "' at " + address_of(p.spec)
@@ -192,14 +211,14 @@ void redial(directory_impl* self, peer_link& p, const std::string& why) {
 
 void dial(directory_impl* self, const std::string& name) {
   auto i = self->state.peers.find(name);
-  if (i == self->state.peers.end() || i->second.state == "up")
+  if (i == self->state.peers.end() || i->second.state == peer_state::up)
     return;
-  if (i->second.state != "lost")
-    set_state(i->second, "dialing", i->second.reason);
+  if (i->second.state != peer_state::lost)
+    set_state(i->second, peer_state::dialing, i->second.reason);
   const auto& spec = i->second.spec;
   // Over TLS the openssl manager's middleman actor connects: both sides
   // present certificates of the deployment's CA.
-  auto mm = self->context().net_tls
+  auto mm = self->context().tls()
               ? self->system().openssl_manager().actor_handle()
               : self->system().middleman().actor_handle();
   self
@@ -244,7 +263,7 @@ void dial(directory_impl* self, const std::string& name) {
             });
       },
       [self, name](caf::error& e) {
-        if (self->context().net_tls)
+        if (self->context().tls())
           clear_tls_errors(self->system());
         auto why = describe(e);
         // CAF says no more than this when TLS fails: say what it means.
@@ -252,9 +271,9 @@ void dial(directory_impl* self, const std::string& name) {
         if (e == caf::sec::disconnect_during_handshake) {
           // A refused handshake is retried slowly: it needs new files, and
           // each failure risks the error-queue drop above.
-          if (self->context().net_tls)
+          if (self->context().tls())
             p.retry = std::chrono::seconds(5);
-          why += self->context().net_tls
+          why += self->context().tls()
                    ? ": the TLS handshake failed - its certificate and this "
                      "node's must come from the same CA (darwin.net.tls-dir), "
                      "and both nodes must use TLS"
@@ -280,7 +299,7 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
     }
   }
   st.ready = ctx.actors.empty();
-  if (ctx.net_tls)
+  if (ctx.tls())
     self->spawn<caf::linked>(tls_error_sweeper);
   self->set_down_handler([self](caf::down_msg& msg) {
     for (auto& [name, p] : self->state.peers) {
@@ -288,7 +307,7 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
         continue;
       p.directory = nullptr;
       ++p.losses;
-      set_state(p, "lost", describe(msg.reason));
+      set_state(p, peer_state::lost, describe(msg.reason));
       log::warn("peer '" + name + "' (" + address_of(p.spec)
                 + ") lost: " + describe(msg.reason)
                 + (p.spec.dial ? "; dialing it again"
@@ -325,7 +344,7 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
         return i->second;
       for (auto& [peer, p] : st.peers)
         if (auto f = p.fronts.find(name); f != p.fronts.end()) {
-          if (p.state == "refused")
+          if (p.state == peer_state::refused)
             return make_error(errc::not_supported,
                               name + " is on node '" + peer
                                 + "', which this node refused: " + p.reason);
@@ -383,7 +402,7 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
         s.host = p.spec.host;
         s.port = p.spec.port;
         s.dials = p.spec.dial;
-        s.state = p.state;
+        s.state = name_of(p.state);
         s.services = p.spec.services;
         s.losses = p.losses;
         s.since_ns = p.since_ns;

@@ -4,10 +4,13 @@
 /// once the new version is on disk. A thin handler over neural/memory and
 /// io/memory; the memory directory is the state that survives restarts.
 
+#include <csignal>
+
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "io/log/log.hpp"
 #include "io/memory/memory_store.hpp"
 #include "neural/memory/planner.hpp"
 
@@ -26,7 +29,8 @@ struct memory_state {
   int version = 0;
   uint64_t recalls = 0;
   mm::planner_params params;
-  mm::plan_workspace workspace; // the plans' recall buffers, kept
+  mm::plan_workspace workspace;  // the plans' recall buffers, kept
+  bool kill_after_store = false; ///< darwin.debug.kill-after-store
 };
 
 using memory_impl = traced_actor<memory_state, memory_actor::base>;
@@ -132,6 +136,13 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
         return make_error(errc::persist_failed,
                           std::string("memory unchanged: ") + err.what());
       }
+      if (st.kill_after_store) { // a fault, for tests
+        log::error("memory: persisted episode " + std::to_string(id)
+                   + " (version " + std::to_string(v)
+                   + "); darwin.debug.kill-after-store kills this process "
+                     "before the acknowledgement");
+        std::raise(SIGKILL);
+      }
       st.mem.store(std::move(active));
       st.notes.push_back(e.note);
       st.keys.push_back(e.key);
@@ -180,6 +191,8 @@ service_factory memory_service() {
         st.keys.push_back(e.key);
       }
       st.params.recall.steps = static_cast<int>(ctx->memory_recall_steps);
+      st.params.threads = static_cast<int>(ctx->memory_recall_threads);
+      st.kill_after_store = ctx->debug_kill_after_store;
       return memory_behavior(self);
     };
     return make_service<memory_actor, memory_state>("memory", behavior)(ctx);

@@ -133,6 +133,8 @@ void each_option(node_context& c, F&& f) {
   f(c.memory_recall_kernels, "memory.recall-kernels",
     "the recall's inner loops: auto (the fastest this CPU has), avx512, "
     "avx2 or portable (the same recalls, at other speeds)");
+  f(c.memory_recall_threads, "memory.recall-threads",
+    "threads of a plan request's recalls (0: one per core)", range{0, 256});
   f(c.world_scene, "world.scene", "the simulated cell's scene (config/scenes)");
   f(c.world_seed, "world.seed", "perturbation seed of the scene (0: none)",
     range{0, std::numeric_limits<uint32_t>::max()});
@@ -180,6 +182,10 @@ void each_option(node_context& c, F&& f) {
   f(c.debug_faults, "debug.faults",
     "accept the console's 'fault NAME' (a service fails as if it threw): "
     "for exercising restarts and escalation, off in production");
+  f(c.debug_kill_after_store, "debug.kill-after-store",
+    "the process kills itself (SIGKILL) once memory has persisted a new "
+    "episode and before it acknowledges it: the worst moment to lose a "
+    "memory node, for the tests of retried stores; off in production");
 }
 
 /// Every option's kind and range by key ("pmp.rpc-port"), and the groups.

@@ -61,7 +61,8 @@ struct node_context {
   /// The deployment's certificates (`darwin certs`): DIR/ca.pem, and
   /// DIR/NODE.pem and DIR/NODE.key of this node. "": links are plain TCP.
   std::string net_tls_dir;
-  bool net_tls = false; ///< net_tls_dir is set (not an option of its own)
+  /// Links use TLS: net_tls_dir is set.
+  bool tls() const { return !net_tls_dir.empty(); }
   /// Listening or dialing beyond loopback without TLS.
   bool net_allow_plain_remote = false;
   /// How long `darwin run` waits for its peers before its console input.
@@ -97,6 +98,8 @@ struct node_context {
   /// The recall's inner loops: "auto" (the fastest this CPU has), or
   /// "avx512", "avx2", "portable" (checked at start-up).
   std::string memory_recall_kernels = "auto";
+  /// Threads of a plan request's recalls (0: one per core).
+  uint32_t memory_recall_threads = 0;
   // Groups darwin.world and darwin.vision.
   std::string world_scene = "fuse_box"; ///< config/scenes/NAME or a path
   uint32_t world_seed = 0;              ///< perturbation seed (0: none)
@@ -135,6 +138,9 @@ struct node_context {
   bool observer_ask_reward = false;
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
   bool debug_faults = false;
+  /// darwin.debug.kill-after-store: the process kills itself (SIGKILL)
+  /// once memory has persisted a new episode, before it acknowledges it.
+  bool debug_kill_after_store = false;
 };
 
 using node_context_ptr = std::shared_ptr<const node_context>;

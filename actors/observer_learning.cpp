@@ -11,6 +11,7 @@
 #include "actors/observer_internal.hpp"
 #include "actors/observer_messages.hpp"
 #include "actors/services.hpp"
+#include "io/log/log.hpp"
 #include "neural/memory/schemas.hpp"
 
 namespace darwin::observer_detail {
@@ -102,6 +103,9 @@ void store_experience(observer_impl* self, const node_context_ptr& ctx,
   auto on_error = [self, ctx, e, what, end, attempt, tell,
                    goal](caf::error& err) {
     if (attempt == 0 && is_loss(err)) {
+      log::warn("observer: the store of goal " + std::to_string(goal)
+                + "'s experience was lost (" + describe(err)
+                + "): trying once more with the same key (" + e.key + ")");
       store_experience(self, ctx, e, what, end, 1);
       return;
     }

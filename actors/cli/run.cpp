@@ -86,7 +86,7 @@ void publish_node(caf::actor_system& sys, const node_handles& node,
                   const node_context_ptr& ctx) {
   if (ctx->net_port == 0)
     return;
-  auto port = ctx->net_tls
+  auto port = ctx->tls()
                 ? caf::openssl::publish(node.directory, ctx->net_port,
                                         ctx->net_host.c_str(), true)
                 : sys.middleman().publish(node.directory, ctx->net_port,
@@ -97,8 +97,8 @@ void publish_node(caf::actor_system& sys, const node_handles& node,
       + std::to_string(ctx->net_port) + ": " + caf::to_string(port.error()));
   log::info("node '" + ctx->node + "' listens for its peers on " + ctx->net_host
             + ":" + std::to_string(*port)
-            + (ctx->net_tls ? " (TLS, certificates in " + ctx->net_tls_dir + ")"
-                            : " (plain TCP)"));
+            + (ctx->tls() ? " (TLS, certificates in " + ctx->net_tls_dir + ")"
+                          : " (plain TCP)"));
 }
 
 // Before the console's first line: wait (at most darwin.net.peer-wait) until

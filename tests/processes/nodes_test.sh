@@ -11,6 +11,12 @@
 #               node has every episode and runs the next goal
 #   stop        a SIGSTOPped node is noticed by its peers, and rejoins
 #               after SIGCONT
+#   store       memory on a fourth node, killed (SIGKILL, by
+#               darwin.debug.kill-after-store) once it persisted a learnt
+#               episode and before it acknowledged it: the observer's
+#               store fails at once naming the node, is retried with the
+#               same key when the node is back, and is acknowledged with the
+#               episode stored the first time: stored once, not lost
 #   nodes_test.sh DARWIN_EXECUTABLE MODE
 set -euo pipefail
 darwin=$1
@@ -22,13 +28,21 @@ source tests/processes/lib.sh
 # Ports of its own per mode and run: the suite runs tests side by side.
 case $mode in
 same) slot=0 ;; action) slot=1 ;; perception) slot=2 ;; cognition) slot=3 ;;
-stop) slot=4 ;; *) echo "unknown mode $mode" && exit 2 ;;
+stop) slot=4 ;; store) slot=5 ;; *) echo "unknown mode $mode" && exit 2 ;;
 esac
 base=$((20000 + ($$ % 400) * 20 + slot * 4))
 dep=$tmp/three_nodes.ini
 sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
   -e "s/^port=7403/port=$((base + 2))/" \
   config/deployments/three_nodes.ini >"$dep"
+peers=2
+if [ "$mode" = store ]; then # memory leaves cognition for a node of its own
+  sed -i 's/^actors=\["hubs", "memory", "observer"\]/actors=["hubs", "observer"]/' \
+    "$dep"
+  printf '%s\n' '[node.memory]' 'host="127.0.0.1"' "port=$((base + 3))" \
+    'actors=["memory"]' 'options=["debug.kill-after-store=true"]' >>"$dep"
+  peers=3
+fi
 memory=(--darwin.memory.dir="$tmp/memory")
 
 # wait_for PATTERN FILE: until the fixed PATTERN is in FILE (at most ~60 s,
@@ -64,8 +78,8 @@ start_launch() { # extra launch options...
   launcher=$!
   on_exit="kill $launcher 2>/dev/null; wait $launcher"
   exec 3>"$tmp/in"
-  # Every node has met both others (each logs it once).
-  wait_count 3 "all 2 peer(s) up" "$tmp/out"
+  # Every node has met every other (each logs it once).
+  wait_count $((peers + 1)) "all $peers peer(s) up" "$tmp/out"
 }
 end_launch() { # the console's exit code: 0, or 1 when a line failed
   exec 3>&-
@@ -178,6 +192,37 @@ stop)
   echo 'asm comf' >&3
   wait_for "observer: asm comf done" "$tmp/out"
   end_launch
+  ;;
+store)
+  memory=(--darwin.memory.dir="$tmp/memory" --darwin.memory.initial=reach_only)
+  start_launch
+  # Manual 7.4: the fuse gone, help, the user puts it back and types 1;
+  # the reach succeeds and its experience is stored.
+  printf '%s\n' 'world remove fuse#1' 'rea fuse' 'world put fuse 620 130 0' 1 >&3
+  wait_for "darwin.debug.kill-after-store kills this process" "$tmp/out"
+  need_text "memory: persisted episode 1 (version 2)" "$tmp/out"
+  wait_for "node 'memory' killed by signal 9 (Killed): restarting it" \
+    "$tmp/out"
+  wait_for "observer: rea fuse done" "$tmp/out"
+  # The first try failed at once, naming the node (no timeout); the retry
+  # was acknowledged with the episode persisted before the kill.
+  need_text "1 request(s) to memory failed: node 'memory' was lost" "$tmp/out"
+  need_text "observer: the store of goal 1's experience was lost (" "$tmp/out"
+  need_text "node 'memory' (127.0.0.1:$((base + 3))), which hosts memory, was lost while it handled this request" \
+    "$tmp/out"
+  need_text "trying once more with the same key" "$tmp/out"
+  need_text "stored the experience as episode 1 (12 rows, 4 actions, reward 4)" \
+    "$tmp/out"
+  refuse_text "memory did not store the experience" "$tmp/out"
+  echo 'memory' >&3
+  end_launch
+  # One new version and one new episode: stored once.
+  need "memory $tmp/memory: version 2, 2 episodes" "$tmp/out"
+  if [ "$(grep -c "node 'memory' started (pid" "$tmp/out")" != 2 ]; then
+    echo "FAIL: node 'memory' was not started exactly twice"
+    exit 1
+  fi
+  passed=$((passed + 1))
   ;;
 esac
 if [ -n "${NODES_TEST_OUT:-}" ] && [ -f "$tmp/out" ]; then cp "$tmp/out" "$NODES_TEST_OUT"; fi
