@@ -71,10 +71,14 @@ void clear_tls_errors(caf::actor_system& sys) {
   sys.middleman().backend().post([] { ERR_clear_error(); });
 }
 
-caf::behavior tls_error_sweeper(caf::event_based_actor* self) {
+// Spawned with its period as an argument: CAF 0.17 spawns a function
+// actor without arguments by dereferencing a null shared_ptr of an empty
+// tuple (init_fun_factory.hpp: harmless, but undefined behaviour that
+// UBSan stops the node for).
+caf::behavior tls_error_sweeper(caf::event_based_actor* self,
+                                caf::timespan every) {
   return {
-    caf::after(std::chrono::milliseconds(250)) >>
-      [self] { clear_tls_errors(self->system()); },
+    caf::after(every) >> [self] { clear_tls_errors(self->system()); },
   };
 }
 
@@ -300,7 +304,8 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
   }
   st.ready = ctx.actors.empty();
   if (ctx.tls())
-    self->spawn<caf::linked>(tls_error_sweeper);
+    self->spawn<caf::linked>(tls_error_sweeper,
+                             caf::timespan{std::chrono::milliseconds(250)});
   self->set_down_handler([self](caf::down_msg& msg) {
     for (auto& [name, p] : self->state.peers) {
       if (msg.source != p.directory)

@@ -135,15 +135,8 @@ foreach(mode same action perception cognition stop store)
   set_tests_properties(nodes_${mode}_process PROPERTIES TIMEOUT 300)
 endforeach()
 
-# TLS between nodes: darwin certs, a goal over TLS, the refusals. Not in
-# the sanitizer build yet: UBSan stops every TLS node at start with
-# "reference binding to null pointer of type 'struct element_type'"
-# (shared_ptr_base.h:1350, right after the node is up: the OpenSSL publish
-# path), a finding to trace (CAF's openssl headers or ours) - see
-# docs/distribution.md.
-if(NOT DARWIN_SANITIZERS)
+# TLS between nodes: darwin certs, a goal over TLS, the refusals.
 add_test(NAME tls_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/tls_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(tls_process PROPERTIES TIMEOUT 300)
-endif()
