@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The three-node deployment (config/deployments/three_nodes.ini) as real
 # processes on loopback, started by `darwin launch`:
-#   same        `asm comf` over three processes has the outcome it has on one
+#   same        `asm comf` over three processes has the outcome it has on
+#               one, and so do the learning stories of manual 7.4-7.6
+#               (examples/07_learning.txt: help, recall from a failure,
+#               NewAsm)
 #   action      a hung action node, then kill -9 of it with a request in
 #   perception  flight (same for perception): the request fails at once
 #               naming the node, the launcher restarts it, it rejoins and
@@ -94,11 +97,23 @@ end_launch() { # the console's exit code: 0, or 1 when a line failed
 }
 # The console's goal lines without the wall time (it varies) and without
 # the "goal N: ..." acceptance line, which the console shows only when the
-# observer's progress comes after its reply (seen under ASan across nodes).
+# observer's progress comes after its reply (seen under ASan across nodes);
+# the `memory` command's summary without its directory.
 outcome() {
-  grep -E '^(memory:|observer:|          )' "$1" |
+  grep -E '^(memory:|observer:|          |memory .*: version )' "$1" |
     grep -vE '^observer: goal [0-9]+: ' |
-    sed -E 's/wall time [^)]*\)/wall time -)/'
+    sed -E -e 's/wall time [^)]*\)/wall time -)/' \
+      -e 's/^memory .*: version /memory DIR: version /'
+}
+# same_outcome NAME: NAME.one and NAME.three tell the same story.
+same_outcome() {
+  outcome "$tmp/$1.one" >"$tmp/$1.one.goal"
+  outcome "$tmp/$1.three" >"$tmp/$1.three.goal"
+  if ! diff "$tmp/$1.one.goal" "$tmp/$1.three.goal"; then
+    echo "FAIL: $1 over three nodes differs from one node (above)"
+    exit 1
+  fi
+  passed=$((passed + 1))
 }
 
 case $mode in
@@ -106,20 +121,28 @@ same)
   printf '%s\n' 'asm comf' >"$tmp/goal.txt"
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.initial=fuse_box --darwin.memory.dir="$tmp/one" \
-    --script "$tmp/goal.txt" </dev/null >"$tmp/one.out" 2>&1
+    --script "$tmp/goal.txt" </dev/null >"$tmp/asm.one" 2>&1
   "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
-    "${memory[@]}" </dev/null >"$tmp/three.out" 2>&1
-  need_text "observer: asm comf done" "$tmp/one.out"
-  need_text "observer: asm comf done" "$tmp/three.out"
-  need_text "peer 'perception' up" "$tmp/three.out"
-  need_text "peer 'action' up" "$tmp/three.out"
-  outcome "$tmp/one.out" >"$tmp/one.goal"
-  outcome "$tmp/three.out" >"$tmp/three.goal"
-  if ! diff "$tmp/one.goal" "$tmp/three.goal"; then
-    echo "FAIL: asm comf over three nodes differs from one node (above)"
-    exit 1
-  fi
-  passed=$((passed + 1))
+    "${memory[@]}" </dev/null >"$tmp/asm.three" 2>&1
+  need_text "observer: asm comf done" "$tmp/asm.one"
+  need_text "observer: asm comf done" "$tmp/asm.three"
+  need_text "peer 'perception' up" "$tmp/asm.three"
+  need_text "peer 'action' up" "$tmp/asm.three"
+  same_outcome asm
+  # Manual 7.4-7.6 from the reach-only memory, on one node and on three.
+  "$darwin" run --deployment config/deployments/single_node.ini \
+    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/one7" \
+    --script examples/07_learning.txt </dev/null >"$tmp/learning.one" 2>&1
+  "$darwin" launch --deployment "$dep" --script examples/07_learning.txt \
+    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/three7" \
+    </dev/null >"$tmp/learning.three" 2>&1
+  for f in "$tmp/learning.one" "$tmp/learning.three"; do
+    need_text "stored the experience as episode 1" "$f"
+    need_text "observer: rea comf done" "$f"
+    need_text "observer: asm comf done" "$f"
+    need "memory .*: version 3, 3 episodes" "$f"
+  done
+  same_outcome learning
   ;;
 action | perception)
   start_launch
