@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <chrono>
 #include <utility>
 
 #include <caf/send.hpp>
@@ -9,12 +11,17 @@ namespace darwin::cli::console_detail {
 
 namespace {
 
-// The follow timer: armed while a goal runs, re-armed at each answer.
+// The follow timer: armed while a goal runs, re-armed at each answer of
+// the observer's ping. Every second (or request-timeout, when shorter): an
+// observer lost with its node is noticed at the next ping (answered by its
+// restarted self, or failed at once by the node's remote front), not a
+// whole request-timeout later.
 void arm_follow(console_impl* self) {
   auto& st = self->state;
   ++st.epoch;
-  self->delayed_send(self, st.ctx->request_timeout, follow_atom::value, st.goal,
-                     st.epoch);
+  const caf::timespan every =
+    std::min(st.ctx->request_timeout, caf::timespan{std::chrono::seconds(1)});
+  self->delayed_send(self, every, follow_atom::value, st.goal, st.epoch);
 }
 
 void end_goal(console_impl* self, bool ok) {
@@ -114,8 +121,8 @@ void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
           if (goal != st.goal)
             return;
           st.goal_line.write("error: the observer does not answer while goal "
-                             + std::to_string(goal) + " runs: " + describe(e)
-                             + "\n");
+                             + std::to_string(goal) + " runs (" + describe(e)
+                             + "): the goal is lost\n");
           end_goal(self, false);
         });
   });
