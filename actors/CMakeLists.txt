@@ -54,7 +54,8 @@ add_executable(darwin
   cli/memory.cpp
   cli/world.cpp
   cli/calibrate.cpp
-  cli/controller_sim.cpp)
+  cli/controller_sim.cpp
+  cli/tls_error_queue.cpp)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")
 # Line editing and history at the console's prompt (libedit-dev).
@@ -65,3 +66,6 @@ if(NOT EDITLINE_INCLUDE_DIR OR NOT EDITLINE_LIBRARY)
 endif()
 target_include_directories(darwin SYSTEM PRIVATE ${EDITLINE_INCLUDE_DIR})
 target_link_libraries(darwin PRIVATE darwin_actors ${EDITLINE_LIBRARY})
+# cli/tls_error_queue.cpp wraps OpenSSL's TLS I/O calls for CAF's sessions.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(darwin PRIVATE OpenSSL::SSL ${CMAKE_DL_LIBS})

@@ -20,8 +20,6 @@
 #include <set>
 #include <string>
 
-#include <openssl/err.h>
-
 #include <caf/actor_system.hpp>
 #include <caf/after.hpp>
 #include <caf/event_based_actor.hpp>
@@ -59,27 +57,6 @@ const std::map<std::string, remote_spawner>& remote_table() {
     {"observer", spawn_remote_front<observer_actor>},
   };
   return table;
-}
-
-// CAF 0.17's TLS sessions leave OpenSSL's (per-thread) error queue as a
-// failed handshake filled it; the next read or write of any other session
-// on the middleman's thread then reads that error as its own and drops a
-// healthy link (measured: a node with a certificate of another CA dialing
-// every 100 ms dropped the link between two good nodes at every heartbeat).
-// So the queue is emptied on that thread often, and after each failure.
-void clear_tls_errors(caf::actor_system& sys) {
-  sys.middleman().backend().post([] { ERR_clear_error(); });
-}
-
-// Spawned with its period as an argument: CAF 0.17 spawns a function
-// actor without arguments by dereferencing a null shared_ptr of an empty
-// tuple (init_fun_factory.hpp: harmless, but undefined behaviour that
-// UBSan stops the node for).
-caf::behavior tls_error_sweeper(caf::event_based_actor* self,
-                                caf::timespan every) {
-  return {
-    caf::after(every) >> [self] { clear_tls_errors(self->system()); },
-  };
 }
 
 /// Where a peer stands (peer_status::state names it).
@@ -267,8 +244,6 @@ void dial(directory_impl* self, const std::string& name) {
             });
       },
       [self, name](caf::error& e) {
-        if (self->context().tls())
-          clear_tls_errors(self->system());
         auto why = describe(e);
         // CAF says no more than this when TLS fails: say what it means.
         auto& p = self->state.peers[name];
@@ -303,9 +278,6 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
     }
   }
   st.ready = ctx.actors.empty();
-  if (ctx.tls())
-    self->spawn<caf::linked>(tls_error_sweeper,
-                             caf::timespan{std::chrono::milliseconds(250)});
   self->set_down_handler([self](caf::down_msg& msg) {
     for (auto& [name, p] : self->state.peers) {
       if (msg.source != p.directory)

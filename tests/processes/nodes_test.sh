@@ -105,6 +105,12 @@ outcome() {
     sed -E -e 's/wall time [^)]*\)/wall time -)/' \
       -e 's/^memory .*: version /memory DIR: version /'
 }
+# failed_run FILE: a run that exited non-zero (a script line failed).
+failed_run() {
+  echo "FAIL: $(basename "$1") exited non-zero:"
+  sed 's/^/     /' "$1"
+  exit 1
+}
 # same_outcome NAME: NAME.one and NAME.three tell the same story.
 same_outcome() {
   outcome "$tmp/$1.one" >"$tmp/$1.one.goal"
@@ -118,12 +124,18 @@ same_outcome() {
 
 case $mode in
 same)
+  # Outcomes are compared, not times: a generous request timeout keeps a
+  # step slowed by a loaded machine (ASan, the suite beside it) from timing
+  # out in one run and not in the other.
+  slow=(--darwin.request-timeout=60s)
   printf '%s\n' 'asm comf' >"$tmp/goal.txt"
   "$darwin" run --deployment config/deployments/single_node.ini \
-    --darwin.memory.initial=fuse_box --darwin.memory.dir="$tmp/one" \
-    --script "$tmp/goal.txt" </dev/null >"$tmp/asm.one" 2>&1
+    --darwin.memory.initial=fuse_box --darwin.memory.dir="$tmp/one" "${slow[@]}" \
+    --script "$tmp/goal.txt" </dev/null >"$tmp/asm.one" 2>&1 ||
+    failed_run "$tmp/asm.one"
   "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
-    "${memory[@]}" </dev/null >"$tmp/asm.three" 2>&1
+    "${memory[@]}" "${slow[@]}" </dev/null >"$tmp/asm.three" 2>&1 ||
+    failed_run "$tmp/asm.three"
   need_text "observer: asm comf done" "$tmp/asm.one"
   need_text "observer: asm comf done" "$tmp/asm.three"
   need_text "peer 'perception' up" "$tmp/asm.three"
@@ -131,11 +143,13 @@ same)
   same_outcome asm
   # Manual 7.4-7.6 from the reach-only memory, on one node and on three.
   "$darwin" run --deployment config/deployments/single_node.ini \
-    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/one7" \
-    --script examples/07_learning.txt </dev/null >"$tmp/learning.one" 2>&1
+    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/one7" "${slow[@]}" \
+    --script examples/07_learning.txt </dev/null >"$tmp/learning.one" 2>&1 ||
+    failed_run "$tmp/learning.one"
   "$darwin" launch --deployment "$dep" --script examples/07_learning.txt \
-    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/three7" \
-    </dev/null >"$tmp/learning.three" 2>&1
+    --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/three7" "${slow[@]}" \
+    </dev/null >"$tmp/learning.three" 2>&1 ||
+    failed_run "$tmp/learning.three"
   for f in "$tmp/learning.one" "$tmp/learning.three"; do
     need_text "stored the experience as episode 1" "$f"
     need_text "observer: rea comf done" "$f"
