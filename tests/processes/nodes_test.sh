@@ -159,14 +159,28 @@ same)
   same_outcome learning
   ;;
 action | perception)
-  start_launch
+  start_launch --traces "$tmp/traces"
   victim=$(pid_of "$mode")
   kill -STOP "$victim"
   echo 'asm comf' >&3
   # Whatever the goal asks of the stopped node first (perception: the
-  # look, action: the grasp) stays in flight...
-  wait_for "> asm comf" "$tmp/out"
-  sleep 0.5
+  # look, action: the grasp) stays in flight: seen in cognition's trace,
+  # where the node's remote front takes the request to forward it...
+  case $mode in
+  action) first='"to":"grasp@action#' ;;
+  perception) first='"to":"opc@perception#' ;;
+  esac
+  for _ in $(seq 600); do
+    grep -F -- "$first" "$tmp/traces/cognition.jsonl" 2>/dev/null |
+      grep -qF '"kind":"request"' && break
+    sleep 0.1
+  done
+  if ! grep -F -- "$first" "$tmp/traces/cognition.jsonl" |
+    grep -qF '"kind":"request"'; then
+    echo "FAIL: no request to $mode's first service in cognition's trace"
+    exit 1
+  fi
+  sleep 0.2 # (the front forwards it as it takes it)
   # ... and fails at once when the node dies, naming it.
   kill -9 "$victim"
   wait_for "was lost while it handled this request" "$tmp/out"
