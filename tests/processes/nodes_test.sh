@@ -208,8 +208,13 @@ cognition)
   wait_for "node 'cognition' killed by signal 9 (Killed): restarting it" \
     "$tmp/out"
   # The goal ends with its reason: its node was lost.
+  # The console says so at its next follow ping: answered by the restarted
+  # observer ("... on node 'cognition', which restarted too"), or failed at
+  # once by cognition's remote front when the ping was in flight at the
+  # kill ("node 'cognition' (...) ... was lost while it handled ...").
   wait_for "the goal is lost" "$tmp/out"
-  need_text "on node 'cognition', which restarted too" "$tmp/out"
+  need "^error: the observer .* goal 1 .*node 'cognition'.*: the goal is lost$" \
+    "$tmp/out"
   wait_for "peer 'cognition' up" "$tmp/out"
   # Memory as it was (every acknowledged episode on disk); the next goal
   # in a fresh cell (the lost goal's grasp went on without its observer).
