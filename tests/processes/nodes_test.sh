@@ -33,7 +33,7 @@ case $mode in
 same) slot=0 ;; action) slot=1 ;; perception) slot=2 ;; cognition) slot=3 ;;
 stop) slot=4 ;; store) slot=5 ;; *) echo "unknown mode $mode" && exit 2 ;;
 esac
-base=$((20000 + ($$ % 400) * 20 + slot * 4))
+base=$((20000 + ($$ % 400) * 24 + slot * 4)) # 20000-29599: 6 slots of 4
 dep=$tmp/three_nodes.ini
 sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
   -e "s/^port=7403/port=$((base + 2))/" \

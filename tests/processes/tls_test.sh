@@ -10,7 +10,7 @@ darwin=$1
 cd "$(dirname "$0")/../.."
 # shellcheck source=tests/processes/lib.sh
 source tests/processes/lib.sh
-base=$((24000 + ($$ % 400) * 10))
+base=$((30000 + ($$ % 250) * 10)) # 30000-32492: apart from nodes_test
 dep=$tmp/three_nodes.ini
 sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
   -e "s/^port=7403/port=$((base + 2))/" \
