@@ -11,12 +11,15 @@ cd "$(dirname "$0")/../.."
 # shellcheck source=tests/processes/lib.sh
 source tests/processes/lib.sh
 on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
+# (A generous request timeout: on a loaded machine a step slower than the
+# shipped 5 s would be run again; this test is about the console.)
 # A free port: a few tries at random ones (a port taken meanwhile makes the
 # node exit with "cannot listen").
 for _ in 1 2 3 4 5; do
   port=$((20000 + RANDOM % 40000))
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.dir="$tmp/memory" --darwin.memory.initial=fuse_box \
+    --darwin.request-timeout=60s \
     --darwin.console.port=$port --wait </dev/null >"$tmp/node.log" 2>&1 &
   node=$!
   for _ in $(seq 600); do

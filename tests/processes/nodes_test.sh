@@ -76,8 +76,10 @@ pid_of() { # NODE: its latest pid, from the launcher's log
 # The console reads a fifo: the test types its lines when it wants.
 start_launch() { # extra launch options...
   mkfifo "$tmp/in"
+  # A generous request timeout (outcomes are checked, not times): on a
+  # loaded machine a step slower than 10 s would be run again.
   "$darwin" launch --deployment "$dep" --script "$tmp/in" "${memory[@]}" \
-    "$@" >"$tmp/out" 2>&1 &
+    --darwin.request-timeout=60s "$@" >"$tmp/out" 2>&1 &
   launcher=$!
   on_exit="kill $launcher 2>/dev/null; wait $launcher"
   exec 3>"$tmp/in"
