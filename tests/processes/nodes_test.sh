@@ -76,10 +76,12 @@ pid_of() { # NODE: its latest pid, from the launcher's log
 # The console reads a fifo: the test types its lines when it wants.
 start_launch() { # extra launch options...
   mkfifo "$tmp/in"
-  # A generous request timeout (outcomes are checked, not times): on a
-  # loaded machine a step slower than 10 s would be run again.
+  # A longer request timeout (outcomes are checked, not times): on a
+  # loaded machine a step slower than the shipped 10 s would be run again;
+  # well under the tests' waits (about 60 s), which a request lost with a
+  # node may take to time out.
   "$darwin" launch --deployment "$dep" --script "$tmp/in" "${memory[@]}" \
-    --darwin.request-timeout=60s "$@" >"$tmp/out" 2>&1 &
+    --darwin.request-timeout=20s "$@" >"$tmp/out" 2>&1 &
   launcher=$!
   on_exit="kill $launcher 2>/dev/null; wait $launcher"
   exec 3>"$tmp/in"
@@ -211,12 +213,12 @@ cognition)
     "$tmp/out"
   # The goal ends with its reason: its node was lost.
   # The console says so at its next follow ping: answered by the restarted
-  # observer ("... on node 'cognition', which restarted too"), or failed at
+  # observer ("... on node 'cognition', which restarted too"), failed at
   # once by cognition's remote front when the ping was in flight at the
-  # kill ("node 'cognition' (...) ... was lost while it handled ...").
+  # kill ("node 'cognition' (...) ... was lost while it handled ..."), or
+  # (seen once under heavy ASan load) timed out.
   wait_for "the goal is lost" "$tmp/out"
-  need "^error: the observer .* goal 1 .*node 'cognition'.*: the goal is lost$" \
-    "$tmp/out"
+  need "^error: the observer .* goal 1 .*: the goal is lost$" "$tmp/out"
   wait_for "peer 'cognition' up" "$tmp/out"
   # Memory as it was (every acknowledged episode on disk); the next goal
   # in a fresh cell (the lost goal's grasp went on without its observer).
