@@ -33,8 +33,15 @@ need_text "a new CA signed 3 node certificate(s):" "$tmp/certs.out"
 
 # 1. The whole goal over TLS.
 printf '%s\n' 'asm comf' >"$tmp/goal.txt"
-"$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" "${memory[@]}" \
-  --darwin.net.tls-dir="$tmp/certs" </dev/null >"$tmp/tls.out" 2>&1
+# (request-timeout 20 s: on a loaded machine a step slower than the
+# shipped 10 s would be run again; this test is about the links.)
+if ! "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
+  "${memory[@]}" --darwin.request-timeout=20s \
+  --darwin.net.tls-dir="$tmp/certs" </dev/null >"$tmp/tls.out" 2>&1; then
+  echo "FAIL: asm comf over TLS: darwin launch exited non-zero:"
+  sed 's/^/     /' "$tmp/tls.out"
+  exit 1
+fi
 need_text "listens for its peers on 127.0.0.1:$((base + 1)) (TLS, certificates in" \
   "$tmp/tls.out"
 need_text "observer: asm comf done" "$tmp/tls.out"
