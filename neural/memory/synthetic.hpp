@@ -34,6 +34,21 @@ private:
   std::vector<std::vector<int>> ok_, fail_; // body codes per action
 };
 
+/// A first plan request for a stored episode's goal (its root-goal verb,
+/// its goal object), that object alone in the scene: the request the
+/// benchmark and the tests send for it.
+inline plan_query goal_query(const std::vector<sheet_row>& episode) {
+  plan_query q;
+  for (const auto& row : episode) {
+    if (row.kind == row_kind::root_goal)
+      q.goal_action = row.payload[0];
+    if (row.kind == row_kind::goal_object)
+      q.goal_object = row.payload;
+  }
+  q.scene = {q.goal_object};
+  return q;
+}
+
 /// The right answer to a first plan request for goal (verb, object) among
 /// stored `episodes`: the straight path of the one of that goal with the
 /// most reward per step (TDMemCompHub's weight); empty when none. What the

@@ -290,14 +290,7 @@ void plan_requests(const std::vector<std::vector<sheet_row>>& episodes,
   double plan_s = 0, worst = 0;
   plan_workspace ws;
   for (std::size_t k = 0; k < episodes.size(); k += 5) {
-    plan_query q;
-    for (const auto& row : episodes[k]) {
-      if (row.kind == row_kind::root_goal)
-        q.goal_action = row.payload[0];
-      if (row.kind == row_kind::goal_object)
-        q.goal_object = row.payload;
-    }
-    q.scene = {q.goal_object};
+    const plan_query q = goal_query(episodes[k]);
     plan_result r;
     double s = timed([&] { r = make_plan(mem, q, {}, ws); });
     ++plans;
@@ -407,14 +400,7 @@ void shared_cores(const options& o) {
       omp_set_num_threads(v.threads);
 #endif
       for (std::size_t k = 0; k < episodes.size(); k += 5) {
-        plan_query q;
-        for (const auto& row : episodes[k]) {
-          if (row.kind == row_kind::root_goal)
-            q.goal_action = row.payload[0];
-          if (row.kind == row_kind::goal_object)
-            q.goal_object = row.payload;
-        }
-        q.scene = {q.goal_object};
+        const plan_query q = goal_query(episodes[k]);
         v.ms.push_back(1e3 * timed([&] { make_plan(mem, q, p, ws); }));
       }
       stop = true;

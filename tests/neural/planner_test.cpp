@@ -397,14 +397,7 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
   int plans = 0, right = 0;
   plan_workspace ws;
   for (std::size_t k = 0; k < episodes.size(); k += 5) {
-    plan_query q;
-    for (const auto& row : episodes[k]) {
-      if (row.kind == row_kind::root_goal)
-        q.goal_action = row.payload[0];
-      if (row.kind == row_kind::goal_object)
-        q.goal_object = row.payload;
-    }
-    q.scene = {q.goal_object};
+    const plan_query q = goal_query(episodes[k]);
     const auto best = best_stored_plan(episodes, q.goal_action, q.goal_object);
     const auto r = make_plan(mem, q, {}, ws);
     bool same = r.found && r.steps.size() == best.size();
@@ -431,14 +424,7 @@ TEST_CASE("a plan request's recalls in parallel give what one thread gives, "
     mem.store(encode(e));
   int compared = 0;
   for (std::size_t k = 0; k < episodes.size(); k += 9) {
-    plan_query q;
-    for (const auto& row : episodes[k]) {
-      if (row.kind == row_kind::root_goal)
-        q.goal_action = row.payload[0];
-      if (row.kind == row_kind::goal_object)
-        q.goal_object = row.payload;
-    }
-    q.scene = {q.goal_object};
+    const plan_query q = goal_query(episodes[k]);
     // 15 memories at most (the default), and 3: the stop mid-cues.
     for (int most : {15, 3}) {
       planner_params one;
