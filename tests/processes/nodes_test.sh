@@ -69,6 +69,13 @@ wait_count() {
   sed 's/^/     /' "$3"
   exit 1
 }
+started_twice() { # NODE: the launcher started it once and restarted it once
+  if [ "$(grep -c "node '$1' started (pid" "$tmp/out")" != 2 ]; then
+    echo "FAIL: node '$1' was not started exactly twice"
+    exit 1
+  fi
+  passed=$((passed + 1))
+}
 pid_of() { # NODE: its latest pid, from the launcher's log
   grep -o "node '$1' started (pid [0-9]*" "$tmp/out" | tail -1 |
     grep -o '[0-9]*$'
@@ -195,11 +202,7 @@ action | perception)
   echo 'peers' >&3
   end_launch
   need "  $mode (127.0.0.1:[0-9]*, .*): up, lost 1 time(s)" "$tmp/out"
-  if [ "$(grep -c "node '$mode' started (pid" "$tmp/out")" != 2 ]; then
-    echo "FAIL: node '$mode' was not started exactly twice"
-    exit 1
-  fi
-  passed=$((passed + 1))
+  started_twice "$mode"
   ;;
 cognition)
   start_launch --console perception
@@ -278,11 +281,7 @@ store)
   end_launch
   # One new version and one new episode: stored once.
   need "memory $tmp/memory: version 2, 2 episodes" "$tmp/out"
-  if [ "$(grep -c "node 'memory' started (pid" "$tmp/out")" != 2 ]; then
-    echo "FAIL: node 'memory' was not started exactly twice"
-    exit 1
-  fi
-  passed=$((passed + 1))
+  started_twice "memory"
   ;;
 esac
 if [ -n "${NODES_TEST_OUT:-}" ] && [ -f "$tmp/out" ]; then cp "$tmp/out" "$NODES_TEST_OUT"; fi
