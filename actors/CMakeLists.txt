@@ -7,6 +7,8 @@ add_library(darwin_actors STATIC
   directory.cpp
   deployment.cpp
   node_config.cpp
+  option_table.cpp
+  services.cpp
   hubs.cpp
   pmp.cpp
   memory.cpp
@@ -55,6 +57,7 @@ add_executable(darwin
   cli/world.cpp
   cli/calibrate.cpp
   cli/controller_sim.cpp
+  cli/options.cpp
   cli/tls_error_queue.cpp)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")

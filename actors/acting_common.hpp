@@ -8,10 +8,11 @@
 #include <memory>
 #include <string>
 
-#include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
 #include "actors/node_context.hpp"
 #include "actors/supervisor.hpp"
+#include "actors/world.hpp"
 #include "io/text/numbers.hpp"
 #include "io/world/world.hpp"
 #include "messages/interfaces.hpp"
@@ -40,7 +41,8 @@ struct cell_bundle {
 inline std::shared_ptr<const cell_bundle>
 load_cell(const node_context_ptr& ctx) {
   auto b = std::make_shared<cell_bundle>();
-  auto cell = io::load_scene(ctx->world_scene, ctx->world_seed);
+  const auto& w = ctx->options<world_options>();
+  auto cell = io::load_scene(w.scene, w.seed);
   b->models = cell.models();
   b->finger_length_m = cell.finger_length();
   b->tool_down = !cell.robot().pmp.tool_down.empty();
@@ -49,7 +51,7 @@ load_cell(const node_context_ptr& ctx) {
   b->workspace_max = cell.robot().workspace_max;
   if (!b->tool_down && b->finger_length_m > 0)
     throw std::runtime_error(
-      "scene '" + ctx->world_scene + "': the hand's tool point is "
+      "scene '" + w.scene + "': the hand's tool point is "
       + std::to_string(b->finger_length_m) + " m off the flange, but robot "
       + cell.robot().name
       + " has no tool_down couplings to point it (set finger_length_m 0)");
@@ -102,11 +104,11 @@ inline Eigen::Vector3d tcp_of(const cell_bundle& b, const pmp_reply& r) {
 // Executes a tool-down reach through the PMP; a reach that does not
 // converge is an error naming what it was for.
 template <class Self, class Promise, class Next>
-void move_tcp(Self* self, const node_context_ptr& ctx, Promise rp,
+void move_tcp(Self* self, const node_context_ptr&, Promise rp,
               const cell_bundle& b, const Eigen::Vector3d& tcp,
               const std::string& object, const std::string& what, Next next) {
-  ask_service<pmp_actor>(
-    self, ctx, "pmp", rp, errc::unavailable, "acting needs the pmp service",
+  ask_service<svc::pmp>(
+    self, rp, errc::unavailable, "acting needs the pmp service",
     [rp, what, tcp, next](pmp_reply& r) mutable {
       if (!r.success || !r.executed) {
         rp.deliver(make_error(errc::not_converged,
@@ -120,13 +122,13 @@ void move_tcp(Self* self, const node_context_ptr& ctx, Promise rp,
 }
 
 template <class Self, class Promise, class Next>
-void gripper(Self* self, const node_context_ptr& ctx, Promise rp,
-             gripper_action a, Next next) {
+void gripper(Self* self, const node_context_ptr&, Promise rp, gripper_action a,
+             Next next) {
   gripper_command c;
   c.action = a;
   c.width_m = io::world::max_opening_m;
-  ask_service<robot_io_actor>(self, ctx, "robot_io", rp, errc::unavailable,
-                              "acting needs the robot_io service", next, c);
+  ask_service<svc::robot_io>(self, rp, errc::unavailable,
+                             "acting needs the robot_io service", next, c);
 }
 
 inline const object_pose* find_object(const scene& s, const std::string& id) {

@@ -13,8 +13,9 @@
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/acting_common.hpp"
-#include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/units.hpp"
@@ -88,8 +89,8 @@ void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
 }
 
 void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
-  ask_service<vision_actor>(
-    self, ctx, "vision", j->rp, errc::unavailable, "align needs vision",
+  ask_service<svc::vision>(
+    self, j->rp, errc::unavailable, "align needs vision",
     [self, ctx, j](std::vector<object_pose>& seen) {
       const auto& b = *self->state.bundle;
       const auto& P = self->state.params;
@@ -229,9 +230,8 @@ align_actor::behavior_type align_behavior(align_impl* self,
                                        + j->object + " first"));
             return;
           }
-          ask_service<opc_actor>(
-            self, ctx, "opc", j->rp, errc::unavailable,
-            "align needs the opc service",
+          ask_service<svc::opc>(
+            self, j->rp, errc::unavailable, "align needs the opc service",
             [self, ctx, j](scene& s) {
               const auto* t = find_object(s, j->target);
               if (t == nullptr) {
@@ -281,8 +281,12 @@ align_actor::behavior_type align_behavior(align_impl* self,
 
 } // namespace
 
-service_factory align_service() {
-  return cell_service<align_actor, align_state>("align", align_behavior);
+service_descriptor align_descriptor() {
+  return describe_service<svc::align>(
+    "aligns the held object over its target from vision and inserts it, "
+    "corrected in closed loop",
+    cell_service<align_actor, align_state>("align", align_behavior),
+    in_cell::yes);
 }
 
 } // namespace darwin

@@ -12,6 +12,15 @@
 /// fronts (actors/remote_front.hpp) it spawned for them at start, which is
 /// what a lookup returns. A lost peer (its directory's down message) is
 /// dialed again by the side that dials; the other waits for its hello.
+///
+/// A refused peer (another build's message set, another node's name, a
+/// service missing that the deployment places there) stays refused, its reason
+/// given to every lookup of its services, until a hello of it is accepted: the
+/// side that dials tries again every 5 s (the peer may be restarted with the
+/// right build or deployment), the other waits for the peer's next hello.
+/// Connection failures in between leave the refusal as it was. A failed TLS
+/// handshake is retried every 5 s too (it needs new files), as a peer not
+/// reached yet.
 
 #include <algorithm>
 #include <chrono>
@@ -37,27 +46,6 @@
 namespace darwin {
 
 namespace {
-
-using remote_spawner = std::function<caf::actor(
-  caf::local_actor*, node_context_ptr, const std::string& service,
-  const std::string& peer, const std::string& address)>;
-
-/// Every service's typed interface, by deployment name.
-const std::map<std::string, remote_spawner>& remote_table() {
-  static const std::map<std::string, remote_spawner> table = {
-    {"hubs", spawn_remote_front<hubs_actor>},
-    {"pmp", spawn_remote_front<pmp_actor>},
-    {"memory", spawn_remote_front<memory_actor>},
-    {"world", spawn_remote_front<world_actor>},
-    {"vision", spawn_remote_front<vision_actor>},
-    {"opc", spawn_remote_front<opc_actor>},
-    {"robot_io", spawn_remote_front<robot_io_actor>},
-    {"grasp", spawn_remote_front<grasp_actor>},
-    {"align", spawn_remote_front<align_actor>},
-    {"observer", spawn_remote_front<observer_actor>},
-  };
-  return table;
-}
 
 /// Where a peer stands (peer_status::state names it).
 enum class peer_state { waiting, dialing, up, lost, refused };
@@ -141,6 +129,9 @@ std::string refusal(directory_impl* self, const peer_link& p,
   return {};
 }
 
+/// How long the dialing side waits before it tries a refused peer again.
+constexpr auto refused_retry = std::chrono::seconds(5);
+
 void refuse(directory_impl* self, peer_link& p, const std::string& why) {
   set_state(p, peer_state::refused, why);
   if (p.last_logged != why) {
@@ -148,6 +139,10 @@ void refuse(directory_impl* self, peer_link& p, const std::string& why) {
     p.last_logged = why;
   }
   trace_event(self->context(), *self, "peer refused", why);
+  if (p.spec.dial) {
+    p.retry = refused_retry;
+    self->delayed_send(self, p.retry, dial_atom::value, p.spec.name);
+  }
 }
 
 /// The peer's hello was checked: hand its services to their fronts.
@@ -174,7 +169,9 @@ void accept(directory_impl* self, peer_link& p, const peer_hello& h) {
 }
 
 void redial(directory_impl* self, peer_link& p, const std::string& why) {
-  set_state(p, p.losses > 0 ? peer_state::lost : peer_state::dialing, why);
+  // A refusal stands until a hello is accepted.
+  if (p.state != peer_state::refused)
+    set_state(p, p.losses > 0 ? peer_state::lost : peer_state::dialing, why);
   if (p.last_logged != why) {
     log::info(
       "cannot reach peer '" + p.spec.name + "' at " + address_of(p.spec)
@@ -194,7 +191,7 @@ void dial(directory_impl* self, const std::string& name) {
   auto i = self->state.peers.find(name);
   if (i == self->state.peers.end() || i->second.state == peer_state::up)
     return;
-  if (i->second.state != peer_state::lost)
+  if (i->second.state == peer_state::waiting)
     set_state(i->second, peer_state::dialing, i->second.reason);
   const auto& spec = i->second.spec;
   // Over TLS the openssl manager's middleman actor connects: both sides
@@ -238,8 +235,10 @@ void dial(directory_impl* self, const std::string& name) {
             },
             [self, name](caf::error& e) {
               auto& p = self->state.peers[name];
+              // The peer refused this node: so does this node, and it
+              // tries again slowly. Anything else (still starting) soon.
               if (is(e, errc::not_supported) || is(e, errc::not_found))
-                refuse(self, p, describe(e));
+                return refuse(self, p, describe(e));
               redial(self, p, describe(e));
             });
       },
@@ -248,10 +247,9 @@ void dial(directory_impl* self, const std::string& name) {
         // CAF says no more than this when TLS fails: say what it means.
         auto& p = self->state.peers[name];
         if (e == caf::sec::disconnect_during_handshake) {
-          // A refused handshake is retried slowly: it needs new files, and
-          // each failure risks the error-queue drop above.
+          // A refused handshake is retried slowly: it needs new files.
           if (self->context().tls())
-            p.retry = std::chrono::seconds(5);
+            p.retry = refused_retry;
           why += self->context().tls()
                    ? ": the TLS handshake failed - its certificate and this "
                      "node's must come from the same CA (darwin.net.tls-dir), "
@@ -270,12 +268,10 @@ directory_actor::behavior_type directory_behavior(directory_impl* self) {
   for (const auto& spec : ctx.peers) {
     auto& p = st.peers[spec.name];
     p.spec = spec;
-    for (const auto& s : spec.services) {
-      auto make = remote_table().find(s);
-      if (make != remote_table().end())
-        p.fronts[s] = make->second(self, self->context_ptr(), s, spec.name,
-                                   address_of(spec));
-    }
+    for (const auto& s : spec.services)
+      if (const auto* d = find_service(s))
+        p.fronts[s] =
+          d->remote(self, self->context_ptr(), s, spec.name, address_of(spec));
   }
   st.ready = ctx.actors.empty();
   self->set_down_handler([self](caf::down_msg& msg) {

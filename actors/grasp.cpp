@@ -12,8 +12,9 @@
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/acting_common.hpp"
-#include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/robot/grasp_plan.hpp"
@@ -116,8 +117,8 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                 const std::string& id) -> caf::result<gripper_state> {
       auto rp = self->make_response_promise<gripper_state>();
       auto b = self->state.bundle;
-      ask_service<opc_actor>(
-        self, ctx, "opc", rp, errc::unavailable, "grasp needs the opc service",
+      ask_service<svc::opc>(
+        self, rp, errc::unavailable, "grasp needs the opc service",
         [self, ctx, rp, b, id](scene& s) mutable {
           const auto* o = find_object(s, id);
           if (o == nullptr) {
@@ -157,8 +158,12 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
 
 } // namespace
 
-service_factory grasp_service() {
-  return cell_service<grasp_actor, grasp_state>("grasp", grasp_behavior);
+service_descriptor grasp_descriptor() {
+  return describe_service<svc::grasp>(
+    "reaches, closes on and lifts an object the OPC sees, monitored by the "
+    "fingers' position and force",
+    cell_service<grasp_actor, grasp_state>("grasp", grasp_behavior),
+    in_cell::yes);
 }
 
 } // namespace darwin

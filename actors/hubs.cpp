@@ -11,6 +11,9 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/hubs.hpp"
+#include "actors/memory.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/hubs/hub_maps.hpp"
@@ -84,26 +87,35 @@ hubs_actor::behavior_type hubs_behavior(hubs_impl* self) {
   };
 }
 
+service_launcher hubs_launcher(const node_context_ptr& ctx) {
+  // Learn once, before any actor runs: a bad vocabulary is a clear
+  // start-up error naming the file.
+  const auto path = ctx->options<hubs_options>().vocabulary_path();
+  const auto& memory_dir = ctx->options<memory_options>().dir;
+  // The maps live beside the memory they give codes to: learnt once per
+  // vocabulary, then reloaded.
+  std::filesystem::create_directories(memory_dir);
+  std::shared_ptr<const neural::hubs> shared =
+    std::make_shared<neural::hubs>(io::load_or_learn_hubs(
+      memory_dir + "/hubs.json", io::load_vocabulary(path)));
+  auto behavior = [shared](hubs_impl* self) {
+    self->state.hubs = shared;
+    return hubs_behavior(self);
+  };
+  return make_service<hubs_actor, hubs_state>("hubs", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory hubs_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    // Learn once, before any actor runs: a bad vocabulary is a clear
-    // start-up error naming the file.
-    auto path = ctx->hubs_vocabulary.empty() ? io::default_vocabulary_path()
-                                             : ctx->hubs_vocabulary;
-    // The maps live beside the memory they give codes to: learnt once per
-    // vocabulary, then reloaded.
-    std::filesystem::create_directories(ctx->memory_dir);
-    std::shared_ptr<const neural::hubs> shared =
-      std::make_shared<neural::hubs>(io::load_or_learn_hubs(
-        ctx->memory_dir + "/hubs.json", io::load_vocabulary(path)));
-    auto behavior = [shared](hubs_impl* self) {
-      self->state.hubs = shared;
-      return hubs_behavior(self);
-    };
-    return make_service<hubs_actor, hubs_state>("hubs", behavior)(ctx);
-  };
+std::string hubs_options::vocabulary_path() const {
+  return vocabulary.empty() ? io::default_vocabulary_path() : vocabulary;
+}
+
+service_descriptor hubs_descriptor() {
+  return describe_service<svc::hubs, hubs_options>(
+    "word encoding, the action, word and object hubs' maps and "
+    "retro-activation (manual 7.3.1); the maps are kept beside the memory",
+    hubs_launcher);
 }
 
 } // namespace darwin

@@ -4,10 +4,13 @@
 /// once the new version is on disk. A thin handler over neural/memory and
 /// io/memory; the memory directory is the state that survives restarts.
 
+#include "actors/memory.hpp"
+
 #include <csignal>
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/log/log.hpp"
@@ -164,39 +167,64 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
   };
 }
 
+service_launcher memory_launcher(const node_context_ptr& ctx) {
+  // Seed and load once before any actor runs: a damaged memory is a clear
+  // start-up error naming the file.
+  const auto& o = ctx->options<memory_options>();
+  io::seed_memory(o.dir, o.initial);
+  if (o.recall_kernels != recall_kernel_choice::automatic) // process-wide;
+    neural::memory::use_recall_kernels( // checked with the configuration
+      neural::memory::recall_kernels_named(name_of_choice(o.recall_kernels)));
+  io::memory_store probe(o.dir);
+  probe.load(probe.current());
+  auto behavior = [ctx, o](memory_impl* self) {
+    auto& st = self->state;
+    // Every generation reads the version in use: what was acknowledged
+    // before a crash is there.
+    st.store = std::make_unique<io::memory_store>(o.dir);
+    st.version = st.store->current();
+    auto snap = st.store->load(st.version);
+    st.mem = io::memory_of(snap, {static_cast<int>(o.context_units),
+                                  static_cast<int>(o.context_per_episode)});
+    for (auto& e : snap.episodes) {
+      st.notes.push_back(e.note);
+      st.keys.push_back(e.key);
+    }
+    st.params.recall.steps = static_cast<int>(o.recall_steps);
+    st.params.threads = static_cast<int>(o.recall_threads);
+    st.kill_after_store = o.kill_after_store;
+    return memory_behavior(self);
+  };
+  return make_service<memory_actor, memory_state>("memory", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory memory_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    // Seed and load once before any actor runs: a damaged memory is a clear
-    // start-up error naming the file.
-    io::seed_memory(ctx->memory_dir, ctx->memory_initial);
-    if (ctx->memory_recall_kernels != "auto") // process-wide; checked
-      neural::memory::use_recall_kernels(     // with the configuration
-        neural::memory::recall_kernels_named(ctx->memory_recall_kernels));
-    io::memory_store probe(ctx->memory_dir);
-    probe.load(probe.current());
-    auto behavior = [ctx](memory_impl* self) {
-      auto& st = self->state;
-      // Every generation reads the version in use: what was acknowledged
-      // before a crash is there.
-      st.store = std::make_unique<io::memory_store>(ctx->memory_dir);
-      st.version = st.store->current();
-      auto snap = st.store->load(st.version);
-      st.mem = io::memory_of(
-        snap, {static_cast<int>(ctx->memory_context_units),
-               static_cast<int>(ctx->memory_context_per_episode)});
-      for (auto& e : snap.episodes) {
-        st.notes.push_back(e.note);
-        st.keys.push_back(e.key);
-      }
-      st.params.recall.steps = static_cast<int>(ctx->memory_recall_steps);
-      st.params.threads = static_cast<int>(ctx->memory_recall_threads);
-      st.kill_after_store = ctx->debug_kill_after_store;
-      return memory_behavior(self);
-    };
-    return make_service<memory_actor, memory_state>("memory", behavior)(ctx);
-  };
+std::string memory_options::check() const {
+  if (dir.empty())
+    return "darwin.memory.dir must not be empty";
+  if (context_per_episode > context_units
+      || (context_units > 0 && context_per_episode == 0))
+    return "darwin.memory.context-per-episode must be 1 to "
+           "darwin.memory.context-units (0 when there are none)";
+  if (recall_kernels == recall_kernel_choice::automatic)
+    return {};
+  const auto k =
+    neural::memory::recall_kernels_named(name_of_choice(recall_kernels));
+  if (!neural::memory::has_recall_kernels(k))
+    return "darwin.memory.recall-kernels " + name_of_choice(recall_kernels)
+           + " are not available in this build on this CPU (best: "
+           + neural::memory::to_string(neural::memory::best_recall_kernels())
+           + ")";
+  return {};
+}
+
+service_descriptor memory_descriptor() {
+  return describe_service<svc::memory, memory_options>(
+    "the episodic memory: stores episodes, recalls them from partial cues, "
+    "synthesises plans; every store persisted (versioned) before it is "
+    "acknowledged",
+    memory_launcher);
 }
 
 } // namespace darwin

@@ -1,6 +1,7 @@
 /// @file
-/// The node: its built-in services, the directory (services by name) and
-/// the root supervisor. Configuration is in actors/node_config.cpp.
+/// The node: the root supervisor over its services, and its directory
+/// (services by name). The services are listed in actors/services.cpp,
+/// the configuration is read in actors/node_config.cpp.
 
 #include "actors/node.hpp"
 
@@ -19,17 +20,6 @@
 #include "messages/type_ids.hpp"
 
 namespace darwin {
-
-const service_table& builtin_services() {
-  static const service_table table = {
-    {"hubs", hubs_service()},         {"pmp", pmp_service()},
-    {"memory", memory_service()},     {"world", world_service()},
-    {"vision", vision_service()},     {"opc", opc_service()},
-    {"robot_io", robot_io_service()}, {"grasp", grasp_service()},
-    {"align", align_service()},       {"observer", observer_service()},
-  };
-  return table;
-}
 
 namespace {
 
@@ -61,17 +51,20 @@ caf::result<bool> to_front(root_impl* self, const std::string& name, Atom a) {
 node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
                         const std::vector<std::string>& services,
                         const service_table& table) {
+  for (auto& name : services)
+    if (table.count(name) == 0)
+      throw std::invalid_argument("unknown service '" + name + "'");
+  // The services' own context: the caller's, with this node's directory.
+  auto shared = std::make_shared<node_context>(*ctx);
   // Prepare every service first: a bad option or file fails here, before
   // any actor exists.
   auto launchers = std::make_shared<std::vector<service_launcher>>();
-  for (auto& name : services) {
-    auto i = table.find(name);
-    if (i == table.end())
-      throw std::invalid_argument("unknown service '" + name + "'");
-    launchers->push_back(i->second(ctx));
-  }
+  for (auto& name : services)
+    launchers->push_back(table.find(name)->second(shared));
   auto dir = spawn_directory(sys, ctx);
-  *ctx->directory = dir.address();
+  // Before any service runs (the root spawns them), and never again.
+  shared->directory = dir.address();
+  ctx = shared;
   // The root's init runs when it is first scheduled, after start_node may
   // have returned: it owns what it needs.
   auto init = [dir, services, launchers](root_impl* self) {
@@ -124,7 +117,9 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
       },
       [self](child_report& r) {
         auto name = r.name;
-        bool give_up = r.escalated && self->context().shutdown_on_escalation;
+        bool give_up =
+          r.escalated
+          && self->context().on_escalation == escalation_policy::shutdown;
         auto failure = r.last_failure;
         self->state.children[name] = std::move(r);
         if (give_up)
@@ -133,9 +128,9 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
       },
     };
   };
-  auto root = sys.spawn<root_impl>(std::move(ctx), std::string{"supervisor"},
+  auto root = sys.spawn<root_impl>(ctx, std::string{"supervisor"},
                                    root_impl::init_fn{init});
-  return {root, dir};
+  return {root, dir, ctx};
 }
 
 } // namespace darwin

@@ -25,6 +25,22 @@ public:
   node_config();
 
   node_context values;
+
+  /// Sets each choice option from its text as parsed: "" or what is wrong
+  /// ("darwin.observer.explore must be one of ...").
+  std::string apply_choices();
+
+private:
+  /// A choice option's text, as CAF parses it (CAF does not know our
+  /// enums), and how to set the enum from it.
+  struct choice_binding {
+    std::string key;
+    std::shared_ptr<std::string> text;
+    std::vector<std::string> names;
+    std::function<void(std::size_t)> set;
+  };
+  std::vector<choice_binding> choices_;
+  friend class option_registrar;
 };
 
 /// Parses `args` (CAF options) and, if not empty, the deployment file; then
@@ -60,13 +76,46 @@ using service_factory =
 
 using service_table = std::map<std::string, service_factory>;
 
-/// The services this build offers, by deployment name.
+/// A front on this node for `service` on peer node `peer` (at `address`),
+/// typed on the service's interface (actors/remote_front.hpp).
+using remote_spawner = std::function<caf::actor(
+  caf::local_actor*, node_context_ptr, const std::string& service,
+  const std::string& peer, const std::string& address)>;
+
+/// Everything a node knows of one service (actors/service.hpp makes one).
+struct service_descriptor {
+  std::string name;    ///< as a deployment's actors list names it
+  std::string summary; ///< what it is for, one line
+  /// Its options structs (the node registers and checks them).
+  std::vector<option_block> options;
+  bool cell = false; ///< it drives the simulated cell's robot
+  service_factory factory;
+  remote_spawner remote;
+};
+
+/// Every service of this build, in the order the docs list them.
+const std::vector<service_descriptor>& service_descriptors();
+
+/// The descriptor named `name`, or null.
+const service_descriptor* find_service(const std::string& name);
+
+/// The services this build offers, by deployment name (their factories).
 const service_table& builtin_services();
 
-/// Handles of a running node.
+/// Every option block of a node: the node's own, the remote console's,
+/// each service's.
+const std::vector<option_block>& node_option_blocks();
+
+/// The services and options of this build as docs/running.md shows them
+/// (`darwin options --markdown` writes it; a test compares).
+std::string node_options_markdown();
+
+/// Handles of a running node, and its context (the one given, with the
+/// directory set: what its services share).
 struct node_handles {
   supervisor_actor root;
   directory_actor directory;
+  node_context_ptr context;
 };
 
 /// Spawns the directory and the root supervisor, which spawns every service

@@ -1,7 +1,9 @@
 /// @file
-/// The node's configuration: the darwin.* options (their CAF option groups,
-/// the types a deployment file must give them, the range checks) and the
-/// node context built from them. See docs/running.md for the table.
+/// The node's configuration: the darwin.* options of every option block
+/// (actors/services.cpp lists them; each is declared in its service's
+/// header), registered as CAF option groups, checked (types in deployment
+/// files, ranges, choices, each block's own rules) and handed to the node
+/// context. docs/running.md's table is written from the same blocks.
 
 #include <algorithm>
 #include <fstream>
@@ -18,229 +20,140 @@
 
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"
+#include "actors/option_table.hpp"
+#include "actors/pmp.hpp"
+#include "actors/world.hpp"
 #include "io/log/log.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/world/world.hpp"
 #include "messages/registry.hpp"
-#include "neural/memory/episodic_memory.hpp"
 
 namespace darwin {
 
 namespace {
 
-// What each darwin option must hold in an INI file.
-enum class want { string, integer, boolean, timespan, string_list, group };
-
-template <class T>
-constexpr want kind_of_type() {
-  if constexpr (std::is_same_v<T, bool>)
-    return want::boolean;
-  else if constexpr (std::is_integral_v<T>)
-    return want::integer;
-  else if constexpr (std::is_same_v<T, caf::timespan>)
-    return want::timespan;
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
-    return want::string_list;
-  else
-    return want::string;
+/// Where block `b`'s values live in a context: the node's own options are
+/// its base, every other block one struct of its option set.
+void* storage_of(node_context& c, const option_block& b) {
+  if (b.type == typeid(node_options))
+    return static_cast<node_options*>(&c);
+  return c.services.ensure(b);
 }
 
-/// An integer option's range (every darwin count, port and seed is >= 0).
-struct range {
-  int64_t min = 0, max = std::numeric_limits<int64_t>::max();
+/// Every option's row by key ("pmp.rpc-port"), and a row of kind "group"
+/// (a string_list of no choices) for each group.
+struct table_entry {
+  option_row row;
+  bool group = false;
 };
 
-/// One option as the table knows it.
-struct option_entry {
-  want kind = want::string;
-  range limits;
-};
-
-// Visits every option once: `f(field, "group.name" or "name", help[, range])`.
-// This is the one list of the node's options; a new option is a field of
-// node_context and a line here (and a row in docs/running.md, which a test
-// checks).
-template <class F>
-void each_option(node_context& c, F&& f) {
-  f(c.node, "node", "name of this node in traces and reports");
-  f(c.actors, "actors", "services this node hosts, e.g. [\"hubs\"]");
-  f(c.detached, "detached",
-    "services that run on a thread of their own: their blocking work "
-    "(solves, file syncs, sockets) leaves the shared scheduler threads to "
-    "the others, e.g. [\"pmp\", \"memory\"]");
-  f(c.request_timeout, "request-timeout",
-    "time limit of every request between actors");
-  f(c.max_restarts, "max-restarts",
-    "restarts of one service allowed within restart-window", range{1});
-  f(c.restart_window, "restart-window",
-    "window of the restart-intensity limit");
-  f(c.on_escalation, "on-escalation",
-    "\"report\" (keep the node up) or \"shutdown\" (stop the node)");
-  f(c.trace, "trace", "record every message into this JSON-lines file");
-  f(c.trace_content, "trace-content",
-    "record each message's content (cut to 164 characters) too; false "
-    "records type, ids and times only, the cheaper record");
-  f(c.net_host, "net.host",
-    "address where this node listens for its peers (a deployment's "
-    "[node.NAME] host)");
-  f(c.net_port, "net.port",
-    "port where this node listens for its peers (0: none)", range{0, 65535});
-  f(c.net_heartbeat, "net.heartbeat",
-    "interval of the heartbeats between nodes (the same on every node)");
-  f(c.net_connection_timeout, "net.connection-timeout",
-    "a peer silent this long is lost (a few heartbeats)");
-  f(c.net_tls_dir, "net.tls-dir",
-    "the deployment's certificates ('darwin certs'): ca.pem and NODE.pem, "
-    "NODE.key of this node; links to peers use TLS, both sides "
-    "authenticated (\"\": plain TCP, loopback only)");
-  f(c.net_allow_plain_remote, "net.allow-plain-remote",
-    "listen or dial beyond loopback without TLS (anyone on the network "
-    "could join)");
-  f(c.net_peer_wait, "net.peer-wait",
-    "how long 'darwin run' waits for its peers before its console input");
-  f(c.pmp_robot, "pmp.robot",
-    "robot of the PMP: a name in config/robots or the path of a robot.json");
-  f(c.pmp_model, "pmp.model",
-    "body-schema model file (default: the robot's shipped one)");
-  f(c.pmp_rpc_host, "pmp.rpc-host", "address of the PMP text RPC");
-  f(c.pmp_rpc_port, "pmp.rpc-port", "port of the PMP text RPC (0: off)",
-    range{0, 65535});
-  f(c.pmp_rpc_token_file, "pmp.rpc-token-file",
-    "token file (mode 600) a client must match with AUTH before the RPC "
-    "executes on the robot (empty: the RPC only simulates; needed for an "
-    "rpc-host other than loopback)");
-  f(c.console_host, "console.host", "address of the remote console");
-  f(c.console_port, "console.port",
-    "port of the remote console, 'darwin console --connect' (0: off)",
-    range{0, 65535});
-  f(c.console_token_file, "console.token-file",
-    "token file (mode 600) a remote console must send with AUTH first "
-    "(needed for a console.host other than loopback)");
-  f(c.hubs_vocabulary, "hubs.vocabulary",
-    "the hubs' vocabulary file (default: config/hubs/vocabulary.json)");
-  f(c.memory_dir, "memory.dir",
-    "the versioned memory directory (seeded when it holds no version)");
-  f(c.memory_initial, "memory.initial",
-    "the shipped memory (config/memory/NAME) that seeds an empty dir");
-  f(c.memory_recall_steps, "memory.recall-steps",
-    "Euler steps of every recall (the original: 500)", range{1, 100000});
-  f(c.memory_context_units, "memory.context-units",
-    "hidden context units beside the sheet (0: the original's sheet alone)",
-    range{0, 20000});
-  f(c.memory_context_per_episode, "memory.context-per-episode",
-    "context units each stored episode recruits", range{0, 20000});
-  f(c.memory_recall_kernels, "memory.recall-kernels",
-    "the recall's inner loops: auto (the fastest this CPU has), avx512, "
-    "avx2 or portable (the same recalls, at other speeds)");
-  f(c.memory_recall_threads, "memory.recall-threads",
-    "threads of a plan request's recalls (0: one per core)", range{0, 256});
-  f(c.world_scene, "world.scene", "the simulated cell's scene (config/scenes)");
-  f(c.world_seed, "world.seed", "perturbation seed of the scene (0: none)",
-    range{0, std::numeric_limits<uint32_t>::max()});
-  f(c.world_missing, "world.missing",
-    "objects of the scene taken out when the cell opens (a fault)");
-  f(c.world_out_of_reach, "world.out-of-reach",
-    "objects of the scene moved just beyond the task workspace when the "
-    "cell opens (a fault a push mends), seeded");
-  f(c.world_grasp_slip_percent, "world.grasp-slip-percent",
-    "the share of grasps that slip out of the fingers (a fault), seeded",
-    range{0, 100});
-  f(c.world_fault_seed, "world.fault-seed", "the seed of the cell's faults",
-    range{0, std::numeric_limits<uint32_t>::max()});
-  f(c.vision_camera, "vision.camera", "the camera file (config/cameras)");
-  f(c.vision_source, "vision.source",
-    "\"world\", a directory of recorded frames, tcp://HOST:PORT (a darwin "
-    "controller-sim's camera), or openni[:URI or FILE.oni] (a real sensor "
-    "through OpenNI2)");
-  f(c.robot_controller, "robot.controller",
-    "\"world\" (the world service) or tcp://HOST:PORT of a controller "
-    "speaking the darwin-controller line protocol");
-  f(c.robot_token_file, "robot.token-file",
-    "the controller's token for motion control (default: "
-    "$DARWIN_TOKEN_FILE or ~/.config/darwin/controller.token)");
-  f(c.observer_goal_timeout, "observer.goal-timeout",
-    "how long one user goal may take before it fails");
-  f(c.observer_max_resumes, "observer.max-resumes",
-    "steps run again after a lost service, per goal", range{0, 100});
-  f(c.observer_explore, "observer.explore",
-    "when memory has no plan after a failed step: \"help\" (ask the user: "
-    "1 the scene is fixed, 0 give up), \"quit\" (fail the goal), "
-    "\"propose\" (try the body->action map's actions, then help) or "
-    "\"random\" (a seeded choice among quit, help and the proposals)");
-  f(c.observer_explore_seed, "observer.explore-seed",
-    "the seed of the \"random\" exploration's choices");
-  f(c.observer_answer_timeout, "observer.answer-timeout",
-    "how long the observer waits for the user's answer before it gives up");
-  f(c.observer_learn, "observer.learn",
-    "a goal done after exploring is stored in memory as a new episode");
-  f(c.observer_store_failures, "observer.store-failures",
-    "a failed goal's trace is stored too (with the highest energy)");
-  f(c.observer_ask_reward, "observer.ask-reward",
-    "before storing what a goal learnt, ask the user for its reward (0-41, "
-    "- keeps the self-reward)");
-  f(c.debug_faults, "debug.faults",
-    "accept the console's 'fault NAME' (a service fails as if it threw): "
-    "for exercising restarts and escalation, off in production");
-  f(c.debug_kill_after_store, "debug.kill-after-store",
-    "the process kills itself (SIGKILL) once memory has persisted a new "
-    "episode and before it acknowledges it: the worst moment to lose a "
-    "memory node, for the tests of retried stores; off in production");
-}
-
-/// Every option's kind and range by key ("pmp.rpc-port"), and the groups.
-const std::map<std::string, option_entry>& option_table() {
-  static const std::map<std::string, option_entry> table = [] {
-    std::map<std::string, option_entry> t;
-    node_context probe;
-    each_option(probe,
-                [&](auto& field, const char* key, const char*, range r = {}) {
-                  using T = std::decay_t<decltype(field)>;
-                  option_entry e;
-                  e.kind = kind_of_type<T>();
-                  e.limits = r;
-                  std::string k = key;
-                  if (auto dot = k.find('.'); dot != std::string::npos)
-                    t[k.substr(0, dot)].kind = want::group;
-                  t[k] = std::move(e);
-                });
+const std::map<std::string, table_entry>& option_table() {
+  static const std::map<std::string, table_entry> table = [] {
+    std::map<std::string, table_entry> t;
+    for (auto& r : option_rows(node_option_blocks())) {
+      for (auto dot = r.key.find('.'); dot != std::string::npos;
+           dot = r.key.find('.', dot + 1))
+        t[r.key.substr(0, dot)].group = true;
+      t[r.key].row = r;
+    }
     return t;
   }();
   return table;
 }
 
+/// "pmp.rpc-port" -> ("darwin.pmp", "rpc-port").
+std::pair<std::string, std::string> group_and_name(const std::string& key) {
+  auto dot = key.rfind('.');
+  if (dot == std::string::npos)
+    return {"darwin", key};
+  return {"darwin." + key.substr(0, dot), key.substr(dot + 1)};
+}
+
 } // namespace
+
+/// Registers every option of a block with CAF.
+class option_registrar : public option_visitor {
+public:
+  option_registrar(node_config& cfg, caf::config_option_set& set)
+    : cfg_(cfg)
+    , set_(set) {}
+  void visit(std::string& x, const option_meta& m) override { add(x, m); }
+  void visit(bool& x, const option_meta& m) override { add(x, m); }
+  void visit(uint16_t& x, const option_meta& m) override { add(x, m); }
+  void visit(uint32_t& x, const option_meta& m) override { add(x, m); }
+  void visit(option_duration& x, const option_meta& m) override { add(x, m); }
+  void visit(std::vector<std::string>& x, const option_meta& m) override {
+    add(x, m);
+  }
+  void visit(option_choice& x, const option_meta& m) override {
+    node_config::choice_binding b;
+    b.key = m.key;
+    b.text = std::make_shared<std::string>(x.names.at(x.current));
+    b.names = x.names;
+    b.set = x.set;
+    std::string help = m.help + " (";
+    for (std::size_t k = 0; k < x.names.size(); ++k)
+      help += (k ? ", " : "") + x.names[k];
+    add(*b.text, option_meta{m.key, help + ")"});
+    cfg_.choices_.push_back(std::move(b));
+  }
+
+private:
+  template <class T>
+  void add(T& field, const option_meta& m) {
+    auto [group, name] = group_and_name(m.key);
+    caf::actor_system_config::opt_group{set_, group.c_str()}.add(
+      field, name.c_str(), m.help.c_str());
+  }
+  node_config& cfg_;
+  caf::config_option_set& set_;
+};
 
 node_config::node_config() {
   darwin::add_message_types(*this);
-  each_option(
-    values, [this](auto& field, const char* key, const char* help, range = {}) {
-      std::string k = key;
-      auto dot = k.rfind('.');
-      auto group = dot == std::string::npos ? std::string{"darwin"}
-                                            : "darwin." + k.substr(0, dot);
-      auto name = dot == std::string::npos ? k : k.substr(dot + 1);
-      opt_group{custom_options_, group}.add(field, name, help);
-    });
+  option_registrar reg{*this, custom_options_};
+  for (const auto& b : node_option_blocks())
+    b.visit(storage_of(values, b), reg);
+}
+
+std::string node_config::apply_choices() {
+  for (auto& b : choices_) {
+    auto i = std::find(b.names.begin(), b.names.end(), *b.text);
+    if (i == b.names.end()) {
+      std::string names;
+      for (const auto& n : b.names)
+        names += (names.empty() ? "" : ", ") + n;
+      return "darwin." + b.key + " must be one of " + names + ", not \""
+             + *b.text + "\"";
+    }
+    b.set(static_cast<std::size_t>(i - b.names.begin()));
+  }
+  return {};
 }
 
 namespace {
 
-bool holds(const caf::config_value& v, const option_entry& o) {
-  switch (o.kind) {
-  case want::string:
-    return caf::holds_alternative<std::string>(v);
-  case want::boolean:
-    return caf::holds_alternative<bool>(v);
-  case want::integer:
-    return caf::holds_alternative<int64_t>(v)
-           && caf::get<int64_t>(v) >= o.limits.min
-           && caf::get<int64_t>(v) <= o.limits.max;
-  case want::timespan:
-    return caf::holds_alternative<caf::timespan>(v);
-  case want::group:
+bool holds(const caf::config_value& v, const table_entry& o) {
+  if (o.group)
     return caf::holds_alternative<caf::settings>(v);
-  case want::string_list: {
+  switch (o.row.kind) {
+  case option_kind::string:
+    return caf::holds_alternative<std::string>(v);
+  case option_kind::choice:
+    return caf::holds_alternative<std::string>(v)
+           && std::count(o.row.choices.begin(), o.row.choices.end(),
+                         caf::get<std::string>(v))
+                > 0;
+  case option_kind::boolean:
+    return caf::holds_alternative<bool>(v);
+  case option_kind::integer:
+    return caf::holds_alternative<int64_t>(v)
+           && caf::get<int64_t>(v) >= o.row.min
+           && caf::get<int64_t>(v) <= o.row.max;
+  case option_kind::duration:
+    return caf::holds_alternative<caf::timespan>(v);
+  case option_kind::string_list: {
     if (!caf::holds_alternative<caf::config_value::list>(v))
       return false;
     for (auto& x : caf::get<caf::config_value::list>(v))
@@ -252,25 +165,8 @@ bool holds(const caf::config_value& v, const option_entry& o) {
   return false;
 }
 
-std::string describe(const option_entry& o) {
-  switch (o.kind) {
-  case want::string:
-    return "a quoted string";
-  case want::integer:
-    if (o.limits.max == std::numeric_limits<int64_t>::max())
-      return "a whole number >= " + std::to_string(o.limits.min);
-    return "a whole number from " + std::to_string(o.limits.min) + " to "
-           + std::to_string(o.limits.max);
-  case want::boolean:
-    return "true or false";
-  case want::timespan:
-    return "a duration such as 5s or 250ms";
-  case want::string_list:
-    return "a list of quoted names, e.g. [\"hubs\"]";
-  case want::group:
-    return "a section such as [darwin.pmp]";
-  }
-  return "?";
+std::string describe(const table_entry& o) {
+  return o.group ? "a section such as [darwin.pmp]" : describe_value(o.row);
 }
 
 // CAF drops a value of the wrong type without a word: read the file raw and
@@ -302,7 +198,7 @@ std::string check_file_types(const std::string& path) {
               + caf::to_string(kv.second) + " is not " + describe(i->second);
         return;
       }
-      if (i->second.kind == want::group)
+      if (i->second.group)
         check(caf::get<caf::settings>(kv.second), key + ".");
     }
   };
@@ -347,26 +243,27 @@ namespace {
 // uses the PMP robot's own cell (robot.json "cell"): `--darwin.pmp.robot=
 // icub` alone runs the iCub at its table. Returns why it cannot.
 std::string choose_cell(node_context& v) {
-  static const char* cell_services[] = {"world", "vision", "robot_io",
-                                        "grasp", "align",  "observer"};
   bool cell = false;
-  for (auto* s : cell_services)
-    cell =
-      cell || std::find(v.actors.begin(), v.actors.end(), s) != v.actors.end();
+  for (const auto& name : v.actors)
+    if (const auto* d = find_service(name))
+      cell = cell || d->cell;
   if (!cell
       || std::find(v.actors.begin(), v.actors.end(), "pmp") == v.actors.end())
     return {};
+  const auto& pmp = v.options<pmp_options>();
+  auto& world = v.options<world_options>();
+  auto& vision = v.options<vision_options>();
   try {
-    const auto robot = io::load_robot(v.pmp_robot);
-    const auto scene_robot = io::scene_robot(v.world_scene);
+    const auto robot = io::load_robot(pmp.robot);
+    const auto scene_robot = io::scene_robot(world.scene);
     if (scene_robot == robot.name) {
       // The same name must be the same arm: robot_io drives the cell's
       // robot with the joints the PMP plans for.
       const auto cell = io::load_robot(scene_robot);
-      return io::arm_difference(robot, v.pmp_robot, cell);
+      return io::arm_difference(robot, pmp.robot, cell);
     }
     if (robot.cell_scene.empty())
-      return "the scene " + v.world_scene + " has the " + scene_robot
+      return "the scene " + world.scene + " has the " + scene_robot
              + " but the PMP drives the " + robot.name + ", whose robot.json "
              + "names no cell: choose a scene for it (--darwin.world.scene)";
     if (io::scene_robot(robot.cell_scene) != robot.name)
@@ -376,12 +273,60 @@ std::string choose_cell(node_context& v) {
       "the PMP drives the " + robot.name + ": the cell is its own, "
       + robot.cell_scene
       + (robot.cell_camera.empty() ? "" : " (camera " + robot.cell_camera + ")")
-      + ", not " + v.world_scene);
-    v.world_scene = robot.cell_scene;
+      + ", not " + world.scene);
+    world.scene = robot.cell_scene;
     if (!robot.cell_camera.empty())
-      v.vision_camera = robot.cell_camera;
+      vision.camera = robot.cell_camera;
   } catch (const std::exception& e) {
     return e.what();
+  }
+  return {};
+}
+
+} // namespace
+
+namespace {
+
+/// Every integer within its range, every duration positive, every choice
+/// one of its names, then each block's own rules.
+class value_checker : public option_visitor {
+public:
+  std::string bad;
+
+  void visit(std::string&, const option_meta&) override {}
+  void visit(bool&, const option_meta&) override {}
+  void visit(uint16_t& x, const option_meta& m) override { in_range(x, m); }
+  void visit(uint32_t& x, const option_meta& m) override { in_range(x, m); }
+  void visit(option_duration& x, const option_meta& m) override {
+    if (bad.empty() && x <= option_duration{0})
+      bad = "darwin." + m.key + " must be positive";
+  }
+  void visit(std::vector<std::string>&, const option_meta&) override {}
+  void visit(option_choice&, const option_meta&) override {}
+
+private:
+  void in_range(int64_t v, const option_meta& m) {
+    if (!bad.empty() || (v >= m.min && v <= m.max))
+      return;
+    bad = "darwin." + m.key + " must be "
+          + (m.max == std::numeric_limits<int64_t>::max()
+               ? "at least " + std::to_string(m.min)
+               : std::to_string(m.min) + "-" + std::to_string(m.max))
+          + ", not " + std::to_string(v);
+  }
+};
+
+std::string check_values(node_config& cfg) {
+  if (auto msg = cfg.apply_choices(); !msg.empty())
+    return msg;
+  value_checker c;
+  for (const auto& b : node_option_blocks()) {
+    auto* x = storage_of(cfg.values, b);
+    b.visit(x, c);
+    if (!c.bad.empty())
+      return c.bad;
+    if (auto msg = b.check(x); !msg.empty())
+      return msg;
   }
   return {};
 }
@@ -450,7 +395,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     const auto key = it->substr(0, eq);
     auto t = key.rfind("--darwin.", 0) == 0 ? option_table().find(key.substr(9))
                                             : option_table().end();
-    if (t != option_table().end() && t->second.kind == want::boolean
+    if (t != option_table().end() && !t->second.group
+        && t->second.row.kind == option_kind::boolean
         && eq != std::string::npos) {
       const auto value = it->substr(eq + 1);
       if (value == "true") {
@@ -471,28 +417,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "help";
   if (!cfg.remainder.empty())
     return "unexpected argument '" + cfg.remainder.front() + "'";
-  // Every integer within its range, every duration positive (the table).
-  std::string bad;
-  each_option(cfg.values, [&bad](auto& field, const char* key, const char*,
-                                 range r = {}) {
-    using T = std::decay_t<decltype(field)>;
-    if (!bad.empty())
-      return;
-    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      const auto v = static_cast<int64_t>(field);
-      if (v < r.min || v > r.max)
-        bad = std::string("darwin.") + key + " must be "
-              + (r.max == std::numeric_limits<int64_t>::max()
-                   ? "at least " + std::to_string(r.min)
-                   : std::to_string(r.min) + "-" + std::to_string(r.max))
-              + ", not " + std::to_string(v);
-    } else if constexpr (std::is_same_v<T, caf::timespan>) {
-      if (field <= caf::timespan{0})
-        bad = std::string("darwin.") + key + " must be positive";
-    }
-  });
-  if (!bad.empty())
-    return bad;
+  if (auto msg = check_values(cfg); !msg.empty())
+    return msg;
   auto& v = cfg.values;
   if (v.node.empty())
     return "darwin.node must not be empty";
@@ -504,33 +430,6 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
   }
   if (auto msg = configure_links(cfg); !msg.empty())
     return msg;
-  if (v.memory_context_per_episode > v.memory_context_units
-      || (v.memory_context_units > 0 && v.memory_context_per_episode == 0))
-    return "darwin.memory.context-per-episode must be 1 to "
-           "darwin.memory.context-units (0 when there are none)";
-  if (v.memory_dir.empty())
-    return "darwin.memory.dir must not be empty";
-  if (v.memory_recall_kernels != "auto") {
-    try {
-      if (!neural::memory::has_recall_kernels(
-            neural::memory::recall_kernels_named(v.memory_recall_kernels)))
-        return "darwin.memory.recall-kernels " + v.memory_recall_kernels
-               + " are not available in this build on this CPU (best: "
-               + neural::memory::to_string(
-                 neural::memory::best_recall_kernels())
-               + ")";
-    } catch (const std::invalid_argument& e) {
-      return std::string("darwin.memory.recall-kernels: ") + e.what();
-    }
-  }
-  if (v.observer_explore != "help" && v.observer_explore != "quit"
-      && v.observer_explore != "propose" && v.observer_explore != "random")
-    return "darwin.observer.explore must be \"help\", \"quit\", "
-           "\"propose\" or \"random\", not \""
-           + v.observer_explore + "\"";
-  if (v.on_escalation != "report" && v.on_escalation != "shutdown")
-    return "darwin.on-escalation must be \"report\" or \"shutdown\", not \""
-           + v.on_escalation + "\"";
   if (v.actors.empty())
     return "darwin.actors names no service: the node would run nothing "
            "(e.g. actors=[\"hubs\", \"memory\"])";
@@ -540,13 +439,13 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
         return "darwin.actors names service '" + v.actors[i]
                + "' twice: each service runs once per node";
   for (auto& name : v.detached)
-    if (builtin_services().count(name) == 0)
+    if (!find_service(name))
       return "darwin.detached names unknown service '" + name + "'";
   for (auto& name : v.actors)
-    if (builtin_services().count(name) == 0) {
+    if (!find_service(name)) {
       std::string known;
-      for (auto& kv : builtin_services())
-        known += (known.empty() ? "" : ", ") + kv.first;
+      for (auto& d : service_descriptors())
+        known += (known.empty() ? "" : ", ") + d.name;
       return "darwin.actors names unknown service '" + name
              + "' (this build offers: " + known + ")";
     }
@@ -555,17 +454,13 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
 
 std::vector<std::string> node_option_keys() {
   std::vector<std::string> keys;
-  node_context probe;
-  each_option(probe, [&keys](auto&, const char* key, const char*, range = {}) {
-    keys.emplace_back(key);
-  });
+  for (const auto& r : option_rows(node_option_blocks()))
+    keys.push_back(r.key);
   return keys;
 }
 
 node_context_ptr make_context(const node_config& cfg) {
   auto ctx = std::make_shared<node_context>(cfg.values);
-  ctx->shutdown_on_escalation = ctx->on_escalation == "shutdown";
-  ctx->directory = std::make_shared<caf::actor_addr>(); // this node's own
   if (!ctx->trace.empty())
     ctx->sink = std::make_shared<io::trace_sink>(ctx->trace, ctx->node);
   return ctx;

@@ -10,8 +10,11 @@
 
 #include "actors/acting_common.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/hubs.hpp"
+#include "actors/lookup.hpp"
 #include "actors/observer_internal.hpp"
 #include "actors/observer_messages.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/hubs/vocabulary_file.hpp"
@@ -50,33 +53,23 @@ auto for_goal(observer_impl* self, const node_context_ptr& ctx, uint32_t id,
   };
 }
 
-// Asks `name` through the directory; the reply goes to on_reply, an error
-// to the core as a loss or a failed primitive.
-template <class Handle, class OnReply, class... Ts>
-void ask(observer_impl* self, const node_context_ptr& ctx,
-         const std::string& name, bool primitive, OnReply on_reply,
-         Ts... msgs) {
+// Asks service S; the reply goes to on_reply, an error to the core as a
+// loss or a failed primitive.
+template <class S, class OnReply, class... Ts>
+void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
+                  bool primitive, OnReply on_reply, Ts... msgs) {
   const uint32_t id = self->state.current;
   auto on_error = for_goal<caf::error>(
-    self, ctx, id, [name, primitive](ob::goal& g, caf::error& e) {
-      const std::string why = name + ": " + describe(e);
+    self, ctx, id, [primitive](ob::goal& g, caf::error& e) {
+      const std::string why = std::string{S::name} + ": " + describe(e);
       if (!primitive || is_loss(e))
         return g.on_lost(why);
       return g.on_primitive(ob::outcome::failure(code_name(e), why));
     });
-  self
-    ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-              ctx->request_timeout, lookup_atom::value, name)
-    .then(
-      [self, ctx, on_reply, on_error, msgs...](caf::actor a) mutable {
-        // A primitive (a grasp, an insertion) makes many requests of its
-        // own: it may take four request timeouts before it counts as lost.
-        self
-          ->request(caf::actor_cast<Handle>(a), 4 * ctx->request_timeout,
-                    msgs...)
-          .then(on_reply, on_error);
-      },
-      on_error);
+  // A primitive (a grasp, an insertion) makes many requests of its own: it
+  // may take four request timeouts before it counts as lost.
+  ask<S>(self, ask_options{4 * ctx->request_timeout, errc::none, {}}, on_reply,
+         on_error, msgs...);
 }
 
 void perform(observer_impl* self, const node_context_ptr& ctx,
@@ -99,41 +92,41 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
   using k = ob::command::kind;
   switch (c->what) {
   case k::look:
-    ask<opc_actor>(self, ctx, "opc", false,
-                   for_goal<scene>(self, ctx, id,
-                                   [self](ob::goal& g, scene& s) {
-                                     return g.on_scene(
-                                       seen_of(s, self->state.bundle->models));
-                                   }),
-                   scene_atom::value);
+    ask_for_goal<svc::opc>(self, ctx, false,
+                           for_goal<scene>(self, ctx, id,
+                                           [self](ob::goal& g, scene& s) {
+                                             return g.on_scene(seen_of(
+                                               s, self->state.bundle->models));
+                                           }),
+                           scene_atom::value);
     return;
   case k::ask_plan:
-    ask<memory_actor>(self, ctx, "memory", false,
-                      for_goal<plan>(self, ctx, id,
-                                     [](ob::goal& g, plan& p) {
-                                       return g.on_plan(answer_of(p));
-                                     }),
-                      request_of(c->query));
+    ask_for_goal<svc::memory>(self, ctx, false,
+                              for_goal<plan>(self, ctx, id,
+                                             [](ob::goal& g, plan& p) {
+                                               return g.on_plan(answer_of(p));
+                                             }),
+                              request_of(c->query));
     return;
   case k::reach:
-    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done,
-                   reach_tcp(*self->state.bundle, c->to_m, c->object));
+    ask_for_goal<svc::pmp>(self, ctx, true, pmp_done,
+                           reach_tcp(*self->state.bundle, c->to_m, c->object));
     return;
   case k::push:
-    ask<pmp_actor>(self, ctx, "pmp", true, pmp_done,
-                   push_of(*c, *self->state.bundle));
+    ask_for_goal<svc::pmp>(self, ctx, true, pmp_done,
+                           push_of(*c, *self->state.bundle));
     return;
   case k::grasp:
-    ask<grasp_actor>(self, ctx, "grasp", true, gripper_done, grasp_atom::value,
-                     c->object);
+    ask_for_goal<svc::grasp>(self, ctx, true, gripper_done, grasp_atom::value,
+                             c->object);
     return;
   case k::release:
-    ask<grasp_actor>(self, ctx, "grasp", true, gripper_done,
-                     release_atom::value);
+    ask_for_goal<svc::grasp>(self, ctx, true, gripper_done,
+                             release_atom::value);
     return;
   case k::align:
-    ask<align_actor>(
-      self, ctx, "align", true,
+    ask_for_goal<svc::align>(
+      self, ctx, true,
       for_goal<align_report>(self, ctx, id,
                              [&robot_s](ob::goal& g, align_report& r) {
                                robot_s += r.motion_s;
@@ -145,20 +138,21 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     hub_code body{hub_kind::body, "", {}, 0};
     for (int u : c->query.body)
       body.units.push_back(static_cast<uint16_t>(u));
-    ask<hubs_actor>(self, ctx, "hubs", false,
-                    for_goal<hub_code>(
-                      self, ctx, id,
-                      [](ob::goal& g, hub_code& h) {
-                        return g.on_proposals({h.units.begin(), h.units.end()});
-                      }),
-                    explore_atom::value, body);
+    ask_for_goal<svc::hubs>(
+      self, ctx, false,
+      for_goal<hub_code>(
+        self, ctx, id,
+        [](ob::goal& g, hub_code& h) {
+          return g.on_proposals({h.units.begin(), h.units.end()});
+        }),
+      explore_atom::value, body);
     return;
   }
   case k::ask_user:
     // The prompt went out with the reports; no answer in time gives up.
     self->state.asking = true;
-    self->delayed_send(self, ctx->observer_answer_timeout, deadline_atom::value,
-                       id, ++self->state.prompts);
+    self->delayed_send(self, options_of(ctx).answer_timeout,
+                       deadline_atom::value, id, ++self->state.prompts);
     return;
   }
 }
@@ -198,8 +192,8 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.asking_reward = false;
       auto rp = self->make_response_promise<goal_accepted>();
       rp.deliver(a); // before any progress
-      self->delayed_send(self, ctx->observer_goal_timeout, deadline_atom::value,
-                         st.current);
+      self->delayed_send(self, options_of(ctx).goal_timeout,
+                         deadline_atom::value, st.current);
       flush(self, ctx);
       perform(self, ctx, first);
       return rp;
@@ -243,7 +237,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
         return;
       st.asking = false;
       const auto s = std::chrono::duration_cast<std::chrono::seconds>(
-                       ctx->observer_answer_timeout)
+                       options_of(ctx).answer_timeout)
                        .count();
       auto next = st.goal->on_primitive(ob::outcome::failure(
         "timeout", "no answer within " + std::to_string(s) + " s"));
@@ -260,37 +254,42 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
   };
 }
 
+service_launcher observer_launcher(const node_context_ptr& ctx) {
+  auto shared = load_cell(ctx);
+  const auto path = ctx->options<hubs_options>().vocabulary_path();
+  const auto& o = options_of(ctx);
+  auto vocab =
+    std::make_shared<const neural::vocabulary>(io::load_vocabulary(path));
+  ob::goal_options options;
+  options.max_resumes = static_cast<int>(o.max_resumes);
+  options.explore = o.explore;
+  options.explore_seed = o.explore_seed;
+  options.learn = o.learn;
+  options.store_failures = o.store_failures;
+  options.reach_min_m = shared->workspace_min.head<2>();
+  options.reach_max_m = shared->workspace_max.head<2>();
+  ob::goal probe(*vocab, options); // the body states are all there
+  auto init = [shared, vocab, options, ctx](observer_impl* self) {
+    self->state.bundle = shared;
+    self->state.vocab = vocab;
+    self->state.options = options;
+    self->state.incarnation =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::system_clock::now().time_since_epoch())
+        .count();
+    return observer_behavior(self, ctx);
+  };
+  return make_service<observer_actor, observer_state>("observer", init)(ctx);
+}
+
 } // namespace
 
-service_factory observer_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto shared = load_cell(ctx);
-    const auto path = ctx->hubs_vocabulary.empty()
-                        ? io::default_vocabulary_path()
-                        : ctx->hubs_vocabulary;
-    auto vocab =
-      std::make_shared<const neural::vocabulary>(io::load_vocabulary(path));
-    ob::goal_options options;
-    options.max_resumes = static_cast<int>(ctx->observer_max_resumes);
-    options.explore = ctx->observer_explore;
-    options.explore_seed = ctx->observer_explore_seed;
-    options.learn = ctx->observer_learn;
-    options.store_failures = ctx->observer_store_failures;
-    options.reach_min_m = shared->workspace_min.head<2>();
-    options.reach_max_m = shared->workspace_max.head<2>();
-    ob::goal probe(*vocab, options); // the body states are all there
-    auto init = [shared, vocab, options, ctx](observer_impl* self) {
-      self->state.bundle = shared;
-      self->state.vocab = vocab;
-      self->state.options = options;
-      self->state.incarnation =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count();
-      return observer_behavior(self, ctx);
-    };
-    return make_service<observer_actor, observer_state>("observer", init)(ctx);
-  };
+service_descriptor observer_descriptor() {
+  return describe_service<svc::observer, observer_options>(
+    "one user goal at a time, planned from memory and run "
+    "through the cell's services; failures, exploration, learning "
+    "(docs/observer.md)",
+    observer_launcher, in_cell::yes);
 }
 
 } // namespace darwin

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "actors/acting_common.hpp"
+#include "actors/observer.hpp"
 #include "actors/supervisor.hpp"
 #include "io/observer/goal.hpp"
 #include "messages/interfaces.hpp"
@@ -45,6 +46,11 @@ struct observer_state {
 };
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
+
+/// The observer's options in `ctx`.
+inline const observer_options& options_of(const node_context_ptr& ctx) {
+  return ctx->options<observer_options>();
+}
 
 /// Sends the core's new reports to the goal's client. When the goal has
 /// ended with something learnt, its last report (done or failed) waits

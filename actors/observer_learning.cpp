@@ -70,7 +70,7 @@ std::string reward_prompt(const ob::experience& x, const std::string& goal) {
 void learn(observer_impl* self, const node_context_ptr& ctx, ob::experience x,
            goal_progress end) {
   auto& st = self->state;
-  if (!ctx->observer_ask_reward) {
+  if (!options_of(ctx).ask_reward) {
     store(self, ctx, x, std::move(end), "");
     return;
   }
@@ -81,7 +81,7 @@ void learn(observer_impl* self, const node_context_ptr& ctx, ob::experience x,
   if (st.client)
     caf::anon_send(st.client,
                    goal_progress{st.current, "prompt", 0, true, text, {}});
-  self->delayed_send(self, ctx->observer_answer_timeout, deadline_atom::value,
+  self->delayed_send(self, options_of(ctx).answer_timeout, deadline_atom::value,
                      st.current, ++st.prompts);
 }
 
@@ -117,27 +117,18 @@ void store_experience(observer_impl* self, const node_context_ptr& ctx,
        "memory did not store the experience (" + what + "): " + describe(err),
        {}});
   };
-  self
-    ->request(caf::actor_cast<caf::actor>(*ctx->directory),
-              ctx->request_timeout, lookup_atom::value, std::string{"memory"})
-    .then(
-      [self, ctx, e, what, tell, goal, on_error](caf::actor a) mutable {
-        self
-          ->request(caf::actor_cast<memory_actor>(a), ctx->request_timeout,
-                    store_atom::value, e)
-          .then(
-            [tell, what, goal](uint32_t id) {
-              tell({goal,
-                    "learnt",
-                    0,
-                    true,
-                    "stored the experience as episode " + std::to_string(id)
-                      + " (" + what + ")",
-                    {}});
-            },
-            on_error);
-      },
-      on_error);
+  ask<svc::memory>(
+    self, ask_options{},
+    [tell, what, goal](uint32_t id) {
+      tell({goal,
+            "learnt",
+            0,
+            true,
+            "stored the experience as episode " + std::to_string(id) + " ("
+              + what + ")",
+            {}});
+    },
+    on_error, store_atom::value, e);
 }
 
 } // namespace

@@ -7,7 +7,8 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
-#include "actors/ask_service.hpp"
+#include "actors/lookup.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/trace/trace_sink.hpp"
@@ -52,9 +53,8 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
     [self](ping_atom) { return self->state.info; },
     [self, ctx](scene_atom) -> caf::result<scene> {
       auto rp = self->make_response_promise<scene>();
-      ask_service<vision_actor>(
-        self, ctx, "vision", rp, errc::unavailable,
-        "the OPC needs the vision service",
+      ask_service<svc::vision>(
+        self, rp, errc::unavailable, "the OPC needs the vision service",
         [self, rp](std::vector<object_pose>& seen) mutable {
           auto s = update(self->state, std::move(seen));
           for (const auto& e : s.events)
@@ -67,13 +67,18 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
   };
 }
 
+service_launcher opc_launcher(const node_context_ptr& ctx) {
+  auto behavior = [ctx](opc_impl* self) { return opc_behavior(self, ctx); };
+  return make_service<opc_actor, opc_state>("opc", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory opc_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto behavior = [ctx](opc_impl* self) { return opc_behavior(self, ctx); };
-    return make_service<opc_actor, opc_state>("opc", behavior)(ctx);
-  };
+service_descriptor opc_descriptor() {
+  return describe_service<svc::opc>(
+    "the object property collector: what and where each object is, with "
+    "appeared, moved and vanished events",
+    opc_launcher);
 }
 
 } // namespace darwin

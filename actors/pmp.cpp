@@ -11,7 +11,9 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
-#include "actors/ask_service.hpp"
+#include "actors/lookup.hpp"
+#include "actors/pmp.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/robot/body_schema.hpp"
@@ -197,8 +199,8 @@ pmp_actor::behavior_type pmp_behavior(pmp_impl* self, node_context_ptr ctx) {
       // Executed: solve from where the robot is, run it through robot_io
       // (posture control), reply with where it ended.
       auto rp = self->make_response_promise<pmp_reply>();
-      ask_service<robot_io_actor>(
-        self, ctx, "robot_io", rp, errc::unavailable,
+      ask_service<svc::robot_io>(
+        self, rp, errc::unavailable,
         "executing (MSIM 1) needs the robot_io service",
         [self, ctx, rp, req](joint_state& now) mutable {
           auto& st = self->state;
@@ -224,8 +226,8 @@ pmp_actor::behavior_type pmp_behavior(pmp_impl* self, node_context_ptr ctx) {
           traj.points.insert(traj.points.begin(), joint_point{0, now.q});
           traj.speed = speed_of(*st.bundle, req.object_id);
           auto reply = std::move(*r);
-          ask_service<robot_io_actor>(
-            self, ctx, "robot_io", rp, errc::unavailable, "robot_io went away",
+          ask_service<svc::robot_io>(
+            self, rp, errc::unavailable, "robot_io went away",
             [self, rp, reply](joint_state& end) mutable {
               self->state.q = Eigen::Map<const Eigen::VectorXd>(
                 end.q.data(), static_cast<Eigen::Index>(end.q.size()));
@@ -241,30 +243,36 @@ pmp_actor::behavior_type pmp_behavior(pmp_impl* self, node_context_ptr ctx) {
   };
 }
 
+service_launcher pmp_launcher(const node_context_ptr& ctx) {
+  // Load once, before any actor runs: a bad robot or model is a clear
+  // start-up error (std::runtime_error), not a crash loop.
+  auto bundle = std::make_shared<pmp_bundle>();
+  const auto& o = ctx->options<pmp_options>();
+  bundle->robot = io::load_robot(o.robot);
+  auto model_path = o.model.empty() ? bundle->robot.weights_path : o.model;
+  bundle->net = io::load_model_for(bundle->robot, model_path);
+  for (const auto& [kind, m] :
+       io::load_object_models(io::config_directory() + "/scenes/objects.json"))
+    bundle->speeds[kind] = m.speed;
+  std::shared_ptr<const pmp_bundle> shared = bundle;
+  auto behavior = [shared, ctx](pmp_impl* self) {
+    auto& st = self->state;
+    st.bundle = shared;
+    st.model = std::make_unique<neural::mlp_body_model>(shared->net);
+    st.q = shared->robot.rest;
+    return pmp_behavior(self, ctx);
+  };
+  return make_service<pmp_actor, pmp_state>("pmp", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory pmp_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    // Load once, before any actor runs: a bad robot or model is a clear
-    // start-up error (std::runtime_error), not a crash loop.
-    auto bundle = std::make_shared<pmp_bundle>();
-    bundle->robot = io::load_robot(ctx->pmp_robot);
-    auto model_path =
-      ctx->pmp_model.empty() ? bundle->robot.weights_path : ctx->pmp_model;
-    bundle->net = io::load_model_for(bundle->robot, model_path);
-    for (const auto& [kind, m] : io::load_object_models(
-           io::config_directory() + "/scenes/objects.json"))
-      bundle->speeds[kind] = m.speed;
-    std::shared_ptr<const pmp_bundle> shared = bundle;
-    auto behavior = [shared, ctx](pmp_impl* self) {
-      auto& st = self->state;
-      st.bundle = shared;
-      st.model = std::make_unique<neural::mlp_body_model>(shared->net);
-      st.q = shared->robot.rest;
-      return pmp_behavior(self, ctx);
-    };
-    return make_service<pmp_actor, pmp_state>("pmp", behavior)(ctx);
-  };
+service_descriptor pmp_descriptor() {
+  return describe_service<svc::pmp, pmp_options>(
+    "the neural passive motion paradigm: reaches, pushes and via points "
+    "simulated or executed "
+    "through the robot's learnt body schema (and its text RPC)",
+    pmp_launcher);
 }
 
 } // namespace darwin

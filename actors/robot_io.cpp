@@ -8,14 +8,18 @@
 /// clear error naming it; none hangs (every request has the node's
 /// timeout).
 
+#include "actors/robot_io.hpp"
+
 #include <tuple>
 
 #include <caf/typed_event_based_actor.hpp>
 
-#include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "actors/world.hpp"
 #include "io/files/token.hpp"
 #include "io/robot/posture.hpp"
 #include "io/robot/robot_backend.hpp"
@@ -153,8 +157,8 @@ public:
 private:
   template <class Promise, class OnReply, class... Ts>
   void ask(robot_io_impl* self, Promise rp, OnReply on_reply, Ts... msg) {
-    ask_service<world_actor>(
-      self, ctx_, "world", rp, errc::connection_lost,
+    ask_service<svc::world>(
+      self, rp, errc::connection_lost,
       "robot_io has no robot: the world service is not reachable",
       std::move(on_reply), std::move(msg)...);
   }
@@ -203,46 +207,52 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self) {
   };
 }
 
+service_launcher robot_io_launcher(const node_context_ptr& ctx) {
+  // The robot of the cell: its URDF limits feed posture control.
+  auto bundle = std::make_shared<robot_bundle>();
+  const auto& w = ctx->options<world_options>();
+  const auto& o = ctx->options<robot_options>();
+  auto cell = io::load_scene(w.scene, w.seed);
+  bundle->robot = cell.robot().name;
+  bundle->limits = io::limits_of(cell.robot().chain);
+  if (o.controller != "world") {
+    std::tie(bundle->host, bundle->port) = io::parse_endpoint(o.controller);
+    const auto path =
+      o.token_file.empty() ? io::default_token_path() : o.token_file;
+    try {
+      bundle->token = io::read_token(path);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(
+        std::string("robot_io needs the controller's token for motion: ")
+        + e.what()
+        + " (darwin controller-sim writes it when it starts; "
+          "darwin.robot.token-file names another)");
+    }
+  }
+  std::shared_ptr<const robot_bundle> shared = bundle;
+  auto behavior = [shared, ctx](robot_io_impl* self) {
+    self->state.bundle = shared;
+    if (shared->host.empty())
+      self->state.link = std::make_unique<world_link>(ctx);
+    else
+      self->state.link = std::make_unique<backend_link>(
+        io::open_controller_robot(shared->host, shared->port,
+                                  backend_deadline(ctx->request_timeout),
+                                  shared->token, shared->robot),
+        shared->robot);
+    return robot_io_behavior(self);
+  };
+  return make_service<robot_io_actor, robot_io_state>("robot_io",
+                                                      behavior)(ctx);
+}
+
 } // namespace
 
-service_factory robot_io_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    // The robot of the cell: its URDF limits feed posture control.
-    auto bundle = std::make_shared<robot_bundle>();
-    auto cell = io::load_scene(ctx->world_scene, ctx->world_seed);
-    bundle->robot = cell.robot().name;
-    bundle->limits = io::limits_of(cell.robot().chain);
-    if (ctx->robot_controller != "world") {
-      std::tie(bundle->host, bundle->port) =
-        io::parse_endpoint(ctx->robot_controller);
-      const auto path = ctx->robot_token_file.empty() ? io::default_token_path()
-                                                      : ctx->robot_token_file;
-      try {
-        bundle->token = io::read_token(path);
-      } catch (const std::exception& e) {
-        throw std::runtime_error(
-          std::string("robot_io needs the controller's token for motion: ")
-          + e.what()
-          + " (darwin controller-sim writes it when it starts; "
-            "darwin.robot.token-file names another)");
-      }
-    }
-    std::shared_ptr<const robot_bundle> shared = bundle;
-    auto behavior = [shared, ctx](robot_io_impl* self) {
-      self->state.bundle = shared;
-      if (shared->host.empty())
-        self->state.link = std::make_unique<world_link>(ctx);
-      else
-        self->state.link = std::make_unique<backend_link>(
-          io::open_controller_robot(shared->host, shared->port,
-                                    backend_deadline(ctx->request_timeout),
-                                    shared->token, shared->robot),
-          shared->robot);
-      return robot_io_behavior(self);
-    };
-    return make_service<robot_io_actor, robot_io_state>("robot_io",
-                                                        behavior)(ctx);
-  };
+service_descriptor robot_io_descriptor() {
+  return describe_service<svc::robot_io, robot_options>(
+    "robot I/O with posture control: trajectories to the cell's arm (the "
+    "world service) or a controller over TCP",
+    robot_io_launcher, in_cell::yes);
 }
 
 } // namespace darwin

@@ -5,9 +5,11 @@
 /// off the cost is one branch per message.
 
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 
+#include <caf/actor_addr.hpp>
 #include <caf/actor_config.hpp>
 #include <caf/mailbox_element.hpp>
 #include <caf/stateful_actor.hpp>
@@ -49,6 +51,13 @@ public:
   const node_context& context() const noexcept { return *ctx_; }
   const node_context_ptr& context_ptr() const noexcept { return ctx_; }
 
+  /// The services this actor found by name (actors/lookup.hpp): fronts,
+  /// stable for the node's life, so each is looked up once. Weak: two
+  /// services that know each other must not keep each other alive.
+  std::map<std::string, caf::actor_addr>& found_services() noexcept {
+    return found_;
+  }
+
   behavior_type make_behavior() override {
     if (ctx_->sink)
       ctx_->sink->name_actor(this->id(), name_);
@@ -63,6 +72,7 @@ public:
 
 private:
   node_context_ptr ctx_;
+  std::map<std::string, caf::actor_addr> found_;
   std::string name_;
   init_fn init_;
 };

@@ -9,10 +9,12 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
-#include "actors/ask_service.hpp"
 #include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
+#include "actors/world.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/frame_source.hpp"
@@ -63,8 +65,8 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
         }
       }
       auto rp = self->make_response_promise<std::vector<object_pose>>();
-      ask_service<world_actor>(
-        self, ctx, "world", rp, errc::unavailable,
+      ask_service<svc::world>(
+        self, rp, errc::unavailable,
         "vision needs the world service for frames",
         [rp, bundle](rgbd_image& img) mutable {
           try {
@@ -79,27 +81,34 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
   };
 }
 
+service_launcher vision_launcher(const node_context_ptr& ctx) {
+  auto bundle = std::make_shared<vision_bundle>();
+  const auto& o = ctx->options<vision_options>();
+  bundle->cam = io::load_camera(io::camera_path(o.camera));
+  bundle->models =
+    io::load_object_models(io::config_directory() + "/scenes/objects.json");
+  // Where the table is: a property of the cell, which its scene file
+  // describes (also for a real cell).
+  bundle->detect.table_z =
+    io::load_table(ctx->options<world_options>().scene).z_m;
+  bundle->source =
+    io::open_frame_source(io::parse_frame_source(o.source), bundle->cam,
+                          backend_deadline(ctx->request_timeout));
+  std::shared_ptr<const vision_bundle> shared = bundle;
+  auto behavior = [shared, ctx](vision_impl* self) {
+    self->state.bundle = shared;
+    return vision_behavior(self, ctx);
+  };
+  return make_service<vision_actor, vision_state>("vision", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory vision_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto bundle = std::make_shared<vision_bundle>();
-    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
-    bundle->models =
-      io::load_object_models(io::config_directory() + "/scenes/objects.json");
-    // Where the table is: a property of the cell, which its scene file
-    // describes (also for a real cell).
-    bundle->detect.table_z = io::load_table(ctx->world_scene).z_m;
-    bundle->source = io::open_frame_source(
-      io::parse_frame_source(ctx->vision_source), bundle->cam,
-      backend_deadline(ctx->request_timeout));
-    std::shared_ptr<const vision_bundle> shared = bundle;
-    auto behavior = [shared, ctx](vision_impl* self) {
-      self->state.bundle = shared;
-      return vision_behavior(self, ctx);
-    };
-    return make_service<vision_actor, vision_state>("vision", behavior)(ctx);
-  };
+service_descriptor vision_descriptor() {
+  return describe_service<svc::vision, vision_options>(
+    "RGB-D frames (the world's, recorded, a controller's camera or an "
+    "OpenNI2 sensor) to 2D detections and 6D poses, from pixels only",
+    vision_launcher, in_cell::yes);
 }
 
 } // namespace darwin

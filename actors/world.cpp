@@ -3,11 +3,14 @@
 /// the in-process robot backend (io/robot/sim_robot.cpp) and its RGB-D
 /// frames rendered by the simulated camera (io::sim_camera).
 
+#include "actors/world.hpp"
+
 #include <memory>
 
 #include <caf/typed_event_based_actor.hpp>
 
 #include "actors/cell_messages.hpp"
+#include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "io/robot/robot_backend.hpp"
@@ -22,12 +25,13 @@ struct world_bundle {
   std::string camera_name;
 };
 
-io::world::faults faults_of(const node_context& c) {
+io::world::faults faults_of(const node_context& ctx) {
+  const auto& c = ctx.options<world_options>();
   io::world::faults f;
-  f.missing = c.world_missing;
-  f.grasp_slip = c.world_grasp_slip_percent / 100.0;
-  f.seed = c.world_fault_seed;
-  f.out_of_reach = c.world_out_of_reach;
+  f.missing = c.missing;
+  f.grasp_slip = c.grasp_slip_percent / 100.0;
+  f.seed = c.fault_seed;
+  f.out_of_reach = c.out_of_reach;
   return f;
 }
 
@@ -143,27 +147,32 @@ world_actor::behavior_type world_behavior(world_impl* self) {
   };
 }
 
+service_launcher world_launcher(const node_context_ptr& ctx) {
+  auto bundle = std::make_shared<world_bundle>();
+  const auto& camera = ctx->options<vision_options>().camera;
+  const auto& w = ctx->options<world_options>();
+  bundle->cam = io::load_camera(io::camera_path(camera));
+  bundle->camera_name = camera;
+  // Fails early: the scene, and the faults on it.
+  io::load_scene(w.scene, w.seed).set_faults(faults_of(*ctx));
+  std::shared_ptr<const world_bundle> shared = bundle;
+  auto behavior = [shared, ctx, w](world_impl* self) {
+    self->state.bundle = shared;
+    self->state.ctx = ctx;
+    // A restarted cell meets the same faults again, from the same seed.
+    self->state.open(io::load_scene(w.scene, w.seed), *ctx, w.seed, true);
+    return world_behavior(self);
+  };
+  return make_service<world_actor, world_state>("world", behavior)(ctx);
+}
+
 } // namespace
 
-service_factory world_service() {
-  return [](const node_context_ptr& ctx) -> service_launcher {
-    auto bundle = std::make_shared<world_bundle>();
-    bundle->cam = io::load_camera(io::camera_path(ctx->vision_camera));
-    bundle->camera_name = ctx->vision_camera;
-    // Fails early: the scene, and the faults on it.
-    io::load_scene(ctx->world_scene, ctx->world_seed)
-      .set_faults(faults_of(*ctx));
-    std::shared_ptr<const world_bundle> shared = bundle;
-    auto behavior = [shared, ctx](world_impl* self) {
-      self->state.bundle = shared;
-      self->state.ctx = ctx;
-      // A restarted cell meets the same faults again, from the same seed.
-      self->state.open(io::load_scene(ctx->world_scene, ctx->world_seed), *ctx,
-                       ctx->world_seed, true);
-      return world_behavior(self);
-    };
-    return make_service<world_actor, world_state>("world", behavior)(ctx);
-  };
+service_descriptor world_descriptor() {
+  return describe_service<svc::world, world_options>(
+    "the simulated cell: the arm, gripper and objects of a scene, moved by "
+    "robot_io, rendered as RGB-D frames through the configured camera",
+    world_launcher, in_cell::yes);
 }
 
 } // namespace darwin

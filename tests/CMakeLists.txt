@@ -140,3 +140,9 @@ add_test(NAME tls_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/tls_test.sh
                  $<TARGET_FILE:darwin>)
 set_tests_properties(tls_process PROPERTIES TIMEOUT 300)
+
+# A refused peer stays refused, and is retried slowly (two real nodes).
+add_test(NAME refusal_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/refusal_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(refusal_process PROPERTIES TIMEOUT 120)

@@ -45,8 +45,8 @@ void reach(console_impl* self, const std::vector<std::string>& xyz,
     return d.fail(e.what());
   }
   c.has_target = true;
-  ask<pmp_actor, pmp_reply>(
-    self, "pmp", d,
+  ask<svc::pmp, pmp_reply>(
+    self, d,
     [](pmp_reply& r) { return io::format_answer(pmp_answer_of(r)) + "\n"; },
     pmp_request_of(c));
 }
@@ -69,15 +69,14 @@ void plan_for(console_impl* self, const std::vector<std::string>& args,
   };
   auto a = std::make_shared<acc>();
   a->left = args.size() == 2 ? 2 : args.size() - 1;
-  with_service(self, "hubs", d, [self, args, a, d](caf::actor h) {
+  with_service<svc::hubs>(self, d, [self, args, a, d](svc::hubs::handle h) {
     auto hubs = caf::actor_cast<hubs_actor>(h);
     auto next = [self, a, d] {
       if (--a->left > 0 || a->failed)
         return;
       auto names = a->names;
-      ask<memory_actor, plan>(
-        self, "memory", d, [names](plan& p) { return plan_text(p, names); },
-        a->req);
+      ask<svc::memory, plan>(
+        self, d, [names](plan& p) { return plan_text(p, names); }, a->req);
     };
     auto fail = [a, d](caf::error& e) {
       if (!std::exchange(a->failed, true))
@@ -121,8 +120,8 @@ void world_fault(console_impl* self, const std::vector<std::string>& a,
                  line_done d) {
   const std::string usage = "world remove ID | world put KIND X Y YAW";
   if (io::same_word(a[0], "remove") && a.size() == 2) {
-    return ask<world_actor, std::string>(
-      self, "world", d,
+    return ask<svc::world, std::string>(
+      self, d,
       [](std::string& id) { return "removed " + id + " from the cell\n"; },
       remove_atom::value, a[1]);
   }
@@ -136,9 +135,8 @@ void world_fault(console_impl* self, const std::vector<std::string>& a,
   } catch (const std::exception& e) {
     return d.fail(e.what());
   }
-  ask<world_actor, std::string>(
-    self, "world", d,
-    [](std::string& id) { return "put " + id + " on the table\n"; },
+  ask<svc::world, std::string>(
+    self, d, [](std::string& id) { return "put " + id + " on the table\n"; },
     put_atom::value, a[1], x, y, yaw);
 }
 
@@ -193,7 +191,7 @@ const std::map<std::string, handler>& handlers() {
     {"ping",
      [](console_impl* self, args_t a, line_done d) {
        const auto name = a[0];
-       with_service(self, name, d, [self, name, d](caf::actor x) {
+       with_named_service(self, name, d, [self, name, d](caf::actor x) {
          ask_actor<service_info>(
            self, caf::actor_cast<ping_actor>(x), d, "ping " + name + ": ",
            [](service_info& i) {
@@ -214,7 +212,7 @@ const std::map<std::string, handler>& handlers() {
        auto s = std::make_shared<acc>();
        s->text.resize(a.size());
        s->left = a.size();
-       with_service(self, "hubs", d, [self, a, s, d](caf::actor h) {
+       with_service<svc::hubs>(self, d, [self, a, s, d](svc::hubs::handle h) {
          for (std::size_t i = 0; i < a.size(); ++i) {
            auto done = [s, d] {
              if (--s->left > 0)
@@ -260,32 +258,30 @@ const std::map<std::string, handler>& handlers() {
     {"plan", plan_for},
     {"memory",
      [](console_impl* self, args_t, line_done d) {
-       ask<memory_actor, memory_stats>(self, "memory", d, memory_text,
-                                       stats_atom::value);
+       ask<svc::memory, memory_stats>(self, d, memory_text, stats_atom::value);
      }},
     {"scene",
      [](console_impl* self, args_t, line_done d) {
-       ask<opc_actor, scene>(self, "opc", d, scene_text, scene_atom::value);
+       ask<svc::opc, scene>(self, d, scene_text, scene_atom::value);
      }},
     {"grasp",
      [](console_impl* self, args_t a, line_done d) {
-       ask<grasp_actor, gripper_state>(self, "grasp", d, gripper_text,
-                                       grasp_atom::value, a[0]);
+       ask<svc::grasp, gripper_state>(self, d, gripper_text, grasp_atom::value,
+                                      a[0]);
      }},
     {"insert",
      [](console_impl* self, args_t a, line_done d) {
-       ask<align_actor, align_report>(self, "align", d, align_text,
-                                      align_atom::value, a[0], a[1]);
+       ask<svc::align, align_report>(self, d, align_text, align_atom::value,
+                                     a[0], a[1]);
      }},
     {"release",
      [](console_impl* self, args_t, line_done d) {
-       ask<grasp_actor, gripper_state>(self, "grasp", d, gripper_text,
-                                       release_atom::value);
+       ask<svc::grasp, gripper_state>(self, d, gripper_text,
+                                      release_atom::value);
      }},
     {"arm",
      [](console_impl* self, args_t, line_done d) {
-       ask<robot_io_actor, joint_state>(self, "robot_io", d, joints_text,
-                                        state_atom::value);
+       ask<svc::robot_io, joint_state>(self, d, joints_text, state_atom::value);
      }},
     {"world", world_fault},
     {"newasm",
@@ -366,14 +362,17 @@ caf::actor spawn_console(caf::actor_system& sys, const node_handles& node,
   std::vector<std::string> verbs;
   std::string vocab_error;
   try {
-    auto v = io::load_vocabulary(ctx->hubs_vocabulary.empty()
-                                   ? io::default_vocabulary_path()
-                                   : ctx->hubs_vocabulary);
+    auto v =
+      io::load_vocabulary(ctx->options<hubs_options>().vocabulary_path());
     for (const auto& x : v.verbs)
       verbs.push_back(x.word);
   } catch (const std::exception& e) {
     vocab_error = e.what(); // said when a goal is typed
   }
+  // The console finds services in the node it was given.
+  auto own = std::make_shared<node_context>(*ctx);
+  own->directory = node.directory.address();
+  ctx = own;
   auto shared_out = std::make_shared<console_output>(std::move(out));
   console_impl::init_fn init = [=](console_impl* self) {
     auto& st = self->state;
@@ -434,7 +433,7 @@ io::pmp_answer blocking_pmp(caf::actor_system& sys, const node_handles& node,
   std::string failure;
   self
     ->request(node.directory, ctx->request_timeout, lookup_atom::value,
-              std::string{"pmp"})
+              std::string{svc::pmp::name})
     .receive([&](caf::actor& a) { pmp = std::move(a); },
              [&](caf::error& e) { failure = describe(e); });
   if (!pmp)
@@ -442,7 +441,7 @@ io::pmp_answer blocking_pmp(caf::actor_system& sys, const node_handles& node,
                                              : failure);
   io::pmp_answer out;
   self
-    ->request(caf::actor_cast<pmp_actor>(pmp), ctx->request_timeout,
+    ->request(caf::actor_cast<svc::pmp::handle>(pmp), ctx->request_timeout,
               pmp_request_of(c))
     .receive([&](pmp_reply& r) { out = pmp_answer_of(r); },
              [&](caf::error& e) { failure = describe(e); });

@@ -42,31 +42,32 @@ void run_goal(console_impl* self, const std::string& verb,
   if (st.goal != 0)
     return d.fail("goal " + std::to_string(st.goal)
                   + " is still running here; wait for it to end");
-  with_service(self, "observer", d, [self, d, verb, nouns](caf::actor a) {
-    auto obs = caf::actor_cast<observer_actor>(a);
-    self
-      ->request(obs, self->state.ctx->request_timeout, user_goal{verb, nouns},
-                caf::actor_cast<caf::actor>(self))
-      .then(
-        [self, d, obs](goal_accepted& g) {
-          auto& st = self->state;
-          st.goal = g.goal;
-          st.asking = false;
-          st.goal_line = d;
-          // Who runs the goal: a later ping with another generation means
-          // the observer restarted and the goal is lost.
-          self->request(obs, st.ctx->request_timeout, ping_atom::value)
-            .then(
-              [self](service_info& i) {
-                self->state.observer_generation = i.generation;
-                self->state.observer_started_ns = i.started_ns;
-              },
-              [](caf::error&) {}); // the follow timer's ping says it
+  with_service<svc::observer>(
+    self, d, [self, d, verb, nouns](svc::observer::handle a) {
+      auto obs = caf::actor_cast<observer_actor>(a);
+      self
+        ->request(obs, self->state.ctx->request_timeout, user_goal{verb, nouns},
+                  caf::actor_cast<caf::actor>(self))
+        .then(
+          [self, d, obs](goal_accepted& g) {
+            auto& st = self->state;
+            st.goal = g.goal;
+            st.asking = false;
+            st.goal_line = d;
+            // Who runs the goal: a later ping with another generation means
+            // the observer restarted and the goal is lost.
+            self->request(obs, st.ctx->request_timeout, ping_atom::value)
+              .then(
+                [self](service_info& i) {
+                  self->state.observer_generation = i.generation;
+                  self->state.observer_started_ns = i.started_ns;
+                },
+                [](caf::error&) {}); // the follow timer's ping says it
 
-          arm_follow(self);
-        },
-        [d](caf::error& e) { d.fail(describe(e)); });
-  });
+            arm_follow(self);
+          },
+          [d](caf::error& e) { d.fail(describe(e)); });
+    });
 }
 
 void on_progress(console_impl* self, goal_progress& p) {
@@ -91,41 +92,43 @@ void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
   auto& st = self->state;
   if (goal != st.goal || epoch != st.epoch || st.asking)
     return;
-  with_service(self, "observer", st.goal_line, [self, goal](caf::actor a) {
-    self
-      ->request(caf::actor_cast<observer_actor>(a),
-                self->state.ctx->request_timeout, ping_atom::value)
-      .then(
-        [self, goal](service_info& i) {
-          auto& st = self->state;
-          if (goal != st.goal)
-            return;
-          if (i.generation != st.observer_generation
-              || (st.observer_started_ns != 0
-                  && i.started_ns != st.observer_started_ns)) {
-            st.goal_line.write("error: the observer restarted while goal "
-                               + std::to_string(goal) + " ran (now generation "
-                               + std::to_string(i.generation)
-                               + (i.node == st.ctx->node ? ""
-                                                         : " on node '" + i.node
-                                                             + "', which "
-                                                               "restarted too")
+  with_service<svc::observer>(
+    self, st.goal_line, [self, goal](svc::observer::handle a) {
+      self
+        ->request(caf::actor_cast<observer_actor>(a),
+                  self->state.ctx->request_timeout, ping_atom::value)
+        .then(
+          [self, goal](service_info& i) {
+            auto& st = self->state;
+            if (goal != st.goal)
+              return;
+            if (i.generation != st.observer_generation
+                || (st.observer_started_ns != 0
+                    && i.started_ns != st.observer_started_ns)) {
+              st.goal_line.write(
+                "error: the observer restarted while goal "
+                + std::to_string(goal) + " ran (now generation "
+                + std::to_string(i.generation)
+                + (i.node == st.ctx->node ? ""
+                                          : " on node '" + i.node
+                                              + "', which "
+                                                "restarted too")
+                + "): the goal is lost\n");
+              end_goal(self, false);
+              return;
+            }
+            arm_follow(self);
+          },
+          [self, goal](caf::error& e) {
+            auto& st = self->state;
+            if (goal != st.goal)
+              return;
+            st.goal_line.write("error: the observer does not answer while goal "
+                               + std::to_string(goal) + " runs (" + describe(e)
                                + "): the goal is lost\n");
             end_goal(self, false);
-            return;
-          }
-          arm_follow(self);
-        },
-        [self, goal](caf::error& e) {
-          auto& st = self->state;
-          if (goal != st.goal)
-            return;
-          st.goal_line.write("error: the observer does not answer while goal "
-                             + std::to_string(goal) + " runs (" + describe(e)
-                             + "): the goal is lost\n");
-          end_goal(self, false);
-        });
-  });
+          });
+    });
 }
 
 void answer(console_impl* self, const std::string& text, line_done d) {
@@ -133,7 +136,8 @@ void answer(console_impl* self, const std::string& text, line_done d) {
   if (st.goal == 0 || !st.asking)
     return d.fail("no goal is waiting for an answer");
   const uint32_t goal = st.goal;
-  with_service(self, "observer", d, [self, goal, text, d](caf::actor a) {
+  with_service<
+    svc::observer>(self, d, [self, goal, text, d](svc::observer::handle a) {
     auto& st = self->state;
     if (st.goal != goal || !st.asking)
       return d.fail("no goal is waiting for an answer");

@@ -13,6 +13,8 @@
 #include <caf/event_based_actor.hpp>
 
 #include "actors/cli/console.hpp"
+#include "actors/hubs.hpp"
+#include "actors/lookup.hpp"
 #include "actors/traced.hpp"
 #include "io/observer/teaching.hpp"
 #include "io/text/words.hpp"
@@ -116,10 +118,17 @@ void ask_actor(console_impl* self, const Handle& to, line_done d,
       [d, what](caf::error& e) { d.fail(what + describe(e)); });
 }
 
-/// Finds service `name`, then hands it to f; a lookup error ends the line.
+/// Finds service S, then hands its typed handle to f; a lookup error ends
+/// the line.
+template <class S, class F>
+void with_service(console_impl* self, line_done d, F f) {
+  lookup<S>(self, std::move(f), [d](caf::error& e) { d.fail(describe(e)); });
+}
+
+/// Finds the service a user named (`ping NAME`), then hands it to f.
 template <class F>
-void with_service(console_impl* self, const std::string& name, line_done d,
-                  F f) {
+void with_named_service(console_impl* self, const std::string& name,
+                        line_done d, F f) {
   self
     ->request(self->state.node.directory, self->state.ctx->request_timeout,
               lookup_atom::value, name)
@@ -127,12 +136,11 @@ void with_service(console_impl* self, const std::string& name, line_done d,
           [d](caf::error& e) { d.fail(describe(e)); });
 }
 
-/// Asks service `name` and writes text(reply).
-template <class Handle, class T, class Text, class... Ts>
-void ask(console_impl* self, const std::string& name, line_done d, Text text,
-         Ts... xs) {
-  with_service(self, name, d, [=](caf::actor a) {
-    ask_actor<T>(self, caf::actor_cast<Handle>(a), d, "", text, xs...);
+/// Asks service S and writes text(reply).
+template <class S, class T, class Text, class... Ts>
+void ask(console_impl* self, line_done d, Text text, Ts... xs) {
+  with_service<S>(self, d, [=](typename S::handle a) {
+    ask_actor<T>(self, a, d, "", text, xs...);
   });
 }
 

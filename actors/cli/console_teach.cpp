@@ -29,21 +29,22 @@ void store_and_run(console_impl* self, line_done d) {
           + "/taught " + std::to_string(++st.taught);
   const std::string verb = dialog->verb(), noun = dialog->noun();
   const auto rows = dialog->rows().size();
-  with_service(self, "memory", d, [self, d, e, verb, noun, rows](caf::actor a) {
-    self
-      ->request(caf::actor_cast<memory_actor>(a),
-                self->state.ctx->request_timeout, store_atom::value, e)
-      .then(
-        [self, d, verb, noun, rows](uint32_t id) {
-          d.write("memory:   stored the taught plan as episode "
-                  + std::to_string(id) + " (" + std::to_string(rows)
-                  + " rows); now " + verb + " " + noun + "\n");
-          run_goal(self, verb, {noun}, d);
-        },
-        [d](caf::error& err) {
-          d.fail("memory did not store the taught plan: " + describe(err));
-        });
-  });
+  with_service<svc::memory>(
+    self, d, [self, d, e, verb, noun, rows](svc::memory::handle a) {
+      self
+        ->request(caf::actor_cast<memory_actor>(a),
+                  self->state.ctx->request_timeout, store_atom::value, e)
+        .then(
+          [self, d, verb, noun, rows](uint32_t id) {
+            d.write("memory:   stored the taught plan as episode "
+                    + std::to_string(id) + " (" + std::to_string(rows)
+                    + " rows); now " + verb + " " + noun + "\n");
+            run_goal(self, verb, {noun}, d);
+          },
+          [d](caf::error& err) {
+            d.fail("memory did not store the taught plan: " + describe(err));
+          });
+    });
 }
 
 } // namespace
@@ -54,10 +55,8 @@ void start_teaching(console_impl* self, line_done d) {
     return d.fail("goal " + std::to_string(st.goal)
                   + " is still running here; teach when it has ended");
   try {
-    st.teaching =
-      std::make_unique<io::observer::teaching_dialog>(io::load_vocabulary(
-        st.ctx->hubs_vocabulary.empty() ? io::default_vocabulary_path()
-                                        : st.ctx->hubs_vocabulary));
+    st.teaching = std::make_unique<io::observer::teaching_dialog>(
+      io::load_vocabulary(st.ctx->options<hubs_options>().vocabulary_path()));
   } catch (const std::exception& e) {
     return d.fail(std::string("NewAsm: ") + e.what());
   }

@@ -280,7 +280,7 @@ int launch(const launch_options& o, std::vector<std::string> extra) {
         log::error("node '" + n.name + "' " + how + ": gave up after "
                    + std::to_string(n.max_restarts)
                    + " restart(s) within the restart window");
-        if (configs[0].values.on_escalation == "shutdown") {
+        if (configs[0].values.on_escalation == escalation_policy::shutdown) {
           rc = 1;
           done = true;
           break;

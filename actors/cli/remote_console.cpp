@@ -6,6 +6,7 @@
 #include <caf/send.hpp>
 
 #include "actors/cli/console.hpp"
+#include "actors/cli/console_options.hpp"
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
@@ -67,21 +68,21 @@ serve_console(caf::actor_system& sys, const node_handles& node,
 std::unique_ptr<io::stream_server>
 start_remote_console(caf::actor_system& sys, const node_handles& node,
                      const node_context_ptr& ctx) {
-  if (ctx->console_port == 0)
+  const auto& o = ctx->options<console_options>();
+  if (o.port == 0)
     return nullptr;
   std::string token;
-  if (!ctx->console_token_file.empty())
-    token = io::read_token(ctx->console_token_file);
-  if (!io::is_loopback(ctx->console_host) && token.empty())
+  if (!o.token_file.empty())
+    token = io::read_token(o.token_file);
+  if (!io::is_loopback(o.host) && token.empty())
     throw std::runtime_error(
-      "darwin.console.host " + ctx->console_host
+      "darwin.console.host " + o.host
       + " is not a loopback address: the remote console listens there only "
         "with darwin.console.token-file set");
-  auto server =
-    serve_console(sys, node, ctx, ctx->console_host, ctx->console_port, token);
-  log::info("remote console on " + ctx->console_host + ":"
-            + std::to_string(server->port()) + " ('darwin console --connect "
-            + ctx->console_host + ":" + std::to_string(server->port()) + "')");
+  auto server = serve_console(sys, node, ctx, o.host, o.port, token);
+  log::info("remote console on " + o.host + ":" + std::to_string(server->port())
+            + " ('darwin console --connect " + o.host + ":"
+            + std::to_string(server->port()) + "')");
   return server;
 }
 

@@ -26,6 +26,7 @@
 #include "actors/cli/line_input.hpp"
 #include "actors/cli/remote_console.hpp"
 #include "actors/node.hpp"
+#include "actors/pmp.hpp"
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
@@ -50,23 +51,24 @@ struct run_options {
 std::unique_ptr<io::line_server> start_pmp_rpc(caf::actor_system& sys,
                                                const node_handles& node,
                                                const node_context_ptr& ctx) {
-  if (ctx->pmp_rpc_port == 0)
+  const auto& o = ctx->options<pmp_options>();
+  if (o.rpc_port == 0)
     return nullptr;
   std::string token;
-  if (!ctx->pmp_rpc_token_file.empty())
-    token = io::read_token(ctx->pmp_rpc_token_file);
-  if (!io::is_loopback(ctx->pmp_rpc_host)) {
+  if (!o.rpc_token_file.empty())
+    token = io::read_token(o.rpc_token_file);
+  if (!io::is_loopback(o.rpc_host)) {
     if (token.empty())
       throw std::runtime_error(
-        "darwin.pmp.rpc-host " + ctx->pmp_rpc_host
+        "darwin.pmp.rpc-host " + o.rpc_host
         + " is not a loopback address: the PMP RPC listens there only with "
           "darwin.pmp.rpc-token-file set");
-    log::warn("the PMP text RPC listens on " + ctx->pmp_rpc_host
+    log::warn("the PMP text RPC listens on " + o.rpc_host
               + ", not a loopback address: anyone who reaches it can "
                 "simulate reaches; execution needs AUTH");
   }
   auto rpc = std::make_unique<io::line_server>(
-    ctx->pmp_rpc_host, ctx->pmp_rpc_port, [&sys, node, ctx, token] {
+    o.rpc_host, o.rpc_port, [&sys, node, ctx, token] {
       auto session = std::make_shared<io::pmp_text_session>(
         [&sys, node, ctx](const io::pmp_command& cmd) {
           return blocking_pmp(sys, node, ctx, cmd);
@@ -75,7 +77,7 @@ std::unique_ptr<io::line_server> start_pmp_rpc(caf::actor_system& sys,
       return
         [session](const std::string& line) { return session->handle(line); };
     });
-  std::cout << "PMP text RPC on " << ctx->pmp_rpc_host << ":" << rpc->port()
+  std::cout << "PMP text RPC on " << o.rpc_host << ":" << rpc->port()
             << " ('darwin rpc pmp --port " << rpc->port() << "')" << std::endl;
   return rpc;
 }

@@ -534,14 +534,24 @@ std::optional<command> goal::frame_done() {
   return begin_step();
 }
 
+const std::vector<std::pair<explore_policy, const char*>>&
+choices(explore_policy) {
+  static const std::vector<std::pair<explore_policy, const char*>> c = {
+    {explore_policy::help, "help"},
+    {explore_policy::quit, "quit"},
+    {explore_policy::propose, "propose"},
+    {explore_policy::random, "random"}};
+  return c;
+}
+
 std::optional<command> goal::explore(const std::string& why) {
   // Only after a failed step (a goal memory knows nothing of is taught,
   // not explored), within the goal's budget.
-  if (o_.explore == "quit" || state_ != state::replanning
+  if (o_.explore == explore_policy::quit || state_ != state::replanning
       || explorations_ >= o_.max_explorations)
     return fail(why);
   ++explorations_;
-  if (o_.explore == "help")
+  if (o_.explore == explore_policy::help)
     return explore_with(act::seek_help, why);
   // Ask the body->action map what is worth trying from the failed state.
   explore_why_ = why;
@@ -565,7 +575,7 @@ std::optional<command> goal::on_proposals(const std::vector<int>& actions) {
       if (std::find(options.begin(), options.end(), a) == options.end())
         options.push_back(a);
   const std::string why = explore_why_;
-  if (o_.explore == "random") {
+  if (o_.explore == explore_policy::random) {
     // Quitting is one of the choices; help always another.
     if (std::find(options.begin(), options.end(), act::seek_help)
         == options.end())

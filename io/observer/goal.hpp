@@ -29,6 +29,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -142,19 +143,27 @@ enum class state { idle, looking, planning, running, replanning, done, failed };
 
 const char* to_string(state s);
 
+/// What a goal does when memory has no plan after a failed step (the
+/// exploration): see goal_options::explore.
+enum class explore_policy { help, quit, propose, random };
+
+/// Every policy with its name (options, stories).
+const std::vector<std::pair<explore_policy, const char*>>&
+  choices(explore_policy);
+
 struct goal_options {
   int max_depth = 3;   ///< nested sub-goals below the user's goal
   int max_replans = 3; ///< new plans per goal or sub-goal after failures
   /// What the goal does when memory has no plan after a failed step (the
-  /// exploration): "help" asks the user (the manual's seek help: 1, the
+  /// exploration): help asks the user (the manual's seek help: 1, the
   /// scene is fixed, and the failed step runs again; 0, give up), "quit"
-  /// fails the goal with the reason; "propose" asks the body->action map
+  /// fails the goal with the reason; propose asks the body->action map
   /// for the failed state and tries its proposals in turn (each once per
-  /// goal, help last); "random" chooses among quitting, help and the
+  /// goal, help last); random chooses among quitting, help and the
   /// proposals with a generator seeded by explore_seed (the manual chose
   /// at random). An exploration that went well is followed by a look and
   /// the failed step again.
-  std::string explore = "help";
+  explore_policy explore = explore_policy::help;
   uint32_t explore_seed = 1; ///< "random": the choices' seed
   int max_explorations = 2;  ///< per goal; then the goal fails
   int max_resumes = 2;       ///< steps run again after a lost service, per goal

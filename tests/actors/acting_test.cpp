@@ -10,7 +10,10 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/pmp.hpp"
+#include "actors/robot_io.hpp"
 #include "actors/services.hpp"
+#include "actors/world.hpp"
 #include "io/robot/controller.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/rpc/line_server.hpp"
@@ -44,14 +47,14 @@ const std::string& test_token_file() {
 std::function<void(node_context&)> cell(unsigned seed,
                                         std::string controller = "") {
   return [seed, controller](node_context& c) {
-    c.pmp_robot = "tx90l";
-    c.world_scene = "fuse_box";
-    c.world_seed = seed;
+    c.options<pmp_options>().robot = "tx90l";
+    c.options<world_options>().scene = "fuse_box";
+    c.options<world_options>().seed = seed;
     c.request_timeout = std::chrono::seconds(20);
     if (!controller.empty()) {
-      c.robot_controller = "tcp://" + controller;
-      c.vision_source = "tcp://" + controller;
-      c.robot_token_file = test_token_file();
+      c.options<robot_options>().controller = "tcp://" + controller;
+      c.options<vision_options>().source = "tcp://" + controller;
+      c.options<robot_options>().token_file = test_token_file();
     }
   };
 }
@@ -445,10 +448,10 @@ SCENARIO("the iCub grasps with its hand through its own body schema",
          "[actors][acting][icub]") {
   GIVEN("the iCub's table: its PMP, its camera, the fuse in reach") {
     auto icub = [](node_context& c) {
-      c.pmp_robot = "icub";
-      c.world_scene = "icub_table";
-      c.vision_camera = "icub_table";
-      c.world_seed = 2;
+      c.options<pmp_options>().robot = "icub";
+      c.options<world_options>().scene = "icub_table";
+      c.options<vision_options>().camera = "icub_table";
+      c.options<world_options>().seed = 2;
       c.request_timeout = std::chrono::seconds(20);
     };
     node_fixture f{builtin_services(), cell_services, 3, false, icub};

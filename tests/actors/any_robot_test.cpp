@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/pmp.hpp"
 #include "actors/services.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/reach_evaluation.hpp"
@@ -128,8 +129,8 @@ SCENARIO("a 7-joint arm that is not shipped: init, generate, train, "
                "arm really went") {
         node_fixture f{
           builtin_services(), {"pmp"}, 3, false, [&](node_context& c) {
-            c.pmp_robot = dir + "/robot.json";
-            c.pmp_model = model;
+            c.options<pmp_options>().robot = dir + "/robot.json";
+            c.options<pmp_options>().model = model;
           }};
         auto pmp = f.lookup<pmp_actor>("pmp");
         const Eigen::Vector3d target =

@@ -6,7 +6,13 @@
 
 #include <catch2/catch.hpp>
 
+#include "actors/memory.hpp"
 #include "actors/node.hpp"
+#include "actors/observer.hpp"
+#include "actors/option_table.hpp"
+#include "actors/pmp.hpp"
+#include "actors/robot_io.hpp"
+#include "actors/world.hpp"
 #include "neural/memory/episodic_memory.hpp"
 
 using namespace darwin;
@@ -43,9 +49,9 @@ TEST_CASE("the shipped single-node deployment loads", "[actors][config]") {
         == std::vector<std::string>{"hubs", "memory", "pmp", "world", "vision",
                                     "opc", "robot_io", "grasp", "align",
                                     "observer"});
-  CHECK(cfg.values.pmp_robot == "tx90l");
-  CHECK(cfg.values.robot_controller == "world");
-  CHECK(cfg.values.memory_initial == "fuse_box");
+  CHECK(cfg.values.options<pmp_options>().robot == "tx90l");
+  CHECK(cfg.values.options<robot_options>().controller == "world");
+  CHECK(cfg.values.options<memory_options>().initial == "fuse_box");
 }
 
 TEST_CASE("nested sections of the deployment file arrive, and the command "
@@ -59,19 +65,19 @@ TEST_CASE("nested sections of the deployment file arrive, and the command "
     "context-per-episode=0\n");
   node_config cfg;
   CHECK(load_config(cfg, {}, path).empty());
-  CHECK(cfg.values.pmp_robot == "tx90l");
-  CHECK(cfg.values.pmp_rpc_port == 10600);
-  CHECK(cfg.values.memory_dir == "/tmp/m");
-  CHECK(cfg.values.memory_recall_steps == 800);
-  CHECK(cfg.values.memory_context_units == 0);
+  CHECK(cfg.values.options<pmp_options>().robot == "tx90l");
+  CHECK(cfg.values.options<pmp_options>().rpc_port == 10600);
+  CHECK(cfg.values.options<memory_options>().dir == "/tmp/m");
+  CHECK(cfg.values.options<memory_options>().recall_steps == 800);
+  CHECK(cfg.values.options<memory_options>().context_units == 0);
   node_config bad;
   CHECK(load_config(bad, {"--darwin.memory.context-per-episode=3000"}, path)
         == "darwin.memory.context-per-episode must be 1 to "
            "darwin.memory.context-units (0 when there are none)");
   node_config over;
   CHECK(load_config(over, {"--darwin.pmp.robot=rx130b"}, path).empty());
-  CHECK(over.values.pmp_robot == "rx130b");
-  CHECK(over.values.memory_dir == "/tmp/m");
+  CHECK(over.values.options<pmp_options>().robot == "rx130b");
+  CHECK(over.values.options<memory_options>().dir == "/tmp/m");
   std::remove(path.c_str());
 }
 
@@ -106,9 +112,10 @@ TEST_CASE("bad deployment values get errors that name them",
              Catch::Contains("unknown option darwin.restrat-window"));
   CHECK_THAT(load("[darwin]\non-escalation=\"panic\"\n"),
              Catch::Contains("on-escalation"));
-  CHECK_THAT(load("[darwin.memory]\nrecall-kernels=\"avx3\"\n"),
-             Catch::Contains("darwin.memory.recall-kernels")
-               && Catch::Contains("unknown recall kernels 'avx3'"));
+  CHECK_THAT(
+    load("[darwin.memory]\nrecall-kernels=\"avx3\"\n"),
+    Catch::Contains("darwin.memory.recall-kernels")
+      && Catch::Contains("is not one of auto, avx512, avx2, portable"));
   // An AVX2 build has no portable kernels, a portable build no AVX2 ones.
   const bool portable = neural::memory::best_recall_kernels()
                         == neural::memory::recall_kernels::portable;
@@ -181,21 +188,52 @@ TEST_CASE("every option's range comes from the one option table",
                   && Catch::Contains("70000"));
 }
 
-TEST_CASE("every node option is documented in docs/running.md",
+TEST_CASE("docs/running.md shows the services and options the descriptors "
+          "declare",
           "[actors][config]") {
   std::ifstream in{DARWIN_SOURCE_DIR "/docs/running.md"};
   std::string doc{std::istreambuf_iterator<char>(in), {}};
   REQUIRE(!doc.empty());
   const auto keys = node_option_keys();
   CHECK(keys.size() >= 25);
+  // Written by 'darwin options --write docs/running.md': run it after
+  // adding or changing an option.
+  CHECK(generated_part(doc) == node_options_markdown());
   for (const auto& key : keys) {
-    // A row names it in full (`darwin.pmp.robot`) or after its group
-    // (`darwin.pmp.robot`, `.model`).
-    const auto last = key.substr(key.rfind('.') + 1);
     INFO(key);
-    CHECK((doc.find("`darwin." + key + "`") != std::string::npos
-           || doc.find("`." + last + "`") != std::string::npos));
+    CHECK(doc.find("`darwin." + key + "`") != std::string::npos);
   }
+  for (const auto& d : service_descriptors()) {
+    INFO(d.name);
+    CHECK(doc.find("| `" + d.name + "` |") != std::string::npos);
+  }
+}
+
+TEST_CASE("a choice option is one of its names, in a file and on the "
+          "command line",
+          "[actors][config]") {
+  node_config bad;
+  CHECK(
+    load_config(
+      bad, {"--darwin.actors=[\"hubs\"]", "--darwin.observer.explore=ask"}, "")
+    == "darwin.observer.explore must be one of help, quit, propose, "
+       "random, not \"ask\"");
+  node_config good;
+  CHECK(load_config(good,
+                    {"--darwin.actors=[\"hubs\"]",
+                     "--darwin.observer.explore=random",
+                     "--darwin.on-escalation=shutdown"},
+                    "")
+          .empty());
+  CHECK(good.values.options<observer_options>().explore
+        == io::observer::explore_policy::random);
+  CHECK(good.values.on_escalation == escalation_policy::shutdown);
+  node_config esc;
+  CHECK(
+    load_config(
+      esc, {"--darwin.actors=[\"hubs\"]", "--darwin.on-escalation=panic"}, "")
+    == "darwin.on-escalation must be one of report, shutdown, not "
+       "\"panic\"");
 }
 
 TEST_CASE("a PMP robot other than the scene's brings its own cell, or the "
@@ -205,12 +243,12 @@ TEST_CASE("a PMP robot other than the scene's brings its own cell, or the "
     std::string{DARWIN_SOURCE_DIR} + "/config/deployments/single_node.ini";
   node_config icub;
   CHECK(load_config(icub, {"--darwin.pmp.robot=icub"}, single).empty());
-  CHECK(icub.values.world_scene == "icub_table");
-  CHECK(icub.values.vision_camera == "icub_table");
+  CHECK(icub.values.options<world_options>().scene == "icub_table");
+  CHECK(icub.values.options<vision_options>().camera == "icub_table");
   node_config tx;
   CHECK(load_config(tx, {}, single).empty());
-  CHECK(tx.values.world_scene == "fuse_box");
-  CHECK(tx.values.vision_camera == "carmine");
+  CHECK(tx.values.options<world_options>().scene == "fuse_box");
+  CHECK(tx.values.options<vision_options>().camera == "carmine");
   node_config rx;
   CHECK(load_config(rx, {"--darwin.pmp.robot=rx130b"}, single)
         == "the scene fuse_box has the tx90l but the PMP drives the rx130b, "

@@ -16,6 +16,7 @@
 #include "actors/cli/console.hpp"
 #include "actors/cli/remote_console.hpp"
 #include "actors/fixture.hpp"
+#include "actors/observer.hpp"
 #include "actors/observer_helpers.hpp"
 #include "actors/services.hpp"
 #include "fuzz_lines.hpp"
@@ -226,7 +227,7 @@ SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
   node_fixture n(builtin_services(), observer_cell, 3, false,
                  [&](node_context& c) {
                    cell("reach_only", dir.path)(c);
-                   c.observer_ask_reward = true;
+                   c.options<observer_options>().ask_reward = true;
                  });
   console_probe con{n};
   GIVEN("the 7.4 story up to the user's 1") {
@@ -356,7 +357,8 @@ SCENARIO("exploration through the hubs' body->action map: the search "
   services.push_back("hubs");
   node_fixture n(builtin_services(), services, 3, false, [&](node_context& c) {
     cell("reach_only", dir.path)(c);
-    c.observer_explore = "propose";
+    c.options<observer_options>().explore =
+      io::observer::explore_policy::propose;
   });
   console_probe con{n};
   GIVEN("the fuse is not in the cell") {
@@ -394,7 +396,8 @@ SCENARIO("a fuse just beyond the grasp's reach: the body->action map's push "
   services.push_back("hubs");
   node_fixture n(builtin_services(), services, 3, false, [&](node_context& c) {
     cell("reach_only", dir.path)(c);
-    c.observer_explore = "propose";
+    c.options<observer_options>().explore =
+      io::observer::explore_policy::propose;
   });
   console_probe con{n};
   GIVEN("the fuse lies 18 mm beyond the TX90L's task workspace") {
@@ -499,7 +502,7 @@ TEST_CASE("fuzz: 10 000 console lines with goals and answers among them: "
   node_fixture n(builtin_services(), observer_cell, 3, false,
                  [&](node_context& c) {
                    cell("fuse_box", dir.path)(c);
-                   c.observer_learn = false;
+                   c.options<observer_options>().learn = false;
                  });
   auto memory = n.lookup<memory_actor>("memory");
   auto before = n.ask<memory_stats>(memory, stats_atom::value);

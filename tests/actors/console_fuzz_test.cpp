@@ -12,7 +12,10 @@
 #include <caf/send.hpp>
 
 #include "actors/cli/console.hpp"
+#include "actors/memory.hpp"
 #include "actors/node.hpp"
+#include "actors/pmp.hpp"
+#include "actors/world.hpp"
 #include "fuzz_lines.hpp"
 
 using namespace darwin;
@@ -25,10 +28,11 @@ TEST_CASE("fuzz: the console answers every line and never times out",
   auto ctx = std::make_shared<node_context>();
   ctx->node = "fuzz";
   ctx->request_timeout = std::chrono::seconds(20);
-  ctx->memory_dir = "/tmp/darwin_console_fuzz_" + std::to_string(::getpid());
-  ctx->memory_initial = "fuse_box";
-  ctx->pmp_robot = "tx90l";
-  ctx->world_seed = 3;
+  ctx->options<memory_options>().dir =
+    "/tmp/darwin_console_fuzz_" + std::to_string(::getpid());
+  ctx->options<memory_options>().initial = "fuse_box";
+  ctx->options<pmp_options>().robot = "tx90l";
+  ctx->options<world_options>().seed = 3;
   std::ostringstream out;
   int lines_done = 0;
   {

@@ -13,6 +13,7 @@
 #include <caf/scheduler/test_coordinator.hpp>
 #include <caf/scoped_actor.hpp>
 
+#include "actors/memory.hpp"
 #include "actors/node.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
@@ -43,7 +44,8 @@ public:
     c->restart_window = std::chrono::seconds(10);
     // The hubs keep their maps beside the memory: not in the working
     // directory of the tests.
-    c->memory_dir = "/tmp/darwin_fixture_memory_" + std::to_string(::getpid());
+    c->options<memory_options>().dir =
+      "/tmp/darwin_fixture_memory_" + std::to_string(::getpid());
     if (trace) {
       trace_path = "/tmp/darwin_trace_" + std::to_string(::getpid()) + "_"
                    + std::to_string(counter()++) + ".jsonl";
@@ -51,8 +53,8 @@ public:
     }
     if (tweak)
       tweak(*c);
-    ctx = c;
-    node = start_node(sys, ctx, services, table);
+    node = start_node(sys, c, services, table);
+    ctx = node.context; // with its directory
     run();
   }
 

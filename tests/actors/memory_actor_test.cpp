@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/memory.hpp"
 #include "actors/services.hpp"
 #include "io/memory/memory_store.hpp"
 #include "neural/memory/schemas.hpp"
@@ -80,8 +81,8 @@ SCENARIO("the memory actor plans, learns online, persists and survives a "
   GIVEN("a node whose memory starts from the one-schema memory") {
     node_fixture f{
       builtin_services(), {"memory"}, 3, false, [&](node_context& c) {
-        c.memory_dir = tmp.dir;
-        c.memory_initial = "reach_only";
+        c.options<memory_options>().dir = tmp.dir;
+        c.options<memory_options>().initial = "reach_only";
       }};
     auto mem = f.lookup<memory_actor>("memory");
     auto stats = f.ask<memory_stats>(mem, stats_atom::value);
@@ -203,8 +204,8 @@ TEST_CASE("a node refuses to start on a damaged memory", "[actors][memory]") {
   }
   std::ofstream(tmp.dir + "/v000001.json") << "{ broken";
   auto ctx = std::make_shared<node_context>();
-  ctx->memory_dir = tmp.dir;
-  CHECK_THROWS_WITH(memory_service()(ctx),
+  ctx->options<memory_options>().dir = tmp.dir;
+  CHECK_THROWS_WITH(memory_descriptor().factory(ctx),
                     Catch::Contains("v000001.json")
                       && Catch::Contains("not valid JSON"));
 }

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/observer.hpp"
 #include "actors/observer_helpers.hpp"
 #include "actors/services.hpp"
 
@@ -190,7 +191,8 @@ SCENARIO("observer: a service the node does not host: the step fails "
     node_fixture n(builtin_services(), services, 3, false,
                    [&](node_context& c) {
                      cell("fuse_box", dir.path)(c);
-                     c.observer_explore = "quit"; // no asking for help
+                     c.options<observer_options>().explore =
+                       io::observer::explore_policy::quit; // no asking for help
                    });
     auto observer = n.lookup<observer_actor>("observer");
     WHEN("the user types asm comf") {

@@ -12,6 +12,9 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/memory.hpp"
+#include "actors/pmp.hpp"
+#include "actors/world.hpp"
 
 namespace darwin::test::observer {
 
@@ -26,14 +29,14 @@ cell(const std::string& memory, const std::string& dir,
      const std::string& scene = "fuse_box",
      const std::string& robot = "tx90l") {
   return [memory, dir, scene, robot](node_context& c) {
-    c.pmp_robot = robot;
+    c.options<pmp_options>().robot = robot;
     if (robot == "icub")
-      c.vision_camera = "icub_table";
-    c.world_scene = scene;
-    c.world_seed = 3;
+      c.options<vision_options>().camera = "icub_table";
+    c.options<world_options>().scene = scene;
+    c.options<world_options>().seed = 3;
     c.request_timeout = std::chrono::seconds(20);
-    c.memory_initial = memory;
-    c.memory_dir = dir;
+    c.options<memory_options>().initial = memory;
+    c.options<memory_options>().dir = dir;
   };
 }
 

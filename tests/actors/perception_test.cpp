@@ -5,6 +5,7 @@
 
 #include "actors/fixture.hpp"
 #include "actors/services.hpp"
+#include "actors/world.hpp"
 #include "io/vision/render.hpp"
 
 using namespace darwin;
@@ -32,11 +33,12 @@ double distance_to(const object_pose& o, const Eigen::Vector3d& p) {
 SCENARIO("the OPC knows what is where, from the camera's pixels",
          "[actors][perception]") {
   GIVEN("a node with the world, vision and the OPC on scene fuse_box, seed 3") {
-    node_fixture f{builtin_services(),
-                   {"world", "vision", "opc"},
-                   3,
-                   false,
-                   [](node_context& c) { c.world_seed = 3; }};
+    node_fixture f{
+      builtin_services(),
+      {"world", "vision", "opc"},
+      3,
+      false,
+      [](node_context& c) { c.options<world_options>().seed = 3; }};
     auto opc = f.lookup<opc_actor>("opc");
     // The truth, for judging only: the services never read it.
     auto truth = io::load_scene("fuse_box", 3);
@@ -125,7 +127,7 @@ SCENARIO("vision reads recorded frames as it reads rendered ones",
   GIVEN("a node whose vision reads that directory, with no world") {
     node_fixture f{
       builtin_services(), {"vision"}, 3, false, [&](node_context& c) {
-        c.vision_source = dir.string();
+        c.options<vision_options>().source = dir.string();
       }};
     auto v = f.lookup<vision_actor>("vision");
     auto poses = f.ask<std::vector<object_pose>>(v, detect_atom::value);
@@ -145,7 +147,7 @@ SCENARIO("vision reads recorded frames as it reads rendered ones",
   }
   fs::remove_all(dir);
   auto ctx = std::make_shared<node_context>();
-  ctx->vision_source = "/nonexistent/frames";
-  CHECK_THROWS_WITH(vision_service()(ctx),
+  ctx->options<vision_options>().source = "/nonexistent/frames";
+  CHECK_THROWS_WITH(vision_descriptor().factory(ctx),
                     Catch::Contains("/nonexistent/frames"));
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/pmp.hpp"
 #include "actors/services.hpp"
 #include "io/robot/body_schema.hpp"
 
@@ -32,8 +33,9 @@ const std::string& small_model() {
 }
 
 void use_small_model(node_context& c) {
-  c.pmp_robot = DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
-  c.pmp_model = small_model();
+  c.options<pmp_options>().robot =
+    DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
+  c.options<pmp_options>().model = small_model();
 }
 
 } // namespace
@@ -116,8 +118,9 @@ SCENARIO("the PMP actor simulates a reach through the learnt body schema",
 
 TEST_CASE("a node with a missing PMP model does not start", "[actors][pmp]") {
   auto ctx = std::make_shared<node_context>();
-  ctx->pmp_robot = DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
-  ctx->pmp_model = "/nonexistent/model.json";
+  ctx->options<pmp_options>().robot =
+    DARWIN_SOURCE_DIR "/config/robots/tx90l/robot.json";
+  ctx->options<pmp_options>().model = "/nonexistent/model.json";
   test::test_config cfg;
   caf::actor_system sys{cfg};
   CHECK_THROWS_WITH(start_node(sys, ctx, {"pmp"}),

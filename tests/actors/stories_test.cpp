@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "actors/fixture.hpp"
+#include "actors/observer.hpp"
 #include "actors/observer_helpers.hpp"
 #include "actors/services.hpp"
 #include "io/robot/robot_config.hpp"
@@ -33,7 +34,7 @@ struct story {
                  bool trace = false, std::string explore = "help")
     : n(builtin_services(), observer_cell, 3, trace, [=](node_context& c) {
       cell(memory, dir.path, scene)(c);
-      c.observer_explore = explore;
+      REQUIRE(choice_named(explore, c.options<observer_options>().explore));
     }) {}
 
   // The goal, run to its end; its progress in order.

@@ -35,6 +35,9 @@
 #include <caf/scoped_actor.hpp>
 
 #include "actors/node.hpp"
+#include "actors/pmp.hpp"
+#include "actors/robot_io.hpp"
+#include "actors/world.hpp"
 #include "io/files/token.hpp"
 #include "io/robot/body_schema.hpp"
 #include "io/robot/controller.hpp"
@@ -78,18 +81,19 @@ outcome insert_once(caf::actor_system& sys, unsigned seed,
                     const std::string& model, const std::string& controller) {
   auto ctx = std::make_shared<node_context>();
   ctx->node = "bench";
-  ctx->pmp_robot = "tx90l";
-  ctx->pmp_model = model;
-  ctx->world_scene = "fuse_box";
-  ctx->world_seed = seed;
+  ctx->options<pmp_options>().robot = "tx90l";
+  ctx->options<pmp_options>().model = model;
+  ctx->options<world_options>().scene = "fuse_box";
+  ctx->options<world_options>().seed = seed;
   ctx->request_timeout = std::chrono::seconds(30);
   std::vector<std::string> services = {"vision",   "opc",   "pmp",
                                        "robot_io", "grasp", "align"};
   if (controller.empty())
     services.push_back("world");
   else {
-    ctx->robot_controller = ctx->vision_source = "tcp://" + controller;
-    ctx->robot_token_file = token_file;
+    ctx->options<robot_options>().controller =
+      ctx->options<vision_options>().source = "tcp://" + controller;
+    ctx->options<robot_options>().token_file = token_file;
   }
   auto node = start_node(sys, ctx, services);
   caf::scoped_actor self{sys};

@@ -53,7 +53,11 @@
 #include <caf/scoped_actor.hpp>
 #include <caf/send.hpp>
 
+#include "actors/memory.hpp"
 #include "actors/node.hpp"
+#include "actors/observer.hpp"
+#include "actors/pmp.hpp"
+#include "actors/world.hpp"
 #include "io/hubs/vocabulary_file.hpp"
 #include "io/observer/teaching.hpp"
 #include "io/world/world.hpp"
@@ -355,17 +359,17 @@ int run_part(const part_args& a) {
   caf::actor_system sys{cfg};
   auto ctx = std::make_shared<node_context>();
   ctx->node = "bench";
-  ctx->pmp_robot = "tx90l";
-  ctx->world_scene = "fuse_box";
-  ctx->world_seed = 1;
-  ctx->world_grasp_slip_percent = a.slip;
-  ctx->world_fault_seed = a.seed;
+  ctx->options<pmp_options>().robot = "tx90l";
+  ctx->options<world_options>().scene = "fuse_box";
+  ctx->options<world_options>().seed = 1;
+  ctx->options<world_options>().grasp_slip_percent = a.slip;
+  ctx->options<world_options>().fault_seed = a.seed;
   ctx->request_timeout = std::chrono::seconds(30);
-  ctx->memory_initial = "reach_only";
-  ctx->memory_dir = a.dir;
-  ctx->observer_explore = a.explore;
-  ctx->observer_explore_seed = a.seed;
-  ctx->observer_learn = a.learn;
+  ctx->options<memory_options>().initial = "reach_only";
+  ctx->options<memory_options>().dir = a.dir;
+  ctx->options<observer_options>().explore = a.explore;
+  ctx->options<observer_options>().explore_seed = a.seed;
+  ctx->options<observer_options>().learn = a.learn;
   node_run n{sys, ctx};
   const auto goals = curriculum(a.goals, a.seed);
   std::ofstream out(a.out, std::ios::app);

@@ -296,7 +296,7 @@ TEST_CASE("exploration: propose tries the body->action map's actions for the "
           "failed state, each once, then help",
           "[observer][learning][explore]") {
   goal_options o;
-  o.explore = "propose";
+  o.explore = io::observer::explore_policy::propose;
   cell c({mm::basic_reach("fuse")}, o);
   const seen_object fuse = c.scene.front();
   c.scene.erase(c.scene.begin());
@@ -345,7 +345,7 @@ TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
           "then holds",
           "[observer][learning][explore]") {
   goal_options o;
-  o.explore = "propose";
+  o.explore = io::observer::explore_policy::propose;
   o.reach_min_m = {0.45, -0.35}; // the TX90L's task box
   o.reach_max_m = {0.95, 0.35};
   cell c({mm::basic_reach("fuse")}, o);
@@ -390,7 +390,7 @@ TEST_CASE("exploration: a grasp that slipped, tried again by the map, holds: "
           "the failed step does not run a third time",
           "[observer][learning][explore]") {
   goal_options o;
-  o.explore = "propose";
+  o.explore = io::observer::explore_policy::propose;
   cell c({mm::basic_reach("fuse")}, o);
   int grasps = 0;
   c.act = [&](const command& x) {
@@ -417,7 +417,7 @@ TEST_CASE("exploration: random chooses among quitting, help and the map's "
           "[observer][learning][explore]") {
   auto outcome_of = [](uint32_t seed) {
     goal_options o;
-    o.explore = "random";
+    o.explore = io::observer::explore_policy::random;
     o.explore_seed = seed;
     cell c({mm::basic_reach("fuse")}, o);
     c.scene.erase(c.scene.begin()); // never put back: the goal fails

@@ -79,7 +79,7 @@ TEST_CASE("observer: rea fuse runs the basic reach (fin, rea, int), words "
 
 goal_options quitting() {
   goal_options o;
-  o.explore = "quit";
+  o.explore = io::observer::explore_policy::quit;
   return o;
 }
 

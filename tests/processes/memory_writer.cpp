@@ -12,6 +12,7 @@
 #include <caf/scoped_actor.hpp>
 #include <caf/send.hpp>
 
+#include "actors/memory.hpp"
 #include "actors/node.hpp"
 #include "messages/registry.hpp"
 #include "neural/memory/sheet.hpp"
@@ -29,8 +30,8 @@ int main(int argc, char** argv) {
   cfg.set("logger.verbosity", caf::atom("quiet"));
   auto ctx = std::make_shared<node_context>();
   ctx->node = "writer";
-  ctx->memory_dir = argv[1];
-  ctx->memory_initial = "fuse_box";
+  ctx->options<memory_options>().dir = argv[1];
+  ctx->options<memory_options>().initial = "fuse_box";
   ctx->request_timeout = std::chrono::seconds(60);
   caf::actor_system sys{cfg};
   auto node = start_node(sys, ctx, {"memory"});

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The simulated cell's options (actors/world.cpp), and the camera's
+/// (actors/vision.cpp): the cell's services (robot_io, grasp, align, the
+/// observer) read the same scene.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "actors/options.hpp"
+
+namespace darwin {
+
+struct world_options {
+  std::string scene = "fuse_box"; ///< config/scenes/NAME or a path
+  uint32_t seed = 0;              ///< perturbation seed (0: none)
+  /// Faults of the simulated cell (io::world::faults): objects taken out
+  /// when the cell opens, objects moved out of reach, the share of grasps
+  /// that slip, their seed.
+  std::vector<std::string> missing;
+  std::vector<std::string> out_of_reach;
+  uint32_t grasp_slip_percent = 0;
+  uint32_t fault_seed = 1;
+
+  template <class F>
+  void each(F&& f) {
+    constexpr int64_t any = std::numeric_limits<uint32_t>::max();
+    f(scene, {"world.scene", "the simulated cell's scene (config/scenes/NAME "
+                             "or a path)"});
+    f(seed,
+      option_meta{"world.seed", "perturbation seed of the scene (0: none)"}.in(
+        0, any));
+    f(missing,
+      {"world.missing", "objects of the scene taken out when the cell opens "
+                        "(a fault for stories and benchmarks: [\"fuse#1\"])"});
+    f(out_of_reach,
+      {"world.out-of-reach",
+       "objects of the scene moved 5-25 mm past the far edge of the robot's "
+       "task workspace when the cell opens (drawn from world.fault-seed; "
+       "same y and yaw): out of the grasp's reach, pushable back"});
+    f(grasp_slip_percent,
+      option_meta{"world.grasp-slip-percent",
+                  "the share of grasps that slip out of the fingers (the "
+                  "fingers close on nothing), drawn from world.fault-seed"}
+        .in(0, 100));
+    f(fault_seed, option_meta{"world.fault-seed",
+                              "the seed of the cell's faults: a restarted "
+                              "world meets the same ones again"}
+                    .in(0, any));
+  }
+};
+
+struct vision_options {
+  std::string camera = "carmine"; ///< config/cameras/NAME or a path
+  /// "world" (frames from the world service), a directory of recorded
+  /// frames (BOP-like), tcp://HOST:PORT or openni[:URI].
+  std::string source = "world";
+
+  template <class F>
+  void each(F&& f) {
+    f(camera, {"vision.camera", "the camera file (config/cameras/NAME or a "
+                                "path)"});
+    f(source, {"vision.source",
+               "\"world\" (frames from the world service), a directory of "
+               "recorded frames, tcp://HOST:PORT (a darwin controller-sim's "
+               "camera), or openni[:URI or FILE.oni] (a real sensor through "
+               "OpenNI2)"});
+  }
+};
+
+} // namespace darwin
