@@ -207,21 +207,22 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       if (!st.goal || st.goal->finished() || a.goal != st.current || !st.asking)
         return;
       std::optional<ob::command> next;
-      if (a.text == "1" || a.text == "0")
+      if (a.kind == answer_kind::fixed) {
         st.asking = false;
-      if (a.text == "1")
         next = st.goal->on_primitive(ob::outcome::success());
-      else if (a.text == "0")
+      } else if (a.kind == answer_kind::give_up) {
+        st.asking = false;
         next = st.goal->on_primitive(
           ob::outcome::failure("cancelled", "the user typed 0"));
-      else {
+      } else {
         goal_progress p{st.current,
-                        "prompt",
+                        progress_kind::prompt,
                         0,
                         false,
                         "type 1 (the scene is fixed) or 0 (give up), not '"
-                          + a.text + "'",
-                        {}};
+                          + answer_words(a) + "'",
+                        {},
+                        prompt_kind::help};
         caf::anon_send(st.client, p);
         return;
       }

@@ -47,6 +47,23 @@ struct observer_state {
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
 
+/// What the user typed, as said back in a prompt ("yes", "7", "-").
+inline std::string answer_words(const user_answer& a) {
+  switch (a.kind) {
+  case answer_kind::fixed:
+    return "1";
+  case answer_kind::give_up:
+    return "0";
+  case answer_kind::reward:
+    return std::to_string(a.reward);
+  case answer_kind::self_reward:
+    return "-";
+  case answer_kind::unclear:
+    return a.text;
+  }
+  return a.text;
+}
+
 /// The observer's options in `ctx`.
 inline const observer_options& options_of(const node_context_ptr& ctx) {
   return ctx->options<observer_options>();

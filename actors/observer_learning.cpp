@@ -42,7 +42,7 @@ void store(observer_impl* self, const node_context_ptr& ctx,
       e.active.push_back(static_cast<uint16_t>(n));
   } catch (const std::exception& err) {
     goal_progress p{st.current,
-                    "learnt",
+                    progress_kind::learnt,
                     0,
                     false,
                     std::string("the experience does not fit the sheet: ")
@@ -79,8 +79,13 @@ void learn(observer_impl* self, const node_context_ptr& ctx, ob::experience x,
   st.pending_end = std::move(end);
   st.asking_reward = true;
   if (st.client)
-    caf::anon_send(st.client,
-                   goal_progress{st.current, "prompt", 0, true, text, {}});
+    caf::anon_send(st.client, goal_progress{st.current,
+                                            progress_kind::prompt,
+                                            0,
+                                            true,
+                                            text,
+                                            {},
+                                            prompt_kind::reward});
   self->delayed_send(self, options_of(ctx).answer_timeout, deadline_atom::value,
                      st.current, ++st.prompts);
 }
@@ -111,7 +116,7 @@ void store_experience(observer_impl* self, const node_context_ptr& ctx,
     }
     tell(
       {goal,
-       "learnt",
+       progress_kind::learnt,
        0,
        false,
        "memory did not store the experience (" + what + "): " + describe(err),
@@ -121,7 +126,7 @@ void store_experience(observer_impl* self, const node_context_ptr& ctx,
     self, ask_options{},
     [tell, what, goal](uint32_t id) {
       tell({goal,
-            "learnt",
+            progress_kind::learnt,
             0,
             true,
             "stored the experience as episode " + std::to_string(id) + " ("
@@ -163,7 +168,8 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
       break;
     if (say_why_not && i + 1 == reports.size())
       caf::anon_send(
-        st.client, goal_progress{st.current, "learnt", 0, false, why_not, {}});
+        st.client, goal_progress{
+                     st.current, progress_kind::learnt, 0, false, why_not, {}});
     caf::anon_send(st.client, progress_of(st.current, std::move(reports[i]),
                                           st.robot_s, wall));
   }
@@ -179,22 +185,22 @@ bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
     return false;
   auto& x = *st.pending;
   std::string how;
-  if (a.text != "-") {
-    char* end = nullptr;
-    const long r = std::strtol(a.text.c_str(), &end, 10);
-    if (a.text.empty() || *end != '\0' || r < 0
+  if (a.kind != answer_kind::self_reward) {
+    const long r = a.reward;
+    if (a.kind != answer_kind::reward || r < 0
         || r > neural::memory::failure_reward) {
       if (st.client)
         caf::anon_send(st.client,
                        goal_progress{st.current,
-                                     "prompt",
+                                     progress_kind::prompt,
                                      0,
                                      false,
                                      "type a whole number from 0 to 41, or - "
                                      "for the self-reward "
                                        + std::to_string(x.reward) + ", not '"
-                                       + a.text + "'",
-                                     {}});
+                                       + answer_words(a) + "'",
+                                     {},
+                                     prompt_kind::reward});
       return true;
     }
     // The user's reward takes the self-reward's row (tag 45, as NewAsm).

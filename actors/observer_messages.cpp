@@ -127,16 +127,46 @@ ob::outcome align_outcome(const align_report& r) {
   return ob::outcome::success(why);
 }
 
+progress_kind kind_of(ob::report::kind k) {
+  using rk = ob::report::kind;
+  switch (k) {
+  case rk::accepted:
+    return progress_kind::accepted;
+  case rk::plan_received:
+    return progress_kind::plan_received;
+  case rk::step_started:
+    return progress_kind::step_started;
+  case rk::step_done:
+    return progress_kind::step_done;
+  case rk::replanned:
+    return progress_kind::replanned;
+  case rk::explored:
+    return progress_kind::explored;
+  case rk::resumed:
+    return progress_kind::resumed;
+  case rk::prompt:
+    return progress_kind::prompt;
+  case rk::done:
+    return progress_kind::done;
+  case rk::failed:
+    return progress_kind::failed;
+  }
+  throw std::logic_error("observer: a report kind without a progress kind");
+}
+
 goal_progress progress_of(uint32_t goal, ob::report r, double robot_s,
                           double wall_s) {
   goal_progress p;
   p.goal = goal;
-  p.kind = ob::to_string(r.what);
+  p.kind = kind_of(r.what);
+  // The core's only prompt is seek help.
+  if (p.kind == progress_kind::prompt)
+    p.prompt = prompt_kind::help;
   p.depth = r.depth;
   p.ok = r.ok;
   p.text = std::move(r.text);
   p.body = units(r.body);
-  if (p.kind == "done" || p.kind == "failed") {
+  if (p.kind == progress_kind::done || p.kind == progress_kind::failed) {
     char buf[120];
     std::snprintf(buf, sizeof buf,
                   " (robot time %.1f s, wall time %.1f s: %.1fx real time)",

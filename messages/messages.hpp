@@ -75,33 +75,71 @@ typename Inspector::result_type inspect(Inspector& f, goal_accepted& x) {
 
 /// A goal's progress, sent by the observer to whoever gave the goal, in
 /// order; the last one's kind is "done" or "failed" (docs/observer.md).
+/// What a goal's progress message reports.
+enum class progress_kind : uint8_t {
+  accepted,      ///< the goal's words were understood
+  plan_received, ///< a plan for a goal or sub-goal
+  step_started,
+  step_done, ///< with the body state after it (ok or not)
+  replanned, ///< a new plan after a failed step
+  explored,  ///< no plan after a failed step: exploring
+  resumed,   ///< a service was lost; the step runs again
+  prompt,    ///< the user is asked (prompt_kind says what for)
+  learnt,    ///< what the goal learnt was stored, or why not (before its end)
+  done,
+  failed,
+};
+
+/// "plan_received", ...
+const char* to_string(progress_kind x);
+
+/// What the observer asks the user.
+enum class prompt_kind : uint8_t {
+  none,   ///< not a prompt
+  help,   ///< seek help: answer fixed (1) or give_up (0)
+  reward, ///< the reward of what a goal learnt: a number, or self_reward (-)
+};
+
+const char* to_string(prompt_kind x);
+
 struct goal_progress {
   uint32_t goal = 0;
-  /// accepted, plan_received, step_started, step_done, replanned, explored,
-  /// resumed, prompt, learnt (what the goal learnt was stored, or why not;
-  /// just before done or failed), done, failed
-  std::string kind;
+  progress_kind kind = progress_kind::accepted;
   int32_t depth = 0; ///< 0: the user's goal, 1..: sub-goals
   bool ok = true;
   std::string text;
-  std::vector<uint16_t> body; ///< step_done: the body state written
+  std::vector<uint16_t> body;             ///< step_done: the body state written
+  prompt_kind prompt = prompt_kind::none; ///< kind == prompt: what for
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, goal_progress& x) {
   return f(caf::meta::type_name("goal_progress"), x.goal, x.kind, x.depth, x.ok,
-           x.text, x.body);
+           x.text, x.body, x.prompt);
 }
 
-/// The user's answer to the observer's prompt for help.
+/// The user's answer to a prompt.
+enum class answer_kind : uint8_t {
+  fixed,       ///< help: the scene is fixed, the failed step runs again
+  give_up,     ///< help: give up
+  reward,      ///< reward: `reward` (0-41, lower is better)
+  self_reward, ///< reward: keep the self-reward
+  unclear,     ///< none of these: `text` is what the user typed
+};
+
+const char* to_string(answer_kind x);
+
 struct user_answer {
   uint32_t goal = 0;
-  std::string text; ///< "1": the scene is fixed, go on; "0": give up
+  answer_kind kind = answer_kind::fixed;
+  int32_t reward = 0; ///< kind == reward
+  std::string text;   ///< kind == unclear: the words, to say them back
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, user_answer& x) {
-  return f(caf::meta::type_name("user_answer"), x.goal, x.text);
+  return f(caf::meta::type_name("user_answer"), x.goal, x.kind, x.reward,
+           x.text);
 }
 
 /// A word encoded as a binary stimulus (docs/memory_and_hubs.md, Hubs): the

@@ -33,6 +33,62 @@ const char* to_string(hub_kind x) {
   return "unknown";
 }
 
+const char* to_string(progress_kind x) {
+  switch (x) {
+  case progress_kind::accepted:
+    return "accepted";
+  case progress_kind::plan_received:
+    return "plan_received";
+  case progress_kind::step_started:
+    return "step_started";
+  case progress_kind::step_done:
+    return "step_done";
+  case progress_kind::replanned:
+    return "replanned";
+  case progress_kind::explored:
+    return "explored";
+  case progress_kind::resumed:
+    return "resumed";
+  case progress_kind::prompt:
+    return "prompt";
+  case progress_kind::learnt:
+    return "learnt";
+  case progress_kind::done:
+    return "done";
+  case progress_kind::failed:
+    return "failed";
+  }
+  return "unknown";
+}
+
+const char* to_string(prompt_kind x) {
+  switch (x) {
+  case prompt_kind::none:
+    return "none";
+  case prompt_kind::help:
+    return "help";
+  case prompt_kind::reward:
+    return "reward";
+  }
+  return "unknown";
+}
+
+const char* to_string(answer_kind x) {
+  switch (x) {
+  case answer_kind::fixed:
+    return "fixed";
+  case answer_kind::give_up:
+    return "give_up";
+  case answer_kind::reward:
+    return "reward";
+  case answer_kind::self_reward:
+    return "self_reward";
+  case answer_kind::unclear:
+    return "unclear";
+  }
+  return "unknown";
+}
+
 const char* to_string(pmp_goal x) {
   switch (x) {
   case pmp_goal::reach:

@@ -78,10 +78,11 @@ void on_progress(console_impl* self, goal_progress& p) {
   // goal may still end (no answer in time, its deadline).
   if (st.out->write)
     st.out->write(progress_text(p));
-  if (p.kind == "done" || p.kind == "failed") {
-    end_goal(self, p.kind == "done");
-  } else if (p.kind == "prompt") {
+  if (p.kind == progress_kind::done || p.kind == progress_kind::failed) {
+    end_goal(self, p.kind == progress_kind::done);
+  } else if (p.kind == progress_kind::prompt) {
     st.asking = true; // the line ends; the answer is the next one
+    st.prompt = p.prompt;
     std::exchange(st.goal_line, {}).finish(true);
   }
 }
@@ -131,21 +132,44 @@ void on_follow(console_impl* self, uint32_t goal, uint32_t epoch) {
     });
 }
 
+// What the user typed, as the answer to the prompt the goal asks: the
+// help prompt's 1 or 0, the reward prompt's number or -; anything else is
+// unclear, and the observer asks again.
+user_answer answer_of(prompt_kind prompt, uint32_t goal,
+                      const std::string& text) {
+  user_answer a{goal, answer_kind::unclear, 0, text};
+  if (prompt == prompt_kind::help) {
+    if (text == "1")
+      a.kind = answer_kind::fixed;
+    else if (text == "0")
+      a.kind = answer_kind::give_up;
+  } else if (prompt == prompt_kind::reward) {
+    if (text == "-") {
+      a.kind = answer_kind::self_reward;
+    } else if (!text.empty() && text.size() < 10
+               && text.find_first_not_of("0123456789") == std::string::npos) {
+      a.kind = answer_kind::reward;
+      a.reward = std::stoi(text);
+    }
+  }
+  return a;
+}
+
 void answer(console_impl* self, const std::string& text, line_done d) {
   auto& st = self->state;
   if (st.goal == 0 || !st.asking)
     return d.fail("no goal is waiting for an answer");
   const uint32_t goal = st.goal;
-  with_service<
-    svc::observer>(self, d, [self, goal, text, d](svc::observer::handle a) {
-    auto& st = self->state;
-    if (st.goal != goal || !st.asking)
-      return d.fail("no goal is waiting for an answer");
-    st.asking = false;
-    st.goal_line = d;
-    caf::anon_send(caf::actor_cast<observer_actor>(a), user_answer{goal, text});
-    arm_follow(self);
-  });
+  with_service<svc::observer>(
+    self, d, [self, goal, text, d](svc::observer::handle a) {
+      auto& st = self->state;
+      if (st.goal != goal || !st.asking)
+        return d.fail("no goal is waiting for an answer");
+      st.asking = false;
+      st.goal_line = d;
+      caf::anon_send(a, answer_of(st.prompt, goal, text));
+      arm_follow(self);
+    });
 }
 
 } // namespace darwin::cli::console_detail

@@ -95,6 +95,7 @@ struct console_state {
   // failed or asks the user.
   uint32_t goal = 0;
   bool asking = false;
+  prompt_kind prompt = prompt_kind::none; ///< what the goal asks, if asking
   uint32_t epoch = 0; ///< the follow timer's; bumped when it is re-armed
   uint32_t observer_generation = 0;
   /// When that observer started: a restarted node's observer is generation

@@ -157,37 +157,36 @@ std::string progress_text(const goal_progress& p) {
     body += (body.empty() ? " [body " : " ") + std::to_string(u);
   if (!body.empty())
     body += "]";
-  if (p.kind == "accepted")
+  if (p.kind == progress_kind::accepted)
     return "observer: goal " + std::to_string(p.goal) + ": " + p.text + "\n";
-  if (p.kind == "plan_received")
+  if (p.kind == progress_kind::plan_received)
     return "memory:   " + indent + "plan " + p.text + "\n";
-  if (p.kind == "replanned")
+  if (p.kind == progress_kind::replanned)
     return "memory:   " + indent + "new plan " + p.text + "\n";
-  if (p.kind == "explored")
+  if (p.kind == progress_kind::explored)
     return "observer: " + indent + p.text + "\n";
-  if (p.kind == "step_started")
+  if (p.kind == progress_kind::step_started)
     return "observer: " + indent + p.text + "\n";
-  if (p.kind == "step_done")
+  if (p.kind == progress_kind::step_done)
     return "          " + indent + p.text + body + "\n";
-  if (p.kind == "resumed")
+  if (p.kind == progress_kind::resumed)
     return "observer: " + indent + "a service was lost (" + p.text
            + "); looking again, the step runs again\n";
-  if (p.kind == "prompt") {
+  if (p.kind == progress_kind::prompt) {
     // How to answer, at the console: the help prompt's 1 or 0, the
     // reward's number or -.
-    const bool reward = p.text.find("for the self-reward") != std::string::npos;
     return "observer asks: " + p.text
-           + (reward ? " (answer N or answer -)\n"
-                     : " (answer 1 or answer 0)\n");
+           + (p.prompt == prompt_kind::reward ? " (answer N or answer -)\n"
+                                              : " (answer 1 or answer 0)\n");
   }
-  if (p.kind == "learnt")
+  if (p.kind == progress_kind::learnt)
     return std::string(p.ok ? "memory:   " : "memory:   not learnt: ") + p.text
            + "\n";
-  if (p.kind == "done")
+  if (p.kind == progress_kind::done)
     return "observer: " + p.text + "\n";
-  if (p.kind == "failed")
+  if (p.kind == progress_kind::failed)
     return "observer: goal failed: " + p.text + "\n";
-  return "observer: " + p.kind + ": " + p.text + "\n";
+  return "observer: " + std::string{to_string(p.kind)} + ": " + p.text + "\n";
 }
 
 pmp_request pmp_request_of(const io::pmp_command& c) {

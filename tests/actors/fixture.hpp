@@ -18,6 +18,16 @@
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
+// Catch2 says a goal's progress kind by name.
+namespace Catch {
+template <>
+struct StringMaker<darwin::progress_kind> {
+  static std::string convert(darwin::progress_kind k) {
+    return darwin::to_string(k);
+  }
+};
+} // namespace Catch
+
 namespace darwin::test {
 
 struct test_config : node_config {

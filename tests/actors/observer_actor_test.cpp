@@ -38,18 +38,18 @@ void asm_comf_inserts(const std::string& scene, const std::string& robot) {
     REQUIRE_FALSE(ps.empty());
     THEN("memory's plan runs pnp, ali and int, and the fuse is inserted") {
       for (const auto& p : ps)
-        UNSCOPED_INFO(p.kind << " " << p.text);
-      CHECK(ps.front().kind == "accepted");
-      CHECK(ps[1].kind == "plan_received");
+        UNSCOPED_INFO(to_string(p.kind) << " " << p.text);
+      CHECK(ps.front().kind == progress_kind::accepted);
+      CHECK(ps[1].kind == progress_kind::plan_received);
       CHECK_THAT(ps[1].text, Catch::StartsWith("pnp fuse stan, ali fuse "
                                                "stan, int"));
       CHECK(has_step(ps, "pnp fuse stan", true));
       CHECK(has_step(ps, "ali fuse stan", true));
-      CHECK(ps.back().kind == "done");
+      CHECK(ps.back().kind == progress_kind::done);
       bool inserted = false;
       for (const auto& p : ps)
         inserted = inserted
-                   || (p.kind == "step_done" && p.ok
+                   || (p.kind == progress_kind::step_done && p.ok
                        && p.text.find("simulator: inserted stan#1")
                             != std::string::npos);
       CHECK(inserted);
@@ -98,7 +98,8 @@ SCENARIO("observer: one goal at a time, and words it does not know",
         CHECK_THAT(why, Catch::Contains("busy") && Catch::Contains("goal 1"));
         const auto ps = progress_of(n);
         REQUIRE_FALSE(ps.empty());
-        CHECK(ps.back().kind == "done"); // the basic reach of the fuse
+        CHECK(ps.back().kind
+              == progress_kind::done); // the basic reach of the fuse
         CHECK(has_step(ps, "fin", true));
         CHECK(has_step(ps, "rea", true));
       }
@@ -127,8 +128,9 @@ void settle(node_fixture& n) {
 
 bool ended_with_reason(const std::vector<goal_progress>& ps) {
   return !ps.empty()
-         && (ps.back().kind == "done"
-             || (ps.back().kind == "failed" && !ps.back().text.empty()));
+         && (ps.back().kind == progress_kind::done
+             || (ps.back().kind == progress_kind::failed
+                 && !ps.back().text.empty()));
 }
 
 std::function<void(node_context&)> faulty_cell(const std::string& dir) {
@@ -156,7 +158,8 @@ SCENARIO("observer: the align service crashes mid-insertion and the goal "
     std::vector<goal_progress> ps;
     std::size_t at = 0;
     run_goal(n, ps, [&](std::size_t jobs) {
-      if (at == 0 && !ps.empty() && ps.back().kind == "step_started"
+      if (at == 0 && !ps.empty()
+          && ps.back().kind == progress_kind::step_started
           && ps.back().text == "ali fuse stan")
         at = jobs;
       return at > 0 && jobs >= at + k;
@@ -167,9 +170,9 @@ SCENARIO("observer: the align service crashes mid-insertion and the goal "
     settle(n);
     INFO("align crashed " << k << " jobs into the ali step");
     for (const auto& p : ps)
-      UNSCOPED_INFO(p.kind << " " << p.text);
+      UNSCOPED_INFO(to_string(p.kind) << " " << p.text);
     CHECK(ended_with_reason(ps));
-    done += !ps.empty() && ps.back().kind == "done";
+    done += !ps.empty() && ps.back().kind == progress_kind::done;
     auto report = n.ask<node_report>(n.node.root, report_atom::value);
     REQUIRE(report);
     for (const auto& c : report->children)
@@ -201,10 +204,10 @@ SCENARIO("observer: a service the node does not host: the step fails "
       run_goal(n, ps);
       THEN("pnp runs, ali fails naming align, memory has no other plan") {
         for (const auto& p : ps)
-          UNSCOPED_INFO(p.kind << " " << p.text);
+          UNSCOPED_INFO(to_string(p.kind) << " " << p.text);
         CHECK(has_step(ps, "pnp fuse stan", true));
         CHECK(has_step(ps, "ali fuse stan", false));
-        REQUIRE(ps.back().kind == "failed");
+        REQUIRE(ps.back().kind == progress_kind::failed);
         CHECK_THAT(ps.back().text,
                    Catch::Contains("no relevant memory after ali fuse stan "
                                    "failed")
@@ -229,7 +232,7 @@ TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
                  user_goal{"asm", {"comf"}}, me(n));
     std::vector<goal_progress> ps;
     clean = run_goal(n, ps);
-    REQUIRE(ps.back().kind == "done");
+    REQUIRE(ps.back().kind == progress_kind::done);
   }
   int done = 0, failed = 0, lost = 0;
   // DARWIN_CRASH_SEED=N runs seed N alone (to look at one under a tool).
@@ -253,14 +256,15 @@ TEST_CASE("observer: 20 goals with a service crashed at a random moment all "
     INFO("seed " << seed << ": " << victim << " crashed at job " << at << " of "
                  << clean << "; last: "
                  << (ps.empty() ? std::string("nothing")
-                                : ps.back().kind + " " + ps.back().text));
+                                : to_string(ps.back().kind) + std::string(" ")
+                                    + ps.back().text));
     CHECK(ended_with_reason(ps));
-    if (!ps.empty() && ps.back().kind == "done")
+    if (!ps.empty() && ps.back().kind == progress_kind::done)
       ++done;
     else
       ++failed;
     for (const auto& p : ps)
-      lost += p.kind == "resumed";
+      lost += p.kind == progress_kind::resumed;
   }
   std::printf("observer under crashes: 20 goals, %d done, %d failed with a "
               "reason, %d resumes (a clean goal: %zu jobs)\n",

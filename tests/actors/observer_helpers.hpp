@@ -66,7 +66,7 @@ inline std::vector<goal_progress> progress_of(node_fixture& n) {
 inline bool has_step(const std::vector<goal_progress>& ps,
                      const std::string& text, bool ok) {
   for (const auto& p : ps)
-    if (p.kind == "step_done" && p.ok == ok
+    if (p.kind == progress_kind::step_done && p.ok == ok
         && p.text.rfind(text + (ok ? ": ok" : ": failed"), 0) == 0)
       return true;
   return false;
@@ -81,7 +81,8 @@ run_goal(node_fixture& n, std::vector<goal_progress>& ps,
   std::size_t jobs = 0;
   auto ended = [&] {
     return !ps.empty()
-           && (ps.back().kind == "done" || ps.back().kind == "failed");
+           && (ps.back().kind == progress_kind::done
+               || ps.back().kind == progress_kind::failed);
   };
   for (int idle = 0; !ended() && idle < 50;) {
     if (n.sched.try_run_once()) {

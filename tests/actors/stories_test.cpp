@@ -46,7 +46,7 @@ struct story {
     std::vector<goal_progress> ps;
     run_goal(n, ps);
     for (const auto& p : ps)
-      UNSCOPED_INFO(p.kind << " " << p.text);
+      UNSCOPED_INFO(to_string(p.kind) << " " << p.text);
     return ps;
   }
 
@@ -83,7 +83,7 @@ Eigen::Vector3d truth(const std::string& id) {
 void reaches(const std::string& noun, const std::string& id) {
   story s{"reach_only"};
   const auto ps = s.run("rea", noun);
-  CHECK(ps.back().kind == "done");
+  CHECK(ps.back().kind == progress_kind::done);
   CHECK(has_step(ps, "fin", true));
   CHECK(has_step(ps, "rea", true));
   // The fingertips end 10 cm above the object (the observer's approach),
@@ -99,7 +99,7 @@ void pushes(const std::string& noun, const std::string& id) {
   story s{"reach_only"};
   const Eigen::Vector3d before = s.seen(id);
   const auto ps = s.run("push", noun);
-  CHECK(ps.back().kind == "done");
+  CHECK(ps.back().kind == progress_kind::done);
   CHECK(has_step(ps, "push " + noun, true));
   // It moved on the table, and stayed on it.
   const Eigen::Vector3d after = s.seen(id);
@@ -125,7 +125,7 @@ SCENARIO("manual 5.2: rea comf reaches the fuse box", "[observer][story]") {
 SCENARIO("manual 5.2: grsp fuse lifts the fuse", "[observer][story]") {
   story s{"reach_only"};
   const auto ps = s.run("grsp", "fuse");
-  CHECK(ps.back().kind == "done");
+  CHECK(ps.back().kind == progress_kind::done);
   CHECK(has_step(ps, "grsp fuse", true));
   CHECK(s.seen("fuse#1").z() > 0.04); // in the gripper, lifted
 }
@@ -150,10 +150,11 @@ SCENARIO("manual 5.2: an object missing from the scene fails the search "
            "again with it, and the goal ends with no relevant memory") {
         bool search_failed = false;
         for (const auto& p : ps)
-          if (p.kind == "step_done" && !p.ok && p.text.rfind("fin", 0) == 0)
+          if (p.kind == progress_kind::step_done && !p.ok
+              && p.text.rfind("fin", 0) == 0)
             search_failed = p.body == std::vector<uint16_t>{20, 21, 22};
         CHECK(search_failed);
-        REQUIRE(ps.back().kind == "failed");
+        REQUIRE(ps.back().kind == progress_kind::failed);
         CHECK_THAT(ps.back().text,
                    Catch::StartsWith("no relevant memory after fin failed"));
         // The memory received the body state: a second plan request in
@@ -191,13 +192,13 @@ SCENARIO("observer: a goal past its deadline fails with that reason",
   std::vector<goal_progress> ps;
   // Part of the way (the pick-and-place has started), then the deadline.
   run_goal(s.n, ps, [&](std::size_t) {
-    return !ps.empty() && ps.back().kind == "step_started";
+    return !ps.empty() && ps.back().kind == progress_kind::step_started;
   });
   REQUIRE_FALSE(ps.empty());
-  CHECK(ps.front().kind == "accepted");
+  CHECK(ps.front().kind == progress_kind::accepted);
   caf::anon_send(observer, deadline_atom::value, ps.front().goal);
   run_goal(s.n, ps);
-  REQUIRE(ps.back().kind == "failed");
+  REQUIRE(ps.back().kind == progress_kind::failed);
   CHECK_THAT(ps.back().text, Catch::StartsWith("the goal's deadline passed"));
   // The observer takes the next goal: the late replies of the first were
   // dropped.

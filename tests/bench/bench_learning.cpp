@@ -263,35 +263,37 @@ struct node_run {
           if (std::getenv("BENCH_LEARNING_TRACE") != nullptr)
             std::fprintf(stderr, "      %s %s%s\n", p.kind.c_str(),
                          p.ok ? "" : "(failed) ", p.text.c_str());
-          if (!pending.empty() && p.kind != "step_done") {
-            const std::string a = p.kind == "replanned"  ? "memory"
-                                  : p.kind == "explored" ? "explore"
-                                                         : "end";
+          if (!pending.empty() && p.kind != progress_kind::step_done) {
+            const std::string a = p.kind == progress_kind::replanned ? "memory"
+                                  : p.kind == progress_kind::explored
+                                    ? "explore"
+                                    : "end";
             out.failures.push_back({pending, a});
             pending.clear();
           }
-          if (p.kind == "plan_received")
+          if (p.kind == progress_kind::plan_received)
             planned = true;
-          else if (p.kind == "explored")
+          else if (p.kind == progress_kind::explored)
             ++out.explorations;
-          else if (p.kind == "step_done" && !p.ok) {
+          else if (p.kind == progress_kind::step_done && !p.ok) {
             // The kind: the goal's verb and the body state (memory answers
             // a goal from memories of its own verb).
             auto n = body_names.find(p.body);
             pending = g.verb + "/" + (n == body_names.end() ? "?" : n->second);
-          } else if (p.kind == "step_done"
+          } else if (p.kind == progress_kind::step_done
                      && p.text.find("simulator: inserted") != std::string::npos)
             inserted = true;
-          else if (p.kind == "prompt") {
+          else if (p.kind == progress_kind::prompt) {
             ++out.prompts;
             fix(g, fixed);
-            self->send(observer, user_answer{id, "1"});
-          } else if (p.kind == "learnt" && p.ok
+            self->send(observer, user_answer{id, answer_kind::fixed, 0, {}});
+          } else if (p.kind == progress_kind::learnt && p.ok
                      && p.text.find("stored the experience")
                           != std::string::npos)
             ++out.stored;
-          else if (p.kind == "done" || p.kind == "failed") {
-            out.done = p.kind == "done";
+          else if (p.kind == progress_kind::done
+                   || p.kind == progress_kind::failed) {
+            out.done = p.kind == progress_kind::done;
             if (!out.done)
               out.why = p.text;
             ended = true;
