@@ -22,6 +22,7 @@ add_library(darwin_actors STATIC
   observer.cpp
   observer_learning.cpp
   observer_messages.cpp
+  plan_messages.cpp
   cli/console.cpp
   cli/console_goal.cpp
   cli/console_teach.cpp
@@ -58,7 +59,7 @@ add_executable(darwin
   cli/calibrate.cpp
   cli/controller_sim.cpp
   cli/options.cpp
-  cli/tls_error_queue.cpp)
+  tls_error_queue.cpp)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")
 # Line editing and history at the console's prompt (libedit-dev).
@@ -69,6 +70,6 @@ if(NOT EDITLINE_INCLUDE_DIR OR NOT EDITLINE_LIBRARY)
 endif()
 target_include_directories(darwin SYSTEM PRIVATE ${EDITLINE_INCLUDE_DIR})
 target_link_libraries(darwin PRIVATE darwin_actors ${EDITLINE_LIBRARY})
-# cli/tls_error_queue.cpp wraps OpenSSL's TLS I/O calls for CAF's sessions.
+# tls_error_queue.cpp wraps OpenSSL's TLS I/O calls for CAF's sessions.
 find_package(OpenSSL REQUIRED)
 target_link_libraries(darwin PRIVATE OpenSSL::SSL ${CMAKE_DL_LIBS})

@@ -101,18 +101,6 @@ release_report release_of(const io::release_outcome& r) {
   return x;
 }
 
-errc errc_of(const io::coded_error& e) {
-  static const std::map<std::string, errc> codes{
-    {"connection_lost", errc::connection_lost},
-    {"invalid_argument", errc::invalid_argument},
-    {"not_found", errc::not_found},
-    {"not_supported", errc::not_supported},
-    {"unauthorized", errc::unauthorized},
-    {"busy", errc::busy}};
-  auto i = codes.find(e.code());
-  return i == codes.end() ? errc::hardware_failure : i->second;
-}
-
 std::chrono::milliseconds backend_deadline(caf::timespan request_timeout) {
   return std::chrono::duration_cast<std::chrono::milliseconds>(request_timeout)
          / 2;

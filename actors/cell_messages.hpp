@@ -30,11 +30,6 @@ rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
                       uint64_t seq);
 io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base);
 
-/// A backend's failure (io::coded_error: a controller, a frame source, the
-/// simulated arm) as the typed error its code names; an unknown code is
-/// hardware_failure.
-errc errc_of(const io::coded_error& e);
-
 /// The deadline of a backend's blocking call: half the request timeout, so
 /// the caller hears the backend's error (connection_lost), not its own
 /// timeout.

@@ -10,6 +10,7 @@
 
 #include <caf/typed_event_based_actor.hpp>
 
+#include "actors/plan_messages.hpp"
 #include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
@@ -39,10 +40,6 @@ struct memory_state {
 using memory_impl = traced_actor<memory_state, memory_actor::base>;
 
 std::vector<int> ints(const std::vector<uint16_t>& v) {
-  return {v.begin(), v.end()};
-}
-
-std::vector<uint16_t> u16(const std::vector<int>& v) {
   return {v.begin(), v.end()};
 }
 
@@ -77,34 +74,10 @@ memory_actor::behavior_type memory_behavior(memory_impl* self) {
       auto& st = self->state;
       if (auto err = check(req); !err.empty())
         return make_error(errc::invalid_argument, err);
-      mm::plan_query q;
-      q.goal_action = req.goal_action;
-      q.goal_object = ints(req.goal_object);
-      for (auto& s : req.scene)
-        q.scene.push_back(ints(s));
-      q.body = ints(req.body);
-      for (auto& e : req.already_sent)
-        q.already_sent.push_back(ints(e.active));
+      const auto q = query_of(req);
       auto r = mm::make_plan(st.mem, q, st.params, st.workspace);
       st.recalls += static_cast<uint64_t>(r.cues);
-      plan out;
-      out.found = r.found;
-      out.reward = r.reward;
-      out.why = r.why;
-      out.cues = static_cast<uint32_t>(r.cues);
-      out.recalls = static_cast<uint32_t>(r.recalls);
-      for (auto& s : r.steps) {
-        plan_step ps;
-        ps.action = static_cast<uint8_t>(s.action);
-        ps.sub_goal = s.sub_goal;
-        ps.exploration = s.exploration;
-        for (auto& o : s.objects)
-          ps.objects.push_back(u16(o));
-        out.steps.push_back(std::move(ps));
-      }
-      for (auto& src : r.sources)
-        out.sources.push_back({0, u16(src), "recalled", {}});
-      return out;
+      return plan_of(r);
     },
     [self](store_atom, const episode& e) -> caf::result<uint32_t> {
       auto& st = self->state;

@@ -14,6 +14,7 @@
 #include "actors/lookup.hpp"
 #include "actors/observer_internal.hpp"
 #include "actors/observer_messages.hpp"
+#include "actors/plan_messages.hpp"
 #include "actors/service.hpp"
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
@@ -64,7 +65,7 @@ void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
       const std::string why = std::string{S::name} + ": " + describe(e);
       if (!primitive || is_loss(e))
         return g.on_lost(why);
-      return g.on_primitive(ob::outcome::failure(code_name(e), why));
+      return g.on_primitive(ob::outcome::failure(code_of(e), why));
     });
   // A primitive (a grasp, an insertion) makes many requests of its own: it
   // may take four request timeouts before it counts as lost.
@@ -104,7 +105,7 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     ask_for_goal<svc::memory>(self, ctx, false,
                               for_goal<plan>(self, ctx, id,
                                              [](ob::goal& g, plan& p) {
-                                               return g.on_plan(answer_of(p));
+                                               return g.on_plan(result_of(p));
                                              }),
                               request_of(c->query));
     return;
@@ -213,7 +214,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       } else if (a.kind == answer_kind::give_up) {
         st.asking = false;
         next = st.goal->on_primitive(
-          ob::outcome::failure("cancelled", "the user typed 0"));
+          ob::outcome::failure(errc::cancelled, "the user typed 0"));
       } else {
         goal_progress p{st.current,
                         progress_kind::prompt,
@@ -241,7 +242,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
                        options_of(ctx).answer_timeout)
                        .count();
       auto next = st.goal->on_primitive(ob::outcome::failure(
-        "timeout", "no answer within " + std::to_string(s) + " s"));
+        errc::timeout, "no answer within " + std::to_string(s) + " s"));
       flush(self, ctx);
       perform(self, ctx, std::move(next));
     },

@@ -15,10 +15,6 @@ namespace ob = io::observer;
 
 namespace {
 
-std::vector<int> ints(const std::vector<uint16_t>& v) {
-  return {v.begin(), v.end()};
-}
-
 std::vector<uint16_t> units(const std::vector<int>& v) {
   return {v.begin(), v.end()};
 }
@@ -40,9 +36,10 @@ bool is_loss(const caf::error& e) {
   }
 }
 
-std::string code_name(const caf::error& e) {
-  return e.category() == errc_category ? to_string(static_cast<errc>(e.code()))
-                                       : "internal";
+errc code_of(const caf::error& e) {
+  if (e.category() == errc_category)
+    return static_cast<errc>(e.code());
+  return e == caf::sec::request_timeout ? errc::timeout : errc::internal;
 }
 
 std::vector<ob::seen_object>
@@ -57,37 +54,6 @@ seen_of(const scene& s, const std::map<std::string, io::object_model>& models) {
     seen.push_back(std::move(x));
   }
   return seen;
-}
-
-plan_request request_of(const ob::plan_query& q) {
-  plan_request req;
-  req.goal_action = static_cast<uint8_t>(q.goal_action);
-  req.goal_object = units(q.goal_object);
-  for (const auto& s : q.scene)
-    req.scene.push_back(units(s));
-  req.body = units(q.body);
-  for (const auto& s : q.already_sent)
-    req.already_sent.push_back({0, units(s), {}, {}});
-  return req;
-}
-
-ob::plan_answer answer_of(const plan& p) {
-  ob::plan_answer a;
-  a.found = p.found;
-  a.reward = p.reward;
-  a.why = p.why;
-  for (const auto& s : p.sources)
-    a.sources.push_back(ints(s.active));
-  for (const auto& s : p.steps) {
-    ob::plan_step x;
-    x.action = s.action;
-    for (const auto& o : s.objects)
-      x.objects.push_back(ints(o));
-    x.sub_goal = s.sub_goal;
-    x.exploration = s.exploration;
-    a.steps.push_back(std::move(x));
-  }
-  return a;
 }
 
 pmp_request push_of(const ob::command& c, const acting::cell_bundle& b) {
@@ -108,13 +74,13 @@ pmp_request push_of(const ob::command& c, const acting::cell_bundle& b) {
 ob::outcome pmp_outcome(const pmp_reply& r, const std::string& what) {
   if (r.success && r.executed)
     return ob::outcome::success();
-  return ob::outcome::failure("not_converged",
+  return ob::outcome::failure(errc::not_converged,
                               "the PMP did not converge " + what);
 }
 
 ob::outcome align_outcome(const align_report& r) {
   if (!r.inserted)
-    return ob::outcome::failure("not_converged", r.why);
+    return ob::outcome::failure(errc::not_converged, r.why);
   std::string why = r.why;
   if (!r.released.outcome.empty()) {
     char buf[160];

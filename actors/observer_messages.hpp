@@ -24,15 +24,14 @@ namespace darwin::observer_messages {
 /// too slow: CAF's own errors, unavailable, timeout, escalated,
 /// connection_lost, internal), not that the primitive failed.
 bool is_loss(const caf::error& e);
-/// The error's errc name ("grasp_failed"), "internal" for CAF's own.
-std::string code_name(const caf::error& e);
+/// The error's code: darwin's own exactly, CAF's request timeout as
+/// timeout, any other of CAF's as internal.
+errc code_of(const caf::error& e);
 
 /// What the OPC saw, for the goal, with each object's size from its
 /// model (when `models` knows its kind).
 std::vector<io::observer::seen_object>
 seen_of(const scene& s, const std::map<std::string, io::object_model>& models);
-plan_request request_of(const io::observer::plan_query& q);
-io::observer::plan_answer answer_of(const plan& p);
 /// An executed push stroke of the fingertips from c.from_m to c.to_m
 /// (tool down where the cell's robot has the couplings).
 pmp_request push_of(const io::observer::command& c,

@@ -21,6 +21,7 @@
 #include "actors/supervisor.hpp"
 #include "actors/world.hpp"
 #include "io/files/token.hpp"
+#include "io/net/endpoint.hpp"
 #include "io/robot/posture.hpp"
 #include "io/robot/robot_backend.hpp"
 #include "io/world/world.hpp"
@@ -102,8 +103,8 @@ private:
   static void deliver(promise<T>& rp, F f) {
     try {
       rp.deliver(f());
-    } catch (const io::controller_error& e) {
-      rp.deliver(make_error(errc_of(e), e.what()));
+    } catch (const io::robot_error& e) {
+      rp.deliver(make_error(e.code(), e.what()));
     }
   }
   std::unique_ptr<io::robot_backend> backend_;

@@ -61,7 +61,7 @@ vision_actor::behavior_type vision_behavior(vision_impl* self,
         try {
           return poses_of(bundle->source->grab(), *bundle);
         } catch (const io::frame_error& e) {
-          return make_error(errc_of(e), e.what());
+          return make_error(e.code(), e.what());
         }
       }
       auto rp = self->make_response_promise<std::vector<object_pose>>();

@@ -92,8 +92,8 @@ world_actor::behavior_type world_behavior(world_impl* self) {
         auto s = state_of(st.cell->robot().name, q);
         s.max_tracking_error_rad = track;
         return s;
-      } catch (const io::controller_error& e) {
-        return make_error(errc_of(e), e.what());
+      } catch (const io::robot_error& e) {
+        return make_error(e.code(), e.what());
       }
     },
     [self](state_atom) {

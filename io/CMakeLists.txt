@@ -16,6 +16,7 @@ add_library(darwin_io STATIC
   log/log.cpp
   text/numbers.cpp
   text/words.cpp
+  text/base64.cpp
   memory/memory_store.cpp
   memory/memory_plot.cpp
   hubs/vocabulary_file.cpp
@@ -28,7 +29,9 @@ add_library(darwin_io STATIC
   robot/reach_evaluation.cpp
   robot/robot_init.cpp
   robot/kinematics.cpp
-  robot/controller.cpp
+  robot/servo.cpp
+  robot/controller_session.cpp
+  robot/controller_client.cpp
   robot/sim_robot.cpp
   robot/controller_robot.cpp
   robot/align.cpp
@@ -55,6 +58,7 @@ add_library(darwin_io STATIC
   trace/trace_sink.cpp
   trace/trace_convert.cpp
   net/tls.cpp
+  net/endpoint.cpp
   process/child_process.cpp)
 darwin_public_headers(darwin_io)
 target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

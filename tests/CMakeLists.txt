@@ -59,7 +59,7 @@ target_compile_definitions(test_io PRIVATE
 target_link_libraries(test_io PRIVATE darwin_io)
 darwin_forbid_caf(test_io)
 
-darwin_test(test_messages messages/roundtrip_test.cpp)
+darwin_test(test_messages messages/roundtrip_test.cpp messages/errc_test.cpp)
 target_link_libraries(test_messages PRIVATE darwin_messages)
 
 darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
@@ -67,6 +67,7 @@ darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
             actors/perception_test.cpp actors/robot_io_test.cpp
             actors/acting_test.cpp actors/console_fuzz_test.cpp
             actors/console_text_test.cpp actors/observer_actor_test.cpp
+            actors/plan_messages_test.cpp
             actors/stories_test.cpp actors/console_actor_test.cpp
             actors/any_robot_test.cpp actors/directory_test.cpp
             actors/detached_test.cpp)

@@ -13,7 +13,7 @@
 #include "actors/cli/cli.hpp"
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
-#include "io/robot/controller.hpp"
+#include "io/robot/controller_session.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/vision/render.hpp"
 

@@ -201,7 +201,7 @@ std::optional<command> goal::on_scene(std::vector<seen_object> objects) {
   if (bound_noun_.empty() || bound(bound_noun_) != nullptr)
     return finish_step(outcome::success());
   return finish_step(
-    outcome::failure("not_found", bound_noun_ + " is not in the scene"));
+    outcome::failure(errc::not_found, bound_noun_ + " is not in the scene"));
 }
 
 command goal::ask_plan(const std::vector<int>& body) {
@@ -224,7 +224,7 @@ command goal::ask_plan(const std::vector<int>& body) {
   return c;
 }
 
-std::optional<command> goal::on_plan(const plan_answer& p) {
+std::optional<command> goal::on_plan(const plan_result& p) {
   expect(!finished() && waiting_ == command::kind::ask_plan, "a plan");
   frame& f = frames_.back();
   const bool after_failure = state_ == state::replanning;
@@ -232,11 +232,11 @@ std::optional<command> goal::on_plan(const plan_answer& p) {
       && is_primitive(f.action)) {
     // No memory of this goal, but its verb is one primitive: run it on the
     // goal's object (the manual's single known verbs, section 5.2).
-    plan_answer own;
+    plan_result own;
     own.found = true;
     own.why = "no memory of this goal; its verb's own primitive";
-    own.steps = {{f.action, {f.object}, false, false},
-                 {act::terminate, {}, false, false}};
+    own.steps = {{f.action, false, {f.object}, false},
+                 {act::terminate, false, {}, false}};
     return on_plan(own);
   }
   if (!p.found)
@@ -272,8 +272,8 @@ std::optional<command> goal::begin_step() {
   }
   if (s.sub_goal) {
     if (static_cast<int>(frames_.size()) > o_.max_depth)
-      return finish_step(
-        outcome::failure("not_supported", "sub-goals nested deeper than "
+      return finish_step(outcome::failure(errc::not_supported,
+                                          "sub-goals nested deeper than "
                                             + std::to_string(o_.max_depth)));
     frame sub;
     sub.action = s.action;
@@ -316,15 +316,17 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     : s.action == act::pick_place || s.action == act::align_insert ? 2
                                                                    : 0;
   if (nouns.size() < wanted)
-    return outcome::failure("invalid_argument", verb_word(s.action)
-                                                  + " needs an object and a "
-                                                    "target");
+    return outcome::failure(errc::invalid_argument,
+                            verb_word(s.action)
+                              + " needs an object and a "
+                                "target");
   const seen_object* bound_to[2] = {nullptr, nullptr};
   for (std::size_t i = 0; i < wanted; ++i)
     if (!(bound_to[i] = bound(nouns[i])))
       return outcome::failure(
-        "not_found", (nouns[i].empty() ? std::string("an object") : nouns[i])
-                       + " is not in the PlaceMap (what the OPC saw)");
+        errc::not_found,
+        (nouns[i].empty() ? std::string("an object") : nouns[i])
+          + " is not in the PlaceMap (what the OPC saw)");
   const seen_object* o = bound_to[0];
   const seen_object* t = bound_to[1];
   using k = command::kind;
@@ -362,7 +364,8 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     }
     d.z() = 0;
     if (d.norm() < 1e-9)
-      return outcome::failure("invalid_argument", "the push direction is zero");
+      return outcome::failure(errc::invalid_argument,
+                              "the push direction is zero");
     d.normalize();
     command c{k::push, o->id, {}, {}, {}, {}, "push " + o->id};
     double behind = o_.push_behind_m, height = o_.push_height_m;
@@ -427,7 +430,7 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
           "up."});
     return std::nullopt;
   default:
-    return outcome::failure("not_supported",
+    return outcome::failure(errc::not_supported,
                             "no executor for '" + verb_word(s.action) + "'");
   }
 }
@@ -464,9 +467,9 @@ std::string goal::body_state_after(int action, const outcome& o) {
   // workspace) - a failed reach, from which the body->action map proposes
   // a push. So what memory learns after one verb's failure serves the
   // others that meet it.
-  if (o.code == "not_found")
+  if (o.code == errc::not_found)
     return "search_fail";
-  if (o.code == "unreachable_target")
+  if (o.code == errc::unreachable_target)
     return "reach_fail";
   return p + "_fail";
 }
@@ -486,7 +489,8 @@ std::optional<command> goal::finish_step(const outcome& o) {
   say(report::kind::step_done,
       step_text(s)
         + (o.ok ? ": ok" + (o.why.empty() ? "" : " (" + o.why + ")")
-                : ": failed (" + o.code + ": " + o.why + ")"),
+                : ": failed (" + std::string{to_string(o.code)} + ": " + o.why
+                    + ")"),
       o.ok, body);
   if (o.ok) {
     // An exploration that was the failed step itself (grasp again) did
@@ -509,7 +513,8 @@ std::optional<command> goal::finish_step(const outcome& o) {
   }
   if (s.action == act::seek_help)
     return fail("the user gave up (" + o.why + ")");
-  last_failure_ = step_text(s) + " failed (" + o.code + ": " + o.why + ")";
+  last_failure_ =
+    step_text(s) + " failed (" + to_string(o.code) + ": " + o.why + ")";
   failed_body_ = body;
   if (f.replans >= o_.max_replans)
     return fail(step_text(s) + " failed after " + std::to_string(f.replans)
@@ -607,7 +612,7 @@ std::optional<command> goal::explore_with(int action, const std::string& why) {
   // again; on the failed step's objects (a push or a grasp acts on them).
   frame& f = frames_.back();
   const plan_step& failed = f.plan.steps[f.step];
-  plan_step x{action, {}, false, true};
+  plan_step x{action, false, {}, true};
   if (action != act::seek_help && action != act::observe)
     x.objects = failed.objects;
   f.plan.steps.insert(f.plan.steps.begin() + static_cast<long>(f.step), x);

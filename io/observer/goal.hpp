@@ -34,8 +34,10 @@
 
 #include <Eigen/Core>
 
+#include "io/errc.hpp"
 #include "io/observer/experience.hpp"
 #include "neural/hubs/hubs.hpp"
+#include "neural/memory/planner.hpp"
 
 namespace darwin::io::observer {
 
@@ -49,32 +51,14 @@ struct seen_object {
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 
-/// One step of a memory's plan: an action slot and its objects' hub codes.
-struct plan_step {
-  int action = 0;
-  std::vector<std::vector<int>> objects;
-  bool sub_goal = false;    ///< an encapsulated goal: plan it and run it
-  bool exploration = false; ///< added by memory for an uncovered object
-};
-
-/// The memory's answer to a plan request.
-struct plan_answer {
-  bool found = false;
-  std::vector<plan_step> steps;
-  int reward = -1;
-  std::vector<std::vector<int>> sources; ///< the winning memories' sheets
-  std::string why;
-};
-
-/// A plan request: the goal, the scene's objects and, after a failure, the
-/// body state and the plans already sent (all hub codes).
-struct plan_query {
-  int goal_action = 0;
-  std::vector<int> goal_object;
-  std::vector<std::vector<int>> scene;
-  std::vector<int> body;
-  std::vector<std::vector<int>> already_sent;
-};
+/// The plan types are the memory's own (neural/memory/planner.hpp): a
+/// plan request (the goal, the scene's objects and, after a failure, the
+/// body state and the plans already sent, all hub codes), a step (an
+/// action slot and its objects' hub codes; a sub-goal is planned and run),
+/// and the answer (the steps, the reward, the winning memories' sheets).
+using neural::memory::plan_query;
+using neural::memory::plan_result;
+using neural::memory::plan_step;
 
 /// What the observer needs done next; exactly one is outstanding at a time.
 struct command {
@@ -105,14 +89,14 @@ const char* to_string(command::kind k);
 /// "unreachable_target", ...) and why.
 struct outcome {
   bool ok = true;
-  std::string code;
+  errc code = errc::none;
   std::string why;
   /// `why`: what it did, for people (shown after the step's "ok").
   static outcome success(std::string why = {}) {
-    return {true, {}, std::move(why)};
+    return {true, errc::none, std::move(why)};
   }
-  static outcome failure(std::string code, std::string why) {
-    return {false, std::move(code), std::move(why)};
+  static outcome failure(errc code, std::string why) {
+    return {false, code, std::move(why)};
   }
 };
 
@@ -227,7 +211,7 @@ public:
   /// or nothing when the goal ended (done() or failed()). Calling one that
   /// does not answer the outstanding command throws std::logic_error.
   std::optional<command> on_scene(std::vector<seen_object> objects);
-  std::optional<command> on_plan(const plan_answer& p);
+  std::optional<command> on_plan(const plan_result& p);
   /// The body->action map's actions (slots) for the failed state.
   std::optional<command> on_proposals(const std::vector<int>& actions);
   std::optional<command> on_primitive(const outcome& o);
@@ -277,7 +261,7 @@ private:
     int action = 0;
     std::vector<int> object; ///< the goal's noun's hub code
     std::string noun;
-    plan_answer plan;
+    plan_result plan;
     std::size_t step = 0;
     std::vector<std::vector<int>> sent;
     int replans = 0;

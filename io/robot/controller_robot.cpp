@@ -1,6 +1,7 @@
 /// @file
 /// A darwin-controller (docs/protocols.md) as a robot backend.
 
+#include "io/robot/controller_client.hpp"
 #include "io/robot/robot_backend.hpp"
 
 namespace darwin::io {
@@ -25,7 +26,7 @@ public:
   Eigen::VectorXd stop() override {
     return checked([&] { return client_.stop(); });
   }
-  controller_gripper grip(bool close) override {
+  grip_result grip(bool close) override {
     return checked([&] { return client_.grip(close); });
   }
   gripper_reading grip_state() override {
@@ -45,14 +46,14 @@ private:
         auto robot = client_.robot();
         if (robot != robot_)
           throw controller_error(
-            "invalid_argument", "controller " + client_.address()
-                                  + " drives robot '" + robot
-                                  + "', this cell's robot is '" + robot_ + "'");
+            errc::invalid_argument,
+            "controller " + client_.address() + " drives robot '" + robot
+              + "', this cell's robot is '" + robot_ + "'");
         checked_ = true;
       }
       return f();
     } catch (const controller_error& e) {
-      if (e.code() == "connection_lost")
+      if (e.code() == errc::connection_lost)
         checked_ = false;
       throw;
     }

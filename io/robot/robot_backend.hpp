@@ -9,9 +9,9 @@
 ///                    bridge to a real controller):
 ///                    io/robot/controller_robot.cpp
 ///
-/// Every call blocks up to the backend's deadline and throws
-/// controller_error, whose code is an errc name (connection_lost,
-/// hardware_failure, invalid_argument, unauthorized, busy, ...).
+/// Every call blocks up to the backend's deadline and throws robot_error,
+/// whose code is an errc (connection_lost, hardware_failure,
+/// invalid_argument, unauthorized, busy, ...).
 
 #include <chrono>
 #include <memory>
@@ -19,10 +19,19 @@
 
 #include <Eigen/Core>
 
-#include "io/robot/controller.hpp"
+#include "io/coded_error.hpp"
+#include "io/robot/gripper.hpp"
 #include "io/robot/posture.hpp"
 
 namespace darwin::io {
+
+class world;
+
+/// A robot backend's failure, with its errc.
+class robot_error : public coded_error {
+public:
+  using coded_error::coded_error;
+};
 
 class robot_backend {
 public:
@@ -35,7 +44,7 @@ public:
   /// Stops any motion; returns where the arm rests.
   virtual Eigen::VectorXd stop() = 0;
   /// Closes or opens the gripper; an open reports what it let go.
-  virtual controller_gripper grip(bool close) = 0;
+  virtual grip_result grip(bool close) = 0;
   /// Where the fingers are, without moving them.
   virtual gripper_reading grip_state() = 0;
   /// "the simulated cell (tx90l)", "controller 127.0.0.1:7000", ...

@@ -2,6 +2,7 @@
 /// The in-process simulated cell as a robot backend.
 
 #include "io/robot/robot_backend.hpp"
+#include "io/robot/servo.hpp"
 
 namespace darwin::io {
 
@@ -21,9 +22,9 @@ public:
         s.command(tr.t[k], tr.q[k]);
     } catch (const world_error& e) {
       // The arm stops where it was when the bad point came.
-      throw controller_error("hardware_failure",
-                             std::string("the simulated robot stopped: ")
-                               + e.what());
+      throw robot_error(errc::hardware_failure,
+                        std::string("the simulated robot stopped: ")
+                          + e.what());
     }
     s.settle();
     if (max_track_rad != nullptr)
@@ -33,8 +34,8 @@ public:
   Eigen::VectorXd state() override { return w_->joints(); }
   // A whole trajectory runs per call: nothing is in flight to stop.
   Eigen::VectorXd stop() override { return w_->joints(); }
-  controller_gripper grip(bool close) override {
-    controller_gripper g;
+  grip_result grip(bool close) override {
+    grip_result g;
     if (close) {
       g.reading = w_->close_gripper();
     } else {

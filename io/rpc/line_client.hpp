@@ -2,7 +2,7 @@
 /// @file
 /// A blocking client of a line protocol (one request line, one reply line),
 /// with a deadline on every exchange: the one TCP client under the
-/// darwin-controller client (io/robot/controller.hpp) and `darwin rpc`
+/// darwin-controller client (io/robot/controller_client.hpp) and `darwin rpc`
 /// (run_line_client in io/rpc/line_server.hpp).
 
 #include <chrono>

@@ -2,7 +2,7 @@
 /// A darwin-controller's camera (`frame` of the darwin-controller
 /// protocol, docs/protocols.md) as a frame source.
 
-#include "io/robot/controller.hpp"
+#include "io/robot/controller_client.hpp"
 #include "io/vision/frame_source.hpp"
 
 namespace darwin::io {
@@ -22,8 +22,9 @@ public:
       f.cam = cam_; // the calibrated camera, not the controller's own
       return f;
     } catch (const controller_error& e) {
-      throw frame_error(e.code() == "connection_lost" ? "connection_lost"
-                                                      : "hardware_failure",
+      throw frame_error(e.code() == errc::connection_lost
+                          ? errc::connection_lost
+                          : errc::hardware_failure,
                         std::string("vision camera: ") + e.what());
     }
   }

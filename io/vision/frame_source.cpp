@@ -1,6 +1,6 @@
 #include "io/vision/frame_source.hpp"
 
-#include "io/robot/controller.hpp"
+#include "io/net/endpoint.hpp"
 
 namespace darwin::io {
 

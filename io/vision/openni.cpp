@@ -204,7 +204,7 @@ public:
     try {
       return grabber_.grab(cam_);
     } catch (const std::exception& e) {
-      throw frame_error("hardware_failure", e.what());
+      throw frame_error(errc::hardware_failure, e.what());
     }
   }
   std::string describe() const override { return grabber_.description(); }

@@ -22,7 +22,7 @@ public:
       next_ = (next_ + 1) % frames_;
       return f;
     } catch (const std::exception& e) {
-      throw frame_error("not_found", e.what());
+      throw frame_error(errc::not_found, e.what());
     }
   }
   std::string describe() const override {

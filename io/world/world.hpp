@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "io/robot/gripper.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/units.hpp"
 
@@ -82,25 +83,6 @@ struct hand_model {
   /// nine hand motors); none for the two-finger gripper.
   std::vector<std::string> joints;
   std::vector<double> closed_rad;
-};
-
-/// What the gripper's sensors say.
-struct gripper_reading {
-  double opening_m = 0; ///< finger opening
-  double current_a = 0; ///< motor current: rises when fingers meet an object
-  bool holding = false;
-  std::string object;
-  std::vector<double> joints_rad; ///< finger joints (iCub hand), else empty
-};
-
-/// What happened when the gripper opened.
-struct release_outcome {
-  enum class kind { nothing, dropped, inserted } what = kind::nothing;
-  std::string object, holder;
-  int hole = -1;
-  double sideways_error_m = 0; ///< to the nearest hole, in its plane
-  double height_m = 0;         ///< tip above that hole's entry
-  double angle_rad = 0;
 };
 
 class world {

@@ -14,9 +14,12 @@
 #include "actors/robot_io.hpp"
 #include "actors/services.hpp"
 #include "actors/world.hpp"
-#include "io/robot/controller.hpp"
+#include "io/net/endpoint.hpp"
+#include "io/robot/controller_client.hpp"
+#include "io/robot/controller_session.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/rpc/line_server.hpp"
+#include "io/text/base64.hpp"
 
 using namespace darwin;
 using darwin::test::node_fixture;

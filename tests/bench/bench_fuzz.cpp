@@ -13,7 +13,7 @@
 #include <string>
 
 #include "fuzz_lines.hpp"
-#include "io/robot/controller.hpp"
+#include "io/robot/controller_session.hpp"
 #include "io/rpc/pmp_text.hpp"
 
 using namespace darwin;

@@ -129,7 +129,7 @@ TEST_CASE("the in-process robot backend moves the cell's arm and grips",
   CHECK(arm->grip(false).released.what == io::release_outcome::kind::nothing);
   io::timed_trajectory bad = tr;
   bad.q[2][0] = 1e3; // far beyond the joint's limit
-  CHECK_THROWS_AS(arm->run(bad, nullptr), io::controller_error);
+  CHECK_THROWS_AS(arm->run(bad, nullptr), io::robot_error);
 }
 
 TEST_CASE("a grasp is six steps: open, over, down, close, lift, check",

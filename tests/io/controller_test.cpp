@@ -7,8 +7,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "io/robot/controller.hpp"
+#include "io/net/endpoint.hpp"
+#include "io/robot/controller_client.hpp"
+#include "io/robot/controller_session.hpp"
 #include "io/robot/posture.hpp"
+#include "io/text/base64.hpp"
 
 using namespace darwin;
 using Catch::Contains;

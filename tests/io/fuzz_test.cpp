@@ -9,7 +9,8 @@
 #include <catch2/catch.hpp>
 
 #include "fuzz_lines.hpp"
-#include "io/robot/controller.hpp"
+#include "io/robot/controller_client.hpp"
+#include "io/robot/controller_session.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
 #include "loopback_client.hpp"

@@ -32,7 +32,7 @@ void gives_up(cell& c) {
   c.scene.erase(c.scene.begin());
   c.act = [](const command& x) {
     return x.what == kind::ask_user
-             ? outcome::failure("cancelled", "the user typed 0")
+             ? outcome::failure(errc::cancelled, "the user typed 0")
              : outcome::success();
   };
   c.run(c.g.start("rea", {"fuse"}));
@@ -359,7 +359,8 @@ TEST_CASE("exploration: an object beyond the grasp's reach leaves the failed "
       c.scene[0].at_m.x() -= 0.06; // what the stroke did in the cell
     }
     if (x.what == kind::grasp && c.scene[0].at_m.x() > 0.95)
-      return outcome::failure("unreachable_target", "fuse#1 is out of reach");
+      return outcome::failure(errc::unreachable_target,
+                              "fuse#1 is out of reach");
     return outcome::success();
   };
   c.run(c.g.start("grsp", {"fuse"}));
@@ -395,7 +396,8 @@ TEST_CASE("exploration: a grasp that slipped, tried again by the map, holds: "
   int grasps = 0;
   c.act = [&](const command& x) {
     if (x.what == kind::grasp && grasps++ == 0)
-      return outcome::failure("grasp_failed", "the fingers closed on nothing");
+      return outcome::failure(errc::grasp_failed,
+                              "the fingers closed on nothing");
     return outcome::success();
   };
   c.run(c.g.start("grsp", {"fuse"}));

@@ -55,23 +55,7 @@ struct cell {
       mem.store(mm::encode(e));
   }
 
-  plan_answer answer(const plan_query& q) {
-    mm::plan_query m;
-    m.goal_action = q.goal_action;
-    m.goal_object = q.goal_object;
-    m.scene = q.scene;
-    m.body = q.body;
-    m.already_sent = q.already_sent;
-    const mm::plan_result r = mm::make_plan(mem, m);
-    plan_answer a;
-    a.found = r.found;
-    a.reward = r.reward;
-    a.sources = r.sources;
-    a.why = r.why;
-    for (const auto& s : r.steps)
-      a.steps.push_back({s.action, s.objects, s.sub_goal, s.exploration});
-    return a;
-  }
+  plan_result answer(const plan_query& q) { return mm::make_plan(mem, q); }
 
   // Answers commands until the goal ends (at most `limit` of them).
   void run(std::optional<command> c, int limit = 100) {

@@ -107,7 +107,8 @@ TEST_CASE("observer: a failed grasp replans with the grasp's body state",
   int grasps = 0;
   c.act = [&](const command& x) {
     if (x.what == kind::grasp && grasps++ == 0)
-      return outcome::failure("grasp_failed", "the fingers closed on nothing");
+      return outcome::failure(errc::grasp_failed,
+                              "the fingers closed on nothing");
     return outcome::success();
   };
   c.run(c.g.start("asm", {"comf"}));
@@ -124,12 +125,11 @@ TEST_CASE("observer: a step that failed in one of its parts writes that "
           "part's body state: not found a failed search, out of reach a "
           "failed reach",
           "[observer]") {
-  for (const auto& [code, state] :
-       std::vector<std::pair<std::string, std::string>>{
-         {"not_found", "search_fail"},
-         {"unreachable_target", "reach_fail"},
-         {"grasp_failed", "grasp_fail"}}) {
-    INFO(code);
+  for (const auto& [code, state] : std::vector<std::pair<errc, std::string>>{
+         {errc::not_found, "search_fail"},
+         {errc::unreachable_target, "reach_fail"},
+         {errc::grasp_failed, "grasp_fail"}}) {
+    INFO(to_string(code));
     cell c({mm::basic_reach("fuse")}, quitting());
     c.act = [code = code](const command& x) {
       return x.what == kind::grasp ? outcome::failure(code, "it went wrong")
@@ -185,7 +185,7 @@ TEST_CASE("observer: the user gives up, or never fixes the scene: the goal "
     c.scene.erase(c.scene.begin());
     c.act = [](const command& x) {
       return x.what == kind::ask_user
-               ? outcome::failure("cancelled", "the user typed 0")
+               ? outcome::failure(errc::cancelled, "the user typed 0")
                : outcome::success();
     };
     c.run(c.g.start("rea", {"fuse"}));
@@ -234,9 +234,9 @@ TEST_CASE("observer: unknown words and wrong goals are refused with what is "
 namespace {
 
 // A plan by hand: steps of (action, nouns).
-plan_answer plan_of(std::vector<std::pair<int, std::vector<std::string>>> steps,
+plan_result plan_of(std::vector<std::pair<int, std::vector<std::string>>> steps,
                     bool sub_goal_first = false) {
-  plan_answer p;
+  plan_result p;
   p.found = true;
   p.reward = 2;
   p.why = "by hand";
@@ -414,7 +414,7 @@ TEST_CASE("observer: manual 5.2, a single known verb runs its primitive when "
   cell slips({mm::basic_reach("fuse")});
   slips.act = [](const command& x) {
     return x.what == kind::grasp
-             ? outcome::failure("grasp_failed", "it slipped")
+             ? outcome::failure(errc::grasp_failed, "it slipped")
              : outcome::success();
   };
   slips.run(slips.g.start("grsp", {"fuse"}));

@@ -99,6 +99,19 @@ TEST_CASE("filled messages keep every field through serialization",
   pr.already_sent = {{0, {2, 43}, ""}};
   check_type(sys, "plan_request", pr);
 
+  darwin::goal_progress gp{7,
+                           darwin::progress_kind::prompt,
+                           0,
+                           true,
+                           "the reward for what 'rea fuse' learnt",
+                           {},
+                           darwin::prompt_kind::reward};
+  check_type(sys, "goal_progress", gp);
+  darwin::user_answer ua{7, darwin::answer_kind::unclear, 0, "banana"};
+  check_type(sys, "user_answer", ua);
+  check_type(sys, "user_answer",
+             darwin::user_answer{7, darwin::answer_kind::reward, 2, {}});
+
   darwin::scene s;
   s.objects.push_back(
     {"fuse#1", "fuse", {{0.5, 0.1, 0.02}, 1, 0, 0, 0}, 0.97, 123});
