@@ -35,30 +35,57 @@ if(DARWIN_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic)
-# One instruction set for the whole build: Eigen's alignment depends on it,
-# and translation units built for different ones corrupt each other's heap
-# when they pass Eigen objects. AVX2 + FMA roughly double training speed.
-# Every darwin target links darwin_arch; only code that must share Eigen
-# objects with a library built without it (KDL in tests/bench) does not.
-set(DARWIN_ARCH "x86-64-v3" CACHE STRING "-march= for darwin targets (empty: none)")
+# -- build settings -----------------------------------------------------------
+# Two kinds, kept apart so that a consumer of the installed package gets
+# only what it must share with darwin's libraries:
+#   darwin_build  darwin's own targets, never exported: warnings, the CPU
+#                 level, sanitizers, hidden inline functions
+#   darwin_arch   exported (darwin::arch): Eigen's alignment, which every
+#                 translation unit that passes Eigen objects to darwin's
+#                 code must agree on (and a sanitized build's runtime)
+# The CPU level: AVX2 + FMA (x86-64-v3) roughly double training speed; it
+# is a property of darwin's binaries (-DDARWIN_ARCH= builds them portable).
+# Eigen aligns heap blocks by EIGEN_MAX_ALIGN_BYTES and fixed-size objects
+# by EIGEN_MAX_STATIC_ALIGN_BYTES, both 32 under AVX and 16 without: set
+# both to 32 everywhere, code built without AVX (a consumer's) lays out
+# darwin's Eigen members as darwin's libraries do (the install test's
+# consumer crashed in an Isometry3d product with the first alone). Only code that shares Eigen objects with a library built with 16
+# (KDL in tests/bench) links neither.
+set(DARWIN_ARCH "x86-64-v3" CACHE STRING "-march= for darwin's own targets (empty: none)")
+add_library(darwin_build INTERFACE)
+target_compile_options(darwin_build INTERFACE -Wall -Wextra -Wpedantic)
 add_library(darwin_arch INTERFACE)
+target_compile_definitions(darwin_arch INTERFACE EIGEN_MAX_ALIGN_BYTES=32
+                           EIGEN_MAX_STATIC_ALIGN_BYTES=32)
+# darwin_cpu: darwin_build plus the CPU level (not for darwin_pcl, which
+# stays at the SSE2 baseline).
+add_library(darwin_cpu INTERFACE)
+target_link_libraries(darwin_cpu INTERFACE darwin_build darwin_arch)
 if(DARWIN_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_options(darwin_arch INTERFACE -march=${DARWIN_ARCH})
+  target_compile_options(darwin_cpu INTERFACE -march=${DARWIN_ARCH})
 endif()
 # Our inline functions (Eigen's among them) stay inside our binaries: a
 # shared library such as PCL must never bind to our AVX copies of them.
-target_compile_options(darwin_arch INTERFACE -fvisibility-inlines-hidden)
+target_compile_options(darwin_cpu INTERFACE -fvisibility-inlines-hidden)
 if(DARWIN_SANITIZERS)
-  add_compile_options(-fsanitize=${DARWIN_SANITIZERS} -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=${DARWIN_SANITIZERS})
+  target_compile_options(darwin_build INTERFACE -fsanitize=${DARWIN_SANITIZERS}
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(darwin_build INTERFACE -fsanitize=${DARWIN_SANITIZERS})
   # Whoever links the installed, sanitized libraries needs the runtime too.
   target_link_options(darwin_arch INTERFACE -fsanitize=${DARWIN_SANITIZERS})
   # GCC 12 reports false maybe-uninitialized warnings in <regex> and
   # <functional> under the sanitizers' instrumentation.
-  add_compile_options(-Wno-maybe-uninitialized)
+  target_compile_options(darwin_build INTERFACE -Wno-maybe-uninitialized)
 endif()
+# darwin_target_settings(target): a darwin target's own build settings
+# (private, never in the export) and the shared alignment (public).
+function(darwin_target_settings target)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:darwin_cpu>)
+  get_target_property(type ${target} TYPE)
+  if(NOT type STREQUAL "EXECUTABLE")
+    target_link_libraries(${target} PUBLIC darwin_arch)
+  endif()
+endfunction()
 
 # -- CAF: Debian ships no CMake config; cmake/darwin_caf.cmake wraps it in
 # imported targets (and is installed, for find_package(darwin)).
@@ -68,6 +95,8 @@ message(STATUS "CAF ${CAF_VERSION}: ${CAF_CORE_LIBRARY}")
 # -- other dependencies -------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+# Boost.Asio (header-only) for the line servers and clients of io/rpc:
+# linked by darwin_io only in the build tree (nothing of it is exported).
 find_package(Boost 1.74 REQUIRED)
 
 # -- the dependency rule, enforced --------------------------------------------
@@ -115,17 +144,35 @@ set_target_properties(darwin_pcl PROPERTIES EXPORT_NAME pcl
 set_target_properties(darwin_actors PROPERTIES EXPORT_NAME actors)
 set_target_properties(darwin PROPERTIES
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(darwin_tls_error_queue PROPERTIES
+                      EXPORT_NAME tls_error_queue)
 install(TARGETS darwin_arch darwin_messages darwin_neural darwin_io darwin_pcl
-                darwin_actors
+                darwin_actors darwin_tls_error_queue
         EXPORT darwin-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS darwin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `cmake --install --strip` strips the executable and the shared library;
+# the static libraries keep their symbols and lose their debug information
+# too (docs/installing.md: the sizes).
+install(CODE "
+  if(CMAKE_INSTALL_DO_STRIP)
+    foreach(lib messages neural io actors)
+      execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug
+        \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/libdarwin_\${lib}.a\")
+    endforeach()
+  endif()")
 foreach(dir messages neural io actors)
+  # The libraries' headers; not the internal ones (*_internal.hpp), nor
+  # the executable's own (actors/cli: its command line and line editing).
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/darwin/${dir}
-          FILES_MATCHING PATTERN "*.hpp")
+          FILES_MATCHING PATTERN "*.hpp"
+          PATTERN "*_internal.hpp" EXCLUDE
+          REGEX "/cli/(cli|line_input|train_progress)\\.hpp$" EXCLUDE)
 endforeach()
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/config)
+install(FILES actors/tls_error_queue.cpp
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/src)
 set(DARWIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/darwin)
 install(EXPORT darwin-targets NAMESPACE darwin:: DESTINATION ${DARWIN_CMAKE_DIR})
 include(CMakePackageConfigHelpers)

@@ -5,8 +5,10 @@ add_library(darwin_actors STATIC
   traced.cpp
   node.cpp
   directory.cpp
+  directory_peers.cpp
   deployment.cpp
   node_config.cpp
+  config_file.cpp
   option_table.cpp
   services.cpp
   hubs.cpp
@@ -24,12 +26,14 @@ add_library(darwin_actors STATIC
   observer_messages.cpp
   plan_messages.cpp
   cli/console.cpp
+  cli/console_words.cpp
   cli/console_goal.cpp
   cli/console_teach.cpp
   cli/console_commands.cpp
   cli/console_text.cpp
   cli/remote_console.cpp)
 darwin_public_headers(darwin_actors)
+darwin_target_settings(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
                       darwin_io CAF::core CAF::io CAF::openssl)
 
@@ -44,12 +48,14 @@ add_executable(darwin
   cli/main.cpp
   cli/run.cpp
   cli/launch.cpp
+  cli/launch_setup.cpp
   cli/certs.cpp
   cli/rpc.cpp
   cli/console_client.cpp
   cli/line_input.cpp
   cli/trace.cpp
   cli/body_schema.cpp
+  cli/body_schema_training.cpp
   cli/train_progress.cpp
   cli/synergy.cpp
   cli/pmp_evaluate.cpp
@@ -58,8 +64,8 @@ add_executable(darwin
   cli/world.cpp
   cli/calibrate.cpp
   cli/controller_sim.cpp
-  cli/options.cpp
-  tls_error_queue.cpp)
+  cli/options.cpp)
+darwin_target_settings(darwin)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")
 # Line editing and history at the console's prompt (libedit-dev).
@@ -70,6 +76,21 @@ if(NOT EDITLINE_INCLUDE_DIR OR NOT EDITLINE_LIBRARY)
 endif()
 target_include_directories(darwin SYSTEM PRIVATE ${EDITLINE_INCLUDE_DIR})
 target_link_libraries(darwin PRIVATE darwin_actors ${EDITLINE_LIBRARY})
-# tls_error_queue.cpp wraps OpenSSL's TLS I/O calls for CAF's sessions.
+# tls_error_queue.cpp wraps OpenSSL's TLS I/O calls for CAF's sessions. It
+# must be compiled into the executable (a definition there comes before
+# libssl's for libcaf_openssl): darwin::tls_error_queue carries the source
+# to every executable that links it, this one and any consumer's that uses
+# TLS links between nodes (docs/installing.md).
 find_package(OpenSSL REQUIRED)
-target_link_libraries(darwin PRIVATE OpenSSL::SSL ${CMAKE_DL_LIBS})
+add_library(darwin_tls_error_queue INTERFACE)
+target_sources(darwin_tls_error_queue INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tls_error_queue.cpp>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_DATADIR}/darwin/src/tls_error_queue.cpp>)
+target_link_libraries(darwin_tls_error_queue INTERFACE OpenSSL::SSL
+                      ${CMAKE_DL_LIBS})
+target_link_options(darwin_tls_error_queue INTERFACE
+  "LINKER:--export-dynamic-symbol=SSL_read"
+  "LINKER:--export-dynamic-symbol=SSL_write"
+  "LINKER:--export-dynamic-symbol=SSL_connect"
+  "LINKER:--export-dynamic-symbol=SSL_accept")
+target_link_libraries(darwin PRIVATE darwin_tls_error_queue)

@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -29,12 +30,24 @@ namespace {
 struct root_state {
   std::map<std::string, child_report> children;
   std::map<std::string, caf::actor> fronts;
+  /// Services whose front has not reported yet (it does once its first
+  /// child runs): a report waits for them, so that it says what runs.
+  std::set<std::string> unreported;
+  std::vector<caf::typed_response_promise<node_report>> waiting;
   int64_t started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                          std::chrono::system_clock::now().time_since_epoch())
                          .count();
 };
 
 using root_impl = traced_actor<root_state, supervisor_actor::base>;
+
+node_report report_of(root_impl* self) {
+  node_report r;
+  r.node = self->context().node;
+  for (auto& kv : self->state.children)
+    r.children.push_back(kv.second);
+  return r;
+}
 
 /// Hands a control message (restart, fault) to the front of service `name`.
 template <class Atom>
@@ -88,6 +101,7 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
     for (std::size_t k = 0; k < services.size(); ++k) {
       const auto& name = services[k];
       self->state.children[name].name = name;
+      self->state.unreported.insert(name);
       auto front = (*launchers)[k](self, me);
       self->state.fronts[name] = front;
       enter(name, front);
@@ -97,12 +111,12 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
         return service_info{"supervisor", self->context().node, 0,
                             self->state.started_ns};
       },
-      [self](report_atom) {
-        node_report r;
-        r.node = self->context().node;
-        for (auto& kv : self->state.children)
-          r.children.push_back(kv.second);
-        return r;
+      [self](report_atom) -> caf::result<node_report> {
+        if (self->state.unreported.empty())
+          return report_of(self);
+        auto rp = self->make_response_promise<node_report>();
+        self->state.waiting.push_back(rp);
+        return rp;
       },
       [self](restart_atom, const std::string& name) -> caf::result<bool> {
         return to_front(self, name, restart_atom::value);
@@ -122,6 +136,12 @@ node_handles start_node(caf::actor_system& sys, node_context_ptr ctx,
           && self->context().on_escalation == escalation_policy::shutdown;
         auto failure = r.last_failure;
         self->state.children[name] = std::move(r);
+        auto& st = self->state;
+        if (st.unreported.erase(name) > 0 && st.unreported.empty()) {
+          for (auto& rp : st.waiting)
+            rp.deliver(report_of(self));
+          st.waiting.clear();
+        }
         if (give_up)
           self->quit(
             make_error(errc::escalated, name + " gave up: " + failure));

@@ -18,6 +18,7 @@
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
 
+#include "actors/config_file_internal.hpp"
 #include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "actors/option_table.hpp"
@@ -31,36 +32,9 @@
 
 namespace darwin {
 
+using namespace config_detail;
+
 namespace {
-
-/// Where block `b`'s values live in a context: the node's own options are
-/// its base, every other block one struct of its option set.
-void* storage_of(node_context& c, const option_block& b) {
-  if (b.type == typeid(node_options))
-    return static_cast<node_options*>(&c);
-  return c.services.ensure(b);
-}
-
-/// Every option's row by key ("pmp.rpc-port"), and a row of kind "group"
-/// (a string_list of no choices) for each group.
-struct table_entry {
-  option_row row;
-  bool group = false;
-};
-
-const std::map<std::string, table_entry>& option_table() {
-  static const std::map<std::string, table_entry> table = [] {
-    std::map<std::string, table_entry> t;
-    for (auto& r : option_rows(node_option_blocks())) {
-      for (auto dot = r.key.find('.'); dot != std::string::npos;
-           dot = r.key.find('.', dot + 1))
-        t[r.key.substr(0, dot)].group = true;
-      t[r.key].row = r;
-    }
-    return t;
-  }();
-  return table;
-}
 
 /// "pmp.rpc-port" -> ("darwin.pmp", "rpc-port").
 std::pair<std::string, std::string> group_and_name(const std::string& key) {
@@ -134,111 +108,6 @@ std::string node_config::apply_choices() {
 
 namespace {
 
-bool holds(const caf::config_value& v, const table_entry& o) {
-  if (o.group)
-    return caf::holds_alternative<caf::settings>(v);
-  switch (o.row.kind) {
-  case option_kind::string:
-    return caf::holds_alternative<std::string>(v);
-  case option_kind::choice:
-    return caf::holds_alternative<std::string>(v)
-           && std::count(o.row.choices.begin(), o.row.choices.end(),
-                         caf::get<std::string>(v))
-                > 0;
-  case option_kind::boolean:
-    return caf::holds_alternative<bool>(v);
-  case option_kind::integer:
-    return caf::holds_alternative<int64_t>(v)
-           && caf::get<int64_t>(v) >= o.row.min
-           && caf::get<int64_t>(v) <= o.row.max;
-  case option_kind::duration:
-    return caf::holds_alternative<caf::timespan>(v);
-  case option_kind::string_list: {
-    if (!caf::holds_alternative<caf::config_value::list>(v))
-      return false;
-    for (auto& x : caf::get<caf::config_value::list>(v))
-      if (!caf::holds_alternative<std::string>(x))
-        return false;
-    return true;
-  }
-  }
-  return false;
-}
-
-std::string describe(const table_entry& o) {
-  return o.group ? "a section such as [darwin.pmp]" : describe_value(o.row);
-}
-
-// CAF drops a value of the wrong type without a word: read the file raw and
-// check each darwin option ourselves.
-std::string check_file_types(const std::string& path) {
-  auto raw = caf::actor_system_config::parse_config_file(path.c_str());
-  if (!raw)
-    return "cannot parse deployment file '" + path
-           + "': " + caf::to_string(raw.error());
-  auto group = raw->find("darwin");
-  if (group == raw->end())
-    return "deployment file '" + path + "' has no [darwin] section";
-  if (!caf::holds_alternative<caf::settings>(group->second))
-    return "deployment file '" + path + "': 'darwin' is not a section";
-  std::string msg;
-  std::function<void(const caf::settings&, const std::string&)> check;
-  check = [&](const caf::settings& xs, const std::string& prefix) {
-    for (auto& kv : xs) {
-      if (!msg.empty())
-        return;
-      auto key = prefix + kv.first;
-      auto i = option_table().find(key);
-      if (i == option_table().end()) {
-        msg = "deployment file '" + path + "': unknown option darwin." + key;
-        return;
-      }
-      if (!holds(kv.second, i->second)) {
-        msg = "deployment file '" + path + "': darwin." + key + " = "
-              + caf::to_string(kv.second) + " is not " + describe(i->second);
-        return;
-      }
-      if (i->second.group)
-        check(caf::get<caf::settings>(kv.second), key + ".");
-    }
-  };
-  check(caf::get<caf::settings>(group->second), "");
-  return msg;
-}
-
-/// CAF's parser errors ("parser_error(not_an_option, ...)") as a user
-/// would say them, naming the option and what is wrong with its value.
-std::string describe_parse_error(const caf::error& err) {
-  const auto text = caf::to_string(err);
-  if (err.category() != caf::atom("parser"))
-    return "invalid configuration: " + darwin::describe(err);
-  std::string arg;
-  const std::string tag = "\"argument\" = \"";
-  if (auto at = text.find(tag); at != std::string::npos) {
-    auto from = at + tag.size();
-    arg = text.substr(from, text.find('"', from) - from);
-  }
-  const auto eq = arg.find('=');
-  const auto name = arg.substr(0, eq);
-  const auto value = eq == std::string::npos ? "" : arg.substr(eq + 1);
-  const auto code = static_cast<caf::pec>(err.code());
-  if (code == caf::pec::not_an_option)
-    return "unknown node option '" + name
-           + "' ('darwin run --long-help' lists them)";
-  if (arg.empty())
-    return "invalid configuration: " + caf::to_string(code);
-  auto key = name.rfind("--", 0) == 0 ? name.substr(2) : name;
-  auto i = key.rfind("darwin.", 0) == 0 ? option_table().find(key.substr(7))
-                                        : option_table().end();
-  return "node option " + name + ": '" + value + "' is not "
-         + (i != option_table().end() ? describe(i->second) : "a valid value")
-         + " (" + caf::to_string(code) + ")";
-}
-
-} // namespace
-
-namespace {
-
 // A node whose cell services would drive another robot than its PMP's
 // uses the PMP robot's own cell (robot.json "cell"): `--darwin.pmp.robot=
 // icub` alone runs the iCub at its table. Returns why it cannot.
@@ -287,56 +156,11 @@ std::string choose_cell(node_context& v) {
 
 namespace {
 
-/// Every integer within its range, every duration positive, every choice
-/// one of its names, then each block's own rules.
-class value_checker : public option_visitor {
-public:
-  std::string bad;
-
-  void visit(std::string&, const option_meta&) override {}
-  void visit(bool&, const option_meta&) override {}
-  void visit(uint16_t& x, const option_meta& m) override { in_range(x, m); }
-  void visit(uint32_t& x, const option_meta& m) override { in_range(x, m); }
-  void visit(option_duration& x, const option_meta& m) override {
-    if (bad.empty() && x <= option_duration{0})
-      bad = "darwin." + m.key + " must be positive";
-  }
-  void visit(std::vector<std::string>&, const option_meta&) override {}
-  void visit(option_choice&, const option_meta&) override {}
-
-private:
-  void in_range(int64_t v, const option_meta& m) {
-    if (!bad.empty() || (v >= m.min && v <= m.max))
-      return;
-    bad = "darwin." + m.key + " must be "
-          + (m.max == std::numeric_limits<int64_t>::max()
-               ? "at least " + std::to_string(m.min)
-               : std::to_string(m.min) + "-" + std::to_string(m.max))
-          + ", not " + std::to_string(v);
-  }
-};
-
-std::string check_values(node_config& cfg) {
-  if (auto msg = cfg.apply_choices(); !msg.empty())
-    return msg;
-  value_checker c;
-  for (const auto& b : node_option_blocks()) {
-    auto* x = storage_of(cfg.values, b);
-    b.visit(x, c);
-    if (!c.bad.empty())
-      return c.bad;
-    if (auto msg = b.check(x); !msg.empty())
-      return msg;
-  }
-  return {};
-}
-
-} // namespace
-
-std::string load_config(node_config& cfg, std::vector<std::string> args,
-                        const std::string& deployment,
-                        const std::string& node_name) {
-  std::vector<deployment_node> nodes;
+/// The nodes of `deployment` (none for a file of one node) and why they
+/// cannot be run as `node_name`, or "".
+std::string read_nodes(const std::string& deployment,
+                       const std::string& node_name,
+                       std::vector<deployment_node>& nodes) {
   if (!deployment.empty()) {
     std::ifstream probe{deployment};
     if (!probe)
@@ -367,47 +191,35 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
              : "deployment file '" + deployment
                  + "' describes one node: --node is for a file with "
                    "[node.NAME] sections";
+  return {};
+}
+
+/// What the parsed options do not say alone: the node's name, its peers,
+/// its links, its services (each known, none twice), its cell.
+std::string check_node(node_config& cfg,
+                       const std::vector<deployment_node>& nodes,
+                       const std::string& node_name);
+
+} // namespace
+
+std::string load_config(node_config& cfg, std::vector<std::string> args,
+                        const std::string& deployment,
+                        const std::string& node_name) {
+  std::vector<deployment_node> nodes;
+  if (auto msg = read_nodes(deployment, node_name, nodes); !msg.empty())
+    return msg;
   if (!deployment.empty()) {
     // CAF 0.17.6 reads [darwin] from the file but silently skips nested
     // sections such as [darwin.pmp] (measured: the values never arrive).
     // Hand their values to the parser as command-line options placed before
     // the user's own, so that the command line still wins.
-    auto raw = caf::actor_system_config::parse_config_file(deployment.c_str());
-    std::vector<std::string> from_file;
-    if (raw)
-      if (auto d = raw->find("darwin");
-          d != raw->end() && caf::holds_alternative<caf::settings>(d->second))
-        for (auto& [group, xs] : caf::get<caf::settings>(d->second))
-          if (caf::holds_alternative<caf::settings>(xs))
-            for (auto& [key, v] : caf::get<caf::settings>(xs)) {
-              auto text = caf::holds_alternative<std::string>(v)
-                            ? caf::get<std::string>(v)
-                            : caf::to_string(v);
-              from_file.push_back("--darwin." + group + "." + key + "=" + text);
-            }
+    auto from_file = nested_sections_as_args(deployment);
     const auto own = node_arguments(nodes, node_name);
     from_file.insert(from_file.end(), own.begin(), own.end());
     args.insert(args.begin(), from_file.begin(), from_file.end());
   }
   // CAF takes a boolean option as a bare flag: accept NAME=true/false too.
-  for (auto it = args.begin(); it != args.end();) {
-    const auto eq = it->find('=');
-    const auto key = it->substr(0, eq);
-    auto t = key.rfind("--darwin.", 0) == 0 ? option_table().find(key.substr(9))
-                                            : option_table().end();
-    if (t != option_table().end() && !t->second.group
-        && t->second.row.kind == option_kind::boolean
-        && eq != std::string::npos) {
-      const auto value = it->substr(eq + 1);
-      if (value == "true") {
-        *it = key;
-      } else if (value == "false") {
-        it = args.erase(it);
-        continue;
-      }
-    }
-    ++it;
-  }
+  bools_as_flags(args);
   auto err = deployment.empty()
                ? cfg.parse(std::move(args))
                : cfg.parse(std::move(args), deployment.c_str());
@@ -419,6 +231,14 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "unexpected argument '" + cfg.remainder.front() + "'";
   if (auto msg = check_values(cfg); !msg.empty())
     return msg;
+  return check_node(cfg, nodes, node_name);
+}
+
+namespace {
+
+std::string check_node(node_config& cfg,
+                       const std::vector<deployment_node>& nodes,
+                       const std::string& node_name) {
   auto& v = cfg.values;
   if (v.node.empty())
     return "darwin.node must not be empty";
@@ -451,6 +271,8 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     }
   return choose_cell(v);
 }
+
+} // namespace
 
 std::vector<std::string> node_option_keys() {
   std::vector<std::string> keys;

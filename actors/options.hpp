@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// A darwin option, declared once: its key, default, help, unit and range
-/// (or its choices), next to the service that reads it.
+/// A darwin option, declared once: its key, default, help and range (or
+/// its choices), next to the service that reads it. A duration carries its
+/// unit in its value (5s, 250ms); lengths and angles are SI in files.
 ///
 /// A service's options are a plain struct with default initialisers and a
 /// member `each(f)` that calls `f(field, option_meta{...})` once per field.

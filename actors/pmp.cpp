@@ -270,8 +270,8 @@ service_launcher pmp_launcher(const node_context_ptr& ctx) {
 service_descriptor pmp_descriptor() {
   return describe_service<svc::pmp, pmp_options>(
     "the neural passive motion paradigm: reaches, pushes and via points "
-    "simulated or executed "
-    "through the robot's learnt body schema (and its text RPC)",
+    "simulated or executed through the robot's learnt body schema (and "
+    "its text RPC)",
     pmp_launcher);
 }
 

@@ -22,6 +22,7 @@ add_library(darwin_io STATIC
   hubs/vocabulary_file.cpp
   hubs/hub_maps.cpp
   observer/goal.cpp
+  observer/strokes.cpp
   observer/experience.cpp
   observer/teaching.cpp
   robot/body_schema.cpp
@@ -61,12 +62,13 @@ add_library(darwin_io STATIC
   net/endpoint.cpp
   process/child_process.cpp)
 darwin_public_headers(darwin_io)
+darwin_target_settings(darwin_io)
 target_include_directories(darwin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
   PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d
-          OpenSSL::Crypto)
+          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers>)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -86,7 +88,8 @@ endforeach()
 add_library(darwin_pcl SHARED vision/pcl_core.cpp)
 target_include_directories(darwin_pcl PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(darwin_pcl SYSTEM PRIVATE ${darwin_pcl_includes})
-target_link_libraries(darwin_pcl PRIVATE Eigen3::Eigen)
+target_link_libraries(darwin_pcl PRIVATE Eigen3::Eigen
+                      $<BUILD_INTERFACE:darwin_build>)
 set_target_properties(darwin_pcl PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 foreach(lib pcl_common pcl_search pcl_kdtree pcl_octree pcl_sample_consensus

@@ -17,7 +17,8 @@ add_library(darwin_neural STATIC
   memory/schemas.cpp
   pmp/pmp.cpp)
 darwin_public_headers(darwin_neural)
-target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen darwin_arch)
+target_link_libraries(darwin_neural PUBLIC Eigen3::Eigen)
+darwin_target_settings(darwin_neural)
 # Training runs Eigen's matrix products on both cores.
 if(OpenMP_CXX_FOUND)
   target_link_libraries(darwin_neural PUBLIC OpenMP::OpenMP_CXX)

@@ -6,11 +6,11 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_library(darwin_catch_main OBJECT catch_main.cpp)
-target_link_libraries(darwin_catch_main PUBLIC Catch2::Catch2 darwin_arch)
+target_link_libraries(darwin_catch_main PUBLIC Catch2::Catch2 darwin_cpu)
 
 function(darwin_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:darwin_catch_main>)
-  target_link_libraries(${name} PRIVATE Catch2::Catch2 darwin_arch)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 darwin_cpu)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}
                              ${CMAKE_CURRENT_SOURCE_DIR})
   # --warn NoTests: an entry whose name matches no test case fails instead
@@ -38,7 +38,7 @@ list(TRANSFORM DARWIN_MEMORY_SOURCES
 add_executable(test_memory_portable neural/memory_test.cpp
   ${DARWIN_MEMORY_SOURCES} $<TARGET_OBJECTS:darwin_catch_main>)
 target_link_libraries(test_memory_portable PRIVATE Catch2::Catch2
-                      Eigen3::Eigen)
+                      Eigen3::Eigen darwin_build)
 target_include_directories(test_memory_portable PRIVATE ${PROJECT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR})
 darwin_forbid_caf(test_memory_portable)
@@ -108,7 +108,7 @@ set_tests_properties(escalation_process PROPERTIES TIMEOUT 120)
 
 # kill -9 of a node process while its memory stores episodes.
 add_executable(memory_writer processes/memory_writer.cpp)
-target_link_libraries(memory_writer PRIVATE darwin_actors)
+target_link_libraries(memory_writer PRIVATE darwin_actors darwin_cpu)
 add_test(NAME memory_kill_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/memory_kill_test.sh
                  $<TARGET_FILE:memory_writer> $<TARGET_FILE:darwin>)

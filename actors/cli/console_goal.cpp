@@ -6,6 +6,8 @@
 
 #include "actors/cli/console_internal.hpp"
 #include "actors/cli/console_text.hpp"
+#include "io/text/numbers.hpp"
+#include "io/text/words.hpp"
 
 namespace darwin::cli::console_detail {
 
@@ -170,6 +172,70 @@ void answer(console_impl* self, const std::string& text, line_done d) {
       caf::anon_send(a, answer_of(st.prompt, goal, text));
       arm_follow(self);
     });
+}
+
+// `plan VERB NOUN [in NOUN...]`: every word through the hubs, then memory.
+void plan_for(console_impl* self, const std::vector<std::string>& args,
+              line_done d) {
+  if (args.size() > 2 && !io::same_word(args[2], "in"))
+    return d.fail("plan VERB NOUN [in NOUN...]: the third word must be 'in', "
+                  "not "
+                  + io::quoted(args[2]));
+  if (args.size() == 3)
+    return d.fail("plan VERB NOUN in NOUN...: name the scene's nouns after "
+                  "'in'");
+  struct acc {
+    plan_request req;
+    std::map<std::vector<uint16_t>, std::string> names;
+    std::size_t left = 0;
+    bool failed = false;
+  };
+  auto a = std::make_shared<acc>();
+  a->left = args.size() == 2 ? 2 : args.size() - 1;
+  with_service<svc::hubs>(self, d, [self, args, a, d](svc::hubs::handle h) {
+    auto hubs = caf::actor_cast<hubs_actor>(h);
+    auto next = [self, a, d] {
+      if (--a->left > 0 || a->failed)
+        return;
+      auto names = a->names;
+      ask<svc::memory, plan>(
+        self, d, [names](plan& p) { return plan_text(p, names); }, a->req);
+    };
+    auto fail = [a, d](caf::error& e) {
+      if (!std::exchange(a->failed, true))
+        d.fail(describe(e));
+    };
+    self
+      ->request(hubs, self->state.ctx->request_timeout, verb_atom::value,
+                args[0])
+      .then(
+        [a, next](hub_code& c) {
+          a->req.goal_action = static_cast<uint8_t>(c.units.at(0));
+          next();
+        },
+        fail);
+    self
+      ->request(hubs, self->state.ctx->request_timeout, noun_atom::value,
+                args[1])
+      .then(
+        [a, next](hub_code& c) {
+          a->req.goal_object = c.units;
+          a->names[c.units] = c.word;
+          next();
+        },
+        fail);
+    for (std::size_t i = 3; i < args.size(); ++i)
+      self
+        ->request(hubs, self->state.ctx->request_timeout, noun_atom::value,
+                  args[i])
+        .then(
+          [a, next](hub_code& c) {
+            a->names[c.units] = c.word;
+            a->req.scene.push_back(c.units);
+            next();
+          },
+          fail);
+  });
 }
 
 } // namespace darwin::cli::console_detail

@@ -6,6 +6,7 @@
 /// Internal to actors/cli.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -152,6 +153,15 @@ inline bool is_verb(const console_state& st, const std::string& w) {
   return false;
 }
 
+// ---- the words (console_words.cpp) ----
+
+/// What a console word does with its arguments; it ends `d`.
+using handler = void (*)(console_impl*, const std::vector<std::string>&,
+                         line_done);
+
+/// Every console word's handler, by word.
+const std::map<std::string, handler>& console_words();
+
 // ---- the goal and its story (console_goal.cpp) ----
 
 /// Sends goal VERB NOUNS to the observer and follows it: the line ends when
@@ -163,6 +173,10 @@ void run_goal(console_impl* self, const std::string& verb,
 void on_progress(console_impl* self, goal_progress& p);
 /// The follow timer fired.
 void on_follow(console_impl* self, uint32_t goal, uint32_t epoch);
+/// `plan VERB NOUN [in NOUN...]`: every word through the hubs, then
+/// memory's plan for them, written as the console writes plans.
+void plan_for(console_impl* self, const std::vector<std::string>& args,
+              line_done d);
 /// The user's answer to the observer's question.
 void answer(console_impl* self, const std::string& text, line_done d);
 

@@ -73,29 +73,6 @@ std::string describe_row(const mm::sheet_row& r,
   return word.empty() ? s : s + " (" + word + ")";
 }
 
-void make_shipped(const fs::path& base) {
-  struct shipped {
-    const char* name;
-    std::vector<std::pair<std::vector<mm::sheet_row>, std::string>> eps;
-  };
-  std::vector<shipped> all = {
-    {"reach_only", {{mm::basic_reach("fuse"), "the basic reach schema"}}},
-    {"fuse_box",
-     {{mm::basic_reach("fuse"), "the basic reach schema"},
-      {mm::fuse_box_assembly(), "taught: asm comf / pnp fuse stan / "
-                                "align fuse stan / reward 3"}}}};
-  for (const auto& s : all) {
-    auto dir = base / s.name;
-    fs::remove_all(dir);
-    io::memory_store st(dir.string(), true);
-    io::memory_snapshot snap;
-    for (const auto& [rows, note] : s.eps)
-      snap.episodes.push_back({mm::encode(rows), note, {}});
-    st.save(snap, std::string("shipped: ") + s.name);
-    std::cout << dir.string() << ": " << snap.episodes.size() << " episodes\n";
-  }
-}
-
 /// The options every memory subcommand shares.
 struct memory_flags {
   std::string dir = default_dir();
@@ -203,6 +180,47 @@ int plot(const memory_flags& o) {
   return 0;
 }
 
+int use(const memory_flags& f) {
+  io::memory_store st(f.dir);
+  st.use(*f.version);
+  std::cout << "using version " << *f.version << "\n";
+  return 0;
+}
+
+int init(const memory_flags& f) {
+  if (io::seed_memory(f.dir, f.from))
+    std::cout << f.dir << ": seeded from " << f.from << "\n";
+  else
+    std::cout << f.dir << ": already holds version "
+              << io::memory_store(f.dir).current() << "; left as is\n";
+  return 0;
+}
+
+int export_original(const memory_flags& f) {
+  io::memory_store st(f.dir);
+  io::export_original(st.load(version_or_current(st, f.version)), f.to);
+  std::cout << f.to << ": WMems77N.txt episodes.txt ThePresent.txt\n";
+  return 0;
+}
+
+int import_original(const memory_flags& f) {
+  if (f.connectivity.empty() && f.episodes.empty() && f.present.empty())
+    throw usage_error(
+      "nothing to import: give --connectivity, --episodes or --present");
+  auto snap = io::import_original(f.connectivity, f.episodes, f.present);
+  io::memory_store st(f.dir, true);
+  int v = st.save(snap, f.note.empty() ? "imported" : f.note);
+  std::cout << "version " << v << ": " << snap.episodes.size() << " episodes, "
+            << snap.unexplained.size() << " connections no episode explains\n";
+  return 0;
+}
+
+int make_shipped(const memory_flags& f) {
+  for (const auto& line : io::write_shipped_memories(f.to))
+    std::cout << line << "\n";
+  return 0;
+}
+
 } // namespace
 
 void add_memory(CLI::App& app, action& act) {
@@ -230,12 +248,7 @@ void add_memory(CLI::App& app, action& act) {
   c->add_option("VERSION", o->version, "the version")
     ->required()
     ->check(CLI::PositiveNumber);
-  set(c, [](const memory_flags& f) {
-    io::memory_store st(f.dir);
-    st.use(*f.version);
-    std::cout << "using version " << *f.version << "\n";
-    return 0;
-  });
+  set(c, use);
 
   c = sub(mem, "init",
           "Seed the directory from a shipped memory (when it "
@@ -244,14 +257,7 @@ void add_memory(CLI::App& app, action& act) {
   c->add_option("--from", o->from,
                 "a shipped memory in config/memory (reach_only, fuse_box)")
     ->capture_default_str();
-  set(c, [](const memory_flags& f) {
-    if (io::seed_memory(f.dir, f.from))
-      std::cout << f.dir << ": seeded from " << f.from << "\n";
-    else
-      std::cout << f.dir << ": already holds version "
-                << io::memory_store(f.dir).current() << "; left as is\n";
-    return 0;
-  });
+  set(c, init);
 
   c = sub(mem, "export",
           "The original's files: D/WMems77N.txt, "
@@ -259,30 +265,14 @@ void add_memory(CLI::App& app, action& act) {
           *o);
   c->add_option("--to", o->to, "the directory to write")->required();
   add_version(c, *o, false);
-  set(c, [](const memory_flags& f) {
-    io::memory_store st(f.dir);
-    io::export_original(st.load(version_or_current(st, f.version)), f.to);
-    std::cout << f.to << ": WMems77N.txt episodes.txt ThePresent.txt\n";
-    return 0;
-  });
+  set(c, export_original);
 
   c = sub(mem, "import", "A new version from the original's files.", *o);
   c->add_option("--connectivity", o->connectivity, "WMems77N.txt");
   c->add_option("--episodes", o->episodes, "episodes.txt");
   c->add_option("--present", o->present, "ThePresent.txt");
   c->add_option("--note", o->note, "the new version's note");
-  set(c, [](const memory_flags& f) {
-    if (f.connectivity.empty() && f.episodes.empty() && f.present.empty())
-      throw usage_error(
-        "nothing to import: give --connectivity, --episodes or --present");
-    auto snap = io::import_original(f.connectivity, f.episodes, f.present);
-    io::memory_store st(f.dir, true);
-    int v = st.save(snap, f.note.empty() ? "imported" : f.note);
-    std::cout << "version " << v << ": " << snap.episodes.size()
-              << " episodes, " << snap.unexplained.size()
-              << " connections no episode explains\n";
-    return 0;
-  });
+  set(c, import_original);
 
   c = sub(mem, "plot",
           "Pictures: D/episode_K.png (the sheet), "
@@ -303,10 +293,7 @@ void add_memory(CLI::App& app, action& act) {
                 "the directory to write them into (e.g. config/memory of a "
                 "source tree)")
     ->required();
-  set(c, [](const memory_flags& f) {
-    make_shipped(f.to);
-    return 0;
-  });
+  set(c, make_shipped);
 }
 
 } // namespace darwin::cli

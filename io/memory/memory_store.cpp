@@ -16,6 +16,7 @@
 
 #include "io/files/atomic_file.hpp"
 #include "io/robot/robot_config.hpp"
+#include "neural/memory/schemas.hpp"
 
 namespace darwin::io {
 
@@ -408,6 +409,33 @@ memory_snapshot import_original(const std::string& connectivity,
     s.unexplained = mem.unexplained();
   }
   return s;
+}
+
+std::vector<std::string> write_shipped_memories(const std::string& base) {
+  namespace mm = neural::memory;
+  struct shipped {
+    const char* name;
+    std::vector<std::pair<std::vector<mm::sheet_row>, std::string>> eps;
+  };
+  const std::vector<shipped> all = {
+    {"reach_only", {{mm::basic_reach("fuse"), "the basic reach schema"}}},
+    {"fuse_box",
+     {{mm::basic_reach("fuse"), "the basic reach schema"},
+      {mm::fuse_box_assembly(), "taught: asm comf / pnp fuse stan / "
+                                "align fuse stan / reward 3"}}}};
+  std::vector<std::string> said;
+  for (const auto& s : all) {
+    const auto dir = std::filesystem::path{base} / s.name;
+    std::filesystem::remove_all(dir);
+    memory_store st(dir.string(), true);
+    memory_snapshot snap;
+    for (const auto& [rows, note] : s.eps)
+      snap.episodes.push_back({mm::encode(rows), note, {}});
+    st.save(snap, std::string("shipped: ") + s.name);
+    said.push_back(dir.string() + ": " + std::to_string(snap.episodes.size())
+                   + " episodes");
+  }
+  return said;
 }
 
 } // namespace darwin::io

@@ -86,6 +86,12 @@ private:
 /// memory_store::current).
 bool seed_memory(const std::string& dir, const std::string& initial);
 
+/// Writes the shipped memories (reach_only: the basic reach schema;
+/// fuse_box: that and the taught fuse-box assembly) under `base`, each a
+/// fresh versioned directory; returns a line per memory, "DIR: N
+/// episodes".
+std::vector<std::string> write_shipped_memories(const std::string& base);
+
 /// The snapshot of `mem`, with each episode's note and key (by index).
 memory_snapshot snapshot_of(const neural::memory::episodic_memory& mem,
                             const std::vector<std::string>& notes = {},

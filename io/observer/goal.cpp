@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/observer/strokes.hpp"
 #include "io/text/words.hpp"
 #include "neural/memory/schemas.hpp"
 
@@ -353,45 +354,18 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     return std::nullopt;
   }
   case act::push: {
-    Eigen::Vector3d d = o_.push_direction;
-    const Eigen::Vector2d at = o->at_m.head<2>();
-    if (o_.reach_min_m != o_.reach_max_m
-        && ((at.array() < o_.reach_min_m.array()).any()
-            || (at.array() > o_.reach_max_m.array()).any())) {
-      const Eigen::Vector2d to_centre =
-        0.5 * (o_.reach_min_m + o_.reach_max_m) - at;
-      d = Eigen::Vector3d(to_centre.x(), to_centre.y(), 0);
-    }
-    d.z() = 0;
-    if (d.norm() < 1e-9)
+    const auto s = push_stroke(*o, o_);
+    if (!s)
       return outcome::failure(errc::invalid_argument,
                               "the push direction is zero");
-    d.normalize();
     command c{k::push, o->id, {}, {}, {}, {}, "push " + o->id};
-    double behind = o_.push_behind_m, height = o_.push_height_m;
-    if ((o->size_m.array() > 0).all()) {
-      // Half the footprint's extent along d, and the clearance.
-      const double cy = std::cos(o->yaw_rad), sy = std::sin(o->yaw_rad);
-      const double along_x = cy * d.x() + sy * d.y(),
-                   along_y = -sy * d.x() + cy * d.y();
-      behind = 0.5
-                 * (o->size_m.x() * std::abs(along_x)
-                    + o->size_m.y() * std::abs(along_y))
-               + o_.push_clearance_m;
-      height = std::max(o_.push_height_m, o->size_m.z() - o_.push_below_top_m);
-    }
-    c.from_m = o->at_m - behind * d + Eigen::Vector3d(0, 0, height);
-    c.to_m = c.from_m + o_.push_m * d;
+    c.from_m = s->from_m;
+    c.to_m = s->to_m;
     prims_.push_back(c);
     return std::nullopt;
   }
   case act::pick_place: {
-    Eigen::Vector3d towards = o->at_m - t->at_m;
-    towards.z() = 0;
-    if (towards.norm() < 1e-9)
-      towards = Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d place =
-      t->at_m + o_.place_from_target_m * towards.normalized();
+    const Eigen::Vector3d place = place_beside(*o, *t, o_);
     prims_.push_back(
       command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
     command carry{

@@ -213,9 +213,13 @@ namespace darwin::io {
 std::vector<trace_record> goal_records(const std::vector<trace_record>& records,
                                        uint32_t goal) {
   const std::string id = "goal_progress(" + std::to_string(goal) + ", ";
-  auto is_progress = [&](const trace_record& r, const char* kind) {
+  // The kind as the message's content names it ("goal_progress(1,
+  // accepted, ..."); traces from before progress kinds were an enum quote
+  // it.
+  auto is_progress = [&](const trace_record& r, const std::string& kind) {
     return r.type == "darwin::goal_progress"
-           && r.content.rfind(id + "\"" + kind + "\"", 0) == 0;
+           && (r.content.rfind(id + kind + ", ", 0) == 0
+               || r.content.rfind(id + "\"" + kind + "\"", 0) == 0);
   };
   // The goal's acceptance, the user_goal request before it, its end.
   std::size_t accepted = records.size(), end = records.size();
@@ -233,7 +237,8 @@ std::vector<trace_record> goal_records(const std::vector<trace_record>& records,
     std::string goals;
     for (const auto& r : records)
       if (r.type == "darwin::goal_progress"
-          && r.content.find("\"accepted\"") != std::string::npos)
+          && (r.content.find(", accepted, ") != std::string::npos
+              || r.content.find("\"accepted\"") != std::string::npos))
         goals += (goals.empty() ? "" : ", ")
                  + r.content.substr(14, r.content.find(',') - 14);
     throw std::invalid_argument(

@@ -18,7 +18,7 @@ if(orocos_kdl_FOUND)
   target_include_directories(bench_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
                              ${urdfdom_INCLUDE_DIRS})
   target_link_libraries(bench_kdl PRIVATE ${orocos_kdl_LIBRARIES}
-                        ${urdfdom_LIBRARIES})
+                        ${urdfdom_LIBRARIES} darwin_build)
   target_compile_definitions(bench_pmp PRIVATE
     DARWIN_BENCH_KDL="$<TARGET_FILE:bench_kdl>")
   add_dependencies(bench_pmp bench_kdl)
@@ -47,3 +47,9 @@ target_link_libraries(bench_learning PRIVATE darwin_actors opencv_imgproc
 
 add_executable(bench_nodes bench_nodes.cpp)
 target_link_libraries(bench_nodes PRIVATE darwin_actors)
+
+# darwin's own build settings (the CPU level, warnings, sanitizers).
+foreach(b bench_trace bench_pmp bench_memory bench_vision bench_insert
+          bench_fuzz bench_learning bench_nodes)
+  target_link_libraries(${b} PRIVATE darwin_cpu)
+endforeach()

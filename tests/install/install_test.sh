@@ -36,6 +36,25 @@ for f in bin/darwin lib/libdarwin_io.a lib/libdarwin_neural.a \
   [ -e "$prefix/$f" ] || { echo "FAIL not installed: $f"; failed=1; }
 done
 
+# What the package exports: Eigen's alignment, never darwin's CPU level;
+# the libraries' headers, not the internal ones.
+targets=$prefix/lib/cmake/darwin/darwin-targets.cmake
+if grep -q -- "-march" "$targets"; then
+  echo "FAIL the package exports -march:"; grep -n -- "-march" "$targets"; failed=1
+else
+  echo "ok   no -march in the exported targets"
+fi
+grep -q "EIGEN_MAX_STATIC_ALIGN_BYTES=32" "$targets" \
+  && echo "ok   Eigen's alignment exported" \
+  || { echo "FAIL EIGEN_MAX_ALIGN_BYTES=32 not exported"; failed=1; }
+for f in include/darwin/actors/observer_internal.hpp \
+         include/darwin/actors/cli/console_internal.hpp \
+         include/darwin/actors/cli/cli.hpp; do
+  [ -e "$prefix/$f" ] && { echo "FAIL installed: $f"; failed=1; }
+done
+[ -e "$prefix/include/darwin/actors/cli/console.hpp" ] \
+  || { echo "FAIL not installed: the console's header"; failed=1; }
+
 # The installed binary uses the installed config/, wherever the prefix is.
 check "installed darwin --version" env -u DARWIN_CONFIG_DIR "$prefix/bin/darwin" --version
 has "config: $prefix/share/darwin/config"
@@ -54,6 +73,14 @@ check "consumer runs (installed config by DARWIN_CONFIG_DIR)" \
   env DARWIN_CONFIG_DIR="$prefix/share/darwin/config" "$tmp/consumer/consumer" tx90l
 has "config $prefix/share/darwin/config"
 has "tx90l: 500 samples"
+has "forward kinematics here and in darwin: the same"
+# Built without -march.
+if grep -rq -- "-march" "$tmp/consumer/CMakeFiles/consumer.dir/flags.make"; then
+  echo "FAIL the consumer was built with -march"; failed=1
+fi
+check "a TLS consumer's SSL_read is its own (darwin::tls_error_queue)" \
+  "$tmp/consumer/tls_consumer"
+has "SSL_read: this executable's"
 # Installed beside darwin, the consumer finds the prefix's config by itself.
 cp "$tmp/consumer/consumer" "$prefix/bin/"
 check "consumer in PREFIX/bin finds PREFIX's config" \

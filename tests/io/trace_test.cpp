@@ -146,20 +146,20 @@ TEST_CASE("one goal's records: from its user goal to its end, without the "
     rec("darwin::user_goal", "request", "n/1/3", "user_goal(\"asm\", ...)"),
     rec("darwin::user_goal", "request", "n/16/1", "user_goal(\"asm\", ...)"),
     rec("darwin::goal_progress", "async", "",
-        "goal_progress(2, \"accepted\", 0, true, \"asm comf\", [])"),
+        "goal_progress(2, accepted, 0, true, \"asm comf\", [], none)"),
     rec("'lookup'", "request", "n/17/1", "'lookup', \"opc\""),
     rec("@actor", "response", "n/17/1", "21@n"),
     rec("'scene'", "request", "n/17/2", "'scene'"),
     rec("darwin::scene", "response", "n/17/2", "scene(...)"),
     rec("darwin::goal_progress", "async", "",
-        "goal_progress(2, \"done\", 0, true, \"asm comf done\", [])"),
+        "goal_progress(2, done, 0, true, \"asm comf done\", [], none)"),
     rec("'ping'", "request", "n/1/4", "'ping'"), // after it
   };
   const auto g = io::goal_records(all, 2);
   REQUIRE(g.size() == 6);
   CHECK(g.front().content == "user_goal(\"asm\", ...)");
   CHECK(g[3].type == "'scene'");
-  CHECK_THAT(g.back().content, Catch::Contains("\"done\""));
+  CHECK_THAT(g.back().content, Catch::StartsWith("goal_progress(2, done, "));
   CHECK_THROWS_WITH(io::goal_records(all, 1),
                     "the trace holds no goal 1 (it holds goal 2)");
 }

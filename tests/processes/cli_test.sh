@@ -7,10 +7,10 @@
 set -uo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+# (Its checks count failures and go on, to list every bad command at once.)
 failed=0
-passed=0
 
 # expect CODE PATTERN ARGS...: exit code CODE, PATTERN in stdout+stderr.
 expect() {

@@ -6,17 +6,13 @@
 set -euo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap 'kill -TERM ${ctl:-0} 2>/dev/null || true; rm -rf "$tmp"' EXIT
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+on_exit='kill -TERM ${ctl:-0} 2>/dev/null'
 "$darwin" controller-sim --scene fuse_box --seed 5 --port 0 \
   --token-file "$tmp/token" >"$tmp/ctl.log" 2>&1 &
 ctl=$!
-for _ in $(seq 100); do
-  grep -q listening "$tmp/ctl.log" && break
-  sleep 0.05
-done
-address=$(sed -n 's/^listening on \([^ ]*\).*/\1/p' "$tmp/ctl.log")
-[ -n "$address" ] || { echo "controller-sim did not start:"; cat "$tmp/ctl.log"; exit 1; }
+address=$(listen_address "listening on" "$tmp/ctl.log")
 # Generous: under the sanitizers every rendered frame and PMP solve is
 # several times slower, and the insert is one request.
 run_node() {
@@ -27,12 +23,10 @@ run_node() {
     --darwin.robot.token-file="$tmp/token"
 }
 printf 'grasp fuse#1\ninsert fuse#1 stan#1\nquit\n' | run_node >"$tmp/node.log" 2>&1
-cat "$tmp/node.log"
-grep -q "holding" "$tmp/node.log"
-grep -q "inserted after" "$tmp/node.log"
+need "holding" "$tmp/node.log"
+need "inserted after" "$tmp/node.log"
 kill -TERM $ctl
 wait $ctl 2>/dev/null || true
 printf '! arm\nquit\n' | run_node >"$tmp/gone.log" 2>&1
-cat "$tmp/gone.log"
-grep -q "connection_lost: controller $address" "$tmp/gone.log"
+need_text "connection_lost: controller $address" "$tmp/gone.log"
 echo "ok: a node acted through a controller-sim process and saw it go"

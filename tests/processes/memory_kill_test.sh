@@ -7,9 +7,9 @@ set -euo pipefail
 writer=$1
 darwin=$2
 cd "$(dirname "$0")/../.."
-tmp=$(mktemp -d)
-trap 'kill -9 ${pid:-0} 2>/dev/null || true; rm -rf "$tmp"' EXIT
-passed=0
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+on_exit='kill -9 ${pid:-0} 2>/dev/null'
 for round in 1 2 3; do
   "$writer" "$tmp/memory" 200 >"$tmp/acks" 2>"$tmp/err" &
   pid=$!

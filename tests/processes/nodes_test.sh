@@ -28,47 +28,25 @@ cd "$(dirname "$0")/../.."
 # shellcheck source=tests/processes/lib.sh
 source tests/processes/lib.sh
 
-# Ports of its own per mode and run: the suite runs tests side by side.
 case $mode in
-same) slot=0 ;; action) slot=1 ;; perception) slot=2 ;; cognition) slot=3 ;;
-stop) slot=4 ;; store) slot=5 ;; *) echo "unknown mode $mode" && exit 2 ;;
+same | action | perception | cognition | stop | store) ;;
+*) echo "unknown mode $mode" && exit 2 ;;
 esac
-base=$((20000 + ($$ % 400) * 24 + slot * 4)) # 20000-29599: 6 slots of 4
+# Ports the kernel gave no one (free_ports): the suite runs tests side by
+# side.
+read -r port1 port2 port3 port4 <<<"$(free_ports 4)"
 dep=$tmp/three_nodes.ini
-sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
-  -e "s/^port=7403/port=$((base + 2))/" \
-  config/deployments/three_nodes.ini >"$dep"
+with_ports config/deployments/three_nodes.ini "$dep" "$port1" "$port2" "$port3"
 peers=2
 if [ "$mode" = store ]; then # memory leaves cognition for a node of its own
   sed -i 's/^actors=\["hubs", "memory", "observer"\]/actors=["hubs", "observer"]/' \
     "$dep"
-  printf '%s\n' '[node.memory]' 'host="127.0.0.1"' "port=$((base + 3))" \
+  printf '%s\n' '[node.memory]' 'host="127.0.0.1"' "port=$port4" \
     'actors=["memory"]' 'options=["debug.kill-after-store=true"]' >>"$dep"
   peers=3
 fi
 memory=(--darwin.memory.dir="$tmp/memory")
 
-# wait_for PATTERN FILE: until the fixed PATTERN is in FILE (at most ~60 s,
-# 600 looks: a bound on tries, not a timing check).
-wait_for() {
-  for _ in $(seq 600); do
-    grep -qF -- "$1" "$2" && return 0
-    sleep 0.1
-  done
-  echo "FAIL: '$1' never came into $(basename "$2"):"
-  sed 's/^/     /' "$2"
-  exit 1
-}
-# wait_count N PATTERN FILE: until the fixed PATTERN is on N lines of FILE.
-wait_count() {
-  for _ in $(seq 600); do
-    [ "$(grep -cF -- "$2" "$3")" -ge "$1" ] && return 0
-    sleep 0.1
-  done
-  echo "FAIL: '$2' never on $1 lines of $(basename "$3"):"
-  sed 's/^/     /' "$3"
-  exit 1
-}
 started_twice() { # NODE: the launcher started it once and restarted it once
   if [ "$(grep -c "node '$1' started (pid" "$tmp/out")" != 2 ]; then
     echo "FAIL: node '$1' was not started exactly twice"
@@ -246,7 +224,7 @@ stop)
   kill -STOP "$victim"
   # Both peers notice (after darwin.net.connection-timeout without a
   # heartbeat)...
-  wait_count 2 "peer 'action' (127.0.0.1:$((base + 2))) lost" "$tmp/out"
+  wait_count 2 "peer 'action' (127.0.0.1:$port3) lost" "$tmp/out"
   kill -CONT "$victim"
   # It is dialed again by the nodes that dial it (both: 'action' sorts
   # first), and serves.
@@ -271,7 +249,7 @@ store)
   # was acknowledged with the episode persisted before the kill.
   need_text "1 request(s) to memory failed: node 'memory' was lost" "$tmp/out"
   need_text "observer: the store of goal 1's experience was lost (" "$tmp/out"
-  need_text "node 'memory' (127.0.0.1:$((base + 3))), which hosts memory, was lost while it handled this request" \
+  need_text "node 'memory' (127.0.0.1:$port4), which hosts memory, was lost while it handled this request" \
     "$tmp/out"
   need_text "trying once more with the same key" "$tmp/out"
   need_text "stored the experience as episode 1 (12 rows, 4 actions, reward 4)" \

@@ -11,23 +11,19 @@ darwin=$1
 cd "$(dirname "$0")/../.."
 # shellcheck source=tests/processes/lib.sh
 source tests/processes/lib.sh
-base=$((33000 + ($$ % 500) * 4)) # 33000-34999: apart from the other tests
+read -r port1 port2 port3 <<<"$(free_ports 3)"
 mem="--darwin.memory.dir=$tmp/memory"
 deployment() { # FILE NAME PORT NAME PORT
   printf '%s\n' '[darwin]' 'request-timeout=5s' \
     "[node.$2]" 'host="127.0.0.1"' "port=$3" 'actors=["hubs"]' \
     "[node.$4]" 'host="127.0.0.1"' "port=$5" 'actors=["opc"]' >"$1"
 }
-deployment "$tmp/a.ini" alpha "$base" gamma $((base + 1))
-deployment "$tmp/b.ini" alpha "$base" beta $((base + 2))
+deployment "$tmp/a.ini" alpha "$port1" gamma "$port2"
+deployment "$tmp/b.ini" alpha "$port1" beta "$port3"
 "$darwin" run --deployment "$tmp/a.ini" --node alpha --wait "$mem" \
   </dev/null >"$tmp/alpha.log" 2>&1 &
 on_exit="kill $! 2>/dev/null"
-for _ in $(seq 300); do
-  grep -qF "listens for its peers" "$tmp/alpha.log" && break
-  sleep 0.1
-done
-need_text "listens for its peers on 127.0.0.1:$base" "$tmp/alpha.log"
+wait_for "listens for its peers on 127.0.0.1:$port1" "$tmp/alpha.log"
 # beta waits up to 3 s for its peer (it never joins), then asks `peers`.
 printf '%s\n' peers | "$darwin" run --deployment "$tmp/b.ini" --node beta \
   --darwin.net.peer-wait=3s "$mem" >"$tmp/beta.log" 2>&1 || true

@@ -10,22 +10,10 @@ darwin=$1
 cd "$(dirname "$0")/../.."
 # shellcheck source=tests/processes/lib.sh
 source tests/processes/lib.sh
-base=$((30000 + ($$ % 250) * 10)) # 30000-32492: apart from nodes_test
+read -r port1 port2 port3 <<<"$(free_ports 3)"
 dep=$tmp/three_nodes.ini
-sed -e "s/^port=7401/port=$base/" -e "s/^port=7402/port=$((base + 1))/" \
-  -e "s/^port=7403/port=$((base + 2))/" \
-  config/deployments/three_nodes.ini >"$dep"
+with_ports config/deployments/three_nodes.ini "$dep" "$port1" "$port2" "$port3"
 memory=(--darwin.memory.dir="$tmp/memory")
-wait_count() { # N PATTERN FILE (at most 600 looks)
-  for _ in $(seq 600); do
-    [ "$(grep -acF -- "$2" "$3")" -ge "$1" ] && return 0
-    sleep 0.1
-  done
-  echo "FAIL: '$2' never on $1 lines of $(basename "$3"):"
-  sed 's/^/     /' "$3"
-  exit 1
-}
-
 "$darwin" certs --deployment "$dep" --out "$tmp/certs" >"$tmp/certs.out"
 need_text "a new CA signed 3 node certificate(s):" "$tmp/certs.out"
 [ "$(stat -c %a "$tmp/certs/action.key")" = 600 ] && passed=$((passed + 1))
@@ -42,7 +30,7 @@ if ! "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
   sed 's/^/     /' "$tmp/tls.out"
   exit 1
 fi
-need_text "listens for its peers on 127.0.0.1:$((base + 1)) (TLS, certificates in" \
+need_text "listens for its peers on 127.0.0.1:$port2 (TLS, certificates in" \
   "$tmp/tls.out"
 need_text "observer: asm comf done" "$tmp/tls.out"
 

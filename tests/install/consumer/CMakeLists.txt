@@ -7,3 +7,8 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(darwin 0.1 REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE darwin::io darwin::neural)
+
+# With TLS links between nodes: the one line that brings darwin's OpenSSL
+# error-queue wrappers into the executable.
+add_executable(tls_consumer tls_consumer.cpp)
+target_link_libraries(tls_consumer PRIVATE darwin::tls_error_queue)
