@@ -34,7 +34,7 @@ for cmd in "" run rpc "rpc pmp" trace body-schema "body-schema generate" \
   "memory plot" "memory make-shipped" world "world show" "world render" \
   "world snapshot" "world record" calibrate "calibrate render" \
   "calibrate solve" controller-sim "body-schema synergy" robot \
-  "robot init" pmp "pmp evaluate" launch certs "trace merge"; do
+  "robot init" pmp "pmp evaluate" launch certs "trace merge" options; do
   # shellcheck disable=SC2086
   expect 0 "Usage: darwin $cmd" $cmd --help
 done
