@@ -124,6 +124,9 @@ void dial(directory_impl* self, const std::string& name) {
   if (i->second.state == peer_state::waiting)
     set_state(i->second, peer_state::dialing, i->second.reason);
   const auto& spec = i->second.spec;
+  // Each attempt, for people (and tests) that follow the retries; the
+  // info and error lines say a failure once.
+  log::debug("dialing peer '" + name + "' at " + address_of(spec));
   // Over TLS the openssl manager's middleman actor connects: both sides
   // present certificates of the deployment's CA.
   auto mm = self->context().tls()

@@ -43,15 +43,20 @@ node() { # NAME LOG OPTIONS...
     "$@" </dev/null >"$log" 2>&1 &
   on_exit="${on_exit:+$on_exit; }kill $! 2>/dev/null"
 }
-node perception "$tmp/p.log" --darwin.net.tls-dir="$tmp/certs"
-node cognition "$tmp/c.log" --darwin.net.tls-dir="$tmp/certs"
+# (--log-level debug: each dial is logged, so the test waits for retries,
+# not for a time.)
+node perception "$tmp/p.log" --darwin.net.tls-dir="$tmp/certs" --log-level debug
+node cognition "$tmp/c.log" --darwin.net.tls-dir="$tmp/certs" --log-level debug
 node action "$tmp/a.log" --darwin.net.tls-dir="$tmp/other"
 action=$!
 wait_count 1 "peer 'perception' up" "$tmp/c.log"
 wait_count 1 "the TLS handshake failed - its certificate and this node's must come from the same CA" \
   "$tmp/p.log"
 wait_count 1 "the TLS handshake failed" "$tmp/c.log"
-sleep 3 # a few heartbeats and retries
+# Both dial action again after their refused handshake (5 s later: many
+# heartbeats on the good link meanwhile).
+wait_count 2 "dialing peer 'action'" "$tmp/p.log"
+wait_count 2 "dialing peer 'action'" "$tmp/c.log"
 refuse_text "peer 'action' up" "$tmp/p.log"
 refuse_text "peer 'action' up" "$tmp/c.log"
 # (CAF's TLS sessions would drop the good link at each heartbeat after a
@@ -62,7 +67,11 @@ wait "$action" || true
 node action "$tmp/a2.log"
 action=$!
 wait_count 1 "(plain TCP)" "$tmp/a2.log"
-sleep 2
+# Two more dials of each at the plain node: the first of them refused.
+seen=$(grep -acF "dialing peer 'action'" "$tmp/c.log")
+wait_count $((seen + 2)) "dialing peer 'action'" "$tmp/c.log"
+seen=$(grep -acF "dialing peer 'action'" "$tmp/p.log")
+wait_count $((seen + 2)) "dialing peer 'action'" "$tmp/p.log"
 refuse_text "peer 'action' up" "$tmp/c.log"
 refuse_text "peer 'perception' up" "$tmp/a2.log"
 kill "$action"
