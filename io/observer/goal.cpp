@@ -380,29 +380,21 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     if (!holding_)
       prims_.push_back(
         command{k::grasp, o->id, {}, {}, {}, {}, "grasp " + o->id});
-    prims_.push_back(command{k::align,
-                             o->id,
-                             t->id,
-                             {},
-                             {},
-                             {},
-                             "insert " + o->id + " into " + t->id});
+    command c{k::align, o->id, t->id, {}, {}, {}, {}};
+    c.text = "insert " + o->id + " into " + t->id;
+    prims_.push_back(c);
     return std::nullopt;
   }
-  case act::seek_help:
-    prims_.push_back(command{
-      k::ask_user,
-      {},
-      {},
-      {},
-      {},
-      {},
-      "I cannot go on with '" + verb_word(f.action) + " " + f.noun + "'"
-        + (s.exploration && !last_failure_.empty() ? ": " + last_failure_
-                                                   : std::string{})
-        + ". Fix the scene and type 1, or 0 to give "
-          "up."});
+  case act::seek_help: {
+    const std::string why = s.exploration && !last_failure_.empty()
+                              ? ": " + last_failure_
+                              : std::string{};
+    command c{k::ask_user, {}, {}, {}, {}, {}, {}};
+    c.text = "I cannot go on with '" + verb_word(f.action) + " " + f.noun + "'"
+             + why + ". Fix the scene and type 1, or 0 to give up.";
+    prims_.push_back(c);
     return std::nullopt;
+  }
   default:
     return outcome::failure(errc::not_supported,
                             "no executor for '" + verb_word(s.action) + "'");
