@@ -69,7 +69,7 @@ std::unique_ptr<io::stream_server>
 start_remote_console(caf::actor_system& sys, const node_handles& node,
                      const node_context_ptr& ctx) {
   const auto& o = ctx->options<console_options>();
-  if (o.port == 0)
+  if (o.port == 0 && !o.any_port)
     return nullptr;
   std::string token;
   if (!o.token_file.empty())
@@ -79,7 +79,8 @@ start_remote_console(caf::actor_system& sys, const node_handles& node,
       "darwin.console.host " + o.host
       + " is not a loopback address: the remote console listens there only "
         "with darwin.console.token-file set");
-  auto server = serve_console(sys, node, ctx, o.host, o.port, token);
+  auto server =
+    serve_console(sys, node, ctx, o.host, o.any_port ? 0 : o.port, token);
   log::info("remote console on " + o.host + ":" + std::to_string(server->port())
             + " ('darwin console --connect " + o.host + ":"
             + std::to_string(server->port()) + "')");

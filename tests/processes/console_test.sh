@@ -13,24 +13,13 @@ source tests/processes/lib.sh
 on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
 # (A generous request timeout: on a loaded machine a step slower than the
 # shipped 5 s would be run again; this test is about the console.)
-# A free port: a few tries at random ones (a port taken meanwhile makes the
-# node exit with "cannot listen").
-for _ in 1 2 3 4 5; do
-  port=$((20000 + RANDOM % 40000))
-  "$darwin" run --deployment config/deployments/single_node.ini \
-    --darwin.memory.dir="$tmp/memory" --darwin.memory.initial=fuse_box \
-    --darwin.request-timeout=60s \
-    --darwin.console.port=$port --wait </dev/null >"$tmp/node.log" 2>&1 &
-  node=$!
-  for _ in $(seq 600); do
-    grep -q "remote console on" "$tmp/node.log" && break 2
-    kill -0 $node 2>/dev/null || break
-    sleep 0.05
-  done
-  wait $node 2>/dev/null || true
-done
-address=$(sed -n "s/.*remote console on \([^ ]*\) .*/\1/p" "$tmp/node.log")
-[ -n "$address" ] || { echo "the node did not listen:"; cat "$tmp/node.log"; exit 1; }
+# On a port the kernel chooses, read back from the log.
+"$darwin" run --deployment config/deployments/single_node.ini \
+  --darwin.memory.dir="$tmp/memory" --darwin.memory.initial=fuse_box \
+  --darwin.request-timeout=60s \
+  --darwin.console.any-port --wait </dev/null >"$tmp/node.log" 2>&1 &
+node=$!
+address=$(listen_address "remote console on" "$tmp/node.log")
 client() { "$darwin" console --connect "$address" --script /dev/stdin; }
 
 # The goal over TCP: the same story, the fuse in the stand.

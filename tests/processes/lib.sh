@@ -80,9 +80,14 @@ with_ports() {
 }
 # listen_address TEXT FILE: HOST:PORT from FILE's line with TEXT, where a
 # server started on port 0 says where it listens ("... on HOST:PORT ...").
+# (Used as address=$(listen_address ...): a failure is said on stderr, and
+# the empty answer ends a `set -e` test.)
 listen_address() {
-  wait_for "$1" "$2"
-  grep -aF -- "$1" "$2" | head -1 | grep -oE '[0-9.]+:[0-9]+' | head -1
+  wait_for "$1" "$2" >&2
+  local line
+  line=$(grep -aF -- "$1" "$2" | head -1)
+  line=${line#*"$1"} # what follows TEXT: "HOST:PORT ..."
+  echo "$line" | grep -oE '[^ ()]+:[0-9]+' | head -1
 }
 # run_or_fail WHAT COMMAND...: COMMAND's output goes to $tmp/run.out; a
 # non-zero exit ends the test with WHAT and that output.
