@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// What `darwin launch`'s files share (actors/cli/launch.cpp: child
-/// processes; actors/cli/launch_systemd.cpp: systemd units). Internal to
-/// the executable.
+/// What `darwin launch`'s files share (actors/cli/launch.cpp: the child
+/// processes; actors/cli/launch_setup.cpp: the command line, the checks,
+/// systemd units). Internal to the executable.
 
 #include <string>
 #include <vector>
