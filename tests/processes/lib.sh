@@ -94,8 +94,10 @@ listen_address() {
 run_or_fail() {
   local what=$1
   shift
-  if ! "$@" >"$tmp/run.out" 2>&1; then
-    echo "FAIL: $what: exit $?:"
+  local rc=0
+  "$@" >"$tmp/run.out" 2>&1 || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "FAIL: $what: exit $rc:"
     sed 's/^/     /' "$tmp/run.out"
     exit 1
   fi

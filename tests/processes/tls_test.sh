@@ -23,16 +23,12 @@ need_text "a new CA signed 3 node certificate(s):" "$tmp/certs.out"
 printf '%s\n' 'asm comf' >"$tmp/goal.txt"
 # (request-timeout 20 s: on a loaded machine a step slower than the
 # shipped 10 s would be run again; this test is about the links.)
-if ! "$darwin" launch --deployment "$dep" --script "$tmp/goal.txt" \
-  "${memory[@]}" --darwin.request-timeout=20s \
-  --darwin.net.tls-dir="$tmp/certs" </dev/null >"$tmp/tls.out" 2>&1; then
-  echo "FAIL: asm comf over TLS: darwin launch exited non-zero:"
-  sed 's/^/     /' "$tmp/tls.out"
-  exit 1
-fi
+run_or_fail "asm comf over TLS" "$darwin" launch --deployment "$dep" \
+  --script "$tmp/goal.txt" "${memory[@]}" --darwin.request-timeout=20s \
+  --darwin.net.tls-dir="$tmp/certs" </dev/null
 need_text "listens for its peers on 127.0.0.1:$port2 (TLS, certificates in" \
-  "$tmp/tls.out"
-need_text "observer: asm comf done" "$tmp/tls.out"
+  "$tmp/run.out"
+need_text "observer: asm comf done" "$tmp/run.out"
 
 # 2. action with a certificate of another CA, then with none: the nodes
 # that dial it say why it cannot join; their own link stays up.
