@@ -1,5 +1,6 @@
 /// @file
-/// The world service: the simulated cell (io::world), its arm moved through
+/// The world service: the simulated cell (io::cell: the kinematic io::world
+/// or the MuJoCo cell, darwin.world.engine), its arm moved through
 /// the in-process robot backend (io/robot/sim_robot.cpp) and its RGB-D
 /// frames rendered by the simulated camera (io::sim_camera).
 
@@ -15,6 +16,7 @@
 #include "actors/supervisor.hpp"
 #include "io/robot/robot_backend.hpp"
 #include "io/vision/frame_source.hpp"
+#include "io/world/mujoco_cell.hpp"
 
 namespace darwin {
 
@@ -49,7 +51,7 @@ uint32_t mix(uint32_t fault_seed, uint32_t scene) {
 struct world_state {
   service_info info;
   std::shared_ptr<const world_bundle> bundle;
-  std::unique_ptr<io::world> cell;
+  std::unique_ptr<io::cell> cell;
   std::unique_ptr<io::robot_backend> arm;
   std::unique_ptr<io::sim_camera> camera;
   node_context_ptr ctx;
@@ -67,7 +69,17 @@ struct world_state {
       f.out_of_reach.clear();
     }
     w.set_faults(f);
-    cell = std::make_unique<io::world>(std::move(w));
+    const auto& o = ctx.options<world_options>();
+    if (o.engine == io::cell_engine::mujoco) {
+      io::physics_options p;
+      p.timestep_s = o.timestep_us * 1e-6;
+      p.clearance_m = o.clearance_um * 1e-6;
+      p.grip_force_n = o.grip_force_n;
+      p.real_time = o.real_time;
+      cell = io::open_mujoco_cell(w, p);
+    } else {
+      cell = std::make_unique<io::world>(std::move(w));
+    }
     arm = io::open_sim_robot(*cell);
     camera = std::make_unique<io::sim_camera>(*cell, bundle->cam, 0);
   }

@@ -10,10 +10,14 @@
 #include <vector>
 
 #include "actors/options.hpp"
+#include "io/world/cell.hpp"
 
 namespace darwin {
 
 struct world_options {
+  /// kinematic (attach on grasp, insertion by tolerance, ray-cast frames)
+  /// or mujoco (contacts, friction, gravity, MuJoCo-rendered frames).
+  io::cell_engine engine = io::cell_engine::kinematic;
   std::string scene = "fuse_box"; ///< config/scenes/NAME or a path
   uint32_t seed = 0;              ///< perturbation seed (0: none)
   /// Faults of the simulated cell (io::world::faults): objects taken out
@@ -23,10 +27,19 @@ struct world_options {
   std::vector<std::string> out_of_reach;
   uint32_t grasp_slip_percent = 0;
   uint32_t fault_seed = 1;
+  /// The physics cell's settings (io::physics_options, docs/physics.md).
+  uint32_t timestep_us = 1000;
+  uint32_t clearance_um = 1000;
+  uint32_t grip_force_n = 8;
+  bool real_time = false;
 
   template <class F>
   void each(F&& f) {
     constexpr int64_t any = std::numeric_limits<uint32_t>::max();
+    f(engine, {"world.engine",
+               "the cell's engine: kinematic (no dynamics: attach on grasp, "
+               "insertion by a tolerance rule; fast) or mujoco (contacts, "
+               "friction and gravity; frames rendered with the arm in view)"});
     f(scene, {"world.scene", "the simulated cell's scene (config/scenes/NAME "
                              "or a path)"});
     f(seed,
@@ -49,6 +62,20 @@ struct world_options {
                               "the seed of the cell's faults: a restarted "
                               "world meets the same ones again"}
                     .in(0, any));
+    f(timestep_us,
+      option_meta{"world.timestep-us", "the physics' step (mujoco engine), us"}
+        .in(100, 5000));
+    f(clearance_um,
+      option_meta{"world.clearance-um",
+                  "how much wider than the fuse a hole's cavity is, both "
+                  "sides together (mujoco engine), um"}
+        .in(50, 5000));
+    f(grip_force_n, option_meta{"world.grip-force-n",
+                                "the fingers' force limit (mujoco engine), N"}
+                      .in(1, 200));
+    f(real_time, {"world.real-time",
+                  "pace the physics to the wall clock, for people watching "
+                  "(mujoco engine; else as fast as it steps)"});
   }
 };
 

@@ -4,6 +4,10 @@ find_package(urdfdom REQUIRED)
 find_package(spdlog REQUIRED)
 # Certificates of the TLS links between nodes (io/net/tls.cpp; libssl-dev).
 find_package(OpenSSL REQUIRED)
+# The physics cell (io/world/mujoco_cell.cpp only; libmujoco-dev) and its
+# offscreen renderer, software OpenGL without a display (libosmesa6-dev).
+find_package(mujoco REQUIRED)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
@@ -43,6 +47,9 @@ add_library(darwin_io STATIC
   rpc/line_server.cpp
   rpc/line_client.cpp
   rpc/stream_server.cpp
+  world/cell.cpp
+  world/cell_model.cpp
+  world/mujoco_cell.cpp
   world/world.cpp
   vision/camera.cpp
   vision/render.cpp
@@ -68,7 +75,8 @@ target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
   PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d
-          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers>)
+          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers> mujoco::mujoco
+          ${OSMESA_LIBRARY})
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -25,7 +25,7 @@
 
 namespace darwin::io {
 
-class world;
+class cell;
 
 /// A robot backend's failure, with its errc.
 class robot_error : public coded_error {
@@ -52,8 +52,8 @@ public:
 };
 
 /// The simulated cell `w` (which must outlive the backend), its arm moved
-/// through the same servo model as `darwin controller-sim`'s.
-std::unique_ptr<robot_backend> open_sim_robot(world& w);
+/// through the cell's servos (io/world/cell.hpp).
+std::unique_ptr<robot_backend> open_sim_robot(cell& w);
 
 /// A darwin-controller at host:port. `robot`: the cell's robot, compared
 /// with the controller's at the first call after every (re)connection (a

@@ -234,7 +234,7 @@ robot_config load_robot(const std::string& name_or_path) {
   check_keys(rd, j, "",
              {"name", "description", "cell", "urdf", "base_link", "tip_link",
               "task_workspace_m", "sample_margin_m", "sample_ranges_deg",
-              "rest_posture_deg", "network", "pmp", "tool_down"});
+              "rest_posture_deg", "network", "pmp", "tool_down", "bodies"});
   robot_config rc;
   rc.directory = path.parent_path().string();
   rc.name = rd.str("name");
@@ -293,6 +293,35 @@ robot_config load_robot(const std::string& name_or_path) {
   if ((rc.rest.array() < rc.sample_lower.array()).any()
       || (rc.rest.array() > rc.sample_upper.array()).any())
     rd.fail("rest_posture_deg", "must lie inside sample_ranges_deg");
+  if (j.contains("bodies")) {
+    const auto& b = j["bodies"];
+    if (!b.is_object())
+      rd.fail("bodies", "must be {\"masses_kg\": [one per joint], "
+                        "\"radii_m\": [...], \"base_mass_kg\": m, "
+                        "\"source\": TEXT}");
+    check_keys(rd, b, "bodies",
+               {"masses_kg", "radii_m", "base_mass_kg", "source"});
+    for (const char* k : {"masses_kg", "radii_m"}) {
+      if (!b.contains(k))
+        continue;
+      const auto v = rd.vec(b[k], std::string("bodies.") + k, n);
+      if ((v.array() <= 0).any())
+        rd.fail(std::string("bodies.") + k, "must hold positive numbers");
+      auto& out =
+        std::string(k) == "masses_kg" ? rc.bodies.mass_kg : rc.bodies.radius_m;
+      out.assign(v.data(), v.data() + v.size());
+    }
+    if (b.contains("base_mass_kg")) {
+      if (!b["base_mass_kg"].is_number() || b["base_mass_kg"] < 0)
+        rd.fail("bodies.base_mass_kg", "must be a mass >= 0 in kg");
+      rc.bodies.base_mass_kg = b["base_mass_kg"].get<double>();
+    }
+    if (b.contains("source")) {
+      if (!b["source"].is_string())
+        rd.fail("bodies.source", "must be a string");
+      rc.bodies.source = b["source"].get<std::string>();
+    }
+  }
   auto& net = rd.at("network");
   if (!net.is_object())
     rd.fail("network", "must be {\"hidden\": [sizes], \"weights\": FILE}");

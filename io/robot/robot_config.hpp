@@ -14,6 +14,16 @@
 
 namespace darwin::io {
 
+/// The robot's links as bodies for the physics cell (robot.json "bodies";
+/// io/world/cell_model.cpp estimates what is not given): one capsule per
+/// moving link, from its joint to the next, and its mass.
+struct robot_bodies {
+  std::vector<double> mass_kg;  ///< one per joint's link; empty: estimated
+  std::vector<double> radius_m; ///< capsule radii; empty: estimated
+  double base_mass_kg = 0;      ///< the fixed base (counted, never moves)
+  std::string source;           ///< where the masses come from
+};
+
 struct robot_config {
   std::string name;
   std::string directory; ///< where robot.json lives
@@ -30,6 +40,7 @@ struct robot_config {
   std::string cell_camera;
   std::string weights_path; ///< shipped model
   neural::pmp_params pmp;
+  robot_bodies bodies;
 
   /// The sampled box: the task box grown by the margin.
   Eigen::Vector3d trusted_min() const {

@@ -29,6 +29,8 @@ public:
   double settle();
   /// Largest |commanded - actual| over any joint since the start, rad.
   double max_tracking_rad() const { return max_track_; }
+  /// The time of the last command (settling included), s.
+  double time() const { return t_; }
   void reset(double t0 = 0);
 
 private:

@@ -2,7 +2,7 @@
 /// The in-process simulated cell as a robot backend.
 
 #include "io/robot/robot_backend.hpp"
-#include "io/robot/servo.hpp"
+#include "io/world/world.hpp"
 
 namespace darwin::io {
 
@@ -10,26 +10,21 @@ namespace {
 
 class sim_robot : public robot_backend {
 public:
-  explicit sim_robot(world& w)
+  explicit sim_robot(cell& w)
     : w_(&w) {}
 
   Eigen::VectorXd run(const timed_trajectory& tr,
                       double* max_track_rad) override {
-    // The same servo as `darwin controller-sim`: the arm lags the points.
-    servo s{*w_};
+    // The cell's own servos (the kinematic cell's first-order lag is
+    // `darwin controller-sim`'s; the MuJoCo cell's are its actuators).
     try {
-      for (std::size_t k = 0; k < tr.t.size(); ++k)
-        s.command(tr.t[k], tr.q[k]);
+      return w_->run(tr, max_track_rad);
     } catch (const world_error& e) {
       // The arm stops where it was when the bad point came.
       throw robot_error(errc::hardware_failure,
                         std::string("the simulated robot stopped: ")
                           + e.what());
     }
-    s.settle();
-    if (max_track_rad != nullptr)
-      *max_track_rad = s.max_tracking_rad();
-    return w_->joints();
   }
   Eigen::VectorXd state() override { return w_->joints(); }
   // A whole trajectory runs per call: nothing is in flight to stop.
@@ -46,16 +41,17 @@ public:
   }
   gripper_reading grip_state() override { return w_->gripper(); }
   std::string describe() const override {
-    return "the simulated cell (" + w_->robot().name + ")";
+    return std::string("the simulated cell (") + w_->robot().name + ", "
+           + name_of(w_->engine()) + ")";
   }
 
 private:
-  world* w_;
+  cell* w_;
 };
 
 } // namespace
 
-std::unique_ptr<robot_backend> open_sim_robot(world& w) {
+std::unique_ptr<robot_backend> open_sim_robot(cell& w) {
   return std::make_unique<sim_robot>(w);
 }
 

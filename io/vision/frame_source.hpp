@@ -12,7 +12,7 @@
 ///   openni[:URI]     an OpenNI2 sensor or .oni recording:
 ///                    io/vision/openni.cpp
 ///
-/// The simulated camera over a local io::world (io/vision/sim_camera.cpp)
+/// The simulated camera over a local io::cell (io/vision/sim_camera.cpp)
 /// is what the world service renders with.
 
 #include <chrono>
@@ -68,11 +68,12 @@ open_controller_camera(const std::string& host, uint16_t port,
 std::shared_ptr<frame_source> open_openni(const std::string& uri,
                                           const camera& cam);
 
-/// The simulated camera: renders `w` (which must outlive it) through `cam`,
-/// frame N with noise seed N; `frames_before` continues a count.
+/// The simulated camera: the cell `w` (which must outlive it) renders
+/// through `cam` (ray cast, or MuJoCo's renderer), frame N with noise seed
+/// N; `frames_before` continues a count.
 class sim_camera : public frame_source {
 public:
-  sim_camera(const world& w, camera cam, uint64_t frames_before = 0)
+  sim_camera(const cell& w, camera cam, uint64_t frames_before = 0)
     : world_(&w)
     , cam_(std::move(cam))
     , seq_(frames_before) {}
@@ -81,7 +82,7 @@ public:
   uint64_t frames() const { return seq_; }
 
 private:
-  const world* world_;
+  const cell* world_;
   camera cam_;
   uint64_t seq_;
 };

@@ -82,6 +82,38 @@ void against_box(const world& w, const world_object& obj,
 
 } // namespace
 
+cv::Mat sense_depth(const cv::Mat& z, const camera& c,
+                    const render_options& opt, std::mt19937& rng) {
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> uni(0, 1);
+  cv::Mat depth(c.height, c.width, CV_16UC1, cv::Scalar(0));
+  const auto& dm = c.depth;
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      double zt = z.at<double>(v, u);
+      if (zt < dm.min_m || zt > dm.max_m)
+        continue;
+      if (opt.noise) {
+        bool edge = false;
+        for (auto [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= c.width || vv >= c.height)
+            continue;
+          const double zn = z.at<double>(vv, uu);
+          edge = edge || zn == 0 || std::abs(zn - zt) > dm.edge_dropout_m;
+        }
+        if ((edge && uni(rng) < 0.5) || uni(rng) < 0.002)
+          continue;
+        zt += dm.sigma_at_1m_m * zt * zt * gauss(rng);
+        const double step = c.depth_step(zt);
+        zt = std::round(zt / step) * step;
+      }
+      depth.at<uint16_t>(v, u) =
+        static_cast<uint16_t>(std::lround(zt * 1000.0));
+    }
+  return depth;
+}
+
 rgbd_frame render(const world& w, const camera& c, const render_options& opt) {
   rgbd_frame f;
   f.cam = c;
@@ -92,7 +124,6 @@ rgbd_frame render(const world& w, const camera& c, const render_options& opt) {
   const Eigen::Vector3d light = Eigen::Vector3d{0.3, 0.2, 1.0}.normalized();
   std::mt19937 rng(opt.seed);
   std::normal_distribution<double> gauss(0, 1);
-  std::uniform_real_distribution<double> uni(0, 1);
   for (int v = 0; v < c.height; ++v)
     for (int u = 0; u < c.width; ++u) {
       // t along d is the depth (the camera-frame z of d is 1).
@@ -123,32 +154,7 @@ rgbd_frame render(const world& w, const camera& c, const render_options& opt) {
         px[2 - k] = cv::saturate_cast<uchar>(rgb[k]);
       z.at<double>(v, u) = best.t;
     }
-  // The sensor: range, noise, quantisation, edges.
-  f.depth = cv::Mat(c.height, c.width, CV_16UC1, cv::Scalar(0));
-  const auto& dm = c.depth;
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      double zt = z.at<double>(v, u);
-      if (zt < dm.min_m || zt > dm.max_m)
-        continue;
-      if (opt.noise) {
-        bool edge = false;
-        for (auto [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const int uu = u + du, vv = v + dv;
-          if (uu < 0 || vv < 0 || uu >= c.width || vv >= c.height)
-            continue;
-          const double zn = z.at<double>(vv, uu);
-          edge = edge || zn == 0 || std::abs(zn - zt) > dm.edge_dropout_m;
-        }
-        if ((edge && uni(rng) < 0.5) || uni(rng) < 0.002)
-          continue;
-        zt += dm.sigma_at_1m_m * zt * zt * gauss(rng);
-        const double step = c.depth_step(zt);
-        zt = std::round(zt / step) * step;
-      }
-      f.depth.at<uint16_t>(v, u) =
-        static_cast<uint16_t>(std::lround(zt * 1000.0));
-    }
+  f.depth = sense_depth(z, c, opt, rng);
   return f;
 }
 

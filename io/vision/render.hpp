@@ -8,6 +8,7 @@
 /// are stored BOP-like: DIR/rgb/NNNNNN.png, DIR/depth/NNNNNN.png (16-bit,
 /// mm), DIR/scene_camera.json; recorded sensor frames use the same layout.
 
+#include <random>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -35,6 +36,13 @@ struct render_options {
 
 rgbd_frame render(const world& w, const camera& c,
                   const render_options& o = {});
+
+/// The structured-light sensor over true depths `z` (CV_64F, m along the
+/// camera's axis, 0 = nothing): range, noise growing with z^2, disparity
+/// quantisation, dropped pixels at depth edges (with opt.noise; else only
+/// the range). Every renderer's frames go through it.
+cv::Mat sense_depth(const cv::Mat& z, const camera& c,
+                    const render_options& opt, std::mt19937& rng);
 
 /// Writes frame `index` into a BOP-like directory (creating it); atomic per
 /// file. Throws std::runtime_error naming the path.

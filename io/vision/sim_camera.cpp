@@ -8,7 +8,7 @@ namespace darwin::io {
 rgbd_frame sim_camera::grab() {
   render_options o;
   o.seed = static_cast<unsigned>(++seq_);
-  return render(*world_, cam_, o);
+  return world_->grab(cam_, o);
 }
 
 std::string sim_camera::describe() const {

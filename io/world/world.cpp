@@ -7,7 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "io/files/atomic_file.hpp"
+#include "io/robot/posture.hpp"
+#include "io/robot/servo.hpp"
 #include "io/units.hpp"
+#include "io/vision/render.hpp"
 
 namespace darwin::io {
 
@@ -287,6 +290,7 @@ void world::set_faults(const faults& f) {
                       + std::to_string(f.grasp_slip));
   for (const auto& id : f.missing)
     remove_object(id);
+  faults_ = f;
   grasp_slip_ = f.grasp_slip;
   fault_rng_.seed(f.seed);
   slips_ = 0;
@@ -380,6 +384,27 @@ release_outcome world::open_gripper() {
   return out;
 }
 
+Eigen::VectorXd world::run(const timed_trajectory& tr, double* max_track_rad) {
+  servo s{*this};
+  const double t0 = tr.t.empty() ? 0.0 : tr.t.front();
+  try {
+    for (std::size_t k = 0; k < tr.t.size(); ++k)
+      s.command(tr.t[k], tr.q[k]);
+  } catch (const world_error&) {
+    time_s_ += s.time() - t0;
+    throw;
+  }
+  s.settle();
+  time_s_ += s.time() - t0;
+  if (max_track_rad != nullptr)
+    *max_track_rad = s.max_tracking_rad();
+  return q_;
+}
+
+rgbd_frame world::grab(const camera& c, const render_options& o) const {
+  return render(*this, c, o);
+}
+
 void world::push(const std::string& id, const Eigen::Vector2d& d) {
   auto& o = mutable_object(id);
   if (o.held_by == "gripper")
@@ -413,6 +438,12 @@ load_object_models(const std::string& path) {
         m.holes.push_back(vec3(h, kind + ": holes_m"));
       m.insert_depth = j.value("insert_depth_m", m.insert_depth);
       m.speed = j.value("speed", m.speed);
+      m.mass_kg = j.value("mass_kg", 1200.0 * m.size.prod());
+      m.friction = j.value("friction", m.friction);
+      if (!(m.mass_kg > 0) || !(m.friction > 0))
+        throw std::invalid_argument(kind
+                                    + ": mass_kg and friction must be "
+                                      "positive");
       if (!(m.speed > 0 && m.speed <= 1))
         throw std::invalid_argument(kind + ": speed must be in (0, 1]");
       if ((m.size.array() <= 0).any())

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The simulated assembly cell (kinematic, no dynamics): a table, objects
+/// The kinematic engine of the simulated assembly cell (io/world/cell.hpp;
+/// no dynamics): a table, objects
 /// with poses, a robot from config/robots with a two-finger gripper at its
 /// tool point, attach-on-grasp, push (an object slides on the table), and
 /// insertion of a fuse into a hole when its tip is inside the hole's
@@ -20,6 +21,7 @@
 #include "io/robot/gripper.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/units.hpp"
+#include "io/world/cell.hpp"
 
 namespace darwin::io {
 
@@ -42,6 +44,11 @@ struct object_model {
   /// Share of the robot's limits used while handling it (manual 6.4.1: the
   /// object id sets the speed), (0, 1].
   double speed = 1.0;
+  /// The physics cell's (io/world/mujoco_cell.cpp): mass (objects.json
+  /// "mass_kg"; else a plastic part's, 1200 kg/m^3 of its box) and sliding
+  /// friction against anything (the larger of the two touching).
+  double mass_kg = 0;
+  double friction = 0.8;
 };
 
 /// Tolerances of an insertion (docs/acting.md): separate
@@ -85,7 +92,7 @@ struct hand_model {
   std::vector<double> closed_rad;
 };
 
-class world {
+class world : public cell {
 public:
   static constexpr double max_opening_m = 0.08; ///< the two-finger gripper's
   static constexpr double grasp_radius_m = 0.01;
@@ -97,10 +104,10 @@ public:
         insertion_tolerance tol = {}, hand_model hand = {},
         table_model table = {});
 
-  const robot_config& robot() const { return robot_; }
+  const robot_config& robot() const override { return robot_; }
   const insertion_tolerance& tolerance() const { return tol_; }
-  const hand_model& hand() const { return hand_; }
-  const table_model& table() const { return table_; }
+  const hand_model& hand() const override { return hand_; }
+  const table_model& table() const override { return table_; }
   /// The table's height in the robot's base frame (0 for the industrial
   /// cell, whose robot stands on it; below the iCub's waist).
   double table_z() const { return table_.z_m; }
@@ -110,12 +117,12 @@ public:
   /// push of the manual's stories). Throws world_error for a wrong size or
   /// a joint outside its URDF limits.
   void set_joints(const Eigen::VectorXd& q);
-  const Eigen::VectorXd& joints() const { return q_; }
+  Eigen::VectorXd joints() const override { return q_; }
   /// The tool frame (the fingertips' centre: the tip link moved by the
   /// finger length along its z) in the base frame.
-  Eigen::Isometry3d tool() const;
+  Eigen::Isometry3d tool() const override;
   /// The flange (the chain's tip link), which the body schema learns.
-  Eigen::Isometry3d flange() const;
+  Eigen::Isometry3d flange() const override;
   double finger_length() const { return hand_.finger_length_m; }
 
   /// Adds an object of a known kind; throws world_error for a duplicate id
@@ -126,23 +133,25 @@ public:
   /// meet: "the fuse is gone"). Throws world_error for an unknown id, the
   /// object in the gripper (release it first) or one holding others
   /// (remove those first).
-  void remove_object(const std::string& id);
+  void remove_object(const std::string& id) override;
   /// Puts a new object of `kind` on the table at (x, y) with `yaw` (base
   /// frame) and returns its id, KIND#N with the first free N. Throws
   /// world_error for an unknown kind, a place off the table or one whose
   /// footprint meets another object's.
   std::string put_object(const std::string& kind, double x, double y,
-                         double yaw);
-  const world_object& object(const std::string& id) const;
-  const std::vector<world_object>& objects() const { return objects_; }
-  const object_model& model(const std::string& kind) const;
-  const std::map<std::string, object_model>& models() const { return models_; }
+                         double yaw) override;
+  const world_object& object(const std::string& id) const override;
+  const std::vector<world_object>& objects() const override { return objects_; }
+  const object_model& model(const std::string& kind) const override;
+  const std::map<std::string, object_model>& models() const override {
+    return models_;
+  }
 
   /// Closes the fingers: an object whose grasp point is within
   /// grasp_radius_m of the tool point and that fits the fingers is held,
   /// unless the injected grasp slip draws against it (set_faults): then it
   /// stays where it was and the fingers close on nothing.
-  gripper_reading close_gripper();
+  gripper_reading close_gripper() override;
 
   /// Faults for stories and benchmarks, seeded: the objects taken out at
   /// once (world_error for an unknown id), the probability that a grasp
@@ -157,19 +166,35 @@ public:
     std::vector<std::string> out_of_reach;
   };
   void set_faults(const faults& f);
+  /// The faults set last (the physics cell draws its weak grips from them).
+  const faults& applied_faults() const noexcept { return faults_; }
   /// Grasps that slipped since set_faults.
-  int slips() const noexcept { return slips_; }
+  int slips() const noexcept override { return slips_; }
   /// Opens the fingers: a held fuse goes into a hole when inside the
   /// tolerance, else it drops onto the table below it.
-  release_outcome open_gripper();
+  release_outcome open_gripper() override;
   /// What the last open_gripper did.
   const release_outcome& last_release() const { return last_release_; }
-  gripper_reading gripper() const;
+  gripper_reading gripper() const override;
 
   /// Slides a free object on the table by (dx, dy) (what it holds slides
   /// with it). Throws world_error for an object held by the gripper or
   /// inserted in another.
   void push(const std::string& id, const Eigen::Vector2d& d);
+
+  /// The arm through io::servo (a first-order lag on every joint, as
+  /// `darwin controller-sim`'s); the cell's clock advances by the
+  /// trajectory's time and the settling.
+  Eigen::VectorXd run(const timed_trajectory& tr,
+                      double* max_track_rad) override;
+  /// Ray cast (io::render).
+  rgbd_frame grab(const camera& c, const render_options& o) const override;
+  double time_s() const override { return time_s_; }
+  cell_engine engine() const noexcept override {
+    return cell_engine::kinematic;
+  }
+  /// Advances the cell's clock (what io::servo lived).
+  void advance_time(double s) { time_s_ += s; }
 
   /// The world position of a model point of an object.
   Eigen::Vector3d point(const world_object& o, const Eigen::Vector3d& p) const;
@@ -193,6 +218,8 @@ private:
   hand_model hand_;
   table_model table_;
   release_outcome last_release_;
+  double time_s_ = 0;
+  faults faults_;
 };
 
 /// Object models from a JSON file (config/scenes/objects.json).

@@ -112,7 +112,8 @@ TEST_CASE("the in-process robot backend moves the cell's arm and grips",
           "[io][robot][backend]") {
   auto w = io::load_scene("fuse_box");
   auto arm = io::open_sim_robot(w);
-  CHECK(arm->describe() == "the simulated cell (" + w.robot().name + ")");
+  CHECK(arm->describe()
+        == "the simulated cell (" + w.robot().name + ", kinematic)");
   const Eigen::VectorXd q0 = arm->state();
   Eigen::VectorXd q1 = q0;
   q1[0] += 0.1;
