@@ -6,13 +6,16 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "actors/cell_messages.hpp"
 #include "actors/lookup.hpp"
 #include "actors/node_context.hpp"
 #include "actors/supervisor.hpp"
 #include "actors/world.hpp"
+#include "io/robot/grasp_plan.hpp"
 #include "io/text/numbers.hpp"
 #include "io/world/world.hpp"
 #include "messages/interfaces.hpp"
@@ -36,6 +39,8 @@ struct cell_bundle {
   std::string robot;
   Eigen::Vector3d workspace_min = Eigen::Vector3d::Zero(),
                   workspace_max = Eigen::Vector3d::Zero();
+  /// The robot (its chain turns the fingers to a yaw by the wrist).
+  std::shared_ptr<const io::robot_config> robot_config;
 };
 
 inline std::shared_ptr<const cell_bundle>
@@ -49,6 +54,7 @@ load_cell(const node_context_ptr& ctx) {
   b->robot = cell.robot().name;
   b->workspace_min = cell.robot().workspace_min;
   b->workspace_max = cell.robot().workspace_max;
+  b->robot_config = std::make_shared<io::robot_config>(cell.robot());
   if (!b->tool_down && b->finger_length_m > 0)
     throw std::runtime_error(
       "scene '" + w.scene + "': the hand's tool point is "
@@ -85,8 +91,13 @@ inline Eigen::Vector3d point_of(const vec3& v) {
 // An executed reach that puts the tool point at `tcp` (tool down when the
 // robot has the couplings).
 inline pmp_request reach_tcp(const cell_bundle& b, const Eigen::Vector3d& tcp,
-                             const std::string& object) {
+                             const std::string& object,
+                             std::optional<double> wrist = std::nullopt) {
   pmp_request r;
+  if (wrist) {
+    r.use_wrist = true;
+    r.wrist_rad = *wrist;
+  }
   r.goal = pmp_goal::reach;
   r.execute = true;
   r.tool_down = b.tool_down;
@@ -101,12 +112,31 @@ inline Eigen::Vector3d tcp_of(const cell_bundle& b, const pmp_reply& r) {
   return point_of(r.predicted_m) - Eigen::Vector3d{0, 0, b.finger_length_m};
 }
 
-// Executes a tool-down reach through the PMP; a reach that does not
-// converge is an error naming what it was for.
+// The wrist's value that turns the fingers at `joints` (a reply's) to close
+// along `yaw`; nullopt without a yaw, joints, tool-down couplings or a turn
+// inside the wrist's limits (the fingers then stay as the reach leaves
+// them).
+inline std::optional<double> wrist_turning(const cell_bundle& b,
+                                           const std::vector<double>& joints,
+                                           std::optional<double> yaw) {
+  if (!yaw || !b.tool_down || !b.robot_config
+      || joints.size() != b.robot_config->chain.dof())
+    return std::nullopt;
+  return io::wrist_for_closing(
+    *b.robot_config,
+    Eigen::Map<const Eigen::VectorXd>(joints.data(),
+                                      static_cast<Eigen::Index>(joints.size())),
+    *yaw);
+}
+
+// Executes a tool-down reach through the PMP (the wrist at `wrist` when
+// given); a reach that does not converge is an error naming what it was
+// for.
 template <class Self, class Promise, class Next>
 void move_tcp(Self* self, const node_context_ptr&, Promise rp,
               const cell_bundle& b, const Eigen::Vector3d& tcp,
-              const std::string& object, const std::string& what, Next next) {
+              const std::string& object, const std::string& what, Next next,
+              std::optional<double> wrist = std::nullopt) {
   ask_service<svc::pmp>(
     self, rp, errc::unavailable, "acting needs the pmp service",
     [rp, what, tcp, next](pmp_reply& r) mutable {
@@ -118,7 +148,7 @@ void move_tcp(Self* self, const node_context_ptr&, Promise rp,
       }
       next(r);
     },
-    reach_tcp(b, tcp, object));
+    reach_tcp(b, tcp, object, wrist));
 }
 
 template <class Self, class Promise, class Next>

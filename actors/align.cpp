@@ -51,6 +51,10 @@ struct align_job {
   Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();
   int hole = -1;
   Eigen::Vector3d tcp = Eigen::Vector3d::Zero(); ///< forward model, now
+  std::vector<double> joints;                    ///< the last reach's
+  /// The fingers' closing yaw that lays the held part along the target's x
+  /// (its holes' long side), as it was grasped across.
+  double closing_yaw = 0;
   double tip_below_tcp = 0; ///< the held object's grasp height
   bool descended = false;
   align_report report;
@@ -64,12 +68,15 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j);
 void align_move(align_impl* self, const node_context_ptr& ctx, job_ptr j,
                 const Eigen::Vector3d& tcp) {
   const auto& b = *self->state.bundle;
-  move_tcp(self, ctx, j->rp, b, tcp, j->object, "aligning over " + j->target,
-           [self, ctx, j](pmp_reply& r) {
-             j->tcp = tcp_of(*self->state.bundle, r);
-             j->report.motion_s += r.motion_s;
-             align_measure(self, ctx, j);
-           });
+  move_tcp(
+    self, ctx, j->rp, b, tcp, j->object, "aligning over " + j->target,
+    [self, ctx, j](pmp_reply& r) {
+      j->tcp = tcp_of(*self->state.bundle, r);
+      j->joints = r.joints_rad;
+      j->report.motion_s += r.motion_s;
+      align_measure(self, ctx, j);
+    },
+    wrist_turning(b, j->joints, j->closing_yaw));
 }
 
 void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
@@ -242,6 +249,8 @@ align_actor::behavior_type align_behavior(align_impl* self,
                 return;
               }
               j->target_pose = from_pose(t->X_world_object);
+              const Eigen::Matrix3d R = j->target_pose.linear();
+              j->closing_yaw = std::atan2(R(1, 0), R(0, 0)) + M_PI / 2;
               const auto& m = self->state.bundle->models.at(j->target_kind);
               if (j->hole < 0) {
                 // The first hole no seen object sits in.

@@ -4,6 +4,7 @@
 /// of io::plan_grasp, run one after the other. Every
 /// failure is a clear error naming it; none hangs.
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -63,7 +64,7 @@ void run_step(grasp_impl* self, const node_context_ptr& ctx,
               caf::typed_response_promise<gripper_state> rp,
               std::shared_ptr<const cell_bundle> b, steps_ptr steps,
               std::size_t i, std::string id, gripper_state last,
-              double motion_s) {
+              double motion_s, std::shared_ptr<std::vector<double>> joints) {
   if (i == steps->size()) {
     last.motion_s = motion_s;
     rp.deliver(last);
@@ -72,7 +73,7 @@ void run_step(grasp_impl* self, const node_context_ptr& ctx,
   const auto& step = (*steps)[i];
   auto next = [=](gripper_state g, double more_s = 0) {
     run_step(self, ctx, rp, b, steps, i + 1, id, std::move(g),
-             motion_s + more_s);
+             motion_s + more_s, joints);
   };
   using k = io::grasp_step::kind;
   switch (step.what) {
@@ -81,8 +82,14 @@ void run_step(grasp_impl* self, const node_context_ptr& ctx,
             [next](gripper_state& g) { next(g); });
     return;
   case k::move:
-    move_tcp(self, ctx, rp, *b, step.tcp_m, id, step.text,
-             [next, last](pmp_reply& r) { next(last, r.motion_s); });
+    // Turned across the object once the arm's joints over it are known.
+    move_tcp(
+      self, ctx, rp, *b, step.tcp_m, id, step.text,
+      [next, last, joints](pmp_reply& r) {
+        *joints = r.joints_rad;
+        next(last, r.motion_s);
+      },
+      wrist_turning(*b, *joints, step.closing_yaw));
     return;
   case k::close:
   case k::check: {
@@ -140,9 +147,11 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
             rp.deliver(make_error(errc::unreachable_target, *why));
             return;
           }
+          const Eigen::Matrix3d R = from_pose(o->X_world_object).linear();
           auto steps = std::make_shared<const std::vector<io::grasp_step>>(
-            io::plan_grasp(id, at));
-          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0);
+            io::plan_grasp(id, at, {}, std::atan2(R(1, 0), R(0, 0))));
+          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0,
+                   std::make_shared<std::vector<double>>());
         },
         scene_atom::value);
       return rp;

@@ -49,7 +49,7 @@ pose_error score_pose(const object_model& m, const Eigen::Isometry3d& est,
   return e;
 }
 
-std::vector<object_score> score_detections(const world& w,
+std::vector<object_score> score_detections(const cell& w,
                                            const std::vector<detection>& ds) {
   std::vector<object_score> out;
   for (const auto& obj : w.objects()) {

@@ -31,7 +31,7 @@ struct object_score {
   bool found = false;
   pose_error error; ///< when found
 };
-std::vector<object_score> score_detections(const world& w,
+std::vector<object_score> score_detections(const cell& w,
                                            const std::vector<detection>& ds);
 
 } // namespace darwin::io

@@ -154,4 +154,33 @@ TEST_CASE("a grasp is six steps: open, over, down, close, lift, check",
   io::grasp_options o;
   o.approach_m = 0.1;
   CHECK(io::plan_grasp("x", at, o)[1].tcp_m.z() == Approx(0.12));
+  // With the object's yaw, the moves after the first turn the fingers
+  // across its thin side.
+  CHECK_FALSE(steps[2].closing_yaw);
+  auto turned = io::plan_grasp("fuse#1", at, {}, 0.3);
+  CHECK_FALSE(turned[1].closing_yaw);
+  REQUIRE(turned[2].closing_yaw);
+  CHECK(*turned[2].closing_yaw == Approx(0.3 + M_PI / 2));
+  CHECK(turned[4].closing_yaw == turned[2].closing_yaw);
+}
+
+TEST_CASE("the wrist turns the fingers to a yaw, within its limits",
+          "[io][robot][grasp]") {
+  const auto r = io::load_robot("tx90l");
+  // The rest posture points the tool down.
+  const Eigen::VectorXd q = r.rest;
+  for (double yaw : {0.0, 0.7, -1.2, 2.5}) {
+    const auto w = io::wrist_for_closing(r, q, yaw);
+    REQUIRE(w);
+    Eigen::VectorXd t = q;
+    t[r.pmp.wrist_joint] = *w;
+    INFO("yaw " << yaw);
+    CHECK(std::abs(std::remainder(io::closing_yaw(r, t) - yaw, M_PI)) < 1e-9);
+    // The nearer of the two turns.
+    CHECK(std::abs(*w - q[r.pmp.wrist_joint]) <= M_PI / 2 + 1e-9);
+  }
+  // A flange that does not point down: no turn about the vertical.
+  Eigen::VectorXd side = q;
+  side[4] = 0;
+  CHECK_FALSE(io::wrist_for_closing(r, side, 0.5));
 }

@@ -10,6 +10,8 @@
 
 #include "io/robot/posture.hpp"
 #include "io/vision/camera.hpp"
+#include "io/vision/detect.hpp"
+#include "io/vision/pose_error.hpp"
 #include "io/vision/render.hpp"
 #include "io/world/cell_model.hpp"
 #include "io/world/mujoco_cell.hpp"
@@ -289,4 +291,28 @@ TEST_CASE("physics: frames rendered by MuJoCo, the arm in view",
   INFO("depth " << g.depth.at<uint16_t>(v, u) << " mm against " << z * 1e3);
   CHECK(red(g.colour.at<cv::Vec3b>(v, u)));
   CHECK(std::abs(g.depth.at<uint16_t>(v, u) / 1000.0 - z) < 0.002);
+}
+
+TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
+          "[io][physics]") {
+  for (unsigned seed : {0u, 3u}) {
+    auto w = io::load_scene("fuse_box", seed);
+    auto c = io::open_mujoco_cell(w);
+    const auto cam = io::load_camera(io::camera_path("carmine"));
+    Eigen::VectorXd q = c->joints();
+    q[0] += 1.4;
+    c->run(move(c->joints(), q, 1.0), nullptr);
+    io::render_options o;
+    o.seed = seed + 1;
+    const auto f = c->grab(cam, o);
+    const auto ds = io::detect(f, c->models());
+    for (const auto& s : io::score_detections(*c, ds)) {
+      INFO("seed " << seed << ": " << s.id << " found " << s.found << ", "
+                   << s.error.translation_m * 1e3 << " mm, "
+                   << s.error.rotation_deg << " deg");
+      CHECK(s.found);
+      CHECK(s.error.translation_m < 0.002);
+      CHECK(s.error.rotation_deg < 2);
+    }
+  }
 }
