@@ -125,6 +125,12 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     ask_for_goal<svc::grasp>(self, ctx, true, gripper_done,
                              release_atom::value);
     return;
+  case k::close_hand: {
+    gripper_command close;
+    close.action = gripper_action::close;
+    ask_for_goal<svc::robot_io>(self, ctx, true, gripper_done, close);
+    return;
+  }
   case k::align:
     ask_for_goal<svc::align>(
       self, ctx, true,

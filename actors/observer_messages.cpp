@@ -49,8 +49,10 @@ seen_of(const scene& s, const std::map<std::string, io::object_model>& models) {
     ob::seen_object x{o.object_id, o.object_class,
                       from_pose(o.X_world_object).translation(),
                       2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)};
-    if (auto m = models.find(o.object_class); m != models.end())
+    if (auto m = models.find(o.object_class); m != models.end()) {
       x.size_m = m->second.size;
+      x.grasp_m = m->second.grasp;
+    }
     seen.push_back(std::move(x));
   }
   return seen;

@@ -71,7 +71,7 @@ darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
             actors/plan_messages_test.cpp
             actors/stories_test.cpp actors/console_actor_test.cpp
             actors/any_robot_test.cpp actors/directory_test.cpp
-            actors/detached_test.cpp)
+            actors/detached_test.cpp actors/physics_story_test.cpp)
 target_link_libraries(test_actors PRIVATE darwin_actors)
 target_compile_definitions(test_actors PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -59,6 +59,8 @@ const char* to_string(command::kind k) {
     return "release";
   case command::kind::push:
     return "push";
+  case command::kind::close_hand:
+    return "close_hand";
   case command::kind::align:
     return "align";
   case command::kind::ask_user:
@@ -361,6 +363,9 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
     command c{k::push, o->id, {}, {}, {}, {}, "push " + o->id};
     c.from_m = s->from_m;
     c.to_m = s->to_m;
+    if (!holding_)
+      prims_.push_back(
+        command{k::close_hand, o->id, {}, {}, {}, {}, "close the hand"});
     prims_.push_back(c);
     return std::nullopt;
   }
@@ -372,6 +377,19 @@ std::optional<outcome> goal::build_primitives(const plan_step& s) {
       k::reach, o->id, t->id, {}, {}, {}, "carry " + o->id + " by " + t->id};
     carry.to_m = place + Eigen::Vector3d(0, 0, o_.carry_m);
     prims_.push_back(carry);
+    // Set down, not dropped: a part let go in the air falls over.
+    if (o->grasp_m.z() > 0) {
+      command lower{k::reach,
+                    o->id,
+                    t->id,
+                    {},
+                    {},
+                    {},
+                    "set " + o->id + " down by " + t->id};
+      lower.to_m =
+        place + Eigen::Vector3d(0, 0, o->grasp_m.z() + o_.set_down_m);
+      prims_.push_back(lower);
+    }
     prims_.push_back(
       command{k::release, o->id, t->id, {}, {}, {}, "put " + o->id + " down"});
     return std::nullopt;

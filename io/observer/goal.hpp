@@ -49,6 +49,8 @@ struct seen_object {
   double yaw_rad = 0;
   /// Its size along its own x, y and z (zero: not known).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  /// Where the fingers close on it, in its own frame (zero: not known).
+  Eigen::Vector3d grasp_m = Eigen::Vector3d::Zero();
 };
 
 /// The plan types are the memory's own (neural/memory/planner.hpp): a
@@ -69,6 +71,9 @@ struct command {
     grasp,    ///< grasp `object` (an OPC id) -> on_primitive
     release,  ///< open the gripper where it is -> on_primitive
     push,     ///< a push stroke from from_m to to_m -> on_primitive
+    /// close the empty gripper where it is (a closed hand pushes: an open
+    /// one's fingers straddle what they meet) -> on_primitive
+    close_hand,
     align, ///< align the held `object` into `target`, release -> on_primitive
     ask_user, ///< seek help: print `text`, wait for the answer -> on_primitive
     /// the body->action map's explorative actions for the failed body
@@ -153,10 +158,13 @@ struct goal_options {
   int max_resumes = 2;       ///< steps run again after a lost service, per goal
   double approach_m = 0.10;  ///< `rea`: the tool this far above the object
   double carry_m = 0.08;     ///< `pnp`: carried this far above the place
-  /// `pnp`: the object is put down this far from the target, on the table
-  /// towards where the object was (so the place lies between two places
-  /// the robot reached).
+  /// `pnp`: the object is put down this far from the target (at least
+  /// clear of both footprints by place_clearance_m), on the table towards
+  /// where the object was (so the place lies between two places the robot
+  /// reached), lowered until its bottom is set_down_m above the table.
   double place_from_target_m = 0.08;
+  double place_clearance_m = 0.02;
+  double set_down_m = 0.002;
   /// `push`: the stroke's direction (world, horizontal) and length. The
   /// default runs sideways (+y): a stroke towards the robot ends where an
   /// industrial arm can no longer point its tool down so low (the TX90L

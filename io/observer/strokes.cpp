@@ -44,7 +44,12 @@ Eigen::Vector3d place_beside(const seen_object& o, const seen_object& t,
   towards.z() = 0;
   if (towards.norm() < 1e-9)
     towards = Eigen::Vector3d::UnitX();
-  return t.at_m + opt.place_from_target_m * towards.normalized();
+  // Clear of both footprints (their half diagonals) whichever way it goes.
+  const double clear = 0.5 * t.size_m.head<2>().norm()
+                       + 0.5 * o.size_m.head<2>().norm()
+                       + opt.place_clearance_m;
+  return t.at_m
+         + std::max(opt.place_from_target_m, clear) * towards.normalized();
 }
 
 } // namespace darwin::io::observer

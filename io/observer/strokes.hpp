@@ -28,7 +28,9 @@ std::optional<stroke> push_stroke(const seen_object& o,
                                   const goal_options& opt);
 
 /// Where a pick-and-place puts `o` down beside target `t`: on the table,
-/// place_from_target_m from the target towards where `o` was.
+/// place_from_target_m from the target towards where `o` was, farther when
+/// their footprints (half diagonals, sizes known) and place_clearance_m
+/// need it.
 Eigen::Vector3d place_beside(const seen_object& o, const seen_object& t,
                              const goal_options& opt);
 

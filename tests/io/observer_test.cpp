@@ -387,13 +387,15 @@ TEST_CASE("observer: manual 5.2, a single known verb runs its primitive when "
   cell push({mm::basic_reach("fuse")});
   push.run(push.g.start("push", {"stan"}));
   CHECK(push.g.now() == state::done);
-  REQUIRE(push.done.size() == 3);
-  CHECK(push.done[2].what == kind::push);
+  // The hand closes first: a closed hand pushes.
+  REQUIRE(push.done.size() == 4);
+  CHECK(push.done[2].what == kind::close_hand);
+  CHECK(push.done[3].what == kind::push);
   // The stroke, the stand's footprint not known: from 2.5 cm behind its
   // centre, 6 cm sideways (+y).
-  CHECK(push.done[2].from_m.x() == Approx(0.60));
-  CHECK(push.done[2].from_m.y() == Approx(0.15 - 0.025));
-  CHECK(push.done[2].to_m.y() == Approx(0.15 - 0.025 + 0.06));
+  CHECK(push.done[3].from_m.x() == Approx(0.60));
+  CHECK(push.done[3].from_m.y() == Approx(0.15 - 0.025));
+  CHECK(push.done[3].to_m.y() == Approx(0.15 - 0.025 + 0.06));
   CHECK(push.g.present()[0].body == push.g.body_state("push_ok"));
   // Known (16 x 10 cm, turned by 90 deg: its length along y): from 1 cm
   // behind its back face.
@@ -401,9 +403,9 @@ TEST_CASE("observer: manual 5.2, a single known verb runs its primitive when "
   footprint.scene[1].size_m = {0.16, 0.10, 0.04};
   footprint.scene[1].yaw_rad = M_PI / 2;
   footprint.run(footprint.g.start("push", {"stan"}));
-  REQUIRE(footprint.done.size() == 3);
-  CHECK(footprint.done[2].from_m.y() == Approx(0.15 - 0.08 - 0.01));
-  CHECK(footprint.done[2].to_m.y() == Approx(0.15 - 0.09 + 0.06));
+  REQUIRE(footprint.done.size() == 4);
+  CHECK(footprint.done[3].from_m.y() == Approx(0.15 - 0.08 - 0.01));
+  CHECK(footprint.done[3].to_m.y() == Approx(0.15 - 0.09 + 0.06));
   // A verb that is no single primitive (asm) still needs a memory.
   cell assemble({mm::basic_reach("fuse")});
   assemble.run(assemble.g.start("asm", {"comf"}));

@@ -295,13 +295,11 @@ TEST_CASE("physics: frames rendered by MuJoCo, the arm in view",
 
 TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
           "[io][physics]") {
-  for (unsigned seed : {0u, 3u}) {
-    auto w = io::load_scene("fuse_box", seed);
+  for (unsigned seed : {0u, 3u, 5u}) {
+    auto w = io::load_scene(seed == 5 ? "assembly" : "fuse_box", seed);
     auto c = io::open_mujoco_cell(w);
-    const auto cam = io::load_camera(io::camera_path("carmine"));
-    Eigen::VectorXd q = c->joints();
-    q[0] += 1.4;
-    c->run(move(c->joints(), q, 1.0), nullptr);
+    // Across the table: the arm at rest is in view, behind the objects.
+    const auto cam = io::load_camera(io::camera_path("carmine_front"));
     io::render_options o;
     o.seed = seed + 1;
     const auto f = c->grab(cam, o);
@@ -311,8 +309,10 @@ TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
                    << s.error.translation_m * 1e3 << " mm, "
                    << s.error.rotation_deg << " deg");
       CHECK(s.found);
-      CHECK(s.error.translation_m < 0.002);
-      CHECK(s.error.rotation_deg < 2);
+      // An oblique view at about 1 m: the fuse (5 mm wide) within 2 mm and
+      // 3 deg (docs/physics.md has the figures), the boxes within 1 mm.
+      CHECK(s.error.translation_m < (s.kind == "fuse" ? 0.0025 : 0.0015));
+      CHECK(s.error.rotation_deg < 3.5);
     }
   }
 }
