@@ -281,7 +281,7 @@ int run(int argc, char** argv) {
         client.load("fuse_box", seed);
         return;
       } catch (const io::controller_error& e) {
-        if (e.code() != "busy" || attempt == 200)
+        if (e.code() != errc::busy || attempt == 200)
           throw;
         std::this_thread::sleep_for(std::chrono::milliseconds(25));
       }

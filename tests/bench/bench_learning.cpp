@@ -261,7 +261,7 @@ struct node_run {
           if (p.goal != id)
             return;
           if (std::getenv("BENCH_LEARNING_TRACE") != nullptr)
-            std::fprintf(stderr, "      %s %s%s\n", p.kind.c_str(),
+            std::fprintf(stderr, "      %s %s%s\n", to_string(p.kind),
                          p.ok ? "" : "(failed) ", p.text.c_str());
           if (!pending.empty() && p.kind != progress_kind::step_done) {
             const std::string a = p.kind == progress_kind::replanned ? "memory"
@@ -369,7 +369,10 @@ int run_part(const part_args& a) {
   ctx->request_timeout = std::chrono::seconds(30);
   ctx->options<memory_options>().initial = "reach_only";
   ctx->options<memory_options>().dir = a.dir;
-  ctx->options<observer_options>().explore = a.explore;
+  if (!choice_named(a.explore, ctx->options<observer_options>().explore))
+    throw std::invalid_argument("--explore: one of help, quit, propose, "
+                                "random, not '"
+                                + a.explore + "'");
   ctx->options<observer_options>().explore_seed = a.seed;
   ctx->options<observer_options>().learn = a.learn;
   node_run n{sys, ctx};
