@@ -45,11 +45,15 @@ add_executable(bench_learning bench_learning.cpp)
 target_link_libraries(bench_learning PRIVATE darwin_actors opencv_imgproc
                       opencv_imgcodecs)
 
+add_executable(bench_physics bench_physics.cpp)
+target_include_directories(bench_physics PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_physics PRIVATE darwin_io)
+
 add_executable(bench_nodes bench_nodes.cpp)
 target_link_libraries(bench_nodes PRIVATE darwin_actors)
 
 # darwin's own build settings (the CPU level, warnings, sanitizers).
 foreach(b bench_trace bench_pmp bench_memory bench_vision bench_insert
-          bench_fuzz bench_learning bench_nodes)
+          bench_fuzz bench_learning bench_nodes bench_physics)
   target_link_libraries(${b} PRIVATE darwin_cpu)
 endforeach()
