@@ -16,6 +16,7 @@ token="$build/demo/rpc.token"
 [ -f "$token" ] || (umask 077 && head -c 16 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$token")
 "$build/actors/darwin" run --deployment config/deployments/single_node.ini \
   --darwin.pmp.robot=icub --darwin.pmp.rpc-port="$port" \
+  --darwin.memory.dir="$build/demo/memory02" \
   --darwin.pmp.rpc-token-file="$token" --wait </dev/null &
 node=$!
 trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true' EXIT

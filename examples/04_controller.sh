@@ -51,8 +51,8 @@ kill -TERM $ctl; wait $ctl 2>/dev/null || true
   --darwin.vision.source="tcp://127.0.0.1:$port" \
   --darwin.robot.controller="tcp://127.0.0.1:$port" \
   --darwin.robot.token-file="$token" <<'SCRIPT'
-arm
-grasp fuse#1
+! arm
+! grasp fuse#1
 status
 quit
 SCRIPT

@@ -101,6 +101,19 @@ add_test(NAME cli_process
                  $<TARGET_FILE:darwin>)
 set_tests_properties(cli_process PROPERTIES TIMEOUT 120)
 
+# Every example, in its quick mode, writing only under the build directory.
+add_test(NAME examples_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/examples_test.sh
+                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(examples_run PROPERTIES TIMEOUT 900)
+
+# Every Mermaid diagram darwin writes and ships, parsed by mermaid itself
+# (tests/web: npm packages that .ci/setup installs).
+add_test(NAME mermaid_parses_diagrams
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/mermaid_test.sh
+                 $<TARGET_FILE:darwin> ${PROJECT_SOURCE_DIR})
+set_tests_properties(mermaid_parses_diagrams PROPERTIES TIMEOUT 180)
+
 # Supervision in a real node process (darwin.debug.faults).
 add_test(NAME escalation_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/escalation_test.sh

@@ -24,8 +24,11 @@ std::string display_name(const std::string& actor) {
 
 namespace {
 
+// The node an actor lives on: NAME#ID@NODE, where NAME may carry its own
+// '@' (a remote front: "world@perception#13@cognition" lives on cognition).
 std::string node_of(const std::string& actor, const std::string& fallback) {
-  auto at = actor.find('@');
+  const auto hash = actor.rfind('#');
+  const auto at = actor.find('@', hash == std::string::npos ? 0 : hash);
   return at == std::string::npos ? fallback : actor.substr(at + 1);
 }
 
@@ -135,10 +138,10 @@ std::string mermaid_text(const std::string& s, std::size_t max_len = 60) {
       out += ' ';
       break;
     case '<':
-      out += "&lt;";
+      out += "#lt;";
       break;
     case '>':
-      out += "&gt;";
+      out += "#gt;";
       break;
     default:
       out += c;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <string>
 #include <unistd.h>
 
@@ -103,6 +104,20 @@ TEST_CASE("perfetto output links each request to its response", "[io][trace]") {
   CHECK(starts == 1);
   CHECK(finishes == 1);
   CHECK(threads == 2);
+  // A remote front (NAME@PEER#ID@NODE) lives on NODE: one process per node.
+  std::vector<trace_record> fronts = {
+    {1000, "cognition", "observer#1@cognition", "world@perception#13@cognition",
+     "grab_atom", "request", "cognition/1/1", ""},
+    {2000, "perception", "world@cognition#4@perception", "world#2@perception",
+     "grab_atom", "request", "perception/1/1", ""},
+  };
+  std::set<std::string> processes;
+  const auto fronts_doc = nlohmann::json::parse(io::to_perfetto(fronts));
+  for (auto& ev : fronts_doc.at("traceEvents"))
+    if (ev.at("ph") == "M" && ev.at("name") == "process_name")
+      processes.insert(ev.at("args").at("name").get<std::string>());
+  CHECK(processes
+        == std::set<std::string>{"node cognition", "node perception"});
 }
 
 TEST_CASE("mermaid output draws requests, responses and events",
@@ -122,6 +137,11 @@ TEST_CASE("mermaid output draws requests, responses and events",
   CHECK(md.find("a2-->>a1:") != std::string::npos);
   CHECK(md.find("Note over a2: restart") != std::string::npos);
   CHECK(md.find("a;b") == std::string::npos); // ';' ends a Mermaid line
+  // '<' and '>' as Mermaid's entity codes (HTML's end the line at ';').
+  rs[0].content = "std::vector<int>";
+  md = io::to_mermaid(rs);
+  CHECK(md.find("std::vector#lt;int#gt;") != std::string::npos);
+  CHECK(md.find("&lt;") == std::string::npos);
   CHECK(io::display_name("pmp~1#12@cell") == "pmp~1@cell");
 }
 
