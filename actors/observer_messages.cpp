@@ -52,6 +52,9 @@ seen_of(const scene& s, const std::map<std::string, io::object_model>& models) {
     if (auto m = models.find(o.object_class); m != models.end()) {
       x.size_m = m->second.size;
       x.grasp_m = m->second.grasp;
+      const Eigen::Isometry3d pose = from_pose(o.X_world_object);
+      for (const auto& h : m->second.holes)
+        x.holes_m.push_back(pose * h);
     }
     seen.push_back(std::move(x));
   }

@@ -248,6 +248,16 @@ std::optional<command> goal::on_plan(const plan_result& p) {
                          + p.why + ")"
                      : "no relevant memory for '" + verb_word(f.action) + " "
                          + f.noun + "' (" + p.why + ")");
+  // The user's goal whose effect holds already is done at once: nothing
+  // to do, nothing to ask, nothing learnt.
+  if (!after_failure && frames_.size() == 1) {
+    if (const auto why = already_done(p); !why.empty()) {
+      state_ = state::done;
+      say(report::kind::done,
+          verb_word(f.action) + " " + f.noun + " already done: " + why);
+      return std::nullopt;
+    }
+  }
   f.plan = p;
   f.step = 0;
   f.sent.insert(f.sent.end(), p.sources.begin(), p.sources.end());
@@ -718,6 +728,49 @@ std::string goal::noun_of(const std::vector<int>& code) const {
       return n.word;
   }
   return {};
+}
+
+std::string goal::already_done(const plan_result& p) const {
+  const plan_step* last = nullptr;
+  for (const auto& s : p.steps)
+    if (s.action != act::terminate && !s.sub_goal)
+      last = &s;
+  if (last == nullptr || last->objects.empty())
+    return {};
+  const std::string noun = noun_of(last->objects[0]);
+  if (last->action == act::grasp) {
+    const auto* held = holding_ ? bound_id(held_) : nullptr;
+    if (held != nullptr && lower(held->kind) == lower(noun))
+      return held_ + " is in the gripper";
+    return {};
+  }
+  if (last->action != act::align_insert || last->objects.size() < 2)
+    return {};
+  const std::string target = noun_of(last->objects[1]);
+  // A part whose frame (its bottom's centre) sits below a hole's entry,
+  // on its axis within the hole's clearance.
+  for (const auto& part : seen_) {
+    if (lower(part.kind) != lower(noun))
+      continue;
+    for (const auto& t : seen_) {
+      if (lower(t.kind) != lower(target))
+        continue;
+      for (std::size_t k = 0; k < t.holes_m.size(); ++k) {
+        const Eigen::Vector3d d = part.at_m - t.holes_m[k];
+        if (d.head<2>().norm() <= o_.inserted_within_m
+            && d.z() < -o_.inserted_within_m)
+          return part.id + " is in hole " + std::to_string(k) + " of " + t.id;
+      }
+    }
+  }
+  return {};
+}
+
+const seen_object* goal::bound_id(const std::string& id) const {
+  for (const auto& s : seen_)
+    if (s.id == id)
+      return &s;
+  return nullptr;
 }
 
 const seen_object* goal::bound(const std::string& noun) const {

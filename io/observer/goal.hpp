@@ -51,6 +51,8 @@ struct seen_object {
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   /// Where the fingers close on it, in its own frame (zero: not known).
   Eigen::Vector3d grasp_m = Eigen::Vector3d::Zero();
+  /// Its holes' entries where it is (world frame; none: no holes known).
+  std::vector<Eigen::Vector3d> holes_m;
 };
 
 /// The plan types are the memory's own (neural/memory/planner.hpp): a
@@ -165,6 +167,10 @@ struct goal_options {
   double place_from_target_m = 0.08;
   double place_clearance_m = 0.02;
   double set_down_m = 0.002;
+  /// A part counts as inserted (a goal whose effect holds is done at once)
+  /// when vision sees its frame this close to a hole's axis and this far
+  /// below the hole's entry.
+  double inserted_within_m = 0.003;
   /// `push`: the stroke's direction (world, horizontal) and length. The
   /// default runs sideways (+y): a stroke towards the robot ends where an
   /// industrial arm can no longer point its tool down so low (the TX90L
@@ -291,6 +297,11 @@ private:
   static bool is_primitive(int action);
   std::string noun_of(const std::vector<int>& code) const;
   const seen_object* bound(const std::string& noun) const;
+  const seen_object* bound_id(const std::string& id) const;
+  /// What already holds of plan `p`'s effect (its last action: an object
+  /// in the hand, a part in a hole of its target), said for people; empty
+  /// when it does not hold yet.
+  std::string already_done(const plan_result& p) const;
   std::string verb_word(int action) const;
   std::string step_text(const plan_step& s) const;
   void say(report::kind k, std::string text, bool ok = true,

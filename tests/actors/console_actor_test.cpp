@@ -84,6 +84,18 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
       CHECK(con.results[1].ok);
     }
   }
+  WHEN("the goal is typed again once it is done") {
+    con.type(n, "asm comf");
+    const auto again = con.type(n, "asm comf");
+    THEN("it is done at once: the fuse is in the stand, nothing is asked") {
+      CHECK_THAT(again, Catch::Contains("asm comf already done: fuse#1 is in "
+                                        "hole"));
+      CHECK_THAT(again, !Catch::Contains("grasp"));
+      CHECK_THAT(again, !Catch::Contains("1 or 0"));
+      REQUIRE(con.results.size() == 2);
+      CHECK(con.results[1].ok);
+    }
+  }
   WHEN("lines are malformed") {
     const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "error: empty line: type a command ('help' lists them) or a goal "

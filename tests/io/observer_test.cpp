@@ -423,3 +423,33 @@ TEST_CASE("observer: manual 5.2, a single known verb runs its primitive when "
   CHECK(slips.g.now() == state::failed);
   CHECK_THAT(slips.g.reason(), Catch::Contains("after grsp fuse failed"));
 }
+
+TEST_CASE("observer: a goal whose effect holds already is done at once",
+          "[observer]") {
+  // The fuse sits in hole 1 of the stand (its frame, the bottom's centre,
+  // 12 mm below the entry), as vision sees an inserted fuse.
+  cell in({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
+  in.scene[1].holes_m = {{0.56, 0.17, 0.04}, {0.60, 0.17, 0.04}};
+  in.scene[0].at_m = {0.601, 0.169, 0.028};
+  in.run(in.g.start("asm", {"comf"}));
+  CHECK(in.g.now() == state::done);
+  // Looked, planned, and nothing else: no grasp, no help asked.
+  CHECK(in.kinds() == std::vector<kind>{kind::look, kind::ask_plan});
+  const auto reports = in.g.take_reports();
+  REQUIRE_FALSE(reports.empty());
+  CHECK(reports.back().what == report::kind::done);
+  CHECK_THAT(reports.back().text,
+             Catch::Contains("asm comf already done: fuse#1 is in hole 1 of "
+                             "stan#1"));
+  CHECK_FALSE(in.g.learnt());
+  // Beside the hole (5 mm off its axis), or above it: not done, it runs.
+  for (const Eigen::Vector3d at : {Eigen::Vector3d{0.605, 0.169, 0.028},
+                                   Eigen::Vector3d{0.60, 0.17, 0.045}}) {
+    cell out({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
+    out.scene[1].holes_m = {{0.60, 0.17, 0.04}};
+    out.scene[0].at_m = at;
+    out.run(out.g.start("asm", {"comf"}));
+    CHECK(out.g.now() == state::done);
+    CHECK(out.kinds().size() > 2);
+  }
+}
