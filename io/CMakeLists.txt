@@ -54,6 +54,7 @@ add_library(darwin_io STATIC
   vision/camera.cpp
   vision/render.cpp
   vision/detect.cpp
+  vision/held_part.cpp
   vision/pose_error.cpp
   vision/calibrate.cpp
   vision/openni.cpp

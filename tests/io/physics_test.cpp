@@ -12,6 +12,7 @@
 #include "io/robot/posture.hpp"
 #include "io/vision/camera.hpp"
 #include "io/vision/detect.hpp"
+#include "io/vision/held_part.hpp"
 #include "io/vision/pose_error.hpp"
 #include "io/vision/render.hpp"
 #include "io/world/cell_model.hpp"
@@ -217,4 +218,60 @@ TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
       CHECK(s.error.rotation_deg < 3.5);
     }
   }
+}
+
+TEST_CASE("physics: the held fuse's tip from the faces vision sees",
+          "[io][physics]") {
+  const auto cam = io::load_camera(io::camera_path("carmine_front"));
+  std::vector<double> side_mm, table_side_mm;
+  for (unsigned seed = 0; seed < 6; ++seed) {
+    auto w = io::load_scene("fuse_box", seed);
+    auto c = io::open_mujoco_cell(w);
+    const Eigen::Vector3d g = grasp_point(*c, "fuse#1");
+    const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
+    go(*c, g + Eigen::Vector3d{0, 0, 0.06}, across);
+    go(*c, g, across, 0.6);
+    REQUIRE(c->close_gripper().holding);
+    const auto& stan = c->object("stan#1");
+    const Eigen::Vector3d entry = stan.pose * c->model("stan").holes[0];
+    // Turned along the hole, as align turns it, 6 mm above the entry.
+    go(*c, entry + Eigen::Vector3d{0, 0, 0.006 + 0.012},
+       yaw_of(stan.pose) + M_PI / 2, 1.5);
+    io::render_options o;
+    o.seed = seed + 1;
+    const auto f = c->grab(cam, o);
+    const auto& m = c->model("fuse");
+    const Eigen::Vector3d truth = c->object("fuse#1").pose.translation();
+    // What align knows: the fuse along the hole, below the tool point by
+    // its grasp height; the body model 3 mm off.
+    const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(yaw_of(stan.pose), Eigen::Vector3d::UnitZ()).matrix();
+    const Eigen::Vector3d predicted = c->tool().translation()
+                                      - Eigen::Vector3d{0, 0, m.grasp.z()}
+                                      + Eigen::Vector3d{0.002, -0.002, 0.001};
+    const auto e = io::locate_held_part(f, m, R, predicted);
+    INFO("seed " << seed << ": " << e.points << " points, " << e.face_axes
+                 << " faces; " << e.why);
+    REQUIRE(e.found);
+    const Eigen::Vector3d d = e.tip - truth;
+    side_mm.push_back(d.head<2>().norm() * 1e3);
+    // The table-top pipeline on the same frame, for comparison.
+    double best = 1e9;
+    for (const auto& x : io::detect(f, c->models()))
+      if (x.kind == "fuse" && x.has_pose)
+        best = std::min(best, (x.pose.translation() - truth).head<2>().norm());
+    table_side_mm.push_back(best * 1e3);
+    UNSCOPED_INFO("seed " << seed << ": held-part fit " << side_mm.back()
+                          << " mm sideways (z " << d.z() * 1e3
+                          << " mm), detect " << table_side_mm.back() << " mm; "
+                          << e.points << " points, " << e.face_axes
+                          << " faces, " << e.extent_axes << " extents");
+    // Measured: 0.17-0.53 mm sideways where the table-top pipeline was
+    // 1.3-7.6 mm off or found nothing; the bottom 0.4-2.3 mm high (its edge
+    // pixels drop out).
+    CHECK(side_mm.back() < 0.8);
+    CHECK(std::abs(d.z()) < 0.003);
+  }
+  std::sort(side_mm.begin(), side_mm.end());
+  CHECK(side_mm[side_mm.size() / 2] < 0.5);
 }

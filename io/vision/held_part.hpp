@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// A part held in the fingers, seen by the cell's camera: only some of its
+/// faces show (the pads and the palm hide the rest), so the table-top
+/// pipeline (io/vision/detect.hpp), which reads an object's footprint from
+/// its top face, places it millimetres off. Here the part's box, of the
+/// model's size at the orientation the robot holds it in, is fitted to the
+/// pixels of its colour near where the body model puts it: each side face
+/// turned to the camera pins the box along its normal (the median of the
+/// points on it); along an axis whose face is seen edge-on, the faces
+/// across it show the part's length, whose middle pins it; the lowest
+/// points pin its bottom. For align's closed loop
+/// in the physics cell (docs/physics.md).
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "io/vision/render.hpp"
+#include "io/world/world.hpp"
+
+namespace darwin::io {
+
+struct held_part_estimate {
+  bool found = false;
+  /// The part's frame (the centre of its bottom face), base frame.
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+  int points = 0;      ///< of its colour, near the prediction
+  int face_axes = 0;   ///< side faces that pinned it (0-2)
+  int extent_axes = 0; ///< axes pinned by the length the faces across show
+  std::string why;     ///< when not found
+};
+
+struct held_part_options {
+  double search_m = 0.03;         ///< around the predicted box
+  double chroma_tolerance = 0.06; ///< as detect's
+  double face_band_m = 0.0015;    ///< points this close to a face's extreme
+  int min_points = 12;
+};
+
+/// The held part of model `m` whose orientation is `R` (base frame) and
+/// whose frame the body model puts at `predicted_tip`.
+held_part_estimate locate_held_part(const rgbd_frame& f, const object_model& m,
+                                    const Eigen::Matrix3d& R,
+                                    const Eigen::Vector3d& predicted_tip,
+                                    const held_part_options& o = {});
+
+} // namespace darwin::io
