@@ -18,6 +18,7 @@
 #include "io/robot/robot_config.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/frame_source.hpp"
+#include "io/vision/held_part.hpp"
 
 namespace darwin {
 
@@ -50,33 +51,73 @@ std::vector<object_pose> poses_of(const io::rgbd_frame& f,
   return out;
 }
 
+// The held part in frame `f`; throws io::coded_error saying why not.
+object_pose held_of(const io::rgbd_frame& f, const vision_bundle& b,
+                    const held_query& q) {
+  auto m = b.models.find(q.object_class);
+  if (m == b.models.end())
+    throw io::coded_error(errc::not_supported,
+                          "vision knows no model of '" + q.object_class + "'");
+  const Eigen::Matrix3d R =
+    Eigen::AngleAxisd(q.yaw_rad, Eigen::Vector3d::UnitZ()).matrix();
+  const auto e = io::locate_held_part(
+    f, m->second, R,
+    Eigen::Vector3d{q.predicted_m.x, q.predicted_m.y, q.predicted_m.z});
+  if (!e.found)
+    throw io::coded_error(errc::not_found, "vision does not see the held "
+                                             + q.object_class + ": " + e.why);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = R;
+  pose.translation() = e.tip;
+  return object_pose{"", q.object_class, to_pose(pose),
+                     (e.face_axes + e.extent_axes) / 2.0,
+                     io::trace_sink::now_ns()};
+}
+
+// Grabs a frame (the source's, or the world's) and answers what `use`
+// makes of it (its io::coded_error as the error).
+template <class T, class Use>
+caf::result<T> with_frame(vision_impl* self,
+                          std::shared_ptr<const vision_bundle> bundle,
+                          Use use) {
+  if (bundle->source) {
+    // A blocking grab, within the source's deadline.
+    try {
+      return use(bundle->source->grab(), *bundle);
+    } catch (const io::coded_error& e) {
+      return make_error(e.code(), e.what());
+    }
+  }
+  auto rp = self->make_response_promise<T>();
+  ask_service<svc::world>(
+    self, rp, errc::unavailable, "vision needs the world service for frames",
+    [rp, bundle, use](rgbd_image& img) mutable {
+      try {
+        rp.deliver(use(from_message(img, bundle->cam), *bundle));
+      } catch (const io::coded_error& e) {
+        rp.deliver(make_error(e.code(), e.what()));
+      } catch (const std::exception& e) {
+        rp.deliver(make_error(errc::invalid_argument, e.what()));
+      }
+    },
+    grab_atom::value);
+  return rp;
+}
+
 vision_actor::behavior_type vision_behavior(vision_impl* self,
-                                            node_context_ptr ctx) {
+                                            node_context_ptr) {
   return {
     [self](ping_atom) { return self->state.info; },
-    [self, ctx](detect_atom) -> caf::result<std::vector<object_pose>> {
-      auto bundle = self->state.bundle;
-      if (bundle->source) {
-        // A blocking grab, within the source's deadline.
-        try {
-          return poses_of(bundle->source->grab(), *bundle);
-        } catch (const io::frame_error& e) {
-          return make_error(e.code(), e.what());
-        }
-      }
-      auto rp = self->make_response_promise<std::vector<object_pose>>();
-      ask_service<svc::world>(
-        self, rp, errc::unavailable,
-        "vision needs the world service for frames",
-        [rp, bundle](rgbd_image& img) mutable {
-          try {
-            rp.deliver(poses_of(from_message(img, bundle->cam), *bundle));
-          } catch (const std::exception& e) {
-            rp.deliver(make_error(errc::invalid_argument, e.what()));
-          }
-        },
-        grab_atom::value);
-      return rp;
+    [self](detect_atom) -> caf::result<std::vector<object_pose>> {
+      return with_frame<std::vector<object_pose>>(self, self->state.bundle,
+                                                  poses_of);
+    },
+    [self](const held_query& q) -> caf::result<object_pose> {
+      return with_frame<object_pose>(
+        self, self->state.bundle,
+        [q](const io::rgbd_frame& f, const vision_bundle& b) {
+          return held_of(f, b, q);
+        });
     },
   };
 }

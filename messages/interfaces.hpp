@@ -95,7 +95,9 @@ using align_actor = caf::typed_actor<
 
 /// RGB-D grabber -> 2D detection -> 6D pose.
 using vision_actor = caf::typed_actor<
-  ping_iface, caf::replies_to<detect_atom>::with<std::vector<object_pose>>>;
+  ping_iface, caf::replies_to<detect_atom>::with<std::vector<object_pose>>,
+  // The part in the fingers, fitted to the faces the camera sees.
+  caf::replies_to<held_query>::with<object_pose>>;
 
 /// The simulated cell: loads scenes, renders what its camera sees.
 using world_actor = caf::typed_actor<

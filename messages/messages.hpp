@@ -496,6 +496,21 @@ typename Inspector::result_type inspect(Inspector& f, object_pose& x) {
            x.X_world_object, x.confidence, x.stamp_ns);
 }
 
+/// Where the part held in the fingers is (vision's held-part fit,
+/// io/vision/held_part.hpp): its kind, where the body model puts its frame,
+/// and its yaw (it hangs upright in a tool-down grip).
+struct held_query {
+  std::string object_class;
+  vec3 predicted_m;
+  double yaw_rad = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, held_query& x) {
+  return f(caf::meta::type_name("held_query"), x.object_class, x.predicted_m,
+           x.yaw_rad);
+}
+
 /// The observer's PlaceMap: what is where now, and what changed since the
 /// last look ("appeared fuse#1", "moved stan#1 12.3 mm", "vanished
 /// fuse#2").

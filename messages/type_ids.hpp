@@ -68,5 +68,6 @@ CAF_ADD_TYPE_ID(darwin, (darwin::align_report))
 CAF_ADD_TYPE_ID(darwin, (darwin::peer_hello))
 CAF_ADD_TYPE_ID(darwin, (darwin::peer_status))
 CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::peer_status>))
+CAF_ADD_TYPE_ID(darwin, (darwin::held_query))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

@@ -109,17 +109,29 @@ held_part_estimate locate_held_part(const rgbd_frame& f, const object_model& m,
       ++out.extent_axes;
     }
   }
-  // The bottom: the lowest points (their 5th percentile band).
+  // The bottom: seen from the side, the lowest points (their 5th
+  // percentile band); from above, where the sides hardly show, the top
+  // face (the 95th percentile band) less the part's height.
   std::vector<double> z;
   for (const auto& x : q)
     z.push_back(x.z());
   std::sort(z.begin(), z.end());
-  const double low = z[static_cast<std::size_t>(0.05 * (z.size() - 1))];
-  std::vector<double> bottom;
-  for (double x : z)
-    if (x <= low + o.face_band_m)
-      bottom.push_back(x);
-  t.z() = median_of(bottom);
+  const double elevation =
+    std::atan2(to_cam.z(), to_cam.head<2>().norm()) * 180 / M_PI;
+  std::vector<double> band;
+  if (elevation < o.overhead_deg) {
+    const double low = z[static_cast<std::size_t>(0.05 * (z.size() - 1))];
+    for (double x : z)
+      if (x <= low + o.face_band_m)
+        band.push_back(x);
+    t.z() = median_of(band);
+  } else {
+    const double high = z[static_cast<std::size_t>(0.95 * (z.size() - 1))];
+    for (double x : z)
+      if (x >= high - o.face_band_m)
+        band.push_back(x);
+    t.z() = median_of(band) - m.size.z();
+  }
   out.tip = predicted_tip + R * t;
   out.found = true;
   return out;

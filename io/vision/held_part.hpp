@@ -9,8 +9,8 @@
 /// turned to the camera pins the box along its normal (the median of the
 /// points on it); along an axis whose face is seen edge-on, the faces
 /// across it show the part's length, whose middle pins it; the lowest
-/// points pin its bottom. For align's closed loop
-/// in the physics cell (docs/physics.md).
+/// points pin its bottom (the top face, from a camera above it). For align's
+/// closed loop in the physics cell (docs/physics.md).
 
 #include <string>
 
@@ -37,6 +37,9 @@ struct held_part_options {
   double chroma_tolerance = 0.06; ///< as detect's
   double face_band_m = 0.0015;    ///< points this close to a face's extreme
   int min_points = 12;
+  /// A camera higher above the part than this (deg) sees its top, not its
+  /// sides: the bottom is the top face less the part's height.
+  double overhead_deg = 65;
 };
 
 /// The held part of model `m` whose orientation is `R` (base frame) and
