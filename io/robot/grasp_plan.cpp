@@ -39,11 +39,18 @@ std::optional<double> wrist_for_closing(const robot_config& r,
   const double now = closing_yaw(r, q);
   const double slope = std::remainder(closing_yaw(r, d) - now, 2 * M_PI) / 0.1;
   const double turn = std::remainder(yaw - now, M_PI) / slope;
-  const auto& j = r.chain.joints()[static_cast<std::size_t>(w)];
+  // Within the range the body schema was sampled in (the PMP refuses a
+  // wrist angle outside it).
+  const double lower = r.sample_lower.size() == q.size()
+                         ? r.sample_lower[w]
+                         : r.chain.joints()[w].lower;
+  const double upper = r.sample_upper.size() == q.size()
+                         ? r.sample_upper[w]
+                         : r.chain.joints()[w].upper;
   std::optional<double> best;
   for (double t : {turn, turn + M_PI, turn - M_PI}) {
     const double v = q[w] + t;
-    if (v < j.lower || v > j.upper)
+    if (v < lower || v > upper)
       continue;
     if (!best || std::abs(v - q[w]) < std::abs(*best - q[w]))
       best = v;

@@ -50,7 +50,8 @@ double closing_yaw(const robot_config& r, const Eigen::VectorXd& q);
 
 /// The wrist joint's value (pmp.wrist_joint) that turns the fingers at
 /// joints `q` to close along `yaw` (mod pi: the two fingers are alike),
-/// inside the joint's limits and nearest its value now. nullopt without a
+/// inside the range its body schema was sampled in and nearest its value
+/// now. nullopt without a
 /// wrist joint, when the flange does not point down (the wrist would not
 /// turn the fingers about the vertical) or when neither turn is inside the
 /// limits.

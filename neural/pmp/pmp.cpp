@@ -187,15 +187,30 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
   if ((r.lo.array() > r.hi.array()).any())
     throw std::invalid_argument("run_pmp: joint range narrower than margin");
   r.rest = rest.cwiseMax(r.lo).cwiseMin(r.hi);
-  if (goal.has_wrist) {
-    if (params.wrist_joint < 0 || params.wrist_joint >= n)
-      throw std::invalid_argument("run_pmp: this robot has no wrist joint "
-                                  "configured for the wrist orientation");
-    r.rest[params.wrist_joint] = std::clamp(
-      goal.wrist, r.lo[params.wrist_joint], r.hi[params.wrist_joint]);
+  double wrist0 = 0, wrist_goal = 0;
+  // A tool-down reach without a wrist goal keeps the wrist where it is (it
+  // turns the tool about its own axis only: the comfort field would turn
+  // it back to rest for nothing, and slowly).
+  const bool drive_wrist =
+    goal.has_wrist
+    || (goal.tool_down && params.wrist_joint >= 0 && params.wrist_joint < n);
+  if (goal.has_wrist && (params.wrist_joint < 0 || params.wrist_joint >= n))
+    throw std::invalid_argument("run_pmp: this robot has no wrist joint "
+                                "configured for the wrist orientation");
+  if (drive_wrist) {
+    wrist0 = std::clamp(q0[params.wrist_joint], r.lo[params.wrist_joint],
+                        r.hi[params.wrist_joint]);
+    wrist_goal = goal.has_wrist
+                   ? std::clamp(goal.wrist, r.lo[params.wrist_joint],
+                                r.hi[params.wrist_joint])
+                   : wrist0;
+    r.rest[params.wrist_joint] = wrist_goal;
   }
   r.A = params.admittance.size() == n ? params.admittance
                                       : Eigen::VectorXd::Ones(n);
+  // A driven wrist follows its goal, not the task.
+  if (drive_wrist)
+    r.A[params.wrist_joint] = 0;
   r.q = q0.cwiseMax(r.lo).cwiseMin(r.hi);
   if (goal.tool_down) {
     if (params.tool_down.empty())
@@ -238,6 +253,13 @@ pmp_result run_pmp(body_model& model, const pmp_params& params,
         xv = goal.target;
     }
     r.blend = 1.0 - time_base::xi(tbg.z(t + dt));
+    // The wrist turns along the time base, smoothly (the task leaves it
+    // alone): pulled by the comfort field it would turn fastest in the
+    // first steps, and posture control would slow the whole motion to that
+    // rate.
+    if (drive_wrist)
+      r.q[params.wrist_joint] =
+        wrist0 + (wrist_goal - wrist0) * time_base::xi(tbg.z(t + dt));
     r.step(xv);
     if (keep_trajectory)
       res.trajectory.push_back(r.q);
