@@ -4,6 +4,7 @@
 #   darwin_messages  typed messages, CAF core + std only
 #   darwin_neural    neural models, Eigen only (never CAF)
 #   darwin_io        kinematics, world, vision, sockets, files (never CAF)
+#   darwin_physics   the MuJoCo engine of the cell (never CAF)
 #   darwin_actors    one actor per module, supervisors, node launcher
 #   darwin           the executable
 cmake_minimum_required(VERSION 3.18)
@@ -139,6 +140,7 @@ set_target_properties(darwin_arch PROPERTIES EXPORT_NAME arch)
 set_target_properties(darwin_messages PROPERTIES EXPORT_NAME messages)
 set_target_properties(darwin_neural PROPERTIES EXPORT_NAME neural)
 set_target_properties(darwin_io PROPERTIES EXPORT_NAME io)
+set_target_properties(darwin_physics PROPERTIES EXPORT_NAME physics)
 set_target_properties(darwin_pcl PROPERTIES EXPORT_NAME pcl
   INSTALL_RPATH "$ORIGIN")
 set_target_properties(darwin_actors PROPERTIES EXPORT_NAME actors)
@@ -146,7 +148,8 @@ set_target_properties(darwin PROPERTIES
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(darwin_tls_error_queue PROPERTIES
                       EXPORT_NAME tls_error_queue)
-install(TARGETS darwin_arch darwin_messages darwin_neural darwin_io darwin_pcl
+install(TARGETS darwin_arch darwin_messages darwin_neural darwin_io
+                darwin_physics darwin_pcl
                 darwin_actors darwin_tls_error_queue
         EXPORT darwin-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -35,7 +35,7 @@ add_library(darwin_actors STATIC
 darwin_public_headers(darwin_actors)
 darwin_target_settings(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural
-                      darwin_io CAF::core CAF::io CAF::openssl)
+                      darwin_io darwin_physics CAF::core CAF::io CAF::openssl)
 
 # The command line (actors/cli/): one CLI11 application, a file per
 # subcommand; only run.cpp sees CAF (the console, in darwin_actors, is

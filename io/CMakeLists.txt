@@ -4,10 +4,6 @@ find_package(urdfdom REQUIRED)
 find_package(spdlog REQUIRED)
 # Certificates of the TLS links between nodes (io/net/tls.cpp; libssl-dev).
 find_package(OpenSSL REQUIRED)
-# The physics cell (io/world/mujoco_cell.cpp only; libmujoco-dev) and its
-# offscreen renderer, software OpenGL without a display (libosmesa6-dev).
-find_package(mujoco REQUIRED)
-find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
@@ -48,8 +44,6 @@ add_library(darwin_io STATIC
   rpc/line_client.cpp
   rpc/stream_server.cpp
   world/cell.cpp
-  world/cell_model.cpp
-  world/mujoco_cell.cpp
   world/world.cpp
   vision/camera.cpp
   vision/render.cpp
@@ -76,8 +70,7 @@ target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
   PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d
-          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers> mujoco::mujoco
-          ${OSMESA_LIBRARY})
+          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers>)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -123,3 +116,15 @@ if(DARWIN_WITH_OPENNI2)
   target_link_libraries(darwin_io PRIVATE ${OPENNI2_LIBRARY})
   message(STATUS "OpenNI2 grabber: ${OPENNI2_LIBRARY}")
 endif()
+
+# The physics cell (io/world/cell.hpp's mujoco engine) in its own library:
+# MuJoCo (libmujoco-dev) and its offscreen renderer, software OpenGL
+# without a display (libosmesa6-dev, which loads LLVM), only where a world
+# is simulated (the world service, the physics tests and benchmark).
+find_package(mujoco REQUIRED)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+add_library(darwin_physics STATIC world/cell_model.cpp world/mujoco_cell.cpp)
+darwin_public_headers(darwin_physics)
+darwin_target_settings(darwin_physics)
+target_link_libraries(darwin_physics PUBLIC darwin_io
+                      PRIVATE mujoco::mujoco ${OSMESA_LIBRARY})

@@ -53,12 +53,16 @@ darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/openni_test.cpp io/align_test.cpp io/controller_test.cpp
             io/fuzz_test.cpp io/numbers_test.cpp io/backends_test.cpp
             io/observer_test.cpp io/synergy_test.cpp io/learning_test.cpp
-            io/teaching_test.cpp io/child_process_test.cpp
-            io/physics_test.cpp)
+            io/teaching_test.cpp io/child_process_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io)
 darwin_forbid_caf(test_io)
+
+# The physics cell alone (it loads MuJoCo, OSMesa and LLVM).
+darwin_test(test_physics io/physics_test.cpp)
+target_link_libraries(test_physics PRIVATE darwin_physics)
+darwin_forbid_caf(test_physics)
 
 darwin_test(test_messages messages/roundtrip_test.cpp messages/errc_test.cpp)
 target_link_libraries(test_messages PRIVATE darwin_messages)

@@ -97,4 +97,7 @@ SCENARIO("physics: rea fuse reaches over the fuse with the arm in view",
   const auto ps = s.run("rea", "fuse");
   CHECK(ps.back().kind == progress_kind::done);
   CHECK(has_step(ps, "rea", true));
+  // A reach grasps nothing; the fuse is still where vision saw it.
+  CHECK_FALSE(s.grip().holding);
+  CHECK(s.seen("fuse#1").z() < 0.005);
 }

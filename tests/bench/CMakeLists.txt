@@ -47,7 +47,7 @@ target_link_libraries(bench_learning PRIVATE darwin_actors opencv_imgproc
 
 add_executable(bench_physics bench_physics.cpp)
 target_include_directories(bench_physics PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_physics PRIVATE darwin_io)
+target_link_libraries(bench_physics PRIVATE darwin_physics)
 
 add_executable(bench_nodes bench_nodes.cpp)
 target_link_libraries(bench_nodes PRIVATE darwin_actors)
