@@ -3,12 +3,15 @@
 /// RGB-D frames of it, one frame through the vision pipeline, and frames
 /// from a real sensor (no CAF here).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -133,8 +136,21 @@ void add_world(CLI::App& app, action& act) {
   auto set = [&act, o](CLI::App* c, int (*f)(const world_flags&)) {
     c->callback([&act, o, f] { act = [o, f] { return f(*o); }; });
   };
-  const char* scene_help = "a scene in config/scenes (fuse_box, icub_table) "
-                           "or a path";
+  // The shipped scenes, as config/scenes holds them.
+  std::string scenes;
+  {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(
+           io::config_directory() + "/scenes", ec))
+      if (e.path().extension() == ".json" && e.path().stem() != "objects")
+        names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    for (const auto& n : names)
+      scenes += (scenes.empty() ? "" : ", ") + n;
+  }
+  const std::string scene_help =
+    "a scene in config/scenes (" + scenes + ") or a path";
   const char* seed_help = "perturb the scene as it says (0: as written)";
   const char* camera_help = "a camera in config/cameras";
 
