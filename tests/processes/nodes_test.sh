@@ -206,6 +206,20 @@ cognition)
   echo 'memory' >&3
   echo 'restart world' >&3
   echo 'asm comf' >&3
+  # The lost goal's grasp may still be moving the arm when this one starts
+  # (seen under ASan: its close met an empty gripper): then the observer
+  # asks for help, and 1 (the scene is fine now) runs the step again.
+  answered=0
+  for _ in $(seq 900); do
+    grep -qaF "observer: asm comf done" "$tmp/out" && break
+    asked=$(grep -caF "observer asks: I cannot go on with 'asm comf'" \
+      "$tmp/out" || true)
+    if [ "$asked" -gt "$answered" ]; then
+      echo '1' >&3
+      answered=$asked
+    fi
+    sleep 0.1
+  done
   wait_for "observer: asm comf done" "$tmp/out"
   end_launch
   grep -o "memory $tmp/memory: version [0-9]*, [0-9]* episodes" "$tmp/out" \
