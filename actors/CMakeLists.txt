@@ -21,6 +21,7 @@ add_library(darwin_actors STATIC
   robot_io.cpp
   grasp.cpp
   align.cpp
+  align_loop.cpp
   observer.cpp
   observer_learning.cpp
   observer_messages.cpp

@@ -1,8 +1,8 @@
 /// @file
 /// observer (docs/observer.md): one user goal at a time through the pure
 /// core io::observer::goal. This actor only carries the core's commands to
-/// the services (OPC, memory, PMP, grasp, align) and their answers back,
-/// sends the goal's progress to whoever gave it, and keeps its deadline.
+/// the services (OPC, memory, PMP, grasp, align, robot_io) and their answers
+/// back, sends the goal's progress to its client, keeps its deadline.
 
 #include <chrono>
 
@@ -67,8 +67,7 @@ void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
         return g.on_lost(why);
       return g.on_primitive(ob::outcome::failure(code_of(e), why));
     });
-  // A primitive (a grasp, an insertion) makes many requests of its own: it
-  // may take four request timeouts before it counts as lost.
+  // A primitive makes many requests: four request timeouts before it is lost.
   ask<S>(self, ask_options{4 * ctx->request_timeout, errc::none, {}}, on_reply,
          on_error, msgs...);
 }
@@ -125,12 +124,10 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     ask_for_goal<svc::grasp>(self, ctx, true, gripper_done,
                              release_atom::value);
     return;
-  case k::close_hand: {
-    gripper_command close;
-    close.action = gripper_action::close;
-    ask_for_goal<svc::robot_io>(self, ctx, true, gripper_done, close);
+  case k::close_hand:
+    ask_for_goal<svc::robot_io>(self, ctx, true, gripper_done,
+                                gripper_command{gripper_action::close});
     return;
-  }
   case k::align:
     ask_for_goal<svc::align>(
       self, ctx, true,

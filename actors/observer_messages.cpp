@@ -46,9 +46,11 @@ std::vector<ob::seen_object>
 seen_of(const scene& s, const std::map<std::string, io::object_model>& models) {
   std::vector<ob::seen_object> seen;
   for (const auto& o : s.objects) {
-    ob::seen_object x{o.object_id, o.object_class,
-                      from_pose(o.X_world_object).translation(),
-                      2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw)};
+    ob::seen_object x;
+    x.id = o.object_id;
+    x.kind = o.object_class;
+    x.at_m = from_pose(o.X_world_object).translation();
+    x.yaw_rad = 2 * std::atan2(o.X_world_object.qz, o.X_world_object.qw);
     if (auto m = models.find(o.object_class); m != models.end()) {
       x.size_m = m->second.size;
       x.grasp_m = m->second.grasp;

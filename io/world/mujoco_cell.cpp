@@ -534,27 +534,7 @@ private:
   // The release's figures against the nearest free hole, and the physics'
   // verdict: inserted when the part came to rest inside a cavity.
   void judge(const world_object& o, release_outcome& out) const {
-    const Eigen::Vector3d tip = o.pose.translation();
-    const Eigen::Vector3d axis = o.pose.linear().col(2);
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& h : objects_) {
-      const auto& hm = model(h.kind);
-      for (std::size_t k = 0; k < hm.holes.size(); ++k) {
-        const Eigen::Vector3d entry = h.pose * hm.holes[k];
-        const Eigen::Vector3d hole_axis = h.pose.linear().col(2);
-        const Eigen::Vector3d d = tip - entry;
-        const double height = d.dot(hole_axis);
-        const double side = (d - height * hole_axis).norm();
-        if (side >= best)
-          continue;
-        best = side;
-        out.holder = h.id;
-        out.hole = static_cast<int>(k);
-        out.sideways_error_m = side;
-        out.height_m = height;
-        out.angle_rad = std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0));
-      }
-    }
+    nearest_hole(*this, o, false, out);
     if (o.hole >= 0) {
       out.what = release_outcome::kind::inserted;
       out.holder = o.held_by;

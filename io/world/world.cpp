@@ -325,35 +325,7 @@ release_outcome world::open_gripper() {
   o.held_by.clear();
   out.object = o.id;
   const auto& m = model(o.kind);
-  // The fuse's tip is the centre of its bottom face; its axis is its z.
-  const Eigen::Vector3d tip = o.pose.translation();
-  const Eigen::Vector3d axis = o.pose.linear().col(2);
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& h : objects_) {
-    if (h.id == o.id)
-      continue;
-    const auto& hm = model(h.kind);
-    for (std::size_t k = 0; k < hm.holes.size(); ++k) {
-      bool taken = false;
-      for (const auto& x : objects_)
-        taken = taken || (x.held_by == h.id && x.hole == static_cast<int>(k));
-      if (taken)
-        continue;
-      const Eigen::Vector3d entry = point(h, hm.holes[k]);
-      const Eigen::Vector3d hole_axis = h.pose.linear().col(2);
-      const Eigen::Vector3d d = tip - entry;
-      const double height = d.dot(hole_axis);
-      const double side = (d - height * hole_axis).norm();
-      if (side >= best)
-        continue;
-      best = side;
-      out.holder = h.id;
-      out.hole = static_cast<int>(k);
-      out.sideways_error_m = side;
-      out.height_m = height;
-      out.angle_rad = std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0));
-    }
-  }
+  nearest_hole(*this, o, true, out);
   const bool fits = !out.holder.empty()
                     && out.sideways_error_m <= tol_.sideways_m
                     && out.height_m >= -0.002 && out.height_m <= tol_.approach_m
@@ -382,6 +354,41 @@ release_outcome world::open_gripper() {
   out.what = release_outcome::kind::dropped;
   last_release_ = out;
   return out;
+}
+
+void nearest_hole(const cell& c, const world_object& part, bool free_only,
+                  release_outcome& out) {
+  // The part's tip is the centre of its bottom face; its axis is its z.
+  const Eigen::Vector3d tip = part.pose.translation();
+  const Eigen::Vector3d axis = part.pose.linear().col(2);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& h : c.objects()) {
+    if (h.id == part.id)
+      continue;
+    const auto& hm = c.model(h.kind);
+    for (std::size_t k = 0; k < hm.holes.size(); ++k) {
+      bool taken = false;
+      for (const auto& x : c.objects())
+        taken = taken
+                || (x.id != part.id && x.held_by == h.id
+                    && x.hole == static_cast<int>(k));
+      if (free_only && taken)
+        continue;
+      const Eigen::Vector3d entry = h.pose * hm.holes[k];
+      const Eigen::Vector3d hole_axis = h.pose.linear().col(2);
+      const Eigen::Vector3d d = tip - entry;
+      const double height = d.dot(hole_axis);
+      const double side = (d - height * hole_axis).norm();
+      if (side >= best)
+        continue;
+      best = side;
+      out.holder = h.id;
+      out.hole = static_cast<int>(k);
+      out.sideways_error_m = side;
+      out.height_m = height;
+      out.angle_rad = std::acos(std::clamp(axis.dot(hole_axis), -1.0, 1.0));
+    }
+  }
 }
 
 Eigen::VectorXd world::run(const timed_trajectory& tr, double* max_track_rad) {

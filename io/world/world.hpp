@@ -222,6 +222,13 @@ private:
   faults faults_;
 };
 
+/// The hole of the cell's objects nearest `part`'s tip (the centre of its
+/// bottom face), sideways in the hole's plane; only holes nothing sits in
+/// when `free_only`. Fills out's holder, hole, sideways error, height and
+/// angle (both engines' releases report these).
+void nearest_hole(const cell& c, const world_object& part, bool free_only,
+                  release_outcome& out);
+
 /// Object models from a JSON file (config/scenes/objects.json).
 std::map<std::string, object_model> load_object_models(const std::string& path);
 

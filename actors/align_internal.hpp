@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// align's state and its closed loop (actors/align_loop.cpp: move, measure,
+/// correct, descend, release), shared with the service's handlers
+/// (actors/align.cpp). Only those two files include it.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "actors/acting_common.hpp"
+#include "actors/supervisor.hpp"
+
+namespace darwin::align_internal {
+
+using namespace acting;
+
+struct align_params {
+  double hover_m = 0.006;    ///< fuse tip above the entry while aligning
+  double release_m = 0.002;  ///< fuse tip above the entry when released
+  double aligned_m = 0.0005; ///< sideways offset (vision) counted aligned
+  int max_iterations = 8;
+};
+
+struct align_state {
+  service_info info;
+  std::shared_ptr<const cell_bundle> bundle;
+  align_params params;
+};
+
+using align_impl = traced_actor<align_state, align_actor::base>;
+
+/// One alignment in progress.
+struct align_job {
+  caf::typed_response_promise<align_report> rp;
+  std::string object, target;
+  std::string target_kind, object_kind;
+  Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();
+  int hole = -1;
+  Eigen::Vector3d tcp = Eigen::Vector3d::Zero(); ///< forward model, now
+  std::vector<double> joints;                    ///< the last reach's
+  /// The fingers' closing yaw that lays the held part along the target's x
+  /// (its holes' long side), as it was grasped across.
+  double closing_yaw = 0;
+  double tip_below_tcp = 0; ///< the held object's grasp height
+  bool descended = false;
+  align_report report;
+};
+
+using job_ptr = std::shared_ptr<align_job>;
+
+// Measures the held object against its target through vision, then
+// corrects, descends or releases; delivers the report on j->rp.
+void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j);
+// Executes a correction of the tool point and measures again.
+void align_move(align_impl* self, const node_context_ptr& ctx, job_ptr j,
+                const Eigen::Vector3d& tcp);
+
+} // namespace darwin::align_internal

@@ -1,0 +1,172 @@
+/// @file
+/// align's closed loop (manual 7.3.2): the vision-measured offset from the
+/// held object's tip to the hole entry plus the forward model's position
+/// sets the next PMP goal, until aligned; then it descends and releases.
+
+#include <cmath>
+#include <cstdio>
+
+#include "actors/align_internal.hpp"
+#include "actors/cell_messages.hpp"
+#include "actors/lookup.hpp"
+#include "actors/services.hpp"
+#include "io/robot/align.hpp"
+#include "io/robot/grasp_plan.hpp"
+#include "io/units.hpp"
+
+namespace darwin::align_internal {
+
+void align_move(align_impl* self, const node_context_ptr& ctx, job_ptr j,
+                const Eigen::Vector3d& tcp) {
+  const auto& b = *self->state.bundle;
+  move_tcp(
+    self, ctx, j->rp, b, tcp, j->object, "aligning over " + j->target,
+    [self, ctx, j](pmp_reply& r) {
+      j->tcp = tcp_of(*self->state.bundle, r);
+      j->joints = r.joints_rad;
+      j->report.motion_s += r.motion_s;
+      align_measure(self, ctx, j);
+    },
+    wrist_turning(b, j->joints, j->closing_yaw));
+}
+
+void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
+  gripper(self, ctx, j->rp, gripper_action::open, [j](gripper_state& g) {
+    j->report.released = g.released;
+    j->report.inserted = g.released.outcome == "inserted";
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%s after %u corrections: vision offset %.2f mm sideways, "
+                  "%.1f mm above the entry",
+                  j->report.inserted ? "inserted" : "released, not inserted,",
+                  j->report.iterations, j->report.sideways_m / io::mm,
+                  j->report.height_m / io::mm);
+    j->report.why = buf;
+    j->rp.deliver(j->report);
+  });
+}
+
+// One correction, or the descent, or the release, from where vision sees
+// the target and the held object's tip.
+void align_step(align_impl* self, const node_context_ptr& ctx, job_ptr j,
+                const Eigen::Isometry3d& T, const Eigen::Vector3d& tip) {
+  const auto& b = *self->state.bundle;
+  const auto& P = self->state.params;
+  const auto& m = b.models.at(j->target_kind);
+  const Eigen::Vector3d entry = T * m.holes[static_cast<std::size_t>(j->hole)];
+  const Eigen::Vector3d axis = T.linear().col(2);
+  // The fuse's frame sits at its tip (the centre of its bottom face).
+  const auto off = io::measure_alignment(entry, axis, tip);
+  j->report.sideways_m = off.side.norm();
+  if (j->report.iterations == 0)
+    j->report.first_sideways_m = j->report.sideways_m;
+  j->report.height_m = off.height_m;
+  io::align_tolerance tol;
+  tol.sideways_m = P.aligned_m;
+  const bool aligned =
+    io::is_aligned(off, j->descended ? P.release_m : P.hover_m, tol);
+  if (aligned && j->descended) {
+    align_release(self, ctx, j);
+    return;
+  }
+  // Aligned at the hover height: descend (always allowed); otherwise
+  // correct, within the budget.
+  if (!aligned && static_cast<int>(j->report.iterations) >= P.max_iterations) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "not aligned after %d corrections: vision still sees "
+                  "%.2f mm sideways, %.1f mm above the entry; the fuse is "
+                  "still held",
+                  P.max_iterations, off.side.norm() * 1e3, off.height_m * 1e3);
+    j->report.why = buf;
+    j->rp.deliver(j->report);
+    return;
+  }
+  if (aligned)
+    j->descended = true;
+  ++j->report.iterations;
+  // The measured offset plus where the forward model says the tool is:
+  // the next goal (manual 7.3.2).
+  const Eigen::Vector3d goal = io::next_tool_goal(
+    j->tcp, off, axis, j->descended ? P.release_m : P.hover_m);
+  align_move(self, ctx, j, goal);
+}
+
+void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
+  ask_service<svc::vision>(
+    self, j->rp, errc::unavailable, "align needs vision",
+    [self, ctx, j](std::vector<object_pose>& seen) {
+      const auto& b = *self->state.bundle;
+      // The target: the object of its kind nearest where the OPC had it;
+      // the held object: the one of its kind nearest the tool point.
+      const Eigen::Vector3d predicted =
+        j->tcp - Eigen::Vector3d{0, 0, j->tip_below_tcp};
+      const object_pose *target = nullptr, *held = nullptr;
+      double dt = 0.03, dh = 0.03;
+      for (const auto& o : seen) {
+        const Eigen::Vector3d p{o.X_world_object.p.x, o.X_world_object.p.y,
+                                o.X_world_object.p.z};
+        if (o.object_class == j->target_kind
+            && (p - j->target_pose.translation()).norm() < dt) {
+          dt = (p - j->target_pose.translation()).norm();
+          target = &o;
+        }
+        if (o.object_class == j->object_kind && (p - predicted).norm() < dh) {
+          dh = (p - predicted).norm();
+          held = &o;
+        }
+      }
+      auto not_seen = [j, &seen](const std::string& what,
+                                 const Eigen::Vector3d& where) {
+        std::string sees;
+        for (const auto& o : seen)
+          sees += (sees.empty() ? "" : ", ") + o.object_class + " at "
+                  + io::format_mm(Eigen::Vector3d{o.X_world_object.p.x,
+                                                  o.X_world_object.p.y,
+                                                  o.X_world_object.p.z});
+        j->rp.deliver(
+          make_error(errc::not_found,
+                     "align: vision does not see " + what + " within 30 mm of "
+                       + io::format_mm(where) + " (it sees "
+                       + (sees.empty() ? std::string("nothing") : sees) + ")"));
+      };
+      if (target == nullptr) {
+        not_seen(j->target, j->target_pose.translation());
+        return;
+      }
+      const Eigen::Isometry3d T = from_pose(target->X_world_object);
+      const auto* yaw_from =
+        b.tool_down && b.robot_config ? b.robot_config.get() : nullptr;
+      if (yaw_from == nullptr || j->joints.size() != yaw_from->chain.dof()) {
+        // The table-top pipeline's pose of the held object (the iCub's
+        // hand, or before the first reach's joints are known).
+        if (held == nullptr) {
+          not_seen(j->object, predicted);
+          return;
+        }
+        align_step(self, ctx, j, T,
+                   from_pose(held->X_world_object).translation());
+        return;
+      }
+      // Tool down: the part hangs upright, across the fingers' closing
+      // direction; its box is fitted to the faces the camera sees.
+      held_query q;
+      q.object_class = j->object_kind;
+      q.predicted_m = vec_of(predicted);
+      q.yaw_rad = io::closing_yaw(
+                    *yaw_from, Eigen::Map<const Eigen::VectorXd>(
+                                 j->joints.data(),
+                                 static_cast<Eigen::Index>(j->joints.size())))
+                  - M_PI / 2;
+      ask_service<svc::vision>(
+        self, j->rp, errc::unavailable, "align needs vision",
+        [self, ctx, j, T](object_pose& h) {
+          align_step(self, ctx, j, T,
+                     from_pose(h.X_world_object).translation());
+        },
+        q);
+    },
+    detect_atom::value);
+}
+
+} // namespace darwin::align_internal
