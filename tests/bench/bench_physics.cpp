@@ -53,10 +53,7 @@ double largest(const std::vector<double>& v) {
 
 // Grasps fuse#1 across its thin side; true when the fingers hold it.
 bool grasp_fuse(io::cell& c, double& across) {
-  const Eigen::Vector3d g = grasp_point(c, "fuse#1");
-  across = yaw_of(c.object("fuse#1").pose) + M_PI / 2;
-  go(c, g + Eigen::Vector3d{0, 0, 0.06}, across);
-  go(c, g, across, 0.6);
+  across = down_across(c, "fuse#1");
   return c.close_gripper().holding;
 }
 

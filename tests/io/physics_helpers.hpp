@@ -113,4 +113,14 @@ inline Eigen::Vector3d grasp_point(const io::cell& c, const std::string& id) {
   return o.pose * c.model(o.kind).grasp;
 }
 
+// Down to `id`'s grasp point, the fingers turned across its thin side (its
+// y), from 6 cm above; returns that closing yaw. The fingers stay open.
+inline double down_across(io::cell& c, const std::string& id) {
+  const Eigen::Vector3d g = grasp_point(c, id);
+  const double across = yaw_of(c.object(id).pose) + M_PI / 2;
+  go(c, g + Eigen::Vector3d{0, 0, 0.06}, across);
+  go(c, g, across, 0.6);
+  return across;
+}
+
 } // namespace darwin::test::physics

@@ -82,10 +82,7 @@ SCENARIO("physics: a grasp holds the fuse by friction through a carry",
   auto w = io::load_scene("fuse_box");
   auto c = io::open_mujoco_cell(w);
   const Eigen::Vector3d g = grasp_point(*c, "fuse#1");
-  // Across the fuse's thin side (its y).
-  const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
-  go(*c, g + Eigen::Vector3d{0, 0, 0.06}, across);
-  go(*c, g, across, 0.6);
+  const double across = down_across(*c, "fuse#1");
   WHEN("the fingers close on it") {
     const auto r = c->close_gripper();
     THEN("they stop at its width, pushing: current up") {
@@ -129,9 +126,7 @@ SCENARIO("physics: a fuse let go over a hole goes in only when it fits",
   for (double miss : {0.0, 0.003}) {
     auto c = io::open_mujoco_cell(w);
     const Eigen::Vector3d g = grasp_point(*c, "fuse#1");
-    const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
-    go(*c, g + Eigen::Vector3d{0, 0, 0.06}, across);
-    go(*c, g, across, 0.6);
+    const double across = down_across(*c, "fuse#1");
     REQUIRE(c->close_gripper().holding);
     // The fuse's yaw in the fingers decides the hole's turn: measure it.
     const Eigen::Isometry3d held =
@@ -228,9 +223,7 @@ TEST_CASE("physics: the held fuse's tip from the faces vision sees",
     auto w = io::load_scene("fuse_box", seed);
     auto c = io::open_mujoco_cell(w);
     const Eigen::Vector3d g = grasp_point(*c, "fuse#1");
-    const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
-    go(*c, g + Eigen::Vector3d{0, 0, 0.06}, across);
-    go(*c, g, across, 0.6);
+    const double across = down_across(*c, "fuse#1");
     REQUIRE(c->close_gripper().holding);
     const auto& stan = c->object("stan#1");
     const Eigen::Vector3d entry = stan.pose * c->model("stan").holes[0];
