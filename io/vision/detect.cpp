@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "io/vision/pcl_core.hpp"
@@ -52,13 +53,144 @@ int depth_clusters(const std::vector<Eigen::Vector3d>& pts, double height,
                                       tolerance, 10, labels.data());
 }
 
+// The top face's outline, measured without the depth's noise: its pixels
+// (the top-band points as bright as most of them: a side face is lit
+// differently, and a band of depth cannot tell its upper millimetres from
+// the top), the hole mouths inside filled in, each pixel's ray cut with the
+// plane of the top (the model's height above the table: the depth's own
+// height is biased by its quantisation), weighted by the area it covers
+// there. The centroid and principal axis of that region are the face's
+// centre and yaw: unbiased in an oblique view, where the extremes of noisy
+// points are not (they reach further on the side more points are seen
+// from). Keeps `pose` when the region is not the whole face (occluded or
+// cut by the image's border) or a square's axis is undefined.
+void refine_by_top_face(const rgbd_frame& f, const object_model& m,
+                        const detect_options& o,
+                        const std::vector<Eigen::Vector3d>& pts,
+                        const std::vector<cv::Point>& px, double top,
+                        Eigen::Isometry3d& pose) {
+  std::vector<std::size_t> band;
+  std::vector<double> bright;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    if (std::abs(pts[k].z() - top) < o.top_band_m) {
+      band.push_back(k);
+      const auto& c = f.colour.at<cv::Vec3b>(px[k]);
+      bright.push_back(double(c[0]) + c[1] + c[2]);
+    }
+  if (band.size() < 50)
+    return;
+  std::vector<double> sorted = bright;
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2),
+                   sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  cv::Rect box = cv::boundingRect(px);
+  box.x -= 1, box.y -= 1, box.width += 2, box.height += 2;
+  if (box.x < 1 || box.y < 1 || box.x + box.width >= f.colour.cols - 1
+      || box.y + box.height >= f.colour.rows - 1)
+    return; // at the image's border: the face may be cut
+  cv::Mat face(box.size(), CV_8U, cv::Scalar(0));
+  auto face_lit = [&](const cv::Vec3b& c) {
+    return std::abs(double(c[0]) + c[1] + c[2] - typical)
+           < o.face_brightness * typical;
+  };
+  for (std::size_t i = 0; i < band.size(); ++i)
+    if (std::abs(bright[i] - typical) < o.face_brightness * typical)
+      face.at<uchar>(px[band[i]] - box.tl()) = 255;
+  // Pixels the depth sensor dropped (it drops half of those at a depth
+  // edge: the face's far rim, never the rim it shares with a side face)
+  // are the face's when their colour is: else the outline is eaten on
+  // one side only.
+  const Eigen::Vector3d want = chroma(m.colour);
+  for (int y = 0; y < face.rows; ++y)
+    for (int x = 0; x < face.cols; ++x) {
+      const cv::Point p{x + box.x, y + box.y};
+      if (face.at<uchar>(y, x) || f.depth.at<uint16_t>(p) != 0)
+        continue;
+      const auto& c = f.colour.at<cv::Vec3b>(p);
+      const Eigen::Vector3d rgb{double(c[2]), double(c[1]), double(c[0])};
+      if (face_lit(c) && (chroma(rgb) - want).norm() < o.chroma_tolerance)
+        face.at<uchar>(y, x) = 255;
+    }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(face.clone(), contours, cv::RETR_EXTERNAL,
+                   cv::CHAIN_APPROX_NONE);
+  if (contours.empty())
+    return;
+  std::size_t outline = 0;
+  for (std::size_t c = 1; c < contours.size(); ++c)
+    if (cv::contourArea(contours[c]) > cv::contourArea(contours[outline]))
+      outline = c;
+  face.setTo(0);
+  cv::drawContours(face, contours, int(outline), cv::Scalar(255), cv::FILLED);
+  const double z = o.table_z + m.size.z();
+  const Eigen::Vector3d C = f.cam.base_from_camera.translation();
+  const Eigen::Matrix3d R = f.cam.base_from_camera.linear();
+  auto on_top = [&](double u, double v, Eigen::Vector2d& q) {
+    const Eigen::Vector3d d = R * f.cam.ray(u, v);
+    if (d.z() > -1e-9)
+      return false;
+    q = (C + (z - C.z()) / d.z() * d).head<2>();
+    return true;
+  };
+  double W = 0;
+  Eigen::Vector2d S = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d SS = Eigen::Matrix2d::Zero();
+  for (int y = 0; y < face.rows; ++y)
+    for (int x = 0; x < face.cols; ++x) {
+      if (!face.at<uchar>(y, x))
+        continue;
+      const double u = x + box.x, v = y + box.y;
+      Eigen::Vector2d q, du0, du1, dv0, dv1;
+      if (!on_top(u, v, q) || !on_top(u - 0.5, v, du0)
+          || !on_top(u + 0.5, v, du1) || !on_top(u, v - 0.5, dv0)
+          || !on_top(u, v + 0.5, dv1))
+        return;
+      const Eigen::Vector2d a = du1 - du0, b = dv1 - dv0;
+      const double w = std::abs(a.x() * b.y() - a.y() * b.x());
+      W += w;
+      S += w * q;
+      SS += w * q * q.transpose();
+    }
+  if (W <= 0)
+    return;
+  const Eigen::Vector2d c = S / W;
+  const Eigen::Matrix2d cov = SS / W - c * c.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+  if (es.info() != Eigen::Success)
+    return;
+  // A rectangle's variance along a side of length L is L^2 / 12.
+  const double L1 = std::sqrt(12 * std::max(0.0, es.eigenvalues()[1]));
+  const double L2 = std::sqrt(12 * std::max(0.0, es.eigenvalues()[0]));
+  const double X = std::max(m.size.x(), m.size.y());
+  const double Y = std::min(m.size.x(), m.size.y());
+  if (std::abs(L1 - X) > o.face_size_tolerance * X
+      || std::abs(L2 - Y) > o.face_size_tolerance * Y
+      || std::abs(W - X * Y) > o.face_size_tolerance * X * Y)
+    return; // not the whole face
+  pose.translation().head<2>() = c;
+  if (X - Y < 0.05 * X)
+    return; // a square: the axis is the coarse fit's
+  const Eigen::Vector2d e = es.eigenvectors().col(1);
+  double yaw = std::atan2(e.y(), e.x());
+  if (m.size.y() > m.size.x())
+    yaw += M_PI / 2;
+  // The side the coarse fit (and its hole pattern) chose.
+  const double coarse = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
+  for (double turn : {M_PI, -M_PI})
+    if (std::abs(std::remainder(yaw + turn - coarse, 2 * M_PI))
+        < std::abs(std::remainder(yaw - coarse, 2 * M_PI)))
+      yaw += turn;
+  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+}
+
 // The pose of one object of model m from its points (base frame): the top
 // face's footprint, resting on the table or, for a kind without holes held
 // clearly above its height, placed by that face; the hole pattern picks
 // the 180 degree hypothesis. Leaves d without a pose when the points are
 // not this kind's.
 void place(const rgbd_frame& f, const object_model& m, const detect_options& o,
-           const std::vector<Eigen::Vector3d>& pts, detection& d) {
+           const std::vector<Eigen::Vector3d>& pts,
+           const std::vector<cv::Point>& px, detection& d) {
   const int W = f.colour.cols, H = f.colour.rows;
   // The top face: the points near the highest ones (robust: the 90th
   // percentile of z).
@@ -132,6 +264,8 @@ void place(const rgbd_frame& f, const object_model& m, const detect_options& o,
       y += M_PI;
     pose.linear() = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
   }
+  if (o.refine_top_face && !elevated)
+    refine_by_top_face(f, m, o, pts, px, top, pose);
   d.pose = pose;
   d.has_pose = true;
   const double fit = std::min(wide / m.size.x(), m.size.x() / wide)
@@ -274,10 +408,12 @@ std::vector<detection> detect(const rgbd_frame& frame,
       const detection component = d;
       for (int c = 0; c < clusters; ++c) {
         std::vector<Eigen::Vector3d> pts;
+        std::vector<cv::Point> px;
         cv::Rect box;
         for (std::size_t k = 0; k < all.size(); ++k)
           if (cluster[k] == c) {
             pts.push_back(all[k]);
+            px.push_back(where[k]);
             box = pts.size() == 1 ? cv::Rect(where[k], cv::Size(1, 1))
                                   : (box | cv::Rect(where[k], cv::Size(1, 1)));
           }
@@ -288,7 +424,7 @@ std::vector<detection> detect(const rgbd_frame& frame,
           d.box = box;
           d.pixels = static_cast<int>(pts.size());
         }
-        place(f, m, o, pts, d);
+        place(f, m, o, pts, px, d);
         out.push_back(d);
       }
     }

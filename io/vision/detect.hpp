@@ -52,6 +52,15 @@ struct detect_options {
   /// 0.01 deg and 0.1 mm): the camera file is kept.
   double min_tilt_deg = 0.1;
   double min_shift_m = 0.001;
+  /// Centre and yaw of an object resting on the table from its whole top
+  /// face (its area-weighted centroid and axis on the plane of the top),
+  /// not the extremes of its noisy points: unbiased in oblique views.
+  bool refine_top_face = true;
+  /// Top-face pixels: within this share of the face's typical brightness.
+  double face_brightness = 0.12;
+  /// The region is the whole face when its sides and area are the
+  /// model's within this share; else the coarse footprint stands.
+  double face_size_tolerance = 0.03;
 };
 
 /// The table as the depth shows it, and the camera correction it gives.
