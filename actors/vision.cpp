@@ -4,6 +4,7 @@
 /// source (io/vision/frame_source.hpp), chosen once from
 /// darwin.vision.source.
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 
@@ -19,6 +20,8 @@
 #include "io/vision/detect.hpp"
 #include "io/vision/frame_source.hpp"
 #include "io/vision/held_part.hpp"
+#include "io/log/log.hpp"
+#include "io/vision/render.hpp"
 
 namespace darwin {
 
@@ -32,7 +35,29 @@ struct vision_bundle {
   /// starts (a missing sensor stops it there, naming it) and kept across
   /// restarts of the vision actor.
   std::shared_ptr<io::frame_source> source;
+  /// darwin.vision.record: where frames go ("" none), and the next index
+  /// (shared by the restarts of the actor).
+  std::string record;
+  std::shared_ptr<std::atomic<int>> recorded =
+    std::make_shared<std::atomic<int>>(0);
 };
+
+// With darwin.vision.record, the frame and (when given) what was seen in
+// it; a failure to write is logged, never fails the request.
+void record_frame(const vision_bundle& b, const io::rgbd_frame& f,
+                  const std::vector<io::detection>* seen) {
+  if (b.record.empty())
+    return;
+  const int k = (*b.recorded)++;
+  try {
+    io::write_frame(b.record, k, f);
+    if (seen != nullptr)
+      io::write_picture(b.record + "/seen", k, io::draw_detections(f, *seen));
+  } catch (const std::exception& e) {
+    log::warn("vision: cannot record frame " + std::to_string(k) + " in "
+              + b.record + ": " + e.what());
+  }
+}
 
 struct vision_state {
   service_info info;
@@ -45,7 +70,9 @@ std::vector<object_pose> poses_of(const io::rgbd_frame& f,
                                   const vision_bundle& b) {
   std::vector<object_pose> out;
   const auto stamp = io::trace_sink::now_ns();
-  for (const auto& d : io::detect(f, b.models, b.detect))
+  const auto ds = io::detect(f, b.models, b.detect);
+  record_frame(b, f, &ds);
+  for (const auto& d : ds)
     if (d.has_pose)
       out.push_back({"", d.kind, to_pose(d.pose), d.confidence, stamp});
   return out;
@@ -63,6 +90,7 @@ object_pose held_of(const io::rgbd_frame& f, const vision_bundle& b,
   const auto e = io::locate_held_part(
     f, m->second, R,
     Eigen::Vector3d{q.predicted_m.x, q.predicted_m.y, q.predicted_m.z});
+  record_frame(b, f, nullptr);
   if (!e.found)
     throw io::coded_error(errc::not_found, "vision does not see the held "
                                              + q.object_class + ": " + e.why);
@@ -132,6 +160,7 @@ service_launcher vision_launcher(const node_context_ptr& ctx) {
   // describes (also for a real cell).
   bundle->detect.table_z =
     io::load_table(ctx->options<world_options>().scene).z_m;
+  bundle->record = o.record;
   bundle->source =
     io::open_frame_source(io::parse_frame_source(o.source), bundle->cam,
                           backend_deadline(ctx->request_timeout));

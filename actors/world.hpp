@@ -84,11 +84,20 @@ struct vision_options {
   /// "world" (frames from the world service), a directory of recorded
   /// frames (BOP-like), tcp://HOST:PORT or openni[:URI].
   std::string source = "world";
+  /// A directory: every frame vision uses is written there (BOP-like, as
+  /// a recorded source reads it) with what it saw drawn on it.
+  std::string record;
 
   template <class F>
   void each(F&& f) {
     f(camera, {"vision.camera", "the camera file (config/cameras/NAME or a "
                                 "path)"});
+    f(record, {"vision.record",
+               "a directory: every frame vision uses is written there "
+               "(rgb/, depth/ and scene_camera.json, which "
+               "darwin.vision.source replays) and seen/ with the "
+               "detections drawn (\"\": none; costs a PNG encoding a "
+               "frame)"});
     f(source, {"vision.source",
                "\"world\" (frames from the world service), a directory of "
                "recorded frames, tcp://HOST:PORT (a darwin controller-sim's "

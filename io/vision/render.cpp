@@ -177,6 +177,11 @@ void write_png(const std::string& path, const cv::Mat& img) {
 
 } // namespace
 
+void write_picture(const std::string& dir, int index, const cv::Mat& img) {
+  fs::create_directories(dir);
+  write_png((fs::path(dir) / frame_name(index)).string(), img);
+}
+
 void write_frame(const std::string& dir, int index, const rgbd_frame& f) {
   fs::create_directories(fs::path(dir) / "rgb");
   fs::create_directories(fs::path(dir) / "depth");

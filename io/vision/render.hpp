@@ -47,6 +47,8 @@ cv::Mat sense_depth(const cv::Mat& z, const camera& c,
 /// Writes frame `index` into a BOP-like directory (creating it); atomic per
 /// file. Throws std::runtime_error naming the path.
 void write_frame(const std::string& dir, int index, const rgbd_frame& f);
+/// A picture for people (e.g. draw_detections'), DIR/NNNNNN.png, atomic.
+void write_picture(const std::string& dir, int index, const cv::Mat& img);
 /// Reads frame `index`; throws std::runtime_error naming what is missing
 /// or malformed.
 rgbd_frame read_frame(const std::string& dir, int index);
