@@ -121,7 +121,17 @@ align_actor::behavior_type align_behavior(align_impl* self,
                 entry
                 + Eigen::Vector3d{
                   0, 0, self->state.params.hover_m + j->tip_below_tcp};
-              align_move(self, ctx, j, tcp);
+              // Turned along the hole from the first move on (the held
+              // part's faces then show where the fingers do not cover
+              // them): the turn starts from the arm's joints now.
+              ask_service<svc::robot_io>(
+                self, j->rp, errc::unavailable,
+                "align needs the robot_io service",
+                [self, ctx, j, tcp](joint_state& now) {
+                  j->joints = now.q;
+                  align_move(self, ctx, j, tcp);
+                },
+                state_atom::value);
             },
             scene_atom::value);
         });

@@ -90,11 +90,17 @@ ob::outcome align_outcome(const align_report& r) {
     return ob::outcome::failure(errc::not_converged, r.why);
   std::string why = r.why;
   if (!r.released.outcome.empty()) {
-    char buf[160];
+    // The cell's own verdict (the physics' in a MuJoCo cell: where the
+    // part came to rest), beside the robot's.
+    const double h = r.released.sim_height_m;
+    char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "; simulator: %s %s hole %d, %.2f mm sideways",
+                  "; simulator: %s %s hole %d, its tip %.1f mm %s the entry, "
+                  "%.2f mm off the hole's axis",
                   r.released.outcome.c_str(), r.released.holder.c_str(),
-                  r.released.hole, r.released.sim_sideways_error_m * 1e3);
+                  r.released.hole, std::abs(h) * 1e3,
+                  h < 0 ? "below" : "above",
+                  r.released.sim_sideways_error_m * 1e3);
     why += buf;
   }
   return ob::outcome::success(why);

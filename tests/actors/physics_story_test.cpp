@@ -101,3 +101,28 @@ SCENARIO("physics: rea fuse reaches over the fuse with the arm in view",
   CHECK_FALSE(s.grip().holding);
   CHECK(s.seen("fuse#1").z() < 0.005);
 }
+
+SCENARIO("physics: asm comf inserts the fuse, as the physics judges it",
+         "[observer][story][physics]") {
+  // The manual's 5.1 in the physics cell: memory's plan (pnp, ali, int);
+  // align sees the held fuse between the fingers and the stand's hole in
+  // MuJoCo's frames; the fuse is let go 2 mm above the entry and comes to
+  // rest in the cavity (1.0 mm clearance: 0.5 mm a side) or not.
+  physics_story s{"fuse_box"};
+  const auto ps = s.run("asm", "comf");
+  REQUIRE(ps.back().kind == progress_kind::done);
+  CHECK(has_step(ps, "pnp fuse stan", true));
+  CHECK(has_step(ps, "ali fuse stan", true));
+  // The cell's verdict, in the step's report: where the physics left the
+  // fuse (its tip on the cavity's floor, 12 mm below the entry).
+  std::string verdict;
+  for (const auto& p : ps)
+    if (p.kind == progress_kind::step_done
+        && p.text.find("simulator: ") != std::string::npos)
+      verdict = p.text.substr(p.text.find("simulator: "));
+  CAPTURE(verdict);
+  CHECK_THAT(verdict, Catch::StartsWith("simulator: inserted stan#1"));
+  CHECK_THAT(verdict, Catch::Contains("mm below the entry"));
+  // Let go: the hand holds nothing.
+  CHECK_FALSE(s.grip().holding);
+}
