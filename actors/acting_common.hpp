@@ -4,6 +4,7 @@
 /// actors/align.cpp): what they know of the cell, and the asks they make
 /// of the PMP and robot_io. Internal to the actors layer.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +22,67 @@
 #include "messages/interfaces.hpp"
 
 namespace darwin::acting {
+
+// -- one answer for a request and its retries
+// ----------------------------------
+
+/// The callers of one grasp or align in progress. A retry of the same
+/// request while it runs (the observer's, after a request timeout: "no
+/// answer yet" is not "lost") joins it: the arm moves once, every caller
+/// gets its one answer. Used as the acting helpers' Promise; all on the
+/// service's own actor.
+template <class T>
+class joined_promise {
+public:
+  /// `on_end(answer or nullptr for an error)` runs once, before the callers
+  /// are answered.
+  explicit joined_promise(caf::typed_response_promise<T> first,
+                          std::function<void(const T*)> on_end = {})
+    : c_(std::make_shared<callers>()) {
+    c_->rps.push_back(std::move(first));
+    c_->on_end = std::move(on_end);
+  }
+  joined_promise() : c_(std::make_shared<callers>()) {}
+
+  /// Another caller of the same request, answered with the first.
+  void join(caf::typed_response_promise<T> rp) {
+    c_->rps.push_back(std::move(rp));
+  }
+  std::size_t callers_count() const { return c_->rps.size(); }
+  bool pending() const { return !c_->done; }
+
+  void deliver(T x) {
+    if (end(&x))
+      for (auto& r : take())
+        r.deliver(x);
+  }
+  void deliver(caf::error e) {
+    if (end(nullptr))
+      for (auto& r : take())
+        r.deliver(e);
+  }
+
+private:
+  struct callers {
+    std::vector<caf::typed_response_promise<T>> rps;
+    std::function<void(const T*)> on_end;
+    bool done = false;
+  };
+  bool end(const T* x) {
+    if (c_->done)
+      return false;
+    c_->done = true;
+    if (c_->on_end)
+      c_->on_end(x);
+    return true;
+  }
+  std::vector<caf::typed_response_promise<T>> take() {
+    auto rps = std::move(c_->rps);
+    c_->rps.clear();
+    return rps;
+  }
+  std::shared_ptr<callers> c_;
+};
 
 // -- what grasp and align know of the cell
 // -------------------------------------

@@ -28,6 +28,43 @@ namespace {
 using namespace acting;
 using namespace align_internal;
 
+// A retry of the last insertion, which ended unseen: its report when the
+// OPC sees the object over the hole it went into; else the usual error.
+void answer_inserted(align_impl* self, const job_ptr& j) {
+  ask_service<svc::opc>(
+    self, j->rp, errc::unavailable, "align needs the opc service",
+    [self, j](scene& s) {
+      auto& st = self->state;
+      const auto* o = find_object(s, j->object);
+      const auto* t = find_object(s, j->target);
+      bool there = false;
+      if (o != nullptr && t != nullptr && st.inserted.hole >= 0) {
+        const auto& m = st.bundle->models.at(j->target_kind);
+        const auto h = static_cast<std::size_t>(st.inserted.hole);
+        const Eigen::Vector3d entry =
+          h < m.holes.size() ? from_pose(t->X_world_object) * m.holes[h]
+                             : Eigen::Vector3d::Constant(1e9);
+        there = (from_pose(o->X_world_object).translation() - entry)
+                  .head<2>()
+                  .norm()
+                < 0.005;
+      }
+      if (!there) {
+        st.inserted_key.clear();
+        j->rp.deliver(make_error(errc::invalid_argument,
+                                 "align: the gripper holds nothing; grasp "
+                                   + j->object + " first"));
+        return;
+      }
+      auto r = st.inserted;
+      r.iterations = 0;
+      r.motion_s = 0;
+      r.why = j->object + " is in " + j->target + " already (" + r.why + ")";
+      j->rp.deliver(r);
+    },
+    scene_atom::value);
+}
+
 align_actor::behavior_type align_behavior(align_impl* self,
                                           node_context_ptr ctx) {
   return {
@@ -59,8 +96,29 @@ align_actor::behavior_type align_behavior(align_impl* self,
                           "'" + t.id + "' has holes 0-"
                             + std::to_string(tm->second.holes.size() - 1)
                             + ", not " + std::to_string(t.hole));
+      auto& st = self->state;
+      const std::string key = object + " " + target_spec;
+      const bool busy = st.running && st.running->pending();
+      if (busy && st.running_key != key)
+        return make_error(errc::busy, "align is busy with "
+                                        + st.running_key
+                                        + "; ask again when it has answered");
+      auto caller = self->make_response_promise<align_report>();
+      if (busy) {
+        st.running->join(caller);
+        return caller;
+      }
       auto j = std::make_shared<align_job>();
-      j->rp = self->make_response_promise<align_report>();
+      j->rp = align_promise{caller, [self, key](const align_report* r) {
+                              auto& st = self->state;
+                              st.running.reset();
+                              if (r && r->inserted) {
+                                st.inserted_key = key;
+                                st.inserted = *r;
+                              }
+                            }};
+      st.running_key = key;
+      st.running = j->rp;
       j->object = object;
       j->object_kind = object_kind;
       j->target = t.id;
@@ -72,6 +130,13 @@ align_actor::behavior_type align_behavior(align_impl* self,
       gripper(
         self, ctx, j->rp, gripper_action::stop,
         [self, ctx, j](gripper_state& g) {
+          auto& st = self->state;
+          if (!g.holding && st.inserted_key == st.running_key) {
+            // Inserted by the last alignment and let go: that report, if
+            // vision still sees the object in that hole.
+            answer_inserted(self, j);
+            return;
+          }
           if (!g.holding) {
             j->rp.deliver(make_error(errc::invalid_argument,
                                      "align: the gripper holds nothing; "
@@ -135,7 +200,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
             },
             scene_atom::value);
         });
-      return j->rp;
+      return caller;
     },
   };
 }

@@ -5,6 +5,7 @@
 /// (actors/align.cpp). Only those two files include it.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,17 +25,28 @@ struct align_params {
   int max_iterations = 8;
 };
 
+using align_promise = joined_promise<align_report>;
+
 struct align_state {
   service_info info;
   std::shared_ptr<const cell_bundle> bundle;
   align_params params;
+  /// The alignment in progress ("OBJECT TARGET" and its callers), if any:
+  /// the same request again joins it.
+  std::string running_key;
+  std::optional<align_promise> running;
+  /// The last alignment that inserted its object, and its report: asked
+  /// again while the gripper holds nothing, it is answered with that (a
+  /// retry of an insertion that ended unseen).
+  std::string inserted_key;
+  align_report inserted;
 };
 
 using align_impl = traced_actor<align_state, align_actor::base>;
 
 /// One alignment in progress.
 struct align_job {
-  caf::typed_response_promise<align_report> rp;
+  align_promise rp;
   std::string object, target;
   std::string target_kind, object_kind;
   Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();

@@ -28,9 +28,18 @@ using namespace acting;
 
 // -- grasp --------------------------------------------------------------------
 
+using grasp_promise = joined_promise<gripper_state>;
+
 struct grasp_state {
   service_info info;
   std::shared_ptr<const cell_bundle> bundle;
+  /// The grasp in progress (its object and callers), if any.
+  std::string running_id;
+  std::optional<grasp_promise> running;
+  /// The object this service's last grasp left in the fingers ("" none or
+  /// not known): a grasp of it again, while the fingers still hold, is
+  /// answered at once (a retry of a grasp that ended unseen).
+  std::string held;
 };
 
 using grasp_impl = traced_actor<grasp_state, grasp_actor::base>;
@@ -61,7 +70,7 @@ using steps_ptr = std::shared_ptr<const std::vector<io::grasp_step>>;
 // (with the robot time of the grasp's motions) after the last, or the first
 // failure.
 void run_step(grasp_impl* self, const node_context_ptr& ctx,
-              caf::typed_response_promise<gripper_state> rp,
+              grasp_promise rp,
               std::shared_ptr<const cell_bundle> b, steps_ptr steps,
               std::size_t i, std::string id, gripper_state last,
               double motion_s, std::shared_ptr<std::vector<double>> joints) {
@@ -116,47 +125,86 @@ void run_step(grasp_impl* self, const node_context_ptr& ctx,
   }
 }
 
+// Grasps `id` where the OPC sees it: the steps of io::plan_grasp.
+void start_grasp(grasp_impl* self, const node_context_ptr& ctx,
+                 grasp_promise rp, const std::string& id) {
+  auto b = self->state.bundle;
+  ask_service<svc::opc>(
+    self, rp, errc::unavailable, "grasp needs the opc service",
+    [self, ctx, rp, b, id](scene& s) mutable {
+      const auto* o = find_object(s, id);
+      if (o == nullptr) {
+        rp.deliver(make_error(errc::not_found, "no '" + id
+                                                 + "' in the scene (it "
+                                                   "sees "
+                                                 + seen_list(s) + ")"));
+        return;
+      }
+      auto m = b->models.find(o->object_class);
+      if (m == b->models.end()) {
+        rp.deliver(make_error(errc::not_supported,
+                              "no model of '" + o->object_class + "'"));
+        return;
+      }
+      const Eigen::Vector3d at =
+        from_pose(o->X_world_object) * m->second.grasp;
+      if (auto why = out_of_reach(*b, id, at)) {
+        rp.deliver(make_error(errc::unreachable_target, *why));
+        return;
+      }
+      const Eigen::Matrix3d R = from_pose(o->X_world_object).linear();
+      auto steps = std::make_shared<const std::vector<io::grasp_step>>(
+        io::plan_grasp(id, at, {}, std::atan2(R(1, 0), R(0, 0))));
+      run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0,
+               std::make_shared<std::vector<double>>());
+    },
+    scene_atom::value);
+}
+
 grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
                                           node_context_ptr ctx) {
   return {
     [self](ping_atom) { return self->state.info; },
     [self, ctx](grasp_atom,
                 const std::string& id) -> caf::result<gripper_state> {
-      auto rp = self->make_response_promise<gripper_state>();
-      auto b = self->state.bundle;
-      ask_service<svc::opc>(
-        self, rp, errc::unavailable, "grasp needs the opc service",
-        [self, ctx, rp, b, id](scene& s) mutable {
-          const auto* o = find_object(s, id);
-          if (o == nullptr) {
-            rp.deliver(make_error(errc::not_found, "no '" + id
-                                                     + "' in the scene (it "
-                                                       "sees "
-                                                     + seen_list(s) + ")"));
-            return;
-          }
-          auto m = b->models.find(o->object_class);
-          if (m == b->models.end()) {
-            rp.deliver(make_error(errc::not_supported,
-                                  "no model of '" + o->object_class + "'"));
-            return;
-          }
-          const Eigen::Vector3d at =
-            from_pose(o->X_world_object) * m->second.grasp;
-          if (auto why = out_of_reach(*b, id, at)) {
-            rp.deliver(make_error(errc::unreachable_target, *why));
-            return;
-          }
-          const Eigen::Matrix3d R = from_pose(o->X_world_object).linear();
-          auto steps = std::make_shared<const std::vector<io::grasp_step>>(
-            io::plan_grasp(id, at, {}, std::atan2(R(1, 0), R(0, 0))));
-          run_step(self, ctx, rp, b, steps, 0, id, gripper_state{}, 0,
-                   std::make_shared<std::vector<double>>());
-        },
-        scene_atom::value);
-      return rp;
+      auto& st = self->state;
+      // (An error returned after make_response_promise would never be
+      // delivered: the check comes first.)
+      const bool busy = st.running && st.running->pending();
+      if (busy && st.running_id != id)
+        return make_error(errc::busy, "grasp is busy grasping "
+                                        + st.running_id
+                                        + "; ask again when it has answered");
+      auto caller = self->make_response_promise<gripper_state>();
+      if (busy) {
+        st.running->join(caller);
+        return caller;
+      }
+      grasp_promise rp{caller, [self, id](const gripper_state* g) {
+                         self->state.held = g && g->holding ? id : "";
+                         self->state.running.reset();
+                       }};
+      st.running_id = id;
+      st.running = rp;
+      if (st.held == id) {
+        // Held already, if the fingers still say so: nothing moves.
+        gripper(self, ctx, rp, gripper_action::stop,
+                [self, ctx, rp, id](gripper_state& g) mutable {
+                  if (g.holding) {
+                    g.motion_s = 0;
+                    rp.deliver(g);
+                    return;
+                  }
+                  self->state.held.clear();
+                  start_grasp(self, ctx, rp, id);
+                });
+        return caller;
+      }
+      start_grasp(self, ctx, rp, id);
+      return caller;
     },
     [self, ctx](release_atom) -> caf::result<gripper_state> {
+      self->state.held.clear();
       auto rp = self->make_response_promise<gripper_state>();
       gripper(self, ctx, rp, gripper_action::open,
               [rp](gripper_state& g) mutable { rp.deliver(g); });

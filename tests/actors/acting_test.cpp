@@ -302,6 +302,72 @@ SCENARIO("pick, align and insert the fuse into the fuse box",
   }
 }
 
+SCENARIO("a grasp or an insertion asked again is done once",
+         "[actors][acting][insert]") {
+  // The observer asks a step again when its answer is late (a request
+  // timeout is not a loss): the retry joins the running request, or, after
+  // it ended, gets its answer, and the arm moves once.
+  node_fixture f{builtin_services(), cell_services, 3, false, cell(5)};
+  auto grasp = f.lookup<grasp_actor>("grasp");
+  auto align = f.lookup<align_actor>("align");
+  WHEN("two grasps of the fuse arrive before the first is answered") {
+    auto a = f.self->request(grasp, std::chrono::seconds(1), grasp_atom::value,
+                             std::string{"fuse#1"});
+    auto b = f.self->request(grasp, std::chrono::seconds(1), grasp_atom::value,
+                             std::string{"fuse#1"});
+    auto c = f.self->request(grasp, std::chrono::seconds(1), grasp_atom::value,
+                             std::string{"stan#1"});
+    f.run();
+    std::vector<gripper_state> got;
+    std::string refused;
+    for (auto* h : {&a, &b, &c})
+      h->receive([&](gripper_state& g) { got.push_back(g); },
+                 [&](caf::error& e) { refused += describe(e); });
+    THEN("both get the one grasp's answer; another object's is refused") {
+      REQUIRE(got.size() == 2);
+      CHECK(got[0].holding);
+      CHECK(got[1].holding);
+      CHECK(got[0].motion_s == got[1].motion_s);
+      CHECK(got[0].motion_s > 0);
+      CHECK_THAT(refused, Catch::Contains("grasp is busy grasping fuse#1"));
+    }
+    AND_WHEN("the grasp is asked again after it was answered") {
+      auto again = f.ask<gripper_state>(grasp, grasp_atom::value, "fuse#1");
+      THEN("the fingers still hold it: answered without moving") {
+        REQUIRE(again);
+        CHECK(again->holding);
+        CHECK(again->motion_s == 0);
+      }
+    }
+    AND_WHEN("the insertion is asked twice at once, then again") {
+      auto x = f.self->request(align, std::chrono::seconds(1),
+                               align_atom::value, std::string{"fuse#1"},
+                               std::string{"stan#1"});
+      auto y = f.self->request(align, std::chrono::seconds(1),
+                               align_atom::value, std::string{"fuse#1"},
+                               std::string{"stan#1"});
+      f.run();
+      std::vector<align_report> rs;
+      for (auto* h : {&x, &y})
+        h->receive([&](align_report& r) { rs.push_back(r); },
+                   [&](caf::error& e) { FAIL(describe(e)); });
+      auto later =
+        f.ask<align_report>(align, align_atom::value, "fuse#1", "stan#1");
+      THEN("one insertion answers both; the retry after it is that report") {
+        REQUIRE(rs.size() == 2);
+        CHECK(rs[0].inserted);
+        CHECK(rs[1].inserted);
+        CHECK(rs[0].iterations == rs[1].iterations);
+        INFO((later ? later->why : describe(later.error())));
+        REQUIRE(later);
+        CHECK(later->inserted);
+        CHECK(later->motion_s == 0);
+        CHECK_THAT(later->why, Catch::StartsWith("fuse#1 is in stan#1 already"));
+      }
+    }
+  }
+}
+
 SCENARIO("pick and place: the fuse is put down somewhere else",
          "[actors][acting][place]") {
   GIVEN("the fuse-box cell with the fuse grasped") {

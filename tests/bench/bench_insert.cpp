@@ -9,13 +9,20 @@
 ///              against the URDF over the cell is printed first);
 ///   tcp      - shipped model, the robot and camera behind `darwin
 ///              controller-sim` in its own process, over a socket.
+///   physics  - (with --physics) the shipped model in the MuJoCo cell:
+///              the fuse held by friction, vision on MuJoCo's frames with
+///              the arm in view (carmine_front), the cavities 1.0, 0.5 and
+///              0.2 mm wider than the fuse, the insertion the physics'
+///              verdict (where the fuse comes to rest);
 /// Per mode: insertion rate, true sideways error at release (mean, p95,
 /// max; the simulator's truth, read only here), the body model's sideways
 /// error before any correction (vision-measured), align corrections (mean,
 /// max), robot time and wall time per insertion (grasp + align), and, for
 /// tcp, whether each scene's outcome equals the in-process one.
 ///
-///   build-bench/tests/bench/bench_insert [--scenes N] [--darwin PATH]
+///   build/tests/bench/bench_insert [--scenes N] [--darwin PATH]
+///                                  [--physics | --physics-only]
+/// (--physics-only: the physics rows beside the kinematic shipped row.)
 
 #include <algorithm>
 #include <chrono>
@@ -78,9 +85,21 @@ double mean(const std::vector<double>& v) {
 // The motion token the controller-sim of the tcp mode was given.
 std::string token_file;
 
+// The MuJoCo cell's settings of a physics row.
+struct physics_cell {
+  bool on = false;
+  uint32_t clearance_um = 1000;
+};
+
 outcome insert_once(caf::actor_system& sys, unsigned seed,
-                    const std::string& model, const std::string& controller) {
+                    const std::string& model, const std::string& controller,
+                    physics_cell physics = {}) {
   auto ctx = std::make_shared<node_context>();
+  if (physics.on) {
+    ctx->options<world_options>().engine = io::cell_engine::mujoco;
+    ctx->options<world_options>().clearance_um = physics.clearance_um;
+    ctx->options<vision_options>().camera = "carmine_front";
+  }
   ctx->node = "bench";
   ctx->options<pmp_options>().robot = "tx90l";
   ctx->options<pmp_options>().model = model;
@@ -215,6 +234,10 @@ std::string degraded_model() {
   return path;
 }
 
+// Successes the cell's own figures contradict: "inserted" with the tip
+// not below the entry by half the insert depth (the fuse's 12 mm).
+int false_successes = 0;
+
 void report(const char* mode, const mode_stats& m) {
   std::vector<double> side, first, iters, robot_s, wall;
   int inserted = 0, answered = 0;
@@ -224,6 +247,7 @@ void report(const char* mode, const mode_stats& m) {
       continue;
     ++answered;
     inserted += o.r.inserted;
+    false_successes += o.r.inserted && o.r.released.sim_height_m > -0.006;
     if (!o.r.released.outcome.empty())
       side.push_back(o.r.released.sim_sideways_error_m * 1e3);
     first.push_back(o.r.first_sideways_m * 1e3);
@@ -249,9 +273,14 @@ void report(const char* mode, const mode_stats& m) {
 int run(int argc, char** argv) {
   int scenes = 100;
   std::string darwin_exe = DARWIN_EXE;
+  bool physics = false, kinematic = true;
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
       scenes = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--physics"))
+      physics = true;
+    else if (!std::strcmp(argv[i], "--physics-only"))
+      physics = true, kinematic = false;
     else if (!std::strcmp(argv[i], "--darwin") && i + 1 < argc)
       darwin_exe = argv[++i];
   node_config cfg;
@@ -288,10 +317,18 @@ int run(int argc, char** argv) {
     }
   };
   mode_stats shipped, degraded, tcp;
+  const uint32_t clearances_um[3] = {1000, 500, 200};
+  mode_stats mujoco[3];
   int same = 0;
   for (int s = 1; s <= scenes; ++s) {
     const auto seed = static_cast<unsigned>(s);
     shipped.runs.push_back(insert_once(sys, seed, "", ""));
+    if (physics)
+      for (int c = 0; c < 3; ++c)
+        mujoco[c].runs.push_back(
+          insert_once(sys, seed, "", "", {true, clearances_um[c]}));
+    if (!kinematic)
+      continue;
     degraded.runs.push_back(insert_once(sys, seed, bad, ""));
     load_scene(seed);
     tcp.runs.push_back(insert_once(sys, seed, "", ctl.address));
@@ -306,18 +343,30 @@ int run(int argc, char** argv) {
   std::remove(token_file.c_str());
   rmdir(dir);
   std::printf("insertion benchmark: %d seeded fuse_box scenes, grasp fuse#1 + "
-              "align into stan#1 (hole clearance 2 mm)\n\n",
+              "align into stan#1 (kinematic cell: hole clearance 2 mm)\n\n",
               scenes);
   std::printf("| body model / path | inserted | true sideways at release "
               "mean / p95 / max | body-model offset before correcting mean / "
               "p95 | corrections mean / max | robot time | wall time |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
-  report("shipped, in-process", shipped);
-  report("degraded, in-process", degraded);
-  report("shipped, TCP controller-sim", tcp);
-  std::printf("\nTCP vs in-process: the same outcome (inserted, corrections, "
-              "sideways error within 1e-6 m) in %d of %d scenes\n",
-              same, scenes);
+  report("shipped, in-process (kinematic cell)", shipped);
+  if (kinematic) {
+    report("degraded, in-process", degraded);
+    report("shipped, TCP controller-sim", tcp);
+  }
+  if (physics) {
+    report("shipped, MuJoCo cell, 1.0 mm clearance", mujoco[0]);
+    report("shipped, MuJoCo cell, 0.5 mm clearance", mujoco[1]);
+    report("shipped, MuJoCo cell, 0.2 mm clearance", mujoco[2]);
+  }
+  std::printf("\nfalse successes (inserted, the tip not 6 mm below the "
+              "entry): %d\n",
+              false_successes);
+  if (kinematic)
+    std::printf("\nTCP vs in-process: the same outcome (inserted, "
+                "corrections, sideways error within 1e-6 m) in %d of %d "
+                "scenes\n",
+                same, scenes);
   return 0;
 }
 
