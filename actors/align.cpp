@@ -44,10 +44,9 @@ void answer_inserted(align_impl* self, const job_ptr& j) {
         const Eigen::Vector3d entry =
           h < m.holes.size() ? from_pose(t->X_world_object) * m.holes[h]
                              : Eigen::Vector3d::Constant(1e9);
-        there = (from_pose(o->X_world_object).translation() - entry)
-                  .head<2>()
-                  .norm()
-                < 0.005;
+        there =
+          (from_pose(o->X_world_object).translation() - entry).head<2>().norm()
+          < 0.005;
       }
       if (!there) {
         st.inserted_key.clear();
@@ -100,8 +99,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
       const std::string key = object + " " + target_spec;
       const bool busy = st.running && st.running->pending();
       if (busy && st.running_key != key)
-        return make_error(errc::busy, "align is busy with "
-                                        + st.running_key
+        return make_error(errc::busy, "align is busy with " + st.running_key
                                         + "; ask again when it has answered");
       auto caller = self->make_response_promise<align_report>();
       if (busy) {
@@ -156,6 +154,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
                 return;
               }
               j->target_pose = from_pose(t->X_world_object);
+              j->target_whole = t->whole;
               const Eigen::Matrix3d R = j->target_pose.linear();
               j->closing_yaw = std::atan2(R(1, 0), R(0, 0)) + M_PI / 2;
               const auto& m = self->state.bundle->models.at(j->target_kind);

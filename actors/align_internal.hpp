@@ -19,10 +19,14 @@ namespace darwin::align_internal {
 using namespace acting;
 
 struct align_params {
-  double hover_m = 0.006;    ///< fuse tip above the entry while aligning
-  double release_m = 0.002;  ///< fuse tip above the entry when released
+  double hover_m = 0.006; ///< fuse tip above the entry while aligning
+  /// The fuse tip's height over the entry when released: in the cavity, so
+  /// the hole holds it up (released above it, a fuse 0.6 mm off toppled
+  /// over the rim in the physics cell).
+  double release_m = -0.005;
   double aligned_m = 0.0005; ///< sideways offset (vision) counted aligned
   int max_iterations = 8;
+  int held_frames = 3; ///< frames the held part's tip is measured in
 };
 
 using align_promise = joined_promise<align_report>;
@@ -50,6 +54,9 @@ struct align_job {
   std::string object, target;
   std::string target_kind, object_kind;
   Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();
+  /// The OPC's target pose is a whole-face one: kept over the partial
+  /// sightings of a target the arm hides in part.
+  bool target_whole = false;
   int hole = -1;
   Eigen::Vector3d tcp = Eigen::Vector3d::Zero(); ///< forward model, now
   std::vector<double> joints;                    ///< the last reach's

@@ -3,8 +3,11 @@
 /// held object's tip to the hole entry plus the forward model's position
 /// sets the next PMP goal, until aligned; then it descends and releases.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
 #include "actors/align_internal.hpp"
 #include "actors/cell_messages.hpp"
@@ -92,6 +95,38 @@ void align_step(align_impl* self, const node_context_ptr& ctx, job_ptr j,
   align_move(self, ctx, j, goal);
 }
 
+// The held part's tip from `params::held_frames` frames (each with its
+// own sensor noise), the median of each axis: one frame's fit is +-0.5 mm
+// sideways, and the loop chased that noise.
+void measure_held(align_impl* self, const node_context_ptr& ctx, job_ptr j,
+                  const Eigen::Isometry3d& T, const held_query& q,
+                  const Eigen::Vector3d& predicted,
+                  std::shared_ptr<std::vector<Eigen::Vector3d>> tips) {
+  ask_service<svc::vision>(
+    self, j->rp, errc::unavailable, "align needs vision",
+    [self, ctx, j, T, q, predicted, tips](object_pose& h) {
+      tips->push_back(from_pose(h.X_world_object).translation());
+      if (static_cast<int>(tips->size()) < self->state.params.held_frames) {
+        measure_held(self, ctx, j, T, q, predicted, tips);
+        return;
+      }
+      Eigen::Vector3d tip;
+      for (int a = 0; a < 3; ++a) {
+        std::vector<double> v;
+        for (const auto& t : *tips)
+          v.push_back(t[a]);
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        tip[a] = v[v.size() / 2];
+      }
+      // Sideways from the faces vision fits; the height from the body
+      // model: the part's bottom edge is the pixels the depth drops
+      // (vision's height is 1-7 mm off there, the body model's 0.2).
+      tip.z() = predicted.z();
+      align_step(self, ctx, j, T, tip);
+    },
+    q);
+}
+
 void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
   ask_service<svc::vision>(
     self, j->rp, errc::unavailable, "align needs vision",
@@ -130,11 +165,15 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
                        + io::format_mm(where) + " (it sees "
                        + (sees.empty() ? std::string("nothing") : sees) + ")"));
       };
-      if (target == nullptr) {
+      // The target as the OPC had it when vision saw its whole top face,
+      // before the arm came over it (with the arm above, its shadow and
+      // occlusion put the hole 0.3-1.3 mm off, measured); else this frame's.
+      if (target == nullptr && !j->target_whole) {
         not_seen(j->target, j->target_pose.translation());
         return;
       }
-      const Eigen::Isometry3d T = from_pose(target->X_world_object);
+      const Eigen::Isometry3d T =
+        j->target_whole ? j->target_pose : from_pose(target->X_world_object);
       const auto* yaw_from =
         b.tool_down && b.robot_config ? b.robot_config.get() : nullptr;
       if (yaw_from == nullptr || j->joints.size() != yaw_from->chain.dof()) {
@@ -158,13 +197,8 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
                                  j->joints.data(),
                                  static_cast<Eigen::Index>(j->joints.size())))
                   - M_PI / 2;
-      ask_service<svc::vision>(
-        self, j->rp, errc::unavailable, "align needs vision",
-        [self, ctx, j, T](object_pose& h) {
-          align_step(self, ctx, j, T,
-                     from_pose(h.X_world_object).translation());
-        },
-        q);
+      measure_held(self, ctx, j, T, q, predicted,
+                   std::make_shared<std::vector<Eigen::Vector3d>>());
     },
     detect_atom::value);
 }

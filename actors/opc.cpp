@@ -31,7 +31,29 @@ io::sighting sighting_of(const object_pose& o) {
   return {o.object_id, o.object_class, Eigen::Vector3d{p.x, p.y, p.z}};
 }
 
+// A partial sighting (the arm over part of the stand) of an object known
+// from a whole one nearby: the whole one's pose is kept (an occluded face's
+// pose can be centimetres off; an object that moved further is seen anew).
+constexpr double keep_whole_within_m = 0.015;
+
+void keep_whole_poses(const opc_state& st, std::vector<object_pose>& seen) {
+  for (auto& o : seen) {
+    if (o.whole)
+      continue;
+    const Eigen::Vector3d p = sighting_of(o).position_m;
+    for (const auto& k : st.known)
+      if (k.whole && k.object_class == o.object_class
+          && (sighting_of(k).position_m - p).norm() < keep_whole_within_m) {
+        o.X_world_object = k.X_world_object;
+        o.confidence = k.confidence;
+        o.whole = true;
+        break;
+      }
+  }
+}
+
 scene update(opc_state& st, std::vector<object_pose> seen) {
+  keep_whole_poses(st, seen);
   std::vector<io::sighting> known, now;
   for (const auto& o : st.known)
     known.push_back(sighting_of(o));

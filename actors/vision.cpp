@@ -16,11 +16,11 @@
 #include "actors/services.hpp"
 #include "actors/supervisor.hpp"
 #include "actors/world.hpp"
+#include "io/log/log.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/vision/detect.hpp"
 #include "io/vision/frame_source.hpp"
 #include "io/vision/held_part.hpp"
-#include "io/log/log.hpp"
 #include "io/vision/render.hpp"
 
 namespace darwin {
@@ -74,7 +74,8 @@ std::vector<object_pose> poses_of(const io::rgbd_frame& f,
   record_frame(b, f, &ds);
   for (const auto& d : ds)
     if (d.has_pose)
-      out.push_back({"", d.kind, to_pose(d.pose), d.confidence, stamp});
+      out.push_back(
+        {"", d.kind, to_pose(d.pose), d.confidence, stamp, d.whole});
   return out;
 }
 

@@ -74,6 +74,7 @@ struct world_state {
       io::physics_options p;
       p.timestep_s = o.timestep_us * 1e-6;
       p.clearance_m = o.clearance_um * 1e-6;
+      p.chamfer_m = o.chamfer_um * 1e-6;
       p.grip_force_n = o.grip_force_n;
       p.real_time = o.real_time;
       cell = io::open_mujoco_cell(w, p);

@@ -30,6 +30,7 @@ struct world_options {
   /// The physics cell's settings (io::physics_options, docs/physics.md).
   uint32_t timestep_us = 1000;
   uint32_t clearance_um = 1000;
+  uint32_t chamfer_um = 1000;
   uint32_t grip_force_n = 8;
   bool real_time = false;
 
@@ -70,6 +71,11 @@ struct world_options {
                   "how much wider than the fuse a hole's cavity is, both "
                   "sides together (mujoco engine), um"}
         .in(50, 5000));
+    f(chamfer_um,
+      option_meta{"world.chamfer-um",
+                  "the 45-degree chamfer round each hole's entry, its width "
+                  "(mujoco engine; 0: a sharp edge), um"}
+        .in(0, 4000));
     f(grip_force_n, option_meta{"world.grip-force-n",
                                 "the fingers' force limit (mujoco engine), N"}
                       .in(1, 200));
@@ -92,12 +98,12 @@ struct vision_options {
   void each(F&& f) {
     f(camera, {"vision.camera", "the camera file (config/cameras/NAME or a "
                                 "path)"});
-    f(record, {"vision.record",
-               "a directory: every frame vision uses is written there "
-               "(rgb/, depth/ and scene_camera.json, which "
-               "darwin.vision.source replays) and seen/ with the "
-               "detections drawn (\"\": none; costs a PNG encoding a "
-               "frame)"});
+    f(record,
+      {"vision.record", "a directory: every frame vision uses is written there "
+                        "(rgb/, depth/ and scene_camera.json, which "
+                        "darwin.vision.source replays) and seen/ with the "
+                        "detections drawn (\"\": none; costs a PNG encoding a "
+                        "frame)"});
     f(source, {"vision.source",
                "\"world\" (frames from the world service), a directory of "
                "recorded frames, tcp://HOST:PORT (a darwin controller-sim's "

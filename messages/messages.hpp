@@ -488,12 +488,16 @@ struct object_pose {
   pose6d X_world_object;
   double confidence = 0;
   int64_t stamp_ns = 0;
+  /// Every face that sets the pose was in view (vision's whole top face;
+  /// false when the arm or the image's border cut it): the OPC keeps such
+  /// a pose over a partial sighting of the same, unmoved object.
+  bool whole = false;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, object_pose& x) {
   return f(caf::meta::type_name("object_pose"), x.object_id, x.object_class,
-           x.X_world_object, x.confidence, x.stamp_ns);
+           x.X_world_object, x.confidence, x.stamp_ns, x.whole);
 }
 
 /// Where the part held in the fingers is (vision's held-part fit,

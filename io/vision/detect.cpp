@@ -62,9 +62,10 @@ int depth_clusters(const std::vector<Eigen::Vector3d>& pts, double height,
 // there. The centroid and principal axis of that region are the face's
 // centre and yaw: unbiased in an oblique view, where the extremes of noisy
 // points are not (they reach further on the side more points are seen
-// from). Keeps `pose` when the region is not the whole face (occluded or
-// cut by the image's border) or a square's axis is undefined.
-void refine_by_top_face(const rgbd_frame& f, const object_model& m,
+// from). True when it did; keeps `pose` (false) when the region is not the
+// whole face (occluded or cut by the image's border); a square's axis
+// stays the coarse fit's.
+bool refine_by_top_face(const rgbd_frame& f, const object_model& m,
                         const detect_options& o,
                         const std::vector<Eigen::Vector3d>& pts,
                         const std::vector<cv::Point>& px, double top,
@@ -78,7 +79,7 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
       bright.push_back(double(c[0]) + c[1] + c[2]);
     }
   if (band.size() < 50)
-    return;
+    return false;
   std::vector<double> sorted = bright;
   std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2),
                    sorted.end());
@@ -87,7 +88,7 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
   box.x -= 1, box.y -= 1, box.width += 2, box.height += 2;
   if (box.x < 1 || box.y < 1 || box.x + box.width >= f.colour.cols - 1
       || box.y + box.height >= f.colour.rows - 1)
-    return; // at the image's border: the face may be cut
+    return false; // at the image's border: the face may be cut
   cv::Mat face(box.size(), CV_8U, cv::Scalar(0));
   auto face_lit = [&](const cv::Vec3b& c) {
     return std::abs(double(c[0]) + c[1] + c[2] - typical)
@@ -115,7 +116,7 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
   cv::findContours(face.clone(), contours, cv::RETR_EXTERNAL,
                    cv::CHAIN_APPROX_NONE);
   if (contours.empty())
-    return;
+    return false;
   std::size_t outline = 0;
   for (std::size_t c = 1; c < contours.size(); ++c)
     if (cv::contourArea(contours[c]) > cv::contourArea(contours[outline]))
@@ -144,7 +145,7 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
       if (!on_top(u, v, q) || !on_top(u - 0.5, v, du0)
           || !on_top(u + 0.5, v, du1) || !on_top(u, v - 0.5, dv0)
           || !on_top(u, v + 0.5, dv1))
-        return;
+        return false;
       const Eigen::Vector2d a = du1 - du0, b = dv1 - dv0;
       const double w = std::abs(a.x() * b.y() - a.y() * b.x());
       W += w;
@@ -152,12 +153,12 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
       SS += w * q * q.transpose();
     }
   if (W <= 0)
-    return;
+    return false;
   const Eigen::Vector2d c = S / W;
   const Eigen::Matrix2d cov = SS / W - c * c.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   if (es.info() != Eigen::Success)
-    return;
+    return false;
   // A rectangle's variance along a side of length L is L^2 / 12.
   const double L1 = std::sqrt(12 * std::max(0.0, es.eigenvalues()[1]));
   const double L2 = std::sqrt(12 * std::max(0.0, es.eigenvalues()[0]));
@@ -166,10 +167,10 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
   if (std::abs(L1 - X) > o.face_size_tolerance * X
       || std::abs(L2 - Y) > o.face_size_tolerance * Y
       || std::abs(W - X * Y) > o.face_size_tolerance * X * Y)
-    return; // not the whole face
+    return false; // not the whole face
   pose.translation().head<2>() = c;
   if (X - Y < 0.05 * X)
-    return; // a square: the axis is the coarse fit's
+    return true; // a square: the axis is the coarse fit's
   const Eigen::Vector2d e = es.eigenvectors().col(1);
   double yaw = std::atan2(e.y(), e.x());
   if (m.size.y() > m.size.x())
@@ -181,6 +182,7 @@ void refine_by_top_face(const rgbd_frame& f, const object_model& m,
         < std::abs(std::remainder(yaw - coarse, 2 * M_PI)))
       yaw += turn;
   pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+  return true;
 }
 
 // The pose of one object of model m from its points (base frame): the top
@@ -265,7 +267,7 @@ void place(const rgbd_frame& f, const object_model& m, const detect_options& o,
     pose.linear() = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).matrix();
   }
   if (o.refine_top_face && !elevated)
-    refine_by_top_face(f, m, o, pts, px, top, pose);
+    d.whole = refine_by_top_face(f, m, o, pts, px, top, pose);
   d.pose = pose;
   d.has_pose = true;
   const double fit = std::min(wide / m.size.x(), m.size.x() / wide)

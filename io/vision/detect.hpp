@@ -30,6 +30,9 @@ struct detection {
   bool has_pose = false;
   double confidence = 0; ///< 0-1: share of the top face's points that fit
   Eigen::Vector2d footprint_m{0, 0}; ///< measured top-face size
+  /// The pose is the whole top face's (detect_options::refine_top_face
+  /// found all of it); false when only extremes of its points set it.
+  bool whole = false;
 };
 
 struct detect_options {

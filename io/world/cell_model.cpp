@@ -55,15 +55,20 @@ void write_box(std::ostringstream& x, const Eigen::Vector3d& centre,
     << "\" " << extra << "/>\n";
 }
 
-// A holder's geoms in its frame: a solid below its cavities, and its top
-// layer cut into boxes around them (a grid of the cavities' edges, runs
+// The chamfer a holder's cavities `depth` deep get.
+double chamfer_of(const physics_options& o, double depth) {
+  return std::clamp(o.chamfer_m, 0.0, depth / 3);
+}
+
+// One layer of a holder between heights z0 and z1, cut into boxes around
+// its cavities of footprint `cavity` (a grid of the cavities' edges, runs
 // along x merged).
-void write_holder(std::ostringstream& x, const object_model& m,
-                  const Eigen::Vector3d& cavity, const std::string& extra) {
+void write_layer(std::ostringstream& x, const object_model& m,
+                 const Eigen::Vector2d& cavity, double z0, double z1,
+                 const std::string& extra) {
+  if (z1 - z0 < 1e-9)
+    return;
   const Eigen::Vector3d half = m.size / 2;
-  const double depth = std::min(cavity.z(), m.size.z() * 0.9);
-  const double floor_z = m.size.z() - depth;
-  write_box(x, {0, 0, floor_z / 2}, {half.x(), half.y(), floor_z / 2}, extra);
   std::set<double> xs{-half.x(), half.x()}, ys{-half.y(), half.y()};
   for (const auto& h : m.holes) {
     for (double s : {-1.0, 1.0}) {
@@ -79,7 +84,7 @@ void write_holder(std::ostringstream& x, const object_model& m,
         return true;
     return false;
   };
-  const double zc = floor_z + depth / 2;
+  const double zc = (z0 + z1) / 2;
   for (std::size_t j = 0; j + 1 < gy.size(); ++j) {
     const double y0 = gy[j], y1 = gy[j + 1];
     if (y1 - y0 < 1e-9)
@@ -97,10 +102,46 @@ void write_holder(std::ostringstream& x, const object_model& m,
       const double x0 = gx[i], x1 = gx[k];
       if (x1 - x0 > 1e-9)
         write_box(x, {(x0 + x1) / 2, (y0 + y1) / 2, zc},
-                  {(x1 - x0) / 2, (y1 - y0) / 2, depth / 2}, extra);
+                  {(x1 - x0) / 2, (y1 - y0) / 2, (z1 - z0) / 2}, extra);
       i = k;
     }
   }
+}
+
+// A holder's geoms in its frame: a solid below its cavities, the walls
+// around them, and at each entry a 45-degree chamfer o.chamfer_m wide: the
+// top layer's cavity wider by it on each side, the slope a square prism
+// turned 45 degrees along each edge (its upper inner face the slope, the
+// rest inside the walls).
+void write_holder(std::ostringstream& x, const object_model& m,
+                  const Eigen::Vector3d& cavity, const physics_options& o,
+                  const std::string& extra) {
+  const Eigen::Vector3d half = m.size / 2;
+  const double depth = std::min(cavity.z(), m.size.z() * 0.9);
+  const double floor_z = m.size.z() - depth;
+  const double top = m.size.z();
+  const double c = chamfer_of(o, depth);
+  const std::string slope = extra + " mass=\"0\"";
+  write_box(x, {0, 0, floor_z / 2}, {half.x(), half.y(), floor_z / 2}, extra);
+  const Eigen::Vector2d hole = cavity.head<2>();
+  write_layer(x, m, hole, floor_z, top - c, extra);
+  if (c <= 0)
+    return;
+  write_layer(x, m, hole + Eigen::Vector2d::Constant(2 * c), top - c, top,
+              extra);
+  const double h = c / std::sqrt(2.0);
+  for (const auto& e : m.holes)
+    for (int a = 0; a < 2; ++a)
+      for (double side : {-1.0, 1.0}) {
+        // The edge at side * cavity/2 along axis a, running along the other.
+        Eigen::Vector3d centre{e.x(), e.y(), top - c};
+        centre[a] += side * (hole[a] / 2 + c);
+        Eigen::Vector3d size{h, h, h};
+        size[1 - a] = hole[1 - a] / 2 + c;
+        x << "<geom type=\"box\" pos=\"" << vec(centre) << "\" size=\""
+          << vec(size) << "\" axisangle=\"" << (a == 0 ? "0 1 0 " : "1 0 0 ")
+          << num(M_PI / 4) << "\" " << slope << "/>\n";
+      }
 }
 
 } // namespace
@@ -262,9 +303,15 @@ std::string write_cell_mjcf(const world& w, const physics_options& o) {
       << "<freejoint/>\n";
     // Each geom's mass: the model's, spread by volume (inertia follows).
     double volume = m.size.prod();
-    if (!m.holes.empty())
-      volume -= static_cast<double>(m.holes.size()) * cavity.x() * cavity.y()
-                * std::min(cavity.z(), m.size.z() * 0.9);
+    if (!m.holes.empty()) {
+      // The cavities, their top layer wider by the chamfer (the chamfer's
+      // slopes are massless).
+      const double depth = std::min(cavity.z(), m.size.z() * 0.9);
+      const double ch = chamfer_of(o, depth);
+      volume -= static_cast<double>(m.holes.size())
+                * (cavity.x() * cavity.y() * (depth - ch)
+                   + (cavity.x() + 2 * ch) * (cavity.y() + 2 * ch) * ch);
+    }
     const std::string extra = std::string("density=\"")
                               + num(m.mass_kg / volume) + "\" friction=\""
                               + num(m.friction) + " 0.005 0.0001\" rgba=\""
@@ -272,7 +319,7 @@ std::string write_cell_mjcf(const world& w, const physics_options& o) {
     if (m.holes.empty())
       write_box(x, {0, 0, m.size.z() / 2}, m.size / 2, extra);
     else
-      write_holder(x, m, cavity, extra);
+      write_holder(x, m, cavity, o, extra);
     x << "</body>\n";
   }
   x << "</worldbody>\n<actuator>\n";
@@ -284,7 +331,13 @@ std::string write_cell_mjcf(const world& w, const physics_options& o) {
     x << "<position name=\"" << f << "\" joint=\"" << f << "\" kp=\"" << num(kp)
       << "\" forcelimited=\"true\" forcerange=\"" << num(-o.grip_force_n) << " "
       << num(o.grip_force_n) << "\"/>\n";
-  x << "</actuator>\n</mujoco>\n";
+  // The fingers move together (one motor and a rack, as the parallel
+  // grippers of these arms): a part closed on is centred between the pads,
+  // where two free fingers left it wherever the first one pushed it
+  // (0.35 mm off across, measured, against the table's friction).
+  x << "</actuator>\n<equality><joint joint1=\"finger/l\" "
+       "joint2=\"finger/r\" polycoef=\"0 1 0 0 0\" solref=\"0.004 1\"/>"
+       "</equality>\n</mujoco>\n";
   return x.str();
 }
 

@@ -21,6 +21,9 @@ struct physics_options {
   double timestep_s = 0.001;
   /// How much wider than the part a hole's cavity is (both sides together).
   double clearance_m = 0.001;
+  /// The 45-degree chamfer round each hole's entry, its width: a part
+  /// this much further off still slides in as it goes down.
+  double chamfer_m = 0.001;
   /// The fingers' force limit: what a grasp squeezes with.
   double grip_force_n = 8;
   /// The arm's joint servos: second-order, critically damped, this

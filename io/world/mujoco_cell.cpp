@@ -97,8 +97,19 @@ struct renderer {
       throw world_error("the physics cell cannot render: OSMesa refused the "
                         "context");
   }
+  // The context is current only while one frame renders: the cell lives
+  // on the actor threads of a pool, and a thread left with a context
+  // another thread destroyed (a cell of a node that stopped) crashed in
+  // its next OSMesaMakeCurrent.
+  static void release() {
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+  }
+  struct released {
+    ~released() { release(); }
+  };
   void free() {
     if (made) {
+      released after;
       current();
       mjv_freeScene(&scene);
       mjr_freeContext(&con);
@@ -256,6 +267,7 @@ public:
 
   rgbd_frame grab(const camera& c, const render_options& opt) const override {
     auto& r = render_;
+    renderer::released after;
     r.make(m_.get(), c.width, c.height);
     r.current();
     mjr_setBuffer(mjFB_OFFSCREEN, &r.con);

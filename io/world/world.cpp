@@ -326,10 +326,10 @@ release_outcome world::open_gripper() {
   out.object = o.id;
   const auto& m = model(o.kind);
   nearest_hole(*this, o, true, out);
-  const bool fits = !out.holder.empty()
-                    && out.sideways_error_m <= tol_.sideways_m
-                    && out.height_m >= -0.002 && out.height_m <= tol_.approach_m
-                    && out.angle_rad <= tol_.angle_rad && m.holes.empty();
+  const bool fits =
+    !out.holder.empty() && out.sideways_error_m <= tol_.sideways_m
+    && out.height_m >= -m.insert_depth && out.height_m <= tol_.approach_m
+    && out.angle_rad <= tol_.angle_rad && m.holes.empty();
   if (fits) {
     const auto& h = object(out.holder);
     o.held_by = h.id;

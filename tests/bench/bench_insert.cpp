@@ -234,11 +234,13 @@ std::string degraded_model() {
   return path;
 }
 
-// Successes the cell's own figures contradict: "inserted" with the tip
-// not below the entry by half the insert depth (the fuse's 12 mm).
+// Successes the MuJoCo cell's own figures contradict: "inserted" with the
+// tip not below the entry by half the insert depth (the fuse's 12 mm).
+// Counted on the physics rows only (the kinematic cell's verdict is its
+// tolerance rule, not a depth).
 int false_successes = 0;
 
-void report(const char* mode, const mode_stats& m) {
+void report(const char* mode, const mode_stats& m, bool physics = false) {
   std::vector<double> side, first, iters, robot_s, wall;
   int inserted = 0, answered = 0;
   for (const auto& o : m.runs) {
@@ -247,7 +249,8 @@ void report(const char* mode, const mode_stats& m) {
       continue;
     ++answered;
     inserted += o.r.inserted;
-    false_successes += o.r.inserted && o.r.released.sim_height_m > -0.006;
+    false_successes +=
+      physics && o.r.inserted && o.r.released.sim_height_m > -0.006;
     if (!o.r.released.outcome.empty())
       side.push_back(o.r.released.sim_sideways_error_m * 1e3);
     first.push_back(o.r.first_sideways_m * 1e3);
@@ -265,7 +268,10 @@ void report(const char* mode, const mode_stats& m) {
     if (!o.ok)
       std::printf("|   failed: %s |\n", o.error.c_str());
     else if (!o.r.inserted)
-      std::printf("|   not inserted: %s |\n", o.r.why.c_str());
+      std::printf("|   not inserted (truly %.2f mm sideways, tip %.1f mm "
+                  "below the entry): %s |\n",
+                  o.r.released.sim_sideways_error_m * 1e3,
+                  -o.r.released.sim_height_m * 1e3, o.r.why.c_str());
   (void)answered;
 }
 
@@ -355,13 +361,14 @@ int run(int argc, char** argv) {
     report("shipped, TCP controller-sim", tcp);
   }
   if (physics) {
-    report("shipped, MuJoCo cell, 1.0 mm clearance", mujoco[0]);
-    report("shipped, MuJoCo cell, 0.5 mm clearance", mujoco[1]);
-    report("shipped, MuJoCo cell, 0.2 mm clearance", mujoco[2]);
+    report("shipped, MuJoCo cell, 1.0 mm clearance", mujoco[0], true);
+    report("shipped, MuJoCo cell, 0.5 mm clearance", mujoco[1], true);
+    report("shipped, MuJoCo cell, 0.2 mm clearance", mujoco[2], true);
   }
-  std::printf("\nfalse successes (inserted, the tip not 6 mm below the "
-              "entry): %d\n",
-              false_successes);
+  if (physics)
+    std::printf("\nfalse successes of the MuJoCo rows (inserted, the tip "
+                "not 6 mm below the entry): %d\n",
+                false_successes);
   if (kinematic)
     std::printf("\nTCP vs in-process: the same outcome (inserted, "
                 "corrections, sideways error within 1e-6 m) in %d of %d "

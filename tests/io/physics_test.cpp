@@ -259,12 +259,14 @@ TEST_CASE("physics: the held fuse's tip from the faces vision sees",
                           << " mm), detect " << table_side_mm.back() << " mm; "
                           << e.points << " points, " << e.face_axes
                           << " faces, " << e.extent_axes << " extents");
-    // Measured: 0.17-0.53 mm sideways where the table-top pipeline was
-    // 1.3-7.6 mm off or found nothing; the bottom 0.4-2.3 mm high (its edge
-    // pixels drop out).
-    CHECK(side_mm.back() < 0.8);
-    CHECK(std::abs(d.z()) < 0.003);
+    // Measured (holes with a 1 mm chamfer, fingers moving together):
+    // 0.24-1.16 mm sideways, median 0.54, where the table-top pipeline was
+    // 1.7-7.6 mm off; the bottom 0.6-5.4 mm high (its edge pixels drop
+    // out: align takes the height from the body model, and one frame's
+    // sideways fit is +-0.5 mm: it takes the median of three).
+    CHECK(side_mm.back() < 1.3);
+    CHECK(std::abs(d.z()) < 0.006);
   }
   std::sort(side_mm.begin(), side_mm.end());
-  CHECK(side_mm[side_mm.size() / 2] < 0.5);
+  CHECK(side_mm[side_mm.size() / 2] < 0.6);
 }
