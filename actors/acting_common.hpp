@@ -42,7 +42,8 @@ public:
     c_->rps.push_back(std::move(first));
     c_->on_end = std::move(on_end);
   }
-  joined_promise() : c_(std::make_shared<callers>()) {}
+  joined_promise()
+    : c_(std::make_shared<callers>()) {}
 
   /// Another caller of the same request, answered with the first.
   void join(caf::typed_response_promise<T> rp) {

@@ -69,8 +69,7 @@ using steps_ptr = std::shared_ptr<const std::vector<io::grasp_step>>;
 // Runs step i of a grasp, then the next; delivers the gripper's last state
 // (with the robot time of the grasp's motions) after the last, or the first
 // failure.
-void run_step(grasp_impl* self, const node_context_ptr& ctx,
-              grasp_promise rp,
+void run_step(grasp_impl* self, const node_context_ptr& ctx, grasp_promise rp,
               std::shared_ptr<const cell_bundle> b, steps_ptr steps,
               std::size_t i, std::string id, gripper_state last,
               double motion_s, std::shared_ptr<std::vector<double>> joints) {
@@ -146,8 +145,7 @@ void start_grasp(grasp_impl* self, const node_context_ptr& ctx,
                               "no model of '" + o->object_class + "'"));
         return;
       }
-      const Eigen::Vector3d at =
-        from_pose(o->X_world_object) * m->second.grasp;
+      const Eigen::Vector3d at = from_pose(o->X_world_object) * m->second.grasp;
       if (auto why = out_of_reach(*b, id, at)) {
         rp.deliver(make_error(errc::unreachable_target, *why));
         return;
@@ -172,8 +170,7 @@ grasp_actor::behavior_type grasp_behavior(grasp_impl* self,
       // delivered: the check comes first.)
       const bool busy = st.running && st.running->pending();
       if (busy && st.running_id != id)
-        return make_error(errc::busy, "grasp is busy grasping "
-                                        + st.running_id
+        return make_error(errc::busy, "grasp is busy grasping " + st.running_id
                                         + "; ask again when it has answered");
       auto caller = self->make_response_promise<gripper_state>();
       if (busy) {

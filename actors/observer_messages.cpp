@@ -98,8 +98,7 @@ ob::outcome align_outcome(const align_report& r) {
                   "; simulator: %s %s hole %d, its tip %.1f mm %s the entry, "
                   "%.2f mm off the hole's axis",
                   r.released.outcome.c_str(), r.released.holder.c_str(),
-                  r.released.hole, std::abs(h) * 1e3,
-                  h < 0 ? "below" : "above",
+                  r.released.hole, std::abs(h) * 1e3, h < 0 ? "below" : "above",
                   r.released.sim_sideways_error_m * 1e3);
     why += buf;
   }

@@ -340,12 +340,12 @@ SCENARIO("a grasp or an insertion asked again is done once",
       }
     }
     AND_WHEN("the insertion is asked twice at once, then again") {
-      auto x = f.self->request(align, std::chrono::seconds(1),
-                               align_atom::value, std::string{"fuse#1"},
-                               std::string{"stan#1"});
-      auto y = f.self->request(align, std::chrono::seconds(1),
-                               align_atom::value, std::string{"fuse#1"},
-                               std::string{"stan#1"});
+      auto x =
+        f.self->request(align, std::chrono::seconds(1), align_atom::value,
+                        std::string{"fuse#1"}, std::string{"stan#1"});
+      auto y =
+        f.self->request(align, std::chrono::seconds(1), align_atom::value,
+                        std::string{"fuse#1"}, std::string{"stan#1"});
       f.run();
       std::vector<align_report> rs;
       for (auto* h : {&x, &y})
@@ -362,7 +362,8 @@ SCENARIO("a grasp or an insertion asked again is done once",
         REQUIRE(later);
         CHECK(later->inserted);
         CHECK(later->motion_s == 0);
-        CHECK_THAT(later->why, Catch::StartsWith("fuse#1 is in stan#1 already"));
+        CHECK_THAT(later->why,
+                   Catch::StartsWith("fuse#1 is in stan#1 already"));
       }
     }
   }
