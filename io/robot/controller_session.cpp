@@ -126,9 +126,16 @@ std::string controller_session::hello(const std::string& token) {
   for (const auto& j : w.robot().chain.joints())
     out += " " + j.name;
   if (!token.empty()) {
-    if (!same_token(token, c_->policy.token))
+    if (!same_token(token, c_->policy.token)) {
+      // A wrong token drops every right an earlier hello gave: motion
+      // control, and a trajectory being sent.
+      authenticated_ = false;
+      expected_ = -1;
+      if (c_->lease_holder == id_)
+        c_->lease_holder = 0;
       return err(errc::unauthorized, "wrong token: this connection may only "
                                      "read state");
+    }
     authenticated_ = true;
   }
   if (!authenticated_)
@@ -193,6 +200,25 @@ std::string controller_session::move(std::istringstream& in) {
   } catch (const posture_error& e) {
     return err(errc::invalid_argument,
                std::string("move refused: ") + e.what());
+  }
+  // One limit check, before the arm moves: the path's points are the
+  // servo's. A point past a limit by rounding alone (a move to the limit
+  // itself) is put on it; any other refuses the move with the arm still.
+  const auto& chain = w.robot().chain;
+  for (std::size_t k = 0; k < traj.t.size(); ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& v = traj.q[k][static_cast<Eigen::Index>(i)];
+      const auto& j = chain.joints()[i];
+      if (v < j.lower && v > j.lower - 1e-9)
+        v = j.lower;
+      if (v > j.upper && v < j.upper + 1e-9)
+        v = j.upper;
+    }
+    if (!chain.within_limits(traj.q[k]))
+      return err(errc::invalid_argument,
+                 "move refused: its path leaves the URDF limits at point "
+                   + std::to_string(k + 1) + " of "
+                   + std::to_string(traj.t.size()) + "; the arm did not move");
   }
   servo_.reset();
   try {

@@ -84,7 +84,13 @@ std::string pmp_text_session::handle(const std::string& raw) {
     std::string given = rest;
     given.erase(0, given.find_first_not_of(" \t"));
     authenticated_ = same_token(given, token_);
-    return authenticated_ ? "ok" : "fail AUTH: wrong token";
+    if (!authenticated_) {
+      // A failed AUTH drops every right an earlier one gave: MSIM 1 too.
+      cmd_.execute = false;
+      return "fail AUTH: wrong token (this connection may no longer "
+             "execute: MSIM is 0)";
+    }
+    return "ok";
   }
   // The integer settings: which values each takes, and where it goes.
   struct int_setting {
@@ -148,6 +154,9 @@ std::string pmp_text_session::handle(const std::string& raw) {
       return "fail REA needs a target first: MICG (x y z)";
     if (cmd_.trajectory_type == 1 && !cmd_.has_via)
       return "fail TRAJ 1 needs a via point first: OBST (x y z)";
+    if (cmd_.execute && !authenticated_)
+      return "fail REA with MSIM 1 executes on the robot: send AUTH TOKEN "
+             "first";
     try {
       return format_answer(run_(cmd_));
     } catch (const std::exception& e) {

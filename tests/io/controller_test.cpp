@@ -145,6 +145,48 @@ TEST_CASE("motion needs the token, without it a connection only reads",
   CHECK_THAT(wrong.handle("move 0 0 0 0 0 0"), StartsWith("err unauthorized"));
 }
 
+TEST_CASE("hostile: a wrong hello drops motion control (#38 S4)",
+          "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  CHECK_THAT(s.handle("hello wrong"),
+             StartsWith("err unauthorized wrong token"));
+  // Before: the next move ran on the first hello's rights.
+  CHECK_THAT(s.handle("move 0 0 0 0 0 0"), StartsWith("err unauthorized"));
+  io::controller_session other{cell};
+  CHECK_THAT(other.handle("hello " + token), Contains(" control"));
+}
+
+TEST_CASE("hostile: a move to the limits runs or is refused with the arm "
+          "still (#38 S5)",
+          "[io][controller]") {
+  auto cell = make_cell();
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  const auto& chain = cell->cell.robot().chain;
+  std::ostringstream lower;
+  lower.precision(17);
+  lower << "move";
+  for (const auto& j : chain.joints())
+    lower << ' ' << j.lower;
+  // Before: "err hardware_failure the commanded point leaves the URDF
+  // limits", and the arm ended within 1e-3 rad of them.
+  CHECK_THAT(s.handle(lower.str()), StartsWith("ok state"));
+  for (std::size_t i = 0; i < chain.dof(); ++i)
+    CHECK(cell->cell.joints()[static_cast<Eigen::Index>(i)]
+          == Approx(chain.joints()[i].lower).margin(1e-6));
+  const auto before = cell->cell.joints();
+  std::ostringstream past;
+  past.precision(17);
+  past << "move";
+  for (const auto& j : chain.joints())
+    past << ' ' << j.lower - 1e-3;
+  CHECK_THAT(s.handle(past.str()), StartsWith("err invalid_argument move "
+                                              "refused"));
+  CHECK((cell->cell.joints() - before).norm() < 1e-12);
+}
+
 TEST_CASE("one client at a time holds motion control", "[io][controller]") {
   auto cell = make_cell();
   auto first = std::make_unique<io::controller_session>(cell);

@@ -65,6 +65,28 @@ TEST_CASE("bad PMP lines fail with a reason and change nothing", "[io][rpc]") {
   CHECK(s.handle("REA") == "fail darwin::unreachable_target: too far");
 }
 
+TEST_CASE("hostile: a failed AUTH drops execution (#38 S3)", "[io][rpc]") {
+  int executed = 0;
+  pmp_text_session s{[&](const pmp_command& c) {
+                       executed += c.execute;
+                       return echo_target(c);
+                     },
+                     "good"};
+  CHECK(s.handle("AUTH good") == "ok");
+  CHECK(s.handle("MSIM 1") == "ok");
+  CHECK(s.handle("AUTH nope").rfind("fail AUTH: wrong token", 0) == 0);
+  CHECK(s.handle("MSIM 1").rfind("fail MSIM 1", 0) == 0);
+  CHECK(s.handle("MICG (600 -100 250)") == "ok");
+  // Before: the arm moved (the MSIM 1 of the first AUTH stood).
+  CHECK(s.handle("REA").rfind("221 1 600.000", 0) == 0);
+  CHECK(executed == 0);
+  CHECK_FALSE(s.command().execute);
+  CHECK(s.handle("AUTH good") == "ok");
+  CHECK(s.handle("MSIM 1") == "ok");
+  CHECK(s.handle("REA").rfind("221 1 600.000", 0) == 0);
+  CHECK(executed == 1);
+}
+
 TEST_CASE("the line server serves sessions over TCP on loopback", "[io][rpc]") {
   line_server server{"127.0.0.1", 0, [] {
                        auto s = std::make_shared<pmp_text_session>(echo_target);
