@@ -15,6 +15,7 @@
 
 #include <caf/actor_system.hpp>
 #include <caf/config_value.hpp>
+#include <caf/defaults.hpp>
 #include <caf/pec.hpp>
 #include <caf/settings.hpp>
 
@@ -202,6 +203,9 @@ std::string check_node(node_config& cfg,
 
 } // namespace
 
+// More actor threads than any machine of a cell has cores for.
+constexpr std::size_t max_scheduler_threads = 256;
+
 std::string load_config(node_config& cfg, std::vector<std::string> args,
                         const std::string& deployment,
                         const std::string& node_name) {
@@ -231,6 +235,14 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "unexpected argument '" + cfg.remainder.front() + "'";
   if (auto msg = check_values(cfg); !msg.empty())
     return msg;
+  // CAF divides by it (0: SIGFPE) and starts that many threads at once
+  // (100000: SIGABRT): refused here, named.
+  const auto threads = caf::get_or(cfg, "scheduler.max-threads",
+                                   caf::defaults::scheduler::max_threads);
+  if (threads < 1 || threads > max_scheduler_threads)
+    return "scheduler.max-threads = " + std::to_string(threads)
+           + " is not a thread count from 1 to "
+           + std::to_string(max_scheduler_threads);
   return check_node(cfg, nodes, node_name);
 }
 

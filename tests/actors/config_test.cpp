@@ -127,6 +127,15 @@ TEST_CASE("bad deployment values get errors that name them",
   CHECK(load("[darwin]\nactors=[\"hubs\"]\n[darwin.memory]\nrecall-kernels=\""
              + having + "\"\n")
           .empty());
+  // #38 S9: before, 0 crashed the node with SIGFPE, 100000 with SIGABRT.
+  CHECK_THAT(
+    load("[darwin]\nactors=[\"hubs\"]\n[scheduler]\nmax-threads=0\n"),
+    Catch::Contains("scheduler.max-threads = 0 is not a thread count"));
+  CHECK_THAT(
+    load("[darwin]\nactors=[\"hubs\"]\n[scheduler]\nmax-threads=100000\n"),
+    Catch::Contains("scheduler.max-threads = 100000 is not a thread count"));
+  CHECK(
+    load("[darwin]\nactors=[\"hubs\"]\n[scheduler]\nmax-threads=2\n").empty());
   node_config cfg;
   CHECK_THAT(load_config(cfg, {}, "/nonexistent/deployment.ini"),
              Catch::Contains("cannot open deployment file"));
