@@ -360,12 +360,21 @@ robot_config load_robot(const std::string& name_or_path) {
         rd.fail(std::string("pmp.") + key, "must be a number");
       return p[key].get<double>();
     };
+    // A PMP relaxation is a few thousand steps: a count past this makes a
+    // reach run for hours (#38 S16: steps 1e9 hung `pmp evaluate`).
+    constexpr long long most_steps = 100000;
     auto count = [&](const char* key, int def) {
       if (!p.contains(key))
         return def;
       if (!p[key].is_number_integer())
         rd.fail(std::string("pmp.") + key, "must be a whole number");
-      return p[key].get<int>();
+      const auto v = p[key].get<long long>();
+      if (v > most_steps)
+        rd.fail(std::string("pmp.") + key,
+                "is " + std::to_string(v) + ": at most "
+                  + std::to_string(most_steps)
+                  + " (a reach would run for hours)");
+      return static_cast<int>(v);
     };
     pp.steps = count("steps", pp.steps);
     pp.duration_s = number("duration_s", pp.duration_s);

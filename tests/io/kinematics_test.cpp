@@ -199,6 +199,10 @@ TEST_CASE("robot.json is checked as a schema: unknown keys get the closest "
     Catch::Contains("'joint_7', which is not a joint of the chain"));
   CHECK_THROWS_WITH(load_robot(with("\"steps\": 1000", "\"steps\": 1000.5")),
                     Catch::Contains("pmp.steps must be a whole number"));
+  // #38 S16: before, accepted, and `pmp evaluate` hung.
+  CHECK_THROWS_WITH(
+    load_robot(with("\"steps\": 1000", "\"steps\": 1000000000")),
+    Catch::Contains("pmp.steps is 1000000000: at most 100000"));
   CHECK_THROWS_WITH(load_robot(with("\"sample_margin_m\": 0.05",
                                     "\"sample_margin_m\": \"5 cm\"")),
                     Catch::Contains("sample_margin_m must be a length"));
