@@ -2,6 +2,7 @@
 /// The console's words (docs/console.md): what each one asks of the node
 /// and its services, and how the answer is written.
 
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <string>
@@ -66,6 +67,9 @@ void world_fault(console_impl* self, const std::vector<std::string>& a,
   } catch (const std::exception& e) {
     return d.fail(e.what());
   }
+  if (std::abs(yaw) > 2 * M_PI)
+    return d.fail("world put YAW (deg) must be within -360 to 360, not "
+                  + io::quoted(a[4]));
   ask<svc::world, std::string>(
     self, d, [](std::string& id) { return "put " + id + " on the table\n"; },
     put_atom::value, a[1], x, y, yaw);

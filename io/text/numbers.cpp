@@ -8,8 +8,41 @@
 
 namespace darwin::io {
 
+namespace {
+
+// Decimal notation only: strtod also reads hex ("0x10" is 16, "0x1p4" too)
+// and "inf" or "nan", which no darwin protocol means (#38 S17).
+bool decimal(std::string_view t) {
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9')
+      ++i;
+    return i - from;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-'))
+    ++i;
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0)
+    return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-'))
+      ++i;
+    if (digits() == 0)
+      return false;
+  }
+  return i == t.size();
+}
+
+} // namespace
+
 std::optional<double> to_double(std::string_view text) {
-  if (text.empty() || text.size() > 64)
+  if (text.empty() || text.size() > 64 || !decimal(text))
     return std::nullopt;
   const std::string s{text}; // strtod needs the terminating zero
   char* end = nullptr;

@@ -151,6 +151,11 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
                  Catch::Contains("is off the table"));
       CHECK_THAT(con.type(n, "world put fuse 1x 0 0"),
                  Catch::Contains("world put X (mm) must be a number"));
+      // #38 S17: both were accepted.
+      CHECK_THAT(con.type(n, "world put fuse 620 130 1e308"),
+                 Catch::Contains("YAW (deg) must be within -360 to 360"));
+      CHECK_THAT(con.type(n, "world put fuse 0x10 130 0"),
+                 Catch::Contains("world put X (mm) must be a number"));
       CHECK_THAT(con.type(n, "world remove bogus#3"),
                  Catch::Contains("no object 'bogus#3' in the cell"));
       CHECK_THAT(

@@ -16,7 +16,17 @@ TEST_CASE("numbers are whole tokens, finite and in range", "[io][text]") {
   CHECK_FALSE(io::to_double("inf"));
   CHECK_FALSE(io::to_double("1e999"));
   CHECK_FALSE(io::to_double(std::string(100, '1')));
+  // #38 S17: hex was read as a number ("reach 650 50 0x10" reached z 16).
+  CHECK_FALSE(io::to_double("0x10"));
+  CHECK_FALSE(io::to_double("0x1p4"));
+  CHECK_FALSE(io::to_double("1e"));
+  CHECK_FALSE(io::to_double("."));
+  CHECK_FALSE(io::to_double("+-1"));
+  CHECK(io::to_double(".5") == 0.5);
+  CHECK(io::to_double("5.") == 5.0);
+  CHECK(io::to_double("+2E-3") == 0.002);
   CHECK(io::to_integer("42") == 42);
+  CHECK_FALSE(io::to_integer("0x10"));
   CHECK_FALSE(io::to_integer("4.2"));
   CHECK_FALSE(io::to_integer("99999999999999999999"));
   CHECK_THROWS_WITH(io::parse_double("500abc", "reach X (mm)"),
