@@ -85,7 +85,9 @@ void on_progress(console_impl* self, goal_progress& p) {
   } else if (p.kind == progress_kind::prompt) {
     st.asking = true; // the line ends; the answer is the next one
     st.prompt = p.prompt;
-    std::exchange(st.goal_line, {}).finish(true);
+    // A line the observer did not take as an answer (it asks again) fails,
+    // so a script's `! answer 7` holds (#38 S13).
+    std::exchange(st.goal_line, {}).finish(!std::exchange(st.unclear, false));
   }
 }
 
@@ -169,7 +171,9 @@ void answer(console_impl* self, const std::string& text, line_done d) {
         return d.fail("no goal is waiting for an answer");
       st.asking = false;
       st.goal_line = d;
-      caf::anon_send(a, answer_of(st.prompt, goal, text));
+      const auto ans = answer_of(st.prompt, goal, text);
+      st.unclear = ans.kind == answer_kind::unclear;
+      caf::anon_send(a, ans);
       arm_follow(self);
     });
 }

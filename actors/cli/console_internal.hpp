@@ -96,6 +96,9 @@ struct console_state {
   // failed or asks the user.
   uint32_t goal = 0;
   bool asking = false;
+  /// The last answer sent was none the prompt takes (the observer asks
+  /// again): the line that sent it fails.
+  bool unclear = false;
   prompt_kind prompt = prompt_kind::none; ///< what the goal asks, if asking
   uint32_t epoch = 0; ///< the follow timer's; bumped when it is re-armed
   uint32_t observer_generation = 0;

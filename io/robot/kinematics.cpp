@@ -30,6 +30,17 @@ std::string list_links(const urdf::ModelInterface& model) {
   return s;
 }
 
+// A joint whose parent and child are one link (urdfdom accepts it) made
+// the walks below loop for ever (#38 S8): refused, named.
+void check_no_self_joint(const urdf::ModelInterface& model,
+                         const std::string& source) {
+  for (const auto& [name, j] : model.joints_)
+    if (j && j->parent_link_name == j->child_link_name)
+      throw kinematics_error("URDF '" + source + "': joint '" + name
+                             + "' has link '" + j->parent_link_name
+                             + "' as both its parent and its child");
+}
+
 } // namespace
 
 serial_chain serial_chain::from_urdf_file(const std::string& path,
@@ -51,6 +62,7 @@ serial_chain serial_chain::from_urdf_string(const std::string& xml,
   if (!model)
     throw kinematics_error("URDF '" + source
                            + "' is malformed: urdfdom could not parse it");
+  check_no_self_joint(*model, source);
   auto base_link = model->getLink(base);
   if (!base_link)
     throw kinematics_error("URDF '" + source + "' (robot '" + model->getName()
@@ -65,7 +77,7 @@ serial_chain serial_chain::from_urdf_string(const std::string& xml,
   std::vector<urdf::JointConstSharedPtr> path;
   for (auto link = tip_link; link->name != base;) {
     auto joint = link->parent_joint;
-    if (!joint || !link->getParent())
+    if (!joint || !link->getParent() || path.size() > model->links_.size())
       throw kinematics_error("URDF '" + source + "': link '" + tip
                              + "' is not below link '" + base
                              + "', so there is no serial chain from '" + base
@@ -139,6 +151,7 @@ urdf_chain_guess guess_chain(const std::string& urdf_path) {
   if (!model)
     throw kinematics_error("URDF '" + urdf_path
                            + "' is malformed: urdfdom could not parse it");
+  check_no_self_joint(*model, urdf_path);
   auto root = model->getRoot();
   if (!root)
     throw kinematics_error("URDF '" + urdf_path + "' has no root link");

@@ -219,6 +219,8 @@ SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
                "reason") {
             CHECK_THAT(junk, Catch::Contains("type 1 (the scene is fixed) or 0 "
                                              "(give up), not 'yes'"));
+            // #38 S13: the line that was no answer fails (it counted ok).
+            CHECK_FALSE(con.results[con.results.size() - 2].ok);
             CHECK_THAT(gave_up, Catch::Contains("goal failed: the user gave up "
                                                 "(the user typed 0)"));
             CHECK_FALSE(con.results.back().ok);

@@ -130,6 +130,18 @@ TEST_CASE("URDF problems are reported with the file and the cause",
     </joint></robot>)";
   CHECK_THROWS_WITH(serial_chain::from_urdf_string(floating, "a", "b"),
                     Catch::Contains("floating or planar"));
+  // #38 S8: a joint from a link to itself looped at 100 % CPU.
+  const char* self_joint = R"(<robot name="s"><link name="a"/><link name="b"/>
+    <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+    </joint>
+    <joint name="j2" type="revolute"><parent link="b"/><child link="b"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+    </joint></robot>)";
+  CHECK_THROWS_WITH(
+    serial_chain::from_urdf_string(self_joint, "a", "b", "self.urdf"),
+    Catch::Contains("joint 'j2' has link 'b' as both its parent and its "
+                    "child"));
 }
 
 TEST_CASE("every shipped robot configuration loads", "[io][robots]") {
