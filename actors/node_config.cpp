@@ -203,9 +203,6 @@ std::string check_node(node_config& cfg,
 
 } // namespace
 
-// More actor threads than any machine of a cell has cores for.
-constexpr std::size_t max_scheduler_threads = 256;
-
 std::string load_config(node_config& cfg, std::vector<std::string> args,
                         const std::string& deployment,
                         const std::string& node_name) {
@@ -235,14 +232,14 @@ std::string load_config(node_config& cfg, std::vector<std::string> args,
     return "unexpected argument '" + cfg.remainder.front() + "'";
   if (auto msg = check_values(cfg); !msg.empty())
     return msg;
-  // CAF divides by it (0: SIGFPE) and starts that many threads at once
-  // (100000: SIGABRT): refused here, named.
+  // More than a cell's machines have cores; CAF divides by the count (0:
+  // SIGFPE) and starts them at once (100000: SIGABRT).
+  constexpr std::size_t most_threads = 256;
   const auto threads = caf::get_or(cfg, "scheduler.max-threads",
                                    caf::defaults::scheduler::max_threads);
-  if (threads < 1 || threads > max_scheduler_threads)
+  if (threads < 1 || threads > most_threads)
     return "scheduler.max-threads = " + std::to_string(threads)
-           + " is not a thread count from 1 to "
-           + std::to_string(max_scheduler_threads);
+           + " is not a thread count from 1 to " + std::to_string(most_threads);
   return check_node(cfg, nodes, node_name);
 }
 

@@ -165,25 +165,24 @@ TEST_CASE("hostile: a move to the limits runs or is refused with the arm "
   io::controller_session s{cell};
   REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
   const auto& chain = cell->cell.robot().chain;
-  std::ostringstream lower;
-  lower.precision(17);
-  lower << "move";
-  for (const auto& j : chain.joints())
-    lower << ' ' << j.lower;
+  // `move` to every joint's lower limit plus `by` rad.
+  auto move_to_lower = [&](double by) {
+    std::ostringstream o;
+    o.precision(17);
+    o << "move";
+    for (const auto& j : chain.joints())
+      o << ' ' << j.lower + by;
+    return o.str();
+  };
   // Before: "err hardware_failure the commanded point leaves the URDF
   // limits", and the arm ended within 1e-3 rad of them.
-  CHECK_THAT(s.handle(lower.str()), StartsWith("ok state"));
+  CHECK_THAT(s.handle(move_to_lower(0)), StartsWith("ok state"));
   for (std::size_t i = 0; i < chain.dof(); ++i)
     CHECK(cell->cell.joints()[static_cast<Eigen::Index>(i)]
           == Approx(chain.joints()[i].lower).margin(1e-6));
   const auto before = cell->cell.joints();
-  std::ostringstream past;
-  past.precision(17);
-  past << "move";
-  for (const auto& j : chain.joints())
-    past << ' ' << j.lower - 1e-3;
-  CHECK_THAT(s.handle(past.str()), StartsWith("err invalid_argument move "
-                                              "refused"));
+  CHECK_THAT(s.handle(move_to_lower(-1e-3)),
+             StartsWith("err invalid_argument move refused"));
   CHECK((cell->cell.joints() - before).norm() < 1e-12);
 }
 
