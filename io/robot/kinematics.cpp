@@ -31,14 +31,22 @@ std::string list_links(const urdf::ModelInterface& model) {
 }
 
 // A joint whose parent and child are one link (urdfdom accepts it) made
-// the walks below loop for ever (#38 S8): refused, named.
-void check_no_self_joint(const urdf::ModelInterface& model,
+// the walks below loop for ever (#38 S8): refused, named. urdfdom then
+// holds the link as its own child (a shared_ptr cycle): the links' child
+// lists are cleared before the throw, or the model would leak.
+void check_no_self_joint(urdf::ModelInterface& model,
                          const std::string& source) {
   for (const auto& [name, j] : model.joints_)
-    if (j && j->parent_link_name == j->child_link_name)
+    if (j && j->parent_link_name == j->child_link_name) {
+      for (auto& [link_name, link] : model.links_)
+        if (link) {
+          link->child_links.clear();
+          link->child_joints.clear();
+        }
       throw kinematics_error("URDF '" + source + "': joint '" + name
                              + "' has link '" + j->parent_link_name
                              + "' as both its parent and its child");
+    }
 }
 
 } // namespace
