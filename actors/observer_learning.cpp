@@ -61,7 +61,7 @@ void store(observer_impl* self, const node_context_ptr& ctx,
 std::string reward_prompt(const ob::experience& x, const std::string& goal) {
   return "the reward for what '" + goal + "' learnt ("
          + std::to_string(x.action_events)
-         + " actions): a whole number from 0 to 41, lower is better, or - "
+         + " actions): a whole number from 0 to 40, lower is better, or - "
            "for the self-reward "
          + std::to_string(x.reward);
 }
@@ -188,14 +188,14 @@ bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
   if (a.kind != answer_kind::self_reward) {
     const long r = a.reward;
     if (a.kind != answer_kind::reward || r < 0
-        || r > neural::memory::failure_reward) {
+        || r >= neural::memory::failure_reward) {
       if (st.client)
         caf::anon_send(st.client,
                        goal_progress{st.current,
                                      progress_kind::prompt,
                                      0,
                                      false,
-                                     "type a whole number from 0 to 41, or - "
+                                     "type a whole number from 0 to 40, or - "
                                      "for the self-reward "
                                        + std::to_string(x.reward) + ", not '"
                                        + answer_words(a) + "'",

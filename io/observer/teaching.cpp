@@ -93,7 +93,8 @@ std::string teaching_dialog::prompt() const {
            + " (a verb and its nouns, e.g. pnp fuse stan; end when done):";
   case stage::reward:
     return "the reward (a whole number from 0 to "
-           + std::to_string(mm::payload_cols - 1) + ", e.g. 3):";
+           + std::to_string(mm::failure_reward - 1)
+           + ", lower is better, e.g. 3):";
   case stage::done:
     return "taught: " + summary();
   case stage::cancelled:
@@ -230,9 +231,11 @@ std::string teaching_dialog::feed(const std::string& line) {
     if (w.size() != 1)
       return "type one whole number, the reward";
     const auto r = to_integer(w[0]);
-    if (!r || *r < 0 || *r > mm::payload_cols - 1)
+    if (!r || *r < 0 || *r >= mm::failure_reward)
       return "the reward must be a whole number from 0 to "
-             + std::to_string(mm::payload_cols - 1) + ", not '" + w[0] + "'";
+             + std::to_string(mm::failure_reward - 1) + " ("
+             + std::to_string(mm::failure_reward)
+             + " marks a failed goal), not '" + w[0] + "'";
     reward_ = static_cast<int>(*r);
     stage_ = stage::done;
     return {};

@@ -10,6 +10,14 @@
 
 namespace darwin::neural::memory {
 
+double anticipated_reward(int energy, int reward_row) {
+  if (energy < 0 || energy >= failure_reward)
+    return 0;
+  const double share = static_cast<double>(failure_reward - energy)
+                       / failure_reward;
+  return share / (0.5 * std::max(1, reward_row));
+}
+
 namespace {
 
 constexpr int tag_action = 43, tag_body = 46, tag_object = 47;
@@ -488,7 +496,7 @@ void compete(std::vector<std::vector<double>>& ht, const planner_params& p) {
 }
 
 // 2. TDMemCompHub: the candidates' top-down object-hub activity, weighed by
-// reward per step, competing for the hub; the winners (indices into cand,
+// the reward each anticipates (anticipated_reward, schemas.hpp), competing for the hub; the winners (indices into cand,
 // best first, at most two), each candidate's value set.
 std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
                                      const std::vector<int>& objects,
@@ -499,7 +507,7 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
   std::vector<std::vector<double>> ht(n, std::vector<double>(payload_cols));
   for (std::size_t r = 0; r < n; ++r) {
     auto& m = *cand[r];
-    const double nom = (m.reward + 1) / (0.5 * std::max(1, m.reward_row));
+    const double nom = anticipated_reward(m.reward, m.reward_row);
     for (int row : rows_tagged(m.sheet, {tag_object}, false))
       for (int j = 0; j < payload_cols; ++j)
         if (has(m.sheet, row * cols + j) && has(objects, j))
@@ -524,7 +532,7 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
   }
   // The goal's own memories: those whose goal-object row is the goal's
   // object (the closest match, Jaccard >= 0.5: object codes share units, so
-  // more than half is not enough). The one with the most reward per step
+  // more than half is not enough). The one anticipating the most reward
   // leads, whatever the rivals that share its objects in the hub (more of
   // them are recalled as memory fills). The others may still join as a
   // second chunk. See docs/memory_and_hubs.md, Plans at scale.
@@ -536,7 +544,7 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
       if (row.kind == row_kind::goal_object)
         match = std::max(match, jaccard(row.payload, goal_object));
     const auto& m = *cand[r];
-    const double nom = (m.reward + 1) / (0.5 * std::max(1, m.reward_row));
+    const double nom = anticipated_reward(m.reward, m.reward_row);
     if (match > own_match + 1e-9
         || (match >= own_match - 1e-9 && own < n && nom > own_nom)
         || (match >= own_match - 1e-9 && own == n)) {
@@ -555,7 +563,7 @@ std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
     winners.insert(winners.begin(), own);
   } else if (winners.empty()) {
     // No memory speaks of these objects: the verb's own schema, the most
-    // reward per step, is the plan (the basic reach serves any object).
+    // anticipated reward, is the plan (the basic reach serves any object).
     std::size_t best = 0;
     for (std::size_t r = 1; r < n; ++r)
       if (cand[r]->value > cand[best]->value)

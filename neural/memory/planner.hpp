@@ -75,6 +75,19 @@ struct plan_result {
   std::string why; ///< a sentence on how the answer came about
 };
 
+/// The reward a memory lets the robot anticipate if it re-enacts it
+/// (TDMemCompHub's weight, manual 7.3.1; the goal's own memory is the one
+/// with the most): the manual's stored number is an energy the robot
+/// minimises (7.4, figure 21: fewer actions, a lower number, a greater
+/// reward), so the anticipated reward falls as the energy rises, from 1 at
+/// energy 0 to 0 at failure_reward, and is spread over the memory's steps
+/// as the original's value per step `nom = (rew+1)/(0.5 R)` was (R: the
+/// reward row's place). A failed goal's trace (energy failure_reward) and a
+/// memory without a reward row anticipate nothing, so they never win over
+/// one whose goal succeeded, whatever their numbers. The one place this
+/// rule lives (the original's (rew+1) made a higher energy worth more).
+double anticipated_reward(int energy, int reward_row);
+
 /// Reads the plan part of a sheet: the steps up to the reward row.
 std::vector<plan_step> plan_steps(const std::vector<sheet_row>& rows);
 

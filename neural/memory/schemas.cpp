@@ -27,7 +27,7 @@ const std::vector<int>& object_code(const std::string& noun) {
 }
 
 int self_reward(int action_events) {
-  return std::clamp(std::max(0, action_events) / 2 + 2, 0, payload_cols - 1);
+  return std::clamp(std::max(0, action_events) / 2 + 2, 0, failure_reward - 1);
 }
 
 std::vector<sheet_row> basic_reach(const std::string& object) {

@@ -19,6 +19,12 @@ constexpr int neurons = rows * cols;
 constexpr int payload_cols = 42; ///< columns 0-41
 constexpr int actions = 12;      ///< action-hub slots
 
+/// The reward column of a failed goal's trace (stored only when the
+/// observer is told to store failures; the energy of the reward rows,
+/// anticipated_reward in planner.hpp): the highest energy, so that any
+/// success is preferred to it.
+constexpr int failure_reward = payload_cols - 1;
+
 /// What a row of an episode means, by its tag columns.
 enum class row_kind : uint8_t {
   root_goal,   ///< tags 48+49: the user's verb, at a, a+12, a+24

@@ -50,8 +50,9 @@ inline plan_query goal_query(const std::vector<sheet_row>& episode) {
 }
 
 /// The right answer to a first plan request for goal (verb, object) among
-/// stored `episodes`: the straight path of the one of that goal with the
-/// most reward per step (TDMemCompHub's weight); empty when none. What the
+/// stored `episodes`: the straight path of the one of that goal
+/// anticipating the most reward (anticipated_reward, TDMemCompHub's
+/// weight); empty when none. What the
 /// benchmark and the tests judge plans by.
 inline std::vector<plan_step>
 best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes, int verb,
@@ -71,7 +72,7 @@ best_stored_plan(const std::vector<std::vector<sheet_row>>& episodes, int verb,
         reward_row = static_cast<int>(i);
       }
     }
-    const double nom = (rew + 1) / (0.5 * std::max(1, reward_row));
+    const double nom = anticipated_reward(rew, reward_row);
     if (v == verb && obj == object && nom > best_nom) {
       best_nom = nom;
       best = straight_path(e);

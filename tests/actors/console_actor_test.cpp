@@ -254,7 +254,7 @@ SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
     THEN("the observer asks for the reward before it stores") {
       CHECK_THAT(asked, Catch::Contains(
                           "observer asks: the reward for what 'rea fuse' "
-                          "learnt (4 actions): a whole number from 0 to 41, "
+                          "learnt (4 actions): a whole number from 0 to 40, "
                           "lower is better, or - for the self-reward 4 "
                           "(answer N or answer -)"));
       CHECK_THAT(asked, !Catch::Contains("stored the experience"));
@@ -264,7 +264,7 @@ SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
       const auto stored = con.type(n, "2");
       THEN("the word gets the prompt again, and 2 is stored as the user's "
            "reward") {
-        CHECK_THAT(junk, Catch::Contains("type a whole number from 0 to 41, "
+        CHECK_THAT(junk, Catch::Contains("type a whole number from 0 to 40, "
                                          "or - for the self-reward 4, not "
                                          "'good'"));
         CHECK_THAT(stored, Catch::Contains("memory:   stored the experience as "

@@ -161,7 +161,7 @@ TEST_CASE("learning: the self-reward is one rule, fewer actions a lower "
   CHECK(mm::self_reward(2) == 3);
   CHECK(mm::self_reward(4) == 4);
   CHECK(mm::self_reward(9) == 6);
-  CHECK(mm::self_reward(200) == 41);
+  CHECK(mm::self_reward(200) == 40);
   CHECK(mm::self_reward(-3) == 2);
 }
 

@@ -42,7 +42,7 @@ TEST_CASE("teaching: the manual's asm comf gives the shipped fuse-box "
   CHECK(d.feed("ali fuse stan").empty());
   CHECK(d.feed("end").empty());
   CHECK_THAT(d.prompt(), Catch::StartsWith("the reward (a whole number from 0 "
-                                           "to 41"));
+                                           "to 40, lower is better"));
   CHECK(d.feed("3").empty());
   REQUIRE(d.finished());
   CHECK(same_rows(d.rows(), mm::fuse_box_assembly()));
@@ -122,8 +122,9 @@ TEST_CASE("teaching: every line that does not fit names what is wrong and "
   REQUIRE(d.feed("obs").empty()); // one row still fits
   refused("obs", "0 are left of 16");
   REQUIRE(d.feed("end").empty());
-  refused("3abc", "whole number from 0 to 41, not '3abc'");
+  refused("3abc", "whole number from 0 to 40 (41 marks a failed goal), not '3abc'");
   refused("42", "not '42'");
+  refused("41", "41 marks a failed goal");
   refused("-1", "not '-1'");
   refused("3 4", "one whole number");
   REQUIRE(d.feed("3").empty());

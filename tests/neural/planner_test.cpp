@@ -114,7 +114,7 @@ SCENARIO("a learnt recovery is recalled in a new context",
     }
     WHEN("the first request is made") {
       auto r = make_plan(mem, {rea, fuse, {fuse}, {}, {}});
-      THEN("the shorter plan wins: more reward per step") {
+      THEN("the shorter plan wins: less energy, more anticipated reward") {
         REQUIRE(r.found);
         CHECK(actions_of(r) == std::vector<int>{fin, rea, term});
       }
@@ -147,6 +147,42 @@ SCENARIO("a taught assembly is planned on the objects in the scene",
         CHECK(r.steps[3].action == term);
       }
     }
+  }
+}
+
+TEST_CASE("the competition's rule: the stored number is an energy, and a "
+          "failed goal never wins over one that succeeded",
+          "[neural][memory][planner]") {
+  // One function decides (schemas.hpp): less energy, more reward; a failed
+  // goal's trace and a memory without a reward anticipate nothing.
+  CHECK(anticipated_reward(2, 5) > anticipated_reward(3, 5));
+  CHECK(anticipated_reward(3, 5) > anticipated_reward(3, 9));
+  CHECK(anticipated_reward(failure_reward - 1, 5) > 0);
+  CHECK(anticipated_reward(failure_reward, 3) == 0);
+  CHECK(anticipated_reward(-1, 3) == 0);
+  // A failed reach, short and with the larger number (the old rule, reward
+  // + 1 per step, made it worth 28 against the success's 0.8).
+  const std::vector<sheet_row> failed = {
+    {row_kind::action, {rea}},    {row_kind::body_state, {3, 4}},
+    {row_kind::action, {term}},   {row_kind::reward, {failure_reward}},
+    {row_kind::root_goal, {rea}}, {row_kind::goal_object, fuse}};
+  for (bool failure_first : {true, false}) {
+    INFO("failure stored first: " << failure_first);
+    episodic_memory mem;
+    if (failure_first)
+      mem.store(encode(failed));
+    mem.store(encode(reach_with_help()));
+    if (!failure_first)
+      mem.store(encode(failed));
+    auto r = make_plan(mem, {rea, fuse, {fuse}, {}, {}});
+    REQUIRE(r.found);
+    CHECK(r.reward == 4);
+    CHECK(actions_of(r) == std::vector<int>{fin, rea, term});
+    // Both were recalled: the failure competed and lost.
+    bool failure_recalled = false;
+    for (const auto& m : r.memories)
+      failure_recalled = failure_recalled || m.reward == failure_reward;
+    CHECK(failure_recalled);
   }
 }
 
