@@ -41,8 +41,11 @@ auto for_goal(observer_impl* self, const node_context_ptr& ctx, uint32_t id,
               F f) {
   return [self, ctx, id, f](T& x) mutable {
     auto& st = self->state;
-    if (!st.goal || st.current != id || st.goal->finished())
+    if (!st.goal || st.current != id || st.goal->finished()) {
+      if (st.interrupted == id) // the stopped goal's last request is back
+        resume_arm(self, ctx);
       return;
+    }
     std::optional<ob::command> next;
     try {
       next = f(*st.goal, x);
@@ -194,6 +197,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.text = a.text;
       st.pending.reset();
       st.asking_reward = false;
+      resume_arm(self, ctx); // a stop before may have left it latched
       auto rp = self->make_response_promise<goal_accepted>();
       rp.deliver(a); // before any progress
       self->delayed_send(self, options_of(ctx).goal_timeout,
@@ -233,6 +237,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       flush(self, ctx);
       perform(self, ctx, std::move(next));
     },
+    [self, ctx](stop_atom) { return interrupt(self, ctx); },
     [self, ctx](deadline_atom, uint32_t id, uint32_t prompt) {
       if (on_reward_timeout(self, ctx, id, prompt))
         return;
@@ -265,14 +270,7 @@ service_launcher observer_launcher(const node_context_ptr& ctx) {
   const auto& o = options_of(ctx);
   auto vocab =
     std::make_shared<const neural::vocabulary>(io::load_vocabulary(path));
-  ob::goal_options options;
-  options.max_resumes = static_cast<int>(o.max_resumes);
-  options.explore = o.explore;
-  options.explore_seed = o.explore_seed;
-  options.learn = o.learn;
-  options.store_failures = o.store_failures;
-  options.reach_min_m = shared->workspace_min.head<2>();
-  options.reach_max_m = shared->workspace_max.head<2>();
+  const auto options = goal_options_of(o, *shared);
   ob::goal probe(*vocab, options); // the body states are all there
   auto init = [shared, vocab, options, ctx](observer_impl* self) {
     self->state.bundle = shared;

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// What the observer's two files share (actors/observer.cpp: goals and
-/// their commands; actors/observer_learning.cpp: the progress sent to the
-/// client, and what a goal learnt - asked a reward for, stored).
+/// What the observer's files share (actors/observer.cpp: goals and their
+/// commands; actors/observer_learning.cpp: the progress sent to the
+/// client, and what a goal learnt - asked a reward for, stored;
+/// actors/observer_stop.cpp: stop).
 
 #include <chrono>
 #include <memory>
@@ -43,6 +44,9 @@ struct observer_state {
   std::optional<ob::experience> pending;
   goal_progress pending_end;
   bool asking_reward = false;
+  /// The goal the user stopped while a request of it was out: robot_io
+  /// resumes motion when that request is back (0: none).
+  uint32_t interrupted = 0;
 };
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
@@ -84,5 +88,14 @@ bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
 /// prompt was the reward's.
 bool on_reward_timeout(observer_impl* self, const node_context_ptr& ctx,
                        uint32_t goal, uint32_t prompt);
+
+/// `stop` (actors/observer_stop.cpp): the running goal fails, interrupted
+/// by the user, and robot_io halts the arm; replies what was stopped.
+caf::result<std::string> interrupt(observer_impl* self,
+                                   const node_context_ptr& ctx);
+
+/// robot_io takes motion again (after a stop, once nothing of the stopped
+/// goal is out; before a new goal).
+void resume_arm(observer_impl* self, const node_context_ptr& ctx);
 
 } // namespace darwin::observer_detail

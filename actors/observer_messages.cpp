@@ -11,6 +11,19 @@
 
 namespace darwin::observer_messages {
 
+io::observer::goal_options goal_options_of(const observer_options& o,
+                                           const acting::cell_bundle& b) {
+  io::observer::goal_options g;
+  g.max_resumes = static_cast<int>(o.max_resumes);
+  g.explore = o.explore;
+  g.explore_seed = o.explore_seed;
+  g.learn = o.learn;
+  g.store_failures = o.store_failures;
+  g.reach_min_m = b.workspace_min.head<2>();
+  g.reach_max_m = b.workspace_max.head<2>();
+  return g;
+}
+
 namespace ob = io::observer;
 
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "actors/acting_common.hpp"
+#include "actors/observer.hpp"
 #include "io/observer/goal.hpp"
 #include "io/world/world.hpp"
 #include "messages/messages.hpp"
@@ -27,6 +28,11 @@ bool is_loss(const caf::error& e);
 /// The error's code: darwin's own exactly, CAF's request timeout as
 /// timeout, any other of CAF's as internal.
 errc code_of(const caf::error& e);
+
+/// The observer's options as its core's, the reach within the cell's
+/// task workspace.
+io::observer::goal_options goal_options_of(const observer_options& o,
+                                           const acting::cell_bundle& b);
 
 /// What the OPC saw, for the goal, with each object's size from its
 /// model (when `models` knows its kind).

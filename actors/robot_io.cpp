@@ -60,7 +60,17 @@ struct robot_io_state {
   service_info info;
   std::shared_ptr<const robot_bundle> bundle;
   std::unique_ptr<robot_link> link;
+  /// Stopped by the user: motion is refused until resume (the observer
+  /// resumes once the interrupted goal's last request is back), so that a
+  /// grasp or an alignment between two motions does not move on.
+  bool stopped = false;
 };
+
+caf::error stopped_error() {
+  return make_error(errc::interrupted,
+                    "the arm was stopped by the user: robot_io takes no "
+                    "motion until what was running has ended");
+}
 
 /// A backend in this process: blocking calls within its deadline.
 class backend_link : public robot_link {
@@ -145,10 +155,9 @@ public:
   void state(robot_io_impl* self, promise<joint_state> rp) override {
     ask(self, rp, forward(rp), state_atom::value);
   }
-  // The in-process arm runs a whole trajectory per request: nothing is in
-  // flight to stop; report where it rests.
+  // The cell halts a running trajectory within one control period.
   void stop(robot_io_impl* self, promise<joint_state> rp) override {
-    ask(self, rp, forward(rp), state_atom::value);
+    ask(self, rp, forward(rp), stop_atom::value);
   }
   void gripper(robot_io_impl* self, promise<gripper_state> rp,
                const gripper_command& c) override {
@@ -170,6 +179,8 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
     [self](const joint_trajectory& in) -> caf::result<joint_state> {
+      if (self->state.stopped)
+        return stopped_error();
       const auto& b = *self->state.bundle;
       std::vector<Eigen::VectorXd> path;
       for (const auto& p : in.points)
@@ -196,15 +207,19 @@ robot_io_actor::behavior_type robot_io_behavior(robot_io_impl* self) {
       return rp;
     },
     [self](const gripper_command& c) -> caf::result<gripper_state> {
+      if (self->state.stopped && c.action != gripper_action::stop)
+        return stopped_error();
       auto rp = self->make_response_promise<gripper_state>();
       self->state.link->gripper(self, rp, c);
       return rp;
     },
     [self](stop_atom) -> caf::result<joint_state> {
+      self->state.stopped = true;
       auto rp = self->make_response_promise<joint_state>();
       self->state.link->stop(self, rp);
       return rp;
     },
+    [self](resume_atom) { self->state.stopped = false; },
   };
 }
 

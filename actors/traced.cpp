@@ -13,6 +13,8 @@
 #include <caf/type_erased_tuple.hpp>
 #include <caf/uniform_type_info_map.hpp>
 
+#include "messages/atoms.hpp"
+
 namespace darwin {
 
 namespace {
@@ -79,6 +81,10 @@ void content_of(const caf::type_erased_tuple& xs, io::plain_trace_record& r) {
 
 void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
                            const caf::mailbox_element& x, bool content) {
+  // The world's own control periods (one message each while the arm
+  // moves) are not the system's traffic: the trajectory's request is.
+  if (x.content().match_elements<period_atom>())
+    return;
   io::plain_trace_record r;
   r.time_ns = io::trace_sink::now_ns();
   r.receiver_id = self.id();

@@ -6,7 +6,9 @@
 
 #include "actors/world.hpp"
 
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <caf/typed_event_based_actor.hpp>
 
@@ -48,8 +50,17 @@ uint32_t mix(uint32_t fault_seed, uint32_t scene) {
   return x;
 }
 
+// A trajectory the cell runs one control period per tick (so that a stop,
+// a frame or a state request comes between two periods).
+struct motion_job {
+  caf::typed_response_promise<joint_state> rp;
+  double at = 0;  ///< the trajectory's time reached
+  double end = 0; ///< its last point's
+};
+
 struct world_state {
   service_info info;
+  std::optional<motion_job> motion;
   std::shared_ptr<const world_bundle> bundle;
   std::unique_ptr<io::cell> cell;
   std::unique_ptr<io::robot_backend> arm;
@@ -62,6 +73,7 @@ struct world_state {
   // with the scene's, so a scene loaded again, also after a restart, meets
   // the same noise and the same slips.
   void open(io::world w, const node_context& ctx, uint32_t seed, bool missing) {
+    end_motion("a scene was loaded");
     auto f = faults_of(ctx);
     f.seed = mix(f.seed, seed);
     if (!missing) {
@@ -84,15 +96,75 @@ struct world_state {
     arm = io::open_sim_robot(*cell);
     camera = std::make_unique<io::sim_camera>(*cell, bundle->cam, 0);
   }
+
+  // Halts the running trajectory where the arm is; its request fails,
+  // interrupted, saying `why`.
+  void end_motion(const std::string& why) {
+    if (!motion)
+      return;
+    auto m = std::move(*motion);
+    motion.reset();
+    cell->halt();
+    m.rp.deliver(make_error(
+      errc::interrupted, why + ": the arm halted " + seconds(m.at) + " s into "
+                           + seconds(m.end) + " s of its trajectory"));
+  }
+  static std::string seconds(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", s);
+    return b;
+  }
 };
 
 using world_impl = traced_actor<world_state, world_actor::base>;
+
+caf::error moving_error(const world_state& st) {
+  return make_error(errc::busy, "the arm is moving: a trajectory of "
+                                  + world_state::seconds(st.motion->end)
+                                  + " s runs (stop halts it)");
+}
+
+caf::error stopped_error(const io::world_error& e) {
+  // The arm stops where it was when the bad point came.
+  return make_error(errc::hardware_failure,
+                    std::string("the simulated robot stopped: ") + e.what());
+}
+
+// The running trajectory's next control period; at its end (or a bad
+// point) its request is answered, else the next tick is on its way.
+void run_period(world_impl* self) {
+  auto& st = self->state;
+  if (!st.motion)
+    return; // a tick after a stop
+  auto& m = *st.motion;
+  m.at += st.ctx->options<world_options>().control_period_us * 1e-6;
+  bool over = false;
+  try {
+    over = st.cell->advance(m.at);
+  } catch (const io::world_error& e) {
+    auto rp = std::move(m.rp);
+    st.motion.reset();
+    rp.deliver(stopped_error(e));
+    return;
+  }
+  if (!over) {
+    self->send(self, period_atom::value);
+    return;
+  }
+  auto rp = std::move(m.rp);
+  st.motion.reset();
+  auto s = state_of(st.cell->robot().name, st.cell->joints());
+  s.max_tracking_error_rad = st.cell->max_tracking_rad();
+  rp.deliver(std::move(s));
+}
 
 world_actor::behavior_type world_behavior(world_impl* self) {
   return {
     [self](ping_atom) { return self->state.info; },
     [self](const joint_trajectory& in) -> caf::result<joint_state> {
       auto& st = self->state;
+      if (st.motion)
+        return moving_error(st);
       io::timed_trajectory tr;
       for (const auto& p : in.points) {
         tr.t.push_back(p.t);
@@ -100,20 +172,29 @@ world_actor::behavior_type world_behavior(world_impl* self) {
           p.q.data(), static_cast<Eigen::Index>(p.q.size())));
       }
       try {
-        double track = 0;
-        auto q = st.arm->run(tr, &track);
-        auto s = state_of(st.cell->robot().name, q);
-        s.max_tracking_error_rad = track;
-        return s;
-      } catch (const io::robot_error& e) {
-        return make_error(e.code(), e.what());
+        st.cell->begin(tr);
+      } catch (const io::world_error& e) {
+        return stopped_error(e);
       }
+      auto rp = self->make_response_promise<joint_state>();
+      const double t0 = tr.t.empty() ? 0.0 : tr.t.front();
+      st.motion = motion_job{rp, t0, tr.t.empty() ? 0.0 : tr.t.back()};
+      run_period(self);
+      return rp;
+    },
+    [self](period_atom) { run_period(self); },
+    [self](stop_atom) {
+      auto& st = self->state;
+      st.end_motion("stopped by the user");
+      return state_of(st.cell->robot().name, st.arm->state());
     },
     [self](state_atom) {
       auto& st = self->state;
       return state_of(st.cell->robot().name, st.arm->state());
     },
-    [self](const gripper_command& c) {
+    [self](const gripper_command& c) -> caf::result<gripper_state> {
+      if (self->state.motion && c.action != gripper_action::stop)
+        return moving_error(self->state);
       auto& arm = *self->state.arm;
       if (c.action == gripper_action::stop)
         return gripper_of(arm.grip_state());
@@ -142,6 +223,8 @@ world_actor::behavior_type world_behavior(world_impl* self) {
       }
     },
     [self](remove_atom, const std::string& id) -> caf::result<std::string> {
+      if (self->state.motion)
+        return moving_error(self->state);
       try {
         self->state.cell->remove_object(id);
         return id;
@@ -151,6 +234,8 @@ world_actor::behavior_type world_behavior(world_impl* self) {
     },
     [self](put_atom, const std::string& kind, double x, double y,
            double yaw) -> caf::result<std::string> {
+      if (self->state.motion)
+        return moving_error(self->state);
       try {
         return self->state.cell->put_object(kind, x, y, yaw);
       } catch (const io::world_error& e) {

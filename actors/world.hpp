@@ -33,6 +33,9 @@ struct world_options {
   uint32_t chamfer_um = 1000;
   uint32_t grip_force_n = 8;
   bool real_time = false;
+  /// How much of a trajectory the cell runs per message: a stop halts the
+  /// arm within one such period.
+  uint32_t control_period_us = 4000;
 
   template <class F>
   void each(F&& f) {
@@ -63,6 +66,12 @@ struct world_options {
                               "the seed of the cell's faults: a restarted "
                               "world meets the same ones again"}
                     .in(0, any));
+    f(control_period_us,
+      option_meta{"world.control-period-us",
+                  "the cell's control period: how much of a trajectory it "
+                  "runs before it reads its messages again (a stop halts "
+                  "the arm within one), us of robot time"}
+        .in(500, 100000));
     f(timestep_us,
       option_meta{"world.timestep-us", "the physics' step (mujoco engine), us"}
         .in(100, 5000));

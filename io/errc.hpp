@@ -34,10 +34,11 @@ enum class errc : uint8_t {
   unauthorized,       ///< motion without the credential it needs
   busy,               ///< another client holds motion control
   cancelled,          ///< the user gave up (answered 0)
+  interrupted,        ///< the user stopped it while it ran (stop)
 };
 
 /// The last code: every code is 0..errc_last.
-constexpr errc errc_last = errc::cancelled;
+constexpr errc errc_last = errc::interrupted;
 
 /// Name of an error code, e.g. "unreachable_target".
 constexpr const char* to_string(errc x) {
@@ -82,6 +83,8 @@ constexpr const char* to_string(errc x) {
     return "busy";
   case errc::cancelled:
     return "cancelled";
+  case errc::interrupted:
+    return "interrupted";
   }
   return "unknown";
 }

@@ -32,6 +32,10 @@ using grab_atom = caf::atom_constant<caf::atom("grab")>;
 using load_atom = caf::atom_constant<caf::atom("load")>;
 using remove_atom = caf::atom_constant<caf::atom("remove")>;
 using put_atom = caf::atom_constant<caf::atom("put")>;
+/// robot_io: motion is allowed again after a stop.
+using resume_atom = caf::atom_constant<caf::atom("resume")>;
+/// The world's own: the running trajectory's next control period.
+using period_atom = caf::atom_constant<caf::atom("period")>;
 /// The observer's own timer: a goal's deadline passed.
 using deadline_atom = caf::atom_constant<caf::atom("deadline")>;
 /// Between the directories of a deployment's nodes: a peer introduces

@@ -75,7 +75,9 @@ using robot_io_actor =
                    caf::replies_to<joint_trajectory>::with<joint_state>,
                    caf::replies_to<state_atom>::with<joint_state>,
                    caf::replies_to<gripper_command>::with<gripper_state>,
-                   caf::replies_to<stop_atom>::with<joint_state>>;
+                   // Halts the arm and refuses motion until resume.
+                   caf::replies_to<stop_atom>::with<joint_state>,
+                   caf::reacts_to<resume_atom>>;
 
 /// Grasp with monitoring (the manual's Grasp module): reaches the object
 /// as vision sees it, closes, checks position and current, lifts, and
@@ -102,9 +104,12 @@ using vision_actor = caf::typed_actor<
 /// The simulated cell: loads scenes, renders what its camera sees.
 using world_actor = caf::typed_actor<
   ping_iface, caf::replies_to<grab_atom>::with<rgbd_image>,
-  // The simulated robot: follows a timed trajectory, reports its joints,
-  // moves its gripper.
+  // The simulated robot: follows a timed trajectory (one control period
+  // per tick, its own), reports its joints, moves its gripper; stop halts
+  // a running trajectory where the arm is (its request fails, interrupted)
+  // and replies where the arm rests.
   caf::replies_to<joint_trajectory>::with<joint_state>,
+  caf::reacts_to<period_atom>, caf::replies_to<stop_atom>::with<joint_state>,
   caf::replies_to<state_atom>::with<joint_state>,
   caf::replies_to<gripper_command>::with<gripper_state>,
   // Loads scene NAME with perturbation seed S; replies the object count.
@@ -125,6 +130,9 @@ using observer_actor =
   caf::typed_actor<ping_iface,
                    caf::replies_to<user_goal, caf::actor>::with<goal_accepted>,
                    caf::reacts_to<user_answer>,
+                   // The user's stop: the running goal fails, the arm
+                   // halts; replies what was stopped, where the arm is.
+                   caf::replies_to<stop_atom>::with<std::string>,
                    // Its own timers: goal N's deadline passed; the user
                    // did not answer goal N's prompt K in time.
                    caf::reacts_to<deadline_atom, uint32_t>,

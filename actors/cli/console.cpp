@@ -1,5 +1,6 @@
 #include "actors/cli/console.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <map>
 #include <string>
@@ -133,33 +134,60 @@ void send_line(const caf::actor& console, std::string line) {
 console_session::console_session(caf::actor_system& sys,
                                  const node_handles& node, node_context_ptr ctx,
                                  std::ostream& out)
-  : wait_(std::make_shared<waiting>()) {
-  auto w = wait_;
+  : wait_(std::make_shared<waiting>())
+  , side_wait_(std::make_shared<waiting>()) {
   auto lock = std::make_shared<std::mutex>();
-  console_output o;
-  o.write = [&out, lock](const std::string& text) {
-    std::lock_guard<std::mutex> g{*lock};
-    out << text << std::flush;
+  auto output = [&out, lock](const std::shared_ptr<waiting>& w) {
+    console_output o;
+    o.write = [&out, lock](const std::string& text) {
+      std::lock_guard<std::mutex> g{*lock};
+      out << text << std::flush;
+    };
+    o.done = [w](line_result r) {
+      std::lock_guard<std::mutex> g{w->m};
+      w->results.push_back(r);
+      w->cv.notify_all();
+    };
+    return o;
   };
-  o.done = [w](line_result r) {
-    std::lock_guard<std::mutex> g{w->m};
-    w->results.push_back(r);
-    w->cv.notify_all();
-  };
-  actor_ = spawn_console(sys, node, std::move(ctx), std::move(o));
+  actor_ = spawn_console(sys, node, ctx, output(wait_));
+  side_ = spawn_console(sys, node, std::move(ctx), output(side_wait_));
 }
 
 console_session::~console_session() {
   caf::anon_send(actor_, stop_atom::value);
+  caf::anon_send(side_, stop_atom::value);
 }
 
-line_result console_session::run(const std::string& line) {
-  send_line(actor_, line);
-  std::unique_lock<std::mutex> g{wait_->m};
-  wait_->cv.wait(g, [&] { return !wait_->results.empty(); });
-  auto r = wait_->results.front();
-  wait_->results.pop_front();
+line_result console_session::wait_for(waiting& w) {
+  std::unique_lock<std::mutex> g{w.m};
+  w.cv.wait(g, [&] { return !w.results.empty(); });
+  auto r = w.results.front();
+  w.results.pop_front();
   return r;
+}
+
+line_result console_session::run(
+  const std::string& line,
+  const std::function<std::optional<std::string>()>& urgent) {
+  send_line(actor_, line);
+  if (!urgent)
+    return wait_for(*wait_);
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> g{wait_->m};
+      if (wait_->cv.wait_for(g, std::chrono::milliseconds(50),
+                             [&] { return !wait_->results.empty(); })) {
+        auto r = wait_->results.front();
+        wait_->results.pop_front();
+        return r;
+      }
+    }
+    while (auto u = urgent()) {
+      send_line(side_, *u);
+      wait_for(*side_wait_);
+    }
+  }
 }
 
 io::pmp_answer blocking_pmp(caf::actor_system& sys, const node_handles& node,

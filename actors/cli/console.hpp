@@ -14,6 +14,7 @@
 #include <iosfwd>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <caf/actor.hpp>
@@ -58,8 +59,13 @@ public:
   console_session& operator=(const console_session&) = delete;
 
   /// Runs one line and waits until its command ended (a goal: until it is
-  /// done, failed, or asks the user). Never call it on a CAF thread.
-  line_result run(const std::string& line);
+  /// done, failed, or asks the user). While it waits, `urgent` is asked
+  /// every 50 ms for lines to run beside it at once (`stop` typed at a
+  /// terminal while a goal runs), on a second console of the node, each
+  /// waited for. Never call it on a CAF thread.
+  line_result run(const std::string& line,
+                  const std::function<std::optional<std::string>()>& urgent =
+                    {});
 
 private:
   struct waiting {
@@ -67,8 +73,9 @@ private:
     std::condition_variable cv;
     std::deque<line_result> results;
   };
-  std::shared_ptr<waiting> wait_;
-  caf::actor actor_;
+  static line_result wait_for(waiting& w);
+  std::shared_ptr<waiting> wait_, side_wait_;
+  caf::actor actor_, side_;
 };
 
 /// One PMP request through the node's directory, from a thread outside CAF

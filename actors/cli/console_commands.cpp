@@ -75,6 +75,10 @@ const std::vector<command_spec>& console_commands() {
      "release (TARGET/K picks hole K)"},
     {"release", 0, 0, "release", "open the gripper where it is"},
     {"arm", 0, 0, "arm", "the robot's joints, as robot_io reads them"},
+    {"stop", 0, 0, "stop",
+     "interrupt the running goal at once: it fails (interrupted by the "
+     "user) and the arm halts where it is, within one control period of "
+     "the cell; typed while a goal runs, it is read at once"},
     {"world", 2, 5, "world remove ID | world put KIND X Y YAW",
      "take an object out of the simulated cell, or put a new one on its "
      "table at (X Y) mm turned by YAW deg: faults for the stories, also "

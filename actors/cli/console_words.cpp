@@ -233,6 +233,12 @@ void add_cell_words(std::map<std::string, handler>& table) {
      [](console_impl* self, args_t, line_done d) {
        ask<svc::robot_io, joint_state>(self, d, joints_text, state_atom::value);
      }},
+    {"stop",
+     [](console_impl* self, args_t, line_done d) {
+       ask<svc::observer, std::string>(
+         self, d, [](const std::string& s) { return s + "\n"; },
+         stop_atom::value);
+     }},
     {"world", world_fault},
     {"newasm",
      [](console_impl* self, args_t, line_done d) { start_teaching(self, d); }},

@@ -186,8 +186,24 @@ int run_node(const run_options& o, const CLI::App& cmd,
       console_session con{sys, node, ctx, std::cout};
       con.run("status");
       line_input input{in, o.script.empty() && stdin_is_terminal(), "darwin> "};
+      // At a terminal, lines are read while one runs: `stop` typed during a
+      // goal is run at once; the others wait their turn. A script's and a
+      // pipe's lines run one after the other.
+      auto is = [](const char* word) {
+        return [word](const std::string& line) {
+          const auto l = split_line(line);
+          return !l.words.empty() && find_command(l.words[0]) != nullptr
+                 && find_command(l.words[0])->word == word;
+        };
+      };
+      std::optional<line_reader> reader;
+      if (input.terminal())
+        reader.emplace(input, is("quit"));
+      std::function<std::optional<std::string>()> urgent;
+      if (reader)
+        urgent = [&reader, stop = is("stop")] { return reader->take_if(stop); };
       std::size_t number = 0;
-      for (std::string line; input.next(line);) {
+      for (std::string line; reader ? reader->next(line) : input.next(line);) {
         ++number;
         if (!input.terminal()) {
           const auto l = split_line(line);
@@ -196,7 +212,7 @@ int run_node(const run_options& o, const CLI::App& cmd,
           if (!o.script.empty())
             std::cout << "> " << line << "\n";
         }
-        const auto r = con.run(line);
+        const auto r = con.run(line, urgent);
         if (!r.ok)
           failed.push_back(number);
         if (r.quit)

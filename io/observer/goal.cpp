@@ -658,6 +658,13 @@ void goal::on_deadline() {
     fail("the goal's deadline passed");
 }
 
+bool goal::on_interrupt() {
+  if (finished() || state_ == state::idle)
+    return false;
+  fail(interrupted_reason);
+  return true;
+}
+
 std::vector<report> goal::take_reports() {
   std::vector<report> out;
   out.swap(reports_);

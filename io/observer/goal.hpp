@@ -142,6 +142,9 @@ enum class explore_policy { help, quit, propose, random };
 const std::vector<std::pair<explore_policy, const char*>>&
   choices(explore_policy);
 
+/// Why a goal the user stopped failed.
+inline constexpr const char* interrupted_reason = "interrupted by the user";
+
 struct goal_options {
   int max_depth = 3;   ///< nested sub-goals below the user's goal
   int max_replans = 3; ///< new plans per goal or sub-goal after failures
@@ -235,6 +238,10 @@ public:
   std::optional<command> on_lost(const std::string& why);
   /// The goal's deadline passed: it fails with that reason.
   void on_deadline();
+  /// The user stopped it (`stop`): it fails, "interrupted by the user",
+  /// with its trace as it was (learnt() gives it as a failure when
+  /// store_failures is on). False when it was not running.
+  bool on_interrupt();
 
   state now() const noexcept { return state_; }
   bool finished() const noexcept {

@@ -64,13 +64,26 @@ public:
   virtual Eigen::Isometry3d flange() const = 0;
   virtual Eigen::Isometry3d tool() const = 0;
 
-  /// Runs a trajectory timed by posture control through the cell's servos
-  /// and lets the arm settle; returns where it rests and, in
-  /// `max_track_rad`, the largest |commanded - actual|. Throws world_error
-  /// (the arm stopped where the bad point came) for a point of the wrong
-  /// size or outside the URDF limits.
-  virtual Eigen::VectorXd run(const timed_trajectory& tr,
-                              double* max_track_rad) = 0;
+  /// A trajectory timed by posture control, run through the cell's servos
+  /// a part at a time, so that a stop can come between two parts (the
+  /// world service runs one control period per message). begin starts it
+  /// at its first time. advance runs the servos until time `until_s` of
+  /// the trajectory's clock; at its end the arm settles and advance returns
+  /// true: the motion is over. halt ends a motion where the arm is now:
+  /// held there until it rests. A point of the wrong size or outside the
+  /// URDF limits throws world_error and ends the motion (the kinematic
+  /// cell finds it when it comes, the arm stopped there; the MuJoCo cell
+  /// at begin, before the arm moves).
+  virtual void begin(const timed_trajectory& tr) = 0;
+  virtual bool advance(double until_s) = 0;
+  virtual void halt() = 0;
+  /// A motion begun and not over.
+  virtual bool moving() const noexcept = 0;
+  /// The largest |commanded - actual| of the last motion, rad.
+  virtual double max_tracking_rad() const noexcept = 0;
+  /// begin, then advance to the end: returns where the arm rests and, in
+  /// `max_track_rad`, the largest |commanded - actual|.
+  Eigen::VectorXd run(const timed_trajectory& tr, double* max_track_rad);
   virtual gripper_reading close_gripper() = 0;
   virtual release_outcome open_gripper() = 0;
   virtual gripper_reading gripper() const = 0;

@@ -174,12 +174,10 @@ public:
     return t;
   }
 
-  Eigen::VectorXd run(const timed_trajectory& tr,
-                      double* max_track_rad) override {
+  void begin(const timed_trajectory& tr) override {
     const auto& chain = desc_.robot().chain;
     const auto n = static_cast<Eigen::Index>(chain.dof());
-    double track = 0;
-    const double dt = o_.timestep_s;
+    moving_ = false;
     // The whole trajectory is checked before the arm moves.
     for (const auto& q : tr.q) {
       if (q.size() != n)
@@ -190,31 +188,62 @@ public:
         throw world_error("the commanded point leaves the URDF limits of "
                           + desc_.robot().name);
     }
-    for (std::size_t k = 1; k < tr.t.size(); ++k) {
-      const auto& q = tr.q[k];
+    tr_ = tr;
+    segment_ = 1;
+    segment_t_ = tr.t.empty() ? 0.0 : tr.t.front();
+    track_ = 0;
+    moving_ = true;
+  }
+
+  bool advance(double until_s) override {
+    if (!moving_)
+      return true;
+    const double dt = o_.timestep_s;
+    const bool has_qd = tr_.qd.size() == tr_.q.size();
+    for (; segment_ < tr_.t.size(); ++segment_) {
+      const std::size_t k = segment_;
+      const auto& q = tr_.q[k];
       // Linear between the points, their velocities (or the chord's).
-      const double t0 = tr.t[k - 1], t1 = tr.t[k];
-      const bool has_qd = tr.qd.size() == tr.q.size();
-      for (double t = t0; t < t1 - 1e-12; t += dt) {
-        const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-        hold_q_ = tr.q[k - 1] + a * (q - tr.q[k - 1]);
+      const double t0 = tr_.t[k - 1], t1 = tr_.t[k];
+      for (; segment_t_ < t1 - 1e-12; segment_t_ += dt) {
+        if (segment_t_ >= until_s - 1e-12) {
+          refresh();
+          return false;
+        }
+        const double a = t1 > t0 ? (segment_t_ - t0) / (t1 - t0) : 1.0;
+        hold_q_ = tr_.q[k - 1] + a * (q - tr_.q[k - 1]);
         hold_qd_ =
-          has_qd ? Eigen::VectorXd(tr.qd[k - 1] + a * (tr.qd[k] - tr.qd[k - 1]))
-                 : Eigen::VectorXd((q - tr.q[k - 1]) / (t1 - t0));
+          has_qd
+            ? Eigen::VectorXd(tr_.qd[k - 1] + a * (tr_.qd[k] - tr_.qd[k - 1]))
+            : Eigen::VectorXd((q - tr_.q[k - 1]) / (t1 - t0));
         step();
-        track = std::max(track, (hold_q_ - joints()).cwiseAbs().maxCoeff());
+        track_ = std::max(track_, (hold_q_ - joints()).cwiseAbs().maxCoeff());
       }
+      if (k + 1 < tr_.t.size())
+        segment_t_ = t1; // the next segment's start, as its own clock
     }
-    if (!tr.q.empty()) {
-      hold_q_ = tr.q.back();
-      hold_qd_.setZero(n);
+    if (!tr_.q.empty()) {
+      hold_q_ = tr_.q.back();
+      hold_qd_.setZero(hold_q_.size());
     }
     settle_arm();
-    if (max_track_rad != nullptr)
-      *max_track_rad = track;
     refresh();
-    return joints();
+    moving_ = false;
+    return true;
   }
+
+  void halt() override {
+    if (!moving_)
+      return;
+    moving_ = false;
+    hold_q_ = joints();
+    hold_qd_.setZero(hold_q_.size());
+    settle_arm();
+    refresh();
+  }
+
+  bool moving() const noexcept override { return moving_; }
+  double max_tracking_rad() const noexcept override { return track_; }
 
   gripper_reading close_gripper() override {
     weak_ = slip_p_ > 0
@@ -582,6 +611,12 @@ private:
   int finger_qpos_[2] = {0, 0}, finger_act_[2] = {0, 0}, pad_geom_[2] = {0, 0};
   int flange_body_ = 0, view_cam_ = 0;
   Eigen::VectorXd kp_, hold_q_, hold_qd_;
+  // The motion begun (begin) and where advance has it.
+  timed_trajectory tr_;
+  std::size_t segment_ = 0;
+  double segment_t_ = 0;
+  double track_ = 0;
+  bool moving_ = false;
   double fingers_target_ = 0;
   std::vector<world_object> objects_;
   std::mt19937 rng_;

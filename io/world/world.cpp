@@ -391,21 +391,53 @@ void nearest_hole(const cell& c, const world_object& part, bool free_only,
   }
 }
 
-Eigen::VectorXd world::run(const timed_trajectory& tr, double* max_track_rad) {
-  servo s{*this};
-  const double t0 = tr.t.empty() ? 0.0 : tr.t.front();
+struct world::motion {
+  motion(world& w, const timed_trajectory& t)
+    : tr(t)
+    , s(w) {}
+  timed_trajectory tr;
+  servo s;
+  std::size_t next = 0; ///< the next point to command
+  double clock = 0;     ///< the servo's time already on the cell's clock
+};
+
+void world::begin(const timed_trajectory& tr) {
+  motion_ = std::make_shared<motion>(*this, tr);
+  motion_->clock = tr.t.empty() ? 0.0 : tr.t.front();
+  max_track_ = 0;
+}
+
+bool world::advance(double until_s) {
+  if (!motion_)
+    return true;
+  auto& m = *motion_;
+  auto account = [&] {
+    if (m.next == 0)
+      return; // nothing commanded yet
+    time_s_ += m.s.time() - m.clock;
+    m.clock = m.s.time();
+    max_track_ = m.s.max_tracking_rad();
+  };
   try {
-    for (std::size_t k = 0; k < tr.t.size(); ++k)
-      s.command(tr.t[k], tr.q[k]);
+    for (; m.next < m.tr.t.size() && m.tr.t[m.next] <= until_s + 1e-12;
+         ++m.next)
+      m.s.command(m.tr.t[m.next], m.tr.q[m.next]);
   } catch (const world_error&) {
-    time_s_ += s.time() - t0;
+    account();
+    motion_.reset();
     throw;
   }
-  s.settle();
-  time_s_ += s.time() - t0;
-  if (max_track_rad != nullptr)
-    *max_track_rad = s.max_tracking_rad();
-  return q_;
+  const bool over = m.next == m.tr.t.size();
+  if (over)
+    m.s.settle();
+  account();
+  if (over)
+    motion_.reset();
+  return over;
+}
+
+void world::halt() {
+  motion_.reset();
 }
 
 rgbd_frame world::grab(const camera& c, const render_options& o) const {

@@ -10,6 +10,7 @@
 /// pixels.
 
 #include <map>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -183,10 +184,14 @@ public:
   void push(const std::string& id, const Eigen::Vector2d& d);
 
   /// The arm through io::servo (a first-order lag on every joint, as
-  /// `darwin controller-sim`'s); the cell's clock advances by the
-  /// trajectory's time and the settling.
-  Eigen::VectorXd run(const timed_trajectory& tr,
-                      double* max_track_rad) override;
+  /// `darwin controller-sim`'s), each point commanded when advance reaches
+  /// its time; the cell's clock advances by the trajectory's time and the
+  /// settling. halt leaves the arm where the lag has it.
+  void begin(const timed_trajectory& tr) override;
+  bool advance(double until_s) override;
+  void halt() override;
+  bool moving() const noexcept override { return motion_ != nullptr; }
+  double max_tracking_rad() const noexcept override { return max_track_; }
   /// Ray cast (io::render).
   rgbd_frame grab(const camera& c, const render_options& o) const override;
   double time_s() const override { return time_s_; }
@@ -219,6 +224,10 @@ private:
   table_model table_;
   release_outcome last_release_;
   double time_s_ = 0;
+  /// The motion begun and not over (world.cpp), its largest lag.
+  struct motion;
+  std::shared_ptr<motion> motion_;
+  double max_track_ = 0;
   faults faults_;
 };
 

@@ -3,6 +3,7 @@
 // where a line may arrive while a goal runs. Then 10 000 seeded hostile
 // lines with goals and answers among them, and the remote console over a
 // real socket.
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -168,6 +169,80 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
     THEN("the line says so") {
       REQUIRE(con.results.size() == 1);
       CHECK(con.results[0].quit);
+    }
+  }
+}
+
+SCENARIO("stop interrupts a goal", "[console][observer][story]") {
+  temp_dir dir;
+  auto fuse_box = cell("fuse_box", dir.path);
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 [fuse_box](node_context& c) {
+                   fuse_box(c);
+                   c.options<observer_options>().store_failures = true;
+                 });
+  console_probe con{n};
+  // Message by message until `step` has begun (bounded by jobs).
+  auto until_begun = [&](const std::string& step) {
+    for (int jobs = 0; jobs < 400000; ++jobs) {
+      if (con.text.find("observer: " + step) != std::string::npos)
+        return true;
+      if (!n.sched.try_run_once())
+        return false;
+    }
+    return false;
+  };
+  GIVEN("asm comf runs its second step, ali fuse stan") {
+    cli::send_line(con.actor, "asm comf");
+    REQUIRE(until_begun("ali fuse stan"));
+    WHEN("the user types stop") {
+      const auto from = con.text.size();
+      con.type(n, "stop");
+      const auto story = con.text.substr(from);
+      THEN("the goal fails at once, interrupted, the arm halts, nothing "
+           "after it runs, and the failure is stored") {
+        CHECK_THAT(story, Catch::Contains("goal 1 (asm comf) interrupted; the "
+                                          "arm halted at joints"));
+        CHECK_THAT(story, Catch::Contains("interrupted by the user"));
+        CHECK_THAT(story, !Catch::Contains("ali fuse stan: ok"));
+        CHECK_THAT(story, !Catch::Contains("inserted"));
+        // What it did (pnp), stored as a failure: 41, the highest energy.
+        CHECK_THAT(story, Catch::Contains("stored the experience as episode 2"));
+        CHECK_THAT(story, Catch::Contains("reward 41"));
+        REQUIRE(con.results.size() == 2);
+        // The goal's line failed; stop's did what it was asked.
+        CHECK(std::count_if(con.results.begin(), con.results.end(),
+                            [](const cli::line_result& r) { return r.ok; })
+              == 1);
+        AND_WHEN("the goal is typed again") {
+          const auto again = con.type(n, "asm comf");
+          THEN("it starts cleanly and inserts the fuse (the stored failure "
+               "anticipates nothing)") {
+            CHECK_THAT(again, Catch::Contains("simulator: inserted stan#1"));
+            CHECK_THAT(again, Catch::Contains("asm comf done"));
+            CHECK(con.results.back().ok);
+          }
+        }
+      }
+    }
+  }
+  GIVEN("asm comf stopped in its first step, before any step ended") {
+    cli::send_line(con.actor, "asm comf");
+    REQUIRE(until_begun("pnp fuse stan"));
+    const auto story = con.type(n, "stop");
+    THEN("nothing is stored, and the story says why") {
+      CHECK_THAT(story, Catch::Contains("the trace holds no action"));
+      CHECK_THAT(story, Catch::Contains("interrupted by the user"));
+      CHECK_THAT(con.type(n, "asm comf"), Catch::Contains("asm comf done"));
+    }
+  }
+  WHEN("stop is typed while nothing runs") {
+    const auto said = con.type(n, "stop");
+    THEN("it says so, and the arm is free to move") {
+      CHECK_THAT(said, Catch::StartsWith("no goal was running; the arm halted "
+                                         "at joints"));
+      CHECK(con.results.back().ok);
+      CHECK_THAT(con.type(n, "asm comf"), Catch::Contains("asm comf done"));
     }
   }
 }

@@ -58,6 +58,44 @@ SCENARIO("robot_io moves the simulated arm through posture control",
         CHECK(now->q[1] == Approx(rest[1]));
       }
     }
+    WHEN("a stop follows a trajectory at once") {
+      auto moving =
+        f.self->request(io_, std::chrono::seconds(1), path(rest, goal));
+      auto stop = f.self->request(io_, std::chrono::seconds(1),
+                                  stop_atom::value);
+      f.run();
+      caf::expected<joint_state> moved = caf::sec::request_timeout;
+      caf::expected<joint_state> halted = caf::sec::request_timeout;
+      moving.receive([&](joint_state& s) { moved = s; },
+                     [&](caf::error& e) { moved = e; });
+      stop.receive([&](joint_state& s) { halted = s; },
+                   [&](caf::error& e) { halted = e; });
+      THEN("the cell halts it within one control period, and robot_io "
+           "takes no motion until it is resumed") {
+        REQUIRE_FALSE(moved);
+        CHECK(is(moved.error(), errc::interrupted));
+        CHECK_THAT(describe(moved.error()),
+                   Catch::Contains("stopped by the user: the arm halted "
+                                   "0.004 s into"));
+        REQUIRE(halted);
+        // One 4 ms period of a path that turns joint 1 by 0.6 rad.
+        CHECK(std::abs(halted->q[0] - rest[0]) < 0.01);
+        auto refused = f.ask<joint_state>(io_, path(rest, goal));
+        REQUIRE_FALSE(refused);
+        CHECK(is(refused.error(), errc::interrupted));
+        auto closed = f.ask<gripper_state>(
+          io_, gripper_command{gripper_action::close, 0, 0});
+        REQUIRE_FALSE(closed);
+        f.self->send(io_, resume_atom::value);
+        f.run();
+        Eigen::VectorXd from = rest;
+        for (int i = 0; i < 6; ++i)
+          from[i] = halted->q[static_cast<std::size_t>(i)];
+        auto end = f.ask<joint_state>(io_, path(from, goal));
+        REQUIRE(end);
+        CHECK(end->q[0] == Approx(goal[0]));
+      }
+    }
     WHEN("the gripper closes on nothing") {
       auto g =
         f.ask<gripper_state>(io_, gripper_command{gripper_action::close, 0, 0});

@@ -77,6 +77,39 @@ TEST_CASE("physics: the cell's model is the URDF's: FK, limits, mass",
   CHECK(xml.find("name=\"obj/stan#1\"") != std::string::npos);
 }
 
+TEST_CASE("physics and kinematic cells: a motion halted between two parts "
+          "stops where the arm is",
+          "[io][physics]") {
+  auto w = io::load_scene("fuse_box");
+  std::vector<std::unique_ptr<io::cell>> cells;
+  cells.push_back(io::open_mujoco_cell(w));
+  cells.push_back(std::make_unique<io::world>(w));
+  for (auto& c : cells) {
+    INFO(io::name_of(c->engine()));
+    const Eigen::VectorXd from = c->joints();
+    Eigen::VectorXd to = from;
+    to[0] += 0.8;
+    c->begin(move(from, to, 2.0));
+    CHECK(c->moving());
+    // 0.5 s of 2 s: the smooth path has turned joint 1 by a sixth.
+    CHECK_FALSE(c->advance(0.5));
+    const double at = c->joints()[0] - from[0];
+    CHECK(at > 0.05);
+    CHECK(at < 0.3);
+    c->halt();
+    CHECK_FALSE(c->moving());
+    const Eigen::VectorXd rest = c->joints();
+    // It rests near where the halt found it (the physics' arm brakes from
+    // its speed), far from the goal; a later advance moves nothing.
+    CHECK(std::abs(rest[0] - from[0] - at) < 0.05);
+    CHECK(c->advance(2.0));
+    CHECK((c->joints() - rest).norm() < 1e-6);
+    // The whole path afterwards reaches its end.
+    c->run(move(rest, to, 1.0), nullptr);
+    CHECK(c->joints()[0] == Approx(to[0]).margin(1e-4));
+  }
+}
+
 SCENARIO("physics: a grasp holds the fuse by friction through a carry",
          "[io][physics]") {
   auto w = io::load_scene("fuse_box");
