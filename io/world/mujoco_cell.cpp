@@ -477,7 +477,15 @@ private:
     const auto due = wall0_
                      + std::chrono::duration_cast<clock::duration>(
                        std::chrono::duration<double>(d_->time - sim0_));
-    if (due > clock::now() + std::chrono::milliseconds(2))
+    const auto now = clock::now();
+    if (due + std::chrono::milliseconds(20) < now) {
+      // Behind by more than a moment (the cell stood still between two
+      // motions, or a frame took long): real time from here, no catching up.
+      wall0_ = now;
+      sim0_ = d_->time;
+      return;
+    }
+    if (due > now + std::chrono::milliseconds(2))
       std::this_thread::sleep_until(due);
   }
 
