@@ -139,14 +139,13 @@ std::string choose_cell(node_context& v) {
     if (io::scene_robot(robot.cell_scene) != robot.name)
       return robot.name + "'s robot.json names the cell " + robot.cell_scene
              + ", whose robot is not the " + robot.name;
-    log::info(
-      "the PMP drives the " + robot.name + ": the cell is its own, "
-      + robot.cell_scene
-      + (robot.cell_camera.empty() ? "" : " (camera " + robot.cell_camera + ")")
-      + ", not " + world.scene);
-    world.scene = robot.cell_scene;
-    if (!robot.cell_camera.empty())
+    // Its camera too, unless another than the default was chosen.
+    if (!robot.cell_camera.empty() && vision.camera == vision_options{}.camera)
       vision.camera = robot.cell_camera;
+    log::info("the PMP drives the " + robot.name + ": the cell is its own, "
+              + robot.cell_scene + " (camera " + vision.camera + "), not "
+              + world.scene);
+    world.scene = robot.cell_scene;
   } catch (const std::exception& e) {
     return e.what();
   }

@@ -54,7 +54,8 @@ struct observer_options {
     f(ask_reward,
       {"observer.ask-reward",
        "before what a goal learnt is stored, the user is asked for its "
-       "reward: a whole number from 0 to 40 (lower is better; 41 marks a failed goal), or - for the "
+       "reward: a whole number from 0 to 40 (lower is better; 41 marks a "
+       "failed goal), or - for the "
        "self-reward; no answer within the answer timeout keeps the "
        "self-reward"});
   }

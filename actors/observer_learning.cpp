@@ -153,10 +153,10 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
     learnt = st.goal->learnt(&why_not);
     // A goal that explored and learnt nothing says why, before its end;
     // so does a failed one when failures are stored.
-    say_why_not = !learnt && st.options.learn
-                  && (st.goal->now() == ob::state::failed
-                        ? st.options.store_failures
-                        : st.goal->explorations() > 0);
+    say_why_not =
+      !learnt && st.options.learn
+      && (st.goal->now() == ob::state::failed ? st.options.store_failures
+                                              : st.goal->explorations() > 0);
   }
   std::optional<goal_progress> end;
   if (learnt) {

@@ -45,8 +45,8 @@ caf::result<std::string> interrupt(observer_impl* self,
   auto& st = self->state;
   std::string what = "no goal was running";
   if (st.goal && st.goal->on_interrupt()) {
-    what = "goal " + std::to_string(st.current) + " (" + st.text
-           + ") interrupted";
+    what =
+      "goal " + std::to_string(st.current) + " (" + st.text + ") interrupted";
     // A request of the goal is out unless it waited for the user: the arm
     // moves again when that request is back (for_goal drops it).
     if (!st.asking)

@@ -63,9 +63,9 @@ public:
   /// every 50 ms for lines to run beside it at once (`stop` typed at a
   /// terminal while a goal runs), on a second console of the node, each
   /// waited for. Never call it on a CAF thread.
-  line_result run(const std::string& line,
-                  const std::function<std::optional<std::string>()>& urgent =
-                    {});
+  line_result
+  run(const std::string& line,
+      const std::function<std::optional<std::string>()>& urgent = {});
 
 private:
   struct waiting {

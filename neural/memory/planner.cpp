@@ -13,8 +13,8 @@ namespace darwin::neural::memory {
 double anticipated_reward(int energy, int reward_row) {
   if (energy < 0 || energy >= failure_reward)
     return 0;
-  const double share = static_cast<double>(failure_reward - energy)
-                       / failure_reward;
+  const double share =
+    static_cast<double>(failure_reward - energy) / failure_reward;
   return share / (0.5 * std::max(1, reward_row));
 }
 
@@ -496,8 +496,9 @@ void compete(std::vector<std::vector<double>>& ht, const planner_params& p) {
 }
 
 // 2. TDMemCompHub: the candidates' top-down object-hub activity, weighed by
-// the reward each anticipates (anticipated_reward, schemas.hpp), competing for the hub; the winners (indices into cand,
-// best first, at most two), each candidate's value set.
+// the reward each anticipates (anticipated_reward, schemas.hpp), competing for
+// the hub; the winners (indices into cand, best first, at most two), each
+// candidate's value set.
 std::vector<std::size_t> hub_winners(const std::vector<recalled_memory*>& cand,
                                      const std::vector<int>& objects,
                                      const std::vector<int>& goal_object,

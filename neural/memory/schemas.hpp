@@ -32,10 +32,10 @@ extern const std::vector<int> search_ok, search_fail, reach_ok, reach_fail,
 
 /// The self-reward of an experience of `action_events` actions (terminate
 /// not counted): the original's #actions / 2 + 2, at most 40 (41, the last
-/// payload column, marks a failed goal). It is an energy the robot seeks to minimise (manual
-/// 7.4: reward = energy): fewer actions, a lower value, and after a failure
-/// the planner takes the memory of least energy (TDMemCompBodyHub). The one
-/// place this rule lives.
+/// payload column, marks a failed goal). It is an energy the robot seeks to
+/// minimise (manual 7.4: reward = energy): fewer actions, a lower value, and
+/// after a failure the planner takes the memory of least energy
+/// (TDMemCompBodyHub). The one place this rule lives.
 int self_reward(int action_events);
 
 /// Search, reach, terminate, reward 2; goal "rea <object>".

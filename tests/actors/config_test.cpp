@@ -259,13 +259,43 @@ TEST_CASE("a PMP robot other than the scene's brings its own cell, or the "
   CHECK(tx.values.options<world_options>().scene == "fuse_box");
   CHECK(tx.values.options<vision_options>().camera == "carmine");
   node_config rx;
-  CHECK(load_config(rx, {"--darwin.pmp.robot=rx130b"}, single)
-        == "the scene fuse_box has the tx90l but the PMP drives the rx130b, "
-           "whose robot.json names no cell: choose a scene for it "
-           "(--darwin.world.scene)");
-  // Another arm under the cell robot's name: refused, saying which.
+  CHECK(load_config(rx, {"--darwin.pmp.robot=rx130b"}, single).empty());
+  CHECK(rx.values.options<world_options>().scene == "rx130b_cell");
+  CHECK(rx.values.options<vision_options>().camera == "carmine_rx130b");
+  // A camera the node chose stays.
+  node_config front;
+  CHECK(load_config(front,
+                    {"--darwin.pmp.robot=rx130b",
+                     "--darwin.vision.camera=carmine_front_rx130b"},
+                    single)
+          .empty());
+  CHECK(front.values.options<vision_options>().camera
+        == "carmine_front_rx130b");
   const auto dir = std::filesystem::path{"/tmp"}
                    / ("darwin_cfg_" + std::to_string(::getpid()));
+  {
+    // A robot whose robot.json names no cell.
+    const auto from =
+      std::filesystem::path{DARWIN_SOURCE_DIR} / "config" / "robots" / "rx130b";
+    std::filesystem::remove_all(dir);
+    std::filesystem::copy(from, dir);
+    std::ifstream in{from / "robot.json"};
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    const std::string cell_line =
+      "  \"cell\": {\"scene\": \"rx130b_cell\", \"camera\": "
+      "\"carmine_rx130b\"},\n";
+    REQUIRE(text.find(cell_line) != std::string::npos);
+    text.erase(text.find(cell_line), cell_line.size());
+    std::ofstream{dir / "robot.json", std::ios::trunc} << text;
+    node_config none;
+    CHECK(load_config(none,
+                      {"--darwin.pmp.robot=" + (dir / "robot.json").string()},
+                      single)
+          == "the scene fuse_box has the tx90l but the PMP drives the "
+             "rx130b, whose robot.json names no cell: choose a scene for it "
+             "(--darwin.world.scene)");
+  }
+  // Another arm under the cell robot's name: refused, saying which.
   for (const char* other : {"icub", "rx130b"}) {
     const auto from =
       std::filesystem::path{DARWIN_SOURCE_DIR} / "config" / "robots" / other;

@@ -207,7 +207,8 @@ SCENARIO("stop interrupts a goal", "[console][observer][story]") {
         CHECK_THAT(story, !Catch::Contains("ali fuse stan: ok"));
         CHECK_THAT(story, !Catch::Contains("inserted"));
         // What it did (pnp), stored as a failure: 41, the highest energy.
-        CHECK_THAT(story, Catch::Contains("stored the experience as episode 2"));
+        CHECK_THAT(story,
+                   Catch::Contains("stored the experience as episode 2"));
         CHECK_THAT(story, Catch::Contains("reward 41"));
         REQUIRE(con.results.size() == 2);
         // The goal's line failed; stop's did what it was asked.

@@ -74,6 +74,36 @@ SCENARIO("manual 5.1 on the iCub: asm comf inserts the fuse with the iCub "
   }
 }
 
+SCENARIO("rx130b: asm comf", "[observer][story]") {
+  GIVEN("the RX130B's cell (config/scenes/rx130b_cell.json: the fuse and "
+        "the stand further out, as its reach is) and the fuse-box memory") {
+    asm_comf_inserts("rx130b_cell", "rx130b");
+  }
+}
+
+SCENARIO("rx130b: manual 5.2's sub-tasks", "[observer][story]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("fuse_box", dir.path, "rx130b_cell", "rx130b"));
+  auto observer = n.lookup<observer_actor>("observer");
+  for (const auto& [verb, noun] :
+       std::vector<std::pair<std::string, std::string>>{{"rea", "fuse"},
+                                                        {"rea", "stan"},
+                                                        {"push", "stan"},
+                                                        {"grsp", "fuse"}}) {
+    INFO(verb << " " << noun);
+    auto accepted =
+      n.ask<goal_accepted>(observer, user_goal{verb, {noun}}, me(n));
+    REQUIRE(accepted);
+    n.run();
+    const auto ps = progress_of(n);
+    REQUIRE_FALSE(ps.empty());
+    for (const auto& p : ps)
+      UNSCOPED_INFO(to_string(p.kind) << " " << p.text);
+    CHECK(ps.back().kind == progress_kind::done);
+  }
+}
+
 SCENARIO("observer: one goal at a time, and words it does not know",
          "[observer]") {
   GIVEN("the fuse-box cell") {

@@ -32,6 +32,8 @@ cell(const std::string& memory, const std::string& dir,
     c.options<pmp_options>().robot = robot;
     if (robot == "icub")
       c.options<vision_options>().camera = "icub_table";
+    if (robot == "rx130b")
+      c.options<vision_options>().camera = "carmine_rx130b";
     c.options<world_options>().scene = scene;
     c.options<world_options>().seed = 3;
     c.request_timeout = std::chrono::seconds(20);

@@ -24,11 +24,13 @@ struct physics_story {
   temp_dir dir;
   node_fixture n;
   explicit physics_story(const std::string& memory,
-                         const std::string& scene = "fuse_box")
+                         const std::string& scene = "fuse_box",
+                         const std::string& robot = "tx90l")
     : n(builtin_services(), observer_cell, 3, false, [=](node_context& c) {
-      cell(memory, dir.path, scene)(c);
+      cell(memory, dir.path, scene, robot)(c);
       c.options<world_options>().engine = io::cell_engine::mujoco;
-      c.options<vision_options>().camera = "carmine_front";
+      c.options<vision_options>().camera =
+        robot == "rx130b" ? "carmine_front_rx130b" : "carmine_front";
       REQUIRE(choice_named("quit", c.options<observer_options>().explore));
     }) {}
 
@@ -106,8 +108,8 @@ SCENARIO("physics: asm comf inserts the fuse, as the physics judges it",
          "[observer][story][physics]") {
   // The manual's 5.1 in the physics cell: memory's plan (pnp, ali, int);
   // align sees the held fuse between the fingers and the stand's hole in
-  // MuJoCo's frames; the fuse is let go 2 mm above the entry and comes to
-  // rest in the cavity (1.0 mm clearance: 0.5 mm a side) or not.
+  // MuJoCo's frames; the fuse is let go 5 mm into the cavity's chamfered
+  // entry and comes to rest in it (1.0 mm clearance: 0.5 mm a side) or not.
   physics_story s{"fuse_box"};
   const auto ps = s.run("asm", "comf");
   REQUIRE(ps.back().kind == progress_kind::done);
@@ -124,5 +126,22 @@ SCENARIO("physics: asm comf inserts the fuse, as the physics judges it",
   CHECK_THAT(verdict, Catch::StartsWith("simulator: inserted stan#1"));
   CHECK_THAT(verdict, Catch::Contains("mm below the entry"));
   // Let go: the hand holds nothing.
+  CHECK_FALSE(s.grip().holding);
+}
+
+SCENARIO("physics: rx130b: asm comf inserts the fuse",
+         "[observer][story][physics]") {
+  // The same in the RX130B's cell, seen by the front camera across its
+  // table (config/cameras/carmine_front_rx130b.json).
+  physics_story s{"fuse_box", "rx130b_cell", "rx130b"};
+  const auto ps = s.run("asm", "comf");
+  REQUIRE(ps.back().kind == progress_kind::done);
+  std::string verdict;
+  for (const auto& p : ps)
+    if (p.kind == progress_kind::step_done
+        && p.text.find("simulator: ") != std::string::npos)
+      verdict = p.text.substr(p.text.find("simulator: "));
+  CAPTURE(verdict);
+  CHECK_THAT(verdict, Catch::StartsWith("simulator: inserted stan#1"));
   CHECK_FALSE(s.grip().holding);
 }

@@ -61,8 +61,8 @@ SCENARIO("robot_io moves the simulated arm through posture control",
     WHEN("a stop follows a trajectory at once") {
       auto moving =
         f.self->request(io_, std::chrono::seconds(1), path(rest, goal));
-      auto stop = f.self->request(io_, std::chrono::seconds(1),
-                                  stop_atom::value);
+      auto stop =
+        f.self->request(io_, std::chrono::seconds(1), stop_atom::value);
       f.run();
       caf::expected<joint_state> moved = caf::sec::request_timeout;
       caf::expected<joint_state> halted = caf::sec::request_timeout;

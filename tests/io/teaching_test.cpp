@@ -122,7 +122,8 @@ TEST_CASE("teaching: every line that does not fit names what is wrong and "
   REQUIRE(d.feed("obs").empty()); // one row still fits
   refused("obs", "0 are left of 16");
   REQUIRE(d.feed("end").empty());
-  refused("3abc", "whole number from 0 to 40 (41 marks a failed goal), not '3abc'");
+  refused("3abc",
+          "whole number from 0 to 40 (41 marks a failed goal), not '3abc'");
   refused("42", "not '42'");
   refused("41", "41 marks a failed goal");
   refused("-1", "not '-1'");
