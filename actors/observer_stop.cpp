@@ -1,6 +1,6 @@
 /// @file
-/// The observer's `stop` (docs/observer.md, Stop): the running goal fails,
-/// "interrupted by the user", at once; robot_io halts the arm (the cell
+/// The observer's `stop` (docs/observer.md, A goal's life): the running goal
+/// fails, "interrupted by the user", at once; robot_io halts the arm (the cell
 /// within one control period) and takes no motion until the goal's last
 /// request is back, so that a grasp or an alignment caught between two
 /// motions does not go on.
