@@ -12,6 +12,7 @@
 
 #include "actors/config_file_internal.hpp"
 #include "actors/node.hpp"
+#include "io/text/words.hpp"
 #include "messages/registry.hpp"
 
 namespace darwin::config_detail {
@@ -122,9 +123,16 @@ std::string describe_parse_error(const caf::error& err) {
   const auto name = arg.substr(0, eq);
   const auto value = eq == std::string::npos ? "" : arg.substr(eq + 1);
   const auto code = static_cast<caf::pec>(err.code());
-  if (code == caf::pec::not_an_option)
-    return "unknown node option '" + name
-           + "' ('darwin run --long-help' lists them)";
+  if (code == caf::pec::not_an_option) {
+    // The closest node option, when the name is a plausible typo of one.
+    std::vector<std::string> known;
+    for (const auto& [key, meta] : option_table())
+      known.push_back("--darwin." + key);
+    const auto near = io::closest_word(name, known);
+    return std::string{unknown_node_option} + " '" + name + "'"
+           + (near.empty() ? "" : " (did you mean '" + near + "'?)")
+           + " ('darwin run --long-help' lists them)";
+  }
   if (arg.empty())
     return "invalid configuration: " + caf::to_string(code);
   auto key = name.rfind("--", 0) == 0 ? name.substr(2) : name;

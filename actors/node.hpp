@@ -48,7 +48,9 @@ private:
 /// (which CAF silently drops), ranges, and unknown actor names. A file of
 /// several nodes ([node.NAME] sections, actors/deployment.hpp) needs
 /// `node_name`: the node's own section and its peers are read from it.
-/// Returns a clear message on failure, or an empty string.
+/// Returns a clear message on failure, or an empty string. A message that
+/// starts with unknown_node_option is a usage error (a misspelt option).
+inline constexpr const char* unknown_node_option = "unknown node option";
 std::string load_config(node_config& cfg, std::vector<std::string> args,
                         const std::string& deployment,
                         const std::string& node_name = {});

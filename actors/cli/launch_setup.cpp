@@ -79,6 +79,8 @@ checked_configs(const launch_options& o, const std::vector<std::string>& extra,
   console = o.console;
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     auto msg = load_config(configs[k], extra, o.deployment, nodes[k].name);
+    if (msg.rfind(unknown_node_option, 0) == 0)
+      throw usage_error(msg);
     if (!msg.empty())
       throw std::runtime_error("node '" + nodes[k].name + "': " + msg);
     for (const auto& a : nodes[k].actors)

@@ -63,7 +63,36 @@ std::string unknown_option(const CLI::App& a, const std::string& arg) {
   if (!best.empty()
       && best_d <= std::max<std::size_t>(1, (name.size() - 2) / 3))
     return msg + " (did you mean '" + best + "'?)";
+  // A shortened option: the one long option it begins.
+  std::string begun;
+  int begins = 0;
+  for (const auto* o : a.get_options())
+    for (const auto& l : o->get_lnames())
+      if (name.size() > 3 && ("--" + l).rfind(name, 0) == 0) {
+        begun = "--" + l;
+        ++begins;
+      }
+  if (begins == 1)
+    return msg + " (did you mean '" + begun + "'?)";
   return msg + (all.empty() ? "" : " (options: " + all + ")");
+}
+
+/// "unexpected argument 'lst' (did you mean 'list'?)", or the commands of
+/// `a` when it has some.
+std::string unexpected_argument(const CLI::App& a, const std::string& arg) {
+  std::vector<std::string> commands;
+  std::string all;
+  for (const auto* sub : a.get_subcommands({})) {
+    commands.push_back(sub->get_name());
+    all += (all.empty() ? "" : ", ") + sub->get_name();
+  }
+  std::string msg = "unexpected argument '" + arg + "'";
+  if (commands.empty())
+    return msg;
+  const auto near = io::closest_word(arg, commands);
+  if (!near.empty())
+    return msg + " (did you mean '" + near + "'?)";
+  return msg + " (commands: " + all + ")";
 }
 
 int dispatch(int argc, char** argv) {
@@ -132,7 +161,7 @@ int dispatch(int argc, char** argv) {
       for (const auto& x : a->remaining())
         return usage(*a, x.rfind("-", 0) == 0 && x.size() > 1
                            ? unknown_option(*a, x)
-                           : "unexpected argument '" + x + "'");
+                           : unexpected_argument(*a, x));
     }
     return 0;
   };

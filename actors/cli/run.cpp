@@ -154,6 +154,8 @@ int run_node(const run_options& o, const CLI::App& cmd,
   auto msg = load_config(cfg, caf_args, o.deployment, o.node);
   if (msg == "help")
     return 0;
+  if (msg.rfind(unknown_node_option, 0) == 0)
+    throw usage_error(msg); // exit 2, as any misspelt option
   if (!msg.empty())
     throw std::runtime_error(msg);
   node_context_ptr ctx = make_context(cfg);

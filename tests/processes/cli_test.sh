@@ -48,6 +48,11 @@ expect 2 "unknown option '--bogus'" body-schema generate --bogus 3
 expect 2 "unknown option '--bogus'" world show --bogus 3
 expect 2 "did you mean '--seed'" world show --scene fuse_box --sede 3
 expect 2 "did you mean '--deployment'" run --deploymnt x
+expect 2 "did you mean '--deployment'" run --deploy x
+expect 2 "unexpected argument 'lst' (did you mean 'list'?)" memory lst
+expect 2 "unexpected argument 'frobnicate' (commands: run, launch" frobnicate
+expect 2 "unknown node option '--darwin.world.seeed' (did you mean '--darwin.world.seed'?)" \
+  run --darwin.world.seeed=3
 expect 2 "unexpected argument 'extra'" trace a.jsonl --to mermaid b.md extra
 expect 2 "--views" calibrate render --views abc --out "$tmp/c"
 expect 2 "--port" rpc pmp --port 70000
