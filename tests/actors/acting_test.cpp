@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fcntl.h>
+#include <mutex>
 #include <sstream>
 #include <unistd.h>
 
@@ -71,6 +72,36 @@ const object_pose* first_of(const scene& s, const std::string& cls) {
 }
 
 // A controller-sim on a real socket, in this process.
+// The controller's log, written by the server's session threads and read
+// by the test: every write and read under one lock.
+class locked_log : public std::ostream {
+public:
+  locked_log()
+    : std::ostream(&buf_) {}
+  std::string str() const {
+    std::lock_guard<std::mutex> g{buf_.m};
+    return buf_.text;
+  }
+
+private:
+  struct buffer : std::streambuf {
+    mutable std::mutex m;
+    std::string text;
+    int overflow(int c) override {
+      if (c != traits_type::eof()) {
+        std::lock_guard<std::mutex> g{m};
+        text.push_back(static_cast<char>(c));
+      }
+      return c;
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+      std::lock_guard<std::mutex> g{m};
+      text.append(s, static_cast<std::size_t>(n));
+      return n;
+    }
+  } buf_;
+};
+
 struct controller_fixture {
   explicit controller_fixture(unsigned seed)
     : cell(std::make_shared<io::sim_cell>(
@@ -87,7 +118,7 @@ struct controller_fixture {
     return "127.0.0.1:" + std::to_string(server.port());
   }
   std::shared_ptr<io::sim_cell> cell;
-  std::ostringstream log;
+  locked_log log;
   io::line_server server;
 };
 
@@ -498,8 +529,11 @@ TEST_CASE("a connection that drops mid-trajectory stops the arm there",
     }
     CHECK(c.call(pts.str()) == "ok 4");
   } // the client goes away after 4 of 10 points
-  // The session ends when the server notices the closed socket.
-  for (int i = 0; i < 1000 && ctl.log.str().empty(); ++i)
+  // The session ends when the server notices the closed socket; its line
+  // is written in pieces: wait for the last.
+  for (int i = 0;
+       i < 1000 && ctl.log.str().find("stopped there") == std::string::npos;
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   CHECK_THAT(ctl.log.str(), Catch::Contains("after point 4 of 10"));
   CHECK(ctl.cell->cell.joints()[0] > rest[0]);
