@@ -39,11 +39,11 @@ void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
     j->report.inserted = g.released.outcome == "inserted";
     char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "%s after %u corrections: vision offset %.2f mm sideways, "
-                  "%.1f mm above the entry",
+                  "%s after %u correction%s: vision offset %.2f mm "
+                  "sideways, %.1f mm above the entry",
                   j->report.inserted ? "inserted" : "released, not inserted,",
-                  j->report.iterations, j->report.sideways_m / io::mm,
-                  j->report.height_m / io::mm);
+                  j->report.iterations, j->report.iterations == 1 ? "" : "s",
+                  j->report.sideways_m / io::mm, j->report.height_m / io::mm);
     j->report.why = buf;
     j->rp.deliver(j->report);
   });

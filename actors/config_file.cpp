@@ -124,13 +124,17 @@ std::string describe_parse_error(const caf::error& err) {
   const auto value = eq == std::string::npos ? "" : arg.substr(eq + 1);
   const auto code = static_cast<caf::pec>(err.code());
   if (code == caf::pec::not_an_option) {
-    // The closest node option, when the name is a plausible typo of one.
+    // The closest node option, when the key (after --darwin.) is a
+    // plausible typo of one.
+    const std::string prefix = "--darwin.";
     std::vector<std::string> known;
     for (const auto& [key, meta] : option_table())
-      known.push_back("--darwin." + key);
-    const auto near = io::closest_word(name, known);
+      known.push_back(key);
+    const auto near = name.rfind(prefix, 0) == 0
+                        ? io::closest_word(name.substr(prefix.size()), known)
+                        : std::string{};
     return std::string{unknown_node_option} + " '" + name + "'"
-           + (near.empty() ? "" : " (did you mean '" + near + "'?)")
+           + (near.empty() ? "" : " (did you mean '" + prefix + near + "'?)")
            + " ('darwin run --long-help' lists them)";
   }
   if (arg.empty())

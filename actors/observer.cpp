@@ -65,10 +65,12 @@ void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
   const uint32_t id = self->state.current;
   auto on_error = for_goal<caf::error>(
     self, ctx, id, [primitive](ob::goal& g, caf::error& e) {
-      const std::string why = std::string{S::name} + ": " + describe(e);
+      const std::string who = std::string{S::name} + ": ";
       if (!primitive || is_loss(e))
-        return g.on_lost(why);
-      return g.on_primitive(ob::outcome::failure(code_of(e), why));
+        return g.on_lost(who + describe(e));
+      // The outcome says the code: the service and its words.
+      return g.on_primitive(
+        ob::outcome::failure(code_of(e), who + message_of(e)));
     });
   // A primitive makes many requests: four request timeouts before it is lost.
   ask<S>(self, ask_options{4 * ctx->request_timeout, errc::none, {}}, on_reply,

@@ -164,6 +164,15 @@ std::string describe(const caf::error& e) {
   return caf::to_string(e);
 }
 
+std::string message_of(const caf::error& e) {
+  if (e && e.category() == errc_category) {
+    auto c = context_of(e.context());
+    if (!c.empty())
+      return c;
+  }
+  return describe(e);
+}
+
 } // namespace darwin
 
 namespace darwin {

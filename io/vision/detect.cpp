@@ -431,7 +431,28 @@ std::vector<detection> detect(const rgbd_frame& frame,
       }
     }
   }
-  return out;
+  // A speck without a pose inside an object of a near colour (within twice
+  // the tolerance) is that object's shaded or mixed pixels, not another
+  // object: the fuse box's and the composite's blues are 0.10 apart, and
+  // 20 pixels by the fuse box's slot read as a comf (#37, the assembly
+  // scene as written). Kinds far apart in colour (a fuse in a stand) stay.
+  std::vector<detection> kept;
+  for (const auto& d : out) {
+    bool part_of_another = false;
+    const cv::Point centre{d.box.x + d.box.width / 2,
+                           d.box.y + d.box.height / 2};
+    if (!d.has_pose)
+      for (const auto& e : out)
+        part_of_another = part_of_another
+                          || (e.has_pose && e.box.contains(centre)
+                              && (chroma(models.at(e.kind).colour)
+                                  - chroma(models.at(d.kind).colour))
+                                     .norm()
+                                   < 2 * o.chroma_tolerance);
+    if (!part_of_another)
+      kept.push_back(d);
+  }
+  return kept;
 }
 
 cv::Mat draw_detections(const rgbd_frame& f, const std::vector<detection>& ds) {

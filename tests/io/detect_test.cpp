@@ -74,6 +74,20 @@ SCENARIO("vision finds the objects and their poses from pixels alone",
       CHECK(close >= total - 1);
     }
   }
+  GIVEN("the assembly scene as written (seed 0, the README's snapshot)") {
+    auto w = io::load_scene("assembly", 0);
+    auto ds = io::detect(io::render(w, cam), w.models());
+    THEN("one comf, placed: no speck of the fuse box's top read as one") {
+      int comfs = 0;
+      for (const auto& d : ds)
+        if (d.kind == "comf") {
+          ++comfs;
+          CHECK(d.has_pose);
+        }
+      CHECK(comfs == 1);
+      CHECK(ds.size() == w.objects().size());
+    }
+  }
   GIVEN("a frame stored and read back as recorded frames are") {
     auto w = io::load_scene("fuse_box", 4);
     auto f = io::render(w, cam);
