@@ -159,14 +159,15 @@ goal_progress progress_of(uint32_t goal, ob::report r, double robot_s,
   p.body = units(r.body);
   if (p.kind == progress_kind::done || p.kind == progress_kind::failed) {
     char buf[120];
-    // The ratio only when the robot moved (a goal with no motion is not
-    // "0.0x real time").
+    // Robot time counts the steps that answered with their motions (a
+    // failed one answers with its error only): without any, the wall time
+    // alone, not "0.0x real time".
     if (robot_s > 0 && wall_s > 0)
       std::snprintf(buf, sizeof buf,
                     " (robot time %.1f s, wall time %.1f s: %.1fx real time)",
                     robot_s, wall_s, robot_s / wall_s);
     else
-      std::snprintf(buf, sizeof buf, " (no motion, wall time %.1f s)", wall_s);
+      std::snprintf(buf, sizeof buf, " (wall time %.1f s)", wall_s);
     p.text += buf;
   }
   return p;
