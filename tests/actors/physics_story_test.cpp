@@ -20,6 +20,17 @@ using namespace darwin::test::observer;
 
 namespace {
 
+// The cell's verdict in a goal's step reports ("simulator: inserted ..."),
+// the last one; empty when none says it.
+std::string verdict_of(const std::vector<goal_progress>& ps) {
+  std::string verdict;
+  for (const auto& p : ps)
+    if (p.kind == progress_kind::step_done
+        && p.text.find("simulator: ") != std::string::npos)
+      verdict = p.text.substr(p.text.find("simulator: "));
+  return verdict;
+}
+
 struct physics_story {
   temp_dir dir;
   node_fixture n;
@@ -117,11 +128,7 @@ SCENARIO("physics: asm comf inserts the fuse, as the physics judges it",
   CHECK(has_step(ps, "ali fuse stan", true));
   // The cell's verdict, in the step's report: where the physics left the
   // fuse (its tip on the cavity's floor, 12 mm below the entry).
-  std::string verdict;
-  for (const auto& p : ps)
-    if (p.kind == progress_kind::step_done
-        && p.text.find("simulator: ") != std::string::npos)
-      verdict = p.text.substr(p.text.find("simulator: "));
+  const auto verdict = verdict_of(ps);
   CAPTURE(verdict);
   CHECK_THAT(verdict, Catch::StartsWith("simulator: inserted stan#1"));
   CHECK_THAT(verdict, Catch::Contains("mm below the entry"));
@@ -136,11 +143,7 @@ SCENARIO("physics: rx130b: asm comf inserts the fuse",
   physics_story s{"fuse_box", "rx130b_cell", "rx130b"};
   const auto ps = s.run("asm", "comf");
   REQUIRE(ps.back().kind == progress_kind::done);
-  std::string verdict;
-  for (const auto& p : ps)
-    if (p.kind == progress_kind::step_done
-        && p.text.find("simulator: ") != std::string::npos)
-      verdict = p.text.substr(p.text.find("simulator: "));
+  const auto verdict = verdict_of(ps);
   CAPTURE(verdict);
   CHECK_THAT(verdict, Catch::StartsWith("simulator: inserted stan#1"));
   CHECK_FALSE(s.grip().holding);
