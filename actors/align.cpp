@@ -210,7 +210,7 @@ service_descriptor align_descriptor() {
   return describe_service<svc::align>(
     "aligns the held object over its target from vision and inserts it, "
     "corrected in closed loop",
-    cell_service<align_actor, align_state>("align", align_behavior),
+    cell_service<align_actor, align_state>(svc::align::name, align_behavior),
     in_cell::yes);
 }
 

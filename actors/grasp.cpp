@@ -216,7 +216,7 @@ service_descriptor grasp_descriptor() {
   return describe_service<svc::grasp>(
     "reaches, closes on and lifts an object the OPC sees, monitored by the "
     "fingers' position and force",
-    cell_service<grasp_actor, grasp_state>("grasp", grasp_behavior),
+    cell_service<grasp_actor, grasp_state>(svc::grasp::name, grasp_behavior),
     in_cell::yes);
 }
 

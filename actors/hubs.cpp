@@ -102,7 +102,7 @@ service_launcher hubs_launcher(const node_context_ptr& ctx) {
     self->state.hubs = shared;
     return hubs_behavior(self);
   };
-  return make_service<hubs_actor, hubs_state>("hubs", behavior)(ctx);
+  return make_service<hubs_actor, hubs_state>(svc::hubs::name, behavior)(ctx);
 }
 
 } // namespace

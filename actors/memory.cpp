@@ -168,7 +168,8 @@ service_launcher memory_launcher(const node_context_ptr& ctx) {
     st.kill_after_store = o.kill_after_store;
     return memory_behavior(self);
   };
-  return make_service<memory_actor, memory_state>("memory", behavior)(ctx);
+  return make_service<memory_actor, memory_state>(svc::memory::name,
+                                                  behavior)(ctx);
 }
 
 } // namespace

@@ -269,10 +269,9 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
 service_launcher observer_launcher(const node_context_ptr& ctx) {
   auto shared = load_cell(ctx);
   const auto path = ctx->options<hubs_options>().vocabulary_path();
-  const auto& o = options_of(ctx);
   auto vocab =
     std::make_shared<const neural::vocabulary>(io::load_vocabulary(path));
-  const auto options = goal_options_of(o, *shared);
+  const auto options = goal_options_of(options_of(ctx), *shared);
   ob::goal probe(*vocab, options); // the body states are all there
   auto init = [shared, vocab, options, ctx](observer_impl* self) {
     self->state.bundle = shared;
@@ -284,7 +283,8 @@ service_launcher observer_launcher(const node_context_ptr& ctx) {
         .count();
     return observer_behavior(self, ctx);
   };
-  return make_service<observer_actor, observer_state>("observer", init)(ctx);
+  return make_service<observer_actor, observer_state>(svc::observer::name,
+                                                      init)(ctx);
 }
 
 } // namespace

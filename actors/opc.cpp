@@ -91,7 +91,7 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
 
 service_launcher opc_launcher(const node_context_ptr& ctx) {
   auto behavior = [ctx](opc_impl* self) { return opc_behavior(self, ctx); };
-  return make_service<opc_actor, opc_state>("opc", behavior)(ctx);
+  return make_service<opc_actor, opc_state>(svc::opc::name, behavior)(ctx);
 }
 
 } // namespace

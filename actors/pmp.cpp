@@ -262,7 +262,7 @@ service_launcher pmp_launcher(const node_context_ptr& ctx) {
     st.q = shared->robot.rest;
     return pmp_behavior(self, ctx);
   };
-  return make_service<pmp_actor, pmp_state>("pmp", behavior)(ctx);
+  return make_service<pmp_actor, pmp_state>(svc::pmp::name, behavior)(ctx);
 }
 
 } // namespace

@@ -258,7 +258,7 @@ service_launcher robot_io_launcher(const node_context_ptr& ctx) {
         shared->robot);
     return robot_io_behavior(self);
   };
-  return make_service<robot_io_actor, robot_io_state>("robot_io",
+  return make_service<robot_io_actor, robot_io_state>(svc::robot_io::name,
                                                       behavior)(ctx);
 }
 

@@ -1,6 +1,6 @@
 /// @file
-/// The one list of the services this build offers, and what is made from
-/// it: the node's service table and every option block of a node.
+/// The services of messages/services.hpp's one list, and what is made
+/// from it: the node's service table and every option block of a node.
 
 #include "actors/services.hpp"
 
@@ -11,10 +11,9 @@ namespace darwin {
 
 const std::vector<service_descriptor>& service_descriptors() {
   static const std::vector<service_descriptor> all = {
-    hubs_descriptor(),     pmp_descriptor(),    memory_descriptor(),
-    world_descriptor(),    vision_descriptor(), opc_descriptor(),
-    robot_io_descriptor(), grasp_descriptor(),  align_descriptor(),
-    observer_descriptor(),
+#define DARWIN_CALL_DESCRIPTOR(tag, handle_type) tag##_descriptor(),
+    DARWIN_SERVICES(DARWIN_CALL_DESCRIPTOR)
+#undef DARWIN_CALL_DESCRIPTOR
   };
   return all;
 }

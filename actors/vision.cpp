@@ -170,7 +170,8 @@ service_launcher vision_launcher(const node_context_ptr& ctx) {
     self->state.bundle = shared;
     return vision_behavior(self, ctx);
   };
-  return make_service<vision_actor, vision_state>("vision", behavior)(ctx);
+  return make_service<vision_actor, vision_state>(svc::vision::name,
+                                                  behavior)(ctx);
 }
 
 } // namespace

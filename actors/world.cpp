@@ -261,7 +261,8 @@ service_launcher world_launcher(const node_context_ptr& ctx) {
     self->state.open(io::load_scene(w.scene, w.seed), *ctx, w.seed, true);
     return world_behavior(self);
   };
-  return make_service<world_actor, world_state>("world", behavior)(ctx);
+  return make_service<world_actor, world_state>(svc::world::name,
+                                                behavior)(ctx);
 }
 
 } // namespace

@@ -12,6 +12,7 @@
 #include "actors/option_table.hpp"
 #include "actors/pmp.hpp"
 #include "actors/robot_io.hpp"
+#include "actors/services.hpp"
 #include "actors/world.hpp"
 #include "neural/memory/episodic_memory.hpp"
 
@@ -215,6 +216,22 @@ TEST_CASE("docs/running.md shows the services and options the descriptors "
   for (const auto& d : service_descriptors()) {
     INFO(d.name);
     CHECK(doc.find("| `" + d.name + "` |") != std::string::npos);
+  }
+}
+
+TEST_CASE("each service of the one list has the descriptor of its own name",
+          "[actors][config]") {
+  // A descriptor made for another tag (describe_service<svc::hubs> in
+  // pmp_descriptor) would offer a service twice and another none.
+  std::vector<std::string> listed;
+#define DARWIN_LIST_NAME(tag, handle_type) listed.push_back(svc::tag::name);
+  DARWIN_SERVICES(DARWIN_LIST_NAME)
+#undef DARWIN_LIST_NAME
+  REQUIRE(listed.size() == service_descriptors().size());
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    CHECK(service_descriptors()[i].name == listed[i]);
+    CHECK(find_service(listed[i]) == &service_descriptors()[i]);
+    CHECK(builtin_services().count(listed[i]) == 1);
   }
 }
 
