@@ -104,6 +104,7 @@ struct cell_bundle {
                   workspace_max = Eigen::Vector3d::Zero();
   /// The robot (its chain turns the fingers to a yaw by the wrist).
   std::shared_ptr<const io::robot_config> robot_config;
+  io::hand_model hand; ///< its pads are what vision sees of the grip
 };
 
 inline std::shared_ptr<const cell_bundle>
@@ -118,6 +119,7 @@ load_cell(const node_context_ptr& ctx) {
   b->workspace_min = cell.robot().workspace_min;
   b->workspace_max = cell.robot().workspace_max;
   b->robot_config = std::make_shared<io::robot_config>(cell.robot());
+  b->hand = cell.hand();
   if (!b->tool_down && b->finger_length_m > 0)
     throw std::runtime_error(
       "scene '" + w.scene + "': the hand's tool point is "

@@ -135,6 +135,7 @@ align_actor::behavior_type align_behavior(align_impl* self,
             answer_inserted(self, j);
             return;
           }
+          j->grip_width_m = g.width_m;
           if (!g.holding) {
             j->rp.deliver(make_error(errc::invalid_argument,
                                      "align: the gripper holds nothing; "

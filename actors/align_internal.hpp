@@ -64,6 +64,7 @@ struct align_job {
   /// (its holes' long side), as it was grasped across.
   double closing_yaw = 0;
   double tip_below_tcp = 0; ///< the held object's grasp height
+  double grip_width_m = 0;  ///< the fingers' opening on it
   bool descended = false;
   align_report report;
 };

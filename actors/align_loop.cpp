@@ -37,13 +37,15 @@ void align_release(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
   gripper(self, ctx, j->rp, gripper_action::open, [j](gripper_state& g) {
     j->report.released = g.released;
     j->report.inserted = g.released.outcome == "inserted";
+    const double h = j->report.height_m;
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "%s after %u correction%s: vision offset %.2f mm "
-                  "sideways, %.1f mm above the entry",
+                  "sideways, %.1f mm %s the entry",
                   j->report.inserted ? "inserted" : "released, not inserted,",
                   j->report.iterations, j->report.iterations == 1 ? "" : "s",
-                  j->report.sideways_m / io::mm, j->report.height_m / io::mm);
+                  j->report.sideways_m / io::mm, std::abs(h) / io::mm,
+                  h < 0 ? "below" : "above");
     j->report.why = buf;
     j->rp.deliver(j->report);
   });
@@ -78,9 +80,11 @@ void align_step(align_impl* self, const node_context_ptr& ctx, job_ptr j,
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "not aligned after %d corrections: vision still sees "
-                  "%.2f mm sideways, %.1f mm above the entry; the fuse is "
+                  "%.2f mm sideways, %.1f mm %s the entry; the fuse is "
                   "still held",
-                  P.max_iterations, off.side.norm() * 1e3, off.height_m * 1e3);
+                  P.max_iterations, off.side.norm() * 1e3,
+                  std::abs(off.height_m) * 1e3,
+                  off.height_m < 0 ? "below" : "above");
     j->report.why = buf;
     j->rp.deliver(j->report);
     return;
@@ -118,9 +122,10 @@ void measure_held(align_impl* self, const node_context_ptr& ctx, job_ptr j,
         std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
         tip[a] = v[v.size() / 2];
       }
-      // Sideways from the faces vision fits; the height from the body
-      // model: the part's bottom edge is the pixels the depth drops
-      // (vision's height is 1-7 mm off there, the body model's 0.2).
+      // Sideways from what vision fits (across the fingers from their
+      // pads, which centre the part); the height from the body model: the
+      // part's bottom edge is the pixels the depth drops (vision's height
+      // is 1-7 mm off there, the body model's 0.2).
       tip.z() = predicted.z();
       align_step(self, ctx, j, T, tip);
     },
@@ -197,6 +202,17 @@ void align_measure(align_impl* self, const node_context_ptr& ctx, job_ptr j) {
                                  j->joints.data(),
                                  static_cast<Eigen::Index>(j->joints.size())))
                   - M_PI / 2;
+      if (b.hand.kind == "two_finger") {
+        // The pads, in the part's frame: tool down, a point d below the
+        // flange is finger_length - d above the tool point.
+        const auto pads = io::pads_of(b.hand);
+        const double L = b.hand.finger_length_m;
+        q.pads_across_m = j->grip_width_m + 2 * pads.thickness_m;
+        q.pads_along_m = pads.width_m;
+        q.pads_low_m = j->tip_below_tcp + L - pads.bottom_m;
+        q.pads_high_m = j->tip_below_tcp + L - pads.top_m;
+        q.pads_grey = pads.grey;
+      }
       measure_held(self, ctx, j, T, q, predicted,
                    std::make_shared<std::vector<Eigen::Vector3d>>());
     },

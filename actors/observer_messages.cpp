@@ -98,24 +98,35 @@ ob::outcome pmp_outcome(const pmp_reply& r, const std::string& what) {
                               "the PMP did not converge " + what);
 }
 
+// The cell's own verdict (the physics' in a MuJoCo cell: where the part
+// came to rest), beside the robot's; empty when nothing was let go.
+std::string cell_verdict(const release_report& r) {
+  if (r.outcome.empty())
+    return "";
+  const double h = r.sim_height_m;
+  char where[120];
+  std::snprintf(where, sizeof where, "its tip %.1f mm %s the entry, ",
+                std::abs(h) * 1e3, h < 0 ? "below" : "above");
+  char buf[300];
+  if (r.outcome == "inserted")
+    std::snprintf(buf, sizeof buf,
+                  "; simulator: inserted %s hole %d, %s%.2f mm off the "
+                  "hole's axis",
+                  r.holder.c_str(), r.hole, where,
+                  r.sim_sideways_error_m * 1e3);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "; simulator: %s, %s%.2f mm off the axis of the nearest "
+                  "hole",
+                  r.outcome.c_str(), where, r.sim_sideways_error_m * 1e3);
+  return buf;
+}
+
 ob::outcome align_outcome(const align_report& r) {
   if (!r.inserted)
-    return ob::outcome::failure(errc::not_converged, r.why);
-  std::string why = r.why;
-  if (!r.released.outcome.empty()) {
-    // The cell's own verdict (the physics' in a MuJoCo cell: where the
-    // part came to rest), beside the robot's.
-    const double h = r.released.sim_height_m;
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "; simulator: %s %s hole %d, its tip %.1f mm %s the entry, "
-                  "%.2f mm off the hole's axis",
-                  r.released.outcome.c_str(), r.released.holder.c_str(),
-                  r.released.hole, std::abs(h) * 1e3, h < 0 ? "below" : "above",
-                  r.released.sim_sideways_error_m * 1e3);
-    why += buf;
-  }
-  return ob::outcome::success(why);
+    return ob::outcome::failure(errc::not_converged,
+                                r.why + cell_verdict(r.released));
+  return ob::outcome::success(r.why + cell_verdict(r.released));
 }
 
 progress_kind kind_of(ob::report::kind k) {

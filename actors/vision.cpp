@@ -88,9 +88,16 @@ object_pose held_of(const io::rgbd_frame& f, const vision_bundle& b,
                           "vision knows no model of '" + q.object_class + "'");
   const Eigen::Matrix3d R =
     Eigen::AngleAxisd(q.yaw_rad, Eigen::Vector3d::UnitZ()).matrix();
+  io::grip_view pads;
+  pads.across_m = q.pads_across_m;
+  pads.along_m = q.pads_along_m;
+  pads.low_m = q.pads_low_m;
+  pads.high_m = q.pads_high_m;
+  pads.grey = q.pads_grey;
   const auto e = io::locate_held_part(
     f, m->second, R,
-    Eigen::Vector3d{q.predicted_m.x, q.predicted_m.y, q.predicted_m.z});
+    Eigen::Vector3d{q.predicted_m.x, q.predicted_m.y, q.predicted_m.z}, {},
+    pads);
   record_frame(b, f, nullptr);
   if (!e.found)
     throw io::coded_error(errc::not_found, "vision does not see the held "

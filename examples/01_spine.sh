@@ -2,7 +2,8 @@
 # 01 - the spine: boot a single-node darwin from its deployment file, talk to
 # supervised services by name (the hubs' word code, plans from memory, a PMP
 # reach through the TX90L's learnt body schema, grasping the fuse and
-# inserting it into the stand), restart one, and look at the trace.
+# inserting it into the stand), restart one, look at the trace, and run
+# the same goal in the physics cell.
 #
 #   bash examples/01_spine.sh [BUILD_DIR]      (default: build)
 #
@@ -27,3 +28,18 @@ mkdir -p "$out"
 echo
 echo "The restart and the reach as the trace saw them (from $out/spine.md):"
 grep -E "Note over|pmp_request|pmp_reply|generation 1" "$out/spine.md" | head -n 12
+
+# The same goal in the physics cell (MuJoCo): the arm driven by its
+# actuators, the fuse held by the fingers' friction, the frames rendered
+# with the arm in view (the camera across the table sees past it), and the
+# insertion judged by where the physics leaves the fuse: the step's report
+# ends with that verdict ("simulator: inserted stan#1 hole 0, its tip
+# 12.0 mm below the entry ...") beside the robot's own.
+echo
+echo "asm comf in the physics cell (docs/physics.md):"
+rm -rf "$out/memory_physics"
+"$build/actors/darwin" run \
+  --deployment config/deployments/single_node.ini \
+  --darwin.memory.dir="$out/memory_physics" \
+  --darwin.world.engine=mujoco --darwin.vision.camera=carmine_front \
+  --script examples/01_physics.txt

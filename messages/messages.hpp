@@ -507,12 +507,18 @@ struct held_query {
   std::string object_class;
   vec3 predicted_m;
   double yaw_rad = 0;
+  /// The two-finger gripper's pads around it (io::grip_view, in the part's
+  /// frame): their outer extent across (0: look for no pads), their width
+  /// along it, their lowest and highest points above its tip, their grey.
+  double pads_across_m = 0, pads_along_m = 0;
+  double pads_low_m = 0, pads_high_m = 0, pads_grey = 0;
 };
 
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, held_query& x) {
   return f(caf::meta::type_name("held_query"), x.object_class, x.predicted_m,
-           x.yaw_rad);
+           x.yaw_rad, x.pads_across_m, x.pads_along_m, x.pads_low_m,
+           x.pads_high_m, x.pads_grey);
 }
 
 /// The observer's PlaceMap: what is where now, and what changed since the

@@ -259,9 +259,9 @@ std::string write_cell_mjcf(const world& w, const physics_options& o) {
   // The flange and the gripper: a palm, two fingers on slide joints along
   // the flange's y, their pads around the tool point.
   const double L = hand.finger_length_m;
-  const double pad_top = L >= 0.06 ? L - 0.035 : L - 0.02;
-  const double pad_bottom = L >= 0.06 ? L + 0.005 : L + 0.02;
-  const double pad_t = 0.008, pad_w = 0.018;
+  const pad_geometry pads = pads_of(hand);
+  const double pad_top = pads.top_m, pad_bottom = pads.bottom_m;
+  const double pad_t = pads.thickness_m, pad_w = pads.width_m;
   x << "<body name=\"flange\" " << pose(c.tip_offset()) << ">\n"
     << "<site name=\"tool\" pos=\"0 0 " << num(L) << "\" size=\"0.002\"/>\n";
   if (L >= 0.06)
@@ -281,10 +281,9 @@ std::string write_cell_mjcf(const world& w, const physics_options& o) {
     write_box(x, {0, side * pad_t / 2, (pad_top + pad_bottom) / 2},
               {pad_w / 2, pad_t / 2, (pad_bottom - pad_top) / 2},
               std::string("name=\"pad/") + (side > 0 ? "l" : "r") + "\" mass=\""
-                + num(hm.finger_kg)
-                + "\" friction=\"1.2 0.01 0.0001\" "
-                  "rgba=\"0.2 0.2 0.2 1\" "
-                + robot_contact);
+                + num(hm.finger_kg) + "\" friction=\"1.2 0.01 0.0001\" "
+                + "rgba=\"" + num(pads.grey) + " " + num(pads.grey) + " "
+                + num(pads.grey) + " 1\" " + robot_contact);
     if (L >= 0.06)
       write_box(x, {0, side * pad_t / 2, (0.04 + pad_top) / 2},
                 {0.006, pad_t / 2 * 0.8, (pad_top - 0.04) / 2},

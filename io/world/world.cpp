@@ -103,6 +103,16 @@ Eigen::Isometry3d world::flange() const {
   return robot_.chain.forward(q_);
 }
 
+pad_geometry pads_of(const hand_model& hand) {
+  // A long hand (the TX90L's 15 cm fingers) has 4 cm pads ending 5 mm past
+  // the tool point; a short one, 4 cm around it.
+  const double L = hand.finger_length_m;
+  pad_geometry p;
+  p.top_m = L >= 0.06 ? L - 0.035 : L - 0.02;
+  p.bottom_m = L >= 0.06 ? L + 0.005 : L + 0.02;
+  return p;
+}
+
 Eigen::Isometry3d world::tool() const {
   Eigen::Isometry3d t = flange();
   t.translation() += hand_.finger_length_m * t.linear().col(2);
@@ -274,6 +284,11 @@ gripper_reading world::close_gripper() {
       auto& o = mutable_object(held_);
       o.held_by = "gripper";
       tool_to_held_ = tool().inverse() * o.pose;
+      // The two fingers close together (one motor, a rack): they centre
+      // what they squeeze along their closing direction, the tool's y.
+      if (hand_.kind == "two_finger")
+        tool_to_held_.translation().y() = 0;
+      o.pose = tool() * tool_to_held_;
       const auto& m = model(o.kind);
       opening_ = std::min(m.size.x(), m.size.y());
       return gripper();

@@ -93,6 +93,18 @@ struct hand_model {
   std::vector<double> closed_rad;
 };
 
+/// The two-finger gripper's pads, as the physics cell builds them and as
+/// vision looks for them: each a box `width_m` along the part it holds,
+/// `thickness_m` across (the fingers' closing direction, the flange's y),
+/// from `top_m` to `bottom_m` along the flange's z below the flange, dark
+/// grey (`grey`, each channel's share of full scale).
+struct pad_geometry {
+  double top_m = 0, bottom_m = 0;
+  double thickness_m = 0.008, width_m = 0.018;
+  double grey = 0.2;
+};
+pad_geometry pads_of(const hand_model& hand);
+
 class world : public cell {
 public:
   static constexpr double max_opening_m = 0.08; ///< the two-finger gripper's

@@ -2,8 +2,8 @@
 // CAF's test scheduler: each goal reaches its end state (judged on the
 // simulator's truth and on what vision sees after), a search for an object
 // that is not there fails with its body state and replans with it, and a
-// goal past its deadline fails with that reason. Their console scripts are
-// in examples/05_goals.sh.
+// goal past its deadline fails with that reason; the "physics:" ones run
+// in the MuJoCo cell. Their console scripts are in examples/05_goals.sh.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -14,6 +14,7 @@
 #include "actors/observer.hpp"
 #include "actors/observer_helpers.hpp"
 #include "actors/services.hpp"
+#include "actors/world.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/trace/trace_sink.hpp"
 #include "io/world/world.hpp"
@@ -31,10 +32,15 @@ struct story {
   temp_dir dir;
   node_fixture n;
   explicit story(const std::string& memory, const std::string& scene = world,
-                 bool trace = false, std::string explore = "help")
+                 bool trace = false, std::string explore = "help",
+                 io::cell_engine engine = io::cell_engine::kinematic)
     : n(builtin_services(), observer_cell, 3, trace, [=](node_context& c) {
       cell(memory, dir.path, scene)(c);
       REQUIRE(choice_named(explore, c.options<observer_options>().explore));
+      // In the physics cell the camera across the table sees past the arm.
+      c.options<world_options>().engine = engine;
+      if (engine == io::cell_engine::mujoco)
+        c.options<vision_options>().camera = "carmine_front";
     }) {}
 
   // The goal, run to its end; its progress in order.
@@ -80,8 +86,12 @@ Eigen::Vector3d truth(const std::string& id) {
   return io::load_scene(world, 3).object(id).pose.translation();
 }
 
-void reaches(const std::string& noun, const std::string& id) {
-  story s{"reach_only"};
+constexpr auto kinematic = io::cell_engine::kinematic;
+constexpr auto mujoco = io::cell_engine::mujoco;
+
+void reaches(const std::string& noun, const std::string& id,
+             io::cell_engine engine = kinematic) {
+  story s{"reach_only", world, false, "help", engine};
   const auto ps = s.run("rea", noun);
   CHECK(ps.back().kind == progress_kind::done);
   CHECK(has_step(ps, "fin", true));
@@ -95,8 +105,9 @@ void reaches(const std::string& noun, const std::string& id) {
   CHECK(d.z() < 0.27);
 }
 
-void pushes(const std::string& noun, const std::string& id) {
-  story s{"reach_only"};
+void pushes(const std::string& noun, const std::string& id,
+            io::cell_engine engine = kinematic) {
+  story s{"reach_only", world, false, "help", engine};
   const Eigen::Vector3d before = s.seen(id);
   const auto ps = s.run("push", noun);
   CHECK(ps.back().kind == progress_kind::done);
@@ -136,6 +147,34 @@ SCENARIO("manual 5.2: push stan moves the stand", "[observer][story]") {
 
 SCENARIO("manual 5.2: push comf moves the fuse box", "[observer][story]") {
   pushes("comf", "comf#1");
+}
+
+// The same in the physics cell (MuJoCo: the arm moved by its actuators, a
+// push by contact, vision on rendered frames with the arm in view).
+SCENARIO("physics: manual 5.2: rea stan reaches the stand",
+         "[observer][story][physics]") {
+  reaches("stan", "stan#1", mujoco);
+}
+
+SCENARIO("physics: manual 5.2: rea comf reaches the fuse box",
+         "[observer][story][physics]") {
+  reaches("comf", "comf#1", mujoco);
+}
+
+SCENARIO("physics: manual 5.2: push comf moves the fuse box by contact",
+         "[observer][story][physics]") {
+  pushes("comf", "comf#1", mujoco);
+}
+
+SCENARIO("physics: manual 5.2: vision on rendered frames finds no fuse box "
+         "where there is none, and the search fails",
+         "[observer][story][physics]") {
+  story s{"reach_only", "fuse_box", false, "quit", mujoco};
+  const auto ps = s.run("rea", "comf");
+  CHECK(has_step(ps, "fin", false));
+  REQUIRE(ps.back().kind == progress_kind::failed);
+  CHECK_THAT(ps.back().text,
+             Catch::StartsWith("no relevant memory after fin failed"));
 }
 
 SCENARIO("manual 5.2: an object missing from the scene fails the search "

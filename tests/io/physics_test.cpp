@@ -110,6 +110,38 @@ TEST_CASE("physics and kinematic cells: a motion halted between two parts "
   }
 }
 
+TEST_CASE("physics and kinematic cells: the two fingers centre what they "
+          "close on along their closing direction",
+          "[io][physics]") {
+  // Align relies on it: across the fingers the held part is where the
+  // tool point is, whatever vision makes of its thin side.
+  auto w = io::load_scene("fuse_box");
+  std::vector<std::unique_ptr<io::cell>> cells;
+  cells.push_back(io::open_mujoco_cell(w));
+  cells.push_back(std::make_unique<io::world>(w));
+  for (auto& c : cells) {
+    INFO(io::name_of(c->engine()));
+    const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
+    const Eigen::Vector3d closing{std::cos(across), std::sin(across), 0};
+    // The fingers come down 1.5 mm aside the fuse's middle, across it.
+    const Eigen::Vector3d at = grasp_point(*c, "fuse#1") + 0.0015 * closing;
+    go(*c, at + Eigen::Vector3d{0, 0, 0.06}, across);
+    go(*c, at, across, 0.6);
+    const auto fuse_across = [&] {
+      return closing.dot(c->object("fuse#1").pose.translation()
+                         - c->tool().translation());
+    };
+    CHECK(fuse_across() == Approx(-0.0015).margin(0.0002));
+    REQUIRE(c->close_gripper().holding);
+    INFO("across the fingers " << fuse_across() * 1e3 << " mm");
+    CHECK(std::abs(fuse_across()) < 0.0002);
+    // Lifted, it stays there.
+    go(*c, at + Eigen::Vector3d{0, 0, 0.05}, across, 0.8);
+    CHECK(c->gripper().holding);
+    CHECK(std::abs(fuse_across()) < 0.0002);
+  }
+}
+
 SCENARIO("physics: a grasp holds the fuse by friction through a carry",
          "[io][physics]") {
   auto w = io::load_scene("fuse_box");
@@ -251,7 +283,7 @@ TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
 TEST_CASE("physics: the held fuse's tip from the faces vision sees",
           "[io][physics]") {
   const auto cam = io::load_camera(io::camera_path("carmine_front"));
-  std::vector<double> side_mm, table_side_mm;
+  std::vector<double> side_mm, table_side_mm, pads_across_mm;
   for (unsigned seed = 0; seed < 6; ++seed) {
     auto w = io::load_scene("fuse_box", seed);
     auto c = io::open_mujoco_cell(w);
@@ -279,8 +311,28 @@ TEST_CASE("physics: the held fuse's tip from the faces vision sees",
     INFO("seed " << seed << ": " << e.points << " points, " << e.face_axes
                  << " faces; " << e.why);
     REQUIRE(e.found);
+    CHECK_FALSE(e.grip_found); // not asked to look for the pads
     const Eigen::Vector3d d = e.tip - truth;
     side_mm.push_back(d.head<2>().norm() * 1e3);
+    // With the pads, as align asks: across the fingers from them.
+    const auto pads = io::pads_of(c->hand());
+    io::grip_view grip;
+    grip.across_m = c->gripper().opening_m + 2 * pads.thickness_m;
+    grip.along_m = pads.width_m;
+    grip.low_m = m.grasp.z() + c->hand().finger_length_m - pads.bottom_m;
+    grip.high_m = m.grasp.z() + c->hand().finger_length_m - pads.top_m;
+    grip.grey = pads.grey;
+    const auto eg = io::locate_held_part(f, m, R, predicted, {}, grip);
+    REQUIRE(eg.found);
+    const Eigen::Vector3d closing = R.col(1);
+    const double across_mm = std::abs(closing.dot(e.tip - truth)) * 1e3;
+    const double grip_across_mm = std::abs(closing.dot(eg.tip - truth)) * 1e3;
+    UNSCOPED_INFO("seed " << seed << ": across " << across_mm
+                          << " mm from the part, " << grip_across_mm
+                          << " mm from the pads (" << eg.grip_points
+                          << " points, found " << eg.grip_found << ")");
+    CHECK(eg.grip_found);
+    pads_across_mm.push_back(grip_across_mm);
     // The table-top pipeline on the same frame, for comparison.
     double best = 1e9;
     for (const auto& x : io::detect(f, c->models()))
@@ -302,4 +354,8 @@ TEST_CASE("physics: the held fuse's tip from the faces vision sees",
   }
   std::sort(side_mm.begin(), side_mm.end());
   CHECK(side_mm[side_mm.size() / 2] < 0.6);
+  // Across the fingers the pads pin it better than its thin side between
+  // them: measured 0.26-0.41 mm (0.15-1.14 from the part's own faces).
+  for (double x : pads_across_mm)
+    CHECK(x < 0.6);
 }
