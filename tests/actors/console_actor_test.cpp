@@ -248,12 +248,10 @@ SCENARIO("stop interrupts a goal", "[console][observer][story]") {
   }
 }
 
-SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
-         "user puts the fuse back and types 1, the reach succeeds",
-         "[console][observer][story]") {
+static void manual_74(io::cell_engine engine) {
   temp_dir dir;
   node_fixture n(builtin_services(), observer_cell, 3, false,
-                 cell("reach_only", dir.path));
+                 cell("reach_only", dir.path, "fuse_box", "tx90l", engine));
   console_probe con{n};
   GIVEN("the fuse is not in the cell") {
     con.type(n, "world remove fuse#1");
@@ -313,6 +311,18 @@ SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
       }
     }
   }
+}
+
+SCENARIO("manual 7.4: the search fails, the observer asks for help, the "
+         "user puts the fuse back and types 1, the reach succeeds",
+         "[console][observer][story]") {
+  manual_74(io::cell_engine::kinematic);
+}
+
+SCENARIO("physics: manual 7.4: the search fails in the physics cell, the "
+         "observer asks for help, the user puts the fuse back and types 1",
+         "[console][observer][story][physics]") {
+  manual_74(io::cell_engine::mujoco);
 }
 
 SCENARIO("manual 7.4 with ask-reward: the user types the reward of what "
@@ -407,12 +417,10 @@ SCENARIO("manual 7.4, a store that fails: the memory directory cannot take "
   }
 }
 
-SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
-         "comf with no fuse box recovers from memory without exploring",
-         "[console][observer][story][learning]") {
+static void manual_75(io::cell_engine engine) {
   temp_dir dir;
   node_fixture n(builtin_services(), observer_cell, 3, false,
-                 cell("reach_only", dir.path));
+                 cell("reach_only", dir.path, "fuse_box", "tx90l", engine));
   console_probe con{n};
   GIVEN("the 7.4 story has run: its experience is episode 1") {
     REQUIRE_THAT(con.story_74(n), Catch::Contains("stored the experience"));
@@ -441,6 +449,18 @@ SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
       }
     }
   }
+}
+
+SCENARIO("manual 7.5: what 7.4 learnt is recalled in a new context: rea "
+         "comf with no fuse box recovers from memory without exploring",
+         "[console][observer][story][learning]") {
+  manual_75(io::cell_engine::kinematic);
+}
+
+SCENARIO("physics: manual 7.5: what 7.4 learnt is recalled in a new context in "
+         "the physics cell",
+         "[console][observer][story][learning][physics]") {
+  manual_75(io::cell_engine::mujoco);
 }
 
 SCENARIO("exploration through the hubs' body->action map: the search "
@@ -529,12 +549,10 @@ SCENARIO("a fuse just beyond the grasp's reach: the body->action map's push "
   }
 }
 
-SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
-         "the reach, memory stores it and the goal then inserts the fuse",
-         "[console][observer][story][teaching]") {
+static void manual_76(io::cell_engine engine) {
   temp_dir dir;
   node_fixture n(builtin_services(), observer_cell, 3, false,
-                 cell("reach_only", dir.path));
+                 cell("reach_only", dir.path, "fuse_box", "tx90l", engine));
   console_probe con{n};
   auto memory = n.lookup<memory_actor>("memory");
   GIVEN("asm comf is unknown") {
@@ -586,6 +604,18 @@ SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
       }
     }
   }
+}
+
+SCENARIO("manual 7.6: NewAsm teaches asm comf to a memory that knows only "
+         "the reach, memory stores it and the goal then inserts the fuse",
+         "[console][observer][story][teaching]") {
+  manual_76(io::cell_engine::kinematic);
+}
+
+SCENARIO("physics: manual 7.6: NewAsm teaches asm comf, and the goal then "
+         "inserts the fuse as the physics judges it",
+         "[console][observer][story][teaching][physics]") {
+  manual_76(io::cell_engine::mujoco);
 }
 
 TEST_CASE("fuzz: 10 000 console lines with goals and answers among them: "

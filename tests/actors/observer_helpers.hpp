@@ -23,12 +23,17 @@ inline const std::vector<std::string> observer_cell = {
   "grasp", "align",  "memory", "observer"};
 
 // The fuse-box cell (or `scene`) with the TX90L (or `robot`) and a fresh
-// memory seeded from `memory`.
+// memory seeded from `memory`, in the kinematic cell or the physics one.
 inline std::function<void(node_context&)>
 cell(const std::string& memory, const std::string& dir,
-     const std::string& scene = "fuse_box",
-     const std::string& robot = "tx90l") {
-  return [memory, dir, scene, robot](node_context& c) {
+     const std::string& scene = "fuse_box", const std::string& robot = "tx90l",
+     io::cell_engine engine = io::cell_engine::kinematic) {
+  return [memory, dir, scene, robot, engine](node_context& c) {
+    // The physics cell's arm hides the table from the overhead camera: the
+    // one across the table sees past it.
+    c.options<world_options>().engine = engine;
+    if (engine == io::cell_engine::mujoco)
+      c.options<vision_options>().camera = "carmine_front";
     c.options<pmp_options>().robot = robot;
     if (robot == "icub")
       c.options<vision_options>().camera = "icub_table";

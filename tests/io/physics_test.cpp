@@ -280,6 +280,32 @@ TEST_CASE("physics: vision finds the objects in MuJoCo's frames",
   }
 }
 
+TEST_CASE("physics: the iCub's cell seen from across its table: vision "
+          "finds the fuse and the stand past the arm",
+          "[io][physics]") {
+  // icub_table looks straight down, where the physics cell's arm hides
+  // the table; icub_front looks back at it from the table's far side.
+  for (unsigned seed : {0u, 3u}) {
+    auto c = io::open_mujoco_cell(io::load_scene("icub_table", seed));
+    const auto cam = io::load_camera(io::camera_path("icub_front"));
+    io::render_options o;
+    o.seed = seed + 1;
+    io::detect_options d;
+    d.table_z = c->table().z_m; // 6 cm below the iCub's root
+    const auto ds = io::detect(c->grab(cam, o), c->models(), d);
+    const auto scored = io::score_detections(*c, ds);
+    CHECK(scored.size() == 2);
+    for (const auto& s : scored) {
+      INFO("seed " << seed << ": " << s.id << " found " << s.found << ", "
+                   << s.error.translation_m * 1e3 << " mm, "
+                   << s.error.rotation_deg << " deg");
+      CHECK(s.found);
+      // Measured: the fuse 0.9-1.7 mm, the stand 0.5 mm.
+      CHECK(s.error.translation_m < (s.kind == "fuse" ? 0.003 : 0.0015));
+    }
+  }
+}
+
 TEST_CASE("physics: the held fuse's tip from the faces vision sees",
           "[io][physics]") {
   const auto cam = io::load_camera(io::camera_path("carmine_front"));
