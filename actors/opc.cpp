@@ -1,7 +1,7 @@
 /// @file
 /// The object property collector: what and where per object, with
-/// appeared / moved / vanished events, from what vision sees (matching in
-/// io/vision/match_objects.hpp).
+/// appeared / moved / vanished / reappeared events, from what vision sees
+/// (matching in io/vision/match_objects.hpp).
 
 #include <map>
 
@@ -21,6 +21,7 @@ namespace {
 struct opc_state {
   service_info info;
   std::vector<object_pose> known;
+  std::vector<io::sighting> lost; ///< vanished, not seen since
   std::map<std::string, int> counters;
 };
 
@@ -59,7 +60,7 @@ scene update(opc_state& st, std::vector<object_pose> seen) {
     known.push_back(sighting_of(o));
   for (const auto& o : seen)
     now.push_back(sighting_of(o));
-  auto m = io::match_objects(known, now, st.counters);
+  auto m = io::match_objects(known, now, st.counters, {}, &st.lost);
   for (std::size_t i = 0; i < seen.size(); ++i)
     seen[i].object_id = m.ids[i];
   scene out;

@@ -31,7 +31,8 @@ std::pair<int, double> nearest_unmatched(const std::vector<sighting>& known,
 match_result match_objects(const std::vector<sighting>& known,
                            const std::vector<sighting>& seen,
                            std::map<std::string, int>& counters,
-                           const match_options& o) {
+                           const match_options& o,
+                           std::vector<sighting>* lost) {
   match_result out;
   out.ids.assign(seen.size(), "");
   std::vector<bool> used(known.size());
@@ -55,15 +56,33 @@ match_result match_objects(const std::vector<sighting>& known,
                                     std::numeric_limits<double>::infinity());
     if (k >= 0) {
       take(i, k, d, true);
-    } else {
-      const auto& c = seen[i].object_class;
-      out.ids[i] = c + "#" + std::to_string(++counters[c]);
-      out.events.push_back("appeared " + out.ids[i]);
+      continue;
     }
+    if (lost != nullptr) {
+      std::vector<bool> none(lost->size());
+      auto [b, bd] = nearest_unmatched(*lost, none, seen[i],
+                                       std::numeric_limits<double>::infinity());
+      if (b >= 0) {
+        out.ids[i] = (*lost)[static_cast<std::size_t>(b)].id;
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "reappeared %s %.1f mm from where it vanished",
+                      out.ids[i].c_str(), bd * 1e3);
+        out.events.push_back(buf);
+        lost->erase(lost->begin() + b);
+        continue;
+      }
+    }
+    const auto& c = seen[i].object_class;
+    out.ids[i] = c + "#" + std::to_string(++counters[c]);
+    out.events.push_back("appeared " + out.ids[i]);
   }
   for (std::size_t k = 0; k < known.size(); ++k)
-    if (!used[k])
+    if (!used[k]) {
       out.events.push_back("vanished " + known[k].id);
+      if (lost != nullptr)
+        lost->push_back(known[k]);
+    }
   return out;
 }
 

@@ -47,6 +47,32 @@ TEST_CASE("the OPC's matching keeps ids, reports moves, appearances and "
     CHECK(m.ids == std::vector<std::string>{"fuse#1"});
     CHECK(m.events == std::vector<std::string>{"moved fuse#1 500.0 mm"});
   }
+  SECTION("an object that vanished takes its id back when one of its class "
+          "is seen again, once") {
+    counters["fuse"] = 1;
+    std::vector<io::sighting> lost;
+    // Hidden by the pads while carried: it vanishes.
+    auto hidden =
+      io::match_objects({at("fuse#1", "fuse", 0, 0)}, {}, counters, {}, &lost);
+    CHECK(hidden.events == std::vector<std::string>{"vanished fuse#1"});
+    REQUIRE(lost.size() == 1);
+    // Seen again in the stand, 0.5 m on: the same fuse.
+    auto again =
+      io::match_objects({}, {at("", "fuse", 0.3, 0.4)}, counters, {}, &lost);
+    CHECK(again.ids == std::vector<std::string>{"fuse#1"});
+    CHECK(again.events
+          == std::vector<std::string>{
+            "reappeared fuse#1 500.0 mm from where it vanished"});
+    CHECK(lost.empty());
+    // A second fuse is a new one.
+    auto second = io::match_objects(
+      {at("fuse#1", "fuse", 0.3, 0.4)},
+      {at("", "fuse", 0.3, 0.4), at("", "fuse", 0, 0)}, counters, {}, &lost);
+    CHECK(second.ids == std::vector<std::string>{"fuse#1", "fuse#2"});
+    // Without a lost list (the default) a vanished id is never reused.
+    auto plain = io::match_objects({}, {at("", "fuse", 0, 0)}, counters);
+    CHECK(plain.ids == std::vector<std::string>{"fuse#3"});
+  }
   SECTION("classes never mix; the unmatched vanish") {
     counters["fuse"] = 1;
     auto m = io::match_objects({at("fuse#1", "fuse", 0, 0)},
