@@ -25,6 +25,7 @@ add_library(darwin_actors STATIC
   observer.cpp
   observer_learning.cpp
   observer_messages.cpp
+  observer_look.cpp
   observer_stop.cpp
   plan_messages.cpp
   cli/console.cpp

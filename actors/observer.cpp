@@ -14,6 +14,7 @@
 #include "actors/lookup.hpp"
 #include "actors/observer_internal.hpp"
 #include "actors/observer_messages.hpp"
+#include "actors/observer_requests.hpp"
 #include "actors/plan_messages.hpp"
 #include "actors/service.hpp"
 #include "actors/services.hpp"
@@ -24,61 +25,12 @@
 
 namespace darwin {
 
-namespace {
-
 using namespace acting;
 using namespace observer_messages;
 using namespace observer_detail;
 
-void perform(observer_impl* self, const node_context_ptr& ctx,
-             std::optional<ob::command> c);
-
-// A reply handler for goal `id`: hands the reply (a T) to the core with f
-// and performs the command it returns; a late reply, for a goal that
-// ended, is dropped.
-template <class T, class F>
-auto for_goal(observer_impl* self, const node_context_ptr& ctx, uint32_t id,
-              F f) {
-  return [self, ctx, id, f](T& x) mutable {
-    auto& st = self->state;
-    if (!st.goal || st.current != id || st.goal->finished()) {
-      if (st.interrupted == id) // the stopped goal's last request is back
-        resume_arm(self, ctx);
-      return;
-    }
-    std::optional<ob::command> next;
-    try {
-      next = f(*st.goal, x);
-    } catch (const std::exception& e) {
-      next = st.goal->on_lost(std::string("observer: ") + e.what());
-    }
-    flush(self, ctx);
-    perform(self, ctx, std::move(next));
-  };
-}
-
-// Asks service S; the reply goes to on_reply, an error to the core as a
-// loss or a failed primitive.
-template <class S, class OnReply, class... Ts>
-void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
-                  bool primitive, OnReply on_reply, Ts... msgs) {
-  const uint32_t id = self->state.current;
-  auto on_error = for_goal<caf::error>(
-    self, ctx, id, [primitive](ob::goal& g, caf::error& e) {
-      const std::string who = std::string{S::name} + ": ";
-      if (!primitive || is_loss(e))
-        return g.on_lost(who + describe(e));
-      // The outcome says the code: the service and its words.
-      return g.on_primitive(
-        ob::outcome::failure(code_of(e), who + message_of(e)));
-    });
-  // A primitive makes many requests: four request timeouts before it is lost.
-  ask<S>(self, ask_options{4 * ctx->request_timeout, errc::none, {}}, on_reply,
-         on_error, msgs...);
-}
-
-void perform(observer_impl* self, const node_context_ptr& ctx,
-             std::optional<ob::command> c) {
+void observer_detail::perform(observer_impl* self, const node_context_ptr& ctx,
+                              std::optional<ob::command> c) {
   if (!c)
     return;
   const uint32_t id = self->state.current;
@@ -104,6 +56,9 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
                                                s, self->state.bundle->models));
                                            }),
                            scene_atom::value);
+    return;
+  case k::look_from_rest:
+    look_from_rest(self, ctx, id);
     return;
   case k::ask_plan:
     ask_for_goal<svc::memory>(self, ctx, false,
@@ -165,6 +120,8 @@ void perform(observer_impl* self, const node_context_ptr& ctx,
     return;
   }
 }
+
+namespace {
 
 observer_actor::behavior_type observer_behavior(observer_impl* self,
                                                 node_context_ptr ctx) {

@@ -49,6 +49,8 @@ const char* to_string(command::kind k) {
   switch (k) {
   case command::kind::look:
     return "look";
+  case command::kind::look_from_rest:
+    return "look_from_rest";
   case command::kind::ask_plan:
     return "ask_plan";
   case command::kind::reach:
@@ -203,6 +205,17 @@ std::optional<command> goal::on_scene(std::vector<seen_object> objects) {
   // A step's look: fin finds its object, obs always sees.
   if (bound_noun_.empty() || bound(bound_noun_) != nullptr)
     return finish_step(outcome::success());
+  // The arm may hide it: once, out of the camera's way and look again.
+  if (!looked_from_rest_) {
+    looked_from_rest_ = true;
+    command c;
+    c.what = command::kind::look_from_rest;
+    c.text = bound_noun_
+             + " not seen: the arm to its rest posture, then "
+               "look again";
+    last_ = c;
+    return c;
+  }
   return finish_step(
     outcome::failure(errc::not_found, bound_noun_ + " is not in the scene"));
 }
@@ -274,6 +287,7 @@ std::optional<command> goal::on_plan(const plan_result& p) {
 }
 
 std::optional<command> goal::begin_step() {
+  looked_from_rest_ = false;
   frame& f = frames_.back();
   if (f.step >= f.plan.steps.size())
     return frame_done();

@@ -67,7 +67,10 @@ using neural::memory::plan_step;
 /// What the observer needs done next; exactly one is outstanding at a time.
 struct command {
   enum class kind {
-    look,     ///< refresh the PlaceMap from the OPC -> on_scene
+    look, ///< refresh the PlaceMap from the OPC -> on_scene
+    /// a search that did not find its object: the arm to its rest
+    /// posture (out of the camera's way), then look again -> on_scene
+    look_from_rest,
     ask_plan, ///< send `query` to memory -> on_plan
     reach,    ///< an executed reach of the tool point to to_m -> on_primitive
     grasp,    ///< grasp `object` (an OPC id) -> on_primitive
@@ -330,7 +333,8 @@ private:
   std::string bound_noun_;   ///< fin: the object searched for
   int resumes_ = 0;
   int explorations_ = 0;
-  bool resuming_ = false; ///< the look before a step runs again
+  bool resuming_ = false;         ///< the look before a step runs again
+  bool looked_from_rest_ = false; ///< this step's search looked again
   bool holding_ = false;
   std::string held_; ///< the OPC id of what the hand holds
   command::kind waiting_ = command::kind::look;

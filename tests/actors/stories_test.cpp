@@ -221,6 +221,35 @@ SCENARIO("manual 5.2: an object missing from the scene fails the search "
   }
 }
 
+SCENARIO("a search that does not see its object takes the arm to its rest "
+         "posture and looks again before it fails",
+         "[observer][story]") {
+  story s{"reach_only", world, false, "quit"};
+  GIVEN("the arm over the stand, and no fuse in the cell") {
+    REQUIRE(s.run("rea", "stan").back().kind == progress_kind::done);
+    auto removed = s.n.ask<std::string>(s.n.lookup<world_actor>("world"),
+                                        remove_atom::value, "fuse#1");
+    REQUIRE(removed);
+    WHEN("the user types rea fuse") {
+      const auto ps = s.run("rea", "fuse");
+      THEN("the arm went to its rest posture to look again; the search "
+           "still fails") {
+        CHECK(has_step(ps, "fin", false));
+        CHECK(ps.back().kind == progress_kind::failed);
+        auto q = s.n.ask<joint_state>(s.n.lookup<robot_io_actor>("robot_io"),
+                                      state_atom::value);
+        REQUIRE(q);
+        static const auto robot = io::load_robot("tx90l");
+        REQUIRE(q->q.size() == std::size_t(robot.rest.size()));
+        for (std::size_t j = 0; j < q->q.size(); ++j)
+          CHECK(
+            q->q[j]
+            == Approx(robot.rest[static_cast<Eigen::Index>(j)]).margin(1e-3));
+      }
+    }
+  }
+}
+
 SCENARIO("observer: a goal past its deadline fails with that reason",
          "[observer][story]") {
   story s{"fuse_box", "fuse_box"};

@@ -45,6 +45,10 @@ struct cell {
           return e.actions;
       return std::vector<int>{};
     };
+  // The arm went to its rest posture (look_from_rest): what the camera
+  // sees then.
+  std::function<void(std::vector<seen_object>&)> at_rest =
+    [](std::vector<seen_object>&) {};
   std::vector<command> done;       // every command, in order
   std::vector<plan_query> queries; // what memory was asked
 
@@ -63,7 +67,10 @@ struct cell {
       done.push_back(*c);
       if (c->what == kind::look)
         c = g.on_scene(scene);
-      else if (c->what == kind::ask_plan) {
+      else if (c->what == kind::look_from_rest) {
+        at_rest(scene);
+        c = g.on_scene(scene);
+      } else if (c->what == kind::ask_plan) {
         queries.push_back(c->query);
         c = g.on_plan(answer(c->query));
       } else if (c->what == kind::propose)

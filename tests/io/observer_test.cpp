@@ -1,6 +1,7 @@
 // The observer's core (io/observer/goal.hpp) on its own: goals from words,
 // planned by the real planner over the shipped schemas, primitives answered
 // by a scripted cell.
+#include <algorithm>
 #include <functional>
 #include <optional>
 
@@ -91,6 +92,9 @@ TEST_CASE("observer: a missing object fails the search with its body state, "
   c.run(c.g.start("rea", {"fuse"}));
   REQUIRE(c.g.now() == state::failed);
   CHECK_THAT(c.g.reason(), Catch::Contains("no relevant memory"));
+  // It looked again from the rest posture once, before the search failed.
+  const auto k = c.kinds();
+  CHECK(std::count(k.begin(), k.end(), kind::look_from_rest) == 1);
   // The memory was asked again with the search's failure and the plan it
   // had sent.
   REQUIRE(c.queries.size() == 2);
@@ -99,6 +103,23 @@ TEST_CASE("observer: a missing object fails the search with its body state, "
   REQUIRE(c.g.present().size() == 1);
   CHECK_FALSE(c.g.present()[0].ok);
   CHECK(c.g.present()[0].body == c.g.body_state("search_fail"));
+}
+
+TEST_CASE("observer: a search that does not see its object looks again "
+          "once, the arm out of the way: found then, it goes on",
+          "[observer]") {
+  cell c({mm::basic_reach("fuse")}, quitting());
+  const auto fuse = c.scene.front();
+  c.scene.erase(c.scene.begin()); // the arm hides the fuse
+  c.at_rest = [fuse](std::vector<seen_object>& s) { s.push_back(fuse); };
+  c.run(c.g.start("rea", {"fuse"}));
+  CHECK(c.g.now() == state::done);
+  const auto k = c.kinds();
+  CHECK(std::count(k.begin(), k.end(), kind::look_from_rest) == 1);
+  // The search succeeded: its body state says so.
+  REQUIRE_FALSE(c.g.present().empty());
+  CHECK(c.g.present()[0].ok);
+  CHECK(c.g.present()[0].body == c.g.body_state("search_ok"));
 }
 
 TEST_CASE("observer: a failed grasp replans with the grasp's body state",
