@@ -175,6 +175,10 @@ SCENARIO("physics: manual 5.2: vision on rendered frames finds no fuse box "
   REQUIRE(ps.back().kind == progress_kind::failed);
   CHECK_THAT(ps.back().text,
              Catch::StartsWith("no relevant memory after fin failed"));
+  // A last request: the test's actor takes the late timeouts of its
+  // earlier requests (LeakSanitizer, as in the kinematic story).
+  CHECK(s.n.ask<service_info>(s.n.lookup<observer_actor>("observer"),
+                              ping_atom::value));
 }
 
 SCENARIO("manual 5.2: an object missing from the scene fails the search "
