@@ -52,7 +52,7 @@ struct seen_object {
   /// Where the fingers close on it, in its own frame (zero: not known).
   Eigen::Vector3d grasp_m = Eigen::Vector3d::Zero();
   /// Its holes' entries where it is (world frame; none: no holes known).
-  std::vector<Eigen::Vector3d> holes_m;
+  std::vector<Eigen::Vector3d> holes_m = {};
 };
 
 /// The plan types are the memory's own (neural/memory/planner.hpp): a

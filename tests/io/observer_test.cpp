@@ -464,8 +464,8 @@ TEST_CASE("observer: a goal whose effect holds already is done at once",
                              "stan#1"));
   CHECK_FALSE(in.g.learnt());
   // Beside the hole (5 mm off its axis), or above it: not done, it runs.
-  for (const Eigen::Vector3d at : {Eigen::Vector3d{0.605, 0.169, 0.028},
-                                   Eigen::Vector3d{0.60, 0.17, 0.045}}) {
+  for (const Eigen::Vector3d& at : {Eigen::Vector3d{0.605, 0.169, 0.028},
+                                    Eigen::Vector3d{0.60, 0.17, 0.045}}) {
     cell out({mm::basic_reach("fuse"), mm::fuse_box_assembly()});
     out.scene[1].holes_m = {{0.60, 0.17, 0.04}};
     out.scene[0].at_m = at;
