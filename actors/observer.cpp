@@ -49,13 +49,7 @@ void observer_detail::perform(observer_impl* self, const node_context_ptr& ctx,
   using k = ob::command::kind;
   switch (c->what) {
   case k::look:
-    ask_for_goal<svc::opc>(self, ctx, false,
-                           for_goal<scene>(self, ctx, id,
-                                           [self](ob::goal& g, scene& s) {
-                                             return g.on_scene(seen_of(
-                                               s, self->state.bundle->models));
-                                           }),
-                           scene_atom::value);
+    look(self, ctx, id);
     return;
   case k::look_from_rest:
     look_from_rest(self, ctx, id);

@@ -13,9 +13,7 @@
 
 namespace darwin::observer_detail {
 
-namespace {
-
-void look_now(observer_impl* self, const node_context_ptr& ctx, uint32_t id) {
+void look(observer_impl* self, const node_context_ptr& ctx, uint32_t id) {
   ask_for_goal<svc::opc>(self, ctx, false,
                          for_goal<scene>(self, ctx, id,
                                          [self](ob::goal& g, scene& s) {
@@ -25,20 +23,6 @@ void look_now(observer_impl* self, const node_context_ptr& ctx, uint32_t id) {
                                          }),
                          scene_atom::value);
 }
-
-// Goal `id` still runs; else its reply is dropped (and, the stopped
-// goal's last request back, the arm resumed), as for_goal does.
-bool still_running(observer_impl* self, const node_context_ptr& ctx,
-                   uint32_t id) {
-  auto& st = self->state;
-  if (st.goal && st.current == id && !st.goal->finished())
-    return true;
-  if (st.interrupted == id)
-    resume_arm(self, ctx);
-  return false;
-}
-
-} // namespace
 
 void look_from_rest(observer_impl* self, const node_context_ptr& ctx,
                     uint32_t id) {
@@ -55,7 +39,7 @@ void look_from_rest(observer_impl* self, const node_context_ptr& ctx,
         off =
           std::max(off, std::abs(s.q[j] - rest[static_cast<Eigen::Index>(j)]));
       if (s.q.size() != std::size_t(rest.size()) || off <= 0.01) {
-        look_now(self, ctx, id);
+        look(self, ctx, id);
         return;
       }
       joint_trajectory t;
@@ -71,7 +55,7 @@ void look_from_rest(observer_impl* self, const node_context_ptr& ctx,
           if (!still_running(self, ctx, id))
             return;
           self->state.robot_s += at.duration_s;
-          look_now(self, ctx, id);
+          look(self, ctx, id);
         },
         std::move(t));
     },

@@ -17,6 +17,18 @@ namespace darwin::observer_detail {
 void perform(observer_impl* self, const node_context_ptr& ctx,
              std::optional<ob::command> c);
 
+/// Goal `id` still runs; else a reply of it is dropped (and, the stopped
+/// goal's last request back, the arm resumed).
+inline bool still_running(observer_impl* self, const node_context_ptr& ctx,
+                          uint32_t id) {
+  auto& st = self->state;
+  if (st.goal && st.current == id && !st.goal->finished())
+    return true;
+  if (st.interrupted == id)
+    resume_arm(self, ctx);
+  return false;
+}
+
 // A reply handler for goal `id`: hands the reply (a T) to the core with f
 // and performs the command it returns; a late reply, for a goal that
 // ended, is dropped.
@@ -24,12 +36,9 @@ template <class T, class F>
 auto for_goal(observer_impl* self, const node_context_ptr& ctx, uint32_t id,
               F f) {
   return [self, ctx, id, f](T& x) mutable {
-    auto& st = self->state;
-    if (!st.goal || st.current != id || st.goal->finished()) {
-      if (st.interrupted == id) // the stopped goal's last request is back
-        resume_arm(self, ctx);
+    if (!still_running(self, ctx, id))
       return;
-    }
+    auto& st = self->state;
     std::optional<ob::command> next;
     try {
       next = f(*st.goal, x);
@@ -60,6 +69,9 @@ void ask_for_goal(observer_impl* self, const node_context_ptr& ctx,
   ask<S>(self, ask_options{4 * ctx->request_timeout, errc::none, {}}, on_reply,
          on_error, msgs...);
 }
+
+/// look (actors/observer_look.cpp): the OPC's scene to goal `id`.
+void look(observer_impl* self, const node_context_ptr& ctx, uint32_t id);
 
 /// look_from_rest (actors/observer_look.cpp): the arm to its rest
 /// posture unless it is there, then the OPC's scene to the goal.

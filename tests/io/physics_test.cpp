@@ -77,14 +77,22 @@ TEST_CASE("physics: the cell's model is the URDF's: FK, limits, mass",
   CHECK(xml.find("name=\"obj/stan#1\"") != std::string::npos);
 }
 
-TEST_CASE("physics and kinematic cells: a motion halted between two parts "
-          "stops where the arm is",
-          "[io][physics]") {
-  auto w = io::load_scene("fuse_box");
+namespace {
+
+// The same scene in the physics cell and in the kinematic one.
+std::vector<std::unique_ptr<io::cell>> both_cells(const io::world& w) {
   std::vector<std::unique_ptr<io::cell>> cells;
   cells.push_back(io::open_mujoco_cell(w));
   cells.push_back(std::make_unique<io::world>(w));
-  for (auto& c : cells) {
+  return cells;
+}
+
+} // namespace
+
+TEST_CASE("physics and kinematic cells: a motion halted between two parts "
+          "stops where the arm is",
+          "[io][physics]") {
+  for (auto& c : both_cells(io::load_scene("fuse_box"))) {
     INFO(io::name_of(c->engine()));
     const Eigen::VectorXd from = c->joints();
     Eigen::VectorXd to = from;
@@ -115,11 +123,7 @@ TEST_CASE("physics and kinematic cells: the two fingers centre what they "
           "[io][physics]") {
   // Align relies on it: across the fingers the held part is where the
   // tool point is, whatever vision makes of its thin side.
-  auto w = io::load_scene("fuse_box");
-  std::vector<std::unique_ptr<io::cell>> cells;
-  cells.push_back(io::open_mujoco_cell(w));
-  cells.push_back(std::make_unique<io::world>(w));
-  for (auto& c : cells) {
+  for (auto& c : both_cells(io::load_scene("fuse_box"))) {
     INFO(io::name_of(c->engine()));
     const double across = yaw_of(c->object("fuse#1").pose) + M_PI / 2;
     const Eigen::Vector3d closing{std::cos(across), std::sin(across), 0};
