@@ -22,6 +22,43 @@ Eigen::Isometry3d from_pose(const pose6d& p) {
   return x;
 }
 
+cell_snapshot snapshot_of(const io::cell& c, const io::camera& cam,
+                          const std::string& camera) {
+  cell_snapshot s;
+  s.robot = c.robot().name;
+  s.engine = io::name_of(c.engine());
+  s.time_s = c.time_s();
+  s.stamp_ns = io::trace_sink::now_ns();
+  const Eigen::VectorXd q = c.joints();
+  s.q.assign(q.data(), q.data() + q.size());
+  s.gripper_m = c.gripper().opening_m;
+  s.hand = c.hand().kind;
+  s.finger_m = c.hand().finger_length_m;
+  s.tool = to_pose(c.tool());
+  s.moving = c.moving();
+  for (const auto& o : c.objects()) {
+    const auto& m = c.model(o.kind);
+    s.objects.push_back({o.id,
+                         o.kind,
+                         to_pose(o.pose),
+                         {m.size.x(), m.size.y(), m.size.z()},
+                         {m.colour.x(), m.colour.y(), m.colour.z()},
+                         o.held_by,
+                         o.hole});
+  }
+  const auto& t = c.table();
+  s.table_z = t.z_m;
+  s.table_min = {t.min_xy.x(), t.min_xy.y(), 0};
+  s.table_max = {t.max_xy.x(), t.max_xy.y(), 0};
+  s.camera = camera;
+  s.camera_pose = to_pose(cam.base_from_camera);
+  s.camera_fx = cam.fx;
+  s.camera_fy = cam.fy;
+  s.camera_width = cam.width;
+  s.camera_height = cam.height;
+  return s;
+}
+
 rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
                       uint64_t seq) {
   rgbd_image m;

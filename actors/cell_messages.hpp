@@ -30,6 +30,11 @@ rgbd_image to_message(const io::rgbd_frame& f, const std::string& camera,
                       uint64_t seq);
 io::rgbd_frame from_message(const rgbd_image& m, const io::camera& base);
 
+/// The cell now for the live view: arm, gripper, objects, table and the
+/// camera `cam` named `camera` (nothing rendered).
+cell_snapshot snapshot_of(const io::cell& c, const io::camera& cam,
+                          const std::string& camera);
+
 /// The deadline of a backend's blocking call: half the request timeout, so
 /// the caller hears the backend's error (connection_lost), not its own
 /// timeout.

@@ -4,6 +4,7 @@
 /// the services (OPC, memory, PMP, grasp, align, robot_io) and their answers
 /// back, sends the goal's progress to its client, keeps its deadline.
 
+#include <algorithm>
 #include <chrono>
 
 #include <caf/typed_event_based_actor.hpp>
@@ -159,6 +160,14 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       perform(self, ctx, first);
       return rp;
     },
+    [self](watch_atom, caf::actor w) {
+      auto& ws = self->state.watchers;
+      if (!w || std::find(ws.begin(), ws.end(), w) != ws.end())
+        return;
+      if (ws.size() >= max_watchers)
+        ws.erase(ws.begin());
+      ws.push_back(std::move(w));
+    },
     [self, ctx](const user_answer& a) {
       if (on_reward_answer(self, ctx, a))
         return;
@@ -184,7 +193,7 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
                           + answer_words(a) + "'",
                         {},
                         prompt_kind::help};
-        caf::anon_send(st.client, p);
+        send_progress(st, st.client, p);
         return;
       }
       flush(self, ctx);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "actors/acting_common.hpp"
 #include "actors/observer.hpp"
@@ -47,7 +48,23 @@ struct observer_state {
   /// The goal the user stopped while a request of it was out: robot_io
   /// resumes motion when that request is back (0: none).
   uint32_t interrupted = 0;
+  /// Who else sees every goal's progress (the live view): the newest few,
+  /// each once.
+  std::vector<caf::actor> watchers;
 };
+
+/// The most watchers an observer keeps (a restarted view asks anew).
+constexpr std::size_t max_watchers = 8;
+
+/// Sends a goal's progress to `to` (its client) and to every watcher.
+inline void send_progress(const observer_state& st, const caf::actor& to,
+                          const goal_progress& p) {
+  if (to)
+    caf::anon_send(to, p);
+  for (const auto& w : st.watchers)
+    if (w != to)
+      caf::anon_send(w, p);
+}
 
 using observer_impl = traced_actor<observer_state, observer_actor::base>;
 

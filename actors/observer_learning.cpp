@@ -50,8 +50,8 @@ void store(observer_impl* self, const node_context_ptr& ctx,
                     {}};
     st.storing = false;
     if (st.client) {
-      caf::anon_send(st.client, p);
-      caf::anon_send(st.client, end);
+      send_progress(st, st.client, p);
+      send_progress(st, st.client, end);
     }
     return;
   }
@@ -79,7 +79,7 @@ void learn(observer_impl* self, const node_context_ptr& ctx, ob::experience x,
   st.pending_end = std::move(end);
   st.asking_reward = true;
   if (st.client)
-    caf::anon_send(st.client, goal_progress{st.current,
+    send_progress(st, st.client, goal_progress{st.current,
                                             progress_kind::prompt,
                                             0,
                                             true,
@@ -101,8 +101,8 @@ void store_experience(observer_impl* self, const node_context_ptr& ctx,
   auto tell = [self, client, end](goal_progress p) {
     self->state.storing = false;
     if (client) {
-      caf::anon_send(client, std::move(p));
-      caf::anon_send(client, end);
+      send_progress(self->state, client, p);
+      send_progress(self->state, client, end);
     }
   };
   auto on_error = [self, ctx, e, what, end, attempt, tell,
@@ -169,10 +169,10 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
     if (!st.client)
       break;
     if (say_why_not && i + 1 == reports.size())
-      caf::anon_send(
-        st.client, goal_progress{
+      send_progress(
+        st, st.client, goal_progress{
                      st.current, progress_kind::learnt, 0, false, why_not, {}});
-    caf::anon_send(st.client, progress_of(st.current, std::move(reports[i]),
+    send_progress(st, st.client, progress_of(st.current, std::move(reports[i]),
                                           st.robot_s, wall));
   }
   if (!learnt)
@@ -192,7 +192,7 @@ bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
     if (a.kind != answer_kind::reward || r < 0
         || r >= neural::memory::failure_reward) {
       if (st.client)
-        caf::anon_send(st.client,
+        send_progress(st, st.client,
                        goal_progress{st.current,
                                      progress_kind::prompt,
                                      0,

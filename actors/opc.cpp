@@ -87,6 +87,12 @@ opc_actor::behavior_type opc_behavior(opc_impl* self, node_context_ptr ctx) {
         detect_atom::value);
       return rp;
     },
+    [self](known_atom) {
+      scene s;
+      s.objects = self->state.known;
+      s.stamp_ns = io::trace_sink::now_ns();
+      return s;
+    },
   };
 }
 

@@ -204,6 +204,10 @@ world_actor::behavior_type world_behavior(world_impl* self) {
         s.released = release_of(g.released);
       return s;
     },
+    [self](snapshot_atom) {
+      auto& st = self->state;
+      return snapshot_of(*st.cell, st.bundle->cam, st.bundle->camera_name);
+    },
     [self](grab_atom) {
       auto& st = self->state;
       auto f = st.camera->grab();

@@ -60,6 +60,7 @@ add_library(darwin_io STATIC
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp
+  view/foxglove_server.cpp
   net/tls.cpp
   net/endpoint.cpp
   process/child_process.cpp)

@@ -45,6 +45,12 @@ using hello_atom = caf::atom_constant<caf::atom("hello")>;
 using peers_atom = caf::atom_constant<caf::atom("peers")>;
 using dial_atom = caf::atom_constant<caf::atom("dial")>;
 using up_atom = caf::atom_constant<caf::atom("up")>;
+/// The live view's: the world's cell now (cell_snapshot); the OPC's scene
+/// as last seen, without a new look; the observer's goals' progress, a
+/// copy to a watcher too.
+using snapshot_atom = caf::atom_constant<caf::atom("snapshot")>;
+using known_atom = caf::atom_constant<caf::atom("known")>;
+using watch_atom = caf::atom_constant<caf::atom("watch")>;
 using expire_atom = caf::atom_constant<caf::atom("expire")>;
 
 } // namespace darwin

@@ -119,7 +119,9 @@ using world_actor = caf::typed_actor<
   // table at (x, y) m, turned by yaw rad, and replies its id.
   caf::replies_to<remove_atom, std::string>::with<std::string>,
   caf::replies_to<put_atom, std::string, double, double,
-                  double>::with<std::string>>;
+                  double>::with<std::string>,
+  // The cell now, without a frame (the live view's).
+  caf::replies_to<snapshot_atom>::with<cell_snapshot>>;
 
 /// The observer (docs/observer.md): takes one user goal at a time, answers
 /// at once with goal_accepted (or errc::busy while a goal runs, errc::
@@ -130,6 +132,10 @@ using observer_actor =
   caf::typed_actor<ping_iface,
                    caf::replies_to<user_goal, caf::actor>::with<goal_accepted>,
                    caf::reacts_to<user_answer>,
+                   // A copy of every goal's progress to this actor too,
+                   // until it is gone (the live view's; asking again is
+                   // harmless).
+                   caf::reacts_to<watch_atom, caf::actor>,
                    // The user's stop: the running goal fails, the arm
                    // halts; replies what was stopped, where the arm is.
                    caf::replies_to<stop_atom>::with<std::string>,
@@ -140,6 +146,8 @@ using observer_actor =
 
 /// Object property collector: what and where.
 using opc_actor =
-  caf::typed_actor<ping_iface, caf::replies_to<scene_atom>::with<scene>>;
+  caf::typed_actor<ping_iface, caf::replies_to<scene_atom>::with<scene>,
+                   // What it knows from its last look, without a new one.
+                   caf::replies_to<known_atom>::with<scene>>;
 
 } // namespace darwin

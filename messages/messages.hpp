@@ -535,6 +535,55 @@ typename Inspector::result_type inspect(Inspector& f, scene& x) {
   return f(caf::meta::type_name("scene"), x.objects, x.stamp_ns, x.events);
 }
 
+/// One object of the cell as the world has it: the truth, which the live
+/// view draws beside vision's estimate (no service acts on it).
+struct cell_object {
+  std::string id;   ///< "fuse#1"
+  std::string kind; ///< "fuse"
+  pose6d pose;      ///< the footprint's centre, base frame
+  vec3 size;        ///< its box, m
+  vec3 colour;      ///< RGB 0-255
+  std::string held_by; ///< "" free, "gripper", or its holder's id
+  int32_t hole = -1;   ///< the holder's hole it is in
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, cell_object& x) {
+  return f(caf::meta::type_name("cell_object"), x.id, x.kind, x.pose, x.size,
+           x.colour, x.held_by, x.hole);
+}
+
+/// The cell now, cheap to ask (no frame rendered): what the world's
+/// `snapshot` request answers, for the live view (docs/view.md).
+struct cell_snapshot {
+  std::string robot;  ///< the robot's configuration name
+  std::string engine; ///< "kinematic" or "mujoco"
+  double time_s = 0;  ///< the cell's simulated seconds
+  int64_t stamp_ns = 0;
+  std::vector<double> q;  ///< the arm's joints, rad
+  double gripper_m = 0;   ///< the fingers' opening
+  std::string hand;       ///< "two_finger" or "icub_hand"
+  double finger_m = 0;    ///< the tool point's distance from the flange
+  pose6d tool;            ///< base frame
+  bool moving = false;    ///< a trajectory runs
+  std::vector<cell_object> objects;
+  double table_z = 0;
+  vec3 table_min, table_max; ///< its x, y extent (z unused)
+  std::string camera;        ///< the simulated camera's name
+  pose6d camera_pose;        ///< base_from_camera (z along the view)
+  double camera_fx = 0, camera_fy = 0;
+  int32_t camera_width = 0, camera_height = 0;
+};
+
+template <class Inspector>
+typename Inspector::result_type inspect(Inspector& f, cell_snapshot& x) {
+  return f(caf::meta::type_name("cell_snapshot"), x.robot, x.engine, x.time_s,
+           x.stamp_ns, x.q, x.gripper_m, x.hand, x.finger_m, x.tool, x.moving,
+           x.objects, x.table_z, x.table_min, x.table_max, x.camera,
+           x.camera_pose, x.camera_fx, x.camera_fy, x.camera_width,
+           x.camera_height);
+}
+
 /// One RGB-D frame: BGR bytes and depth in depth_scale_m units, row-major.
 struct rgbd_image {
   camera_frame_info info;

@@ -43,6 +43,7 @@ opc_actor::behavior_type sleepy(sleepy_impl* self) {
       ++finished;
       return scene{};
     },
+    [](known_atom) { return scene{}; },
   };
 }
 

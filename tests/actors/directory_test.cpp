@@ -40,6 +40,7 @@ opc_actor::behavior_type holding_opc(opc_actor::pointer self,
       h->promises.push_back(rp);
       return rp;
     },
+    [](known_atom) { return scene{}; },
   };
 }
 
