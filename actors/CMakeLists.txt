@@ -28,6 +28,9 @@ add_library(darwin_actors STATIC
   observer_look.cpp
   observer_stop.cpp
   plan_messages.cpp
+  view.cpp
+  view_parts.cpp
+  view_scene.cpp
   cli/console.cpp
   cli/console_words.cpp
   cli/console_goal.cpp
@@ -35,6 +38,9 @@ add_library(darwin_actors STATIC
   cli/console_commands.cpp
   cli/console_text.cpp
   cli/remote_console.cpp)
+# The live view's page: the sources' io/view/web, else the installed one.
+set_source_files_properties(view_parts.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DARWIN_SOURCE_VIEW_DIR=\"${PROJECT_SOURCE_DIR}/io/view/web\";DARWIN_INSTALL_VIEW_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/darwin/view\"")
 darwin_public_headers(darwin_actors)
 darwin_target_settings(darwin_actors)
 target_link_libraries(darwin_actors PUBLIC darwin_messages darwin_neural

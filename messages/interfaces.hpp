@@ -150,4 +150,12 @@ using opc_actor =
                    // What it knows from its last look, without a new one.
                    caf::replies_to<known_atom>::with<scene>>;
 
+/// The live view (docs/view.md): serves the page and the Foxglove
+/// WebSocket, follows every goal (the observer's copies of its progress)
+/// and asks the others on its own timers (fast: the cell; slow: the rest).
+using view_actor =
+  caf::typed_actor<ping_iface, caf::reacts_to<goal_progress>,
+                   caf::reacts_to<period_atom>,
+                   caf::reacts_to<period_atom, bool>>;
+
 } // namespace darwin

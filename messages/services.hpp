@@ -24,7 +24,8 @@ namespace darwin::svc {
   X(robot_io, robot_io_actor)                                                  \
   X(grasp, grasp_actor)                                                        \
   X(align, align_actor)                                                        \
-  X(observer, observer_actor)
+  X(observer, observer_actor)                                                  \
+  X(view, view_actor)
 
 #define DARWIN_SERVICE_TAG(tag, handle_type)                                   \
   struct tag {                                                                 \

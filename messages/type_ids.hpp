@@ -71,5 +71,6 @@ CAF_ADD_TYPE_ID(darwin, (std::vector<darwin::peer_status>))
 CAF_ADD_TYPE_ID(darwin, (darwin::held_query))
 CAF_ADD_TYPE_ID(darwin, (darwin::cell_object))
 CAF_ADD_TYPE_ID(darwin, (darwin::cell_snapshot))
+CAF_ADD_TYPE_ID(darwin, (darwin::view_actor))
 
 CAF_END_TYPE_ID_BLOCK(darwin)

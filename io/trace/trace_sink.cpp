@@ -199,10 +199,20 @@ bool trace_sink::drain(std::string& text) {
   if (any) {
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
     out_.flush();
+    {
+      std::lock_guard<std::mutex> g{tap_mtx_};
+      if (tap_)
+        tap_(text);
+    }
     text.clear();
     tail_.store(pos, std::memory_order_release);
   }
   return any;
+}
+
+void trace_sink::set_tap(tap_fn tap) {
+  std::lock_guard<std::mutex> g{tap_mtx_};
+  tap_ = std::move(tap);
 }
 
 void trace_sink::run() {

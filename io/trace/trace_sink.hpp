@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -92,6 +93,12 @@ public:
   /// Blocks until everything recorded so far is on disk.
   void flush();
 
+  /// Also hands each written batch of JSON lines (newline-terminated) to
+  /// `tap`, on the writer's thread (the live view's message list); an
+  /// empty function removes it. The tap must not block.
+  using tap_fn = std::function<void(std::string_view lines)>;
+  void set_tap(tap_fn tap);
+
   const std::string& node() const noexcept { return node_; }
   uint64_t recorded() const noexcept {
     return head_.load(std::memory_order_relaxed) + dropped();
@@ -130,6 +137,9 @@ private:
   std::condition_variable flushed_cv_;
   bool stop_ = false;
   bool flush_wanted_ = false;
+
+  std::mutex tap_mtx_;
+  tap_fn tap_;
 
   std::mutex names_mtx_;
   std::unordered_map<uint64_t, std::string> names_;
