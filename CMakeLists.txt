@@ -174,6 +174,19 @@ foreach(dir messages neural io actors)
           REGEX "/cli/(cli|line_input|train_progress)\\.hpp$" EXCLUDE)
 endforeach()
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/config)
+# The live view's page, and the parts of its npm libraries it loads (when
+# .ci/setup installed them: at install time, not configure time).
+install(DIRECTORY io/view/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/view
+        PATTERN node_modules EXCLUDE PATTERN "package*.json" EXCLUDE)
+install(CODE "
+  foreach(d three/build three/examples/jsm/controls)
+    set(src \"${PROJECT_SOURCE_DIR}/io/view/web/node_modules/\${d}\")
+    if(EXISTS \"\${src}\")
+      get_filename_component(parent \"\${d}\" DIRECTORY)
+      file(INSTALL \"\${src}\" DESTINATION
+        \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/darwin/view/node_modules/\${parent}\")
+    endif()
+  endforeach()")
 install(FILES actors/tls_error_queue.cpp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/darwin/src)
 set(DARWIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/darwin)

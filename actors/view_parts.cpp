@@ -11,6 +11,7 @@
 
 #include "actors/cli/console.hpp"
 #include "io/files/token.hpp"
+#include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/trace/trace_sink.hpp"
 #include "io/world/cell_model.hpp"
@@ -61,10 +62,12 @@ io::view_server_options server_options(const node_context& ctx) {
   s.mounts.push_back({"/", page});
   // The libraries, from the npm packages .ci/setup installs next to it.
   const fs::path modules = fs::path(page) / "node_modules";
+  if (!fs::exists(modules / "three/build/three.module.js"))
+    log::warn("the view's page needs three.js, not in " + modules.string()
+              + ": bash .ci/setup build installs it (npm ci in io/view/web)");
   s.mounts.push_back({"/lib/three/", (modules / "three/build").string()});
   s.mounts.push_back(
     {"/lib/three-addons/", (modules / "three/examples/jsm").string()});
-  s.mounts.push_back({"/lib/uplot/", (modules / "uplot/dist").string()});
   if (!ctx.trace.empty())
     s.mounts.push_back(
       {"/trace/", fs::absolute(ctx.trace).parent_path().string()});

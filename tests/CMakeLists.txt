@@ -53,10 +53,11 @@ darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/openni_test.cpp io/align_test.cpp io/controller_test.cpp
             io/fuzz_test.cpp io/numbers_test.cpp io/backends_test.cpp
             io/observer_test.cpp io/synergy_test.cpp io/learning_test.cpp
-            io/teaching_test.cpp io/child_process_test.cpp)
+            io/teaching_test.cpp io/child_process_test.cpp
+            io/view_server_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_io PRIVATE darwin_io)
+target_link_libraries(test_io PRIVATE darwin_io Boost::headers)
 darwin_forbid_caf(test_io)
 
 # The physics cell alone (it loads MuJoCo, OSMesa and LLVM).
@@ -75,8 +76,9 @@ darwin_test(test_actors actors/supervision_test.cpp actors/config_test.cpp
             actors/plan_messages_test.cpp
             actors/stories_test.cpp actors/console_actor_test.cpp
             actors/any_robot_test.cpp actors/directory_test.cpp
-            actors/detached_test.cpp actors/physics_story_test.cpp)
-target_link_libraries(test_actors PRIVATE darwin_actors)
+            actors/detached_test.cpp actors/physics_story_test.cpp
+            actors/view_test.cpp)
+target_link_libraries(test_actors PRIVATE darwin_actors Boost::headers)
 target_compile_definitions(test_actors PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -117,6 +119,13 @@ add_test(NAME mermaid_parses_diagrams
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/mermaid_test.sh
                  $<TARGET_FILE:darwin> ${PROJECT_SOURCE_DIR})
 set_tests_properties(mermaid_parses_diagrams PROPERTIES TIMEOUT 180)
+
+# The live view's page in headless Chromium (tests/web/view_page.mjs),
+# driving asm comf from the page of a running node.
+add_test(NAME view_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/processes/view_browser_test.sh
+                 $<TARGET_FILE:darwin>)
+set_tests_properties(view_browser PROPERTIES TIMEOUT 300)
 
 # Supervision in a real node process (darwin.debug.faults).
 add_test(NAME escalation_process

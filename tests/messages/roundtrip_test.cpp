@@ -85,7 +85,7 @@ TEST_CASE("filled messages keep every field through serialization",
   p.found = true;
   p.steps = {{4, {{38, 39}, {30, 31}}, false, false}, {9, {}, true, true}};
   p.reward = 3;
-  p.sources = {{3, {2, 43, 68}, "taught"}};
+  p.sources = {{3, {2, 43, 68}, "taught", ""}};
   p.why = "one memory won the object hub";
   p.cues = 4;
   p.recalls = 2;
@@ -96,7 +96,7 @@ TEST_CASE("filled messages keep every field through serialization",
   pr.goal_object = {12, 13, 14};
   pr.scene = {{38, 39}, {30, 31, 32}};
   pr.body = {20, 21};
-  pr.already_sent = {{0, {2, 43}, ""}};
+  pr.already_sent = {{0, {2, 43}, "", ""}};
   check_type(sys, "plan_request", pr);
 
   darwin::goal_progress gp{7,

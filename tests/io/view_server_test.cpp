@@ -1,0 +1,231 @@
+// The live view's server alone: the Foxglove WebSocket protocol, its
+// bounded delivery to a client that does not read, service calls, and the
+// page over HTTP (io/view/foxglove_server.hpp).
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "io/view/foxglove_server.hpp"
+#include "ws_client.hpp"
+
+using namespace darwin;
+using darwin::test::fox_client;
+using json = nlohmann::json;
+
+namespace {
+
+// A page directory of one file.
+std::string page_dir() {
+  const auto dir = std::filesystem::temp_directory_path()
+                   / ("darwin_view_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "index.html") << "<html>darwin</html>";
+  return dir.string();
+}
+
+io::view_server_options options() {
+  io::view_server_options o;
+  o.mounts.push_back({"/", page_dir()});
+  o.queue_limit = 16;
+  return o;
+}
+
+// The whole reply to one HTTP GET of `target`.
+std::string http_get(uint16_t port, const std::string& target) {
+  namespace asio = boost::asio;
+  asio::io_context ioc;
+  asio::ip::tcp::socket s(ioc);
+  s.connect({asio::ip::make_address("127.0.0.1"), port});
+  const std::string req = "GET " + target
+                          + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: "
+                            "close\r\n\r\n";
+  asio::write(s, asio::buffer(req));
+  std::string out;
+  boost::system::error_code ec;
+  char buf[4096];
+  for (;;) {
+    const auto n = s.read_some(asio::buffer(buf), ec);
+    out.append(buf, n);
+    if (ec)
+      break;
+  }
+  return out;
+}
+
+// Waits (a bounded number of looks) until `done` holds.
+template <class F>
+bool eventually(F done) {
+  for (int i = 0; i < 2000; ++i) {
+    if (done())
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return done();
+}
+
+} // namespace
+
+TEST_CASE("a view client hears serverInfo and the channels, and each message "
+          "of its subscription with its id and stamp",
+          "[view]") {
+  io::foxglove_server server(options());
+  const auto scene = server.advertise(
+    {"/scene", "foxglove.SceneUpdate", "{\"type\":\"object\"}"});
+  fox_client c(server.port());
+  CHECK(c.chosen() == "foxglove.websocket.v1");
+  auto info = c.read().json();
+  CHECK(info["op"] == "serverInfo");
+  CHECK(info["supportedEncodings"] == json::array({"json"}));
+  auto ad = c.read().json();
+  REQUIRE(ad["op"] == "advertise");
+  REQUIRE(ad["channels"].size() == 1);
+  CHECK(ad["channels"][0]["topic"] == "/scene");
+  CHECK(ad["channels"][0]["schemaName"] == "foxglove.SceneUpdate");
+  CHECK(ad["channels"][0]["schemaEncoding"] == "jsonschema");
+  c.subscribe(7, scene);
+  REQUIRE(eventually([&] { return server.subscribers(scene) == 1; }));
+  server.publish(scene, 123456789012, "{\"entities\":[]}");
+  auto f = c.read();
+  REQUIRE_FALSE(f.text);
+  CHECK(f.opcode() == 1);
+  CHECK(f.u32(1) == 7);
+  CHECK(f.u64(5) == 123456789012u);
+  CHECK(f.json() == json{{"entities", json::array()}});
+
+  // A channel advertised later reaches the connected client too.
+  server.advertise({"/log", "foxglove.Log", "{}", io::delivery::queue});
+  auto later = c.until_op("advertise");
+  REQUIRE(later["channels"].size() == 1);
+  CHECK(later["channels"][0]["topic"] == "/log");
+
+  // Bad control messages are answered with a status, the session stays.
+  c.send_text("not json");
+  CHECK(c.until_op("status")["message"].get<std::string>().find(
+          "not a JSON object") != std::string::npos);
+  c.send_text(R"({"op":"subscribe","subscriptions":[{"id":8,"channelId":99}]})");
+  CHECK(c.until_op("status")["message"] == "subscribe: no channel 99");
+  c.send_text(R"({"op":"unsubscribe","subscriptionIds":[7]})");
+  REQUIRE(eventually([&] { return server.subscribers(scene) == 0; }));
+}
+
+TEST_CASE("a view client that does not read holds back at most the newest "
+          "state and a bounded queue; publishing never waits for it",
+          "[view]") {
+  io::foxglove_server server(options());
+  const auto state = server.advertise({"/scene", "s", "{}"});
+  const auto log = server.advertise({"/log", "l", "{}", io::delivery::queue});
+  fox_client c(server.port());
+  c.until_op("advertise");
+  c.subscribe(1, state);
+  c.subscribe(2, log);
+  REQUIRE(eventually([&] {
+    return server.subscribers(state) == 1 && server.subscribers(log) == 1;
+  }));
+  // 3000 messages of 20 kB each on both channels (120 MB): far more than
+  // the sockets' buffers hold.
+  const std::string big(20000, 'x');
+  const std::string payload = "\"" + big + "\"";
+  for (int i = 0; i < 3000; ++i) {
+    server.publish(state, i, payload);
+    server.publish(log, i, payload);
+  }
+  // Every message is sent, overtaken (newest wins) or dropped (the queue's
+  // limit), or waits; what waits is bounded by one state and the queue.
+  REQUIRE(eventually([&] {
+    auto s = server.stats();
+    return s.sent + s.replaced + s.dropped + s.waiting == s.published;
+  }));
+  const auto s = server.stats();
+  CHECK(s.published == 6000);
+  CHECK(s.waiting <= 1 + 16 + 2); // plus the frames being written
+  CHECK(s.replaced > 0);
+  CHECK(s.dropped > 0);
+  CHECK(s.sent < 3000);
+  // The client still gets valid frames when it reads.
+  auto f = c.read();
+  CHECK(f.opcode() == 1);
+}
+
+TEST_CASE("a view service call is answered with its ids; an unknown service "
+          "or encoding fails by name",
+          "[view]") {
+  io::foxglove_server server(options());
+  server.add_service({"/echo", "darwin.Echo", "{}", "{}",
+                      [](const std::string& req, io::view_reply reply) {
+                        auto j = json::parse(req);
+                        if (j.value("fail", false))
+                          reply(false, "asked to fail");
+                        else
+                          reply(true, json{{"echo", j["line"]}}.dump());
+                      }});
+  fox_client c(server.port());
+  auto sv = c.until_op("advertiseServices");
+  REQUIRE(sv["services"].size() == 1);
+  const uint32_t id = sv["services"][0]["id"];
+  CHECK(sv["services"][0]["name"] == "/echo");
+  c.call(id, 41, {{"line", "asm comf"}});
+  auto f = c.read();
+  REQUIRE(f.opcode() == 3);
+  CHECK(f.u32(1) == id);
+  CHECK(f.u32(5) == 41);
+  CHECK(f.json() == json{{"echo", "asm comf"}});
+  c.call(id, 42, {{"fail", true}});
+  auto failure = c.until_op("serviceCallFailure");
+  CHECK(failure["callId"] == 42);
+  CHECK(failure["message"] == "asked to fail");
+  c.call(99, 43, json::object());
+  CHECK(c.until_op("serviceCallFailure")["message"] == "no service 99");
+  c.call(id, 44, json::object(), "cbor");
+  CHECK(c.until_op("serviceCallFailure")["message"]
+        == "service call: encoding \"cbor\"; this server takes json");
+}
+
+TEST_CASE("the view serves its page over HTTP, refuses '..' and says what it "
+          "does not have",
+          "[view]") {
+  io::foxglove_server server(options());
+  const auto page = http_get(server.port(), "/");
+  CHECK(page.rfind("HTTP/1.1 200", 0) == 0);
+  CHECK(page.find("text/html") != std::string::npos);
+  CHECK(page.find("<html>darwin</html>") != std::string::npos);
+  CHECK(http_get(server.port(), "/missing.js").find("no /missing.js here")
+        != std::string::npos);
+  CHECK(http_get(server.port(), "/../etc/passwd").rfind("HTTP/1.1 400", 0)
+        == 0);
+  CHECK(io::content_type_of("a/view.js") == "text/javascript; charset=utf-8");
+  CHECK(io::content_type_of("x.bin") == "application/octet-stream");
+  // A WebSocket without Foxglove's subprotocol is refused.
+  CHECK_THROWS(fox_client(server.port(), "/", ""));
+  CHECK(server.stats().http_requests >= 3);
+}
+
+TEST_CASE("with a token the view's page and WebSocket need it", "[view]") {
+  auto o = options();
+  o.token = "0123456789abcdef";
+  io::foxglove_server server(o);
+  CHECK(http_get(server.port(), "/").rfind("HTTP/1.1 401", 0) == 0);
+  CHECK(http_get(server.port(), "/?token=0123456789abcdef").rfind("HTTP/1.1 200", 0)
+        == 0);
+  CHECK_THROWS(fox_client(server.port(), "/?token=wrong"));
+  fox_client ok(server.port(), "/?token=0123456789abcdef");
+  CHECK(ok.read().json()["op"] == "serverInfo");
+}
+
+TEST_CASE("a view that cannot bind says where", "[view]") {
+  io::foxglove_server first(options());
+  auto o = options();
+  o.port = first.port();
+  o.host = "127.0.0.1";
+  try {
+    io::foxglove_server second(o);
+    FAIL("bound a port in use");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find("the view cannot listen on 127.0.0.1:"
+                                     + std::to_string(first.port()))
+          != std::string::npos);
+  }
+}

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The live view's page in headless Chromium against a running node: the
+# page connects, `asm comf` typed into its goal box runs to done, the DOM
+# shows the plan and the steps' outcomes, and the screenshot's 3D cell
+# shows the arm and the objects (tests/web/view_page.mjs).
+#   view_browser_test.sh DARWIN_EXECUTABLE [SCREENSHOT.png]
+set -euo pipefail
+darwin=$1
+cd "$(dirname "$0")/../.."
+# shellcheck source=tests/processes/lib.sh
+source tests/processes/lib.sh
+shot=${2:-$tmp/view.png}
+command -v chromium >/dev/null || {
+  echo "FAIL: chromium is not installed (bash .ci/setup test installs it)"
+  exit 1
+}
+[ -f io/view/web/node_modules/three/build/three.module.js ] || {
+  echo "FAIL: three.js is not in io/view/web/node_modules (bash .ci/setup installs it)"
+  exit 1
+}
+on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
+"$darwin" run --deployment config/deployments/single_node.ini \
+  --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=60s \
+  --trace "$tmp/run.jsonl" \
+  '--darwin.actors=["hubs", "memory", "pmp", "world", "vision", "opc", "robot_io", "grasp", "align", "observer", "view"]' \
+  --darwin.view.any-port --wait </dev/null >"$tmp/node.log" 2>&1 &
+node=$!
+address=$(listen_address "live view on" "$tmp/node.log")
+node --experimental-websocket tests/web/view_page.mjs "http://$address/" \
+  "asm comf" "$shot" >"$tmp/page.log" 2>&1 || {
+  echo "FAIL: the page test failed:"
+  sed 's/^/     /' "$tmp/page.log"
+  echo "the node said:"
+  sed 's/^/     /' "$tmp/node.log"
+  exit 1
+}
+need "PASS: the page ran the goal to done" "$tmp/page.log"
+need '"state": "done"' "$tmp/page.log"
+# The page's console told the goal's story.
+need "observer: asm comf done" "$tmp/page.log"
+# The messages the page listed are the node's trace's.
+need '"type":"darwin::user_goal"' "$tmp/run.jsonl"
+kill -INT $node
+wait $node
+node=
+echo "view_browser_test: $passed checks passed"
