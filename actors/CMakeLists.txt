@@ -31,6 +31,7 @@ add_library(darwin_actors STATIC
   view.cpp
   view_parts.cpp
   view_scene.cpp
+  view_schemas.cpp
   cli/console.cpp
   cli/console_words.cpp
   cli/console_goal.cpp
@@ -73,7 +74,8 @@ add_executable(darwin
   cli/world.cpp
   cli/calibrate.cpp
   cli/controller_sim.cpp
-  cli/options.cpp)
+  cli/options.cpp
+  cli/view.cpp)
 darwin_target_settings(darwin)
 target_include_directories(darwin SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(darwin PRIVATE DARWIN_VERSION="${PROJECT_VERSION}")

@@ -79,13 +79,14 @@ void learn(observer_impl* self, const node_context_ptr& ctx, ob::experience x,
   st.pending_end = std::move(end);
   st.asking_reward = true;
   if (st.client)
-    send_progress(st, st.client, goal_progress{st.current,
-                                            progress_kind::prompt,
-                                            0,
-                                            true,
-                                            text,
-                                            {},
-                                            prompt_kind::reward});
+    send_progress(st, st.client,
+                  goal_progress{st.current,
+                                progress_kind::prompt,
+                                0,
+                                true,
+                                text,
+                                {},
+                                prompt_kind::reward});
   self->delayed_send(self, options_of(ctx).answer_timeout, deadline_atom::value,
                      st.current, ++st.prompts);
 }
@@ -170,10 +171,12 @@ void flush(observer_impl* self, const node_context_ptr& ctx) {
       break;
     if (say_why_not && i + 1 == reports.size())
       send_progress(
-        st, st.client, goal_progress{
-                     st.current, progress_kind::learnt, 0, false, why_not, {}});
-    send_progress(st, st.client, progress_of(st.current, std::move(reports[i]),
-                                          st.robot_s, wall));
+        st, st.client,
+        goal_progress{
+          st.current, progress_kind::learnt, 0, false, why_not, {}});
+    send_progress(
+      st, st.client,
+      progress_of(st.current, std::move(reports[i]), st.robot_s, wall));
   }
   if (!learnt)
     return;
@@ -193,16 +196,16 @@ bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
         || r >= neural::memory::failure_reward) {
       if (st.client)
         send_progress(st, st.client,
-                       goal_progress{st.current,
-                                     progress_kind::prompt,
-                                     0,
-                                     false,
-                                     "type a whole number from 0 to 40, or - "
-                                     "for the self-reward "
-                                       + std::to_string(x.reward) + ", not '"
-                                       + answer_words(a) + "'",
-                                     {},
-                                     prompt_kind::reward});
+                      goal_progress{st.current,
+                                    progress_kind::prompt,
+                                    0,
+                                    false,
+                                    "type a whole number from 0 to 40, or - "
+                                    "for the self-reward "
+                                      + std::to_string(x.reward) + ", not '"
+                                      + answer_words(a) + "'",
+                                    {},
+                                    prompt_kind::reward});
       return true;
     }
     // The user's reward takes the self-reward's row (tag 45, as NewAsm).

@@ -9,6 +9,8 @@
 
 #include "actors/view.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -49,6 +51,15 @@ struct view_state {
   std::vector<object_pose> seen;
   arm_geometry arm;
   bool snapshot_out = false;
+  /// What the last scene sent showed, and when: an unchanged cell is sent
+  /// again once a second (for pages that join), not at every period.
+  std::string last_scene;
+  /// Periods in a row the cell did not change: past 10, it is asked four
+  /// times a second only (a goal's progress asks at the full rate again).
+  uint32_t unchanged = 0;
+  std::chrono::steady_clock::time_point last_sent;
+  /// The node's services and its peers, as last heard.
+  json services = json::object(), peers = json::array();
   node_context_ptr ctx;
 
   ~view_state() {
@@ -65,8 +76,40 @@ void publish(view_impl* self, uint32_t channel, const json& j) {
   self->state.server->publish(channel, io::trace_sink::now_ns(), j.dump());
 }
 
+// What a scene shows, without its stamps.
+std::string shown(const cell_snapshot& s,
+                  const std::vector<object_pose>& seen) {
+  std::string k;
+  char b[48];
+  auto num = [&](double x) {
+    std::snprintf(b, sizeof b, "%.5f,", x);
+    k += b;
+  };
+  for (double q : s.q)
+    num(q);
+  num(s.gripper_m);
+  for (const auto& o : s.objects) {
+    k += o.id + o.held_by;
+    for (double x : {o.pose.p.x, o.pose.p.y, o.pose.p.z, o.pose.qw, o.pose.qz})
+      num(x);
+  }
+  for (const auto& o : seen) {
+    k += o.object_id;
+    num(o.X_world_object.p.x);
+    num(o.X_world_object.p.y);
+  }
+  return k;
+}
+
 void on_snapshot(view_impl* self, const cell_snapshot& s) {
   auto& st = self->state;
+  const auto now = std::chrono::steady_clock::now();
+  auto key = shown(s, st.seen);
+  st.unchanged = key == st.last_scene ? st.unchanged + 1 : 0;
+  if (key == st.last_scene && now - st.last_sent < std::chrono::seconds(1))
+    return;
+  st.last_scene = std::move(key);
+  st.last_sent = now;
   const auto links = st.arm.capsules(s.robot, s.q);
   publish(self, st.ch.scene, scene_update(s, links, &st.seen));
   publish(self, st.ch.tf, frame_transforms(s));
@@ -74,7 +117,10 @@ void on_snapshot(view_impl* self, const cell_snapshot& s) {
 
 void fast_tick(view_impl* self) {
   auto& st = self->state;
-  self->delayed_send(self, st.ctx->options<view_options>().period,
+  const caf::timespan period = st.ctx->options<view_options>().period;
+  const caf::timespan resting = std::chrono::milliseconds(250);
+  self->delayed_send(self,
+                     st.unchanged > 10 ? std::max(period, resting) : period,
                      period_atom::value);
   if (st.server->stats().clients == 0 || st.snapshot_out)
     return;
@@ -104,8 +150,7 @@ void slow_tick(view_impl* self) {
     lookup<root_tag>(
       self,
       [self](supervisor_actor root) {
-        auto dir = caf::actor_cast<directory_actor>(
-          self->state.ctx->directory);
+        auto dir = caf::actor_cast<directory_actor>(self->state.ctx->directory);
         self->state.consoles->start(self->system(),
                                     {root, dir, self->state.ctx});
       },
@@ -116,12 +161,29 @@ void slow_tick(view_impl* self) {
     self, ask_options{},
     [self](scene& s) { self->state.seen = std::move(s.objects); },
     [self](caf::error&) { self->state.seen.clear(); }, known_atom::value);
+  auto publish_services = [self] {
+    auto j = self->state.services;
+    j["peers"] = self->state.peers;
+    publish(self, self->state.ch.services, j);
+  };
   ask<root_tag>(
     self, ask_options{},
-    [self](node_report& r) {
-      publish(self, self->state.ch.services, services_json(r));
+    [self, publish_services](node_report& r) {
+      self->state.services = services_json(r);
+      publish_services();
     },
     [](caf::error&) {}, report_atom::value);
+  // The deployment's other nodes, as this node's directory sees them.
+  if (!st.ctx->peers.empty())
+    self
+      ->request(caf::actor_cast<directory_actor>(st.ctx->directory),
+                st.ctx->request_timeout, peers_atom::value)
+      .then(
+        [self, publish_services](std::vector<peer_status>& ps) {
+          self->state.peers = peers_json(ps);
+          publish_services();
+        },
+        [](caf::error&) {});
   ask<svc::memory>(
     self, ask_options{},
     [self](memory_stats& m) {
@@ -161,6 +223,7 @@ view_actor::behavior_type view_behavior(view_impl* self, node_context_ptr ctx) {
     [self](ping_atom) { return self->state.info; },
     [self](const goal_progress& p) {
       auto& st = self->state;
+      st.unchanged = 0;
       st.goal.on(p);
       publish(self, st.ch.goal, st.goal.to_json());
       publish(self, st.ch.log, log_of(p));

@@ -34,19 +34,21 @@ struct view_options {
   std::string assets;
   /// The traced messages the page's list keeps.
   uint32_t trace_lines = 200;
+  /// Every message the view publishes, also written here (JSON lines):
+  /// `darwin view --replay FILE` plays it in the page.
+  std::string record;
 
   template <class F>
   void each(F&& f) {
     f(host, {"view.host", "address of the live view (loopback only: reach "
                           "it from another machine through an SSH tunnel)"});
-    f(port,
-      option_meta{"view.port", "port of the live view's page and its "
-                               "Foxglove WebSocket (http://HOST:PORT/)"}
-        .in(1, 65535));
-    f(any_port, {"view.any-port",
-                 "listen on a port the kernel chooses, said in the log "
-                 "('live view on http://HOST:PORT/'); view.port is then "
-                 "ignored"});
+    f(port, option_meta{"view.port", "port of the live view's page and its "
+                                     "Foxglove WebSocket (http://HOST:PORT/)"}
+              .in(1, 65535));
+    f(any_port,
+      {"view.any-port", "listen on a port the kernel chooses, said in the log "
+                        "('live view on HOST:PORT'); view.port is then "
+                        "ignored"});
     f(token_file, {"view.token-file", "token file (mode 600): the page and "
                                       "the WebSocket need ?token=TOKEN"});
     f(period, {"view.period", "how often the cell's state is sent to the "
@@ -56,9 +58,12 @@ struct view_options {
                     "memory's episodes are sent"});
     f(assets, {"view.assets", "the page's directory (default: the sources' "
                               "io/view/web, else the installed one)"});
-    f(trace_lines, option_meta{"view.trace-lines",
-                               "traced messages the page's list keeps"}
-                     .in(1, 100000));
+    f(trace_lines,
+      option_meta{"view.trace-lines", "traced messages the page's list keeps"}
+        .in(1, 100000));
+    f(record, {"view.record", "write every message the view publishes to "
+                              "this file (JSON lines), for 'darwin view "
+                              "--replay FILE'"});
   }
 };
 
@@ -102,8 +107,10 @@ struct goal_view {
   nlohmann::json to_json() const;
 };
 
-/// The node's services (foxglove-free: the page's table).
+/// The node's services (the page's table).
 nlohmann::json services_json(const node_report& r);
+/// The deployment's other nodes: each one's link state and services.
+nlohmann::json peers_json(const std::vector<peer_status>& peers);
 
 /// The topics' schemas (JSON Schema text), by schema name.
 const std::map<std::string, std::string>& schemas();

@@ -28,6 +28,11 @@ namespace darwin::view_detail {
 /// file that is not private, a page directory that is not there).
 io::view_server_options server_options(const node_context& ctx);
 
+/// The page and its libraries as the server mounts them: from `assets`
+/// ("": the sources' io/view/web, else the installed share/darwin/view);
+/// throws std::runtime_error when the page is not there.
+std::vector<io::view_mount> page_mounts(const std::string& assets);
+
 /// The topics (docs/view.md).
 struct view_channels {
   uint32_t scene = 0, tf = 0, goal = 0, log = 0, services = 0, memory = 0,

@@ -1,15 +1,15 @@
 /// @file
 /// The live view's parts besides its actor (actors/view_internal.hpp).
 
-#include "actors/view_internal.hpp"
-
 #include <filesystem>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+
 #include <caf/send.hpp>
 
 #include "actors/cli/console.hpp"
+#include "actors/view_internal.hpp"
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
@@ -24,24 +24,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Where the page is: view.assets, else the sources', else the installed.
-std::string page_directory(const view_options& o) {
-  if (!o.assets.empty()) {
-    if (!fs::exists(fs::path(o.assets) / "index.html"))
-      throw std::runtime_error("darwin.view.assets " + o.assets
+// Where the page is: `assets`, else the sources', else the installed.
+std::string page_directory(const std::string& assets) {
+  if (!assets.empty()) {
+    if (!fs::exists(fs::path(assets) / "index.html"))
+      throw std::runtime_error("darwin.view.assets " + assets
                                + " holds no index.html (the view's page)");
-    return o.assets;
+    return assets;
   }
   for (const char* dir : {DARWIN_SOURCE_VIEW_DIR, DARWIN_INSTALL_VIEW_DIR})
     if (fs::exists(fs::path(dir) / "index.html"))
       return dir;
-  throw std::runtime_error(std::string("the view's page is neither in ")
-                           + DARWIN_SOURCE_VIEW_DIR + " nor in "
-                           + DARWIN_INSTALL_VIEW_DIR
-                           + ": set darwin.view.assets");
+  throw std::runtime_error(
+    std::string("the view's page is neither in ") + DARWIN_SOURCE_VIEW_DIR
+    + " nor in " + DARWIN_INSTALL_VIEW_DIR + ": set darwin.view.assets");
 }
 
 } // namespace
+
+std::vector<io::view_mount> page_mounts(const std::string& assets) {
+  const std::string page = page_directory(assets);
+  std::vector<io::view_mount> m;
+  m.push_back({"/", page});
+  // The libraries, from the npm packages .ci/setup installs next to it.
+  const fs::path modules = fs::path(page) / "node_modules";
+  if (!fs::exists(modules / "three/build/three.module.js"))
+    log::warn("the view's page needs three.js, not in " + modules.string()
+              + ": bash .ci/setup build installs it (npm ci in io/view/web)");
+  m.push_back({"/lib/three/", (modules / "three/build").string()});
+  m.push_back(
+    {"/lib/three-addons/", (modules / "three/examples/jsm").string()});
+  return m;
+}
 
 io::view_server_options server_options(const node_context& ctx) {
   const auto& o = ctx.options<view_options>();
@@ -58,20 +72,12 @@ io::view_server_options server_options(const node_context& ctx) {
   s.name = "darwin node '" + ctx.node + "'";
   if (!o.token_file.empty())
     s.token = io::read_token(o.token_file);
-  const std::string page = page_directory(o);
-  s.mounts.push_back({"/", page});
-  // The libraries, from the npm packages .ci/setup installs next to it.
-  const fs::path modules = fs::path(page) / "node_modules";
-  if (!fs::exists(modules / "three/build/three.module.js"))
-    log::warn("the view's page needs three.js, not in " + modules.string()
-              + ": bash .ci/setup build installs it (npm ci in io/view/web)");
-  s.mounts.push_back({"/lib/three/", (modules / "three/build").string()});
-  s.mounts.push_back(
-    {"/lib/three-addons/", (modules / "three/examples/jsm").string()});
+  s.mounts = page_mounts(o.assets);
   if (!ctx.trace.empty())
     s.mounts.push_back(
       {"/trace/", fs::absolute(ctx.trace).parent_path().string()});
   s.queue_limit = std::max<std::size_t>(o.trace_lines, 64);
+  s.record_path = o.record;
   return s;
 }
 
@@ -97,8 +103,8 @@ json log_of(const goal_progress& p) {
   const bool bad = !p.ok || p.kind == progress_kind::failed;
   return {{"timestamp", stamp_json(io::trace_sink::now_ns())},
           {"level", bad ? 3 : 2},
-          {"message", "goal " + std::to_string(p.goal) + " "
-                        + to_string(p.kind) + ": " + p.text},
+          {"message", "goal " + std::to_string(p.goal) + " " + to_string(p.kind)
+                        + ": " + p.text},
           {"name", "observer"},
           {"file", ""},
           {"line", 0}};

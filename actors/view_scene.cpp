@@ -16,12 +16,17 @@ using json = nlohmann::json;
 
 namespace {
 
-json xyz(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
-json xyz(const vec3& v) { return xyz(v.x, v.y, v.z); }
+json xyz(double x, double y, double z) {
+  return {{"x", x}, {"y", y}, {"z", z}};
+}
+json xyz(const vec3& v) {
+  return xyz(v.x, v.y, v.z);
+}
 
 json pose_json(const vec3& p, const Eigen::Quaterniond& q) {
-  return {{"position", xyz(p)},
-          {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
+  return {
+    {"position", xyz(p)},
+    {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
 }
 
 json pose_json(const pose6d& p) {
@@ -32,8 +37,12 @@ json colour(double r, double g, double b, double a = 1) {
   return {{"r", r}, {"g", g}, {"b", b}, {"a", a}};
 }
 
-Eigen::Vector3d eig(const vec3& v) { return {v.x, v.y, v.z}; }
-vec3 v3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d eig(const vec3& v) {
+  return {v.x, v.y, v.z};
+}
+vec3 v3(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 Eigen::Isometry3d iso(const pose6d& p) {
   Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
@@ -115,13 +124,14 @@ json scene_update(const cell_snapshot& s, const std::vector<capsule>& links,
     for (const auto& l : links) {
       const Eigen::Vector3d a = eig(l.from), b = eig(l.to);
       const double len = (b - a).norm();
-      e["spheres"].push_back({{"pose", pose_json(l.from, Eigen::Quaterniond::Identity())},
-                              {"size", xyz(2 * l.radius, 2 * l.radius, 2 * l.radius)},
-                              {"color", colour(0.93, 0.55, 0.15)}});
+      e["spheres"].push_back(
+        {{"pose", pose_json(l.from, Eigen::Quaterniond::Identity())},
+         {"size", xyz(2 * l.radius, 2 * l.radius, 2 * l.radius)},
+         {"color", colour(0.93, 0.55, 0.15)}});
       if (len < 1e-6)
         continue;
-      const Eigen::Quaterniond q =
-        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), (b - a) / len);
+      const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(
+        Eigen::Vector3d::UnitZ(), (b - a) / len);
       e["cylinders"].push_back({{"pose", pose_json(v3((a + b) / 2), q)},
                                 {"size", xyz(2 * l.radius, 2 * l.radius, len)},
                                 {"bottom_scale", 1},
@@ -143,9 +153,9 @@ json scene_update(const cell_snapshot& s, const std::vector<capsule>& links,
   // The objects where the world has them.
   for (const auto& o : s.objects) {
     auto e = entity("object/" + o.id, ns);
-    e["cubes"].push_back(cube(centred(o.pose, o.size.z), o.size,
-                              colour(o.colour.x / 255, o.colour.y / 255,
-                                     o.colour.z / 255)));
+    e["cubes"].push_back(
+      cube(centred(o.pose, o.size.z), o.size,
+           colour(o.colour.x / 255, o.colour.y / 255, o.colour.z / 255)));
     e["metadata"].push_back({{"key", "held_by"}, {"value", o.held_by}});
     e["metadata"].push_back({{"key", "kind"}, {"value", o.kind}});
     entities.push_back(std::move(e));
@@ -183,7 +193,8 @@ json scene_update(const cell_snapshot& s, const std::vector<capsule>& links,
                  h = s.camera_height / (2 * s.camera_fy) * d;
     json pts = json::array();
     const json apex = xyz(0, 0, 0);
-    const json c[4] = {xyz(-w, -h, d), xyz(w, -h, d), xyz(w, h, d), xyz(-w, h, d)};
+    const json c[4] = {xyz(-w, -h, d), xyz(w, -h, d), xyz(w, h, d),
+                       xyz(-w, h, d)};
     for (int i = 0; i < 4; ++i) {
       pts.push_back(apex);
       pts.push_back(c[i]);
@@ -206,11 +217,12 @@ json scene_update(const cell_snapshot& s, const std::vector<capsule>& links,
 json frame_transforms(const cell_snapshot& s) {
   json tfs = json::array();
   auto tf = [&](const std::string& child, const pose6d& p) {
-    tfs.push_back({{"timestamp", stamp_json(s.stamp_ns)},
-                   {"parent_frame_id", "base"},
-                   {"child_frame_id", child},
-                   {"translation", xyz(p.p)},
-                   {"rotation", {{"x", p.qx}, {"y", p.qy}, {"z", p.qz}, {"w", p.qw}}}});
+    tfs.push_back(
+      {{"timestamp", stamp_json(s.stamp_ns)},
+       {"parent_frame_id", "base"},
+       {"child_frame_id", child},
+       {"translation", xyz(p.p)},
+       {"rotation", {{"x", p.qx}, {"y", p.qy}, {"z", p.qz}, {"w", p.qw}}}});
   };
   tf("tool", s.tool);
   if (s.camera_fx > 0)
@@ -248,7 +260,8 @@ void goal_view::on(const goal_progress& p) {
       plan = {p.text};
     else
       plan.push_back(std::string(2 * std::size_t(p.depth), ' ') + p.text);
-    event((p.kind == progress_kind::replanned ? "new plan " : "plan ") + p.text);
+    event((p.kind == progress_kind::replanned ? "new plan " : "plan ")
+          + p.text);
     break;
   case progress_kind::step_started:
     steps.push_back({p.text, "running", p.depth});
@@ -316,41 +329,25 @@ json goal_view::to_json() const {
 json services_json(const node_report& r) {
   json out = json::array();
   for (const auto& c : r.children)
-    out.push_back({{"node", r.node},
-                   {"name", c.name},
-                   {"state", c.escalated ? "escalated"
-                                         : (c.alive ? "up" : "restarting")},
-                   {"restarts", c.restarts},
-                   {"last_failure", c.last_failure}});
+    out.push_back(
+      {{"node", r.node},
+       {"name", c.name},
+       {"state", c.escalated ? "escalated" : (c.alive ? "up" : "restarting")},
+       {"restarts", c.restarts},
+       {"last_failure", c.last_failure}});
   return {{"node", r.node}, {"services", std::move(out)}};
 }
 
-const std::map<std::string, std::string>& schemas() {
-  // Enough of each schema for a client to know the fields; Foxglove knows
-  // its own foxglove.* types by name.
-  static const std::map<std::string, std::string> s = {
-    {"foxglove.SceneUpdate",
-     R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":{"type":"object","properties":{"id":{"type":"string"},"frame_id":{"type":"string"},"cubes":{"type":"array"},"spheres":{"type":"array"},"cylinders":{"type":"array"},"lines":{"type":"array"},"texts":{"type":"array"}}}}}})"},
-    {"foxglove.FrameTransforms",
-     R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object"},"rotation":{"type":"object"}}}}}})"},
-    {"foxglove.Log",
-     R"({"title":"foxglove.Log","type":"object","properties":{"timestamp":{"type":"object"},"level":{"type":"integer"},"message":{"type":"string"},"name":{"type":"string"},"file":{"type":"string"},"line":{"type":"integer"}}})"},
-    {"darwin.Goal",
-     R"({"title":"darwin.Goal","type":"object","properties":{"goal":{"type":"integer"},"text":{"type":"string"},"state":{"type":"string"},"prompt":{"type":"string"},"prompt_kind":{"type":"string"},"plan":{"type":"array","items":{"type":"string"}},"steps":{"type":"array","items":{"type":"object","properties":{"text":{"type":"string"},"state":{"type":"string"},"depth":{"type":"integer"}}}},"events":{"type":"array","items":{"type":"string"}},"replans":{"type":"integer"},"explorations":{"type":"integer"}}})"},
-    {"darwin.Services",
-     R"({"title":"darwin.Services","type":"object","properties":{"node":{"type":"string"},"services":{"type":"array","items":{"type":"object","properties":{"node":{"type":"string"},"name":{"type":"string"},"state":{"type":"string"},"restarts":{"type":"integer"},"last_failure":{"type":"string"}}}}}})"},
-    {"darwin.Console",
-     R"({"title":"darwin.Console","type":"object","properties":{"text":{"type":"string"}}})"},
-    {"darwin.Memory",
-     R"({"title":"darwin.Memory","type":"object","properties":{"episodes":{"type":"integer"},"detail":{"type":"object"}}})"},
-    {"darwin.Trace",
-     R"({"title":"darwin.Trace","type":"object","properties":{"t":{"type":"integer"},"node":{"type":"string"},"from":{"type":"string"},"to":{"type":"string"},"type":{"type":"string"},"kind":{"type":"string"},"id":{"type":"string"},"content":{"type":"string"}}})"},
-    {"darwin.ConsoleLine",
-     R"({"title":"darwin.ConsoleLine","type":"object","properties":{"line":{"type":"string"}},"required":["line"]})"},
-    {"darwin.ConsoleReply",
-     R"({"title":"darwin.ConsoleReply","type":"object","properties":{"ok":{"type":"boolean"},"text":{"type":"string"}}})"},
-  };
-  return s;
+json peers_json(const std::vector<peer_status>& peers) {
+  json out = json::array();
+  for (const auto& p : peers)
+    out.push_back({{"node", p.node},
+                   {"address", p.host + ":" + std::to_string(p.port)},
+                   {"state", p.state},
+                   {"services", p.services},
+                   {"losses", p.losses},
+                   {"reason", p.reason}});
+  return out;
 }
 
 } // namespace darwin::view_detail

@@ -61,6 +61,7 @@ add_library(darwin_io STATIC
   trace/trace_sink.cpp
   trace/trace_convert.cpp
   view/foxglove_server.cpp
+  view/view_log.cpp
   net/tls.cpp
   net/endpoint.cpp
   process/child_process.cpp)

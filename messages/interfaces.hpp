@@ -153,9 +153,8 @@ using opc_actor =
 /// The live view (docs/view.md): serves the page and the Foxglove
 /// WebSocket, follows every goal (the observer's copies of its progress)
 /// and asks the others on its own timers (fast: the cell; slow: the rest).
-using view_actor =
-  caf::typed_actor<ping_iface, caf::reacts_to<goal_progress>,
-                   caf::reacts_to<period_atom>,
-                   caf::reacts_to<period_atom, bool>>;
+using view_actor = caf::typed_actor<ping_iface, caf::reacts_to<goal_progress>,
+                                    caf::reacts_to<period_atom>,
+                                    caf::reacts_to<period_atom, bool>>;
 
 } // namespace darwin

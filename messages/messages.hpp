@@ -538,11 +538,11 @@ typename Inspector::result_type inspect(Inspector& f, scene& x) {
 /// One object of the cell as the world has it: the truth, which the live
 /// view draws beside vision's estimate (no service acts on it).
 struct cell_object {
-  std::string id;   ///< "fuse#1"
-  std::string kind; ///< "fuse"
-  pose6d pose;      ///< the footprint's centre, base frame
-  vec3 size;        ///< its box, m
-  vec3 colour;      ///< RGB 0-255
+  std::string id;      ///< "fuse#1"
+  std::string kind;    ///< "fuse"
+  pose6d pose;         ///< the footprint's centre, base frame
+  vec3 size;           ///< its box, m
+  vec3 colour;         ///< RGB 0-255
   std::string held_by; ///< "" free, "gripper", or its holder's id
   int32_t hole = -1;   ///< the holder's hole it is in
 };
@@ -560,12 +560,12 @@ struct cell_snapshot {
   std::string engine; ///< "kinematic" or "mujoco"
   double time_s = 0;  ///< the cell's simulated seconds
   int64_t stamp_ns = 0;
-  std::vector<double> q;  ///< the arm's joints, rad
-  double gripper_m = 0;   ///< the fingers' opening
-  std::string hand;       ///< "two_finger" or "icub_hand"
-  double finger_m = 0;    ///< the tool point's distance from the flange
-  pose6d tool;            ///< base frame
-  bool moving = false;    ///< a trajectory runs
+  std::vector<double> q; ///< the arm's joints, rad
+  double gripper_m = 0;  ///< the fingers' opening
+  std::string hand;      ///< "two_finger" or "icub_hand"
+  double finger_m = 0;   ///< the tool point's distance from the flange
+  pose6d tool;           ///< base frame
+  bool moving = false;   ///< a trajectory runs
   std::vector<cell_object> objects;
   double table_z = 0;
   vec3 table_min, table_max; ///< its x, y extent (z unused)

@@ -5,9 +5,6 @@
 /// subscribes, calls services. A read that waits 20 s fails (a guard
 /// against a hang, not a timing check).
 
-#include <sys/socket.h>
-#include <sys/time.h>
-
 #include <cstdint>
 #include <map>
 #include <string>
@@ -18,6 +15,8 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
+#include <sys/socket.h>
+#include <sys/time.h>
 
 namespace darwin::test {
 
@@ -32,13 +31,12 @@ public:
     ws_.next_layer().connect(
       tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
     timeval tv{20, 0};
-    ::setsockopt(ws_.next_layer().native_handle(), SOL_SOCKET, SO_RCVTIMEO,
-                 &tv, sizeof tv);
+    ::setsockopt(ws_.next_layer().native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv,
+                 sizeof tv);
     ws_.set_option(boost::beast::websocket::stream_base::decorator(
       [subprotocol](boost::beast::websocket::request_type& r) {
         if (!subprotocol.empty())
-          r.set(boost::beast::http::field::sec_websocket_protocol,
-                subprotocol);
+          r.set(boost::beast::http::field::sec_websocket_protocol, subprotocol);
       }));
     ws_.handshake(response_, "127.0.0.1:" + std::to_string(port), target);
   }
@@ -108,10 +106,10 @@ public:
   }
 
   void subscribe(uint32_t id, uint32_t channel) {
-    send_text(nlohmann::json{{"op", "subscribe"},
-                             {"subscriptions",
-                              {{{"id", id}, {"channelId", channel}}}}}
-                .dump());
+    send_text(
+      nlohmann::json{{"op", "subscribe"},
+                     {"subscriptions", {{{"id", id}, {"channelId", channel}}}}}
+        .dump());
   }
 
   static void put_u32(std::string& s, uint32_t v) {

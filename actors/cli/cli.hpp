@@ -48,6 +48,8 @@ void add_controller_sim(CLI::App& app, action& act);
 void add_pmp(CLI::App& app, action& act);
 /// `darwin robot init` (actors/cli/robot_init.cpp).
 void add_robot(CLI::App& app, action& act);
+/// `darwin view --replay` (actors/cli/view.cpp).
+void add_view(CLI::App& app, action& act);
 /// `darwin options` (actors/cli/options.cpp).
 void add_options(CLI::App& app, action& act);
 

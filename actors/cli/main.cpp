@@ -120,6 +120,7 @@ int dispatch(int argc, char** argv) {
   add_pmp(app, act);
   add_robot(app, act);
   add_options(app, act);
+  add_view(app, act);
   // Every command takes the log's options (io/log/log.hpp).
   log::options log_opts;
   std::string log_level = "info";

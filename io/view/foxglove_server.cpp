@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/files/token.hpp"
+#include "io/view/view_log.hpp"
 
 namespace darwin::io {
 
@@ -107,6 +108,12 @@ struct foxglove_server::impl : std::enable_shared_from_this<impl> {
   tcp::acceptor acceptor{ioc};
   std::thread thread;
   uint16_t port = 0;
+  std::ofstream record;   // the server's thread only
+  bool recording = false; // set before the thread starts
+  /// Every published message waits here for the recording (mtx), also
+  /// those a newer state overtook; bounded: past it the oldest go.
+  std::deque<view_log_entry> to_record;
+  static constexpr std::size_t record_limit = 1 << 16;
 
   mutable std::mutex mtx; // channels, services, drain_posted
   std::map<uint32_t, channel_rec> channels;
@@ -157,6 +164,7 @@ public:
       if (ec)
         return;
       self->server_.sessions.push_back(self);
+      ++self->server_.clients;
       self->open_ = true;
       self->greet();
       self->read();
@@ -203,6 +211,7 @@ public:
     if (!open_)
       return;
     open_ = false;
+    --server_.clients;
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).shutdown(tcp::socket::shutdown_both, ignored);
     beast::get_lowest_layer(ws_).close(ignored);
@@ -215,13 +224,13 @@ private:
   }
 
   void greet() {
-    json info = {{"op", "serverInfo"},
-                 {"name", server_.o.name},
-                 {"capabilities", json::array({"services"})},
-                 {"supportedEncodings", json::array({"json"})},
-                 {"metadata", json::object()},
-                 {"sessionId", std::to_string(reinterpret_cast<uintptr_t>(
-                                 &server_))}};
+    json info = {
+      {"op", "serverInfo"},
+      {"name", server_.o.name},
+      {"capabilities", json::array({"services"})},
+      {"supportedEncodings", json::array({"json"})},
+      {"metadata", json::object()},
+      {"sessionId", std::to_string(reinterpret_cast<uintptr_t>(&server_))}};
     text(info.dump());
     json channels = json::array(), services = json::array();
     {
@@ -342,7 +351,8 @@ private:
     }
     if (encoding != "json") {
       fail(service, call,
-           "service call: encoding \"" + encoding + "\"; this server takes json");
+           "service call: encoding \"" + encoding
+             + "\"; this server takes json");
       return;
     }
     std::weak_ptr<ws_session> weak = shared_from_this();
@@ -412,7 +422,8 @@ private:
     forget(1);
     header_[0] = 0x01;
     for (int i = 0; i < 4; ++i)
-      header_[1 + i] = static_cast<unsigned char>((it->first >> (8 * i)) & 0xff);
+      header_[1 + i] =
+        static_cast<unsigned char>((it->first >> (8 * i)) & 0xff);
     const auto t = static_cast<uint64_t>(m.stamp_ns);
     for (int i = 0; i < 8; ++i)
       header_[5 + i] = static_cast<unsigned char>((t >> (8 * i)) & 0xff);
@@ -444,8 +455,8 @@ private:
   websocket::stream<tcp::socket> ws_;
   beast::flat_buffer buf_;
   bool open_ = false, writing_ = false;
-  std::map<uint32_t, uint32_t> subs_;       ///< subscription -> channel
-  std::map<uint32_t, uint32_t> by_channel_; ///< channel -> subscription
+  std::map<uint32_t, uint32_t> subs_;            ///< subscription -> channel
+  std::map<uint32_t, uint32_t> by_channel_;      ///< channel -> subscription
   std::map<uint32_t, std::deque<stamped>> data_; ///< by subscription
   std::deque<std::string> control_, replies_;
   std::size_t held_ = 0;
@@ -499,8 +510,7 @@ private:
                 + "\n");
         return;
       }
-      auto ws = std::make_shared<ws_session>(
-        server_, stream_.release_socket());
+      auto ws = std::make_shared<ws_session>(server_, stream_.release_socket());
       ws->accept(std::move(req));
       return;
     }
@@ -525,8 +535,8 @@ private:
     std::string body;
     bool found = false;
     if (best) {
-      const std::string file = best->directory + "/"
-                               + path.substr(best->prefix.size());
+      const std::string file =
+        best->directory + "/" + path.substr(best->prefix.size());
       std::ifstream in(file, std::ios::binary);
       if (in) {
         std::ostringstream s;
@@ -545,8 +555,8 @@ private:
 
   void reply(const http::request<http::string_body>& req, http::status st,
              const std::string& type, std::string body) {
-    auto res = std::make_shared<http::response<http::string_body>>(
-      st, req.version());
+    auto res =
+      std::make_shared<http::response<http::string_body>>(st, req.version());
     res->set(http::field::server, "darwin view");
     res->set(http::field::content_type, type);
     res->set(http::field::cache_control, "no-cache");
@@ -557,18 +567,17 @@ private:
     if (head)
       res->body().clear();
     auto self = shared_from_this();
-    http::async_write(stream_, *res,
-                      [self, res](beast::error_code ec, std::size_t) {
-                        if (ec)
-                          return;
-                        if (res->keep_alive())
-                          self->read();
-                        else {
-                          beast::error_code ignored;
-                          self->stream_.socket().shutdown(
-                            tcp::socket::shutdown_send, ignored);
-                        }
-                      });
+    http::async_write(
+      stream_, *res, [self, res](beast::error_code ec, std::size_t) {
+        if (ec)
+          return;
+        if (res->keep_alive())
+          self->read();
+        else {
+          beast::error_code ignored;
+          self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        }
+      });
   }
 
   impl_t& server_;
@@ -580,12 +589,9 @@ private:
 } // namespace
 
 json impl_t::advert_of(uint32_t id, const view_channel& c) {
-  return {{"id", id},
-          {"topic", c.topic},
-          {"encoding", "json"},
-          {"schemaName", c.schema_name},
-          {"schema", c.schema},
-          {"schemaEncoding", "jsonschema"}};
+  return {{"id", id},           {"topic", c.topic},
+          {"encoding", "json"}, {"schemaName", c.schema_name},
+          {"schema", c.schema}, {"schemaEncoding", "jsonschema"}};
 }
 
 json impl_t::service_of(uint32_t id, const view_service& s) {
@@ -604,7 +610,6 @@ void impl_t::each_session(F&& f) {
       f(*s);
       alive.push_back(w);
     }
-  clients = alive.size();
   sessions = std::move(alive);
 }
 
@@ -620,6 +625,7 @@ void impl_t::accept() {
 
 void impl_t::drain() {
   std::vector<std::tuple<uint32_t, delivery, stamped>> out;
+  std::string lines;
   {
     std::lock_guard<std::mutex> g(mtx);
     drain_posted = false;
@@ -628,6 +634,13 @@ void impl_t::drain() {
         out.emplace_back(id, c.c.mode, std::move(m));
       c.pending.clear();
     }
+    for (const auto& e : to_record)
+      lines += view_log_line(e) + "\n";
+    to_record.clear();
+  }
+  if (!lines.empty()) {
+    record << lines;
+    record.flush();
   }
   each_session([&](ws_session& s) {
     for (const auto& [id, mode, m] : out)
@@ -649,6 +662,13 @@ foxglove_server::foxglove_server(view_server_options o)
   } catch (const std::exception& e) {
     throw std::runtime_error("the view cannot listen on " + impl_->o.host + ":"
                              + std::to_string(impl_->o.port) + ": " + e.what());
+  }
+  if (!impl_->o.record_path.empty()) {
+    impl_->record.open(impl_->o.record_path, std::ios::trunc);
+    if (!impl_->record)
+      throw std::runtime_error("the view cannot write its recording "
+                               + impl_->o.record_path);
+    impl_->recording = true;
   }
   impl_->accept();
   impl_->thread = std::thread([i = impl_.get()] { i->ioc.run(); });
@@ -715,6 +735,13 @@ void foxglove_server::publish(uint32_t channel, int64_t stamp_ns,
       q.pop_front();
       ++impl_->dropped;
     }
+    if (impl_->recording) {
+      if (impl_->to_record.size() >= impl::record_limit)
+        impl_->to_record.pop_front();
+      impl_->to_record.push_back({stamp_ns, it->second.c.topic,
+                                  it->second.c.schema_name, it->second.c.mode,
+                                  *payload});
+    }
     q.push_back({stamp_ns, std::move(payload)});
     if (!impl_->drain_posted)
       post = impl_->drain_posted = true;
@@ -745,7 +772,9 @@ std::size_t foxglove_server::subscribers(uint32_t channel) const {
   return f.get();
 }
 
-uint16_t foxglove_server::port() const noexcept { return impl_->port; }
+uint16_t foxglove_server::port() const noexcept {
+  return impl_->port;
+}
 
 view_server_stats foxglove_server::stats() const {
   view_server_stats s;

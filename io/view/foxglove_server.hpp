@@ -68,15 +68,18 @@ struct view_server_options {
   std::size_t queue_limit = 256;
   /// When set, every HTTP request and the WebSocket need `?token=...`.
   std::string token;
+  /// When set, every published message is also written there (a JSON line
+  /// each, io/view/view_log.hpp), on the server's thread.
+  std::string record_path;
 };
 
 /// What the server did, for tests and the cost benchmark.
 struct view_server_stats {
   std::size_t clients = 0;
-  uint64_t published = 0; ///< messages given to publish()
-  uint64_t sent = 0;      ///< message frames written to clients
-  uint64_t replaced = 0;  ///< newest-wins: overtaken before being sent
-  uint64_t dropped = 0;   ///< queues: dropped at their limit
+  uint64_t published = 0;  ///< messages given to publish()
+  uint64_t sent = 0;       ///< message frames written to clients
+  uint64_t replaced = 0;   ///< newest-wins: overtaken before being sent
+  uint64_t dropped = 0;    ///< queues: dropped at their limit
   std::size_t waiting = 0; ///< frames held for clients right now
   uint64_t http_requests = 0;
 };

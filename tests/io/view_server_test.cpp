@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/view/foxglove_server.hpp"
+#include "io/view/view_log.hpp"
 #include "ws_client.hpp"
 
 using namespace darwin;
@@ -79,6 +80,9 @@ TEST_CASE("a view client hears serverInfo and the channels, and each message "
   CHECK(c.chosen() == "foxglove.websocket.v1");
   auto info = c.read().json();
   CHECK(info["op"] == "serverInfo");
+  // Counted before anything is published (the view polls only for
+  // clients).
+  CHECK(server.stats().clients == 1);
   CHECK(info["supportedEncodings"] == json::array({"json"}));
   auto ad = c.read().json();
   REQUIRE(ad["op"] == "advertise");
@@ -104,16 +108,20 @@ TEST_CASE("a view client hears serverInfo and the channels, and each message "
 
   // Bad control messages are answered with a status, the session stays.
   c.send_text("not json");
-  CHECK(c.until_op("status")["message"].get<std::string>().find(
-          "not a JSON object") != std::string::npos);
-  c.send_text(R"({"op":"subscribe","subscriptions":[{"id":8,"channelId":99}]})");
+  CHECK(
+    c.until_op("status")["message"].get<std::string>().find("not a JSON object")
+    != std::string::npos);
+  c.send_text(
+    R"({"op":"subscribe","subscriptions":[{"id":8,"channelId":99}]})");
   CHECK(c.until_op("status")["message"] == "subscribe: no channel 99");
   c.send_text(R"({"op":"unsubscribe","subscriptionIds":[7]})");
   REQUIRE(eventually([&] { return server.subscribers(scene) == 0; }));
+  c.close();
+  CHECK(eventually([&] { return server.stats().clients == 0; }));
 }
 
 TEST_CASE("a view client that does not read holds back at most the newest "
-          "state and a bounded queue; publishing never waits for it",
+          "state and a bounded queue, and publishing never waits for it",
           "[view]") {
   io::foxglove_server server(options());
   const auto state = server.advertise({"/scene", "s", "{}"});
@@ -150,8 +158,8 @@ TEST_CASE("a view client that does not read holds back at most the newest "
   CHECK(f.opcode() == 1);
 }
 
-TEST_CASE("a view service call is answered with its ids; an unknown service "
-          "or encoding fails by name",
+TEST_CASE("a view service call is answered with its ids, and an unknown "
+          "service or encoding fails by name",
           "[view]") {
   io::foxglove_server server(options());
   server.add_service({"/echo", "darwin.Echo", "{}", "{}",
@@ -208,8 +216,9 @@ TEST_CASE("with a token the view's page and WebSocket need it", "[view]") {
   o.token = "0123456789abcdef";
   io::foxglove_server server(o);
   CHECK(http_get(server.port(), "/").rfind("HTTP/1.1 401", 0) == 0);
-  CHECK(http_get(server.port(), "/?token=0123456789abcdef").rfind("HTTP/1.1 200", 0)
-        == 0);
+  CHECK(
+    http_get(server.port(), "/?token=0123456789abcdef").rfind("HTTP/1.1 200", 0)
+    == 0);
   CHECK_THROWS(fox_client(server.port(), "/?token=wrong"));
   fox_client ok(server.port(), "/?token=0123456789abcdef");
   CHECK(ok.read().json()["op"] == "serverInfo");
@@ -228,4 +237,72 @@ TEST_CASE("a view that cannot bind says where", "[view]") {
                                      + std::to_string(first.port()))
           != std::string::npos);
   }
+}
+
+TEST_CASE("the view records what it publishes, and a replay plays it back: a "
+          "seek sends the state of that time",
+          "[view]") {
+  const std::string rec = page_dir() + "/view.jsonl";
+  {
+    auto o = options();
+    o.record_path = rec;
+    io::foxglove_server server(o);
+    const auto scene =
+      server.advertise({"/scene", "foxglove.SceneUpdate", "{}"});
+    const auto log =
+      server.advertise({"/log", "foxglove.Log", "{}", io::delivery::queue});
+    for (int i = 0; i < 3; ++i) {
+      server.publish(scene, 1000000000LL * (i + 1), json{{"n", i}}.dump());
+      server.publish(log, 1000000000LL * (i + 1) + 1,
+                     json{{"message", i}}.dump());
+      // One drain each: the recording keeps them all, newest-wins or not.
+      REQUIRE(
+        eventually([&] { return server.stats().published == 2u * (i + 1); }));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  const auto entries = io::read_view_log(rec);
+  REQUIRE(entries.size() == 6);
+  CHECK(entries[0].topic == "/scene");
+  CHECK(entries[0].schema == "foxglove.SceneUpdate");
+  CHECK(entries[1].mode == io::delivery::queue);
+  CHECK(json::parse(entries[4].json) == json{{"n", 2}});
+
+  io::foxglove_server server(options());
+  io::view_replay replay(server, entries, {{"foxglove.SceneUpdate", "{}"}}, 1);
+  replay.play(false);
+  CHECK(replay.start_ns() == 1000000000LL);
+  CHECK(replay.end_ns() == 3000000001LL);
+  fox_client c(server.port());
+  auto topics = fox_client::topics(c.until_op("advertise"));
+  REQUIRE(topics.count("/scene") == 1);
+  REQUIRE(topics.count("/darwin/replay") == 1);
+  auto services = c.until_op("advertiseServices");
+  CHECK(services["services"][0]["name"] == "/replay");
+  c.subscribe(1, topics["/scene"]);
+  c.subscribe(2, topics["/darwin/replay"]);
+  REQUIRE(
+    eventually([&] { return server.subscribers(topics["/scene"]) == 1; }));
+  // Through the service, as the page's timeline does.
+  c.call(services["services"][0]["id"], 5, {{"seek", 2500000000LL}});
+  json got;
+  bool replied = false;
+  for (int i = 0; i < 200 && (got.is_null() || !replied); ++i) {
+    auto f = c.read();
+    if (f.opcode() == 3) {
+      replied = true;
+      CHECK(f.json()["now_ns"] == 2500000000LL);
+      CHECK(f.json()["playing"] == false);
+    } else if (f.opcode() == 1 && f.u32(1) == 1) {
+      got = f.json();
+    }
+  }
+  CHECK(got == json{{"n", 1}}); // the scene of 2.5 s: the one of 2 s
+  CHECK(replay.now_ns() == 2500000000LL);
+
+  // A broken recording names its line.
+  std::ofstream(rec) << io::view_log_line(entries[0])
+                     << "\n{\"t\": \"soon\"}\n";
+  CHECK_THROWS_WITH(io::read_view_log(rec),
+                    Catch::Contains(rec + ":2: not a view recording's line"));
 }

@@ -3,6 +3,7 @@
 # page connects, `asm comf` typed into its goal box runs to done, the DOM
 # shows the plan and the steps' outcomes, and the screenshot's 3D cell
 # shows the arm and the objects (tests/web/view_page.mjs).
+# Then the view's recording of that run plays in `darwin view --replay`.
 #   view_browser_test.sh DARWIN_EXECUTABLE [SCREENSHOT.png]
 set -euo pipefail
 darwin=$1
@@ -23,7 +24,8 @@ on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
   --darwin.memory.dir="$tmp/memory" --darwin.request-timeout=60s \
   --trace "$tmp/run.jsonl" \
   '--darwin.actors=["hubs", "memory", "pmp", "world", "vision", "opc", "robot_io", "grasp", "align", "observer", "view"]' \
-  --darwin.view.any-port --wait </dev/null >"$tmp/node.log" 2>&1 &
+  --darwin.view.any-port --darwin.view.record="$tmp/view.jsonl" \
+  --wait </dev/null >"$tmp/node.log" 2>&1 &
 node=$!
 address=$(listen_address "live view on" "$tmp/node.log")
 node --experimental-websocket tests/web/view_page.mjs "http://$address/" \
@@ -43,4 +45,28 @@ need '"type":"darwin::user_goal"' "$tmp/run.jsonl"
 kill -INT $node
 wait $node
 node=
+
+# The recording, played back: a client hears the scene and the goal.
+need '"topic":"/scene"' "$tmp/view.jsonl"
+need '"state":"done"' "$tmp/view.jsonl"
+"$darwin" view --replay "$tmp/view.jsonl" --any-port --speed 4 \
+  >"$tmp/replay.log" 2>&1 &
+node=$!
+address=$(listen_address "live view replay on" "$tmp/replay.log")
+node --experimental-websocket tests/web/fox_listen.mjs "ws://$address/" \
+  >"$tmp/listen.log" 2>&1 &
+listener=$!
+wait_for "first message" "$tmp/listen.log"
+kill $listener
+kill -INT $node
+wait $node
+node=
+# A broken recording is named.
+echo '{"t": "soon"}' >"$tmp/broken.jsonl"
+set +e
+"$darwin" view --replay "$tmp/broken.jsonl" >"$tmp/broken.log" 2>&1
+rc=$?
+set -e
+[ $rc -eq 1 ] || { echo "FAIL: exit $rc for a broken recording"; exit 1; }
+need "broken.jsonl:1: not a view recording's line" "$tmp/broken.log"
 echo "view_browser_test: $passed checks passed"

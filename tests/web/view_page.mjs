@@ -4,24 +4,36 @@
 // looks) for the goal to end, checks the DOM and the 3D canvas' pixels,
 // and saves a screenshot.
 //   node --experimental-websocket view_page.mjs URL GOAL SCREENSHOT.png
+// With GOAL '-' it only watches: says "attached" once the page is
+// connected, then each second the page's frame rate ("fps N"), until
+// killed (the view's cost benchmark, tests/bench/bench_view.sh).
 import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
 const [url, goal, shot] = process.argv.slice(2);
 const profile = mkdtempSync(join(tmpdir(), 'darwin-view-'));
-const browser = spawn('chromium', [
+// As root, Chromium raises its GPU process above everything else (nice
+// -8), which a user's browser cannot: without CAP_SYS_NICE it runs as a
+// user's would, beside the node rather than ahead of it.
+const asUser = process.getuid && process.getuid() === 0 && existsSync('/usr/bin/setpriv');
+const command = asUser ? ['/usr/bin/setpriv', '--bounding-set=-sys_nice', 'chromium'] : ['chromium'];
+const browser = spawn(command[0], [...command.slice(1),
   '--headless=new', '--no-sandbox', '--disable-gpu-sandbox', '--no-first-run',
   '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
   '--window-size=1400,860', `--user-data-dir=${profile}`,
-  '--remote-debugging-port=0', 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  '--remote-debugging-port=0', 'about:blank'],
+  // Its own process group: its GPU and renderer processes go with it.
+  { stdio: ['ignore', 'ignore', 'pipe'], detached: true });
 const fail = (why) => { console.log(`FAIL: ${why}`); finish(1); };
 function finish(code) {
-  browser.kill('SIGKILL');
+  try { process.kill(-browser.pid, 'SIGKILL'); } catch {}
   try { rmSync(profile, { recursive: true, force: true }); } catch {}
   process.exit(code);
 }
+process.on('SIGTERM', () => finish(1));
+process.on('SIGINT', () => finish(1));
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 const endpoint = await new Promise((resolve) => {
@@ -66,12 +78,19 @@ await send('Page.enable');
 await send('Page.navigate', { url });
 // Connected, subscribed, the console service advertised, the cell drawn.
 let ready = false;
-for (let i = 0; i < 300 && !ready; ++i) {
+for (let i = 0; i < 100 && !ready; ++i) {
   await sleep(200);
   ready = await evaluate(`document.getElementById('status')?.dataset.state === 'open'
     && document.querySelectorAll('#services tbody tr').length > 0`);
 }
-if (!ready) fail(`the page never connected: ${consoleLines.join(' | ')}`);
+if (!ready) fail(`the page never connected (status ${await evaluate("document.getElementById('status')?.textContent")}, ${await evaluate("document.querySelectorAll('#services tbody tr').length")} services): ${consoleLines.join(' | ')}`);
+if (goal === '-') {
+  console.log(`attached (quality ${await evaluate('document.body.dataset.quality')})`);
+  for (;;) {
+    await sleep(1000);
+    console.log(`fps ${await evaluate('Number(document.body.dataset.fps || 0)')}`);
+  }
+}
 await sleep(1500); // the console waits for the node's supervisor
 await evaluate(`document.getElementById('goal-input').value = ${JSON.stringify(goal)};
   document.getElementById('goal-form').requestSubmit(); true`);

@@ -94,8 +94,20 @@ function call(name, request) {
 // -- the cell --------------------------------------------------------------------
 
 const canvas = $('canvas');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(window.devicePixelRatio);
+// Software WebGL (no GPU: SwiftShader, llvmpipe) draws at half resolution
+// with simple shading, so that the page leaves the CPU to the node;
+// ?quality=high or ?quality=low choose.
+function softwareGl() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : '';
+  return /swiftshader|llvmpipe|software/i.test(name);
+}
+const low = params.get('quality') ? params.get('quality') === 'low' : softwareGl();
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: !low, preserveDrawingBuffer: true });
+renderer.setPixelRatio(low ? 0.5 : window.devicePixelRatio);
+document.body.dataset.quality = low ? 'low' : 'high';
+if (low) $('fps').title = 'software WebGL: half resolution, at most 10 frames a second (?quality=high)';
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x2b2e33);
 const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 50);
@@ -115,6 +127,10 @@ const unitBall = new THREE.SphereGeometry(0.5, 16, 12);
 const unitRod = new THREE.CylinderGeometry(0.5, 0.5, 1, 20).rotateX(Math.PI / 2); // along z
 const entities = new Map(); // id -> {group, kinds: {cubes: [], ...}}
 let toolPosition = null;
+// Drawn when something changed (an update, the user's camera), not at
+// every animation frame: a goal's 30 updates a second, nothing at rest.
+let dirty = true;
+function changed() { dirty = true; ask(); }
 
 function colourOf(c) { return new THREE.Color(c.r, c.g, c.b); }
 
@@ -131,7 +147,8 @@ function meshes(e, kind, n, make) {
   return list;
 }
 
-const solid = (geom) => () => new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ roughness: 0.7 }));
+const solid = (geom) => () => new THREE.Mesh(geom,
+  low ? new THREE.MeshLambertMaterial() : new THREE.MeshStandardMaterial({ roughness: 0.7 }));
 
 function textSprite(text, colour) {
   const c = document.createElement('canvas');
@@ -189,7 +206,14 @@ function drawEntity(d) {
   while (texts.length > d.texts.length) e.group.remove(texts.pop());
 }
 
+let lastShown = '';
 handlers['/scene'] = (u) => {
+  // The same cell again (sent once a second for pages that join): nothing
+  // to draw.
+  const shown = JSON.stringify(u.entities.map((e) => [e.id, e.cubes, e.spheres, e.cylinders, e.lines, e.texts]));
+  if (shown === lastShown) return;
+  lastShown = shown;
+  changed();
   const seen = new Set();
   for (const d of u.entities) { drawEntity(d); seen.add(d.id); }
   // Each update is the whole cell: what it no longer has goes.
@@ -205,31 +229,50 @@ handlers['/tf'] = (m) => {
     if (t.child_frame_id === 'tool') toolPosition = new THREE.Vector3(t.translation.x, t.translation.y, t.translation.z);
 };
 
+controls.addEventListener('change', changed);
+window.addEventListener('resize', changed);
+$('follow').onchange = changed;
 $('show-seen').onchange = () => {
+  changed();
   for (const [id, e] of entities) if (id.startsWith('seen/')) e.group.visible = $('show-seen').checked;
 };
 
-let frames = 0, lastFps = performance.now();
+// Frames are asked for when something changed, and drawn at most 30 times
+// a second (10 with software WebGL): nothing runs while the cell rests.
+let frames = 0, lastDraw = 0, asked = false;
+function ask() {
+  if (!asked) { asked = true; requestAnimationFrame(frame); }
+}
 function frame() {
+  asked = false;
   const w = canvas.clientWidth, h = canvas.clientHeight;
   if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) || canvas.height !== Math.floor(h * renderer.getPixelRatio())) {
     renderer.setSize(w, h, false);
     camera.aspect = w / Math.max(1, h);
     camera.updateProjectionMatrix();
+    dirty = true;
   }
-  if ($('follow').checked && toolPosition) controls.target.lerp(toolPosition, 0.1);
-  controls.update();
+  if ($('follow').checked && toolPosition && controls.target.distanceTo(toolPosition) > 1e-4) {
+    controls.target.lerp(toolPosition, 0.1);
+    controls.update();
+    dirty = true;
+  }
+  if (!dirty) return;
+  const t = performance.now();
+  if (t - lastDraw < (low ? 95 : 30)) { ask(); return; }
+  lastDraw = t;
+  dirty = false;
   renderer.render(scene, camera);
   ++frames;
-  const now = performance.now();
-  if (now - lastFps > 1000) {
-    $('fps').textContent = `${Math.round((frames * 1000) / (now - lastFps))} fps`;
-    document.body.dataset.fps = String(Math.round((frames * 1000) / (now - lastFps)));
-    frames = 0; lastFps = now;
-  }
-  requestAnimationFrame(frame);
+  if ($('follow').checked) ask();
 }
-requestAnimationFrame(frame);
+setInterval(() => {
+  const text = `${frames} fps`;
+  if ($('fps').textContent !== text) $('fps').textContent = text;
+  document.body.dataset.fps = String(frames);
+  frames = 0;
+}, 1000);
+ask();
 
 // -- the goal ----------------------------------------------------------------------
 
@@ -284,7 +327,11 @@ $('console-form').onsubmit = (ev) => {
 
 handlers['/darwin/services'] = (r) => {
   const body = $('services').tBodies[0];
-  body.replaceChildren(...r.services.map((s) => {
+  // The other nodes' services, in their link's state (up, lost, ...).
+  const remote = (r.peers || []).flatMap((p) => p.services.map((name) => ({
+    node: p.node, name, state: p.state === 'up' ? 'up' : p.state, restarts: `${p.losses} losses`,
+    last_failure: p.reason })));
+  body.replaceChildren(...[...(r.services || []), ...remote].map((s) => {
     const tr = document.createElement('tr');
     tr.dataset.state = s.state;
     for (const x of [s.node, s.name, s.state, s.restarts]) {
@@ -318,5 +365,27 @@ setInterval(() => {
   });
 }, 200);
 $('trace-filter').oninput = () => { traceDirty = true; };
+
+// -- a replay (darwin view --replay): the timeline ---------------------------------
+
+let replay = null, scrubbing = false;
+handlers['/darwin/replay'] = (r) => {
+  replay = r;
+  $('replay').hidden = false;
+  $('replay-play').textContent = r.playing ? 'pause' : 'play';
+  const span = Math.max(1, r.end_ns - r.start_ns);
+  if (!scrubbing) $('replay-time').value = String(Math.round((1000 * (r.now_ns - r.start_ns)) / span));
+  $('replay-at').textContent = `${((r.now_ns - r.start_ns) / 1e9).toFixed(1)} / ${(span / 1e9).toFixed(1)} s`;
+};
+$('replay-time').oninput = () => { scrubbing = true; };
+$('replay-time').onchange = () => {
+  scrubbing = false;
+  if (!replay) return;
+  const t = replay.start_ns + ((replay.end_ns - replay.start_ns) * Number($('replay-time').value)) / 1000;
+  call('/replay', { seek: Math.round(t) }).catch((e) => appendConsole(`error: ${e.message}\n`));
+};
+$('replay-play').onclick = () => {
+  if (replay) call('/replay', { play: !replay.playing }).catch((e) => appendConsole(`error: ${e.message}\n`));
+};
 
 connect();
