@@ -2,6 +2,8 @@
 /// The live view's parts besides its actor (actors/view_internal.hpp).
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -13,6 +15,7 @@
 #include "io/files/token.hpp"
 #include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
+#include "io/trace/trace_convert.hpp"
 #include "io/trace/trace_sink.hpp"
 #include "io/world/cell_model.hpp"
 #include "messages/atoms.hpp"
@@ -73,9 +76,25 @@ io::view_server_options server_options(const node_context& ctx) {
   if (!o.token_file.empty())
     s.token = io::read_token(o.token_file);
   s.mounts = page_mounts(o.assets);
-  if (!ctx.trace.empty())
-    s.mounts.push_back(
-      {"/trace/", fs::absolute(ctx.trace).parent_path().string()});
+  // The node's trace so far, as Perfetto opens it and as written.
+  if (!ctx.trace.empty()) {
+    const std::string path = ctx.trace;
+    const auto sink = ctx.sink;
+    auto flushed = [path, sink] {
+      if (sink)
+        sink->flush();
+      return path;
+    };
+    s.routes.push_back({"/trace/perfetto.json", [flushed] {
+                          return io::to_perfetto(io::read_trace(flushed()));
+                        }});
+    s.routes.push_back({"/trace/trace.jsonl", [flushed] {
+                          std::ifstream in(flushed());
+                          std::ostringstream out;
+                          out << in.rdbuf();
+                          return out.str();
+                        }});
+  }
   s.queue_limit = std::max<std::size_t>(o.trace_lines, 64);
   s.record_path = o.record;
   return s;

@@ -520,6 +520,19 @@ private:
       return;
     }
     std::string path = target.substr(0, target.find('?'));
+    for (const auto& r : server_.o.routes)
+      if (r.path == path) {
+        std::string body;
+        try {
+          body = r.body();
+        } catch (const std::exception& e) {
+          reply(req, http::status::internal_server_error,
+                "text/plain; charset=utf-8", std::string(e.what()) + "\n");
+          return;
+        }
+        reply(req, http::status::ok, content_type_of(path), std::move(body));
+        return;
+      }
     if (path.find("..") != std::string::npos) {
       reply(req, http::status::bad_request, "text/plain; charset=utf-8",
             "no '..' in paths\n");

@@ -58,11 +58,20 @@ struct view_mount {
   std::string directory;
 };
 
+/// A page made when asked (GET of exactly `path`), on the server's thread:
+/// its body (the content type from the path's extension); a throw is
+/// answered 500 with its message.
+struct view_route {
+  std::string path;
+  std::function<std::string()> body;
+};
+
 struct view_server_options {
   std::string host = "127.0.0.1";
   uint16_t port = 0; ///< 0: a port the kernel chooses (port() says which)
   std::string name = "darwin";
   std::vector<view_mount> mounts; ///< "/" -> the page's directory, ...
+  std::vector<view_route> routes;
   /// What a subscription may hold back for a slow client (queue channels)
   /// and what the server holds for a channel nobody took yet.
   std::size_t queue_limit = 256;

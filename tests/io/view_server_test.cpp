@@ -211,6 +211,29 @@ TEST_CASE("the view serves its page over HTTP, refuses '..' and says what it "
   CHECK(server.stats().http_requests >= 3);
 }
 
+TEST_CASE("the view makes a routed page when asked, and says why it could "
+          "not",
+          "[view]") {
+  auto o = options();
+  int asked = 0;
+  o.routes.push_back({"/trace/perfetto.json", [&asked] {
+                        ++asked;
+                        return std::string("{\"traceEvents\":[]}");
+                      }});
+  o.routes.push_back({"/broken.json", []() -> std::string {
+                        throw std::runtime_error("the trace is unreadable");
+                      }});
+  io::foxglove_server server(o);
+  const auto ok = http_get(server.port(), "/trace/perfetto.json");
+  CHECK(ok.rfind("HTTP/1.1 200", 0) == 0);
+  CHECK(ok.find("application/json") != std::string::npos);
+  CHECK(ok.find("{\"traceEvents\":[]}") != std::string::npos);
+  CHECK(asked == 1);
+  const auto bad = http_get(server.port(), "/broken.json");
+  CHECK(bad.rfind("HTTP/1.1 500", 0) == 0);
+  CHECK(bad.find("the trace is unreadable") != std::string::npos);
+}
+
 TEST_CASE("with a token the view's page and WebSocket need it", "[view]") {
   auto o = options();
   o.token = "0123456789abcdef";

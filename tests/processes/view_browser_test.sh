@@ -38,6 +38,11 @@ node --experimental-websocket tests/web/view_page.mjs "http://$address/" \
 }
 need "PASS: the page ran the goal to done" "$tmp/page.log"
 need '"state": "done"' "$tmp/page.log"
+# The node's trace so far, as the page's Perfetto link serves it.
+node -e "fetch('http://$address/trace/perfetto.json').then((r) => r.json())
+  .then((j) => console.log('perfetto events', j.traceEvents.length))" \
+  >"$tmp/perfetto.log" 2>&1
+need "perfetto events [1-9]" "$tmp/perfetto.log"
 # The page's console told the goal's story.
 need "observer: asm comf done" "$tmp/page.log"
 # The messages the page listed are the node's trace's.

@@ -351,6 +351,13 @@ const traced = [];
 let traceDirty = false;
 const traceMax = Number(params.get('trace_lines') || 200);
 handlers['/darwin/trace'] = (r) => {
+  if ($('trace-link').hidden) {
+    // The node traces: its trace so far, for Perfetto (ui.perfetto.dev).
+    $('trace-link').href = '/trace/perfetto.json' + (token ? `?token=${encodeURIComponent(token)}` : '');
+    $('trace-link').download = 'darwin-trace.json';
+    $('trace-link').title = 'the trace so far as Chrome trace JSON: open it in ui.perfetto.dev';
+    $('trace-link').hidden = false;
+  }
   traced.push(r);
   if (traced.length > traceMax) traced.shift();
   traceDirty = true;
