@@ -5,6 +5,7 @@
 # shows the arm and the objects (tests/web/view_page.mjs).
 # Then the view's recording of that run plays in `darwin view --replay`.
 #   view_browser_test.sh DARWIN_EXECUTABLE [SCREENSHOT.png]
+# (VIEW_QUERY='?quality=high': the page as a GPU draws it, for docs/view.png.)
 set -euo pipefail
 darwin=$1
 cd "$(dirname "$0")/../.."
@@ -28,7 +29,7 @@ on_exit='[ -n "${node:-}" ] && kill -TERM "$node" 2>/dev/null'
   --wait </dev/null >"$tmp/node.log" 2>&1 &
 node=$!
 address=$(listen_address "live view on" "$tmp/node.log")
-node --experimental-websocket tests/web/view_page.mjs "http://$address/" \
+node --experimental-websocket tests/web/view_page.mjs "http://$address/${VIEW_QUERY:-}" \
   "asm comf" "$shot" >"$tmp/page.log" 2>&1 || {
   echo "FAIL: the page test failed:"
   sed 's/^/     /' "$tmp/page.log"
