@@ -419,7 +419,7 @@ private:
     turn_ = it->first;
     stamped m = std::move(it->second.front());
     it->second.pop_front();
-    forget(1);
+    // Still waiting (counted in held_) until its write is done.
     header_[0] = 0x01;
     for (int i = 0; i < 4; ++i)
       header_[1 + i] =
@@ -445,8 +445,10 @@ private:
         self->close();
         return;
       }
-      if (data)
+      if (data) {
+        self->forget(1);
         ++self->server_.sent;
+      }
       self->pump();
     });
   }

@@ -142,14 +142,15 @@ TEST_CASE("a view client that does not read holds back at most the newest "
     server.publish(log, i, payload);
   }
   // Every message is sent, overtaken (newest wins) or dropped (the queue's
-  // limit), or waits; what waits is bounded by one state and the queue.
+  // limit), or waits (also the one being written); what waits is bounded
+  // by one state, the queue and that one.
   REQUIRE(eventually([&] {
     auto s = server.stats();
     return s.sent + s.replaced + s.dropped + s.waiting == s.published;
   }));
   const auto s = server.stats();
   CHECK(s.published == 6000);
-  CHECK(s.waiting <= 1 + 16 + 2); // plus the frames being written
+  CHECK(s.waiting <= 1 + 16 + 1); // and the frame being written
   CHECK(s.replaced > 0);
   CHECK(s.dropped > 0);
   CHECK(s.sent < 3000);
