@@ -30,6 +30,7 @@ add_library(darwin_actors STATIC
   plan_messages.cpp
   view.cpp
   view_parts.cpp
+  view_goal.cpp
   view_scene.cpp
   view_schemas.cpp
   cli/console.cpp

@@ -390,20 +390,14 @@ private:
   void pump() {
     if (writing_ || !open_)
       return;
-    if (!control_.empty()) {
-      out_text_ = std::move(control_.front());
-      control_.pop_front();
-      ws_.text(true);
-      write(asio::buffer(out_text_), false);
-      return;
-    }
-    if (!replies_.empty()) {
-      out_text_ = std::move(replies_.front());
-      replies_.pop_front();
-      ws_.binary(true);
-      write(asio::buffer(out_text_), false);
-      return;
-    }
+    for (auto* q : {&control_, &replies_})
+      if (!q->empty()) {
+        out_text_ = std::move(q->front());
+        q->pop_front();
+        ws_.text(q == &control_); // replies are binary frames
+        write(asio::buffer(out_text_), false);
+        return;
+      }
     if (data_.empty())
       return;
     auto it = data_.upper_bound(turn_);
