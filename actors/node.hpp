@@ -17,6 +17,12 @@
 
 namespace darwin {
 
+/// CAF's scheduler and middleman set for request latency between nodes
+/// rather than CAF's defaults (docs/distribution.md has the measurement);
+/// a node's configuration starts from it, and its INI file or command line
+/// can still set each key (`--work-stealing.moderate-poll-attempts=500`).
+void tune_for_latency(caf::actor_system_config& cfg);
+
 /// darwin's options on top of CAF's (group "darwin" in INI files and on the
 /// command line as --darwin.NAME=VALUE), parsed into `values`; the option
 /// table in actors/node_config.cpp names each one once.

@@ -92,6 +92,29 @@ TEST_CASE("the command line wins over the deployment file",
   CHECK(cfg.values.max_restarts == 9);
 }
 
+TEST_CASE("a node starts with the scheduler set for latency, and its command "
+          "line or file can set CAF's defaults back",
+          "[actors][config]") {
+  const char* key = "work-stealing.moderate-poll-attempts";
+  const std::string single =
+    DARWIN_SOURCE_DIR "/config/deployments/single_node.ini";
+  node_config plain;
+  CHECK(load_config(plain, {}, single) == "");
+  CHECK(caf::get_or(plain, key, std::size_t{500}) == 0);
+  CHECK(caf::get_or(plain, "middleman.workers", std::size_t{3}) == 0);
+  node_config back;
+  CHECK(
+    load_config(back, {"--work-stealing.moderate-poll-attempts=500"}, single)
+    == "");
+  CHECK(caf::get_or(back, key, std::size_t{0}) == 500);
+  node_config file;
+  auto path = write_ini("[darwin]\nactors=[\"hubs\"]\n"
+                        "[work-stealing]\nmoderate-poll-attempts=7\n");
+  CHECK(load_config(file, {}, path) == "");
+  std::remove(path.c_str());
+  CHECK(caf::get_or(file, key, std::size_t{0}) == 7);
+}
+
 TEST_CASE("a value of the wrong type is an error, not silently dropped",
           "[actors][config]") {
   CHECK_THAT(load("[darwin]\nmax-restarts=\"five\"\n"),

@@ -1,30 +1,43 @@
 /// @file
 /// Request/response latency between darwin nodes, side by side in one run:
 /// in-process, across processes over loopback, and across processes over
-/// TLS (CAF's OpenSSL module, certificates from io::make_certificates);
-/// then the time from kill -9 of a node to its peer's notice.
+/// TLS (CAF's OpenSSL module, certificates from io::make_certificates),
+/// each with CAF's scheduler defaults and with darwin's (tune_for_latency);
+/// beside them the floors a request cannot beat on this machine: a TCP
+/// round trip between two processes, and the same with a hand-over to a
+/// second thread on each side (what one thread hop costs). Then the time
+/// from kill -9 of a node to its peer's notice, and an RGB-D frame grabbed
+/// across the link.
 ///
 /// The responder is a node's directory (its `ping`, answered with a
 /// service_info); the requester an event-based actor sending one request at
-/// a time. Each server is a child process forked before any actor system.
+/// a time. Every server and every client is a child process forked from
+/// this one, which starts no thread; the rounds alternate the profiles.
 ///
 ///   build/tests/bench/bench_nodes [round trips, default 20000]
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <future>
+#include <mutex>
 #include <signal.h>
 #include <string>
 #include <thread>
 #include <unistd.h>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 
 #include <caf/actor_system.hpp>
+#include <caf/defaults.hpp>
 #include <caf/event_based_actor.hpp>
 #include <caf/io/middleman.hpp>
 #include <caf/openssl/all.hpp>
@@ -40,13 +53,21 @@ namespace {
 using namespace darwin;
 using clock_type = std::chrono::steady_clock;
 
+// CAF's own defaults, or darwin's (a node_config starts from those).
+enum class profile { caf, darwin };
+
 struct bench_config : node_config {
-  bench_config(const std::string& tls_dir, const std::string& node) {
+  bench_config(const std::string& tls_dir, const std::string& node, profile p) {
     load<caf::io::middleman>();
     set("scheduler.max-threads", 2);
     set("middleman.heartbeat-interval",
         caf::timespan{std::chrono::milliseconds(500)});
     set("middleman.connection-timeout", caf::timespan{std::chrono::seconds(2)});
+    if (p == profile::caf) {
+      set("work-stealing.moderate-poll-attempts",
+          caf::defaults::work_stealing::moderate_poll_attempts);
+      set("middleman.workers", caf::defaults::middleman::workers);
+    }
     if (!tls_dir.empty()) {
       auto f = io::tls_files_in(tls_dir, node);
       openssl_cafile = f.ca;
@@ -64,11 +85,11 @@ node_context_ptr context(const std::string& node) {
 }
 
 // A child process serving a directory on `port` until it is killed.
-pid_t serve(uint16_t port, const std::string& tls_dir) {
+pid_t serve(uint16_t port, const std::string& tls_dir, profile p) {
   const pid_t pid = fork();
   if (pid != 0)
     return pid;
-  bench_config cfg{tls_dir, "server"};
+  bench_config cfg{tls_dir, "server", p};
   caf::actor_system sys{cfg};
   // The directory of a node with the simulated cell: its world renders the
   // RGB-D frames the client grabs across the link.
@@ -87,6 +108,102 @@ pid_t serve(uint16_t port, const std::string& tls_dir) {
   for (;;)
     pause();
 }
+
+// -- floors: the same round trip without CAF ---------------------------------
+
+// Hands a token to a second thread and waits for it to come back: two
+// wake-ups through a condition variable, as an enqueue to a sleeping
+// worker and its answer cost.
+class hand_over {
+public:
+  hand_over()
+    : thread_([this] {
+      std::unique_lock<std::mutex> g{m_};
+      for (;;) {
+        cv_.wait(g, [&] { return state_ != 0; });
+        if (state_ < 0)
+          return;
+        state_ = 0;
+        cv_.notify_all();
+      }
+    }) {}
+  void once() {
+    std::unique_lock<std::mutex> g{m_};
+    state_ = 1;
+    cv_.notify_all();
+    cv_.wait(g, [&] { return state_ == 0; });
+  }
+  ~hand_over() {
+    {
+      std::lock_guard<std::mutex> g{m_};
+      state_ = -1;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+
+private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  int state_ = 0;
+  std::thread thread_;
+};
+
+// A 64-byte request and its 64-byte answer over TCP on loopback (Nagle
+// off, blocking sockets) between this process's child and a grandchild
+// echoing it; with `hops`, each side hands every message over to a second
+// thread first. Returns the round trips in us.
+std::vector<double> tcp_floor(uint16_t port, int hops, int n) {
+  const int one = 1;
+  const int ls = socket(AF_INET, SOCK_STREAM, 0);
+  setsockopt(ls, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (bind(ls, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0
+      || listen(ls, 1) != 0) {
+    std::fprintf(stderr, "floor: cannot listen on %u\n", port);
+    std::exit(1);
+  }
+  char buf[64] = {};
+  const pid_t echo = fork();
+  if (echo == 0) {
+    const int c = accept(ls, nullptr, nullptr);
+    setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    hand_over h;
+    while (recv(c, buf, sizeof buf, MSG_WAITALL) == sizeof buf) {
+      for (int k = 0; k < hops; ++k)
+        h.once();
+      send(c, buf, sizeof buf, 0);
+    }
+    _exit(0);
+  }
+  close(ls);
+  const int s = socket(AF_INET, SOCK_STREAM, 0);
+  connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  setsockopt(s, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  std::vector<double> us;
+  {
+    hand_over h;
+    for (int i = 0; i < n; ++i) {
+      const auto t0 = clock_type::now();
+      for (int k = 0; k < hops; ++k)
+        h.once();
+      send(s, buf, sizeof buf, 0);
+      if (recv(s, buf, sizeof buf, MSG_WAITALL) != sizeof buf)
+        break;
+      us.push_back(
+        std::chrono::duration<double, std::micro>(clock_type::now() - t0)
+          .count());
+    }
+  }
+  close(s);
+  waitpid(echo, nullptr, 0);
+  return us;
+}
+
+// -- CAF ---------------------------------------------------------------------
 
 struct pinger_state {
   int left = 0;
@@ -163,6 +280,159 @@ directory_actor connect_retrying(Connect connect) {
   std::exit(1);
 }
 
+using series = std::vector<std::vector<double>>;
+
+// Runs `measure` in a child process and returns what it measured, sent
+// back through a pipe (this process starts no thread: every actor system
+// and every floor lives in a child).
+template <class Measure>
+series in_child(Measure measure) {
+  int fds[2];
+  if (pipe(fds) != 0) {
+    std::perror("pipe");
+    std::exit(1);
+  }
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    for (const auto& xs : measure()) {
+      const uint64_t n = xs.size();
+      if (write(fds[1], &n, sizeof n) != sizeof n
+          || write(fds[1], xs.data(), n * sizeof(double))
+               != static_cast<ssize_t>(n * sizeof(double)))
+        _exit(1);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  auto read_all = [&](void* to, std::size_t bytes) {
+    auto* p = static_cast<char*>(to);
+    while (bytes > 0) {
+      const ssize_t k = read(fds[0], p, bytes);
+      if (k <= 0)
+        return false;
+      p += k;
+      bytes -= static_cast<std::size_t>(k);
+    }
+    return true;
+  };
+  series out;
+  uint64_t n = 0;
+  while (read_all(&n, sizeof n)) {
+    std::vector<double> xs(n);
+    if (!read_all(xs.data(), n * sizeof(double)))
+      break;
+    out.push_back(std::move(xs));
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "a measuring child failed\n");
+    std::exit(1);
+  }
+  return out;
+}
+
+struct ports {
+  uint16_t plain, tls;
+};
+
+// One client process: `n` pings each to a directory in this process, to
+// the plain server and to the TLS server, after 1000 of each to warm up.
+series ping_round(const std::string& tls_dir, profile p, ports to, int n) {
+  bench_config cfg{tls_dir, "client", p};
+  caf::actor_system sys{cfg};
+  auto local = spawn_directory(sys, context("client"));
+  auto remote = connect_retrying([&] {
+    return sys.middleman().remote_actor<directory_actor>("127.0.0.1", to.plain);
+  });
+  auto secure = connect_retrying([&] {
+    return caf::openssl::remote_actor<directory_actor>(sys, "127.0.0.1",
+                                                       to.tls);
+  });
+  for (const auto& d : {local, remote, secure})
+    ping_many(sys, d, 1000);
+  series out;
+  for (const auto& d : {local, remote, secure})
+    out.push_back(ping_many(sys, d, n));
+  caf::anon_send_exit(local, caf::exit_reason::user_shutdown);
+  return out;
+}
+
+// An RGB-D frame (640x480 colour + depth, rendered by the world) grabbed
+// from a world in this process and from the server's, across the link;
+// then kill -9 of the server and the time until its down message here.
+// Returns {in-process ms, cross-process ms, {bytes}, {notice ms}}.
+series frames_and_notice(const std::string& tls_dir, ports to, pid_t server) {
+  bench_config cfg{tls_dir, "client", profile::darwin};
+  caf::actor_system sys{cfg};
+  auto remote = connect_retrying([&] {
+    return sys.middleman().remote_actor<directory_actor>("127.0.0.1", to.plain);
+  });
+  auto wctx = std::make_shared<node_context>();
+  wctx->node = "client-cell";
+  wctx->actors = {"world"};
+  auto cell = start_node(sys, wctx, {"world"});
+  auto world_of = [&](const directory_actor& d) {
+    world_actor w;
+    for (int k = 0; k < 200 && !w; ++k) {
+      caf::scoped_actor s{sys};
+      s->request(d, std::chrono::seconds(10), lookup_atom::value,
+                 std::string{"world"})
+        .receive([&](caf::actor& a) { w = caf::actor_cast<world_actor>(a); },
+                 [](caf::error&) {});
+      if (!w)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return w;
+  };
+  std::size_t bytes = 0;
+  auto grab_ms = [&](const world_actor& w, int frames) {
+    caf::scoped_actor s{sys};
+    std::vector<double> ms;
+    for (int k = 0; k < frames; ++k) {
+      const auto t0 = clock_type::now();
+      s->request(w, std::chrono::seconds(30), grab_atom::value)
+        .receive(
+          [&](rgbd_image& img) {
+            bytes = img.colour_bgr.size() + img.depth.size() * 2;
+          },
+          [](caf::error& e) {
+            std::fprintf(stderr, "grab: %s\n", describe(e).c_str());
+          });
+      ms.push_back(
+        std::chrono::duration<double, std::milli>(clock_type::now() - t0)
+          .count());
+    }
+    return ms;
+  };
+  auto local_world = world_of(cell.directory);
+  auto remote_world = world_of(remote);
+  grab_ms(local_world, 3);
+  grab_ms(remote_world, 3);
+  series out;
+  out.push_back(grab_ms(local_world, 30));
+  out.push_back(grab_ms(remote_world, 30));
+  out.push_back({static_cast<double>(bytes)});
+  caf::anon_send_exit(cell.root, caf::exit_reason::user_shutdown);
+  caf::scoped_actor self{sys};
+  self->monitor(remote);
+  const auto t0 = clock_type::now();
+  kill(server, SIGKILL);
+  double notice_ms = -1;
+  self->receive([&](caf::down_msg&) {
+    notice_ms =
+      std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+  });
+  out.push_back({notice_ms});
+  return out;
+}
+
+void append(std::vector<double>& to, const std::vector<double>& xs) {
+  to.insert(to.end(), xs.begin(), xs.end());
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -172,127 +442,80 @@ int main(int argc, char** argv) {
                          .string();
   io::make_certificates(tls_dir,
                         {{"server", "127.0.0.1"}, {"client", "127.0.0.1"}});
-  const uint16_t plain_port = static_cast<uint16_t>(21000 + getpid() % 1000);
-  const uint16_t tls_port = static_cast<uint16_t>(plain_port + 1000);
-  // Fork the servers before this process starts any thread.
-  const pid_t plain = serve(plain_port, "");
-  const pid_t tls = serve(tls_port, tls_dir);
-  std::vector<row> rows;
-  std::vector<row> frames;
-  std::size_t frame_bytes = 0;
-  double notice_ms = -1;
-  {
-    bench_config cfg{tls_dir, "client"};
-    caf::actor_system sys{cfg};
-    auto local = spawn_directory(sys, context("client"));
-    auto remote = connect_retrying([&] {
-      return sys.middleman().remote_actor<directory_actor>("127.0.0.1",
-                                                           plain_port);
+  const auto base = static_cast<uint16_t>(21000 + getpid() % 1000);
+  const ports caf_ports{base, static_cast<uint16_t>(base + 1000)};
+  const ports darwin_ports{static_cast<uint16_t>(base + 1),
+                           static_cast<uint16_t>(base + 1001)};
+  const std::vector<pid_t> servers{
+    serve(caf_ports.plain, "", profile::caf),
+    serve(caf_ports.tls, tls_dir, profile::caf),
+    serve(darwin_ports.plain, "", profile::darwin),
+    serve(darwin_ports.tls, tls_dir, profile::darwin)};
+  // Two rounds, the profiles and the floors in turn.
+  series caf(3), darwin(3), floor(2);
+  for (int round = 0; round < 2; ++round) {
+    auto a = in_child(
+      [&] { return ping_round(tls_dir, profile::caf, caf_ports, n / 2); });
+    auto b = in_child([&] {
+      return ping_round(tls_dir, profile::darwin, darwin_ports, n / 2);
     });
-    auto secure = connect_retrying([&] {
-      return caf::openssl::remote_actor<directory_actor>(sys, "127.0.0.1",
-                                                         tls_port);
-    });
-    // Warm up, then measure each side by side, twice, interleaved.
-    ping_many(sys, local, 1000);
-    ping_many(sys, remote, 1000);
-    ping_many(sys, secure, 1000);
-    std::vector<double> in, cross, over_tls;
-    for (int round = 0; round < 2; ++round) {
-      auto a = ping_many(sys, local, n / 2);
-      auto b = ping_many(sys, remote, n / 2);
-      auto c = ping_many(sys, secure, n / 2);
-      in.insert(in.end(), a.begin(), a.end());
-      cross.insert(cross.end(), b.begin(), b.end());
-      over_tls.insert(over_tls.end(), c.begin(), c.end());
+    for (std::size_t k = 0; k < 3; ++k) {
+      append(caf[k], a.at(k));
+      append(darwin[k], b.at(k));
     }
-    // An RGB-D frame (640x480 colour + depth, rendered by the world) grabbed
-    // from a world in this process and from the server's, across the link.
-    auto wctx = std::make_shared<node_context>();
-    wctx->node = "client-cell";
-    wctx->actors = {"world"};
-    auto cell = start_node(sys, wctx, {"world"});
-    auto world_of = [&](const directory_actor& d) {
-      world_actor w;
-      for (int k = 0; k < 200 && !w; ++k) {
-        caf::scoped_actor s{sys};
-        s->request(d, std::chrono::seconds(10), lookup_atom::value,
-                   std::string{"world"})
-          .receive([&](caf::actor& a) { w = caf::actor_cast<world_actor>(a); },
-                   [](caf::error&) {});
-        if (!w)
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      return w;
-    };
-    auto grab_ms = [&](const world_actor& w, int frames, std::size_t& bytes) {
-      caf::scoped_actor s{sys};
-      std::vector<double> ms;
-      for (int k = 0; k < frames; ++k) {
-        const auto t0 = clock_type::now();
-        s->request(w, std::chrono::seconds(30), grab_atom::value)
-          .receive(
-            [&](rgbd_image& img) {
-              bytes = img.colour_bgr.size() + img.depth.size() * 2;
-            },
-            [](caf::error& e) {
-              std::fprintf(stderr, "grab: %s\n", describe(e).c_str());
-            });
-        ms.push_back(
-          std::chrono::duration<double, std::milli>(clock_type::now() - t0)
-            .count());
-      }
-      return ms;
-    };
-    std::size_t bytes = 0;
-    auto local_world = world_of(cell.directory);
-    auto remote_world = world_of(remote);
-    grab_ms(local_world, 3, bytes);
-    grab_ms(remote_world, 3, bytes);
-    auto g_in =
-      summary("RGB-D frame, in-process", grab_ms(local_world, 30, bytes));
-    auto g_cross =
-      summary("RGB-D frame, cross-process", grab_ms(remote_world, 30, bytes));
-    caf::anon_send_exit(cell.root, caf::exit_reason::user_shutdown);
-    frames = {g_in, g_cross};
-    frame_bytes = bytes;
-    rows.push_back(summary("in-process", in));
-    rows.push_back(summary("cross-process, loopback", cross));
-    rows.push_back(summary("cross-process, loopback, TLS", over_tls));
-    // kill -9 of the plain server: how long until its peer hears.
-    caf::scoped_actor self{sys};
-    self->monitor(remote);
-    const auto t0 = clock_type::now();
-    kill(plain, SIGKILL);
-    self->receive([&](caf::down_msg&) {
-      notice_ms =
-        std::chrono::duration<double, std::milli>(clock_type::now() - t0)
-          .count();
-    });
-    caf::anon_send_exit(local, caf::exit_reason::user_shutdown);
+    for (int hops = 0; hops < 2; ++hops) {
+      const auto port = static_cast<uint16_t>(base + 2 + round * 2 + hops);
+      append(
+        floor[static_cast<std::size_t>(hops)],
+        in_child([&] { return series{tcp_floor(port, hops, n / 2)}; }).at(0));
+    }
   }
-  kill(tls, SIGKILL);
-  waitpid(plain, nullptr, 0);
-  waitpid(tls, nullptr, 0);
+  auto extra = in_child(
+    [&] { return frames_and_notice(tls_dir, darwin_ports, servers[2]); });
+  for (pid_t pid : servers) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
   std::filesystem::remove_all(tls_dir);
   std::printf("request/response (ping -> service_info), %d round trips "
-              "each, one at a time:\n",
+              "each, one at a time, two rounds in turn:\n",
               n);
-  std::printf("  %-30s %10s %10s %10s %8s\n", "", "median us", "p95 us",
-              "mean us", "x in-proc");
-  for (const auto& r : rows)
-    std::printf("  %-30s %10.1f %10.1f %10.1f %8.1f\n", r.what, r.median, r.p95,
-                r.mean, r.median / rows[0].median);
-  std::printf("  TLS / plain (median): %.2f\n",
-              rows[2].median / rows[1].median);
-  std::printf("kill -9 of the peer -> down message here: %.2f ms\n", notice_ms);
+  std::printf("  %-36s %10s %10s %10s\n", "", "median us", "p95 us", "mean us");
+  auto line = [](const char* what, const std::vector<double>& xs) {
+    auto r = summary(what, xs);
+    std::printf("  %-36s %10.1f %10.1f %10.1f\n", r.what, r.median, r.p95,
+                r.mean);
+    return r.median;
+  };
+  const double wire = line("TCP, two processes (the floor)", floor[0]);
+  const double hop = line("TCP + a thread hand-over each side", floor[1]);
+  const char* names[] = {"in-process", "cross-process, loopback",
+                         "cross-process, loopback, TLS"};
+  std::vector<double> m_caf, m_darwin;
+  for (std::size_t k = 0; k < 3; ++k) {
+    m_caf.push_back(
+      line((std::string{names[k]} + ", CAF defaults").c_str(), caf[k]));
+    m_darwin.push_back(
+      line((std::string{names[k]} + ", darwin").c_str(), darwin[k]));
+  }
+  std::printf("  a hand-over each side adds %.1f us to the floor; darwin's "
+              "cross-process request is %.1f hand-over pairs above it\n",
+              hop - wire, (m_darwin[1] - wire) / (hop - wire));
+  std::printf("  darwin / CAF defaults (median): plain %.2f, TLS %.2f\n",
+              m_darwin[1] / m_caf[1], m_darwin[2] / m_caf[2]);
+  std::printf("  TLS / plain (median): CAF defaults %.2f, darwin %.2f\n",
+              m_caf[2] / m_caf[1], m_darwin[2] / m_darwin[1]);
+  std::printf("kill -9 of the peer -> down message here: %.2f ms\n",
+              extra.at(3).at(0));
   std::printf("an RGB-D frame (%.2f MB, rendered by the world service), 30 "
               "grabs each:\n",
-              static_cast<double>(frame_bytes) / 1e6);
-  for (const auto& r : frames)
+              extra.at(2).at(0) / 1e6);
+  auto g_in = summary("RGB-D frame, in-process", extra.at(0));
+  auto g_cross = summary("RGB-D frame, cross-process", extra.at(1));
+  for (const auto& r : {g_in, g_cross})
     std::printf("  %-30s %8.2f ms median %8.2f ms p95\n", r.what, r.median,
                 r.p95);
   std::printf("  the link adds %.2f ms per frame (median)\n",
-              frames[1].median - frames[0].median);
+              g_cross.median - g_in.median);
   return 0;
 }
