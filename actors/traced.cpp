@@ -19,32 +19,48 @@ namespace darwin {
 
 namespace {
 
-// Names by type, atom and node, interned once per thread: the hot path
-// looks them up without a lock (io::trace_interned never frees).
+// The key of a message's first element's type: an atom by its value (a
+// message type of its own in darwin), a type CAF numbers by that number,
+// any other by its std::type_info.
+uint64_t type_key(const caf::type_erased_tuple& xs,
+                  const caf::rtti_pair& rtti) {
+  constexpr uint64_t atom_bit = uint64_t{1} << 63;
+  if (rtti.first == caf::type_nr<caf::atom_value>::value)
+    return static_cast<uint64_t>(xs.get_as<caf::atom_value>(0)) | atom_bit;
+  if (rtti.second != nullptr)
+    return reinterpret_cast<uintptr_t>(rtti.second);
+  return rtti.first;
+}
+
+// Names by type key, interned once per thread (io::trace_interned never
+// frees); the actor's own cache in front of it.
 const std::string* type_of(const caf::local_actor& self,
-                           const caf::type_erased_tuple& xs) {
-  thread_local std::unordered_map<uint64_t, const std::string*> atoms;
-  thread_local std::unordered_map<const void*, const std::string*> types;
-  thread_local std::unordered_map<uint16_t, const std::string*> builtin;
+                           const caf::type_erased_tuple& xs,
+                           trace_type_cache& cache) {
   if (xs.size() == 0) {
     static const std::string* empty = io::trace_interned("()");
     return empty;
   }
-  auto rtti = xs.type(0);
-  if (rtti.first == caf::type_nr<caf::atom_value>::value) {
-    const auto a = static_cast<uint64_t>(xs.get_as<caf::atom_value>(0));
-    auto& hit = atoms[a];
-    if (hit == nullptr)
-      hit = io::trace_interned(xs.stringify(0)); // 'ping'
-    return hit;
-  }
-  auto& hit = rtti.second != nullptr ? types[rtti.second] : builtin[rtti.first];
+  const auto rtti = xs.type(0);
+  const uint64_t key = type_key(xs, rtti);
+  for (std::size_t k = 0; k < trace_type_cache::size; ++k)
+    if (cache.keys[k] == key && cache.names[k] != nullptr)
+      return cache.names[k];
+  thread_local std::unordered_map<uint64_t, const std::string*> names;
+  auto& hit = names[key];
   if (hit == nullptr) {
-    const auto& name = self.home_system().types().portable_name(rtti);
-    hit = io::trace_interned(!name.empty()            ? name
-                             : rtti.second != nullptr ? rtti.second->name()
-                                                      : "?");
+    if (rtti.first == caf::type_nr<caf::atom_value>::value) {
+      hit = io::trace_interned(xs.stringify(0)); // 'ping'
+    } else {
+      const auto& name = self.home_system().types().portable_name(rtti);
+      hit = io::trace_interned(!name.empty()            ? name
+                               : rtti.second != nullptr ? rtti.second->name()
+                                                        : "?");
+    }
   }
+  const std::size_t slot = cache.next++ % trace_type_cache::size;
+  cache.keys[slot] = key;
+  cache.names[slot] = hit;
   return hit;
 }
 
@@ -80,7 +96,8 @@ void content_of(const caf::type_erased_tuple& xs, io::plain_trace_record& r) {
 } // namespace
 
 void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
-                           const caf::mailbox_element& x, bool content) {
+                           const caf::mailbox_element& x, bool content,
+                           trace_type_cache& cache) {
   // The world's own control periods (one message each while the arm
   // moves) are not the system's traffic: the trajectory's request is.
   if (x.content().match_elements<period_atom>())
@@ -90,11 +107,13 @@ void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
   r.receiver_id = self.id();
   if (x.sender) {
     r.sender_id = x.sender->id();
-    if (x.sender->node() != self.node())
+    // By reference: local_actor::node() returns a copy (two atomic
+    // operations on its count), the control block its own.
+    if (x.sender->node() != self.ctrl()->node())
       r.sender_node = node_of(x.sender->node());
   }
   const auto& xs = x.content();
-  r.type = type_of(self, xs);
+  r.type = type_of(self, xs, cache);
   if (content)
     content_of(xs, r);
   // (requester node, requester id, request number) joins both sides.

@@ -18,10 +18,20 @@
 
 namespace darwin {
 
+/// The names of the message types an actor received last, so that the
+/// hot path finds them without a hash lookup (an actor handles a few).
+struct trace_type_cache {
+  static constexpr std::size_t size = 4;
+  uint64_t keys[size] = {};
+  const std::string* names[size] = {};
+  std::size_t next = 0;
+};
+
 /// Captures one mailbox element for the sink (defined in traced.cpp);
 /// its content too if `content` (darwin.trace-content).
 void trace_mailbox_element(io::trace_sink& sink, const caf::local_actor& self,
-                           const caf::mailbox_element& x, bool content);
+                           const caf::mailbox_element& x, bool content,
+                           trace_type_cache& cache);
 
 /// Records a supervisor event (restart, escalation) on `self`'s track.
 void trace_event(const node_context& ctx, const caf::local_actor& self,
@@ -66,12 +76,13 @@ public:
 
   caf::invoke_message_result consume(caf::mailbox_element& x) override {
     if (ctx_->sink)
-      trace_mailbox_element(*ctx_->sink, *this, x, ctx_->trace_content);
+      trace_mailbox_element(*ctx_->sink, *this, x, ctx_->trace_content, types_);
     return super::consume(x);
   }
 
 private:
   node_context_ptr ctx_;
+  trace_type_cache types_;
   std::map<std::string, caf::actor_addr> found_;
   std::string name_;
   init_fn init_;

@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <unistd.h>
 #include <unordered_set>
 
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 namespace darwin::io {
 
@@ -26,9 +28,10 @@ const std::string* trace_interned(std::string_view s) {
 }
 
 trace_sink::trace_sink(const std::string& path, std::string node,
-                       std::size_t capacity)
+                       std::size_t capacity, int writer_nice)
   : path_(path)
-  , node_(std::move(node)) {
+  , node_(std::move(node))
+  , writer_nice_(writer_nice) {
   out_.open(path, std::ios::out | std::ios::trunc);
   if (!out_)
     throw std::runtime_error("cannot open trace file '" + path
@@ -217,6 +220,12 @@ void trace_sink::set_tap(tap_fn tap) {
 
 void trace_sink::run() {
   using namespace std::chrono_literals;
+  // The writer yields to the actors: on a busy machine the actors' threads
+  // run first and the ring takes up the difference (bench_trace: the
+  // writer at the actors' priority cost a traced round trip 0.3 us more).
+  // Failure leaves it at the normal priority.
+  if (writer_nice_ != 0)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), writer_nice_);
   std::string text;
   for (;;) {
     while (drain(text)) {

@@ -65,11 +65,16 @@ struct plain_trace_record {
 /// allocates, locks or touches the disk. A full ring drops (counted).
 class trace_sink {
 public:
+  /// The writer thread's nice value: the lowest share of a busy core, so
+  /// that it never takes a core from the actors (bench_trace).
+  static constexpr int default_nice = 19;
+
   /// Opens (truncates) `path`; throws std::runtime_error naming the path if
   /// it cannot be opened. `capacity` (rounded up to a power of two; 0: none)
-  /// bounds the records not yet written: beyond it they are dropped.
+  /// bounds the records not yet written: beyond it they are dropped. The
+  /// writer thread runs at `writer_nice` (0: the actors' own priority).
   trace_sink(const std::string& path, std::string node,
-             std::size_t capacity = 1 << 15);
+             std::size_t capacity = 1 << 15, int writer_nice = default_nice);
   ~trace_sink();
 
   trace_sink(const trace_sink&) = delete;
@@ -111,7 +116,7 @@ public:
   static int64_t now_ns();
 
 private:
-  struct slot {
+  struct alignas(64) slot {
     std::atomic<uint64_t> seq{0};
     plain_trace_record r;
   };
@@ -124,6 +129,7 @@ private:
 
   std::string path_;
   std::string node_;
+  int writer_nice_ = default_nice;
   std::ofstream out_;
 
   std::unique_ptr<slot[]> ring_;

@@ -5,6 +5,12 @@
 /// content too, traced:2 type, ids and times only (darwin.trace-content).
 ///
 ///   bash .ci/setup bench   (or build-bench/tests/bench/bench_trace)
+///
+/// The round trips move with the machine's speed by more than tracing
+/// costs: compare them interleaved, e.g.
+///   bench_trace --benchmark_filter=BM_round_trip --benchmark_repetitions=12
+///     --benchmark_enable_random_interleaving=true
+///     --benchmark_report_aggregates_only=true
 
 #include <future>
 #include <string>
@@ -51,7 +57,8 @@ std::string sink_path() {
 
 // Two messages are processed per round trip: the request and the response.
 void BM_round_trip(benchmark::State& bench) {
-  // 0: off, 1: on, 2: on without content (darwin.trace-content=false).
+  // 0: off, 1: on, 2: on without content (darwin.trace-content=false),
+  // 3: on with the writer at the actors' priority (before it was lowered).
   const bool traced = bench.range(0) != 0;
   constexpr int round_trips = 20000;
   node_config cfg;
@@ -59,7 +66,9 @@ void BM_round_trip(benchmark::State& bench) {
   caf::actor_system sys{cfg};
   auto ctx = std::make_shared<node_context>();
   if (traced)
-    ctx->sink = std::make_shared<io::trace_sink>(sink_path(), "bench");
+    ctx->sink = std::make_shared<io::trace_sink>(
+      sink_path(), "bench", std::size_t{1} << 15,
+      bench.range(0) == 3 ? 0 : io::trace_sink::default_nice);
   ctx->trace_content = bench.range(0) != 2;
   auto echo = sys.spawn<echo_impl>(
     ctx, std::string{"echo"}, echo_impl::init_fn{[](echo_impl*) {
@@ -94,6 +103,7 @@ BENCHMARK(BM_round_trip)
   ->Arg(0)
   ->Arg(1)
   ->Arg(2)
+  ->Arg(3)
   ->ArgName("traced")
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
@@ -152,9 +162,10 @@ void BM_trace_message(benchmark::State& bench) {
   auto* me = caf::actor_cast<caf::abstract_actor*>(self->ctrl()->get());
   auto x = caf::make_mailbox_element(self->ctrl(), caf::make_message_id(), {},
                                      pmp_request{});
+  trace_type_cache cache;
   for (auto _ : bench)
     trace_mailbox_element(sink, *static_cast<caf::local_actor*>(me), *x,
-                          content);
+                          content, cache);
   bench.counters["dropped"] = static_cast<double>(sink.dropped());
   sink.flush();
   std::remove(sink_path().c_str());
