@@ -325,20 +325,76 @@ void body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,
 // -- the neural body model
 // -----------------------------------------------------------
 
+// The network in single precision for the PMP's hot loop: the same layers,
+// with Eigen's vectorised float tanh (its double tanh is the scalar libm
+// one, a third of a reach's time) and twice the lanes per product. The
+// normalisation at both ends stays in double; positions differ from the
+// double network's by about 1e-7 of the workspace (tests/neural/pmp_test).
 struct mlp_body_model::impl {
-  mlp::workspace ws;
-  Eigen::VectorXd y;
+  std::vector<Eigen::MatrixXf> W;
+  std::vector<Eigen::VectorXf> b;
+  Eigen::VectorXd in_mean, in_inv_scale, out_mean, out_scale;
+  Eigen::MatrixXf gt_last; ///< (diag(out_scale) W[L-1])^T: constant
+  std::vector<Eigen::VectorXf> a;
+  /// gt[l]: sizes[l] x outputs, the transposed Jacobian of the outputs
+  /// by layer l's activations: each output's column contiguous, so the
+  /// backward products are dot products along W's columns.
+  std::vector<Eigen::MatrixXf> gt;
+
+  explicit impl(const mlp& net)
+    : in_mean(net.in_mean)
+    , in_inv_scale(net.in_scale.cwiseInverse())
+    , out_mean(net.out_mean)
+    , out_scale(net.out_scale) {
+    const auto L = net.W.size();
+    for (std::size_t l = 0; l < L; ++l) {
+      W.push_back(net.W[l].cast<float>());
+      b.push_back(net.b[l].cast<float>());
+    }
+    gt_last = (out_scale.asDiagonal() * net.W[L - 1]).transpose().cast<float>();
+    a.resize(L + 1);
+    gt.resize(L);
+    a[0].resize(net.inputs());
+    for (std::size_t l = 0; l < L; ++l) {
+      a[l + 1].resize(net.W[l].rows());
+      gt[l].resize(net.W[l].cols(), net.outputs());
+    }
+  }
+
+  void forward(const Eigen::Ref<const Eigen::VectorXd>& q,
+               Eigen::Ref<Eigen::Vector3d> x) {
+    a[0] = (q - in_mean).cwiseProduct(in_inv_scale).cast<float>();
+    const auto last = W.size() - 1;
+    for (std::size_t l = 0; l < W.size(); ++l) {
+      a[l + 1].noalias() = W[l] * a[l];
+      a[l + 1] += b[l];
+      if (l != last)
+        a[l + 1] = a[l + 1].array().tanh();
+    }
+    x = out_mean + out_scale.cwiseProduct(a.back().cast<double>());
+  }
+
+  // Backward from the output, as mlp::jacobian.
+  void jacobian(Eigen::Ref<Eigen::MatrixXd> J) {
+    const auto L = W.size();
+    gt[L - 1] = gt_last;
+    for (std::size_t l = L - 1; l-- > 0;) {
+      gt[l + 1].array().colwise() *= 1.0f - a[l + 1].array().square();
+      for (Eigen::Index r = 0; r < gt[l].cols(); ++r)
+        gt[l].col(r).noalias() = W[l].transpose() * gt[l + 1].col(r);
+    }
+    J.noalias() =
+      (in_inv_scale.asDiagonal() * gt[0].cast<double>()).transpose();
+  }
 };
 
 mlp_body_model::mlp_body_model(const mlp& net)
-  : net_(net)
-  , impl_(std::make_shared<impl>()) {
+  : net_(net) {
   if (net.outputs() != 3)
     throw std::invalid_argument("mlp_body_model: the network has "
                                 + std::to_string(net.outputs())
                                 + " outputs, a position needs 3");
-  impl_->ws = net.make_workspace();
-  impl_->y.resize(3);
+  impl_ = std::make_shared<impl>(net);
 }
 
 int mlp_body_model::dof() const {
@@ -348,15 +404,13 @@ int mlp_body_model::dof() const {
 void mlp_body_model::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
                               Eigen::Ref<Eigen::Vector3d> x,
                               Eigen::Ref<Eigen::MatrixXd> J) {
-  net_.forward(q, impl_->ws, impl_->y);
-  x = impl_->y;
-  net_.jacobian(impl_->ws, J);
+  impl_->forward(q, x);
+  impl_->jacobian(J);
 }
 
 void mlp_body_model::position(const Eigen::Ref<const Eigen::VectorXd>& q,
                               Eigen::Ref<Eigen::Vector3d> x) {
-  net_.forward(q, impl_->ws, impl_->y);
-  x = impl_->y;
+  impl_->forward(q, x);
 }
 
 std::vector<Eigen::Vector3d> push_stroke(const Eigen::Vector3d& start,

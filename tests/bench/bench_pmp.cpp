@@ -3,7 +3,10 @@
 /// reachable targets of the task workspace (tip positions of random joint
 /// configurations inside the sample ranges), every reach from the rest
 /// posture; side by side in one run:
-///   - neural PMP: the loop on the learnt body schema (the shipped model);
+///   - neural PMP: the loop on the learnt body schema (the shipped model,
+///     through mlp_body_model: single precision);
+///   - neural PMP in double: the same network through mlp's own double
+///     forward pass and Jacobian (what mlp_body_model did before);
 ///   - URDF PMP: the same loop on the exact URDF Jacobian;
 ///   - KDL LMA: ChainIkSolverPos_LMA, position only (if KDL was found).
 /// Reported: success within 1 mm in the model's own frame, the true (URDF)
@@ -25,11 +28,40 @@
 #include "io/robot/reach_evaluation.hpp"
 #include "io/robot/robot_config.hpp"
 #include "io/robot/synergy.hpp"
+#include "neural/mlp/mlp.hpp"
 #include "neural/pmp/pmp.hpp"
 
 using namespace darwin;
 
 namespace {
+
+// The network in double precision, through mlp's own forward pass and
+// Jacobian: the body model the PMP used before its single-precision one.
+class double_mlp_model : public neural::body_model {
+public:
+  explicit double_mlp_model(const neural::mlp& net)
+    : net_(net)
+    , ws_(net.make_workspace())
+    , y_(3) {}
+  int dof() const override { return net_.inputs(); }
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::Vector3d> x,
+                Eigen::Ref<Eigen::MatrixXd> J) override {
+    net_.forward(q, ws_, y_);
+    x = y_;
+    net_.jacobian(ws_, J);
+  }
+  void position(const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::Vector3d> x) override {
+    net_.forward(q, ws_, y_);
+    x = y_;
+  }
+
+private:
+  const neural::mlp& net_;
+  neural::mlp::workspace ws_;
+  Eigen::VectorXd y_;
+};
 
 #ifdef DARWIN_BENCH_KDL
 // Runs bench_kdl on the same targets and reads back its joints and times.
@@ -99,6 +131,9 @@ int main(int argc, char** argv) {
     io::urdf_body_model exact{robot.chain};
     rows.emplace_back("neural PMP", io::summarise(io::run_reaches(
                                       robot, neural_model, targets)));
+    double_mlp_model in_double{net};
+    rows.emplace_back("neural PMP, double", io::summarise(io::run_reaches(
+                                              robot, in_double, targets)));
     rows.emplace_back("URDF PMP (same loop)",
                       io::summarise(io::run_reaches(robot, exact, targets)));
 #ifdef DARWIN_BENCH_KDL

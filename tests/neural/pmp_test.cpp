@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "neural/mlp/mlp.hpp"
 #include "neural/pmp/pmp.hpp"
 
 using namespace darwin::neural;
@@ -170,4 +171,39 @@ TEST_CASE("a push is four reaches through its stroke, joined, it stops at "
   CHECK_FALSE(r.success);
   CHECK(stopped == 1);
   CHECK(r.trajectory.size() == 2 * (static_cast<std::size_t>(p.steps) + 1));
+}
+
+TEST_CASE("the PMP's single-precision body model agrees with its network",
+          "[neural][pmp]") {
+  // The iCub's shape: 7 joints, two hidden layers of 96, with the
+  // normalisation of a workspace about a metre across.
+  mlp net{{7, 96, 96, 3}};
+  net.init_random(7);
+  net.in_mean = Eigen::VectorXd::Constant(7, 0.2);
+  net.in_scale = Eigen::VectorXd::Constant(7, 1.3);
+  net.out_mean = Eigen::Vector3d{0.3, -0.1, 0.5};
+  net.out_scale = Eigen::Vector3d{0.4, 0.5, 0.3};
+  mlp_body_model model{net};
+  REQUIRE(model.dof() == 7);
+  std::mt19937 rng{3};
+  std::uniform_real_distribution<double> u{-2.0, 2.0};
+  double worst_x = 0, worst_j = 0;
+  for (int k = 0; k < 50; ++k) {
+    Eigen::VectorXd q(7);
+    for (int j = 0; j < 7; ++j)
+      q[j] = u(rng);
+    Eigen::Vector3d x, x_only;
+    Eigen::MatrixXd J(3, 7);
+    model.evaluate(q, x, J);
+    model.position(q, x_only);
+    CHECK(x == x_only);
+    worst_x = std::max(worst_x, (x - net.forward(q)).norm());
+    worst_j = std::max(worst_j, (J - net.jacobian(q)).cwiseAbs().maxCoeff()
+                                  / net.jacobian(q).cwiseAbs().maxCoeff());
+  }
+  // Float keeps 24 bits: 0.2 um measured on this workspace, and the
+  // Jacobian to 2.4e-7 of its largest entry.
+  CHECK(worst_x < 1e-6);
+  CHECK(worst_j < 3e-6);
+  CHECK(worst_x > 0); // it is the float path, not the double one
 }
