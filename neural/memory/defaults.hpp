@@ -7,7 +7,7 @@
 namespace darwin::neural::memory {
 
 /// Hidden context units beside the 1000 of the sheet (0: the sheet alone).
-inline constexpr int default_context_units = 2000;
+inline constexpr int default_context_units = 4000;
 /// Context units each stored episode recruits (docs/memory_and_hubs.md,
 /// "Context units").
 inline constexpr int default_context_per_episode = 20;

@@ -283,6 +283,30 @@ std::vector<std::vector<int>> remember_cues(const episodic_memory& mem,
     for (int r : rows_tagged(e, {48, 49}, true))
       if (has(e, r * cols + q.goal_action))
         own.push_back(&e);
+  // The episodes of the goal's own object first, the closest first (units
+  // of the goal's object code in their goal-object row), then in the order
+  // stored: RememberPast keeps the first max_memories memories, and with
+  // hundreds of episodes of one verb those of the goal's object came after
+  // the fifteenth (bench_memory at 1000 episodes: 80.5 % right plans).
+  auto closeness = [&](const std::vector<int>& e) {
+    int best = 0;
+    for (int r : rows_tagged(e, {47, 49}, true)) {
+      int n = 0;
+      for (int j : q.goal_object)
+        n += has(e, r * cols + j) ? 1 : 0;
+      best = std::max(best, n);
+    }
+    return best;
+  };
+  std::vector<std::pair<int, const std::vector<int>*>> ranked;
+  ranked.reserve(own.size());
+  for (const auto* e : own)
+    ranked.emplace_back(-closeness(*e), e);
+  std::stable_sort(
+    ranked.begin(), ranked.end(),
+    [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 0; k < own.size(); ++k)
+    own[k] = ranked[k].second;
   for (const auto* e : own)
     add(goal_cue(*e, q));
   if (!q.body.empty())

@@ -26,7 +26,7 @@
 ///       [--context-units H] [--context-per-episode K] [--steps K]
 ///       [--alpha A] [--beta B] [--dt DT] [--rest U]
 ///       [--kernels portable|avx2|avx512] [--passes N] [--plans-only]
-///       [--shared-cores [--rounds N]]
+///       [--sizes P,P,...] [--shared-cores [--rounds N]]
 ///
 /// --shared-cores: at 235 episodes only, the plan requests with one
 /// recall thread and with one per core, on an idle machine and with one
@@ -38,6 +38,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -140,7 +141,8 @@ struct options {
   unsigned seed = 7;
   bool chosen = false; // --kernels given
   int passes = 3;
-  bool plans_only = false;   // --plans-only: the plan requests alone
+  bool plans_only = false; // --plans-only: the plan requests alone
+  std::vector<int> sizes{10, 25, 50, 100, 150, 235, 300, 400, 500};
   bool shared_cores = false; // --shared-cores
   int rounds = 5;            // of --shared-cores
   recall_params params;
@@ -172,7 +174,20 @@ bool parse(int argc, char** argv, options& o) {
       o.passes = std::max(1, std::stoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--plans-only"))
       o.plans_only = true;
-    else if (!std::strcmp(argv[i], "--shared-cores"))
+    else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
+      o.sizes.clear();
+      for (const char* p = argv[++i]; *p != 0;) {
+        char* end = nullptr;
+        const long v = std::strtol(p, &end, 10);
+        if (end == p || v < 1 || v > 100000) {
+          std::fprintf(stderr, "bench_memory: --sizes wants episode counts "
+                               "such as 500,1000\n");
+          return false;
+        }
+        o.sizes.push_back(static_cast<int>(v));
+        p = *end == ',' ? end + 1 : end;
+      }
+    } else if (!std::strcmp(argv[i], "--shared-cores"))
       o.shared_cores = true;
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
       o.rounds = std::max(1, std::stoi(argv[++i]));
@@ -190,7 +205,7 @@ bool parse(int argc, char** argv, options& o) {
                 "[--context-units H] [--context-per-episode K] [--steps K] "
                 "[--alpha A] [--beta B] [--dt DT] [--rest U] "
                 "[--kernels portable|avx2|avx512] [--passes N] [--plans-only] "
-                "[--shared-cores [--rounds N]]\n");
+                "[--sizes P,P,...] [--shared-cores [--rounds N]]\n");
       return false;
     }
   }
@@ -447,7 +462,7 @@ int main(int argc, char** argv) {
   std::printf("|   P | cue / method           |    n |   exact | miss  | false "
               "| ms/recall, best pass | median pass | evals | most active |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
-  for (int P : {10, 25, 50, 100, 150, 235, 300, 400, 500}) {
+  for (int P : o.sizes) {
     if (o.plans_only) { // the same worlds, the plan requests alone
       synthetic_world world(o.seed);
       const auto episodes = world.episodes(P);

@@ -446,6 +446,34 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
   CHECK(right == plans);
 }
 
+TEST_CASE("plans at scale: with 1000 episodes, hundreds of one verb, the "
+          "goal's own memories are recalled before the fifteen kept",
+          "[neural][memory][planner][scale]") {
+  // Seed 2 at 1000 episodes (bench_memory --plans-only --sizes 1000): 49 %
+  // right plans with 2000 context units and the cues in storage order;
+  // 99 % (198 of 200) with 4000 and the goal's own object's cues first.
+  // Every 20th request here: 50 of them.
+  synthetic_world world(2);
+  const auto episodes = world.episodes(1000);
+  episodic_memory mem;
+  for (const auto& e : episodes)
+    mem.store(encode(e));
+  int plans = 0, right = 0;
+  plan_workspace ws;
+  for (std::size_t k = 0; k < episodes.size(); k += 20) {
+    const plan_query q = goal_query(episodes[k]);
+    const auto best = best_stored_plan(episodes, q.goal_action, q.goal_object);
+    const auto r = make_plan(mem, q, {}, ws);
+    bool same = r.found && r.steps.size() == best.size();
+    for (std::size_t i = 0; same && i < best.size(); ++i)
+      same = r.steps[i].action == best[i].action;
+    ++plans;
+    right += same;
+  }
+  CHECK(plans == 50);
+  CHECK(right >= 49);
+}
+
 TEST_CASE("a plan request's recalls in parallel give what one thread gives, "
           "whatever the thread count",
           "[neural][memory][planner]") {
