@@ -35,6 +35,8 @@ std::string read_token(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0)
     throw std::runtime_error("token file '" + path
                              + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error("token file '" + path + "' is not a regular file");
   if ((st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", st.st_mode & 07777);
@@ -52,6 +54,13 @@ std::string read_token(const std::string& path) {
       && text.find_first_not_of(" \t\r\n", end) != std::string::npos)
     throw std::runtime_error("token file '" + path
                              + "' holds more than one word");
+  if (token.size() < min_token_length)
+    throw std::runtime_error(
+      "token file '" + path + "' holds a token of "
+      + std::to_string(token.size()) + " characters, which can be guessed: "
+      + "use at least " + std::to_string(min_token_length)
+      + " (remove the file and darwin writes one of 32 random hex digits, "
+        "or 'head -c 16 /dev/urandom | od -An -tx1 | tr -d \" \\n\"')");
   return token;
 }
 

@@ -1,12 +1,16 @@
 // The simulated controller protects the arm as a real one would: limits,
 // credentials, one client in control at a time, scene names only.
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 
+#include "io/files/token.hpp"
 #include "io/net/endpoint.hpp"
 #include "io/robot/controller_client.hpp"
 #include "io/robot/controller_session.hpp"
@@ -241,4 +245,38 @@ TEST_CASE("move checks its values, load takes scene names only",
   CHECK_THAT(s.handle("load fuse_box 2"), StartsWith("ok load"));
   CHECK_THAT(s.handle(std::string(100, 'x')),
              Contains("unknown command 'xxxxxxxx") && Contains("...'"));
+}
+
+TEST_CASE("a token file is refused when it is short, shared or not a file, "
+          "naming the file and what to do",
+          "[io][controller]") {
+  const std::string dir = "/tmp/darwin_tokens_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text,
+                   std::filesystem::perms mode) {
+    const auto p = dir + "/" + name;
+    std::ofstream{p} << text;
+    std::filesystem::permissions(p, mode,
+                                 std::filesystem::perm_options::replace);
+    return p;
+  };
+  const auto owner =
+    std::filesystem::perms::owner_read | std::filesystem::perms::owner_write;
+  const auto good = write("good", "0123456789abcdef\n", owner);
+  CHECK(io::read_token(good) == "0123456789abcdef");
+  const auto short_one = write("short", "x\n", owner);
+  CHECK_THROWS_WITH(io::read_token(short_one), Contains(short_one)
+                                                 && Contains("1 characters")
+                                                 && Contains("at least 16"));
+  const auto shared = write("shared", "0123456789abcdef",
+                            owner | std::filesystem::perms::group_read);
+  CHECK_THROWS_WITH(io::read_token(shared), Contains("chmod 600"));
+  const auto sub = dir + "/a_directory";
+  std::filesystem::create_directories(sub);
+  std::filesystem::permissions(sub, std::filesystem::perms::owner_all,
+                               std::filesystem::perm_options::replace);
+  CHECK_THROWS_WITH(io::read_token(sub), Contains("not a regular file"));
+  // What darwin writes itself passes its own check.
+  CHECK(io::ensure_token(dir + "/made").size() == 32);
+  std::filesystem::remove_all(dir);
 }
