@@ -41,10 +41,23 @@ public:
   void push(std::string text) {
     if (closed_)
       return;
+    queued_ += text.size();
+    if (queued_ > stream_limits::drop_at) {
+      // Text that is written at any time (a goal's story) to a client that
+      // reads nothing: the connection goes, the node's memory stays.
+      if (session_.on_error)
+        session_.on_error("the client reads nothing: over "
+                          + std::to_string(stream_limits::drop_at >> 20)
+                          + " MiB waiting; connection closed");
+      finish();
+      return;
+    }
     out_.push_back(std::move(text));
     if (out_.size() == 1)
       write_next();
   }
+
+  std::size_t queued() const noexcept { return queued_; }
 
   void close_after_writes() {
     closing_ = true;
@@ -95,7 +108,13 @@ private:
         } else if (self->session_.on_line) {
           self->session_.on_line(line);
         }
-        if (!self->closed_)
+        if (self->closed_)
+          return;
+        // A client that sends and does not read: its lines wait in the
+        // socket until its replies are taken (backpressure, not memory).
+        if (self->queued_ > stream_limits::pause_reading_at)
+          self->paused_ = true;
+        else
           self->read();
       });
   }
@@ -110,7 +129,14 @@ private:
                         }
                         if (self->closed_)
                           return;
+                        self->queued_ -= self->out_.front().size();
                         self->out_.pop_front();
+                        if (self->paused_
+                            && self->queued_
+                                 <= stream_limits::resume_reading_at) {
+                          self->paused_ = false;
+                          self->read();
+                        }
                         if (!self->out_.empty())
                           self->write_next();
                         else if (self->closing_)
@@ -122,6 +148,8 @@ private:
   asio::streambuf buf_;
   stream_session session_;
   std::deque<std::string> out_;
+  std::size_t queued_ = 0; ///< bytes in out_
+  bool paused_ = false;    ///< not reading until out_ drains
   bool too_long_ = false;
   bool closing_ = false;
   bool closed_ = false;

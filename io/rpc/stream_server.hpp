@@ -5,12 +5,24 @@
 /// (`darwin.console.port`) runs on it: a goal's story and the observer's
 /// prompts reach the client while its command runs.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 
 namespace darwin::io {
+
+/// What one connection may hold back in the server: replies to a client
+/// that sends and does not read. Above pause_reading_at waiting bytes its
+/// lines are read no more until they fall to resume_reading_at; above
+/// drop_at (text written while no line came: a goal's story) the
+/// connection is closed.
+struct stream_limits {
+  static constexpr std::size_t pause_reading_at = 1 << 20;
+  static constexpr std::size_t resume_reading_at = 256 << 10;
+  static constexpr std::size_t drop_at = 16 << 20;
+};
 
 /// Writes to one connection, from any thread. Text is sent in the order
 /// written; after the peer left or the server stopped, writes are dropped.

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <sstream>
@@ -197,4 +198,54 @@ TEST_CASE("the stream server writes from any thread, in order, and drops "
   }
   CHECK(closed == 1);
   kept->write("after the server stopped"); // dropped, no crash
+}
+
+TEST_CASE("a stream client that sends and never reads holds back a bounded "
+          "amount: its lines wait until it reads again",
+          "[io][rpc]") {
+  // Every line is answered with 64 KiB; the client sends 400 lines (25 MiB
+  // of answers) and reads nothing at first. Without backpressure the
+  // server read all 400 and queued every answer in its own memory.
+  const std::string answer(64 * 1024 - 1, 'a');
+  std::atomic<int> handled{0};
+  stream_server server{"127.0.0.1", 0, [&](std::shared_ptr<stream_writer> w) {
+                         stream_session s;
+                         s.on_line = [&, w](const std::string&) {
+                           ++handled;
+                           w->write(answer + "\n");
+                         };
+                         return s;
+                       }};
+  darwin::test::raw_client c{server.port()};
+  REQUIRE(c.fd >= 0);
+  constexpr int lines = 400;
+  std::string all;
+  for (int k = 0; k < lines; ++k)
+    all += "help\n";
+  REQUIRE(c.send(all));
+  // Until the count stops moving (bounded by iterations, not by time).
+  int last = -1, same = 0;
+  for (int k = 0; k < 2000 && same < 50; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const int now = handled.load();
+    same = now == last ? same + 1 : 0;
+    last = now;
+  }
+  // Held back: the queue's 1 MiB plus what the kernel's socket buffers
+  // take on loopback (a few MiB each way), far from the 25 MiB.
+  CHECK(handled.load() < lines * 3 / 4);
+  // Reading again, every answer arrives whole.
+  std::vector<char> buf(1 << 20);
+  std::size_t bytes = 0, ends = 0;
+  while (ends < static_cast<std::size_t>(lines)) {
+    const auto n = ::read(c.fd, buf.data(), buf.size());
+    if (n <= 0)
+      break;
+    bytes += static_cast<std::size_t>(n);
+    ends +=
+      static_cast<std::size_t>(std::count(buf.begin(), buf.begin() + n, '\n'));
+  }
+  CHECK(ends == static_cast<std::size_t>(lines));
+  CHECK(bytes == lines * (answer.size() + 1));
+  CHECK(handled.load() == lines);
 }
