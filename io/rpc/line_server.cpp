@@ -20,10 +20,14 @@ constexpr std::size_t max_line = 64 * 1024;
 
 class session : public std::enable_shared_from_this<session> {
 public:
-  session(tcp::socket s, line_handler h)
+  session(tcp::socket s, line_handler h, std::shared_ptr<int> live)
     : socket_(std::move(s))
     , handler_(std::move(h))
-    , buf_(max_line) {}
+    , buf_(max_line)
+    , live_(std::move(live)) {
+    ++*live_;
+  }
+  ~session() { --*live_; }
 
   void start() { read(); }
 
@@ -70,8 +74,23 @@ private:
   line_handler handler_;
   asio::streambuf buf_;
   std::string reply_;
-  bool too_long_ = false; ///< the line being read is dropped
+  bool too_long_ = false;     ///< the line being read is dropped
+  std::shared_ptr<int> live_; ///< the server's count of open sessions
 };
+
+// Tells a connection over the limit why and closes it once that is sent.
+void refuse(tcp::socket s) {
+  auto sock = std::make_shared<tcp::socket>(std::move(s));
+  auto text = std::make_shared<std::string>(
+    "fail too many connections (" + std::to_string(max_connections)
+    + " at once): close one and try again\n");
+  asio::async_write(*sock, asio::buffer(*text),
+                    [sock, text](boost::system::error_code, std::size_t) {
+                      boost::system::error_code ignored;
+                      sock->shutdown(tcp::socket::shutdown_both, ignored);
+                      sock->close(ignored);
+                    });
+}
 
 } // namespace
 
@@ -81,6 +100,7 @@ struct line_server::impl {
   session_factory factory;
   std::thread thread;
   asio::steady_timer retry{io};
+  std::shared_ptr<int> live = std::make_shared<int>(0);
 
   void accept() {
     acceptor.async_accept([this](boost::system::error_code ec, tcp::socket s) {
@@ -96,7 +116,13 @@ struct line_server::impl {
         });
         return;
       }
-      std::make_shared<session>(std::move(s), factory())->start();
+      if (*live >= static_cast<int>(max_connections)) {
+        // Descriptors are the node's: a client holding many connections
+        // must not starve its files and other listeners.
+        refuse(std::move(s));
+      } else {
+        std::make_shared<session>(std::move(s), factory(), live)->start();
+      }
       accept();
     });
   }

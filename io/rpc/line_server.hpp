@@ -3,6 +3,7 @@
 /// A small TCP server of line-based protocols (Boost.Asio), one thread,
 /// one session object per connection; and a blocking line client.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,6 +18,10 @@ using line_handler = std::function<std::string(const std::string&)>;
 
 /// Makes the handler of a new connection (per-connection state lives in it).
 using session_factory = std::function<line_handler()>;
+
+/// Connections one listener serves at once (line_server, stream_server):
+/// the one over it is told so and closed.
+inline constexpr std::size_t max_connections = 32;
 
 class line_server {
 public:

@@ -9,6 +9,8 @@
 
 #include <boost/asio.hpp>
 
+#include "io/rpc/line_server.hpp"
+
 namespace darwin::io {
 
 namespace asio = boost::asio;
@@ -189,6 +191,20 @@ private:
   std::weak_ptr<connection> conn_;
 };
 
+// Tells a connection over the limit why and closes it once that is sent.
+void refuse(tcp::socket s) {
+  auto sock = std::make_shared<tcp::socket>(std::move(s));
+  auto text = std::make_shared<std::string>(
+    "error: too many connections (" + std::to_string(max_connections)
+    + " at once): close one and try again\n");
+  asio::async_write(*sock, asio::buffer(*text),
+                    [sock, text](boost::system::error_code, std::size_t) {
+                      boost::system::error_code ignored;
+                      sock->shutdown(tcp::socket::shutdown_both, ignored);
+                      sock->close(ignored);
+                    });
+}
+
 } // namespace
 
 struct stream_server::impl {
@@ -213,12 +229,17 @@ struct stream_server::impl {
         });
         return;
       }
-      auto c = std::make_shared<connection>(std::move(s));
-      auto w = std::make_shared<writer>(open, io, c);
       connections.erase(
         std::remove_if(connections.begin(), connections.end(),
                        [](const auto& x) { return x.expired(); }),
         connections.end());
+      if (connections.size() >= max_connections) {
+        refuse(std::move(s));
+        accept();
+        return;
+      }
+      auto c = std::make_shared<connection>(std::move(s));
+      auto w = std::make_shared<writer>(open, io, c);
       connections.push_back(c);
       c->start(factory(w));
       accept();

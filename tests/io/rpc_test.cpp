@@ -249,3 +249,42 @@ TEST_CASE("a stream client that sends and never reads holds back a bounded "
   CHECK(bytes == lines * (answer.size() + 1));
   CHECK(handled.load() == lines);
 }
+
+TEST_CASE("a listener serves 32 connections at once: the next one is told so "
+          "and closed, and a place freed is taken again",
+          "[io][rpc]") {
+  line_server lines{"127.0.0.1", 0, [] {
+                      return [](const std::string& l) { return "echo " + l; };
+                    }};
+  stream_server streams{"127.0.0.1", 0, [](std::shared_ptr<stream_writer> w) {
+                          stream_session s;
+                          s.on_line = [w](const std::string& l) {
+                            w->write("echo " + l + "\n");
+                          };
+                          return s;
+                        }};
+  for (uint16_t port : {lines.port(), streams.port()}) {
+    CAPTURE(port == lines.port() ? "line server" : "stream server");
+    std::vector<std::unique_ptr<darwin::test::raw_client>> held;
+    for (std::size_t k = 0; k < max_connections; ++k) {
+      held.push_back(std::make_unique<darwin::test::raw_client>(port));
+      REQUIRE(held.back()->send("x\n"));
+      REQUIRE(held.back()->line() == "echo x");
+    }
+    darwin::test::raw_client over{port};
+    REQUIRE(over.fd >= 0);
+    CHECK_THAT(over.line(), Catch::Contains("too many connections (32 at "
+                                            "once)"));
+    CHECK(over.line().empty()); // closed
+    held.pop_back();
+    // The server sees the close when it reads; retry, bounded by count.
+    bool served = false;
+    for (int k = 0; k < 200 && !served; ++k) {
+      darwin::test::raw_client again{port};
+      served = again.send("y\n") && again.line() == "echo y";
+      if (!served)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    CHECK(served);
+  }
+}
