@@ -2,8 +2,11 @@
 /// The checks CAF does not make of a deployment file and of its parser's
 /// errors (actors/config_file_internal.hpp), from every option's row.
 
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
+#include <map>
 
 #include <caf/actor_system_config.hpp>
 #include <caf/config_value.hpp>
@@ -71,6 +74,44 @@ std::string describe(const table_entry& o) {
 // CAF drops a value of the wrong type without a word: read the file raw and
 // check each darwin option ourselves.
 } // namespace
+
+std::string check_file_text(const std::string& path) {
+  std::ifstream in{path, std::ios::binary};
+  const std::string text{std::istreambuf_iterator<char>{in},
+                         std::istreambuf_iterator<char>{}};
+  const std::string where = "deployment file '" + path + "'";
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0)
+    return where
+           + " starts with a UTF-8 byte-order mark: save it without "
+             "one";
+  std::map<std::string, int> sections;
+  int line = 1;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size() && text[i] == '\r')
+      return where + " has Windows line ends (CR LF) at line "
+             + std::to_string(line) + ": convert it ('sed -i \"s/\\r$//\" "
+             + path + "')";
+    if (i < text.size() && text[i] == '\0')
+      return where + " holds a NUL byte at line " + std::to_string(line);
+    if (i < text.size() && text[i] != '\n')
+      continue;
+    auto l = text.substr(start, i - start);
+    const auto a = l.find_first_not_of(" \t");
+    const auto b = l.find_last_not_of(" \t");
+    if (a != std::string::npos && l[a] == '[' && l[b] == ']') {
+      const auto name = l.substr(a + 1, b - a - 1);
+      auto [it, fresh] = sections.emplace(name, line);
+      if (!fresh)
+        return where + ": section [" + name + "] appears twice (lines "
+               + std::to_string(it->second) + " and " + std::to_string(line)
+               + "): the second would silently override the first";
+    }
+    start = i + 1;
+    ++line;
+  }
+  return {};
+}
 
 std::string check_file_types(const std::string& path) {
   auto raw = caf::actor_system_config::parse_config_file(path.c_str());

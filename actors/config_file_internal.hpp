@@ -24,6 +24,12 @@ struct table_entry {
 /// Every option and group by key ("pmp.rpc-port", "pmp").
 const std::map<std::string, table_entry>& option_table();
 
+/// Why deployment file `path` cannot be read as written, which CAF's parser
+/// reports as a bare parser_error or not at all: a UTF-8 byte-order mark,
+/// Windows line ends, a NUL byte (CAF drops the rest of its line), a
+/// section twice (the second would silently override the first); or "".
+std::string check_file_text(const std::string& path);
+
 /// Why the darwin options of deployment file `path` have values of the
 /// wrong kind or range (CAF would drop them without a word), or "".
 std::string check_file_types(const std::string& path);

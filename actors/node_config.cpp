@@ -181,6 +181,8 @@ std::string read_nodes(const std::string& deployment,
     std::ifstream probe{deployment};
     if (!probe)
       return "cannot open deployment file '" + deployment + "'";
+    if (auto msg = check_file_text(deployment); !msg.empty())
+      return msg;
     if (auto msg = check_file_types(deployment); !msg.empty())
       return msg;
     try {

@@ -133,7 +133,7 @@ line_server::line_server(const std::string& host, uint16_t port,
   : impl_(std::make_unique<impl>()) {
   impl_->factory = std::move(f);
   try {
-    tcp::endpoint ep{asio::ip::make_address(host), port};
+    tcp::endpoint ep{asio::ip::make_address(listen_address(host)), port};
     impl_->acceptor.open(ep.protocol());
     impl_->acceptor.set_option(tcp::acceptor::reuse_address(true));
     impl_->acceptor.bind(ep);
@@ -153,6 +153,10 @@ line_server::~line_server() {
 
 uint16_t line_server::port() const noexcept {
   return impl_->acceptor.local_endpoint().port();
+}
+
+std::string listen_address(const std::string& host) {
+  return host == "localhost" ? "127.0.0.1" : host;
 }
 
 bool is_loopback(const std::string& host) {

@@ -41,6 +41,10 @@ private:
   std::unique_ptr<impl> impl_;
 };
 
+/// The address a listener binds for `host`: "localhost" is 127.0.0.1 (the
+/// name passes is_loopback, and Asio's address parser takes no names).
+std::string listen_address(const std::string& host);
+
 /// True for 127.0.0.0/8, ::1 and "localhost"; false for any other address
 /// (and for text that is no address).
 bool is_loopback(const std::string& host);

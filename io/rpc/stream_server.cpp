@@ -252,7 +252,7 @@ stream_server::stream_server(const std::string& host, uint16_t port,
   : impl_(std::make_unique<impl>()) {
   impl_->factory = std::move(f);
   try {
-    tcp::endpoint ep{asio::ip::make_address(host), port};
+    tcp::endpoint ep{asio::ip::make_address(listen_address(host)), port};
     impl_->acceptor.open(ep.protocol());
     impl_->acceptor.set_option(tcp::acceptor::reuse_address(true));
     impl_->acceptor.bind(ep);

@@ -115,6 +115,32 @@ TEST_CASE("a node starts with the scheduler set for latency, and its command "
   CHECK(caf::get_or(file, key, std::size_t{0}) == 7);
 }
 
+TEST_CASE("a deployment file with Windows line ends, a byte-order mark, a NUL "
+          "or a section twice is refused, naming the file, the line and what "
+          "to do",
+          "[actors][config]") {
+  auto refused = [](const std::string& body) {
+    node_config cfg;
+    auto path = write_ini(body);
+    auto msg = load_config(cfg, {}, path);
+    std::remove(path.c_str());
+    return msg;
+  };
+  using Catch::Contains;
+  CHECK_THAT(refused("[darwin]\r\nactors=[\"hubs\"]\r\n"),
+             Contains("Windows line ends (CR LF) at line 1")
+               && Contains("sed -i"));
+  CHECK_THAT(refused("\xEF\xBB\xBF[darwin]\nactors=[\"hubs\"]\n"),
+             Contains("byte-order mark"));
+  CHECK_THAT(refused(std::string{"[darwin]\nactors=[\"hubs\"]\nnode=\"a"} + '\0'
+                     + "b\"\n"),
+             Contains("NUL byte at line 3"));
+  CHECK_THAT(refused("[darwin]\nactors=[\"hubs\"]\n[darwin.memory]\n"
+                     "recall-steps=10\n [darwin.memory] \nrecall-steps=20\n"),
+             Contains("section [darwin.memory] appears twice (lines 3 and 5)"));
+  CHECK(refused("[darwin]\nactors=[\"hubs\"]\n") == "");
+}
+
 TEST_CASE("a value of the wrong type is an error, not silently dropped",
           "[actors][config]") {
   CHECK_THAT(load("[darwin]\nmax-restarts=\"five\"\n"),

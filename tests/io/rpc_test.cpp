@@ -288,3 +288,16 @@ TEST_CASE("a listener serves 32 connections at once: the next one is told so "
     CHECK(served);
   }
 }
+
+TEST_CASE("a listener on localhost binds the loopback address", "[io][rpc]") {
+  line_server lines{"localhost", 0, [] {
+                      return [](const std::string& l) { return "echo " + l; };
+                    }};
+  stream_server streams{"localhost", 0, [](std::shared_ptr<stream_writer>) {
+                          return stream_session{};
+                        }};
+  darwin::test::raw_client c{lines.port()};
+  REQUIRE(c.send("x\n"));
+  CHECK(c.line() == "echo x");
+  CHECK(streams.port() > 0);
+}
