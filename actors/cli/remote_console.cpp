@@ -16,6 +16,9 @@ namespace darwin::cli {
 
 namespace {
 
+// Wrong AUTH lines one connection may send before it is closed.
+constexpr int max_wrong_tokens = 3;
+
 std::string marker(bool ok) {
   return std::string(1, end_of_reply) + (ok ? " ok\n" : " fail\n");
 }
@@ -37,16 +40,22 @@ serve_console(caf::actor_system& sys, const node_handles& node,
     };
     auto con = spawn_console(sys, node, ctx, std::move(o));
     auto authenticated = std::make_shared<bool>(token.empty());
+    auto wrong = std::make_shared<int>(0);
     w->write("darwin console of node '" + ctx->node + "'"
              + (token.empty() ? "" : ": send AUTH TOKEN first")
              + "; 'help' lists the commands\n" + marker(true));
     io::stream_session s;
-    s.on_line = [con, w, token, authenticated](const std::string& line) {
+    s.on_line = [con, w, token, authenticated, wrong](const std::string& line) {
       if (!*authenticated) {
-        if (line.rfind("AUTH ", 0) == 0
-            && io::same_token(line.substr(5), token)) {
+        const bool auth = line.rfind("AUTH ", 0) == 0;
+        if (auth && io::same_token(line.substr(5), token)) {
           *authenticated = true;
           w->write("authenticated\n" + marker(true));
+        } else if (auth && ++*wrong >= max_wrong_tokens) {
+          // Guessing costs a connection every few tries, not a line.
+          w->write("error: " + std::to_string(max_wrong_tokens)
+                   + " wrong tokens: connection closed\n" + marker(false));
+          w->close();
         } else {
           w->write("error: this console needs AUTH TOKEN first (the token "
                    "in the node's darwin.console.token-file)\n"

@@ -759,6 +759,20 @@ TEST_CASE("the remote console: the same commands over TCP, AUTH first, a "
       d.read_line(); // its marker
       d.send("AUTH t0k3n");
       CHECK(d.read_line() == "authenticated");
+      // Three wrong tokens close the connection.
+      io::line_client e{"127.0.0.1", server->port(), std::chrono::seconds(20)};
+      e.connect();
+      e.read_line(); // greeting
+      e.read_line(); // its marker
+      for (int k = 0; k < 2; ++k) {
+        e.send("AUTH guess" + std::to_string(k));
+        CHECK_THAT(e.read_line(), Catch::StartsWith("error: this console"));
+        e.read_line(); // its marker
+      }
+      e.send("AUTH guess2");
+      CHECK(e.read_line() == "error: 3 wrong tokens: connection closed");
+      e.read_line(); // its marker
+      CHECK_THROWS_AS(e.read_line(), io::line_error);
     }
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
   }
