@@ -114,6 +114,8 @@ std::string check_file_text(const std::string& path) {
 }
 
 std::string check_file_types(const std::string& path) {
+  if (auto msg = check_file_text(path); !msg.empty())
+    return msg;
   auto raw = caf::actor_system_config::parse_config_file(path.c_str());
   if (!raw)
     return "cannot parse deployment file '" + path

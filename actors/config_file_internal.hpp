@@ -31,7 +31,8 @@ const std::map<std::string, table_entry>& option_table();
 std::string check_file_text(const std::string& path);
 
 /// Why the darwin options of deployment file `path` have values of the
-/// wrong kind or range (CAF would drop them without a word), or "".
+/// wrong kind or range (after check_file_text's reasons) (CAF would drop them
+/// without a word), or "".
 std::string check_file_types(const std::string& path);
 
 /// CAF's parser error as a user would say it, naming the option and what is

@@ -251,4 +251,19 @@ std::string configure_links(node_config& cfg) {
   return {};
 }
 
+void tune_for_latency(caf::actor_system_config& cfg) {
+  // A worker with nothing to do spins 100 times, then (CAF's default) polls
+  // 500 more times with a 50 us sleep between polls, then waits on its
+  // condition variable. A message arriving during those sleeps waits for
+  // the sleep to end (50 us plus the kernel's 50 us timer slack): a request
+  // between two nodes meets such a worker on each side. Without the
+  // sleeping polls a worker goes from spinning to its condition variable,
+  // which the enqueue signals at once (docs/distribution.md: 246 -> 95 us).
+  cfg.set("work-stealing.moderate-poll-attempts", std::size_t{0});
+  // A message from another node is deserialized by the multiplexer thread
+  // that read it, not handed to a scheduler worker first (one thread hop
+  // fewer).
+  cfg.set("middleman.workers", std::size_t{0});
+}
+
 } // namespace darwin

@@ -6,6 +6,7 @@
 #include <boost/asio.hpp>
 
 #include "io/rpc/line_client.hpp"
+#include "io/rpc/refuse.hpp"
 
 namespace darwin::io {
 
@@ -78,20 +79,6 @@ private:
   std::shared_ptr<int> live_; ///< the server's count of open sessions
 };
 
-// Tells a connection over the limit why and closes it once that is sent.
-void refuse(tcp::socket s) {
-  auto sock = std::make_shared<tcp::socket>(std::move(s));
-  auto text = std::make_shared<std::string>(
-    "fail too many connections (" + std::to_string(max_connections)
-    + " at once): close one and try again\n");
-  asio::async_write(*sock, asio::buffer(*text),
-                    [sock, text](boost::system::error_code, std::size_t) {
-                      boost::system::error_code ignored;
-                      sock->shutdown(tcp::socket::shutdown_both, ignored);
-                      sock->close(ignored);
-                    });
-}
-
 } // namespace
 
 struct line_server::impl {
@@ -119,7 +106,10 @@ struct line_server::impl {
       if (*live >= static_cast<int>(max_connections)) {
         // Descriptors are the node's: a client holding many connections
         // must not starve its files and other listeners.
-        refuse(std::move(s));
+        detail::refuse(std::move(s),
+                       "fail too many connections ("
+                         + std::to_string(max_connections)
+                         + " at once): close one and try again\n");
       } else {
         std::make_shared<session>(std::move(s), factory(), live)->start();
       }

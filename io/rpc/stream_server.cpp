@@ -10,6 +10,7 @@
 #include <boost/asio.hpp>
 
 #include "io/rpc/line_server.hpp"
+#include "io/rpc/refuse.hpp"
 
 namespace darwin::io {
 
@@ -191,20 +192,6 @@ private:
   std::weak_ptr<connection> conn_;
 };
 
-// Tells a connection over the limit why and closes it once that is sent.
-void refuse(tcp::socket s) {
-  auto sock = std::make_shared<tcp::socket>(std::move(s));
-  auto text = std::make_shared<std::string>(
-    "error: too many connections (" + std::to_string(max_connections)
-    + " at once): close one and try again\n");
-  asio::async_write(*sock, asio::buffer(*text),
-                    [sock, text](boost::system::error_code, std::size_t) {
-                      boost::system::error_code ignored;
-                      sock->shutdown(tcp::socket::shutdown_both, ignored);
-                      sock->close(ignored);
-                    });
-}
-
 } // namespace
 
 struct stream_server::impl {
@@ -234,7 +221,10 @@ struct stream_server::impl {
                        [](const auto& x) { return x.expired(); }),
         connections.end());
       if (connections.size() >= max_connections) {
-        refuse(std::move(s));
+        detail::refuse(std::move(s),
+                       "error: too many connections ("
+                         + std::to_string(max_connections)
+                         + " at once): close one and try again\n");
         accept();
         return;
       }

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
@@ -419,20 +420,20 @@ SCENARIO("the original's rows with a sub-goal's body state are read, "
   }
 }
 
-TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
-          "stored plan with the most reward per step for its verb and object",
-          "[neural][memory][planner][scale]") {
-  // The benchmark's plan requests (tests/bench/bench_memory.cpp), on its
-  // worst seed before the goal's own memories led the competition (28 of 47
-  // right then).
-  synthetic_world world(2);
-  const auto episodes = world.episodes(235);
+namespace {
+
+// The benchmark's plan requests (tests/bench/bench_memory.cpp) for every
+// `step`-th of `count` episodes of synthetic world `seed`: (requests, right
+// ones), right being the stored plan with the most reward per step.
+std::pair<int, int> right_plans(unsigned seed, int count, std::size_t step) {
+  synthetic_world world(seed);
+  const auto episodes = world.episodes(count);
   episodic_memory mem;
   for (const auto& e : episodes)
     mem.store(encode(e));
   int plans = 0, right = 0;
   plan_workspace ws;
-  for (std::size_t k = 0; k < episodes.size(); k += 5) {
+  for (std::size_t k = 0; k < episodes.size(); k += step) {
     const plan_query q = goal_query(episodes[k]);
     const auto best = best_stored_plan(episodes, q.goal_action, q.goal_object);
     const auto r = make_plan(mem, q, {}, ws);
@@ -442,6 +443,18 @@ TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
     ++plans;
     right += same;
   }
+  return {plans, right};
+}
+
+} // namespace
+
+TEST_CASE("plans at scale: with 235 episodes every plan request gets the "
+          "stored plan with the most reward per step for its verb and object",
+          "[neural][memory][planner][scale]") {
+  // The benchmark's plan requests (tests/bench/bench_memory.cpp), on its
+  // worst seed before the goal's own memories led the competition (28 of 47
+  // right then).
+  const auto [plans, right] = right_plans(2, 235, 5);
   CHECK(plans == 47);
   CHECK(right == plans);
 }
@@ -453,23 +466,7 @@ TEST_CASE("plans at scale: with 1000 episodes, hundreds of one verb, the "
   // right plans with 2000 context units and the cues in storage order;
   // 99 % (198 of 200) with 4000 and the goal's own object's cues first.
   // Every 20th request here: 50 of them.
-  synthetic_world world(2);
-  const auto episodes = world.episodes(1000);
-  episodic_memory mem;
-  for (const auto& e : episodes)
-    mem.store(encode(e));
-  int plans = 0, right = 0;
-  plan_workspace ws;
-  for (std::size_t k = 0; k < episodes.size(); k += 20) {
-    const plan_query q = goal_query(episodes[k]);
-    const auto best = best_stored_plan(episodes, q.goal_action, q.goal_object);
-    const auto r = make_plan(mem, q, {}, ws);
-    bool same = r.found && r.steps.size() == best.size();
-    for (std::size_t i = 0; same && i < best.size(); ++i)
-      same = r.steps[i].action == best[i].action;
-    ++plans;
-    right += same;
-  }
+  const auto [plans, right] = right_plans(2, 1000, 20);
   CHECK(plans == 50);
   CHECK(right >= 49);
 }
