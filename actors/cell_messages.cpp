@@ -3,11 +3,39 @@
 
 #include "actors/cell_messages.hpp"
 
+#include <atomic>
 #include <map>
 
 #include "io/trace/trace_sink.hpp"
+#include "io/vision/frame_pack.hpp"
+#include "messages/frame_codec.hpp"
 
 namespace darwin {
+
+namespace {
+
+std::atomic<int> codec_quality{0};
+
+bool pack_rgbd(const rgbd_image& x, std::vector<uint8_t>& out) {
+  io::frame_pack_options o;
+  o.colour_quality = codec_quality.load(std::memory_order_relaxed);
+  return io::pack_frame(x.info.width_px, x.info.height_px, x.colour_bgr,
+                        x.depth, o, out);
+}
+
+std::string unpack_rgbd(const uint8_t* data, std::size_t size, rgbd_image& x) {
+  return io::unpack_frame(data, size, x.info.width_px, x.info.height_px,
+                          x.colour_bgr, x.depth);
+}
+
+const frame_codec rgbd_codec{pack_rgbd, unpack_rgbd};
+
+} // namespace
+
+void install_frame_codec(int colour_quality) {
+  codec_quality.store(colour_quality, std::memory_order_relaxed);
+  set_frame_codec(&rgbd_codec);
+}
 
 pose6d to_pose(const Eigen::Isometry3d& p) {
   Eigen::Quaterniond q(p.linear());

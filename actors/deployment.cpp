@@ -239,6 +239,7 @@ std::string configure_links(node_config& cfg) {
     cfg.openssl_key = files.key;
   }
   if (v.net_port != 0 || !v.peers.empty()) {
+    install_frame_codec(static_cast<int>(v.net_colour_quality));
     // Nodes talk through CAF's middleman (BASP over TCP). Heartbeats go
     // both ways: a peer that stops (SIGSTOP, a hung machine) is lost after
     // the connection timeout; every node of a deployment gets the same.

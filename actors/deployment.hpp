@@ -49,6 +49,14 @@ std::vector<peer_spec> node_peers(const std::vector<deployment_node>& nodes,
 
 class node_config;
 
+/// Installs this process's frame codec (messages/frame_codec.hpp; defined
+/// in actors/cell_messages.cpp): RGB-D frames leave for other nodes packed
+/// by io/vision/frame_pack.hpp, depth lossless and colour as JPEG of
+/// `colour_quality` (1-100) or lossless (0). configure_links calls it for
+/// every node with links (darwin.net.colour-quality); the last call's
+/// quality holds for the process.
+void install_frame_codec(int colour_quality);
+
 /// The links of a node to its peers, after its options are parsed: checks
 /// the heartbeat settings, refuses addresses beyond loopback without TLS
 /// (unless darwin.net.allow-plain-remote), checks the node's certificate

@@ -66,6 +66,9 @@ struct node_options {
   std::string net_tls_dir;
   /// Listening or dialing beyond loopback without TLS.
   bool net_allow_plain_remote = false;
+  /// The colour of RGB-D frames sent to peers: 0 lossless, else JPEG's
+  /// quality.
+  uint32_t net_colour_quality = 0;
   /// How long `darwin run` waits for its peers before its console input.
   option_duration net_peer_wait = std::chrono::seconds(15);
   /// darwin.debug.faults: the console's `fault NAME` is accepted.
@@ -125,6 +128,15 @@ struct node_options {
       {"net.allow-plain-remote", "listen on or dial a non-loopback address "
                                  "without TLS (refused otherwise: anyone on "
                                  "that network could join)"});
+    f(net_colour_quality,
+      option_meta{"net.colour-quality",
+                  "the colour of RGB-D frames sent to other nodes: 0 "
+                  "lossless, 1-100 JPEG of that quality (3.3x smaller "
+                  "frames, but JPEG halves the colour's resolution and "
+                  "vision's colour segmentation then loses the fuse in its "
+                  "stand); depth is always lossless (docs/distribution.md, "
+                  "Frames)"}
+        .in(0, 100));
     f(net_peer_wait, {"net.peer-wait", "how long 'darwin run' waits for its "
                                        "peers before it reads its console "
                                        "input"});

@@ -5,6 +5,8 @@ find_package(spdlog REQUIRED)
 # Certificates of the TLS links between nodes (io/net/tls.cpp; libssl-dev).
 find_package(OpenSSL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+# RGB-D frames packed for the links between nodes (io/vision/frame_pack.cpp).
+find_package(zstd REQUIRED)
 # PCL: only io/vision/pcl_core.cpp includes it (one slow translation unit).
 find_package(PCL 1.13 REQUIRED
              COMPONENTS common search kdtree octree sample_consensus
@@ -57,6 +59,7 @@ add_library(darwin_io STATIC
   vision/match_objects.cpp
   vision/recorded_frames.cpp
   vision/controller_camera.cpp
+  vision/frame_pack.cpp
   rpc/pmp_text.cpp
   trace/trace_sink.cpp
   trace/trace_convert.cpp
@@ -72,7 +75,7 @@ target_link_libraries(darwin_io
   PUBLIC darwin_neural Eigen3::Eigen nlohmann_json::nlohmann_json
          Threads::Threads
   PRIVATE ${urdfdom_LIBRARIES} spdlog::spdlog opencv_imgproc opencv_imgcodecs opencv_calib3d
-          OpenSSL::Crypto $<BUILD_INTERFACE:Boost::headers>)
+          OpenSSL::Crypto zstd::libzstd_shared $<BUILD_INTERFACE:Boost::headers>)
 # Frames (io/vision/render.hpp) are cv::Mat: OpenCV's core is public.
 target_link_libraries(darwin_io PUBLIC opencv_core)
 target_include_directories(darwin_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

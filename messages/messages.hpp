@@ -10,9 +10,11 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <caf/actor.hpp>
+#include <caf/fwd.hpp>
 #include <caf/meta/type_name.hpp>
 
 #include "messages/errc.hpp"
@@ -585,15 +587,29 @@ typename Inspector::result_type inspect(Inspector& f, cell_snapshot& x) {
 }
 
 /// One RGB-D frame: BGR bytes and depth in depth_scale_m units, row-major.
+/// Between nodes it is packed by the process's frame codec
+/// (messages/frame_codec.hpp); as text it is its info and its sizes.
 struct rgbd_image {
   camera_frame_info info;
   std::vector<uint8_t> colour_bgr;
   std::vector<uint16_t> depth;
 };
 
+/// The wire form of an rgbd_image (messages/frame_codec.cpp).
+caf::error save_frame(caf::serializer& f, rgbd_image& x);
+caf::error load_frame(caf::deserializer& f, rgbd_image& x);
+
 template <class Inspector>
 typename Inspector::result_type inspect(Inspector& f, rgbd_image& x) {
-  return f(caf::meta::type_name("rgbd_image"), x.info, x.colour_bgr, x.depth);
+  if constexpr (std::is_base_of_v<caf::serializer, Inspector>) {
+    return save_frame(f, x);
+  } else if constexpr (std::is_base_of_v<caf::deserializer, Inspector>) {
+    return load_frame(f, x);
+  } else { // text (a trace's content, a log): not a megabyte of numbers
+    std::string sizes = std::to_string(x.colour_bgr.size()) + " colour bytes, "
+                        + std::to_string(x.depth.size()) + " depth values";
+    return f(caf::meta::type_name("rgbd_image"), x.info, sizes);
+  }
 }
 
 // -- runtime ------------------------------------------------------------------

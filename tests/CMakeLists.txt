@@ -54,7 +54,7 @@ darwin_test(test_io io/trace_test.cpp io/kinematics_test.cpp
             io/fuzz_test.cpp io/numbers_test.cpp io/backends_test.cpp
             io/observer_test.cpp io/synergy_test.cpp io/learning_test.cpp
             io/teaching_test.cpp io/child_process_test.cpp
-            io/view_server_test.cpp)
+            io/view_server_test.cpp io/frame_pack_test.cpp)
 target_compile_definitions(test_io PRIVATE
   DARWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_io PRIVATE darwin_io Boost::headers)

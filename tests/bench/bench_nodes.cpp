@@ -43,8 +43,10 @@
 #include <caf/openssl/all.hpp>
 #include <caf/scoped_actor.hpp>
 
+#include "actors/deployment.hpp"
 #include "actors/node.hpp"
 #include "io/net/tls.hpp"
+#include "io/vision/frame_pack.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -78,17 +80,35 @@ struct bench_config : node_config {
   }
 };
 
+void append(std::vector<double>& to, const std::vector<double>& xs) {
+  to.insert(to.end(), xs.begin(), xs.end());
+}
+
+double median_of(std::vector<double> xs) {
+  if (xs.empty())
+    return 0;
+  std::sort(xs.begin(), xs.end());
+  return xs[xs.size() / 2];
+}
+
 node_context_ptr context(const std::string& node) {
   auto c = std::make_shared<node_context>();
   c->node = node;
   return c;
 }
 
-// A child process serving a directory on `port` until it is killed.
-pid_t serve(uint16_t port, const std::string& tls_dir, profile p) {
+// No frame codec: RGB-D frames cross the link raw.
+constexpr int raw_frames = -1;
+
+// A child process serving a directory on `port` until it is killed; its
+// RGB-D frames leave packed with colour quality `codec` (raw_frames: raw).
+pid_t serve(uint16_t port, const std::string& tls_dir, profile p,
+            int codec = raw_frames) {
   const pid_t pid = fork();
   if (pid != 0)
     return pid;
+  if (codec != raw_frames)
+    install_frame_codec(codec);
   bench_config cfg{tls_dir, "server", p};
   caf::actor_system sys{cfg};
   // The directory of a node with the simulated cell: its world renders the
@@ -361,15 +381,21 @@ series ping_round(const std::string& tls_dir, profile p, ports to, int n) {
 }
 
 // An RGB-D frame (640x480 colour + depth, rendered by the world) grabbed
-// from a world in this process and from the server's, across the link;
-// then kill -9 of the server and the time until its down message here.
-// Returns {in-process ms, cross-process ms, {bytes}, {notice ms}}.
-series frames_and_notice(const std::string& tls_dir, ports to, pid_t server) {
+// from a world in this process and from the servers', across the link
+// (raw, packed with JPEG colour at 90, packed lossless), in turn; then
+// kill -9 of the first server and the time until its down message here.
+// Returns {in-process ms, raw ms, JPEG ms, lossless ms, {bytes raw, JPEG,
+// lossless}, {notice ms}, {pack ms, unpack ms of JPEG 90, of lossless}}.
+series frames_and_notice(const std::string& tls_dir,
+                         const std::vector<uint16_t>& to, pid_t server) {
+  install_frame_codec(90); // to unpack what the packing servers send
   bench_config cfg{tls_dir, "client", profile::darwin};
   caf::actor_system sys{cfg};
-  auto remote = connect_retrying([&] {
-    return sys.middleman().remote_actor<directory_actor>("127.0.0.1", to.plain);
-  });
+  std::vector<directory_actor> remotes;
+  for (uint16_t port : to)
+    remotes.push_back(connect_retrying([&] {
+      return sys.middleman().remote_actor<directory_actor>("127.0.0.1", port);
+    }));
   auto wctx = std::make_shared<node_context>();
   wctx->node = "client-cell";
   wctx->actors = {"world"};
@@ -387,37 +413,65 @@ series frames_and_notice(const std::string& tls_dir, ports to, pid_t server) {
     }
     return w;
   };
-  std::size_t bytes = 0;
+  rgbd_image last;
   auto grab_ms = [&](const world_actor& w, int frames) {
     caf::scoped_actor s{sys};
     std::vector<double> ms;
     for (int k = 0; k < frames; ++k) {
       const auto t0 = clock_type::now();
       s->request(w, std::chrono::seconds(30), grab_atom::value)
-        .receive(
-          [&](rgbd_image& img) {
-            bytes = img.colour_bgr.size() + img.depth.size() * 2;
-          },
-          [](caf::error& e) {
-            std::fprintf(stderr, "grab: %s\n", describe(e).c_str());
-          });
+        .receive([&](rgbd_image& img) { last = std::move(img); },
+                 [](caf::error& e) {
+                   std::fprintf(stderr, "grab: %s\n", describe(e).c_str());
+                 });
       ms.push_back(
         std::chrono::duration<double, std::milli>(clock_type::now() - t0)
           .count());
     }
     return ms;
   };
-  auto local_world = world_of(cell.directory);
-  auto remote_world = world_of(remote);
-  grab_ms(local_world, 3);
-  grab_ms(remote_world, 3);
-  series out;
-  out.push_back(grab_ms(local_world, 30));
-  out.push_back(grab_ms(remote_world, 30));
-  out.push_back({static_cast<double>(bytes)});
+  std::vector<world_actor> worlds{world_of(cell.directory)};
+  for (const auto& r : remotes)
+    worlds.push_back(world_of(r));
+  series out(worlds.size());
+  for (const auto& w : worlds)
+    grab_ms(w, 3);
+  for (int round = 0; round < 10; ++round) // 30 grabs each, in turn
+    for (std::size_t k = 0; k < worlds.size(); ++k)
+      append(out[k], grab_ms(worlds[k], 3));
+  // What each form puts on the wire, and the codec's own time.
+  std::vector<double> bytes{
+    static_cast<double>(last.colour_bgr.size() + 2 * last.depth.size())};
+  std::vector<double> codec_ms; // pack, unpack: JPEG 90, then lossless
+  for (int quality : {90, 0}) {
+    std::vector<double> pack_ms, unpack_ms;
+    io::frame_pack_options o;
+    o.colour_quality = quality;
+    std::vector<uint8_t> blob;
+    for (int k = 0; k < 10; ++k) {
+      blob.clear();
+      const auto t0 = clock_type::now();
+      io::pack_frame(last.info.width_px, last.info.height_px, last.colour_bgr,
+                     last.depth, o, blob);
+      const auto t1 = clock_type::now();
+      std::vector<uint8_t> bgr;
+      std::vector<uint16_t> depth;
+      io::unpack_frame(blob.data(), blob.size(), last.info.width_px,
+                       last.info.height_px, bgr, depth);
+      const auto t2 = clock_type::now();
+      pack_ms.push_back(
+        std::chrono::duration<double, std::milli>(t1 - t0).count());
+      unpack_ms.push_back(
+        std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+    codec_ms.push_back(median_of(pack_ms));
+    codec_ms.push_back(median_of(unpack_ms));
+    bytes.push_back(static_cast<double>(blob.size()));
+  }
+  out.push_back(bytes);
   caf::anon_send_exit(cell.root, caf::exit_reason::user_shutdown);
   caf::scoped_actor self{sys};
-  self->monitor(remote);
+  self->monitor(remotes.front());
   const auto t0 = clock_type::now();
   kill(server, SIGKILL);
   double notice_ms = -1;
@@ -426,11 +480,8 @@ series frames_and_notice(const std::string& tls_dir, ports to, pid_t server) {
       std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
   });
   out.push_back({notice_ms});
+  out.push_back(codec_ms);
   return out;
-}
-
-void append(std::vector<double>& to, const std::vector<double>& xs) {
-  to.insert(to.end(), xs.begin(), xs.end());
 }
 
 } // namespace
@@ -450,7 +501,9 @@ int main(int argc, char** argv) {
     serve(caf_ports.plain, "", profile::caf),
     serve(caf_ports.tls, tls_dir, profile::caf),
     serve(darwin_ports.plain, "", profile::darwin),
-    serve(darwin_ports.tls, tls_dir, profile::darwin)};
+    serve(darwin_ports.tls, tls_dir, profile::darwin),
+    serve(static_cast<uint16_t>(base + 2000), "", profile::darwin, 90),
+    serve(static_cast<uint16_t>(base + 2001), "", profile::darwin, 0)};
   // Two rounds, the profiles and the floors in turn.
   series caf(3), darwin(3), floor(2);
   for (int round = 0; round < 2; ++round) {
@@ -470,8 +523,13 @@ int main(int argc, char** argv) {
         in_child([&] { return series{tcp_floor(port, hops, n / 2)}; }).at(0));
     }
   }
-  auto extra = in_child(
-    [&] { return frames_and_notice(tls_dir, darwin_ports, servers[2]); });
+  auto extra = in_child([&] {
+    return frames_and_notice(tls_dir,
+                             {darwin_ports.plain,
+                              static_cast<uint16_t>(base + 2000),
+                              static_cast<uint16_t>(base + 2001)},
+                             servers[2]);
+  });
   for (pid_t pid : servers) {
     kill(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
@@ -506,16 +564,26 @@ int main(int argc, char** argv) {
   std::printf("  TLS / plain (median): CAF defaults %.2f, darwin %.2f\n",
               m_caf[2] / m_caf[1], m_darwin[2] / m_darwin[1]);
   std::printf("kill -9 of the peer -> down message here: %.2f ms\n",
-              extra.at(3).at(0));
-  std::printf("an RGB-D frame (%.2f MB, rendered by the world service), 30 "
-              "grabs each:\n",
-              extra.at(2).at(0) / 1e6);
-  auto g_in = summary("RGB-D frame, in-process", extra.at(0));
-  auto g_cross = summary("RGB-D frame, cross-process", extra.at(1));
-  for (const auto& r : {g_in, g_cross})
-    std::printf("  %-30s %8.2f ms median %8.2f ms p95\n", r.what, r.median,
+              extra.at(5).at(0));
+  const auto& bytes = extra.at(4);
+  std::printf("an RGB-D frame (640x480, rendered by the world service), 30 "
+              "grabs each, in turn:\n");
+  const char* forms[] = {"in-process", "cross-process, raw",
+                         "cross-process, JPEG 90 + depth",
+                         "cross-process, lossless (default)"};
+  const double on_wire[] = {0, bytes.at(0), bytes.at(1), bytes.at(2)};
+  for (std::size_t k = 0; k < 4; ++k) {
+    auto r = summary(forms[k], extra.at(k));
+    std::printf("  %-32s %8.2f ms median %8.2f ms p95", r.what, r.median,
                 r.p95);
-  std::printf("  the link adds %.2f ms per frame (median)\n",
-              g_cross.median - g_in.median);
+    if (k > 0)
+      std::printf("  %.3f MB on the wire, +%.2f ms", on_wire[k] / 1e6,
+                  r.median - summary("", extra.at(0)).median);
+    std::printf("\n");
+  }
+  std::printf("  the codec alone, median of 10: JPEG 90 pack %.2f ms, "
+              "unpack %.2f ms; lossless pack %.2f ms, unpack %.2f ms\n",
+              extra.at(6).at(0), extra.at(6).at(1), extra.at(6).at(2),
+              extra.at(6).at(3));
   return 0;
 }

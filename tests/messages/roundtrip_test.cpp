@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +13,8 @@
 #include <caf/deep_to_string.hpp>
 #include <caf/message.hpp>
 
+#include "messages/errc.hpp"
+#include "messages/frame_codec.hpp"
 #include "messages/registry.hpp"
 #include "messages/type_ids.hpp"
 
@@ -143,4 +147,131 @@ TEST_CASE("darwin errors render with their code and context", "[messages]") {
            "the learnt workspace");
   caf::error timeout = caf::sec::request_timeout;
   CHECK(darwin::describe(timeout) == "system::request_timeout");
+}
+
+namespace {
+
+// A stand-in codec: the colour's bytes reversed, then the depth's.
+bool reversing_pack(const darwin::rgbd_image& x, std::vector<uint8_t>& out) {
+  if (x.colour_bgr.empty())
+    return false; // as the real one: nothing to pack, sent raw
+  out.assign(x.colour_bgr.rbegin(), x.colour_bgr.rend());
+  for (auto d : x.depth) {
+    out.push_back(static_cast<uint8_t>(d & 0xff));
+    out.push_back(static_cast<uint8_t>(d >> 8));
+  }
+  return true;
+}
+
+std::string reversing_unpack(const uint8_t* p, std::size_t n,
+                             darwin::rgbd_image& x) {
+  const std::size_t px = std::size_t{x.info.width_px} * x.info.height_px;
+  if (n != 5 * px)
+    return "holds " + std::to_string(n) + " bytes";
+  x.colour_bgr.assign(std::make_reverse_iterator(p + 3 * px),
+                      std::make_reverse_iterator(p));
+  x.depth.resize(px);
+  for (std::size_t i = 0; i < px; ++i)
+    x.depth[i] =
+      static_cast<uint16_t>(p[3 * px + 2 * i] | p[3 * px + 2 * i + 1] << 8);
+  return {};
+}
+
+const darwin::frame_codec reversing{reversing_pack, reversing_unpack};
+
+darwin::rgbd_image small_frame() {
+  darwin::rgbd_image img;
+  img.info.camera = "carmine";
+  img.info.width_px = 4;
+  img.info.height_px = 2;
+  for (int i = 0; i < 24; ++i)
+    img.colour_bgr.push_back(static_cast<uint8_t>(10 * i));
+  for (int i = 0; i < 8; ++i)
+    img.depth.push_back(static_cast<uint16_t>(700 + 300 * i));
+  return img;
+}
+
+// Serialized by this process's codec, read back by `reader`'s.
+caf::expected<darwin::rgbd_image>
+frame_trip(caf::actor_system& sys, darwin::rgbd_image img,
+           const darwin::frame_codec* writer,
+           const darwin::frame_codec* reader) {
+  darwin::set_frame_codec(writer);
+  std::vector<char> buf;
+  caf::binary_serializer sink{sys, buf};
+  if (auto err = sink(img))
+    return err;
+  darwin::set_frame_codec(reader);
+  darwin::rgbd_image out;
+  caf::binary_deserializer source{sys, buf};
+  auto err = source(out);
+  darwin::set_frame_codec(nullptr);
+  if (err)
+    return err;
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("an RGB-D frame crosses a link through the process's frame codec",
+          "[messages][frame_codec]") {
+  registered_config cfg;
+  caf::actor_system sys{cfg};
+  const auto img = small_frame();
+  SECTION("packed by the codec and unpacked by the peer's") {
+    auto back = frame_trip(sys, img, &reversing, &reversing);
+    REQUIRE(back);
+    CHECK(back->colour_bgr == img.colour_bgr);
+    CHECK(back->depth == img.depth);
+    CHECK(back->info.camera == "carmine");
+  }
+  SECTION("raw from a process without a codec, read by one with it") {
+    auto back = frame_trip(sys, img, nullptr, &reversing);
+    REQUIRE(back);
+    CHECK(back->colour_bgr == img.colour_bgr);
+    CHECK(back->depth == img.depth);
+  }
+  SECTION("packed, to a process without a codec: refused, naming why") {
+    auto back = frame_trip(sys, img, &reversing, nullptr);
+    REQUIRE_FALSE(back);
+    CHECK(darwin::is(back.error(), darwin::errc::not_supported));
+    CHECK(caf::to_string(back.error()).find("no frame codec")
+          != std::string::npos);
+  }
+  SECTION("a blob the peer's codec cannot read: corrupt_data with its reason") {
+    darwin::set_frame_codec(&reversing);
+    std::vector<char> buf;
+    caf::binary_serializer sink{sys, buf};
+    auto copy = img;
+    REQUIRE_FALSE(sink(copy));
+    darwin::set_frame_codec(nullptr);
+    // The info's width 4 (beside its height 2) rewritten to 3: the blob no
+    // longer fits the info the peer reads first.
+    bool rewritten = false;
+    for (std::size_t i = 0; i + 8 <= buf.size() && !rewritten; ++i) {
+      const char be[] = {0, 0, 0, 4, 0, 0, 0, 2};
+      const char le[] = {4, 0, 0, 0, 2, 0, 0, 0};
+      if (std::equal(be, be + 8, buf.begin() + static_cast<long>(i))) {
+        buf[i + 3] = 3;
+        rewritten = true;
+      } else if (std::equal(le, le + 8, buf.begin() + static_cast<long>(i))) {
+        buf[i] = 3;
+        rewritten = true;
+      }
+    }
+    REQUIRE(rewritten);
+    darwin::set_frame_codec(&reversing);
+    darwin::rgbd_image out;
+    caf::binary_deserializer source{sys, buf};
+    auto err = source(out);
+    darwin::set_frame_codec(nullptr);
+    REQUIRE(err);
+    CHECK(darwin::is(err, darwin::errc::corrupt_data));
+    CHECK(caf::to_string(err).find("holds 40 bytes") != std::string::npos);
+  }
+  SECTION("as text: its info and sizes, not a megabyte of numbers") {
+    auto text = caf::deep_to_string(img);
+    CHECK(text.find("24 colour bytes, 8 depth values") != std::string::npos);
+    CHECK(text.find("carmine") != std::string::npos);
+  }
 }

@@ -2,7 +2,9 @@
 # The three-node deployment (config/deployments/three_nodes.ini) as real
 # processes on loopback, started by `darwin launch`:
 #   same        `asm comf` over three processes has the outcome it has on
-#               one, and so do the learning stories of manual 7.4-7.6
+#               one, and over four with vision apart from the world (its
+#               frames packed across a link); so do the learning stories
+#               of manual 7.4-7.6
 #               (examples/07_learning.txt: help, recall from a failure,
 #               NewAsm)
 #   action      a hung action node, then kill -9 of it with a request in
@@ -130,6 +132,23 @@ same)
   need_text "peer 'perception' up" "$tmp/asm.three"
   need_text "peer 'action' up" "$tmp/asm.three"
   same_outcome asm
+  # Vision on a node of its own: every frame it sees crosses a link from
+  # the world's node, packed (lossless, the default) and unpacked.
+  apart=$tmp/vision_apart.ini
+  sed 's/^actors=\["world", "vision", "opc"\]/actors=["world", "opc"]/' \
+    "$dep" >"$apart"
+  printf '%s\n' '[node.vision]' 'host="127.0.0.1"' "port=$port4" \
+    'actors=["vision"]' >>"$apart"
+  "$darwin" launch --deployment "$apart" --script "$tmp/goal.txt" \
+    --darwin.memory.dir="$tmp/apart" "${slow[@]}" </dev/null \
+    >"$tmp/asm.apart" 2>&1 || failed_run "$tmp/asm.apart"
+  need_text "peer 'vision' up" "$tmp/asm.apart"
+  outcome "$tmp/asm.apart" >"$tmp/asm.apart.goal"
+  if ! diff "$tmp/asm.one.goal" "$tmp/asm.apart.goal"; then
+    echo "FAIL: asm comf with vision apart from the world differs (above)"
+    exit 1
+  fi
+  passed=$((passed + 1))
   # Manual 7.4-7.6 from the reach-only memory, on one node and on three.
   "$darwin" run --deployment config/deployments/single_node.ini \
     --darwin.memory.initial=reach_only --darwin.memory.dir="$tmp/one7" "${slow[@]}" \
