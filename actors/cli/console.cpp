@@ -111,6 +111,12 @@ caf::actor spawn_console(caf::actor_system& sys, const node_handles& node,
   auto own = std::make_shared<node_context>(*ctx);
   own->directory = node.directory.address();
   ctx = own;
+  // Whatever a reply carries (a word typed, a name from a file or a peer),
+  // no control character reaches the terminal raw.
+  if (out.write)
+    out.write = [w = std::move(out.write)](const std::string& text) {
+      w(io::visible(text, true));
+    };
   auto shared_out = std::make_shared<console_output>(std::move(out));
   console_impl::init_fn init = [=](console_impl* self) {
     auto& st = self->state;

@@ -57,7 +57,7 @@ int run_client(const console_options& o) {
       auto l = client.read_line();
       if (!l.empty() && l[0] == end_of_reply)
         return l.find("ok") != std::string::npos;
-      std::cout << l << "\n" << std::flush;
+      std::cout << io::visible(l) << "\n" << std::flush;
     }
   };
   std::ifstream script;
@@ -86,7 +86,7 @@ int run_client(const console_options& o) {
         if (l.comment || l.words.empty())
           continue;
         if (!o.script.empty())
-          std::cout << "> " << line << "\n";
+          std::cout << "> " << io::visible(line) << "\n";
       }
       client.send(line);
       if (!reply())

@@ -31,6 +31,7 @@
 #include "io/log/log.hpp"
 #include "io/rpc/line_server.hpp"
 #include "io/rpc/pmp_text.hpp"
+#include "io/text/numbers.hpp"
 #include "io/trace/trace_sink.hpp"
 
 namespace darwin::cli {
@@ -212,7 +213,7 @@ int run_node(const run_options& o, const CLI::App& cmd,
           if (l.comment || l.words.empty())
             continue; // a script's blank lines and comments
           if (!o.script.empty())
-            std::cout << "> " << line << "\n";
+            std::cout << "> " << io::visible(line) << "\n";
         }
         const auto r = con.run(line, urgent);
         if (!r.ok)

@@ -81,10 +81,28 @@ std::string format_mm(double x_m, double y_m, double z_m) {
   return out + ") mm";
 }
 
+std::string visible(std::string_view text, bool keep_lines) {
+  // Control characters as \xNN: an echoed escape sequence must not move a
+  // terminal's cursor, clear its screen or set its title.
+  std::string shown;
+  shown.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 || c == 0x7f) && !(keep_lines && (c == '\n' || c == '\t'))) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      shown += hex;
+    } else {
+      shown += ch;
+    }
+  }
+  return shown;
+}
+
 std::string quoted(std::string_view text) {
   if (text.size() <= 40)
-    return "'" + std::string{text} + "'";
-  return "'" + std::string{text.substr(0, 37)} + "...'";
+    return "'" + visible(text) + "'";
+  return "'" + visible(text.substr(0, 37)) + "...'";
 }
 
 double parse_double(std::string_view text, const std::string& what) {

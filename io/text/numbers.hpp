@@ -36,7 +36,13 @@ inline std::string format_mm(const Eigen::Vector3d& p_m) {
   return format_mm(p_m.x(), p_m.y(), p_m.z());
 }
 
-/// `text` quoted for an error message, cut to 40 characters with "...".
+/// `text` with its control characters shown as \xNN, so that text from a
+/// user or a peer never reaches a terminal raw (an escape sequence would
+/// move its cursor or set its title); keep_lines keeps newlines and tabs.
+std::string visible(std::string_view text, bool keep_lines = false);
+
+/// `text` quoted for an error message, cut to 40 characters with "...",
+/// shown visible().
 std::string quoted(std::string_view text);
 
 } // namespace darwin::io

@@ -110,6 +110,11 @@ SCENARIO("console: a goal in the manual's words and forms, and one-line "
       {"asm cmof", "error: darwin::unknown_word: unknown noun 'cmof'"},
       {"plan asm comf on fuse",
        "error: plan VERB NOUN [in NOUN...]: the third word must be 'in'"},
+      // Control characters come back visible, never raw (#38 S19).
+      {"asm\x1b[2Jx comf", "error: unknown word 'asm\\x1b[2Jx'"},
+      {"world put fu\x1b]0;t\x07se 1 2 3",
+       "error: darwin::invalid_argument: no object model "
+       "'fu\\x1b]0;t\\x07se'"},
     };
     THEN("each gets one line saying what is expected, and fails") {
       for (const auto& [line, said] : cases) {

@@ -34,6 +34,11 @@ TEST_CASE("numbers are whole tokens, finite and in range", "[io][text]") {
   CHECK_THROWS_WITH(io::parse_integer("99", "the hole", 0, 2),
                     "the hole must be an integer from 0 to 2, not '99'");
   CHECK(io::quoted(std::string(100, 'x')).size() == 42);
+  // Control characters never reach a terminal raw (#38 S19).
+  CHECK(io::quoted("a\x1b[2Jb") == "'a\\x1b[2Jb'");
+  CHECK(io::quoted("x\r\n\x7f\ty") == "'x\\x0d\\x0a\\x7f\\x09y'");
+  CHECK(io::quoted("f\xc3\xbcse") == "'f\xc3\xbcse'"); // UTF-8 as is
+  CHECK(io::quoted(std::string(60, '\x1b')).find('\x1b') == std::string::npos);
   CHECK(io::format_mm(0.65, 0.05, 0.2) == "(650.0 50.0 200.0) mm");
   CHECK(io::format_mm(1e305, 0, -1e305) == "(1e+308 0.0 -1e+308) mm");
 }
