@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # 08 - a robot darwin has never seen, from its URDF to measured reaches:
 # `robot init` drafts its robot.json (and says what to check), then the
-# default commands sample its body schema, train it (bounded by epochs and
-# iterations: about 10 minutes on one core of a 2-core machine), check it
+# default commands sample its body schema, train it (until the validation
+# error has converged: about 5 minutes on one core of a 2-core machine,
+# docs/body_schema_and_pmp.md), check it
 # against the URDF, and run 1000 seeded PMP reaches through it, judged on
 # the true kinematics.
 #

@@ -22,12 +22,19 @@ namespace darwin::cli::body_schema_detail {
 
 struct train_flags {
   std::vector<int> hidden; ///< empty: the robot's own
-  double max_time_s = 0;   ///< 0: no cap
+  /// The time budget in seconds (0: none): a cap that cuts the training
+  /// says so. An hour: the convergence rule ends every shipped robot's
+  /// training well inside it.
+  double max_time_s = 3600;
   uint64_t seed = 1;
   int adam_epochs = neural::train_options{}.adam_epochs;
   int batch = neural::train_options{}.batch;
   double lr = neural::train_options{}.learning_rate;
+  int adam_window = neural::train_options{}.adam_window;
+  double adam_fraction = neural::train_options{}.adam_fraction;
   int lbfgs = neural::train_options{}.lbfgs_iterations;
+  double converge = neural::train_options{}.converge_fraction;
+  int converge_window = neural::train_options{}.converge_window;
   int threads = 1;
 };
 

@@ -15,9 +15,9 @@ namespace darwin::cli::body_schema_detail {
 
 void add_train_flags(CLI::App* c, train_flags& t) {
   c->add_option("--max-time", t.max_time_s,
-                "an optional wall-clock cap in seconds (0: none); a cap "
-                "that cuts the training makes weights that depend on the "
-                "machine's speed, and says so")
+                "the time budget in seconds (0: none); a cap that cuts the "
+                "training makes weights that depend on the machine's "
+                "speed, and says so")
     ->check(CLI::NonNegativeNumber)
     ->capture_default_str();
   c->add_option("--threads", t.threads,
@@ -27,13 +27,37 @@ void add_train_flags(CLI::App* c, train_flags& t) {
     ->check(CLI::PositiveNumber)
     ->capture_default_str();
   c->add_option("--lbfgs-iterations", t.lbfgs,
-                "full-batch L-BFGS iterations after Adam (at most: early "
-                "stopping ends sooner)")
+                "full-batch L-BFGS iterations after Adam, at most (the "
+                "convergence rule ends sooner)")
     ->check(CLI::NonNegativeNumber)
     ->capture_default_str();
+  c->add_option("--converge", t.converge,
+                "the convergence rule: L-BFGS stops when the validation "
+                "error improved by less than this fraction over the last "
+                "--converge-window iterations (0: run every iteration)")
+    ->check(CLI::Range(0.0, 1.0))
+    ->capture_default_str();
+  c->add_option("--converge-window", t.converge_window,
+                "iterations the convergence rule looks back over")
+    ->check(CLI::PositiveNumber)
+    ->capture_default_str();
   c->add_option("--adam-epochs", t.adam_epochs,
-                "minibatch epochs before L-BFGS")
+                "minibatch epochs before L-BFGS, at most (Adam's plateau "
+                "rule ends sooner)")
     ->check(CLI::NonNegativeNumber)
+    ->capture_default_str();
+  c->add_option("--adam-window", t.adam_window,
+                "Adam's plateau rule: when the validation error improved by "
+                "less than --adam-fraction over this many epochs, the "
+                "learning rate falls to 0.3 of itself; at the fifth plateau "
+                "Adam ends (0: no rule, the rate decays to 1 % over "
+                "--adam-epochs)")
+    ->check(CLI::NonNegativeNumber)
+    ->capture_default_str();
+  c->add_option("--adam-fraction", t.adam_fraction,
+                "the improvement Adam's plateau rule asks for over its "
+                "window")
+    ->check(CLI::Range(0.0, 1.0))
     ->capture_default_str();
   c->add_option("--batch", t.batch, "minibatch size")
     ->check(CLI::PositiveNumber)
@@ -63,7 +87,11 @@ neural::train_report train_robot(const io::robot_config& robot,
   opt.adam_epochs = t.adam_epochs;
   opt.batch = t.batch;
   opt.learning_rate = t.lr;
+  opt.adam_window = t.adam_window;
+  opt.adam_fraction = t.adam_fraction;
   opt.lbfgs_iterations = t.lbfgs;
+  opt.converge_fraction = t.converge;
+  opt.converge_window = t.converge_window;
   opt.threads = t.threads;
   train_progress bar{"train " + robot.name, opt};
   opt.progress = [&](const char* phase, int done, int planned, double loss,
@@ -76,12 +104,23 @@ neural::train_report train_robot(const io::robot_config& robot,
 }
 
 void print_report(const neural::train_report& r) {
-  std::printf("trained in %.0f s (%d Adam epochs, %d L-BFGS iterations, %s): "
+  std::string adam = std::to_string(r.adam_epochs) + " Adam epochs";
+  if (r.adam_converged)
+    adam +=
+      " (converged after " + std::to_string(r.adam_lr_cuts) + " rate cuts)";
+  std::string why = r.stop_reason;
+  if (r.window_gain >= 0) {
+    char gain[96];
+    std::snprintf(gain, sizeof gain, ", %.2f %% better over the last %d",
+                  100 * r.window_gain, r.converge_window);
+    why += gain;
+  }
+  std::printf("trained in %.0f s (%s, %d L-BFGS iterations, %s): "
               "validation RMS %.3f mm, p95 %.3f mm, max %.3f mm on %zu "
               "held-out samples\n",
-              r.seconds, r.adam_epochs, r.lbfgs_iterations,
-              r.stop_reason.c_str(), r.val_rms * 1e3, r.val_p95 * 1e3,
-              r.val_max * 1e3, r.validation_samples);
+              r.seconds, adam.c_str(), r.lbfgs_iterations, why.c_str(),
+              r.val_rms * 1e3, r.val_p95 * 1e3, r.val_max * 1e3,
+              r.validation_samples);
   if (auto w = neural::cut_warning(r); !w.empty())
     std::printf("WARNING: %s\n", w.c_str());
 }

@@ -12,6 +12,7 @@ train_progress::train_progress(std::string title,
   , tty_(::isatty(2) != 0)
   , adam_(o.adam_epochs)
   , lbfgs_(o.lbfgs_iterations)
+  , budget_s_(o.max_seconds)
   , start_(clock::now()) {}
 
 void train_progress::update(const char* phase, int done, int planned,
@@ -27,8 +28,9 @@ void train_progress::update(const char* phase, int done, int planned,
   const double per_epoch = adam_done_ > 0 ? adam_s_ / adam_done_ : 0;
   const double per_iter =
     lbfgs_done_ > 0 ? (now - adam_s_) / lbfgs_done_ : per_epoch;
-  const double left =
-    (adam_ - adam_done_) * per_epoch + (lbfgs_ - lbfgs_done_) * per_iter;
+  const double left = std::min((adam_ - adam_done_) * per_epoch
+                                 + (lbfgs_ - lbfgs_done_) * per_iter,
+                               std::max(0.0, budget_s_ - now));
   const double total = adam_ + lbfgs_;
   const double frac = total > 0 ? (adam_done_ + lbfgs_done_) / total : 1;
   char line[256];

@@ -13,8 +13,9 @@ namespace darwin::cli {
 // The training's progress: a bar redrawn in place on a terminal; in a log
 // (not a terminal), a plain line every 10 % of a phase or every 30 s. The
 // time left is estimated from the time per epoch and per iteration so far
-// (an L-BFGS iteration is taken as one epoch until one has run); early
-// stopping can end L-BFGS sooner, so the estimate is an upper bound.
+// (an L-BFGS iteration is taken as one epoch until one has run) and capped
+// by the time budget; the convergence rule usually ends L-BFGS sooner, so
+// the estimate is an upper bound.
 class train_progress {
 public:
   train_progress(std::string title, const neural::train_options& o);
@@ -36,6 +37,7 @@ private:
   std::string title_;
   bool tty_;
   int adam_, lbfgs_;
+  double budget_s_;
   clock::time_point start_;
   int adam_done_ = 0, lbfgs_done_ = 0;
   double adam_s_ = 0;

@@ -1,6 +1,7 @@
 #include "io/robot/robot_config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -190,12 +191,11 @@ read_couplings(const reader& rd, const json& v, const serial_chain& chain) {
 
 } // namespace
 
-std::vector<int> default_hidden(std::size_t joints) {
-  if (joints <= 6)
-    return {32, 41};
-  if (joints == 7)
-    return {48, 48};
-  return {96, 96};
+std::vector<int> default_hidden(std::size_t joints, double box_diagonal_m) {
+  const double base = joints <= 7 ? 64 : 96;
+  const double grow = std::clamp(box_diagonal_m / 0.75, 1.0, 2.0);
+  const int width = 8 * static_cast<int>(std::lround(base * grow / 8));
+  return {width, width};
 }
 
 robot_config load_robot(const std::string& name_or_path) {
@@ -326,7 +326,8 @@ robot_config load_robot(const std::string& name_or_path) {
   if (!net.is_object())
     rd.fail("network", "must be {\"hidden\": [sizes], \"weights\": FILE}");
   check_keys(rd, net, "network", {"hidden", "weights"});
-  for (auto& h : net.value("hidden", json(default_hidden(n)))) {
+  const double diagonal = (rc.workspace_max - rc.workspace_min).norm();
+  for (auto& h : net.value("hidden", json(default_hidden(n, diagonal)))) {
     if (!h.is_number_integer() || h.get<int>() <= 0)
       rd.fail("network.hidden", "must hold positive integers");
     rc.hidden.push_back(h.get<int>());

@@ -68,12 +68,15 @@ bool is_source_config(const std::string& dir);
 /// URDF problems) naming the file and the field.
 robot_config load_robot(const std::string& name_or_path);
 
-/// The body schema's hidden layer sizes for a chain of `joints` joints,
-/// when robot.json's network gives none (and what robot init drafts): up
-/// to 6 joints [32, 41], 7 [48, 48], 8 or more [96, 96]. The width grows
-/// with the joint count: at the 6-joint size, the 10-joint iCub stayed
-/// above 1 mm (docs/body_schema_and_pmp.md, Measured).
-std::vector<int> default_hidden(std::size_t joints);
+/// The body schema's hidden layer sizes for a chain of `joints` joints
+/// whose task workspace box has the diagonal `box_diagonal_m`, when
+/// robot.json's network gives none (and what robot init drafts): two
+/// layers of 64 units up to 7 joints, 96 from 8, grown in proportion to
+/// the diagonal beyond 0.75 m (at most twice), in steps of 8. The error in
+/// mm of a network of one size grows with the workspace it spans, and the
+/// 10-joint iCub stayed above 1 mm at the 6-joint size
+/// (docs/body_schema_and_pmp.md, Measured).
+std::vector<int> default_hidden(std::size_t joints, double box_diagonal_m);
 
 /// The robots shipped in config/robots, by name.
 std::vector<std::string> shipped_robots();

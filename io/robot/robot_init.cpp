@@ -179,7 +179,7 @@ robot_draft draft_robot(const robot_draft_options& o) {
   // What generate keeps: of the configurations in the ranges.
   d.kept_fraction = static_cast<double>(kept)
                     / static_cast<double>(std::max<std::size_t>(1, in_ranges));
-  d.hidden = default_hidden(chain.dof());
+  d.hidden = default_hidden(chain.dof(), (d.box_max - d.box_min).norm());
   json ranges = json::array(), rest_deg = json::array();
   for (Eigen::Index j = 0; j < n; ++j) {
     ranges.push_back({std::round(rlo[j] / deg), std::round(rhi[j] / deg)});
@@ -237,8 +237,10 @@ robot_draft draft_robot(const robot_draft_options& o) {
     "with its joints farthest from their limits; use "
     "the robot's real home if it has one");
   std::snprintf(line, sizeof line,
-                "network.hidden %s: the size darwin uses for %zu joints",
-                json(d.hidden).dump().c_str(), chain.dof());
+                "network.hidden %s: the size darwin uses for %zu joints and "
+                "a task workspace of %.2f m across (wider for a larger box)",
+                json(d.hidden).dump().c_str(), chain.dof(),
+                (d.box_max - d.box_min).norm());
   d.checks.push_back(line);
   d.checks.push_back("tool_down is not drafted: if the robot grasps from "
                      "above, fit it with `darwin body-schema synergy`");

@@ -286,16 +286,22 @@ void training::adam() {
   std::iota(order.begin(), order.end(), 0);
   matf Xb, Tb;
   rep_.stop_reason = "done";
+  const bool plateau = opt_.adam_window > 0;
+  double lr = opt_.learning_rate;
+  std::vector<double> best_at; // the best validation error after each epoch
+  int since_cut = 0;
   for (int epoch = 0; epoch < opt_.adam_epochs; ++epoch) {
     if (elapsed() > 0.6 * total_budget) {
       rep_.stop_reason = "time cap";
       rep_.cut_by_time = true;
       break;
     }
-    double frac = opt_.adam_epochs > 1
-                    ? static_cast<double>(epoch) / (opt_.adam_epochs - 1)
-                    : 1.0;
-    double lr = opt_.learning_rate * std::pow(0.01, frac);
+    if (!plateau) {
+      double frac = opt_.adam_epochs > 1
+                      ? static_cast<double>(epoch) / (opt_.adam_epochs - 1)
+                      : 1.0;
+      lr = opt_.learning_rate * std::pow(0.01, frac);
+    }
     std::shuffle(order.begin(), order.end(), rng_);
     double loss_sum = 0;
     long batches = 0;
@@ -321,6 +327,27 @@ void training::adam() {
     rep_.adam_epochs = epoch + 1;
     validate("adam", epoch + 1, opt_.adam_epochs,
              loss_sum / static_cast<double>(std::max(1L, batches)));
+    if (!plateau)
+      continue;
+    best_at.push_back(best_val_);
+    const auto back = static_cast<std::size_t>(opt_.adam_window);
+    if (++since_cut < opt_.adam_window || best_at.size() <= back)
+      continue;
+    const double then = best_at[best_at.size() - 1 - back];
+    const double gain = then > 0 ? (then - best_val_) / then : 0;
+    if (gain >= opt_.adam_fraction)
+      continue;
+    if (rep_.adam_lr_cuts >= opt_.adam_cuts) {
+      rep_.adam_converged = true;
+      break;
+    }
+    lr *= opt_.adam_cut;
+    ++rep_.adam_lr_cuts;
+    since_cut = 0;
+    p_ = best_; // the next rate starts from the best weights
+    m.setZero();
+    v2.setZero();
+    step = 0;
   }
   p_ = best_;
 }
@@ -377,6 +404,11 @@ void training::lbfgs() {
   Eigen::VectorXd grad, grad_new, dir, p_new;
   double f = full_loss(p_, grad);
   int since_best = 0;
+  // The best validation error at each validation, for the convergence
+  // rule: entry k is after (k + 1) * validate_every iterations.
+  std::vector<double> best_at;
+  const int every = std::max(1, opt_.validate_every);
+  const int window = std::max(every, opt_.converge_window);
   for (int it = 0; it < opt_.lbfgs_iterations; ++it) {
     if (elapsed() > total_budget) {
       rep_.stop_reason = "time cap";
@@ -425,9 +457,20 @@ void training::lbfgs() {
     grad = grad_new;
     f = f_new;
     rep_.lbfgs_iterations = it + 1;
-    if ((it + 1) % opt_.validate_every == 0) {
+    if ((it + 1) % every == 0) {
       bool improved = validate("lbfgs", it + 1, opt_.lbfgs_iterations, f);
-      since_best = improved ? 0 : since_best + opt_.validate_every;
+      since_best = improved ? 0 : since_best + every;
+      best_at.push_back(best_val_);
+      const auto back = static_cast<std::size_t>(window / every);
+      if (best_at.size() > back) {
+        const double then = best_at[best_at.size() - 1 - back];
+        rep_.window_gain = then > 0 ? (then - best_val_) / then : 0;
+        if (opt_.converge_fraction > 0
+            && rep_.window_gain < opt_.converge_fraction) {
+          rep_.stop_reason = "converged";
+          break;
+        }
+      }
       if (since_best >= opt_.patience) {
         rep_.stop_reason = "early stopping";
         break;
@@ -464,6 +507,8 @@ train_report train(mlp& net, const Eigen::Ref<const Eigen::MatrixXd>& X,
   rep.planned_adam_epochs = opt.adam_epochs;
   rep.planned_lbfgs_iterations = opt.lbfgs_iterations;
   rep.max_seconds = opt.max_seconds;
+  rep.converge_fraction = opt.converge_fraction;
+  rep.converge_window = opt.converge_window;
   std::mt19937_64 rng{opt.seed};
   split_samples s = split(net, X, Y, opt.validation_fraction, rng);
   rep.train_samples = static_cast<std::size_t>(s.n_train);

@@ -84,7 +84,8 @@ SCENARIO("a 7-joint arm that is not shipped: init, generate, train, "
     CHECK(draft.base == "base");
     CHECK(draft.tip == "tool");
     CHECK(draft.joints.size() == 7);
-    CHECK(draft.hidden == io::default_hidden(7));
+    CHECK(draft.hidden
+          == io::default_hidden(7, (draft.box_max - draft.box_min).norm()));
     CHECK(draft.kept_fraction > 0.01);
     std::ofstream{dir + "/robot.json"} << draft.text;
     const auto robot = io::load_robot(dir + "/robot.json");

@@ -7,6 +7,7 @@
 
 #include "io/files/atomic_file.hpp"
 #include "io/robot/body_schema.hpp"
+#include "io/robot/robot_config.hpp"
 
 using namespace darwin;
 
@@ -185,4 +186,22 @@ TEST_CASE("samples split into the task workspace and its margin, in order",
   while (!robot.in_task_workspace(s.x.col(first)))
     ++first;
   CHECK(task.q.col(0) == s.q.col(first));
+}
+
+TEST_CASE("the drafted network grows with the joints and with the task "
+          "workspace",
+          "[io][robot]") {
+  // 64 wide up to 7 joints, 96 from 8, for a box up to 0.75 m across.
+  CHECK(io::default_hidden(6, 0.5) == std::vector<int>{64, 64});
+  CHECK(io::default_hidden(7, 0.75) == std::vector<int>{64, 64});
+  CHECK(io::default_hidden(10, 0.36) == std::vector<int>{96, 96});
+  // In proportion to the diagonal beyond, in steps of 8, at most twice.
+  CHECK(io::default_hidden(7, 1.2) == std::vector<int>{104, 104});
+  CHECK(io::default_hidden(6, 0.95) == std::vector<int>{80, 80});
+  CHECK(io::default_hidden(6, 9.0) == std::vector<int>{128, 128});
+  for (double d = 0.1; d < 3; d += 0.05) {
+    const auto h = io::default_hidden(7, d);
+    CHECK(h[0] % 8 == 0);
+    CHECK(h[0] >= io::default_hidden(7, d - 0.05)[0]); // never narrower
+  }
 }

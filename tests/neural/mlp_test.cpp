@@ -136,3 +136,55 @@ TEST_CASE("training twice with the same data, seed and threads gives the "
         != std::string::npos);
   CHECK(w.find("without --max-time") != std::string::npos);
 }
+
+TEST_CASE("L-BFGS stops when the validation error has converged, and not "
+          "before",
+          "[neural][mlp]") {
+  const int n = 2000;
+  Eigen::MatrixXd X(2, n), Y(3, n);
+  std::mt19937_64 rng{11};
+  std::uniform_real_distribution<double> u{-1.5, 1.5};
+  for (int i = 0; i < n; ++i) {
+    double a = u(rng), b = u(rng);
+    X.col(i) << a, b;
+    Y.col(i) << 0.4 * std::cos(a) + 0.3 * std::cos(a + b),
+      0.4 * std::sin(a) + 0.3 * std::sin(a + b), 0.2 * std::sin(b);
+  }
+  mlp net{{2, 8, 3}};
+  net.init_random(3);
+  darwin::neural::train_options opt;
+  opt.adam_epochs = 5;
+  opt.lbfgs_iterations = 20000;
+  opt.patience = 1000000; // only the convergence rule ends it
+  opt.converge_window = 200;
+  opt.converge_fraction = 0.05;
+  std::vector<double> best; // the best validation error at each validation
+  opt.progress = [&](const char* phase, int, int, double, double val) {
+    if (std::string(phase) == "lbfgs")
+      best.push_back(best.empty() ? val : std::min(best.back(), val));
+  };
+  auto rep = darwin::neural::train(net, X, Y, opt);
+  CHECK(rep.stop_reason == "converged");
+  CHECK(rep.lbfgs_iterations < 20000);
+  CHECK(rep.converge_window == 200);
+  REQUIRE(best.size() == static_cast<std::size_t>(rep.lbfgs_iterations / 10));
+  const std::size_t back = 200 / 10;
+  REQUIRE(best.size() > back);
+  // At the stop: less than 5 % better than 200 iterations before ...
+  const double gain =
+    (best[best.size() - 1 - back] - best.back()) / best[best.size() - 1 - back];
+  CHECK(gain < 0.05);
+  CHECK(rep.window_gain == Approx(gain));
+  // ... and at every validation before it, at least 5 %.
+  for (std::size_t k = back; k + 1 < best.size(); ++k)
+    CHECK((best[k - back] - best[k]) / best[k - back] >= 0.05);
+  // The rule off: the same training runs on past that point.
+  opt.converge_fraction = 0;
+  opt.lbfgs_iterations = rep.lbfgs_iterations + 50;
+  mlp again{{2, 8, 3}};
+  again.init_random(3);
+  best.clear();
+  auto all = darwin::neural::train(again, X, Y, opt);
+  CHECK(all.stop_reason == "done");
+  CHECK(all.lbfgs_iterations == rep.lbfgs_iterations + 50);
+}
