@@ -80,10 +80,17 @@ void add_controller_sim(CLI::App& app, action& act) {
       pthread_sigmask(SIG_BLOCK, &set, nullptr); // the server thread too
       io::line_server server{
         o->host, o->port, [cell] {
-          // Each session reports dropped trajectories and lost leases.
-          auto out = std::make_shared<log::line_stream>(log::level::warn);
-          auto s = std::make_shared<io::controller_session>(cell, out.get());
-          return [s, out](const std::string& line) { return s->handle(line); };
+          // Each session reports dropped trajectories and lost leases, also
+          // from its destructor: its log is declared first, so it outlives
+          // the session (a lambda's captures die in no stated order).
+          struct logged_session {
+            std::unique_ptr<log::line_stream> out =
+              std::make_unique<log::line_stream>(log::level::warn);
+            std::unique_ptr<io::controller_session> s;
+          };
+          auto h = std::make_shared<logged_session>();
+          h->s = std::make_unique<io::controller_session>(cell, h->out.get());
+          return [h](const std::string& line) { return h->s->handle(line); };
         }};
       std::cout << "listening on " << o->host << ":" << server.port()
                 << " (robot " << cell->cell.robot().name << ", scene "
