@@ -110,8 +110,13 @@ void observer_detail::perform(observer_impl* self, const node_context_ptr& ctx,
   case k::ask_user:
     // The prompt went out with the reports; no answer in time gives up.
     self->state.asking = true;
+    ++self->state.prompts;
+    if (self->state.client_gone) {
+      give_up_unanswerable(self, ctx);
+      return;
+    }
     self->delayed_send(self, options_of(ctx).answer_timeout,
-                       deadline_atom::value, id, ++self->state.prompts);
+                       deadline_atom::value, id, self->state.prompts);
     return;
   }
 }
@@ -120,6 +125,8 @@ namespace {
 
 observer_actor::behavior_type observer_behavior(observer_impl* self,
                                                 node_context_ptr ctx) {
+  self->set_down_handler(
+    [self, ctx](caf::down_msg& m) { on_client_down(self, ctx, m); });
   return {
     [self](ping_atom) { return self->state.info; },
     [self, ctx](const user_goal& g,
@@ -141,6 +148,9 @@ observer_actor::behavior_type observer_behavior(observer_impl* self,
       st.goal = std::move(fresh);
       st.current = st.next_id++;
       st.client = std::move(progress_to);
+      st.client_gone = false;
+      if (st.client)
+        self->monitor(st.client);
       st.robot_s = 0;
       st.asking = false;
       st.learning = false;

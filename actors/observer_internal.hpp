@@ -29,9 +29,12 @@ struct observer_state {
   std::unique_ptr<ob::goal> goal;
   uint32_t next_id = 1;
   uint32_t current = 0;
-  std::string text;     ///< the goal as understood ("rea fuse")
-  caf::actor client;    ///< who gave the goal: its progress goes there
-  bool asking = false;  ///< the user was asked: user_answer answers
+  std::string text;    ///< the goal as understood ("rea fuse")
+  caf::actor client;   ///< who gave the goal: its progress goes there
+  bool asking = false; ///< the user was asked: user_answer answers
+  /// The client (its console) went away: nobody is left to answer a
+  /// prompt, which then gives up at once.
+  bool client_gone = false;
   uint32_t prompts = 0; ///< prompts of this goal: the answer timer's id
   double robot_s = 0;   ///< the goal's motions, robot time
   std::chrono::steady_clock::time_point started;
@@ -98,6 +101,14 @@ void flush(observer_impl* self, const node_context_ptr& ctx);
 
 /// The user's answer while asked for a reward: true when it was one (taken,
 /// or refused with the prompt again).
+/// A prompt nobody can answer (the goal's console went away): the goal
+/// gives up as if the user had typed 0 (errc::cancelled, saying why).
+void give_up_unanswerable(observer_impl* self, const node_context_ptr& ctx);
+/// The down message of a monitored actor: the goal's client gone marks
+/// its prompts unanswerable (observer_stop.cpp).
+void on_client_down(observer_impl* self, const node_context_ptr& ctx,
+                    const caf::down_msg& m);
+
 bool on_reward_answer(observer_impl* self, const node_context_ptr& ctx,
                       const user_answer& a);
 

@@ -11,6 +11,7 @@
 
 #include "actors/lookup.hpp"
 #include "actors/observer_internal.hpp"
+#include "actors/observer_requests.hpp"
 #include "actors/services.hpp"
 
 namespace darwin::observer_detail {
@@ -69,6 +70,35 @@ caf::result<std::string> interrupt(observer_impl* self,
     },
     stop_atom::value);
   return rp;
+}
+
+// The goal's console went away (a remote console that disconnected): a
+// prompt it waits at, or reaches later, can get no answer, and the goal
+// gives up at once instead of holding every other console off with
+// `busy` until the answer timeout (#38 S11). A goal that asks nothing
+// runs on to its end.
+void on_client_down(observer_impl* self, const node_context_ptr& ctx,
+                    const caf::down_msg& m) {
+  auto& st = self->state;
+  if (!st.client || m.source != st.client.address())
+    return;
+  st.client_gone = true;
+  if (st.asking_reward) {
+    on_reward_timeout(self, ctx, st.current, st.prompts);
+    return;
+  }
+  give_up_unanswerable(self, ctx);
+}
+
+void give_up_unanswerable(observer_impl* self, const node_context_ptr& ctx) {
+  auto& st = self->state;
+  if (!st.goal || st.goal->finished() || !st.asking)
+    return;
+  st.asking = false;
+  auto next = st.goal->on_primitive(ob::outcome::failure(
+    errc::cancelled, "its console went away while it asked for help"));
+  flush(self, ctx);
+  perform(self, ctx, std::move(next));
 }
 
 } // namespace darwin::observer_detail

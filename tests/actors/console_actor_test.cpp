@@ -782,3 +782,22 @@ TEST_CASE("the remote console: the same commands over TCP, AUTH first, a "
     caf::anon_send_exit(node.root, caf::exit_reason::user_shutdown);
   }
 }
+
+SCENARIO("a console that goes away while its goal asks for help: the goal "
+         "gives up at once and another console's goal is not busy",
+         "[console][observer]") {
+  temp_dir dir;
+  node_fixture n(builtin_services(), observer_cell, 3, false,
+                 cell("fuse_box", dir.path));
+  auto first = std::make_unique<console_probe>(n);
+  first->type(n, "world remove fuse#1");
+  const auto asked = first->type(n, "rea fuse");
+  REQUIRE_THAT(asked, Catch::Contains("type 1, or 0 to give up"));
+  first.reset(); // the console stops, as a remote one does when it leaves
+  n.run();       // no timer fires: the answer timeout plays no part
+  console_probe second{n};
+  second.type(n, "world put fuse 620 130 0");
+  const auto next = second.type(n, "rea fuse");
+  CHECK_THAT(next, !Catch::Contains("busy"));
+  CHECK_THAT(next, Catch::Contains("observer: rea fuse done"));
+}
