@@ -79,7 +79,8 @@ void add_controller_sim(CLI::App& app, action& act) {
       sigaddset(&set, SIGTERM);
       pthread_sigmask(SIG_BLOCK, &set, nullptr); // the server thread too
       io::line_server server{
-        o->host, o->port, [cell] {
+        o->host, o->port,
+        [cell] {
           // Each session reports dropped trajectories and lost leases, also
           // from its destructor: its log is declared first, so it outlives
           // the session (a lambda's captures die in no stated order).
@@ -90,8 +91,16 @@ void add_controller_sim(CLI::App& app, action& act) {
           };
           auto h = std::make_shared<logged_session>();
           h->s = std::make_unique<io::controller_session>(cell, h->out.get());
-          return [h](const std::string& line) { return h->s->handle(line); };
-        }};
+          return [h](const std::string& line) {
+            auto reply = h->s->handle(line);
+            const bool last = h->s->wrong_tokens() >= io::max_wrong_tokens;
+            if (last)
+              reply += "; " + std::to_string(io::max_wrong_tokens)
+                       + " wrong tokens: connection closed";
+            return io::line_reply{std::move(reply), last};
+          };
+        },
+        "err invalid_argument"};
       std::cout << "listening on " << o->host << ":" << server.port()
                 << " (robot " << cell->cell.robot().name << ", scene "
                 << o->scene << ", seed " << o->seed << ")" << std::endl;

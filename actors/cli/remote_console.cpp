@@ -16,8 +16,9 @@ namespace darwin::cli {
 
 namespace {
 
-// Wrong AUTH lines one connection may send before it is closed.
-constexpr int max_wrong_tokens = 3;
+// Wrong AUTH lines one connection may send before it is closed: the same
+// io::max_wrong_tokens as the PMP RPC's and the controller's.
+using io::max_wrong_tokens;
 
 std::string marker(bool ok) {
   return std::string(1, end_of_reply) + (ok ? " ok\n" : " fail\n");

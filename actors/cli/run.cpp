@@ -75,8 +75,14 @@ std::unique_ptr<io::line_server> start_pmp_rpc(caf::actor_system& sys,
           return blocking_pmp(sys, node, ctx, cmd);
         },
         token);
-      return
-        [session](const std::string& line) { return session->handle(line); };
+      return [session](const std::string& line) {
+        auto reply = session->handle(line);
+        const bool last = session->wrong_tokens() >= io::max_wrong_tokens;
+        if (last)
+          reply += "; " + std::to_string(io::max_wrong_tokens)
+                   + " wrong tokens: connection closed";
+        return io::line_reply{std::move(reply), last};
+      };
     });
   std::cout << "PMP text RPC on " << o.rpc_host << ":" << rpc->port()
             << " ('darwin rpc pmp --port " << rpc->port() << "')" << std::endl;

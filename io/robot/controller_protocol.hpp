@@ -29,11 +29,12 @@
 /// Protection, as a real controller gives it: motion (traj, pts, end, move,
 /// stop, grip close/open, load) needs the controller's token at `hello`
 /// (else `err unauthorized`), and one client at a time holds motion control:
-/// a lease taken by the first authenticated client that moves, released
-/// when it disconnects or after `lease_timeout_s` without a command; others
-/// get `err busy` naming the holder. Every trajectory point is checked
-/// against the URDF's position, velocity and acceleration limits and for
-/// finite, strictly increasing times before the arm moves (`err
+/// a lease taken by an authenticated client at its hello (or its first
+/// motion) while no one holds it, released when it disconnects or after
+/// `lease_timeout_s` without a command; others get `err busy` naming the
+/// holder; the third wrong token closes the connection. Every trajectory point
+/// is checked against the URDF's position, velocity and acceleration limits and
+/// for finite, strictly increasing times before the arm moves (`err
 /// invalid_argument point K: JOINT ...`); a `move` is timed within the
 /// limits. A connection that drops mid-trajectory stops the arm at the last
 /// point that arrived.

@@ -1,6 +1,7 @@
 #include "io/robot/controller_session.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <regex>
 
@@ -130,6 +131,7 @@ std::string controller_session::hello(const std::string& token) {
       // A wrong token drops every right an earlier hello gave: motion
       // control, and a trajectory being sent.
       authenticated_ = false;
+      ++wrong_tokens_;
       expected_ = -1;
       if (c_->lease_holder == id_)
         c_->lease_holder = 0;
@@ -231,6 +233,12 @@ std::string controller_session::move(std::istringstream& in) {
   return state_line(w, servo_.max_tracking_rad());
 }
 
+namespace {
+/// The largest scene file `load` reads by path (the shipped ones are a
+/// few kB).
+constexpr std::uintmax_t max_scene_bytes = 1024 * 1024;
+} // namespace
+
 std::string controller_session::load(std::istringstream& in) {
   std::string scene, seed_text, extra;
   if (!(in >> scene >> seed_text) || (in >> extra))
@@ -249,9 +257,32 @@ std::string controller_session::load(std::istringstream& in) {
                  + io::quoted(scene)
                  + "; a controller started with --allow-scene-paths loads "
                    "files");
+  const bool by_name = std::regex_match(scene, name);
+  if (!by_name) {
+    // A path (--allow-scene-paths): a regular file of a scene's size,
+    // never a FIFO or a device that blocks or grows the reader, and never
+    // its contents in the answer (a parser's message quotes them).
+    std::error_code ec;
+    const std::filesystem::path file{scene};
+    if (!std::filesystem::is_regular_file(file, ec))
+      return err(errc::not_found,
+                 "scene file " + io::quoted(scene)
+                   + " is not a regular file (or cannot be read)");
+    const auto bytes = std::filesystem::file_size(file, ec);
+    if (ec || bytes > max_scene_bytes)
+      return err(errc::invalid_argument,
+                 "scene file " + io::quoted(scene) + " is over "
+                   + std::to_string(max_scene_bytes / 1024)
+                   + " KiB: not a scene");
+  }
   try {
     c_->cell = load_scene(scene, static_cast<unsigned>(*seed));
   } catch (const std::exception& e) {
+    if (!by_name)
+      return err(errc::invalid_argument,
+                 "scene file " + io::quoted(scene)
+                   + " is not a scene darwin reads (its contents are not "
+                     "shown to clients: check it where it lies)");
     return err(errc::not_found, e.what());
   }
   c_->seq = 0;

@@ -7,11 +7,12 @@
 /// Protection, as a real controller gives it: motion (traj, pts, end, move,
 /// stop, grip close/open, load) needs the controller's token at `hello`
 /// (else `err unauthorized`), and one client at a time holds motion control:
-/// a lease taken by the first authenticated client that moves, released
-/// when it disconnects or after `lease_timeout_s` without a command; others
-/// get `err busy` naming the holder. Every trajectory point is checked
-/// against the URDF's position, velocity and acceleration limits and for
-/// finite, strictly increasing times before the arm moves (`err
+/// a lease taken by an authenticated client at its hello (or its first
+/// motion) while no one holds it, released when it disconnects or after
+/// `lease_timeout_s` without a command; others get `err busy` naming the
+/// holder; the third wrong token closes the connection. Every trajectory point
+/// is checked against the URDF's position, velocity and acceleration limits and
+/// for finite, strictly increasing times before the arm moves (`err
 /// invalid_argument point K: JOINT ...`); a `move` is timed within the
 /// limits. A connection that drops mid-trajectory stops the arm at the last
 /// point that arrived.
@@ -60,6 +61,9 @@ public:
                               std::ostream* log = nullptr);
   ~controller_session();
   std::string handle(const std::string& line);
+  /// Wrong tokens in hello so far: the server closes the connection at the
+  /// third (io::max_wrong_tokens).
+  int wrong_tokens() const noexcept { return wrong_tokens_; }
 
 private:
   /// Empty when this session may move the arm now (taking the lease when it
@@ -75,6 +79,7 @@ private:
   servo servo_;
   uint64_t id_;
   bool authenticated_ = false;
+  int wrong_tokens_ = 0;
   int expected_ = -1; ///< points of the trajectory in progress, -1: none
   int done_ = 0;
   std::unique_ptr<trajectory_check> check_; ///< of that trajectory

@@ -21,11 +21,13 @@ constexpr std::size_t max_line = 64 * 1024;
 
 class session : public std::enable_shared_from_this<session> {
 public:
-  session(tcp::socket s, line_handler h, std::shared_ptr<int> live)
+  session(tcp::socket s, line_handler h, std::shared_ptr<int> live,
+          const std::string& refusal)
     : socket_(std::move(s))
     , handler_(std::move(h))
     , buf_(max_line)
-    , live_(std::move(live)) {
+    , live_(std::move(live))
+    , refusal_(refusal) {
     ++*live_;
   }
   ~session() { --*live_; }
@@ -50,24 +52,33 @@ private:
         std::string line{asio::buffers_begin(self->buf_.data()),
                          asio::buffers_begin(self->buf_.data()) + n - 1};
         self->buf_.consume(n);
-        std::string reply;
+        line_reply reply{""};
         if (self->too_long_) {
           self->too_long_ = false;
-          reply = "fail line too long (over " + std::to_string(max_line)
-                  + " bytes); ignored";
+          reply = self->refusal_ + " line too long (over "
+                  + std::to_string(max_line) + " bytes); ignored";
         } else {
           try {
             reply = self->handler_(line);
           } catch (const std::exception& e) {
-            reply = std::string{"fail "} + e.what();
+            reply = self->refusal_ + " " + e.what();
           }
         }
-        self->reply_ = reply + "\n";
-        asio::async_write(self->socket_, asio::buffer(self->reply_),
-                          [self](boost::system::error_code ec2, std::size_t) {
-                            if (!ec2)
-                              self->read();
-                          });
+        self->reply_ = reply.text + "\n";
+        const bool close = reply.close;
+        asio::async_write(
+          self->socket_, asio::buffer(self->reply_),
+          [self, close](boost::system::error_code ec2, std::size_t) {
+            if (ec2)
+              return;
+            if (close) {
+              boost::system::error_code ignored;
+              self->socket_.shutdown(tcp::socket::shutdown_both, ignored);
+              self->socket_.close(ignored);
+              return;
+            }
+            self->read();
+          });
       });
   }
 
@@ -77,6 +88,7 @@ private:
   std::string reply_;
   bool too_long_ = false;     ///< the line being read is dropped
   std::shared_ptr<int> live_; ///< the server's count of open sessions
+  std::string refusal_;       ///< the protocol's word for an error
 };
 
 } // namespace
@@ -85,6 +97,7 @@ struct line_server::impl {
   asio::io_context io;
   tcp::acceptor acceptor{io};
   session_factory factory;
+  std::string refusal;
   std::thread thread;
   asio::steady_timer retry{io};
   std::shared_ptr<int> live = std::make_shared<int>(0);
@@ -107,11 +120,12 @@ struct line_server::impl {
         // Descriptors are the node's: a client holding many connections
         // must not starve its files and other listeners.
         detail::refuse(std::move(s),
-                       "fail too many connections ("
+                       refusal + " too many connections ("
                          + std::to_string(max_connections)
                          + " at once): close one and try again\n");
       } else {
-        std::make_shared<session>(std::move(s), factory(), live)->start();
+        std::make_shared<session>(std::move(s), factory(), live, refusal)
+          ->start();
       }
       accept();
     });
@@ -119,9 +133,10 @@ struct line_server::impl {
 };
 
 line_server::line_server(const std::string& host, uint16_t port,
-                         session_factory f)
+                         session_factory f, std::string refusal)
   : impl_(std::make_unique<impl>()) {
   impl_->factory = std::move(f);
+  impl_->refusal = std::move(refusal);
   try {
     tcp::endpoint ep{asio::ip::make_address(listen_address(host)), port};
     impl_->acceptor.open(ep.protocol());

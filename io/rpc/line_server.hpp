@@ -13,8 +13,24 @@
 
 namespace darwin::io {
 
-/// Handles the lines of one connection: returns the reply line.
-using line_handler = std::function<std::string(const std::string&)>;
+/// A handler's answer to one line: the reply line, and whether the server
+/// then closes the connection (after the reply is written).
+struct line_reply {
+  std::string text;
+  bool close = false;
+  line_reply(std::string t, bool c = false) // NOLINT: a string is a reply
+    : text(std::move(t))
+    , close(c) {}
+  line_reply(const char* t) // NOLINT
+    : text(t) {}
+};
+
+/// Handles the lines of one connection: returns the reply.
+using line_handler = std::function<line_reply(const std::string&)>;
+
+/// Wrong credentials (AUTH, hello) one connection may present before it is
+/// closed: guessing costs a connection every three tries.
+inline constexpr int max_wrong_tokens = 3;
 
 /// Makes the handler of a new connection (per-connection state lives in it).
 using session_factory = std::function<line_handler()>;
@@ -27,7 +43,11 @@ class line_server {
 public:
   /// Binds `host:port` (port 0: any free port) and serves on a background
   /// thread. Throws std::runtime_error naming the address if it cannot bind.
-  line_server(const std::string& host, uint16_t port, session_factory f);
+  /// `refusal` starts the server's own refusals (a line too long, too many
+  /// connections, a handler that threw): the protocol's word for an error
+  /// ("fail" for the PMP RPC, "err invalid_argument" for the controller).
+  line_server(const std::string& host, uint16_t port, session_factory f,
+              std::string refusal = "fail");
   ~line_server();
 
   line_server(const line_server&) = delete;

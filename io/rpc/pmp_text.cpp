@@ -87,6 +87,7 @@ std::string pmp_text_session::handle(const std::string& raw) {
     if (!authenticated_) {
       // A failed AUTH drops every right an earlier one gave: MSIM 1 too.
       cmd_.execute = false;
+      ++wrong_tokens_;
       return "fail AUTH: wrong token (this connection may no longer "
              "execute: MSIM is 0)";
     }

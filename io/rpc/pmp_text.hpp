@@ -61,11 +61,15 @@ public:
   std::string handle(const std::string& line);
 
   const pmp_command& command() const noexcept { return cmd_; }
+  /// Wrong AUTH lines so far: the server closes the connection at the
+  /// third (io::max_wrong_tokens).
+  int wrong_tokens() const noexcept { return wrong_tokens_; }
 
 private:
   runner run_;
   std::string token_;
   bool authenticated_ = false;
+  int wrong_tokens_ = 0;
   pmp_command cmd_;
 };
 

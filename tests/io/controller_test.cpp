@@ -9,12 +9,15 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 
 #include "io/files/token.hpp"
 #include "io/net/endpoint.hpp"
 #include "io/robot/controller_client.hpp"
 #include "io/robot/controller_session.hpp"
 #include "io/robot/posture.hpp"
+#include "io/robot/robot_config.hpp"
+#include "io/rpc/line_server.hpp"
 #include "io/text/base64.hpp"
 
 using namespace darwin;
@@ -160,6 +163,52 @@ TEST_CASE("hostile: a wrong hello drops motion control (#38 S4)",
   CHECK_THAT(s.handle("move 0 0 0 0 0 0"), StartsWith("err unauthorized"));
   io::controller_session other{cell};
   CHECK_THAT(other.handle("hello " + token), Contains(" control"));
+  // Each wrong hello counts: the server closes the connection at the
+  // third (#38 S14).
+  CHECK(s.wrong_tokens() == 1);
+  s.handle("hello again-wrong");
+  s.handle("hello " + token); // a right one does not reset the count
+  s.handle("hello wrong-3");
+  CHECK(s.wrong_tokens() == io::max_wrong_tokens);
+}
+
+TEST_CASE("hostile: load by path reads regular scene-sized files only and "
+          "never echoes one (#38 S18)",
+          "[io][controller]") {
+  auto cell = make_cell();
+  cell->policy.allow_scene_paths = true;
+  io::controller_session s{cell};
+  REQUIRE_THAT(s.handle("hello " + token), Contains(" control"));
+  const auto dir = std::filesystem::temp_directory_path()
+                   / ("darwin_load_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = (dir / "fifo").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  // Before: a FIFO blocked the server's one thread for every client.
+  CHECK_THAT(s.handle("load " + fifo + " 1"),
+             StartsWith("err not_found scene file") && Contains("regular"));
+  CHECK_THAT(s.handle("load /dev/zero 1"), Contains("not a regular file"));
+  CHECK_THAT(s.handle("load " + dir.string() + " 1"),
+             Contains("not a regular file"));
+  {
+    std::ofstream big{dir / "big.json"};
+    big << std::string(2 * 1024 * 1024, ' ');
+  }
+  CHECK_THAT(s.handle("load " + (dir / "big.json").string() + " 1"),
+             Contains("over 1024 KiB"));
+  {
+    std::ofstream secret{dir / "secret.json"};
+    secret << "hunter2 is the password\n";
+  }
+  const auto no_scene =
+    s.handle("load " + (dir / "secret.json").string() + " 1");
+  CHECK_THAT(no_scene, StartsWith("err invalid_argument scene file"));
+  CHECK_THAT(no_scene, !Contains("hunter2") && !Contains("'h'"));
+  // A real scene by path still loads.
+  CHECK_THAT(
+    s.handle("load " + io::config_directory() + "/scenes/fuse_box.json 1"),
+    StartsWith("ok load"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("hostile: a move to the limits runs or is refused with the arm "

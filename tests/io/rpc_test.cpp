@@ -155,6 +155,40 @@ TEST_CASE("a line over 64 KiB is refused and the connection stays",
   CHECK(c.line() == "echo short");
 }
 
+TEST_CASE("a server's own refusals speak its protocol, and a handler may "
+          "close the connection after its reply",
+          "[io][rpc]") {
+  line_server server{"127.0.0.1", 0,
+                     [] {
+                       return [](const std::string& l) {
+                         return line_reply{"bye " + l, l == "quit"};
+                       };
+                     },
+                     "err invalid_argument"};
+  raw_client c{server.port()};
+  REQUIRE(c.fd >= 0);
+  REQUIRE(c.send(std::string(70 * 1024, 'x') + "\n"));
+  CHECK(c.line()
+        == "err invalid_argument line too long (over 65536 bytes); ignored");
+  REQUIRE(c.send("stay\n"));
+  CHECK(c.line() == "bye stay");
+  REQUIRE(c.send("quit\n"));
+  CHECK(c.line() == "bye quit");
+  CHECK(c.line() == ""); // then the server closed it
+}
+
+TEST_CASE("three wrong AUTH lines are counted for the server to close the "
+          "connection (#38 S14)",
+          "[io][rpc]") {
+  pmp_text_session s{echo_target, "the-right-token-16"};
+  CHECK(s.handle("AUTH nope").rfind("fail AUTH: wrong token", 0) == 0);
+  CHECK(s.wrong_tokens() == 1);
+  CHECK(s.handle("AUTH the-right-token-16") == "ok");
+  s.handle("AUTH x");
+  s.handle("AUTH y");
+  CHECK(s.wrong_tokens() == max_wrong_tokens);
+}
+
 TEST_CASE("the stream server writes from any thread, in order, and drops "
           "writes after it stopped",
           "[io][rpc]") {
