@@ -140,5 +140,30 @@ else
   echo "FAIL run --log-file: node events in the file, replies on stdout"
   failed=$((failed + 1))
 fi
+# The PMP RPC: the third wrong AUTH of a connection closes it (#38 S14).
+(umask 077 && printf 'a-token-of-sixteen-or-more\n' >"$tmp/rpc.token")
+read -r rpc_port <<<"$(free_ports 1)"
+"$darwin" run --deployment config/deployments/single_node.ini \
+  --darwin.memory.dir="$tmp/mem" --darwin.pmp.rpc-port="$rpc_port" \
+  --darwin.pmp.rpc-token-file="$tmp/rpc.token" --wait </dev/null \
+  >"$tmp/rpc.log" 2>&1 &
+rpc_node=$!
+on_exit="kill $rpc_node 2>/dev/null"
+address=$(listen_address "PMP text RPC on" "$tmp/rpc.log")
+exec 5<>"/dev/tcp/${address%:*}/${address##*:}"
+for k in 1 2 3; do
+  printf 'AUTH wrong-%s\n' "$k" >&5
+  read -r reply <&5 || reply="(closed)"
+done
+if [[ $reply == *"3 wrong tokens: connection closed"* ]] && ! read -r -t 10 _ <&5; then
+  passed=$((passed + 1))
+else
+  echo "FAIL pmp rpc: the third wrong AUTH answered '$reply' and did not close"
+  failed=$((failed + 1))
+fi
+exec 5<&- 5>&-
+kill $rpc_node 2>/dev/null
+wait $rpc_node 2>/dev/null || true
+on_exit=""
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
