@@ -19,6 +19,14 @@ void put_u32(std::vector<uint8_t>& out, uint32_t v) {
     out.push_back(static_cast<uint8_t>(v >> (8 * i)));
 }
 
+// A section's length, written into the u32 put at `len_at` once its bytes
+// follow it.
+void end_section(std::vector<uint8_t>& out, std::size_t len_at) {
+  const auto len = static_cast<uint32_t>(out.size() - len_at - 4);
+  for (int i = 0; i < 4; ++i)
+    out[len_at + i] = static_cast<uint8_t>(len >> (8 * i));
+}
+
 uint32_t get_u32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8
          | static_cast<uint32_t>(p[2]) << 16
@@ -192,9 +200,7 @@ bool pack_frame(uint32_t width, uint32_t height,
       return false;
     }
   }
-  const auto colour_len = static_cast<uint32_t>(out.size() - colour_len_at - 4);
-  for (int i = 0; i < 4; ++i)
-    out[colour_len_at + i] = static_cast<uint8_t>(colour_len >> (8 * i));
+  end_section(out, colour_len_at);
   // Depth.
   out.push_back(depth_delta_zstd);
   const std::size_t depth_len_at = out.size();
@@ -205,9 +211,7 @@ bool pack_frame(uint32_t width, uint32_t height,
     out.resize(start);
     return false;
   }
-  const auto depth_len = static_cast<uint32_t>(out.size() - depth_len_at - 4);
-  for (int i = 0; i < 4; ++i)
-    out[depth_len_at + i] = static_cast<uint8_t>(depth_len >> (8 * i));
+  end_section(out, depth_len_at);
   return true;
 }
 
